@@ -1,0 +1,132 @@
+//! Symbolic derivation: every quantity of a robot as nodes of one graph.
+//!
+//! | output                | algorithm                                   | file          |
+//! |-----------------------|---------------------------------------------|---------------|
+//! | forward_kinematics    | forward recursion of body poses             | kinematics.rs |
+//! | jacobian              | geometric Jacobian from base-frame axes     | kinematics.rs |
+//! | jacobian_dot_qd       | RNEA forward pass with qdd = 0, no gravity  | kinematics.rs |
+//! | mass_matrix           | composite-rigid-body algorithm              | crba.rs       |
+//! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
+//!
+//! The functions share the graph, so a subexpression two of them need is one
+//! node; the emitter gives each function only the nodes it reaches.
+
+pub mod crba;
+pub mod dh;
+pub mod joints;
+pub mod kinematics;
+pub mod rnea;
+pub mod spatial;
+
+use crate::chain::Chain;
+use crate::graph::{Graph, Id, SymbolSource};
+
+/// The symbols of the joint state and the sines and cosines of revolute angles.
+#[derive(Clone, Debug)]
+pub struct Inputs {
+    /// Joint positions q1..qn.
+    pub q: Vec<Id>,
+    /// Joint velocities qd1..qdn.
+    pub qd: Vec<Id>,
+    /// Joint accelerations qdd1..qddn.
+    pub qdd: Vec<Id>,
+}
+
+impl Inputs {
+    /// Creates the input symbols of an `n`-joint robot.
+    pub fn new(g: &mut Graph, n: usize) -> Self {
+        let mut vector = |name: &'static str| -> Vec<Id> {
+            (0..n)
+                .map(|i| {
+                    let source = SymbolSource::Input {
+                        vector: name,
+                        index: i,
+                    };
+                    g.symbol(&format!("{name}{}", i + 1), source)
+                })
+                .collect()
+        };
+        Inputs {
+            q: vector("q"),
+            qd: vector("qd"),
+            qdd: vector("qdd"),
+        }
+    }
+
+    /// `(sin q_i, cos q_i)`, named `s{i+1}` and `c{i+1}`.
+    pub fn sin_cos(&self, g: &mut Graph, i: usize) -> (Id, Id) {
+        let s = g.sin(self.q[i]);
+        let c = g.cos(self.q[i]);
+        (g.name(s, format!("s{}", i + 1)), g.name(c, format!("c{}", i + 1)))
+    }
+}
+
+/// The outputs of every generated function, as graph nodes.
+#[derive(Clone, Debug)]
+pub struct Outputs {
+    /// Tool pose, row-major 4x4.
+    pub forward_kinematics: [[Id; 4]; 4],
+    /// 6 x n geometric Jacobian, row-major.
+    pub jacobian: Vec<[Id; 6]>,
+    /// J-dot * qd (6).
+    pub jacobian_dot_qd: [Id; 6],
+    /// Mass matrix, row-major n x n, symmetric by construction.
+    pub mass_matrix: Vec<Vec<Id>>,
+    /// Coriolis and centrifugal torques b (n).
+    pub coriolis: Vec<Id>,
+    /// Gravity torques g (n).
+    pub gravity: Vec<Id>,
+    /// Inverse dynamics tau (n).
+    pub inverse_dynamics: Vec<Id>,
+}
+
+/// A robot's graph with the outputs of every function.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// The shared expression graph.
+    pub graph: Graph,
+    /// The input symbols.
+    pub inputs: Inputs,
+    /// The outputs.
+    pub outputs: Outputs,
+}
+
+/// Derives every function of a chain.
+pub fn derive(chain: &Chain) -> Derivation {
+    let mut g = Graph::new();
+    let n = chain.bodies.len();
+    let inputs = Inputs::new(&mut g, n);
+    let links = joints::link_transforms(&mut g, chain, &inputs);
+    let poses = kinematics::body_poses(&mut g, &links);
+    let tool = kinematics::tool_pose(&mut g, chain, &poses);
+    let jacobian = kinematics::jacobian(&mut g, chain, &poses, &tool);
+    let forward_kinematics = tool.homogeneous(&mut g);
+    let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut g, chain, &links, &poses, &inputs);
+    let mass_matrix = crba::mass_matrix(&mut g, chain, &links);
+    let zeros = vec![g.zero(); n];
+    let gravity = rnea::rnea(&mut g, chain, &links, &zeros, &zeros, true);
+    let coriolis = rnea::rnea(&mut g, chain, &links, &inputs.qd, &zeros, false);
+    let inverse_dynamics = rnea::rnea(&mut g, chain, &links, &inputs.qd, &inputs.qdd, true);
+    for (i, &id) in gravity.iter().enumerate() {
+        g.name(id, format!("g{}", i + 1));
+    }
+    for (i, &id) in coriolis.iter().enumerate() {
+        g.name(id, format!("b{}", i + 1));
+    }
+    for (i, &id) in inverse_dynamics.iter().enumerate() {
+        g.name(id, format!("tau{}", i + 1));
+    }
+    Derivation {
+        graph: g,
+        inputs,
+        outputs: Outputs {
+            forward_kinematics,
+            jacobian,
+            jacobian_dot_qd,
+            mass_matrix,
+            coriolis,
+            gravity,
+            inverse_dynamics,
+        },
+    }
+}

@@ -1,0 +1,199 @@
+//! Recursive Newton-Euler in body frames (Luh, Walker and Paul 1980), with the
+//! body's first moment h = m c and inertia about the body origin I_o, so that
+//! each body's wrench is linear in its inertial parameters (m, h, I_o).
+//!
+//! ```text
+//! forward, i = 1..n (parent values p, base: w = wd = 0, vd = -gravity):
+//!   wp_i = E_i^T w_p
+//!   w_i  = wp_i + a_i qd_i                          (revolute; prismatic: w_i = wp_i)
+//!   wd_i = E_i^T wd_p + wp_i x a_i qd_i + a_i qdd_i (revolute; prismatic: E_i^T wd_p)
+//!   vd_i = E_i^T (vd_p + wd_p x p_i + w_p x (w_p x p_i))
+//!          + 2 w_i x a_i qd_i + a_i qdd_i           (prismatic only)
+//!   F_i  = m vd_i + wd_i x h + w_i x (w_i x h)
+//!   N_i  = I_o wd_i + w_i x (I_o w_i) + h x vd_i
+//! backward, i = n..1:
+//!   f_i = F_i + E_(i+1) f_(i+1)
+//!   n_i = N_i + E_(i+1) n_(i+1) + p_(i+1) x (E_(i+1) f_(i+1))
+//!   tau_i = a_i . n_i (revolute), a_i . f_i (prismatic)
+//! ```
+//!
+//! | symbol   | meaning                                            |
+//! |----------|----------------------------------------------------|
+//! | E_i, p_i | parent_R_body and body origin in the parent frame  |
+//! | a_i      | joint axis in the body frame                       |
+//! | w, wd    | angular velocity and acceleration (body frame)     |
+//! | vd       | linear acceleration of the body origin             |
+//! | f, n     | force and moment the parent exerts, about the origin |
+
+use super::joints::LinkTransform;
+use super::spatial::{Mat3, Vec3};
+use crate::chain::{Chain, Inertia};
+use crate::graph::{Graph, Id};
+use crate::parse::JointKind;
+
+/// Velocity and acceleration of one body, in its frame.
+#[derive(Clone, Copy, Debug)]
+pub struct BodyMotion {
+    /// Angular velocity.
+    pub w: Vec3,
+    /// Angular acceleration.
+    pub wd: Vec3,
+    /// Linear acceleration of the body origin (minus gravity, when included).
+    pub vd: Vec3,
+}
+
+/// Inertial parameters about the body origin: m, h = m c, I_o.
+#[derive(Clone, Copy, Debug)]
+pub struct OriginInertia {
+    /// Mass.
+    pub mass: Id,
+    /// First moment of mass, m c.
+    pub first_moment: Vec3,
+    /// Rotational inertia about the body origin (symmetric).
+    pub rotational: Mat3,
+}
+
+/// Lifts a body's inertia about its COM to the body origin: I_o = I_c + m (|c|^2 1 - c c^T).
+/// Folded at generation time; the single place where parameters enter the graph.
+pub fn origin_inertia(g: &mut Graph, inertia: &Inertia) -> OriginInertia {
+    let m = inertia.mass;
+    let c = inertia.com;
+    let c2: f64 = c.iter().map(|x| x * x).sum();
+    let mut rotational = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let parallel_axis = if i == j { c2 } else { 0.0 } - c[i] * c[j];
+            rotational[i][j] = inertia.about_com[i][j] + m * parallel_axis;
+        }
+    }
+    OriginInertia {
+        mass: g.constant(m),
+        first_moment: g.const3(c.map(|x| m * x)),
+        rotational: g.const33(rotational),
+    }
+}
+
+/// The forward pass: every body's motion for the given joint rates.
+pub fn forward_pass(
+    g: &mut Graph,
+    chain: &Chain,
+    links: &[LinkTransform],
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+) -> Vec<BodyMotion> {
+    let zero = g.zero();
+    let gravity = if with_gravity {
+        chain.gravity.map(|x| -x)
+    } else {
+        [0.0; 3]
+    };
+    let mut parent = BodyMotion {
+        w: [zero; 3],
+        wd: [zero; 3],
+        vd: g.const3(gravity),
+    };
+    let mut motions = Vec::with_capacity(links.len());
+    for (i, (body, link)) in chain.bodies.iter().zip(links).enumerate() {
+        let e = &link.rotation;
+        let wp = g.mat_t_vec(e, parent.w);
+        let wdp = g.mat_t_vec(e, parent.wd);
+        let origin_acc = {
+            let tangential = g.cross(parent.wd, link.origin);
+            let w_p = g.cross(parent.w, link.origin);
+            let centripetal = g.cross(parent.w, w_p);
+            let sum = g.add3(parent.vd, tangential);
+            let total = g.add3(sum, centripetal);
+            g.mat_t_vec(e, total)
+        };
+        let rate = g.scale3(qd[i], link.axis);
+        let accel = g.scale3(qdd[i], link.axis);
+        let motion = match body.kind {
+            JointKind::Revolute => {
+                let w = g.add3(wp, rate);
+                let coupling = g.cross(wp, rate);
+                let wd_sum = g.add3(wdp, coupling);
+                BodyMotion {
+                    w,
+                    wd: g.add3(wd_sum, accel),
+                    vd: origin_acc,
+                }
+            }
+            JointKind::Prismatic => {
+                let coriolis = g.cross(wp, rate);
+                let two = g.constant(2.0);
+                let coriolis = g.scale3(two, coriolis);
+                let vd_sum = g.add3(origin_acc, coriolis);
+                BodyMotion {
+                    w: wp,
+                    wd: wdp,
+                    vd: g.add3(vd_sum, accel),
+                }
+            }
+        };
+        let k = i + 1;
+        g.name3(motion.w, &format!("w{k}"));
+        g.name3(motion.wd, &format!("wd{k}"));
+        g.name3(motion.vd, &format!("vd{k}"));
+        motions.push(motion);
+        parent = motion;
+    }
+    motions
+}
+
+/// The wrench (F, N) body `motion` needs, about its origin.
+fn body_wrench(g: &mut Graph, inertia: &OriginInertia, motion: &BodyMotion) -> (Vec3, Vec3) {
+    let h = inertia.first_moment;
+    let linear = g.scale3(inertia.mass, motion.vd);
+    let tangential = g.cross(motion.wd, h);
+    let w_h = g.cross(motion.w, h);
+    let centripetal = g.cross(motion.w, w_h);
+    let sum = g.add3(linear, tangential);
+    let force = g.add3(sum, centripetal);
+    let i_wd = g.mat_vec(&inertia.rotational, motion.wd);
+    let i_w = g.mat_vec(&inertia.rotational, motion.w);
+    let gyroscopic = g.cross(motion.w, i_w);
+    let h_vd = g.cross(h, motion.vd);
+    let sum = g.add3(i_wd, gyroscopic);
+    let moment = g.add3(sum, h_vd);
+    (force, moment)
+}
+
+/// Joint torques (forces for prismatic joints) for the given rates.
+pub fn rnea(
+    g: &mut Graph,
+    chain: &Chain,
+    links: &[LinkTransform],
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+) -> Vec<Id> {
+    let motions = forward_pass(g, chain, links, qd, qdd, with_gravity);
+    let n = chain.bodies.len();
+    let zero = g.zero();
+    let mut tau = vec![zero; n];
+    // Wrench of the child on this body, expressed in the child frame; none past the tip.
+    let mut child: Option<(Vec3, Vec3, usize)> = None;
+    for i in (0..n).rev() {
+        let inertia = origin_inertia(g, &chain.bodies[i].inertia);
+        let (mut f, mut moment) = body_wrench(g, &inertia, &motions[i]);
+        if let Some((fc, nc, c)) = child {
+            let e = &links[c].rotation;
+            let f_child = g.mat_vec(e, fc);
+            let n_child = g.mat_vec(e, nc);
+            let lever = g.cross(links[c].origin, f_child);
+            f = g.add3(f, f_child);
+            let sum = g.add3(moment, n_child);
+            moment = g.add3(sum, lever);
+        }
+        let k = i + 1;
+        g.name3(f, &format!("f{k}"));
+        g.name3(moment, &format!("n{k}"));
+        tau[i] = match chain.bodies[i].kind {
+            JointKind::Revolute => g.dot3(links[i].axis, moment),
+            JointKind::Prismatic => g.dot3(links[i].axis, f),
+        };
+        child = Some((f, moment, i));
+    }
+    tau
+}

@@ -1,0 +1,179 @@
+//! One generated function: the nodes its outputs reach, a `let` for each
+//! node used twice or more, everything else inlined in graph order.
+//!
+//! Parentheses follow the graph exactly (`a + (b + c)` stays so), so the
+//! compiled code rounds exactly as [`Graph::evaluate`] does.
+
+use crate::graph::{Graph, Id, Node, SymbolSource};
+use std::collections::{HashMap, HashSet};
+use std::fmt::Write;
+
+/// How a function's outputs become its return value.
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// `Matrix4::new` with 16 row-major entries.
+    Matrix4,
+    /// `Vector6::new` with 6 entries.
+    Vector6,
+    /// `SVector::from([..])`.
+    Vector,
+    /// `SMatrix::from([[..]; C])`, outputs given column by column.
+    Columns {
+        /// Entries per column.
+        rows: usize,
+    },
+}
+
+/// The body of one function, as Rust source, and the arguments it reads.
+pub struct Body {
+    /// Statements and the final expression, braces excluded.
+    pub source: String,
+    /// The argument vectors it reads (`q`, `qd`, `qdd`).
+    pub used_arguments: HashSet<&'static str>,
+}
+
+/// Renders the body that returns `outputs` in `shape`.
+pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
+    let reachable = graph.reachable(outputs);
+    let mut uses = vec![0usize; graph.nodes().len()];
+    for (index, node) in graph.nodes().iter().enumerate() {
+        if reachable[index] {
+            for child in node.children() {
+                uses[child.index()] += 1;
+            }
+        }
+    }
+    for output in outputs {
+        uses[output.index()] += 1;
+    }
+    let mut emitter = Emitter {
+        graph,
+        bound: HashMap::new(),
+        taken: HashSet::new(),
+        next_temporary: 1,
+        source: String::new(),
+        used_arguments: HashSet::new(),
+    };
+    for (index, node) in graph.nodes().iter().enumerate() {
+        if !reachable[index] {
+            continue;
+        }
+        let id = Id(index as u32);
+        match node {
+            Node::Const(_) => {}
+            Node::Symbol(s) => emitter.bind_symbol(id, *s as usize),
+            _ if uses[index] >= 2 => emitter.bind(id),
+            _ => {}
+        }
+    }
+    let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
+    let result = match shape {
+        Shape::Matrix4 => format!("Matrix4::new({})", entries.join(", ")),
+        Shape::Vector6 => format!("Vector6::new({})", entries.join(", ")),
+        Shape::Vector => format!("SVector::from([{}])", entries.join(", ")),
+        Shape::Columns { rows } => {
+            let columns: Vec<String> = entries
+                .chunks(*rows)
+                .map(|column| format!("[{}]", column.join(", ")))
+                .collect();
+            format!("SMatrix::from([{}])", columns.join(", "))
+        }
+    };
+    emitter.source.push_str(&result);
+    Body {
+        source: emitter.source,
+        used_arguments: emitter.used_arguments,
+    }
+}
+
+struct Emitter<'g> {
+    graph: &'g Graph,
+    bound: HashMap<Id, String>,
+    taken: HashSet<String>,
+    next_temporary: usize,
+    source: String,
+    used_arguments: HashSet<&'static str>,
+}
+
+/// Binding strength: how tightly an expression holds together.
+const SUM: u8 = 1;
+const PRODUCT: u8 = 2;
+const UNARY: u8 = 3;
+const ATOM: u8 = 4;
+
+impl Emitter<'_> {
+    fn fresh_name(&mut self, hint: Option<&str>) -> String {
+        if let Some(hint) = hint {
+            if self.taken.insert(hint.to_string()) {
+                return hint.to_string();
+            }
+            for k in 2.. {
+                let candidate = format!("{hint}_{k}");
+                if self.taken.insert(candidate.clone()) {
+                    return candidate;
+                }
+            }
+        }
+        loop {
+            let candidate = format!("t{}", self.next_temporary);
+            self.next_temporary += 1;
+            if self.taken.insert(candidate.clone()) {
+                return candidate;
+            }
+        }
+    }
+
+    fn bind_symbol(&mut self, id: Id, symbol: usize) {
+        let symbol = &self.graph.symbols()[symbol];
+        let name = self.fresh_name(Some(&symbol.name));
+        if let SymbolSource::Input { vector, index } = symbol.source {
+            self.used_arguments.insert(vector);
+            let _ = writeln!(self.source, "let {name} = {vector}[{index}];");
+        }
+        self.bound.insert(id, name);
+    }
+
+    fn bind(&mut self, id: Id) {
+        let expression = self.render(id, 0);
+        let name = self.fresh_name(self.graph.name_of(id));
+        let _ = writeln!(self.source, "let {name} = {expression};");
+        self.bound.insert(id, name);
+    }
+
+    /// Renders `id` so that it binds at least as tightly as `strength`.
+    fn render(&self, id: Id, strength: u8) -> String {
+        if let Some(name) = self.bound.get(&id) {
+            return name.clone();
+        }
+        let (text, own) = match self.graph.node(id) {
+            Node::Const(bits) => {
+                let value = f64::from_bits(bits);
+                let own = if value < 0.0 { UNARY } else { ATOM };
+                (float_literal(value), own)
+            }
+            Node::Symbol(s) => (self.graph.symbols()[s as usize].name.clone(), ATOM),
+            Node::Add(a, b) => (format!("{} + {}", self.render(a, SUM), self.render(b, PRODUCT)), SUM),
+            Node::Sub(a, b) => (format!("{} - {}", self.render(a, SUM), self.render(b, PRODUCT)), SUM),
+            Node::Mul(a, b) => (format!("{} * {}", self.render(a, PRODUCT), self.render(b, UNARY)), PRODUCT),
+            Node::Div(a, b) => (format!("{} / {}", self.render(a, PRODUCT), self.render(b, UNARY)), PRODUCT),
+            Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
+            Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
+            Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),
+        };
+        if own < strength {
+            format!("({text})")
+        } else {
+            text
+        }
+    }
+}
+
+/// The shortest literal that reads back as `value`, always with a `.` or exponent.
+pub fn float_literal(value: f64) -> String {
+    let text = format!("{value:?}");
+    if text.contains(['.', 'e', 'E']) {
+        text
+    } else {
+        format!("{text}.0")
+    }
+}

@@ -1,0 +1,214 @@
+//! Rust source for a robot: one self-contained module body (no `mod`, no inner
+//! attributes), deterministic, formatted by prettyplease.
+//!
+//! The file holds `DOF`, `JOINT_NAMES`, the seven functions and a unit struct
+//! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
+//! compiles in any crate that depends on `nalgebra` and `projdyn`.
+
+pub mod function;
+
+use crate::derive::Derivation;
+use crate::graph::count::OpCounts;
+use crate::graph::Id;
+use crate::parse::Robot;
+use function::Shape;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+/// One generated function, before it becomes tokens.
+struct FunctionSpec {
+    name: &'static str,
+    summary: &'static str,
+    algorithm: &'static str,
+    arguments: &'static [&'static str],
+    returns: TokenStream,
+    outputs: Vec<Id>,
+    shape: Shape,
+}
+
+/// The operation count of each generated function, in emission order.
+pub type FunctionCounts = Vec<(&'static str, OpCounts)>;
+
+fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
+    let out = &derivation.outputs;
+    let n = out.coriolis.len();
+    vec![
+        FunctionSpec {
+            name: "forward_kinematics",
+            summary: "Tool frame in the base frame, a 4x4 homogeneous transform (m).",
+            algorithm: "forward recursion of body poses",
+            arguments: &["q"],
+            returns: quote!(Matrix4<f64>),
+            outputs: out.forward_kinematics.iter().flatten().copied().collect(),
+            shape: Shape::Matrix4,
+        },
+        FunctionSpec {
+            name: "jacobian",
+            summary: "Geometric Jacobian J(q) (6 x DOF): rows 0-2 the linear velocity of the tool origin, rows 3-5 the angular velocity, base frame.",
+            algorithm: "base-frame joint axes, z_i x (p_tool - p_i) for revolute joints",
+            arguments: &["q"],
+            returns: quote!(SMatrix<f64, 6, DOF>),
+            outputs: out.jacobian.iter().flatten().copied().collect(),
+            shape: Shape::Columns { rows: 6 },
+        },
+        FunctionSpec {
+            name: "jacobian_dot_qd",
+            summary: "J-dot(q, qd) * qd (6): the tool's linear and angular acceleration at qdd = 0, base frame.",
+            algorithm: "Newton-Euler forward pass with qdd = 0 and no gravity",
+            arguments: &["q", "qd"],
+            returns: quote!(Vector6<f64>),
+            outputs: out.jacobian_dot_qd.to_vec(),
+            shape: Shape::Vector6,
+        },
+        FunctionSpec {
+            name: "mass_matrix",
+            summary: "Joint-space inertia matrix M(q) (DOF x DOF), symmetric positive definite.",
+            algorithm: "composite-rigid-body algorithm",
+            arguments: &["q"],
+            returns: quote!(SMatrix<f64, DOF, DOF>),
+            outputs: out.mass_matrix.iter().flatten().copied().collect(),
+            shape: Shape::Columns { rows: n },
+        },
+        FunctionSpec {
+            name: "coriolis",
+            summary: "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (DOF), without gravity.",
+            algorithm: "recursive Newton-Euler with qdd = 0 and no gravity",
+            arguments: &["q", "qd"],
+            returns: quote!(SVector<f64, DOF>),
+            outputs: out.coriolis.clone(),
+            shape: Shape::Vector,
+        },
+        FunctionSpec {
+            name: "gravity",
+            summary: "Gravity torques g(q) (DOF).",
+            algorithm: "recursive Newton-Euler with qd = qdd = 0",
+            arguments: &["q"],
+            returns: quote!(SVector<f64, DOF>),
+            outputs: out.gravity.clone(),
+            shape: Shape::Vector,
+        },
+        FunctionSpec {
+            name: "inverse_dynamics",
+            summary: "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) (DOF): joint torques (N m) or forces (N).",
+            algorithm: "recursive Newton-Euler",
+            arguments: &["q", "qd", "qdd"],
+            returns: quote!(SVector<f64, DOF>),
+            outputs: out.inverse_dynamics.clone(),
+            shape: Shape::Vector,
+        },
+    ]
+}
+
+fn doc_lines(lines: &[String]) -> TokenStream {
+    let attributes = lines.iter().map(|line| {
+        let line = if line.is_empty() {
+            String::new()
+        } else {
+            format!(" {line}")
+        };
+        quote!(#[doc = #line])
+    });
+    quote!(#(#attributes)*)
+}
+
+fn function_tokens(
+    spec: &FunctionSpec,
+    derivation: &Derivation,
+    robot: &Robot,
+    source_path: &str,
+) -> Result<(TokenStream, OpCounts), syn::Error> {
+    let counts = derivation.graph.count(&spec.outputs);
+    let body = function::body(&derivation.graph, &spec.outputs, &spec.shape);
+    let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
+    let arguments = spec.arguments.iter().map(|argument| {
+        let name = if body.used_arguments.contains(argument) {
+            format_ident!("{}", argument)
+        } else {
+            format_ident!("_{}", argument)
+        };
+        quote!(#name: &SVector<f64, DOF>)
+    });
+    let docs = doc_lines(&[
+        spec.summary.to_string(),
+        String::new(),
+        format!(
+            "Robot `{}` from `{source_path}`, by {}.",
+            robot.name, spec.algorithm
+        ),
+        format!("Operations: {counts}."),
+        String::new(),
+        "Generated by projdyn-codegen; do not edit.".to_string(),
+    ]);
+    let name = format_ident!("{}", spec.name);
+    let returns = &spec.returns;
+    let tokens = quote! {
+        #docs
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        #[must_use]
+        pub fn #name(#(#arguments),*) -> #returns #block
+    };
+    Ok((tokens, counts))
+}
+
+fn model_impl(robot: &Robot) -> TokenStream {
+    let name = &robot.name;
+    let ty = format_ident!("{}", robot.type_name());
+    let doc = format!(" The `{name}` robot as a [`projdyn::RobotModel`]: every method calls the generated function of the same name.");
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #ty;
+
+        impl projdyn::RobotModel<DOF> for #ty {
+            const NAME: &'static str = #name;
+            fn joint_names(&self) -> [&'static str; DOF] { JOINT_NAMES }
+            fn forward_kinematics(&self, q: &SVector<f64, DOF>) -> Matrix4<f64> { forward_kinematics(q) }
+            fn jacobian(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, 6, DOF> { jacobian(q) }
+            fn jacobian_dot_qd(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> Vector6<f64> { jacobian_dot_qd(q, qd) }
+            fn mass_matrix(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix(q) }
+            fn coriolis(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { coriolis(q, qd) }
+            fn gravity(&self, q: &SVector<f64, DOF>) -> SVector<f64, DOF> { gravity(q) }
+            fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
+        }
+    }
+}
+
+/// The generated module body of `robot` and each function's operation count.
+///
+/// # Errors
+/// Only if the emitter produced text that is not Rust, which is a bug.
+pub fn module_source(
+    robot: &Robot,
+    source_path: &str,
+    derivation: &Derivation,
+) -> Result<(String, FunctionCounts), syn::Error> {
+    let dof_literal = proc_macro2::Literal::usize_unsuffixed(robot.dof());
+    let joint_names = robot.joints.iter().map(|j| j.name.as_str());
+    let dof_doc = format!(" Degrees of freedom of `{}`.", robot.name);
+    let names_doc = format!(" Joint names of `{}`, base to tip.", robot.name);
+    let mut items = vec![quote! {
+        use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
+
+        #[doc = #dof_doc]
+        pub const DOF: usize = #dof_literal;
+
+        #[doc = #names_doc]
+        pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
+    }];
+    let mut counts = Vec::new();
+    for spec in function_specs(derivation) {
+        let (tokens, count) = function_tokens(&spec, derivation, robot, source_path)?;
+        items.push(tokens);
+        counts.push((spec.name, count));
+    }
+    items.push(model_impl(robot));
+    let file: syn::File = syn::parse2(quote!(#(#items)*))?;
+    let header = format!(
+        "// Closed-form dynamics of `{}`, generated by projdyn-codegen from `{source_path}`.\n// Do not edit: change the YAML file and rebuild.\n\n",
+        robot.name
+    );
+    // prettyplease puts items back to back; a blank line between them reads better.
+    let body = prettyplease::unparse(&file).replace("\n}\n///", "\n}\n\n///");
+    let body = body.replace(";\n///", ";\n\n///");
+    Ok((header + &body, counts))
+}

@@ -1,0 +1,67 @@
+//! Operation counts of the part of a graph that a set of outputs needs.
+
+use super::{Graph, Id, Node};
+use std::fmt;
+
+/// Operations needed to evaluate some outputs, each shared node counted once.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCounts {
+    /// Additions, subtractions and negations.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Sines and cosines.
+    pub trig: usize,
+}
+
+impl OpCounts {
+    /// All operations together.
+    pub fn total(&self) -> usize {
+        self.add + self.mul + self.div + self.trig
+    }
+}
+
+impl fmt::Display for OpCounts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} add, {} mul, {} div, {} trig",
+            self.add, self.mul, self.div, self.trig
+        )
+    }
+}
+
+impl Graph {
+    /// Marks every node the outputs depend on; indexed like [`Graph::nodes`].
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<bool> {
+        let mut seen = vec![false; self.nodes().len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if !seen[id.index()] {
+                seen[id.index()] = true;
+                stack.extend(self.node(id).children());
+            }
+        }
+        seen
+    }
+
+    /// Counts the operations of the nodes the outputs depend on.
+    pub fn count(&self, outputs: &[Id]) -> OpCounts {
+        let mut counts = OpCounts::default();
+        for (node, needed) in self.nodes().iter().zip(self.reachable(outputs)) {
+            if !needed {
+                continue;
+            }
+            match node {
+                Node::Const(_) | Node::Symbol(_) => {}
+                Node::Add(..) | Node::Sub(..) | Node::Neg(_) => counts.add += 1,
+                Node::Mul(..) => counts.mul += 1,
+                Node::Div(..) => counts.div += 1,
+                Node::Sin(_) | Node::Cos(_) => counts.trig += 1,
+            }
+        }
+        counts
+    }
+}

@@ -1,0 +1,191 @@
+//! Errors and warnings about a robot description, each naming the file, the
+//! joint and the field, what is wrong and what would be valid.
+
+use std::fmt;
+
+/// Where in a robot file a problem sits.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Location {
+    /// The file as the user named it (never made absolute).
+    pub file: String,
+    /// 1-based line and column, where the YAML parser knows them.
+    pub line_col: Option<(usize, usize)>,
+    /// 1-based joint index and joint name.
+    pub joint: Option<(usize, String)>,
+    /// The field, dotted from the joint (`link.inertia`) or the document root.
+    pub field: Option<String>,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some((line, col)) = self.line_col {
+            write!(f, ":{line}:{col}")?;
+        }
+        if let Some((index, name)) = &self.joint {
+            if name.is_empty() {
+                write!(f, ": joint {index}")?;
+            } else {
+                write!(f, ": joint {index} ({name})")?;
+            }
+        }
+        if let Some(field) = &self.field {
+            write!(f, ": {field}")?;
+        }
+        Ok(())
+    }
+}
+
+/// What is wrong with a robot description.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The file could not be read.
+    #[error("cannot read the file: {0}")]
+    Io(String),
+    /// YAML syntax, a wrong type, or an unknown, duplicated or missing field.
+    #[error("{0}")]
+    Yaml(String),
+    /// An expression that does not parse.
+    #[error("malformed expression `{text}`: {reason}")]
+    MalformedExpression {
+        /// The expression as written.
+        text: String,
+        /// What the parser expected.
+        reason: String,
+    },
+    /// An expression names a parameter that is not defined.
+    #[error("unknown parameter `{name}` in `{text}` (defined: {defined})")]
+    UnknownParameter {
+        /// The unknown name.
+        name: String,
+        /// The expression as written.
+        text: String,
+        /// The names that are defined, comma separated, with `pi`.
+        defined: String,
+    },
+    /// Parameters that are defined in terms of each other.
+    #[error("circular parameter definition: {cycle}")]
+    CircularParameter {
+        /// The cycle, as `a -> b -> a`.
+        cycle: String,
+    },
+    /// A number that is NaN or infinite.
+    #[error("is not finite ({value}); every number must be finite")]
+    NonFinite {
+        /// The value as evaluated.
+        value: f64,
+    },
+    /// A robot without joints.
+    #[error("has no joints; a robot needs at least one joint")]
+    NoJoints,
+    /// Two joints with the same name.
+    #[error("duplicate joint name `{name}` (also joint {first})")]
+    DuplicateJoint {
+        /// The repeated name.
+        name: String,
+        /// The 1-based index of its first use.
+        first: usize,
+    },
+    /// A name that cannot be used as a Rust identifier.
+    #[error("`{name}` is not a valid name: {reason}")]
+    InvalidName {
+        /// The name as written.
+        name: String,
+        /// Why it is not valid.
+        reason: String,
+    },
+    /// A negative link mass.
+    #[error("is negative ({mass} kg); a mass must be zero or positive")]
+    NegativeMass {
+        /// The mass as given.
+        mass: f64,
+    },
+    /// An inertia matrix given in full that is not symmetric.
+    #[error("is not symmetric (entry ({row}, {col}) = {upper} but ({col}, {row}) = {lower})")]
+    AsymmetricInertia {
+        /// 1-based row of the upper entry.
+        row: usize,
+        /// 1-based column of the upper entry.
+        col: usize,
+        /// The upper entry.
+        upper: f64,
+        /// The mirrored entry.
+        lower: f64,
+    },
+    /// An inertia matrix with a negative eigenvalue.
+    #[error("is not positive semi-definite (eigenvalue {eigenvalue})")]
+    NotPositiveSemiDefinite {
+        /// The most negative eigenvalue.
+        eigenvalue: f64,
+    },
+    /// Principal moments that break the triangle inequality (an error only when strict).
+    #[error("breaks the triangle inequality: principal moments {moments:?}, {larger} > {sum_of_others} (sum of the other two)")]
+    TriangleInequality {
+        /// The principal moments, ascending.
+        moments: [f64; 3],
+        /// The moment that is too large.
+        larger: f64,
+        /// The sum of the other two.
+        sum_of_others: f64,
+    },
+    /// A lower limit above the upper limit.
+    #[error("is inverted (lower {lower} > upper {upper})")]
+    InvertedLimits {
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+    /// A velocity or effort limit that is not positive.
+    #[error("must be positive (got {value})")]
+    NonPositiveLimit {
+        /// The value as given.
+        value: f64,
+    },
+    /// A gravity vector, tool row or other field with the wrong length.
+    #[error("has {got} entries; expected {expected}")]
+    WrongLength {
+        /// Entries found.
+        got: usize,
+        /// Entries expected.
+        expected: String,
+    },
+    /// Two robot files that give the same robot name.
+    #[error("robot name `{name}` is already used by {other}")]
+    DuplicateRobot {
+        /// The robot name.
+        name: String,
+        /// The other file.
+        other: String,
+    },
+}
+
+/// A problem with a robot description, with where it is.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{location}: {kind}")]
+pub struct Error {
+    /// Where the problem is.
+    pub location: Location,
+    /// What the problem is.
+    pub kind: ErrorKind,
+}
+
+/// Something suspicious that is allowed unless `strict` is set.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{location}: {kind}")]
+pub struct Warning {
+    /// Where the problem is.
+    pub location: Location,
+    /// What the problem is.
+    pub kind: ErrorKind,
+}
+
+impl From<Warning> for Error {
+    fn from(warning: Warning) -> Self {
+        Error {
+            location: warning.location,
+            kind: warning.kind,
+        }
+    }
+}

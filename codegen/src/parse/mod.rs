@@ -1,0 +1,405 @@
+//! From YAML text to a validated [`Robot`]: deserialize the raw document
+//! (syntax, types, unknown/duplicate/missing fields, with line and column),
+//! evaluate every number expression, then validate the physics.
+
+mod error;
+pub mod expr;
+mod robot;
+mod validate;
+
+pub use error::{Error, ErrorKind, Location, Warning};
+pub use robot::{Convention, DhRow, Joint, JointKind, Limits, Link, Robot};
+
+use expr::{Expr, Scope, ScopeError};
+use serde::de::{self, Deserializer, Visitor};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Reads and validates a robot file. `display` is how the file is named in messages.
+pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error {
+        location: Location {
+            file: display.to_string(),
+            ..Location::default()
+        },
+        kind: ErrorKind::Io(e.to_string()),
+    })?;
+    parse_robot(&text, display)
+}
+
+/// Parses and validates robot YAML. `file` names the source in messages.
+pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
+    let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file))?;
+    let robot = Evaluator::new(file, &raw.parameters)?.robot(raw)?;
+    let warnings = validate::validate(&robot, file)?;
+    Ok((robot, warnings))
+}
+
+fn yaml_error(error: &serde_yaml::Error, file: &str) -> Error {
+    let mut message = error.to_string();
+    // serde_yaml appends " at line L column C"; the location carries it instead.
+    if let Some(cut) = message.find(" at line ") {
+        message.truncate(cut);
+    }
+    Error {
+        location: Location {
+            file: file.to_string(),
+            line_col: error.location().map(|l| (l.line(), l.column())),
+            ..Location::default()
+        },
+        kind: ErrorKind::Yaml(message),
+    }
+}
+
+/// A number field as written: a number or an expression.
+#[derive(Clone, Debug)]
+enum Scalar {
+    Number(f64),
+    Text(String),
+}
+
+impl<'de> Deserialize<'de> for Scalar {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ScalarVisitor;
+        impl Visitor<'_> for ScalarVisitor {
+            type Value = Scalar;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or an expression such as `pi/2` or `l1 + 0.01`")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Scalar, E> {
+                Ok(Scalar::Number(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scalar, E> {
+                Ok(Scalar::Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Scalar, E> {
+                Ok(Scalar::Number(v as f64))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Scalar, E> {
+                Ok(Scalar::Text(v.to_string()))
+            }
+        }
+        deserializer.deserialize_any(ScalarVisitor)
+    }
+}
+
+/// `inertia`: six numbers `[ixx, iyy, izz, ixy, ixz, iyz]` or a 3x3 matrix.
+#[derive(Debug)]
+enum RawInertia {
+    Flat(Vec<Scalar>),
+    Matrix(Vec<Vec<Scalar>>),
+}
+
+impl<'de> Deserialize<'de> for RawInertia {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let value = serde_yaml::Value::deserialize(deserializer)?;
+        let expected = "six numbers [ixx, iyy, izz, ixy, ixz, iyz] or a 3x3 matrix";
+        let invalid = || de::Error::custom(format!("invalid inertia: expected {expected}"));
+        let serde_yaml::Value::Sequence(items) = &value else {
+            return Err(invalid());
+        };
+        if items.iter().all(|item| item.is_sequence()) {
+            serde_yaml::from_value(value).map(RawInertia::Matrix).map_err(|_| invalid())
+        } else {
+            serde_yaml::from_value(value).map(RawInertia::Flat).map_err(|_| invalid())
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    name: String,
+    #[serde(default)]
+    description: String,
+    convention: RawConvention,
+    #[serde(default)]
+    gravity: Option<Vec<Scalar>>,
+    #[serde(default)]
+    parameters: BTreeMap<String, Scalar>,
+    joints: Vec<RawJoint>,
+    #[serde(default)]
+    tool: Option<RawDh>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum RawConvention {
+    Modified,
+    Standard,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum RawKind {
+    Revolute,
+    Prismatic,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDh {
+    a: Scalar,
+    alpha: Scalar,
+    d: Scalar,
+    theta: Scalar,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJoint {
+    name: String,
+    #[serde(rename = "type")]
+    kind: RawKind,
+    a: Scalar,
+    alpha: Scalar,
+    d: Scalar,
+    theta: Scalar,
+    #[serde(default)]
+    limits: Option<RawLimits>,
+    link: RawLink,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    #[serde(default)]
+    lower: Option<Scalar>,
+    #[serde(default)]
+    upper: Option<Scalar>,
+    #[serde(default)]
+    velocity: Option<Scalar>,
+    #[serde(default)]
+    effort: Option<Scalar>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    mass: Scalar,
+    com: Vec<Scalar>,
+    inertia: RawInertia,
+}
+
+/// Evaluates raw fields in the parameter scope, naming each failing field.
+struct Evaluator<'a> {
+    file: &'a str,
+    scope: Scope,
+    joint: Option<(usize, String)>,
+}
+
+impl<'a> Evaluator<'a> {
+    fn new(file: &'a str, parameters: &BTreeMap<String, Scalar>) -> Result<Self, Error> {
+        let mut evaluator = Evaluator {
+            file,
+            scope: Scope::default(),
+            joint: None,
+        };
+        let mut definitions = BTreeMap::new();
+        for (name, scalar) in parameters {
+            let field = format!("parameters.{name}");
+            validate::check_identifier(name).map_err(|kind| evaluator.error(&field, kind))?;
+            definitions.insert(name.clone(), evaluator.parse_scalar(scalar, &field)?);
+        }
+        evaluator.scope = Scope::new(definitions);
+        for name in parameters.keys() {
+            let field = format!("parameters.{name}");
+            let value = evaluator
+                .scope
+                .value(name)
+                .map_err(|e| evaluator.scope_error(e, &field, &text_of(&parameters[name])))?;
+            evaluator.finite(value, &field)?;
+        }
+        Ok(evaluator)
+    }
+
+    fn error(&self, field: &str, kind: ErrorKind) -> Error {
+        Error {
+            location: Location {
+                file: self.file.to_string(),
+                line_col: None,
+                joint: self.joint.clone(),
+                field: Some(field.to_string()),
+            },
+            kind,
+        }
+    }
+
+    fn scope_error(&self, error: ScopeError, field: &str, text: &str) -> Error {
+        let kind = match error {
+            ScopeError::Unknown(name) => ErrorKind::UnknownParameter {
+                name,
+                text: text.to_string(),
+                defined: self.scope.defined_names(),
+            },
+            ScopeError::Circular(cycle) => ErrorKind::CircularParameter {
+                cycle: cycle.join(" -> "),
+            },
+        };
+        self.error(field, kind)
+    }
+
+    fn parse_scalar(&self, scalar: &Scalar, field: &str) -> Result<Expr, Error> {
+        match scalar {
+            Scalar::Number(x) => Ok(Expr::Number(*x)),
+            Scalar::Text(text) => expr::parse(text).map_err(|reason| {
+                self.error(
+                    field,
+                    ErrorKind::MalformedExpression {
+                        text: text.clone(),
+                        reason,
+                    },
+                )
+            }),
+        }
+    }
+
+    fn finite(&self, value: f64, field: &str) -> Result<f64, Error> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.error(field, ErrorKind::NonFinite { value }))
+        }
+    }
+
+    fn number(&mut self, scalar: &Scalar, field: &str) -> Result<f64, Error> {
+        let expr = self.parse_scalar(scalar, field)?;
+        let value = self
+            .scope
+            .evaluate(&expr)
+            .map_err(|e| self.scope_error(e, field, &text_of(scalar)))?;
+        self.finite(value, field)
+    }
+
+    fn vector<const N: usize>(&mut self, items: &[Scalar], field: &str) -> Result<[f64; N], Error> {
+        if items.len() != N {
+            let kind = ErrorKind::WrongLength {
+                got: items.len(),
+                expected: N.to_string(),
+            };
+            return Err(self.error(field, kind));
+        }
+        let mut out = [0.0; N];
+        for (i, item) in items.iter().enumerate() {
+            out[i] = self.number(item, &format!("{field}[{i}]"))?;
+        }
+        Ok(out)
+    }
+
+    /// One DH row, `[a, alpha, d, theta]`, fields named with `prefix`.
+    fn dh(&mut self, [a, alpha, d, theta]: [&Scalar; 4], prefix: &str) -> Result<DhRow, Error> {
+        Ok(DhRow {
+            a: self.number(a, &format!("{prefix}a"))?,
+            alpha: self.number(alpha, &format!("{prefix}alpha"))?,
+            d: self.number(d, &format!("{prefix}d"))?,
+            theta: self.number(theta, &format!("{prefix}theta"))?,
+        })
+    }
+
+    fn optional(&mut self, scalar: &Option<Scalar>, field: &str) -> Result<Option<f64>, Error> {
+        scalar.as_ref().map(|s| self.number(s, field)).transpose()
+    }
+
+    fn inertia(&mut self, raw: &RawInertia) -> Result<[[f64; 3]; 3], Error> {
+        const FIELD: &str = "link.inertia";
+        match raw {
+            RawInertia::Flat(items) => {
+                let [ixx, iyy, izz, ixy, ixz, iyz] = self.vector::<6>(items, FIELD).map_err(|e| {
+                    match e.kind {
+                        ErrorKind::WrongLength { got, .. } => self.error(
+                            FIELD,
+                            ErrorKind::WrongLength {
+                                got,
+                                expected: "6 ([ixx, iyy, izz, ixy, ixz, iyz]) or a 3x3 matrix"
+                                    .to_string(),
+                            },
+                        ),
+                        _ => e,
+                    }
+                })?;
+                Ok([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+            }
+            RawInertia::Matrix(rows) => {
+                if rows.len() != 3 {
+                    let kind = ErrorKind::WrongLength {
+                        got: rows.len(),
+                        expected: "3 rows of 3".to_string(),
+                    };
+                    return Err(self.error(FIELD, kind));
+                }
+                let mut out = [[0.0; 3]; 3];
+                for (r, row) in rows.iter().enumerate() {
+                    out[r] = self.vector::<3>(row, &format!("{FIELD}[{r}]"))?;
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    fn joint(&mut self, index: usize, raw: &RawJoint) -> Result<Joint, Error> {
+        self.joint = Some((index + 1, raw.name.clone()));
+        let dh = self.dh([&raw.a, &raw.alpha, &raw.d, &raw.theta], "")?;
+        let limits = match &raw.limits {
+            None => None,
+            Some(l) => Some(Limits {
+                lower: self.optional(&l.lower, "limits.lower")?,
+                upper: self.optional(&l.upper, "limits.upper")?,
+                velocity: self.optional(&l.velocity, "limits.velocity")?,
+                effort: self.optional(&l.effort, "limits.effort")?,
+            }),
+        };
+        let link = Link {
+            mass: self.number(&raw.link.mass, "link.mass")?,
+            com: self.vector::<3>(&raw.link.com, "link.com")?,
+            inertia: self.inertia(&raw.link.inertia)?,
+        };
+        let kind = match raw.kind {
+            RawKind::Revolute => JointKind::Revolute,
+            RawKind::Prismatic => JointKind::Prismatic,
+        };
+        self.joint = None;
+        Ok(Joint {
+            name: raw.name.clone(),
+            kind,
+            dh,
+            limits,
+            link,
+        })
+    }
+
+    fn robot(mut self, raw: RawRobot) -> Result<Robot, Error> {
+        let gravity = match &raw.gravity {
+            Some(items) => self.vector::<3>(items, "gravity")?,
+            None => [0.0, 0.0, -9.81],
+        };
+        let joints = raw
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| self.joint(i, j))
+            .collect::<Result<Vec<_>, _>>()?;
+        let tool = match &raw.tool {
+            Some(t) => Some(self.dh([&t.a, &t.alpha, &t.d, &t.theta], "tool.")?),
+            None => None,
+        };
+        Ok(Robot {
+            name: raw.name,
+            description: raw.description,
+            convention: match raw.convention {
+                RawConvention::Modified => Convention::Modified,
+                RawConvention::Standard => Convention::Standard,
+            },
+            gravity,
+            joints,
+            tool,
+        })
+    }
+}
+
+fn text_of(scalar: &Scalar) -> String {
+    match scalar {
+        Scalar::Number(x) => x.to_string(),
+        Scalar::Text(text) => text.clone(),
+    }
+}

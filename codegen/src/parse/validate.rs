@@ -1,0 +1,183 @@
+//! Physical and naming checks on an evaluated robot.
+
+use super::{Error, ErrorKind, Location, Robot, Warning};
+use nalgebra::{Matrix3, SymmetricEigen};
+
+/// Rust keywords that cannot name a module or joint.
+const KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
+    "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "type",
+    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "try", "typeof", "unsized", "virtual", "yield", "pi",
+];
+
+/// Checks that `name` is a valid Rust identifier (and not `pi`, which expressions reserve).
+pub(super) fn check_identifier(name: &str) -> Result<(), ErrorKind> {
+    let invalid = |reason: &str| ErrorKind::InvalidName {
+        name: name.to_string(),
+        reason: reason.to_string(),
+    };
+    let mut chars = name.chars();
+    match chars.next() {
+        None => return Err(invalid("it is empty")),
+        Some(c) if !(c.is_ascii_alphabetic() || c == '_') => {
+            return Err(invalid("it must start with a letter or `_`"))
+        }
+        _ => {}
+    }
+    if !chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(invalid("use only ASCII letters, digits and `_`"));
+    }
+    if name == "_" || KEYWORDS.contains(&name) {
+        return Err(invalid("it is a reserved word"));
+    }
+    Ok(())
+}
+
+/// Largest relative violation of symmetry or the triangle inequality that counts as rounding.
+const ROUNDING: f64 = 1e-12;
+
+/// Validates names, masses, inertias and limits; returns the warnings.
+pub(super) fn validate(robot: &Robot, file: &str) -> Result<Vec<Warning>, Error> {
+    let at = |joint: Option<usize>, field: &str| Location {
+        file: file.to_string(),
+        line_col: None,
+        joint: joint.map(|i| (i + 1, robot.joints[i].name.clone())),
+        field: (!field.is_empty()).then(|| field.to_string()),
+    };
+    let fail = |joint, field: &str, kind| Error {
+        location: at(joint, field),
+        kind,
+    };
+    check_identifier(&robot.name).map_err(|kind| fail(None, "name", kind))?;
+    if robot.name.chars().any(|c| c.is_ascii_uppercase()) {
+        let kind = ErrorKind::InvalidName {
+            name: robot.name.clone(),
+            reason: "a robot name is snake_case (lowercase letters, digits and `_`)".to_string(),
+        };
+        return Err(fail(None, "name", kind));
+    }
+    if robot.joints.is_empty() {
+        return Err(fail(None, "joints", ErrorKind::NoJoints));
+    }
+    let mut warnings = Vec::new();
+    for (i, joint) in robot.joints.iter().enumerate() {
+        check_identifier(&joint.name).map_err(|kind| fail(Some(i), "name", kind))?;
+        if let Some(first) = robot.joints[..i].iter().position(|j| j.name == joint.name) {
+            let kind = ErrorKind::DuplicateJoint {
+                name: joint.name.clone(),
+                first: first + 1,
+            };
+            return Err(fail(Some(i), "name", kind));
+        }
+        if joint.link.mass < 0.0 {
+            let kind = ErrorKind::NegativeMass {
+                mass: joint.link.mass,
+            };
+            return Err(fail(Some(i), "link.mass", kind));
+        }
+        if let Some(kind) = inertia_error(&joint.link.inertia) {
+            return Err(fail(Some(i), "link.inertia", kind));
+        }
+        if let Some(kind) = triangle_violation(&joint.link.inertia) {
+            warnings.push(Warning {
+                location: at(Some(i), "link.inertia"),
+                kind,
+            });
+        }
+        if let Some(limits) = &joint.limits {
+            if let (Some(lower), Some(upper)) = (limits.lower, limits.upper) {
+                if lower > upper {
+                    let kind = ErrorKind::InvertedLimits { lower, upper };
+                    return Err(fail(Some(i), "limits", kind));
+                }
+            }
+            for (field, value) in [
+                ("limits.velocity", limits.velocity),
+                ("limits.effort", limits.effort),
+            ] {
+                if let Some(value) = value.filter(|v| *v <= 0.0) {
+                    return Err(fail(Some(i), field, ErrorKind::NonPositiveLimit { value }));
+                }
+            }
+        }
+    }
+    Ok(warnings)
+}
+
+fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
+    let matrix = Matrix3::from_fn(|r, c| inertia[r][c]);
+    let mut moments: [f64; 3] = SymmetricEigen::new(matrix).eigenvalues.into();
+    moments.sort_by(f64::total_cmp);
+    moments
+}
+
+fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
+    let scale = inertia.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+    for (row, col) in [(0, 1), (0, 2), (1, 2)] {
+        let (upper, lower) = (inertia[row][col], inertia[col][row]);
+        if (upper - lower).abs() > ROUNDING * scale {
+            return Some(ErrorKind::AsymmetricInertia {
+                row: row + 1,
+                col: col + 1,
+                upper,
+                lower,
+            });
+        }
+    }
+    let smallest = principal_moments(inertia)[0];
+    (smallest < -ROUNDING * scale).then_some(ErrorKind::NotPositiveSemiDefinite {
+        eigenvalue: smallest,
+    })
+}
+
+fn triangle_violation(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
+    let moments = principal_moments(inertia);
+    let [a, b, c] = moments;
+    let sum_of_others = a + b;
+    (c > sum_of_others + ROUNDING * c.abs()).then_some(ErrorKind::TriangleInequality {
+        moments,
+        larger: c,
+        sum_of_others,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keywords_and_leading_digits_are_not_identifiers() {
+        assert!(check_identifier("elbow_2").is_ok());
+        assert!(check_identifier("2elbow").is_err());
+        assert!(check_identifier("fn").is_err());
+        assert!(check_identifier("el-bow").is_err());
+        assert!(check_identifier("").is_err());
+    }
+
+    #[test]
+    fn a_thin_rod_satisfies_the_triangle_inequality_at_equality() {
+        let rod = [[0.0, 0.0, 0.0], [0.0, 1e-4, 0.0], [0.0, 0.0, 1e-4]];
+        assert_eq!(triangle_violation(&rod), None);
+        assert_eq!(inertia_error(&rod), None);
+    }
+
+    #[test]
+    fn puma_link_one_breaks_the_triangle_inequality() {
+        let link1 = [[0.0, 0.0, 0.0], [0.0, 0.35, 0.0], [0.0, 0.0, 0.0]];
+        assert!(matches!(
+            triangle_violation(&link1),
+            Some(ErrorKind::TriangleInequality { larger, .. }) if larger == 0.35
+        ));
+    }
+
+    #[test]
+    fn an_indefinite_inertia_reports_its_negative_eigenvalue() {
+        let bad = [[0.1, 0.2, 0.0], [0.2, 0.1, 0.0], [0.0, 0.0, 0.1]];
+        assert!(matches!(
+            inertia_error(&bad),
+            Some(ErrorKind::NotPositiveSemiDefinite { eigenvalue }) if (eigenvalue + 0.1).abs() < 1e-12
+        ));
+    }
+}

@@ -1,0 +1,76 @@
+//! The interface between a generated robot and the controllers.
+
+use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
+
+/// The rigid-body model of an `N`-joint serial robot (spec section 1).
+///
+/// Units are SI; revolute joints in rad, prismatic joints in m. Frames: the
+/// base frame for poses, Jacobians and their derivatives. Implementations are
+/// allocation-free and never panic for finite inputs.
+///
+/// ```
+/// use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
+/// use projdyn::RobotModel;
+///
+/// /// A point mass of 2 kg on a prismatic joint along z, gravity along -z.
+/// struct Slider;
+/// impl RobotModel<1> for Slider {
+///     const NAME: &'static str = "slider";
+///     fn joint_names(&self) -> [&'static str; 1] { ["z"] }
+///     fn forward_kinematics(&self, q: &SVector<f64, 1>) -> Matrix4<f64> {
+///         Matrix4::new_translation(&nalgebra::Vector3::new(0.0, 0.0, q[0]))
+///     }
+///     fn jacobian(&self, _q: &SVector<f64, 1>) -> SMatrix<f64, 6, 1> {
+///         SMatrix::from([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]])
+///     }
+///     fn jacobian_dot_qd(&self, _q: &SVector<f64, 1>, _qd: &SVector<f64, 1>) -> Vector6<f64> { Vector6::zeros() }
+///     fn mass_matrix(&self, _q: &SVector<f64, 1>) -> SMatrix<f64, 1, 1> { SMatrix::from([[2.0]]) }
+///     fn coriolis(&self, _q: &SVector<f64, 1>, _qd: &SVector<f64, 1>) -> SVector<f64, 1> { SVector::zeros() }
+///     fn gravity(&self, _q: &SVector<f64, 1>) -> SVector<f64, 1> { SVector::from([2.0 * 9.81]) }
+///     fn inverse_dynamics(&self, q: &SVector<f64, 1>, qd: &SVector<f64, 1>, qdd: &SVector<f64, 1>) -> SVector<f64, 1> {
+///         self.mass_matrix(q) * qdd + self.coriolis(q, qd) + self.gravity(q)
+///     }
+/// }
+///
+/// let q = SVector::from([0.3]);
+/// assert_eq!(Slider.nonlinear_effects(&q, &SVector::zeros())[0], 19.62);
+/// ```
+pub trait RobotModel<const N: usize> {
+    /// The robot's name (its YAML `name`).
+    const NAME: &'static str;
+
+    /// Joint names, base to tip.
+    fn joint_names(&self) -> [&'static str; N];
+
+    /// Tool frame in the base frame, a homogeneous transform.
+    fn forward_kinematics(&self, q: &SVector<f64, N>) -> Matrix4<f64>;
+
+    /// Geometric Jacobian J (6 x N): rows 0-2 the linear velocity of the tool
+    /// origin, rows 3-5 the angular velocity, base frame.
+    fn jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N>;
+
+    /// J-dot qd (6), the tool acceleration at qdd = 0, rows as in [`Self::jacobian`].
+    fn jacobian_dot_qd(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Vector6<f64>;
+
+    /// Joint-space inertia matrix M(q) (N x N), symmetric positive definite.
+    fn mass_matrix(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+
+    /// Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd, without gravity.
+    fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// Gravity torques g(q).
+    fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q).
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, N>;
+
+    /// h = b + g (spec section 1), the torque that holds the robot at qdd = 0.
+    fn nonlinear_effects(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        self.coriolis(q, qd) + self.gravity(q)
+    }
+}

@@ -1,0 +1,31 @@
+//! Workspace tests: generated code against the numeric reference and the
+//! spec's identities, snapshots of the generated source, bad input, the
+//! thesis's printed equations and textbook closed forms.
+
+mod agreement;
+mod bad_input;
+mod closed_form;
+mod generality;
+mod identities;
+mod snapshots;
+mod thesis;
+
+/// Asserts `got` is within `tol` of `reference` (relative, floor 1), naming robot, function, seed and entry.
+#[macro_export]
+macro_rules! assert_close {
+    ($robot:expr, $function:expr, $seed:expr, $got:expr, $reference:expr, $tol:expr) => {{
+        // A match keeps the temporaries behind the slices alive.
+        match ($got, $reference) {
+            (got, reference) => {
+        let got: &[f64] = got;
+        let reference: &[f64] = reference;
+        let (error, entry) = projdyn_tests::relative_error(got, reference);
+        assert!(
+            error <= $tol,
+            "{}: {}: state {}: entry {} differs by {:.3e} (relative, tolerance {:.0e})\n  got       {:?}\n  reference {:?}",
+            $robot, $function, $seed, entry, error, $tol, got, reference
+        );
+            }
+        }
+    }};
+}

@@ -3,6 +3,11 @@
 
 use std::fmt;
 
+/// A value rounded to 10 significant digits, so messages show `-0.04`, not `-0.04000000000000001`.
+fn rounded(value: f64) -> f64 {
+    format!("{value:.9e}").parse().unwrap_or(value)
+}
+
 /// Where in a robot file a problem sits.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Location {
@@ -102,7 +107,7 @@ pub enum ErrorKind {
         mass: f64,
     },
     /// An inertia matrix given in full that is not symmetric.
-    #[error("is not symmetric (entry ({row}, {col}) = {upper} but ({col}, {row}) = {lower})")]
+    #[error("is not symmetric (entry ({row}, {col}) = {} but ({col}, {row}) = {})", rounded(*upper), rounded(*lower))]
     AsymmetricInertia {
         /// 1-based row of the upper entry.
         row: usize,
@@ -114,13 +119,13 @@ pub enum ErrorKind {
         lower: f64,
     },
     /// An inertia matrix with a negative eigenvalue.
-    #[error("is not positive semi-definite (eigenvalue {eigenvalue})")]
+    #[error("is not positive semi-definite (eigenvalue {})", rounded(*eigenvalue))]
     NotPositiveSemiDefinite {
         /// The most negative eigenvalue.
         eigenvalue: f64,
     },
     /// Principal moments that break the triangle inequality (an error only when strict).
-    #[error("breaks the triangle inequality: principal moments {moments:?}, {larger} > {sum_of_others} (sum of the other two)")]
+    #[error("breaks the triangle inequality: principal moments [{}, {}, {}], {} > {} (the sum of the other two)", rounded(moments[0]), rounded(moments[1]), rounded(moments[2]), rounded(*larger), rounded(*sum_of_others))]
     TriangleInequality {
         /// The principal moments, ascending.
         moments: [f64; 3],

@@ -31,7 +31,7 @@ pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), E
 /// Parses and validates robot YAML. `file` names the source in messages.
 pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
     let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file))?;
-    let robot = Evaluator::new(file, &raw.parameters)?.robot(raw)?;
+    let robot = Evaluator::new(file, &raw.parameters.0)?.robot(raw)?;
     let warnings = validate::validate(&robot, file)?;
     Ok((robot, warnings))
 }
@@ -84,6 +84,32 @@ impl<'de> Deserialize<'de> for Scalar {
     }
 }
 
+/// `parameters`: a map whose keys must be unique (plain maps keep the last duplicate).
+#[derive(Debug, Default)]
+struct Parameters(BTreeMap<String, Scalar>);
+
+impl<'de> Deserialize<'de> for Parameters {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct MapVisitor;
+        impl<'de> Visitor<'de> for MapVisitor {
+            type Value = Parameters;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a map of parameter names to numbers or expressions")
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<Parameters, A::Error> {
+                let mut out = BTreeMap::new();
+                while let Some((name, value)) = map.next_entry::<String, Scalar>()? {
+                    if out.insert(name.clone(), value).is_some() {
+                        return Err(de::Error::custom(format!("duplicate parameter `{name}`")));
+                    }
+                }
+                Ok(Parameters(out))
+            }
+        }
+        deserializer.deserialize_map(MapVisitor)
+    }
+}
+
 /// `inertia`: six numbers `[ixx, iyy, izz, ixy, ixz, iyz]` or a 3x3 matrix.
 #[derive(Debug)]
 enum RawInertia {
@@ -117,7 +143,7 @@ struct RawRobot {
     #[serde(default)]
     gravity: Option<Vec<Scalar>>,
     #[serde(default)]
-    parameters: BTreeMap<String, Scalar>,
+    parameters: Parameters,
     joints: Vec<RawJoint>,
     #[serde(default)]
     tool: Option<RawDh>,

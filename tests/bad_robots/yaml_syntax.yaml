@@ -1,0 +1,3 @@
+name: "arm
+convention: modified
+joints: []

@@ -22,7 +22,10 @@ fn run() -> Result<(), String> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(&robots_dir)
         .map_err(|e| format!("{}: {e}", robots_dir.display()))?
         .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|path| path.extension().is_some_and(|ext| ext == "yaml" || ext == "yml"))
+        .filter(|path| {
+            path.extension()
+                .is_some_and(|ext| ext == "yaml" || ext == "yml")
+        })
         .collect();
     files.sort();
     let mut index = String::new();
@@ -31,17 +34,21 @@ fn run() -> Result<(), String> {
     for path in &files {
         println!("cargo:rerun-if-changed={}", path.display());
         let display = relative(path, workspace);
-        let generated = generate_file(path, &display, Options::default()).map_err(|e| e.to_string())?;
+        let generated =
+            generate_file(path, &display, Options::default()).map_err(|e| e.to_string())?;
         for warning in &generated.warnings {
             println!("cargo:warning={warning}");
         }
         let name = generated.robot.name.clone();
         if let Some((_, other)) = seen.iter().find(|(n, _)| *n == name) {
-            return Err(format!("{display}: name: robot name `{name}` is already used by {other}"));
+            return Err(format!(
+                "{display}: name: robot name `{name}` is already used by {other}"
+            ));
         }
         seen.push((name.clone(), display.clone()));
         let file = out_dir.join(format!("{name}.rs"));
-        write_atomically(&file, &generated.source).map_err(|e| format!("{}: {e}", file.display()))?;
+        write_atomically(&file, &generated.source)
+            .map_err(|e| format!("{}: {e}", file.display()))?;
         let description = generated.robot.description.replace('"', "'");
         let _ = writeln!(
             index,
@@ -49,10 +56,18 @@ fn run() -> Result<(), String> {
             generated.robot.convention.name(),
             generated.robot.dof(),
         );
-        let _ = writeln!(entries, "        $callback!({name}, {}, \"{display}\");", generated.robot.type_name());
+        let _ = writeln!(
+            entries,
+            "        $callback!({name}, {}, \"{display}\");",
+            generated.robot.type_name()
+        );
     }
     let names: Vec<String> = seen.iter().map(|(n, _)| format!("\"{n}\"")).collect();
-    let _ = writeln!(index, "/// The name of every generated robot, in file order.\npub const ROBOTS: &[&str] = &[{}];", names.join(", "));
+    let _ = writeln!(
+        index,
+        "/// The name of every generated robot, in file order.\npub const ROBOTS: &[&str] = &[{}];",
+        names.join(", ")
+    );
     let _ = writeln!(
         index,
         "/// Calls `$callback!(module, Type, \"robots/file.yaml\")` once per generated robot.\n#[macro_export]\nmacro_rules! for_each_robot {{\n    ($callback:ident) => {{\n{entries}    }};\n}}"

@@ -20,19 +20,68 @@ fn check_agreement<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         let (dq, dqd, dqdd) = (dynamic(&q), dynamic(&qd), dynamic(&qdd));
         let name = R::NAME;
         let fk = reference::forward_kinematics(&robot, &dq);
-        assert_close!(name, "forward_kinematics", state, model.forward_kinematics(&q).as_slice(), fk.as_slice(), TOLERANCE);
+        assert_close!(
+            name,
+            "forward_kinematics",
+            state,
+            model.forward_kinematics(&q).as_slice(),
+            fk.as_slice(),
+            TOLERANCE
+        );
         let j = reference::jacobian(&robot, &dq);
-        assert_close!(name, "jacobian", state, model.jacobian(&q).as_slice(), &entries(&j), TOLERANCE);
+        assert_close!(
+            name,
+            "jacobian",
+            state,
+            model.jacobian(&q).as_slice(),
+            &entries(&j),
+            TOLERANCE
+        );
         let jdqd = reference::jacobian_dot_qd(&robot, &dq, &dqd);
-        assert_close!(name, "jacobian_dot_qd", state, model.jacobian_dot_qd(&q, &qd).as_slice(), jdqd.as_slice(), TOLERANCE);
+        assert_close!(
+            name,
+            "jacobian_dot_qd",
+            state,
+            model.jacobian_dot_qd(&q, &qd).as_slice(),
+            jdqd.as_slice(),
+            TOLERANCE
+        );
         let m = reference::mass_matrix(&robot, &dq);
-        assert_close!(name, "mass_matrix", state, model.mass_matrix(&q).as_slice(), &entries(&m), TOLERANCE);
+        assert_close!(
+            name,
+            "mass_matrix",
+            state,
+            model.mass_matrix(&q).as_slice(),
+            &entries(&m),
+            TOLERANCE
+        );
         let b = reference::coriolis(&robot, &dq, &dqd);
-        assert_close!(name, "coriolis", state, model.coriolis(&q, &qd).as_slice(), b.as_slice(), TOLERANCE);
+        assert_close!(
+            name,
+            "coriolis",
+            state,
+            model.coriolis(&q, &qd).as_slice(),
+            b.as_slice(),
+            TOLERANCE
+        );
         let g = reference::gravity(&robot, &dq);
-        assert_close!(name, "gravity", state, model.gravity(&q).as_slice(), g.as_slice(), TOLERANCE);
+        assert_close!(
+            name,
+            "gravity",
+            state,
+            model.gravity(&q).as_slice(),
+            g.as_slice(),
+            TOLERANCE
+        );
         let tau = reference::inverse_dynamics(&robot, &dq, &dqd, &dqdd, true);
-        assert_close!(name, "inverse_dynamics", state, model.inverse_dynamics(&q, &qd, &qdd).as_slice(), tau.as_slice(), TOLERANCE);
+        assert_close!(
+            name,
+            "inverse_dynamics",
+            state,
+            model.inverse_dynamics(&q, &qd, &qdd).as_slice(),
+            tau.as_slice(),
+            TOLERANCE
+        );
     }
 }
 

@@ -27,8 +27,14 @@ fn every_bad_robot_file_is_rejected_with_its_message() {
         })
         .unwrap_or_default();
     files.sort();
-    assert!(files.len() >= 20, "expected the bad_robots corpus, found {files:?}");
-    let messages: Vec<String> = files.iter().map(|f| message(&format!("tests/bad_robots/{f}"))).collect();
+    assert!(
+        files.len() >= 20,
+        "expected the bad_robots corpus, found {files:?}"
+    );
+    let messages: Vec<String> = files
+        .iter()
+        .map(|f| message(&format!("tests/bad_robots/{f}")))
+        .collect();
     for m in &messages {
         assert!(!m.ends_with(": accepted"), "{m}");
     }
@@ -69,7 +75,10 @@ fn the_good_base_file_is_accepted() {
 
 #[test]
 fn an_indefinite_inertia_names_file_joint_field_and_eigenvalue() {
-    let text = GOOD.replace("inertia: [0.01, 0.01, 0.01, 0, 0, 0]}\n  - name: elbow", "inertia: [0.01, 0.01, 0.01, 0.05, 0, 0]}\n  - name: elbow");
+    let text = GOOD.replace(
+        "inertia: [0.01, 0.01, 0.01, 0, 0, 0]}\n  - name: elbow",
+        "inertia: [0.01, 0.01, 0.01, 0.05, 0, 0]}\n  - name: elbow",
+    );
     assert_eq!(
         error_of(&text),
         "robots/arm.yaml: joint 1 (shoulder): link.inertia: is not positive semi-definite (eigenvalue -0.04)"
@@ -87,7 +96,10 @@ fn a_yaml_type_error_carries_line_and_column() {
 #[test]
 fn an_unknown_field_lists_the_valid_ones() {
     let e = error_of(&GOOD.replace("alpha: -pi/2", "alpah: -pi/2"));
-    assert!(e.contains("unknown field `alpah`") && e.contains("expected one of"), "{e}");
+    assert!(
+        e.contains("unknown field `alpah`") && e.contains("expected one of"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -103,10 +115,16 @@ fn warnings_become_errors_only_when_strict() {
     assert!(lenient.is_ok_and(|g| g.warnings.len() == 2));
     let strict = generate_file(&path, "robots/puma560.yaml", Options { strict: true });
     let e = strict.map(|_| ()).unwrap_err().to_string();
-    assert!(e.starts_with("robots/puma560.yaml: joint 1 (waist): link.inertia: breaks the triangle inequality"), "{e}");
+    assert!(
+        e.starts_with(
+            "robots/puma560.yaml: joint 1 (waist): link.inertia: breaks the triangle inequality"
+        ),
+        "{e}"
+    );
 }
 
 proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { failure_persistence: None, ..Default::default() })]
     /// Arbitrary text, and arbitrary edits of a good file, never panic the parser.
     #[test]
     fn arbitrary_input_never_panics(text in ".{0,200}", cut in 0usize..600, insert in "[ -~\n]{0,8}") {

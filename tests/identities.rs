@@ -23,25 +23,57 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         let g = model.gravity(&q);
 
         // M is symmetric positive definite.
-        assert_close!(name, "M symmetric", state, m.as_slice(), m.transpose().as_slice(), 0.0);
-        assert!(m.cholesky().is_some(), "{name}: state {state}: M is not positive definite: {m}");
+        assert_close!(
+            name,
+            "M symmetric",
+            state,
+            m.as_slice(),
+            m.transpose().as_slice(),
+            0.0
+        );
+        assert!(
+            m.cholesky().is_some(),
+            "{name}: state {state}: M is not positive definite: {m}"
+        );
 
         // Column i of M is tau(q, 0, e_i) without gravity.
         for i in 0..N {
             let unit = SVector::<f64, N>::from_fn(|k, _| if k == i { 1.0 } else { 0.0 });
             let column = model.inverse_dynamics(&q, &SVector::zeros(), &unit) - g;
-            assert_close!(name, "M column = tau(q, 0, e_i) - g", state, column.as_slice(), m.column(i).as_slice(), 1e-12);
+            assert_close!(
+                name,
+                "M column = tau(q, 0, e_i) - g",
+                state,
+                column.as_slice(),
+                m.column(i).as_slice(),
+                1e-12
+            );
         }
 
         // tau = M qdd + b + g.
         let split = m * qdd + model.coriolis(&q, &qd) + g;
-        assert_close!(name, "tau = M qdd + b + g", state, model.inverse_dynamics(&q, &qd, &qdd).as_slice(), split.as_slice(), 1e-12);
+        assert_close!(
+            name,
+            "tau = M qdd + b + g",
+            state,
+            model.inverse_dynamics(&q, &qd, &qdd).as_slice(),
+            split.as_slice(),
+            1e-12
+        );
 
         // qd . b = 1/2 qd . (dM/dt) qd (the energy balance of C qd).
-        let m_dot = (model.mass_matrix(&(q + qd * STEP)) - model.mass_matrix(&(q - qd * STEP))) / (2.0 * STEP);
+        let m_dot = (model.mass_matrix(&(q + qd * STEP)) - model.mass_matrix(&(q - qd * STEP)))
+            / (2.0 * STEP);
         let power = qd.dot(&model.coriolis(&q, &qd));
         let half = 0.5 * qd.dot(&(m_dot * qd));
-        assert_close!(name, "qd.b = qd.dM/dt.qd / 2", state, &[power], &[half], FD_TOLERANCE);
+        assert_close!(
+            name,
+            "qd.b = qd.dM/dt.qd / 2",
+            state,
+            &[power],
+            &[half],
+            FD_TOLERANCE
+        );
 
         check_jacobian(&model, &q, &qd, name, state);
     }
@@ -49,10 +81,20 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
 
 /// The vector of a skew-symmetric matrix.
 fn vee(w: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(w[(2, 1)] - w[(1, 2)], w[(0, 2)] - w[(2, 0)], w[(1, 0)] - w[(0, 1)]) * 0.5
+    Vector3::new(
+        w[(2, 1)] - w[(1, 2)],
+        w[(0, 2)] - w[(2, 0)],
+        w[(1, 0)] - w[(0, 1)],
+    ) * 0.5
 }
 
-fn check_jacobian<const N: usize, R: RobotModel<N>>(model: &R, q: &SVector<f64, N>, qd: &SVector<f64, N>, name: &str, state: u64) {
+fn check_jacobian<const N: usize, R: RobotModel<N>>(
+    model: &R,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    name: &str,
+    state: u64,
+) {
     let j = model.jacobian(q);
     let pose = model.forward_kinematics(q);
     let rotation = pose.fixed_view::<3, 3>(0, 0).into_owned();
@@ -60,17 +102,35 @@ fn check_jacobian<const N: usize, R: RobotModel<N>>(model: &R, q: &SVector<f64, 
     for i in 0..N {
         let mut dq = SVector::<f64, N>::zeros();
         dq[i] = STEP;
-        let (plus, minus) = (model.forward_kinematics(&(q + dq)), model.forward_kinematics(&(q - dq)));
+        let (plus, minus) = (
+            model.forward_kinematics(&(q + dq)),
+            model.forward_kinematics(&(q - dq)),
+        );
         let d_pose = (plus - minus) / (2.0 * STEP);
         let linear = d_pose.fixed_view::<3, 1>(0, 3).into_owned();
         let angular = vee(&(d_pose.fixed_view::<3, 3>(0, 0) * rotation.transpose()));
         numeric.fixed_view_mut::<3, 1>(0, i).copy_from(&linear);
         numeric.fixed_view_mut::<3, 1>(3, i).copy_from(&angular);
     }
-    assert_close!(name, "J = d FK / dq", state, j.as_slice(), numeric.as_slice(), FD_TOLERANCE);
+    assert_close!(
+        name,
+        "J = d FK / dq",
+        state,
+        j.as_slice(),
+        numeric.as_slice(),
+        FD_TOLERANCE
+    );
     // d/dt (J qd) along q(t) = q + t qd, qd constant, is J-dot qd.
-    let jd_qd = (model.jacobian(&(q + qd * STEP)) * qd - model.jacobian(&(q - qd * STEP)) * qd) / (2.0 * STEP);
-    assert_close!(name, "J-dot qd = d(J qd)/dt", state, model.jacobian_dot_qd(q, qd).as_slice(), jd_qd.as_slice(), FD_TOLERANCE);
+    let jd_qd = (model.jacobian(&(q + qd * STEP)) * qd - model.jacobian(&(q - qd * STEP)) * qd)
+        / (2.0 * STEP);
+    assert_close!(
+        name,
+        "J-dot qd = d(J qd)/dt",
+        state,
+        model.jacobian_dot_qd(q, qd).as_slice(),
+        jd_qd.as_slice(),
+        FD_TOLERANCE
+    );
 }
 
 macro_rules! identity_tests {

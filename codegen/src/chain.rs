@@ -29,6 +29,7 @@ impl Placement {
     };
 
     /// `self * other`: first `self`, then `other` in the frame `self` reaches.
+    #[allow(clippy::needless_range_loop)] // index notation mirrors the matrix product
     pub fn then(&self, other: &Placement) -> Placement {
         let r = &self.rotation;
         let mut rotation = [[0.0; 3]; 3];

@@ -56,7 +56,9 @@ fn parse_arguments(arguments: &[String]) -> Result<Option<Command>, String> {
     }
     let name = name.ok_or("missing command (generate or check)")?;
     if name != "generate" && name != "check" {
-        return Err(format!("unknown command `{name}`; expected generate or check"));
+        return Err(format!(
+            "unknown command `{name}`; expected generate or check"
+        ));
     }
     let robot = robot.ok_or_else(|| format!("`{name}` needs a robot file"))?;
     if name == "check" && output.is_some() {

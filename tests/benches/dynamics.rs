@@ -1,1 +1,110 @@
-fn main(){}
+//! Generated closed-form dynamics against the numeric reference, per robot,
+//! and the generator's own wall time. Run: `cargo bench -p projdyn-tests`.
+
+// criterion_group! defines undocumented functions.
+#![allow(missing_docs)]
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use nalgebra::SVector;
+use projdyn::RobotModel;
+use projdyn_codegen::reference;
+use projdyn_codegen::{generate_file, Options};
+use projdyn_tests::{dynamic, load, workspace, Rng};
+use std::time::Duration;
+
+fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, file: &str) {
+    let robot = load(file);
+    let mut rng = Rng::new(7);
+    let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
+    let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
+    let qdd: SVector<f64, N> = rng.joint_vector(&robot, 1.5);
+    let (dq, dqd, dqdd) = (dynamic(&q), dynamic(&qd), dynamic(&qdd));
+    let name = R::NAME;
+    let mut group = c.benchmark_group(name);
+    group.bench_function("generated/mass_matrix", |b| {
+        b.iter(|| model.mass_matrix(black_box(&q)))
+    });
+    group.bench_function("reference/mass_matrix", |b| {
+        b.iter(|| reference::mass_matrix(&robot, black_box(&dq)))
+    });
+    group.bench_function("generated/coriolis", |b| {
+        b.iter(|| model.coriolis(black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("reference/coriolis", |b| {
+        b.iter(|| reference::coriolis(&robot, black_box(&dq), black_box(&dqd)))
+    });
+    group.bench_function("generated/gravity", |b| {
+        b.iter(|| model.gravity(black_box(&q)))
+    });
+    group.bench_function("reference/gravity", |b| {
+        b.iter(|| reference::gravity(&robot, black_box(&dq)))
+    });
+    group.bench_function("generated/m_b_g", |b| {
+        b.iter(|| {
+            (
+                model.mass_matrix(black_box(&q)),
+                model.coriolis(black_box(&q), black_box(&qd)),
+                model.gravity(black_box(&q)),
+            )
+        })
+    });
+    group.bench_function("reference/m_b_g", |b| {
+        b.iter(|| {
+            (
+                reference::mass_matrix(&robot, black_box(&dq)),
+                reference::coriolis(&robot, black_box(&dq), black_box(&dqd)),
+                reference::gravity(&robot, black_box(&dq)),
+            )
+        })
+    });
+    group.bench_function("generated/inverse_dynamics", |b| {
+        b.iter(|| model.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
+    group.bench_function("reference/inverse_dynamics", |b| {
+        b.iter(|| {
+            reference::inverse_dynamics(
+                &robot,
+                black_box(&dq),
+                black_box(&dqd),
+                black_box(&dqdd),
+                true,
+            )
+        })
+    });
+    group.bench_function("generated/jacobian", |b| {
+        b.iter(|| model.jacobian(black_box(&q)))
+    });
+    group.bench_function("reference/jacobian", |b| {
+        b.iter(|| reference::jacobian(&robot, black_box(&dq)))
+    });
+    group.finish();
+
+    let mut generation = c.benchmark_group("generate");
+    generation.sample_size(10);
+    let path = workspace().join(file);
+    generation.bench_function(name, |b| {
+        b.iter(|| generate_file(&path, file, Options::default()).map(|g| g.source.len()))
+    });
+    generation.finish();
+}
+
+/// Every generated robot, so that adding a YAML file adds its benchmarks.
+fn all_robots(c: &mut Criterion) {
+    macro_rules! bench_each {
+        ($robot:ident, $ty:ident, $file:literal) => {{
+            use projdyn_robots::$robot as generated;
+            bench_robot::<{ generated::DOF }, _>(c, generated::$ty, $file);
+        }};
+    }
+    projdyn_robots::for_each_robot!(bench_each);
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1))
+        .without_plots()
+}
+
+criterion_group!(name = benches; config = config(); targets = all_robots);
+criterion_main!(benches);

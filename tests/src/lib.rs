@@ -53,7 +53,9 @@ impl Rng {
     /// A joint-space vector: revolute in [-pi, pi], prismatic in [-0.3, 0.3] m, scaled.
     pub fn joint_vector<const N: usize>(&mut self, robot: &Robot, scale: f64) -> SVector<f64, N> {
         SVector::from_fn(|i, _| match robot.joints[i].kind {
-            JointKind::Revolute => scale * self.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+            JointKind::Revolute => {
+                scale * self.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+            }
             JointKind::Prismatic => scale * self.uniform(-0.3, 0.3),
         })
     }

@@ -93,7 +93,11 @@ pub fn chain_from_dh(robot: &Robot) -> Chain {
         let (placement, inertia) = match convention {
             Convention::Modified => (rows[i], link),
             Convention::Standard => {
-                let placement = if i == 0 { Placement::IDENTITY } else { rows[i - 1] };
+                let placement = if i == 0 {
+                    Placement::IDENTITY
+                } else {
+                    rows[i - 1]
+                };
                 (placement, moved_inertia(&link, &rows[i]))
             }
         };

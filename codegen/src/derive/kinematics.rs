@@ -128,5 +128,7 @@ pub fn jacobian_dot_qd(
     let local = g.add3(sum, centripetal);
     let linear = g.mat_vec(&pose.rotation, local);
     let angular = g.mat_vec(&pose.rotation, last.wd);
-    [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]]
+    [
+        linear[0], linear[1], linear[2], angular[0], angular[1], angular[2],
+    ]
 }

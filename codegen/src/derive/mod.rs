@@ -57,7 +57,10 @@ impl Inputs {
     pub fn sin_cos(&self, g: &mut Graph, i: usize) -> (Id, Id) {
         let s = g.sin(self.q[i]);
         let c = g.cos(self.q[i]);
-        (g.name(s, format!("s{}", i + 1)), g.name(c, format!("c{}", i + 1)))
+        (
+            g.name(s, format!("s{}", i + 1)),
+            g.name(c, format!("c{}", i + 1)),
+        )
     }
 }
 

@@ -152,10 +152,22 @@ impl Emitter<'_> {
                 (float_literal(value), own)
             }
             Node::Symbol(s) => (self.graph.symbols()[s as usize].name.clone(), ATOM),
-            Node::Add(a, b) => (format!("{} + {}", self.render(a, SUM), self.render(b, PRODUCT)), SUM),
-            Node::Sub(a, b) => (format!("{} - {}", self.render(a, SUM), self.render(b, PRODUCT)), SUM),
-            Node::Mul(a, b) => (format!("{} * {}", self.render(a, PRODUCT), self.render(b, UNARY)), PRODUCT),
-            Node::Div(a, b) => (format!("{} / {}", self.render(a, PRODUCT), self.render(b, UNARY)), PRODUCT),
+            Node::Add(a, b) => (
+                format!("{} + {}", self.render(a, SUM), self.render(b, PRODUCT)),
+                SUM,
+            ),
+            Node::Sub(a, b) => (
+                format!("{} - {}", self.render(a, SUM), self.render(b, PRODUCT)),
+                SUM,
+            ),
+            Node::Mul(a, b) => (
+                format!("{} * {}", self.render(a, PRODUCT), self.render(b, UNARY)),
+                PRODUCT,
+            ),
+            Node::Div(a, b) => (
+                format!("{} / {}", self.render(a, PRODUCT), self.render(b, UNARY)),
+                PRODUCT,
+            ),
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),

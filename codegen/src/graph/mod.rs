@@ -183,8 +183,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.constant_value(a), self.constant_value(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(x), _) if x == 0.0 => return b,
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return b,
+            (_, Some(0.0)) => return a,
             (_, Some(y)) if y < 0.0 => {
                 let positive = self.constant(-y);
                 return self.sub(a, positive);
@@ -213,8 +213,8 @@ impl Graph {
         }
         match (self.constant_value(a), self.constant_value(b)) {
             (Some(x), Some(y)) => return self.constant(x - y),
-            (Some(x), _) if x == 0.0 => return self.neg(b),
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return self.neg(b),
+            (_, Some(0.0)) => return a,
             (_, Some(y)) if y < 0.0 => {
                 let positive = self.constant(-y);
                 return self.add(a, positive);
@@ -286,8 +286,8 @@ impl Graph {
     pub fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.constant_value(a), self.constant_value(b)) {
             (Some(x), Some(y)) if y != 0.0 => return self.constant(x / y),
-            (Some(x), _) if x == 0.0 => return self.zero(),
-            (_, Some(y)) if y == 1.0 => return a,
+            (Some(0.0), _) => return self.zero(),
+            (_, Some(1.0)) => return a,
             _ => {}
         }
         if let Some(x) = self.negated(a) {

@@ -46,7 +46,10 @@ pub fn parse(text: &str) -> Result<Expr, String> {
     let expr = parser.sum()?;
     match parser.peek() {
         None => Ok(expr),
-        Some(token) => Err(format!("unexpected `{}` after a complete expression", token.text())),
+        Some(token) => Err(format!(
+            "unexpected `{}` after a complete expression",
+            token.text()
+        )),
     }
 }
 
@@ -288,7 +291,10 @@ impl Parser {
                     Err("missing `)`".to_string())
                 }
             }
-            Some(other) => Err(format!("expected a number, a name or `(`, found `{}`", other.text())),
+            Some(other) => Err(format!(
+                "expected a number, a name or `(`, found `{}`",
+                other.text()
+            )),
             None => Err("expected a number, a name or `(`, found the end".to_string()),
         }
     }
@@ -301,7 +307,9 @@ mod tests {
     fn value(text: &str) -> f64 {
         let mut scope = Scope::new(BTreeMap::from([("l1".to_string(), Expr::Number(0.5))]));
         let expr = parse(text).unwrap_or_else(|e| unreachable!("{text}: {e}"));
-        scope.evaluate(&expr).unwrap_or_else(|e| unreachable!("{text}: {e:?}"))
+        scope
+            .evaluate(&expr)
+            .unwrap_or_else(|e| unreachable!("{text}: {e:?}"))
     }
 
     #[test]
@@ -332,7 +340,11 @@ mod tests {
         let mut scope = Scope::new(defs);
         assert_eq!(
             scope.value("a"),
-            Err(ScopeError::Circular(vec!["a".into(), "b".into(), "a".into()]))
+            Err(ScopeError::Circular(vec![
+                "a".into(),
+                "b".into(),
+                "a".into()
+            ]))
         );
     }
 }

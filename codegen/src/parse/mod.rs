@@ -126,9 +126,13 @@ impl<'de> Deserialize<'de> for RawInertia {
             return Err(invalid());
         };
         if items.iter().all(|item| item.is_sequence()) {
-            serde_yaml::from_value(value).map(RawInertia::Matrix).map_err(|_| invalid())
+            serde_yaml::from_value(value)
+                .map(RawInertia::Matrix)
+                .map_err(|_| invalid())
         } else {
-            serde_yaml::from_value(value).map(RawInertia::Flat).map_err(|_| invalid())
+            serde_yaml::from_value(value)
+                .map(RawInertia::Flat)
+                .map_err(|_| invalid())
         }
     }
 }
@@ -331,8 +335,8 @@ impl<'a> Evaluator<'a> {
         const FIELD: &str = "link.inertia";
         match raw {
             RawInertia::Flat(items) => {
-                let [ixx, iyy, izz, ixy, ixz, iyz] = self.vector::<6>(items, FIELD).map_err(|e| {
-                    match e.kind {
+                let [ixx, iyy, izz, ixy, ixz, iyz] =
+                    self.vector::<6>(items, FIELD).map_err(|e| match e.kind {
                         ErrorKind::WrongLength { got, .. } => self.error(
                             FIELD,
                             ErrorKind::WrongLength {
@@ -342,8 +346,7 @@ impl<'a> Evaluator<'a> {
                             },
                         ),
                         _ => e,
-                    }
-                })?;
+                    })?;
                 Ok([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
             }
             RawInertia::Matrix(rows) => {

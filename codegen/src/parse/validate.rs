@@ -114,7 +114,10 @@ fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
 }
 
 fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
-    let scale = inertia.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let scale = inertia
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
     for (row, col) in [(0, 1), (0, 2), (1, 2)] {
         let (upper, lower) = (inertia[row][col], inertia[col][row]);
         if (upper - lower).abs() > ROUNDING * scale {

@@ -33,17 +33,41 @@ fn dh_matrix(row: &DhRow, kind: JointKind, q: f64, convention: Convention) -> Ma
     match convention {
         // Rz(theta) Tz(d) Tx(a) Rx(alpha)
         Convention::Standard => Matrix4::new(
-            ct, -st * ca, st * sa, a * ct, //
-            st, ct * ca, -ct * sa, a * st, //
-            0.0, sa, ca, d, //
-            0.0, 0.0, 0.0, 1.0,
+            ct,
+            -st * ca,
+            st * sa,
+            a * ct, //
+            st,
+            ct * ca,
+            -ct * sa,
+            a * st, //
+            0.0,
+            sa,
+            ca,
+            d, //
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         ),
         // Rx(alpha) Tx(a) Rz(theta) Tz(d)
         Convention::Modified => Matrix4::new(
-            ct, -st, 0.0, a, //
-            st * ca, ct * ca, -sa, -sa * d, //
-            st * sa, ct * sa, ca, ca * d, //
-            0.0, 0.0, 0.0, 1.0,
+            ct,
+            -st,
+            0.0,
+            a, //
+            st * ca,
+            ct * ca,
+            -sa,
+            -sa * d, //
+            st * sa,
+            ct * sa,
+            ca,
+            ca * d, //
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         ),
     }
 }
@@ -125,7 +149,13 @@ struct Motion {
     origin_acc: Vec<Vector3<f64>>,
 }
 
-fn motion(f: &Frames, robot: &Robot, qd: &DVector<f64>, qdd: &DVector<f64>, base_acc: Vector3<f64>) -> Motion {
+fn motion(
+    f: &Frames,
+    robot: &Robot,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+    base_acc: Vector3<f64>,
+) -> Motion {
     let (mut w, mut wd, mut acc) = (Vector3::zeros(), Vector3::zeros(), base_acc);
     let mut previous_origin = Vector3::zeros();
     let mut out = Motion {
@@ -187,7 +217,11 @@ pub fn inverse_dynamics(
 ) -> DVector<f64> {
     let f = frames(robot, q);
     let gravity = Vector3::from(robot.gravity);
-    let base_acc = if with_gravity { -gravity } else { Vector3::zeros() };
+    let base_acc = if with_gravity {
+        -gravity
+    } else {
+        Vector3::zeros()
+    };
     let m = motion(&f, robot, qd, qdd, base_acc);
     let n = robot.dof();
     let mut tau = DVector::zeros(n);

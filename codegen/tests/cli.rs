@@ -1,0 +1,130 @@
+//! The command-line interface: output, exit codes, atomic writes.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn cli() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_projdyn-codegen"))
+}
+
+fn robot(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../robots")
+        .join(name)
+}
+
+#[test]
+fn check_prints_dof_convention_and_operation_counts() {
+    let out = cli()
+        .arg("check")
+        .arg(robot("phantom_omni.yaml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("dof: 3"), "{text}");
+    assert!(text.contains("convention: modified"), "{text}");
+    for function in [
+        "forward_kinematics",
+        "jacobian",
+        "jacobian_dot_qd",
+        "mass_matrix",
+        "coriolis",
+        "gravity",
+        "inverse_dynamics",
+    ] {
+        assert!(
+            text.lines()
+                .any(|l| l.trim_start().starts_with(function) && l.contains(" mul")),
+            "{function}: {text}"
+        );
+    }
+}
+
+#[test]
+fn generate_writes_the_module_to_stdout_or_a_file() {
+    let stdout = cli()
+        .arg("generate")
+        .arg(robot("planar_2r.yaml"))
+        .output()
+        .unwrap();
+    assert!(stdout.status.success());
+    let dir = std::env::temp_dir().join(format!("projdyn-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("planar_2r.rs");
+    let written = cli()
+        .arg("generate")
+        .arg(robot("planar_2r.yaml"))
+        .arg("-o")
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(written.status.success());
+    assert_eq!(std::fs::read(&file).unwrap(), stdout.stdout);
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name() != "planar_2r.rs")
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_exits_with_code_two_and_one_line_on_stderr() {
+    let bad =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/bad_robots/negative_mass.yaml");
+    let out = cli().arg("check").arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with("error: ") && err.contains("joint 2 (elbow): link.mass: is negative"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn a_failed_generate_leaves_an_existing_output_untouched() {
+    let dir = std::env::temp_dir().join(format!("projdyn-cli-keep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("out.rs");
+    std::fs::write(&file, "previous").unwrap();
+    let bad =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/bad_robots/yaml_syntax.yaml");
+    let out = cli()
+        .arg("generate")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "previous");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn usage_errors_exit_with_code_two_and_help_exits_zero() {
+    assert_eq!(cli().output().unwrap().status.code(), Some(2));
+    assert_eq!(
+        cli()
+            .arg("frobnicate")
+            .arg("x.yaml")
+            .output()
+            .unwrap()
+            .status
+            .code(),
+        Some(2)
+    );
+    let missing = cli()
+        .arg("check")
+        .arg("no/such/robot.yaml")
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr)
+        .contains("no/such/robot.yaml: cannot read the file"));
+    let help = cli().arg("--help").output().unwrap();
+    assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("USAGE"));
+}

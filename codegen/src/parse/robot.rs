@@ -104,9 +104,11 @@ impl Robot {
         self.joints.len()
     }
 
-    /// The module's unit struct name: the robot name in UpperCamelCase.
+    /// The module's unit struct name: the robot name in UpperCamelCase, with
+    /// `Robot` appended where that would be empty or shadow a name the module imports.
     pub fn type_name(&self) -> String {
-        self.name
+        let camel: String = self
+            .name
             .split('_')
             .filter(|part| !part.is_empty())
             .map(|part| {
@@ -116,6 +118,36 @@ impl Robot {
                     .map(|first| first.to_ascii_uppercase().to_string() + chars.as_str())
                     .unwrap_or_default()
             })
-            .collect()
+            .collect();
+        const IMPORTED: [&str; 4] = ["Matrix4", "SMatrix", "SVector", "Vector6"];
+        if camel.is_empty() || IMPORTED.contains(&camel.as_str()) {
+            camel + "Robot"
+        } else {
+            camel
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn named(name: &str) -> Robot {
+        Robot {
+            name: name.to_string(),
+            description: String::new(),
+            convention: Convention::Modified,
+            gravity: [0.0; 3],
+            joints: Vec::new(),
+            tool: None,
+        }
+    }
+
+    #[test]
+    fn type_names_are_upper_camel_case_and_never_shadow_imports() {
+        assert_eq!(named("phantom_omni").type_name(), "PhantomOmni");
+        assert_eq!(named("ur5e").type_name(), "Ur5e");
+        assert_eq!(named("s_vector").type_name(), "SVectorRobot");
+        assert_eq!(named("__").type_name(), "Robot");
     }
 }

@@ -13,7 +13,7 @@
 //! Only the upper triangle is computed; M is symmetric by construction.
 
 use super::joints::LinkTransform;
-use super::rnea::{origin_inertia, OriginInertia};
+use super::rnea::OriginInertia;
 use super::spatial::{Mat3, Vec3};
 use crate::chain::Chain;
 use crate::graph::{Graph, Id};
@@ -70,12 +70,12 @@ fn add_inertia(g: &mut Graph, a: &OriginInertia, b: &OriginInertia) -> OriginIne
 }
 
 /// The composite inertia of every subtree, each in its root body's frame.
-fn composite_inertias(g: &mut Graph, chain: &Chain, links: &[LinkTransform]) -> Vec<OriginInertia> {
-    let mut composite: Vec<OriginInertia> = chain
-        .bodies
-        .iter()
-        .map(|body| origin_inertia(g, &body.inertia))
-        .collect();
+fn composite_inertias(
+    g: &mut Graph,
+    inertias: &[OriginInertia],
+    links: &[LinkTransform],
+) -> Vec<OriginInertia> {
+    let mut composite = inertias.to_vec();
     for i in (1..composite.len()).rev() {
         let moved = moved_to_parent(g, &composite[i], &links[i]);
         composite[i - 1] = add_inertia(g, &composite[i - 1], &moved);
@@ -83,10 +83,15 @@ fn composite_inertias(g: &mut Graph, chain: &Chain, links: &[LinkTransform]) -> 
     composite
 }
 
-/// The joint-space inertia matrix, row-major.
-pub fn mass_matrix(g: &mut Graph, chain: &Chain, links: &[LinkTransform]) -> Vec<Vec<Id>> {
+/// The joint-space inertia matrix, row-major; `inertias[i]` is body i's origin inertia.
+pub fn mass_matrix(
+    g: &mut Graph,
+    chain: &Chain,
+    links: &[LinkTransform],
+    inertias: &[OriginInertia],
+) -> Vec<Vec<Id>> {
     let n = chain.bodies.len();
-    let composite = composite_inertias(g, chain, links);
+    let composite = composite_inertias(g, inertias, links);
     let zero = g.zero();
     let mut m = vec![vec![zero; n]; n];
     let project = |g: &mut Graph, i: usize, f: Vec3, moment: Vec3| match chain.bodies[i].kind {

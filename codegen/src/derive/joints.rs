@@ -4,7 +4,7 @@
 use super::spatial::{Mat3, Vec3};
 use super::Inputs;
 use crate::chain::{Body, Chain};
-use crate::graph::Graph;
+use crate::graph::{Graph, Id};
 use crate::parse::JointKind;
 
 /// The transform from body i's parent frame to body i, as graph nodes.
@@ -18,44 +18,24 @@ pub struct LinkTransform {
     pub axis: Vec3,
 }
 
-/// Rotation about a unit axis by the angle whose sine and cosine are given.
-/// A coordinate axis gives the elementary rotation; any other Rodrigues' formula.
-fn axis_rotation(g: &mut Graph, axis: [f64; 3], s: crate::graph::Id, c: crate::graph::Id) -> Mat3 {
-    let one = g.constant(1.0);
-    let one_minus_c = g.sub(one, c);
-    let k = g.const3(axis);
+/// Rotation about a unit axis by the angle whose sine and cosine are given:
+/// `R = k k^T + c (I - k k^T) + s [k]x` (Rodrigues), with the coefficients of
+/// `c` and `s` folded at generation time. On a coordinate axis they are 0 and
+/// +-1, so the graph reduces it to the elementary rotation with no special case.
+fn axis_rotation(g: &mut Graph, k: [f64; 3], s: Id, c: Id) -> Mat3 {
+    let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
     let mut r = [[g.zero(); 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            // R = c I + s [k]x + (1 - c) k k^T
-            let outer = g.mul(k[i], k[j]);
-            let mut entry = g.mul(one_minus_c, outer);
-            if i == j {
-                entry = g.add(entry, c);
-            }
-            let skew = match (i, j) {
-                (0, 1) => Some((-1.0, 2)),
-                (0, 2) => Some((1.0, 1)),
-                (1, 0) => Some((1.0, 2)),
-                (1, 2) => Some((-1.0, 0)),
-                (2, 0) => Some((-1.0, 1)),
-                (2, 1) => Some((1.0, 0)),
-                _ => None,
-            };
-            if let Some((sign, index)) = skew {
-                let coefficient = g.constant(sign * axis[index]);
-                let term = g.mul(coefficient, s);
-                entry = g.add(entry, term);
-            }
-            r[i][j] = entry;
-        }
-    }
-    // On a coordinate axis, k k^T is 0/1 and (1 - c) k_i k_i + c would leave `1 - (1 - c)`;
-    // write the exact elementary rotation instead.
-    if axis.iter().filter(|x| **x != 0.0).count() == 1 {
-        for i in 0..3 {
-            let along = axis[i] != 0.0;
-            r[i][i] = if along { one } else { c };
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, entry) in row.iter_mut().enumerate() {
+            let outer = k[i] * k[j];
+            let identity = if i == j { 1.0 } else { 0.0 };
+            let constant = g.constant(outer);
+            let c_coefficient = g.constant(identity - outer);
+            let s_coefficient = g.constant(skew[i][j]);
+            let c_term = g.mul(c_coefficient, c);
+            let s_term = g.mul(s_coefficient, s);
+            let sum = g.add(constant, c_term);
+            *entry = g.add(sum, s_term);
         }
     }
     r

@@ -105,11 +105,17 @@ pub fn derive(chain: &Chain) -> Derivation {
     let jacobian = kinematics::jacobian(&mut g, chain, &poses, &tool);
     let forward_kinematics = tool.homogeneous(&mut g);
     let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut g, chain, &links, &poses, &inputs);
-    let mass_matrix = crba::mass_matrix(&mut g, chain, &links);
+    let inertias: Vec<rnea::OriginInertia> = chain
+        .bodies
+        .iter()
+        .map(|body| rnea::origin_inertia(&mut g, &body.inertia))
+        .collect();
+    let mass_matrix = crba::mass_matrix(&mut g, chain, &links, &inertias);
     let zeros = vec![g.zero(); n];
-    let gravity = rnea::rnea(&mut g, chain, &links, &zeros, &zeros, true);
-    let coriolis = rnea::rnea(&mut g, chain, &links, &inputs.qd, &zeros, false);
-    let inverse_dynamics = rnea::rnea(&mut g, chain, &links, &inputs.qd, &inputs.qdd, true);
+    let (qd, qdd) = (&inputs.qd, &inputs.qdd);
+    let gravity = rnea::rnea(&mut g, chain, &links, &inertias, &zeros, &zeros, true);
+    let coriolis = rnea::rnea(&mut g, chain, &links, &inertias, qd, &zeros, false);
+    let inverse_dynamics = rnea::rnea(&mut g, chain, &links, &inertias, qd, qdd, true);
     for (i, &id) in gravity.iter().enumerate() {
         g.name(id, format!("g{}", i + 1));
     }

@@ -54,7 +54,8 @@ pub struct OriginInertia {
 }
 
 /// Lifts a body's inertia about its COM to the body origin: I_o = I_c + m (|c|^2 1 - c c^T).
-/// Folded at generation time; the single place where parameters enter the graph.
+/// Folded at generation time; [`super::derive`] calls it once per body, the single
+/// place where inertial parameters enter the graph.
 pub fn origin_inertia(g: &mut Graph, inertia: &Inertia) -> OriginInertia {
     let m = inertia.mass;
     let c = inertia.com;
@@ -159,11 +160,13 @@ fn body_wrench(g: &mut Graph, inertia: &OriginInertia, motion: &BodyMotion) -> (
     (force, moment)
 }
 
-/// Joint torques (forces for prismatic joints) for the given rates.
+/// Joint torques (forces for prismatic joints) for the given rates;
+/// `inertias[i]` is body i's [`origin_inertia`].
 pub fn rnea(
     g: &mut Graph,
     chain: &Chain,
     links: &[LinkTransform],
+    inertias: &[OriginInertia],
     qd: &[Id],
     qdd: &[Id],
     with_gravity: bool,
@@ -175,8 +178,7 @@ pub fn rnea(
     // Wrench of the child on this body, expressed in the child frame; none past the tip.
     let mut child: Option<(Vec3, Vec3, usize)> = None;
     for i in (0..n).rev() {
-        let inertia = origin_inertia(g, &chain.bodies[i].inertia);
-        let (mut f, mut moment) = body_wrench(g, &inertia, &motions[i]);
+        let (mut f, mut moment) = body_wrench(g, &inertias[i], &motions[i]);
         if let Some((fc, nc, c)) = child {
             let e = &links[c].rotation;
             let f_child = g.mat_vec(e, fc);

@@ -7,6 +7,14 @@ fn cli() -> Command {
     Command::new(env!("CARGO_BIN_EXE_projdyn-codegen"))
 }
 
+/// An empty folder of this test's own under the system temporary folder.
+#[cfg(test)]
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("projdyn-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 fn robot(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../robots")
@@ -49,8 +57,7 @@ fn generate_writes_the_module_to_stdout_or_a_file() {
         .output()
         .unwrap();
     assert!(stdout.status.success());
-    let dir = std::env::temp_dir().join(format!("projdyn-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("generate");
     let file = dir.join("planar_2r.rs");
     let written = cli()
         .arg("generate")
@@ -86,8 +93,7 @@ fn bad_input_exits_with_code_two_and_one_line_on_stderr() {
 
 #[test]
 fn a_failed_generate_leaves_an_existing_output_untouched() {
-    let dir = std::env::temp_dir().join(format!("projdyn-cli-keep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("keep");
     let file = dir.join("out.rs");
     std::fs::write(&file, "previous").unwrap();
     let bad =

@@ -140,6 +140,12 @@ impl Emitter<'_> {
         self.bound.insert(id, name);
     }
 
+    /// `a op b` for a left-associative operator of binding strength `own`: the right
+    /// operand must bind tighter, so `a - (b - c)` and `a * (b * c)` keep their parentheses.
+    fn binary(&self, a: Id, op: &str, b: Id, own: u8) -> String {
+        format!("{} {op} {}", self.render(a, own), self.render(b, own + 1))
+    }
+
     /// Renders `id` so that it binds at least as tightly as `strength`.
     fn render(&self, id: Id, strength: u8) -> String {
         if let Some(name) = self.bound.get(&id) {
@@ -152,22 +158,10 @@ impl Emitter<'_> {
                 (float_literal(value), own)
             }
             Node::Symbol(s) => (self.graph.symbols()[s as usize].name.clone(), ATOM),
-            Node::Add(a, b) => (
-                format!("{} + {}", self.render(a, SUM), self.render(b, PRODUCT)),
-                SUM,
-            ),
-            Node::Sub(a, b) => (
-                format!("{} - {}", self.render(a, SUM), self.render(b, PRODUCT)),
-                SUM,
-            ),
-            Node::Mul(a, b) => (
-                format!("{} * {}", self.render(a, PRODUCT), self.render(b, UNARY)),
-                PRODUCT,
-            ),
-            Node::Div(a, b) => (
-                format!("{} / {}", self.render(a, PRODUCT), self.render(b, UNARY)),
-                PRODUCT,
-            ),
+            Node::Add(a, b) => (self.binary(a, "+", b, SUM), SUM),
+            Node::Sub(a, b) => (self.binary(a, "-", b, SUM), SUM),
+            Node::Mul(a, b) => (self.binary(a, "*", b, PRODUCT), PRODUCT),
+            Node::Div(a, b) => (self.binary(a, "/", b, PRODUCT), PRODUCT),
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),

@@ -335,18 +335,14 @@ impl<'a> Evaluator<'a> {
         const FIELD: &str = "link.inertia";
         match raw {
             RawInertia::Flat(items) => {
-                let [ixx, iyy, izz, ixy, ixz, iyz] =
-                    self.vector::<6>(items, FIELD).map_err(|e| match e.kind {
-                        ErrorKind::WrongLength { got, .. } => self.error(
-                            FIELD,
-                            ErrorKind::WrongLength {
-                                got,
-                                expected: "6 ([ixx, iyy, izz, ixy, ixz, iyz]) or a 3x3 matrix"
-                                    .to_string(),
-                            },
-                        ),
-                        _ => e,
-                    })?;
+                if items.len() != 6 {
+                    let kind = ErrorKind::WrongLength {
+                        got: items.len(),
+                        expected: "6 ([ixx, iyy, izz, ixy, ixz, iyz]) or a 3x3 matrix".to_string(),
+                    };
+                    return Err(self.error(FIELD, kind));
+                }
+                let [ixx, iyy, izz, ixy, ixz, iyz] = self.vector::<6>(items, FIELD)?;
                 Ok([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
             }
             RawInertia::Matrix(rows) => {

@@ -49,16 +49,20 @@ fn run() -> Result<(), String> {
         let file = out_dir.join(format!("{name}.rs"));
         write_atomically(&file, &generated.source)
             .map_err(|e| format!("{}: {e}", file.display()))?;
-        let description = generated.robot.description.replace('"', "'");
-        let _ = writeln!(
-            index,
-            "#[doc = \"`{name}` ({}, {} DOF) from `{display}`: {description}\"]\npub mod {name} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\")); }}",
+        // `{:?}` writes a Rust string literal, escaping whatever the description holds.
+        let doc = format!(
+            "`{name}` ({}, {} DOF) from `{display}`: {}",
             generated.robot.convention.name(),
             generated.robot.dof(),
+            generated.robot.description
+        );
+        let _ = writeln!(
+            index,
+            "#[doc = {doc:?}]\npub mod {name} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\")); }}"
         );
         let _ = writeln!(
             entries,
-            "        $callback!({name}, {}, \"{display}\");",
+            "        $callback!({name}, {}, {display:?});",
             generated.robot.type_name()
         );
     }

@@ -7,6 +7,7 @@ mod bad_input;
 mod closed_form;
 mod generality;
 mod identities;
+mod projection;
 mod snapshots;
 mod thesis;
 

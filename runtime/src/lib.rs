@@ -1,11 +1,37 @@
 //! projdyn: projected inverse-dynamics control of constrained and
-//! underactuated manipulators, for any robot that implements [`RobotModel`].
+//! underactuated manipulators (spec `projected-control.md`), for any robot
+//! that implements [`RobotModel`].
 //!
 //! The robots themselves come from `projdyn-codegen`, which turns a DH robot
 //! description into closed-form Rust implementing [`RobotModel`].
+//!
+//! | module | spec | what |
+//! |---|---|---|
+//! | [`model`] | 1 | the robot interface |
+//! | [`constraint`] | 1 | phi(q) = 0: plane, point, fixed joint, stacks |
+//! | [`projection`] | 2 | P, pinv(Jc), D qd |
+//! | [`dynamics`] | 3 | Mp, mu, constrained qdd, Gamma_c |
+//! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
+//! | [`estimation`] | 6 | sensorless constraint force |
+//! | [`sim`] | 3, 7.4 | constrained plant, RK4, actuators, filter, noise |
+//!
+//! Every computation here is on static nalgebra sizes: nothing allocates,
+//! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
 
-#![cfg_attr(not(test), no_std)]
+#![no_std]
 
+pub mod constraint;
+pub mod control;
+pub mod dynamics;
+mod error;
+pub mod estimation;
+pub mod kinematics;
+pub mod linalg;
 pub mod model;
+pub mod projection;
+pub mod sim;
 
+pub use dynamics::{ConstrainedDynamics, ConstraintInertia, Options};
+pub use error::Error;
 pub use model::RobotModel;
+pub use projection::Projection;

@@ -1,0 +1,358 @@
+//! Constrained simulation of a generated robot: the KKT plant of spec 3,
+//! RK4 with the torque held over each control period, drift held by
+//! Baumgarte stabilisation and projection back onto the constraint,
+//! passive joints at exactly zero torque, and optional actuator saturation,
+//! encoder noise and the velocity filter of spec 7.4.
+//!
+//! ```text
+//!   per control period dt:
+//!     Gamma  = B saturate(command)                    (passive joints: 0)
+//!     substeps x RK4 on (q, qd) with qdd from plant::constrained_acceleration
+//!                 each followed by plant::project_onto_constraint
+//!     measure: q_m = q + noise, qd_m = filter(q_m), qdd_m = filter(qd_m)
+//! ```
+
+mod actuator;
+mod filter;
+mod noise;
+pub mod plant;
+
+pub use actuator::CurrentLimit;
+pub use filter::VelocityFilter;
+pub use noise::Gaussian;
+
+use crate::constraint::Constraint;
+use crate::control::Actuation;
+use crate::error::ensure_finite;
+use crate::linalg::Tolerance;
+use crate::{ConstrainedDynamics, Error, Options, RobotModel};
+use nalgebra::SVector;
+use plant::{constrained_acceleration, project_onto_constraint, PlantAcceleration};
+
+/// Settings of a [`Simulator`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig<const N: usize> {
+    /// Control period (s): the torque is held this long. Default 1 ms.
+    pub dt: f64,
+    /// RK4 steps per control period. Default 1.
+    pub substeps: usize,
+    /// Baumgarte rate alpha (1/s), spec 3. Default 20.
+    pub baumgarte: f64,
+    /// Project (q, qd) back onto the constraint after every RK4 step. Default on.
+    pub project: bool,
+    /// Which joints have motors; passive joints receive exactly zero torque.
+    pub actuation: Actuation<N>,
+    /// Optional current saturation of the motors.
+    pub current_limit: Option<CurrentLimit<N>>,
+    /// Standard deviation of the encoder noise added to measured q (rad or m). Default 0.
+    pub encoder_noise: f64,
+    /// Natural frequency wn (rad/s) of the velocity filter; `None` measures the true qd.
+    pub velocity_filter: Option<f64>,
+    /// Seed of the noise stream.
+    pub seed: u64,
+    /// Rank tolerance of the plant's pseudo-inverses.
+    pub tolerance: Tolerance,
+}
+
+impl<const N: usize> Default for SimConfig<N> {
+    fn default() -> Self {
+        SimConfig {
+            dt: 1e-3,
+            substeps: 1,
+            baumgarte: 20.0,
+            project: true,
+            actuation: Actuation::full(),
+            current_limit: None,
+            encoder_noise: 0.0,
+            velocity_filter: None,
+            seed: 0,
+            tolerance: Tolerance::default(),
+        }
+    }
+}
+
+/// What the controller sees after a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement<const N: usize> {
+    /// Measured joint positions (with encoder noise).
+    pub q: SVector<f64, N>,
+    /// Joint velocities: filtered from `q` if a filter is set, else exact.
+    pub qd: SVector<f64, N>,
+    /// Joint accelerations: filtered from `qd` if a filter is set, else the
+    /// plant's acceleration over the last step's start.
+    pub qdd: SVector<f64, N>,
+}
+
+/// What happened in one control period.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport<const N: usize, const K: usize> {
+    /// Time at the end of the step (s).
+    pub t: f64,
+    /// The torque the joints received (after saturation and B).
+    pub applied: SVector<f64, N>,
+    /// The plant at the start of the step: qdd, lambda, Gamma_c.
+    pub plant: PlantAcceleration<N, K>,
+    /// |phi| at the end of the step.
+    pub violation: f64,
+}
+
+/// A robot under a constraint, stepped at a fixed control period.
+///
+/// ```
+/// use nalgebra::{Vector2, Vector3};
+/// use projdyn::control::*;
+/// use projdyn::{constraint::ToolPlane, sim::{SimConfig, Simulator}, Options};
+/// use projdyn_robots::phantom_omni::PhantomOmni;
+///
+/// let q0 = Vector3::new(0.0, std::f64::consts::FRAC_PI_3, -2.0 * std::f64::consts::FRAC_PI_3);
+/// let mut sim = Simulator::<_, _, 3, 1>::new(PhantomOmni, ToolPlane::z(0.0), q0, SimConfig::default())?;
+/// let law = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(25.0, 10.0), actuation: Actuation::full() };
+/// let target = TaskReference::hold(Vector2::new(0.152, 0.1));
+/// for _ in 0..3000 {
+///     let tau = law.compute(&sim.dynamics(&Options::default())?, &target)?;
+///     sim.step(&tau)?;
+/// }
+/// assert!((sim.tool_position().xy() - target.x).norm() < 1e-4);
+/// # Ok::<(), projdyn::Error>(())
+/// ```
+pub struct Simulator<R, C, const N: usize, const K: usize> {
+    model: R,
+    constraint: C,
+    config: SimConfig<N>,
+    t: f64,
+    q: SVector<f64, N>,
+    qd: SVector<f64, N>,
+    measurement: Measurement<N>,
+    filters: Option<(VelocityFilter<N>, VelocityFilter<N>)>,
+    noise: Gaussian,
+}
+
+impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulator<R, C, N, K> {
+    /// A simulation starting at rest at `q0`, projected onto the constraint.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a non-positive or non-finite `dt`, zero
+    /// substeps, a negative Baumgarte rate or noise; [`Error::NonFinite`] for `q0`.
+    pub fn new(
+        model: R,
+        constraint: C,
+        q0: SVector<f64, N>,
+        config: SimConfig<N>,
+    ) -> Result<Self, Error> {
+        Self::with_velocity(model, constraint, q0, SVector::zeros(), config)
+    }
+
+    /// As [`Simulator::new`], starting with velocity `qd0` (made admissible).
+    ///
+    /// # Errors
+    /// As [`Simulator::new`].
+    pub fn with_velocity(
+        model: R,
+        constraint: C,
+        q0: SVector<f64, N>,
+        qd0: SVector<f64, N>,
+        config: SimConfig<N>,
+    ) -> Result<Self, Error> {
+        let valid = config.dt.is_finite()
+            && config.dt > 0.0
+            && config.substeps > 0
+            && config.baumgarte.is_finite()
+            && config.baumgarte >= 0.0
+            && config.encoder_noise.is_finite()
+            && config.encoder_noise >= 0.0;
+        if !valid {
+            return Err(Error::Invalid {
+                what: "simulator needs dt > 0, substeps >= 1, baumgarte >= 0 and noise >= 0, all finite",
+            });
+        }
+        ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
+        let (mut q, mut qd) = (q0, qd0);
+        project_onto_constraint::<R, C, N, K>(
+            &model,
+            &constraint,
+            &mut q,
+            &mut qd,
+            &config.tolerance,
+        );
+        let filters = match config.velocity_filter {
+            Some(wn) => Some((
+                VelocityFilter::new(wn, 0.707, config.dt, &q)?,
+                VelocityFilter::new(wn, 0.707, config.dt, &qd)?,
+            )),
+            None => None,
+        };
+        Ok(Simulator {
+            model,
+            constraint,
+            config,
+            t: 0.0,
+            q,
+            qd,
+            measurement: Measurement {
+                q,
+                qd,
+                qdd: SVector::zeros(),
+            },
+            filters,
+            noise: Gaussian::new(config.seed),
+        })
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The true joint positions.
+    pub fn q(&self) -> &SVector<f64, N> {
+        &self.q
+    }
+
+    /// The true joint velocities.
+    pub fn qd(&self) -> &SVector<f64, N> {
+        &self.qd
+    }
+
+    /// What the controller measures.
+    pub fn measurement(&self) -> &Measurement<N> {
+        &self.measurement
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &R {
+        &self.model
+    }
+
+    /// The true tool position (m, base frame).
+    pub fn tool_position(&self) -> nalgebra::Vector3<f64> {
+        let pose = self.model.forward_kinematics(&self.q);
+        nalgebra::Vector3::new(pose[(0, 3)], pose[(1, 3)], pose[(2, 3)])
+    }
+
+    /// The projected dynamics at the measured state, under the simulated
+    /// constraint: what a controller of this robot computes from.
+    ///
+    /// # Errors
+    /// As [`ConstrainedDynamics::evaluate`].
+    pub fn dynamics(&self, options: &Options) -> Result<ConstrainedDynamics<N, K>, Error> {
+        ConstrainedDynamics::evaluate(
+            &self.model,
+            &self.constraint,
+            &self.measurement.q,
+            &self.measurement.qd,
+            options,
+        )
+    }
+
+    /// Applies `command` for one control period.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite command or a diverging state
+    /// (the state is then left as it was), [`Error::Unsolvable`] from the plant.
+    pub fn step(&mut self, command: &SVector<f64, N>) -> Result<StepReport<N, K>, Error> {
+        ensure_finite("torque command", command.iter())?;
+        let mut applied = self.config.actuation.apply(command);
+        if let Some(limit) = &self.config.current_limit {
+            applied = self.config.actuation.apply(&limit.saturate(&applied));
+        }
+        let plant = self.acceleration(&self.q, &self.qd, &applied)?;
+        let h = self.config.dt / self.config.substeps as f64;
+        let (mut q, mut qd) = (self.q, self.qd);
+        let mut violation = 0.0;
+        for _ in 0..self.config.substeps {
+            (q, qd) = self.rk4(&q, &qd, &applied, h)?;
+            if self.config.project {
+                violation = project_onto_constraint::<R, C, N, K>(
+                    &self.model,
+                    &self.constraint,
+                    &mut q,
+                    &mut qd,
+                    &self.config.tolerance,
+                );
+            }
+        }
+        ensure_finite("simulated state", q.iter().chain(qd.iter()))?;
+        if !self.config.project {
+            violation = self.violation_at(&q);
+        }
+        self.q = q;
+        self.qd = qd;
+        self.t += self.config.dt;
+        self.measure(&plant.qdd);
+        Ok(StepReport {
+            t: self.t,
+            applied,
+            plant,
+            violation,
+        })
+    }
+
+    /// |phi(q)| at the current state.
+    pub fn violation(&self) -> f64 {
+        self.violation_at(&self.q)
+    }
+
+    fn violation_at(&self, q: &SVector<f64, N>) -> f64 {
+        // phi depends on q alone; the velocity argument only feeds J-dot qd.
+        let tool = crate::kinematics::ToolKinematics::evaluate(&self.model, q, &SVector::zeros());
+        crate::constraint::ConstraintState::<N, K>::evaluate(&self.constraint, &tool)
+            .phi
+            .norm()
+    }
+
+    fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        applied: &SVector<f64, N>,
+    ) -> Result<PlantAcceleration<N, K>, Error> {
+        constrained_acceleration(
+            &self.model,
+            &self.constraint,
+            q,
+            qd,
+            applied,
+            self.config.baumgarte,
+            &self.config.tolerance,
+        )
+    }
+
+    /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)).
+    #[allow(clippy::type_complexity)]
+    fn rk4(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        applied: &SVector<f64, N>,
+        h: f64,
+    ) -> Result<(SVector<f64, N>, SVector<f64, N>), Error> {
+        let a1 = self.acceleration(q, qd, applied)?.qdd;
+        let (q2, v2) = (q + qd * (h / 2.0), qd + a1 * (h / 2.0));
+        let a2 = self.acceleration(&q2, &v2, applied)?.qdd;
+        let (q3, v3) = (q + v2 * (h / 2.0), qd + a2 * (h / 2.0));
+        let a3 = self.acceleration(&q3, &v3, applied)?.qdd;
+        let (q4, v4) = (q + v3 * h, qd + a3 * h);
+        let a4 = self.acceleration(&q4, &v4, applied)?.qdd;
+        Ok((
+            q + (qd + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0),
+            qd + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0),
+        ))
+    }
+
+    fn measure(&mut self, plant_qdd: &SVector<f64, N>) {
+        let q = self.q + self.noise.vector::<N>(self.config.encoder_noise);
+        self.measurement = match &mut self.filters {
+            Some((velocity, acceleration)) => {
+                let qd = velocity.update(&q);
+                let qdd = acceleration.update(&qd);
+                Measurement { q, qd, qdd }
+            }
+            None => Measurement {
+                q,
+                qd: self.qd,
+                qdd: *plant_qdd,
+            },
+        };
+    }
+}

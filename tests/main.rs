@@ -5,6 +5,7 @@
 mod agreement;
 mod bad_input;
 mod closed_form;
+mod controllers;
 mod generality;
 mod identities;
 mod projection;

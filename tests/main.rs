@@ -5,10 +5,12 @@
 mod agreement;
 mod bad_input;
 mod closed_form;
+mod closed_loop;
 mod controllers;
 mod generality;
 mod identities;
 mod projection;
+mod simulation;
 mod snapshots;
 mod thesis;
 

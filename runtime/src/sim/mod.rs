@@ -219,6 +219,11 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         &self.measurement
     }
 
+    /// The settings the simulation runs with.
+    pub fn config(&self) -> &SimConfig<N> {
+        &self.config
+    }
+
     /// The robot model.
     pub fn model(&self) -> &R {
         &self.model

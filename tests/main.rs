@@ -2,6 +2,9 @@
 //! spec's identities, snapshots of the generated source, bad input, the
 //! thesis's printed equations and textbook closed forms.
 
+// Test helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 mod agreement;
 mod bad_input;
 mod closed_form;
@@ -9,6 +12,7 @@ mod closed_loop;
 mod controllers;
 mod generality;
 mod identities;
+mod no_panic;
 mod projection;
 mod simulation;
 mod snapshots;

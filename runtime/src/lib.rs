@@ -31,6 +31,11 @@ pub mod model;
 pub mod projection;
 pub mod sim;
 
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct ReadmeExamples;
+
 pub use dynamics::{ConstrainedDynamics, ConstraintInertia, Options};
 pub use error::Error;
 pub use model::RobotModel;

@@ -142,13 +142,20 @@ fn sweep<const R: usize, const C: usize>(
     w: &mut SMatrix<f64, R, C>,
     v: &mut SMatrix<f64, C, C>,
 ) -> bool {
+    // Columns at rounding level of the whole matrix are zero for every
+    // purpose (they sit far below any rank tolerance); rotating them only
+    // stirs noise that never turns orthogonal.
+    let negligible = (f64::EPSILON * w.norm()).powi(2);
     let mut rotated = false;
     for i in 0..C {
         for j in i + 1..C {
             let alpha = w.column(i).norm_squared();
             let beta = w.column(j).norm_squared();
             let gamma = w.column(i).dot(&w.column(j));
-            if gamma == 0.0 || gamma.abs() <= f64::EPSILON * ComplexField::sqrt(alpha * beta) {
+            if alpha <= negligible
+                || beta <= negligible
+                || gamma.abs() <= f64::EPSILON * ComplexField::sqrt(alpha * beta)
+            {
                 continue;
             }
             rotated = true;

@@ -1,0 +1,226 @@
+//! One controller step and one simulator step allocate nothing: every law,
+//! the estimator and the simulator, on a 3- and a 7-joint robot, counted by
+//! a global allocator wrapper.
+
+// A test without the harness is not `cfg(test)`, so clippy's test allowance
+// does not reach it; a failed set-up here is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use nalgebra::{SVector, Vector2};
+use projdyn::constraint::{Constraint, FixedJoint, ToolPlane};
+use projdyn::control::*;
+use projdyn::estimation::ForceEstimate;
+use projdyn::sim::{CurrentLimit, SimConfig, Simulator};
+use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
+use projdyn_robots::panda::Panda;
+use projdyn_robots::phantom_omni::PhantomOmni;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+use std::alloc::System;
+use std::process::ExitCode;
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// Allocations (and reallocations) made while running `step` 100 times.
+fn allocations(mut step: impl FnMut()) -> usize {
+    step(); // the first call may touch lazy statics of the standard library
+    let region = Region::new(GLOBAL);
+    for _ in 0..100 {
+        step();
+    }
+    let change = region.change();
+    change.allocations + change.reallocations
+}
+
+/// Keeps the optimiser from removing a computation whose result is unused.
+fn consume<T>(value: T) {
+    std::hint::black_box(value);
+}
+
+/// Every law and the estimator at one state of `model` under `constraint`.
+fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    q: SVector<f64, N>,
+) -> Vec<(&'static str, usize)> {
+    let qd = SVector::<f64, N>::repeat(0.1);
+    let passive = Actuation::<N>::with_passive(&[N - 1]).unwrap();
+    let gains = JointGains::uniform(15.0, 10.0);
+    let reference = JointReference::hold(q + SVector::repeat(0.05));
+    let task = TaskSpace::axes([0, 1]).unwrap();
+    let target = TaskReference::hold(Vector2::new(0.1, 0.05));
+    let evaluate = |inertia| {
+        let options = Options {
+            inertia,
+            ..Options::default()
+        };
+        ConstrainedDynamics::<N, K>::evaluate(model, constraint, &q, &qd, &options)
+    };
+    let d = evaluate(ConstraintInertia::default()).unwrap();
+    let gamma_d = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.2);
+    let motion = JointMotion {
+        gains,
+        actuation: Actuation::full(),
+    };
+    let mut rows = vec![];
+    rows.push((
+        "evaluate (a)",
+        allocations(|| consume(evaluate(ConstraintInertia::default()))),
+    ));
+    rows.push((
+        "evaluate (b)",
+        allocations(|| consume(evaluate(ConstraintInertia::Aghili))),
+    ));
+    rows.push((
+        "joint motion",
+        allocations(|| consume(motion.compute(&d, &reference))),
+    ));
+    let under = JointMotion {
+        gains,
+        actuation: passive,
+    };
+    rows.push((
+        "joint motion, passive",
+        allocations(|| consume(under.compute(&d, &reference))),
+    ));
+    let force = JointForceReference {
+        Gamma_d: gamma_d,
+        Gamma_c_hat: gamma_d * 0.9,
+        Gamma_par: SVector::zeros(),
+    };
+    rows.push((
+        "joint force",
+        allocations(|| consume(JointForce { G_f: 0.7 }.compute(&d, &force))),
+    ));
+    let hybrid = JointHybrid {
+        motion: under,
+        G_f: 0.7,
+    };
+    let hybrid_reference = JointHybridReference {
+        motion: reference,
+        Gamma_d: gamma_d,
+        Gamma_c_hat: gamma_d,
+    };
+    rows.push((
+        "joint hybrid, passive",
+        allocations(|| consume(hybrid.compute(&d, &hybrid_reference))),
+    ));
+    let priority = ForcePriority {
+        G_f: 0.7,
+        actuation: passive,
+    };
+    let priority_reference = ForcePriorityReference {
+        Gamma_d: gamma_d,
+        Gamma_c_hat: gamma_d,
+        Gamma_free: SVector::zeros(),
+    };
+    rows.push((
+        "force priority",
+        allocations(|| consume(priority.compute(&d, &priority_reference))),
+    ));
+    let os = TaskMotion {
+        task,
+        gains: TaskGains::uniform(25.0, 10.0),
+        actuation: passive,
+    };
+    rows.push((
+        "task motion, passive",
+        allocations(|| consume(os.compute(&d, &target))),
+    ));
+    let os_hybrid = TaskHybrid {
+        motion: TaskMotion {
+            actuation: Actuation::full(),
+            ..os
+        },
+        K_f: 0.8,
+    };
+    let os_reference = TaskHybridReference {
+        motion: target,
+        F_d: SVector::repeat(-0.1),
+        Gamma_c_hat: gamma_d,
+    };
+    rows.push((
+        "task hybrid",
+        allocations(|| consume(os_hybrid.compute(&d, &os_reference))),
+    ));
+    rows.push((
+        "estimate",
+        allocations(|| consume(ForceEstimate::from_torque(&d, &gamma_d))),
+    ));
+    rows
+}
+
+/// One simulator step with saturation, noise and the velocity filter.
+fn simulator_step<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: R,
+    constraint: C,
+    q: SVector<f64, N>,
+) -> usize {
+    let config = SimConfig {
+        actuation: Actuation::with_passive(&[N - 1]).unwrap(),
+        current_limit: Some(CurrentLimit::phantom(SVector::repeat(0.1)).unwrap()),
+        encoder_noise: 1e-5,
+        velocity_filter: Some(200.0),
+        substeps: 2,
+        ..SimConfig::default()
+    };
+    let mut sim = Simulator::<R, C, N, K>::new(model, constraint, q, config).unwrap();
+    let command = SVector::<f64, N>::repeat(0.01);
+    allocations(|| assert!(sim.step(&command).is_ok()))
+}
+
+fn main() -> ExitCode {
+    let omni_q = nalgebra::Vector3::new(0.1, 1.0, -1.6);
+    let panda_q = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]);
+    let panda_z = Panda.forward_kinematics(&panda_q)[(2, 3)];
+    let omni_z = PhantomOmni.forward_kinematics(&omni_q)[(2, 3)];
+    let panda_constraint = (ToolPlane::z(panda_z), FixedJoint::<7>::new(2, 0.0).unwrap());
+
+    // The counter itself must see an allocation, or every zero below is vacuous.
+    let boxed = allocations(|| consume(Box::new(1u64)));
+    if boxed != 100 {
+        eprintln!("allocation: FAILED: the counter saw {boxed} allocations of 100 boxes");
+        return ExitCode::FAILURE;
+    }
+    let mut rows: Vec<(String, usize)> = vec![];
+    let mut add = |robot: &str, list: Vec<(&'static str, usize)>| {
+        rows.extend(
+            list.into_iter()
+                .map(|(what, n)| (format!("{robot}: {what}"), n)),
+        );
+    };
+    add(
+        "phantom_omni",
+        control_path::<_, _, 3, 1>(&PhantomOmni, &ToolPlane::z(omni_z), omni_q),
+    );
+    add(
+        "panda",
+        control_path::<_, _, 7, 2>(&Panda, &panda_constraint, panda_q),
+    );
+    add(
+        "phantom_omni",
+        vec![(
+            "simulator step",
+            simulator_step::<_, _, 3, 1>(PhantomOmni, ToolPlane::z(omni_z), omni_q),
+        )],
+    );
+    add(
+        "panda",
+        vec![(
+            "simulator step",
+            simulator_step::<_, _, 7, 2>(Panda, panda_constraint, panda_q),
+        )],
+    );
+
+    let failures: Vec<_> = rows.iter().filter(|(_, n)| *n > 0).collect();
+    for (what, n) in &rows {
+        println!("{what:40} {n} allocations in 100 calls");
+    }
+    if failures.is_empty() {
+        println!("allocation: ok ({} paths allocate nothing)", rows.len());
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("allocation: FAILED: {} paths allocate", failures.len());
+        ExitCode::FAILURE
+    }
+}

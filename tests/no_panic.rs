@@ -1,0 +1,140 @@
+//! No panic on the control path for any finite input (issue 3, point 6):
+//! random states from everyday to 1e308, singular configurations included,
+//! through the dynamics, every law, the estimator and a simulator step.
+//! Results may be errors; they may not be panics or non-finite torques.
+
+use nalgebra::{SVector, Vector2, Vector3};
+use projdyn::constraint::{Constraint, ToolPlane, ToolPoint};
+use projdyn::control::*;
+use projdyn::estimation::ForceEstimate;
+use projdyn::sim::{SimConfig, Simulator};
+use projdyn::{ConstrainedDynamics, Error, Options, RobotModel};
+use projdyn_robots::panda::Panda;
+use projdyn_robots::phantom_omni::PhantomOmni;
+use proptest::prelude::*;
+use std::f64::consts::FRAC_PI_2;
+
+/// Finite values: ordinary, exact singular angles, zero and any normal float.
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => -4.0..4.0,
+        1 => Just(0.0),
+        1 => Just(FRAC_PI_2),
+        1 => Just(-FRAC_PI_2),
+        1 => prop::num::f64::NORMAL,
+    ]
+}
+
+fn vector<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
+    prop::collection::vec(finite(), N).prop_map(|v| SVector::from_column_slice(&v))
+}
+
+fn torque_ok<const N: usize>(result: Result<SVector<f64, N>, Error>) {
+    if let Ok(tau) = result {
+        assert!(tau.iter().all(|x| x.is_finite()), "non-finite torque {tau}");
+    }
+}
+
+fn exercise<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
+    model: R,
+    constraint: C,
+    q: SVector<f64, N>,
+    qd: SVector<f64, N>,
+    target: SVector<f64, N>,
+) {
+    let Ok(d) =
+        ConstrainedDynamics::<N, K>::evaluate(&model, &constraint, &q, &qd, &Options::default())
+    else {
+        return;
+    };
+    let passive = Actuation::<N>::with_passive(&[N - 1]).unwrap();
+    let motion = JointMotion {
+        gains: JointGains::uniform(15.0, 10.0),
+        actuation: passive,
+    };
+    torque_ok(motion.compute(&d, &JointReference::hold(target)));
+    let gamma_d = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.3);
+    let hybrid = JointHybrid { motion, G_f: 0.7 };
+    torque_ok(hybrid.compute(
+        &d,
+        &JointHybridReference {
+            motion: JointReference::hold(target),
+            Gamma_d: gamma_d,
+            Gamma_c_hat: target,
+        },
+    ));
+    let force = JointForceReference {
+        Gamma_d: gamma_d,
+        Gamma_c_hat: target,
+        Gamma_par: target,
+    };
+    torque_ok(JointForce { G_f: 0.5 }.compute(&d, &force));
+    let priority = ForcePriority {
+        G_f: 0.7,
+        actuation: passive,
+    };
+    torque_ok(priority.compute(
+        &d,
+        &ForcePriorityReference {
+            Gamma_d: gamma_d,
+            Gamma_c_hat: target,
+            Gamma_free: target,
+        },
+    ));
+    let task = TaskMotion {
+        task: TaskSpace::axes([0, 1]).unwrap(),
+        gains: TaskGains::uniform(25.0, 10.0),
+        actuation: passive,
+    };
+    let x = Vector2::new(target[0], target[1]);
+    torque_ok(task.compute(&d, &TaskReference::hold(x)));
+    let task_hybrid = TaskHybrid {
+        motion: TaskMotion {
+            actuation: Actuation::full(),
+            ..task
+        },
+        K_f: 0.8,
+    };
+    let reference = TaskHybridReference {
+        motion: TaskReference::hold(x),
+        F_d: SVector::repeat(-0.1),
+        Gamma_c_hat: target,
+    };
+    torque_ok(task_hybrid.compute(&d, &reference));
+    let _ = ForceEstimate::from_torque(&d, &target);
+    let _ = ForceEstimate::from_acceleration(&d, &target, &qd);
+
+    let config = SimConfig {
+        actuation: passive,
+        ..SimConfig::default()
+    };
+    if let Ok(mut sim) = Simulator::<R, C, N, K>::with_velocity(model, constraint, q, qd, config) {
+        if let Ok(report) = sim.step(&target) {
+            assert!(report.plant.qdd.iter().all(|x| x.is_finite()));
+            assert_eq!(report.applied[N - 1], 0.0);
+        }
+        assert!(
+            sim.q().iter().all(|x| x.is_finite()),
+            "a failed step must leave a finite state"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn phantom_on_a_plane_never_panics(q in vector::<3>(), qd in vector::<3>(), target in vector::<3>(), z in finite()) {
+        exercise::<_, _, 3, 1>(PhantomOmni, ToolPlane::z(z), q, qd, target);
+    }
+
+    #[test]
+    fn phantom_pinned_at_a_point_never_panics(q in vector::<3>(), qd in vector::<3>(), target in vector::<3>()) {
+        exercise::<_, _, 3, 3>(PhantomOmni, ToolPoint::new(Vector3::new(0.132, 0.0, 0.0)), q, qd, target);
+    }
+
+    #[test]
+    fn panda_on_a_plane_never_panics(q in vector::<7>(), qd in vector::<7>(), target in vector::<7>()) {
+        exercise::<_, _, 7, 1>(Panda, ToolPlane::z(0.3), q, qd, target);
+    }
+}

@@ -345,3 +345,108 @@ fn phantom_start_of_case_5_1_2_is_x0() {
     let pose = PhantomOmni.forward_kinematics(&Vector3::new(0.0, FRAC_PI_3, -2.0 * FRAC_PI_3));
     assert!((pose.fixed_view::<3, 1>(0, 3) - Vector3::new(0.132, 0.0, 0.0)).norm() < 1e-15);
 }
+
+/// Spec 3: both constraint-inertia variants drive the same closed loop.
+#[test]
+fn aghili_and_mistry_righetti_variants_give_the_same_trajectory() {
+    let q0 = Vector3::new(0.0, FRAC_PI_3, -FRAC_PI_6);
+    let z0 = height(q0[1], q0[2]);
+    let trajectory = |inertia: projdyn::ConstraintInertia| {
+        let options = Options {
+            inertia,
+            ..Options::default()
+        };
+        let mut sim = simulator(ToolPlane::z(z0), q0, &[2]);
+        let law = JointMotion {
+            gains: JointGains::uniform(10.0, 10.0),
+            actuation: Actuation::with_passive(&[2]).unwrap(),
+        };
+        let mut states = vec![];
+        while sim.time() < 2.0 {
+            let d = sim.dynamics(&options).unwrap();
+            let tau = law
+                .compute(&d, &JointReference::hold(Vector3::new(0.3, 1.2, -0.6)))
+                .unwrap();
+            sim.step(&tau).unwrap();
+            states.push(*sim.q());
+        }
+        states
+    };
+    let a = trajectory(projdyn::ConstraintInertia::default());
+    for other in [
+        projdyn::ConstraintInertia::Aghili,
+        projdyn::ConstraintInertia::MistryRighetti { gamma: -2.0 },
+    ] {
+        let b = trajectory(other);
+        let gap = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).amax())
+            .fold(0.0, f64::max);
+        assert!(gap < 1e-10, "{other:?}: trajectories differ by {gap:.2e}");
+    }
+}
+
+/// Spec 4.2: with the previous sample's estimate the force error follows
+/// e[k] = -G_f e[k-1] (the robot held still, so Jc barely moves).
+#[test]
+fn force_error_decays_by_minus_g_f_per_sample() {
+    let q0 = Vector3::new(0.0, -FRAC_PI_4, FRAC_PI_2);
+    let mut sim = simulator(ToolPlane::z(0.0), q0, &[]);
+    let g_f = 0.7;
+    let law = JointHybrid {
+        motion: JointMotion {
+            gains: JointGains::uniform(40.0, 10.0),
+            actuation: Actuation::full(),
+        },
+        G_f: g_f,
+    };
+    let gamma_d = Vector3::new(0.0, 0.1, 0.05);
+    let mut estimate = Vector3::zeros();
+    let mut errors = vec![];
+    for _ in 0..12 {
+        let d = sim.dynamics(&Options::default()).unwrap();
+        let reference = JointHybridReference {
+            motion: JointReference::hold(q0),
+            Gamma_d: gamma_d,
+            Gamma_c_hat: estimate,
+        };
+        let report = sim.step(&law.compute(&d, &reference).unwrap()).unwrap();
+        estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
+        errors.push(report.plant.Gamma_c - gamma_d);
+    }
+    for k in 1..errors.len() {
+        let predicted = -errors[k - 1] * g_f;
+        assert!(
+            (errors[k] - predicted).amax() < 1e-9 + 1e-6 * errors[0].amax(),
+            "sample {k}: {} vs {predicted}",
+            errors[k]
+        );
+    }
+    assert!(errors[11].amax() < 0.7f64.powi(11) * errors[0].amax() * 1.01);
+}
+
+/// Case E6: no constraint (P = I, Khatib's law), a 3-D tool target.
+#[test]
+fn unconstrained_task_motion_reaches_a_3_d_target() {
+    use projdyn::constraint::Unconstrained;
+    let q0 = Vector3::new(0.0, FRAC_PI_3, -2.0 * FRAC_PI_3);
+    let mut sim =
+        Simulator::<_, _, 3, 0>::new(PhantomOmni, Unconstrained, q0, SimConfig::default()).unwrap();
+    let law = TaskMotion {
+        task: TaskSpace::axes([0, 1, 2]).unwrap(),
+        gains: TaskGains::uniform(25.0, 10.0),
+        actuation: Actuation::full(),
+    };
+    let target = TaskReference::hold(Vector3::new(0.132 + 0.02, 0.03, -0.035));
+    while sim.time() < 5.0 {
+        let d = sim.dynamics(&Options::default()).unwrap();
+        assert_eq!(d.P, nalgebra::Matrix3::identity());
+        sim.step(&law.compute(&d, &target).unwrap()).unwrap();
+    }
+    assert!(
+        (sim.tool_position() - target.x).norm() < 1e-6,
+        "{}",
+        sim.tool_position()
+    );
+}

@@ -530,3 +530,61 @@ mod phantom {
         ));
     }
 }
+
+/// Spec 5.2: the null-space projector of the operational-space law.
+#[test]
+fn null_space_projector_satisfies_spec_5_2() {
+    use projdyn_robots::panda::Panda;
+    let robot = load("robots/panda.yaml");
+    let mut rng = Rng::new(52);
+    let mut checked = 0;
+    for _ in 0..200 {
+        let q: SVector<f64, 7> = rng.joint_vector(&robot, 1.0);
+        let qd_raw: SVector<f64, 7> = rng.joint_vector(&robot, 0.7);
+        let plane = ToolPlane::z(Panda.forward_kinematics(&q)[(2, 3)]);
+        let d = admissible_state::<_, _, 7, 1>(&Panda, &plane, q, qd_raw);
+        let law = TaskMotion {
+            task: TaskSpace::axes([0, 1]).unwrap(),
+            gains: TaskGains::uniform(1.0, 1.0),
+            actuation: Actuation::full(),
+        };
+        let Ok(n) = law.null_space_projector(&d) else {
+            continue;
+        };
+        if n.amax() > 1e3 {
+            continue; // near a task singularity
+        }
+        checked += 1;
+        let j = law.task.J(&d);
+        assert!(
+            (j * d.Mp_inv * d.P * n).amax() < 1e-9 * n.amax(),
+            "J inv(Mp) P N = 0"
+        );
+        assert!(gap(&(n * n), &n) < 1e-9, "N N = N");
+        assert!((n.trace() - 5.0).abs() < 1e-9, "rank N = n - m");
+        assert!(
+            gap(&(n * d.I_minus_P), &d.I_minus_P) < 1e-9,
+            "N (I - P) = I - P"
+        );
+    }
+    assert!(checked > 150, "{checked}");
+}
+
+/// Spec 4.4: pinv(X)(I - B) = pinv(X) and (I - P) pinv(X) = pinv(X).
+#[test]
+fn the_passive_correction_is_the_min_norm_constraint_force() {
+    use projdyn::linalg::Svd;
+    use projdyn_robots::puma560::Puma560;
+    let robot = load("robots/puma560.yaml");
+    let mut rng = Rng::new(44);
+    for _ in 0..200 {
+        let q: SVector<f64, 6> = rng.joint_vector(&robot, 1.0);
+        let plane = ToolPlane::new(direction(&mut rng), 0.3).unwrap();
+        let d = admissible_state::<_, _, 6, 1>(&Puma560, &plane, q, SVector::zeros());
+        let b = Actuation::<6>::with_passive(&[1, 4]).unwrap();
+        let x = b.I_minus_B() * d.I_minus_P;
+        let x_pinv = Svd::new(&x, &Default::default()).pseudo_inverse();
+        assert!(gap(&(x_pinv * b.I_minus_B()), &x_pinv) < 1e-12);
+        assert!(gap(&(d.I_minus_P * x_pinv), &x_pinv) < 1e-12);
+    }
+}

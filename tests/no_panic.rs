@@ -121,7 +121,7 @@ fn exercise<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn phantom_on_a_plane_never_panics(q in vector::<3>(), qd in vector::<3>(), target in vector::<3>(), z in finite()) {

@@ -326,3 +326,61 @@ fn phantom_plane_jacobians_match_spec_7_1() {
         assert!((x.constraint.Jcd_qd[0] - jcd.dot(&qd.transpose())).abs() < 1e-14);
     }
 }
+
+/// Spec 2: D is not dP/dt, but along admissible motion (dP/dt) qd = D qd
+/// (central differences of P along qd, away from rank changes).
+#[test]
+fn p_dot_times_an_admissible_velocity_is_d_qd() {
+    use projdyn_robots::phantom_omni::PhantomOmni;
+    let mut rng = Rng::new(29);
+    let robot = load("robots/phantom_omni.yaml");
+    let step = 1e-6;
+    for state in 0..200 {
+        let q: Vector3<f64> = rng.joint_vector(&robot, 1.0);
+        let qd_raw: Vector3<f64> = rng.joint_vector(&robot, 0.7);
+        let floor = ToolPlane::z(PhantomOmni.forward_kinematics(&q)[(2, 3)]);
+        let d = admissible_state::<_, _, 3, 1>(&PhantomOmni, &floor, q, qd_raw);
+        if d.constraint.Jc.norm() < 1e-2 {
+            continue; // near the rank drop P is not differentiable
+        }
+        let p_at = |q: Vector3<f64>| {
+            ConstrainedDynamics::<3, 1>::evaluate(
+                &PhantomOmni,
+                &floor,
+                &q,
+                d.qd(),
+                &Options::default(),
+            )
+            .unwrap()
+            .P
+        };
+        let p_dot = (p_at(q + d.qd() * step) - p_at(q - d.qd() * step)) / (2.0 * step);
+        assert!(
+            gap(&(p_dot * d.qd()), &d.D_qd) < 1e-6,
+            "state {state}: {} vs {}",
+            p_dot * d.qd(),
+            d.D_qd
+        );
+    }
+}
+
+/// Spec 3 (2.16): when P M = M P the force decouples from the motion,
+/// Gamma_c = (I - P)(Gamma - h) - mu Dp qd. On the PHANTOM m12 = m13 = 0, so
+/// holding joint 1 gives that case.
+#[test]
+fn decoupled_constraint_force_when_p_and_m_commute() {
+    use projdyn_robots::phantom_omni::PhantomOmni;
+    let mut rng = Rng::new(216);
+    let robot = load("robots/phantom_omni.yaml");
+    for _ in 0..100 {
+        let q: Vector3<f64> = rng.joint_vector(&robot, 1.0);
+        let gamma: Vector3<f64> = rng.joint_vector(&robot, 2.0);
+        let brake = FixedJoint::<3>::new(0, q[0]).unwrap();
+        let d =
+            admissible_state::<_, _, 3, 1>(&PhantomOmni, &brake, q, rng.joint_vector(&robot, 0.7));
+        assert!(gap(&(d.P * d.M), &(d.M * d.P)) < 1e-15, "P M = M P");
+        assert!((d.mu * d.P).amax() < 1e-15, "mu P = 0");
+        let decoupled = d.I_minus_P * (gamma - d.h) - d.mu * d.Dp_qd;
+        assert!(gap(&d.constraint_force(&gamma), &decoupled) < 1e-12);
+    }
+}

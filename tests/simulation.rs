@@ -311,3 +311,24 @@ fn simulator_rejects_bad_settings_and_non_finite_commands() {
     assert!(sim.step(&Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
     assert_eq!(sim.time(), 0.0, "a refused step leaves the state alone");
 }
+
+/// Found by `no_panic`: a plane out of reach (z = 1e307) made the start's
+/// projection overflow and the simulator began from a NaN state.
+#[test]
+fn r3_unreachable_constraint_at_the_start_is_an_error() {
+    let q0 = Vector3::new(0.0, -1.0932186492725842, -3.3353815212632147);
+    let far = Simulator::<_, _, 3, 1>::new(
+        PhantomOmni,
+        ToolPlane::z(1.0763659656350748e307),
+        q0,
+        SimConfig::default(),
+    );
+    assert!(far.is_err());
+    let out_of_reach =
+        Simulator::<_, _, 3, 1>::new(PhantomOmni, ToolPlane::z(5.0), q0, SimConfig::default());
+    assert!(
+        matches!(out_of_reach, Err(projdyn::Error::Unsolvable { .. })),
+        "{:?}",
+        out_of_reach.err()
+    );
+}

@@ -22,7 +22,8 @@ def fmt(ns):
     return f"{ns / 1000:.2f} us" if ns >= 1000 else f"{ns:.1f} ns"
 
 
-robots = sorted(p.name for p in root.iterdir() if p.is_dir() and p.name not in ("generate", "report"))
+robots = sorted(p.name for p in root.iterdir()
+                if p.is_dir() and p.name not in ("generate", "report") and not p.name.startswith("control_"))
 functions = ["mass_matrix", "coriolis", "gravity", "m_b_g", "inverse_dynamics", "jacobian"]
 print("| robot | function | generated | reference | speed-up |")
 print("|---|---|---|---|---|")
@@ -39,3 +40,16 @@ for robot in robots:
     t = median_ns("generate", robot)
     if t:
         print(f"| {robot} | {t / 1e6:.2f} ms |")
+
+# Control steps (`cargo bench -p projdyn-tests --bench control`): each law's
+# figure includes evaluating the projected dynamics at the state.
+laws = ["evaluate", "joint_motion", "joint_motion_passive", "joint_force", "joint_hybrid",
+        "force_priority", "task_motion", "task_motion_passive", "task_hybrid", "estimate", "sim_step"]
+control = [r for r in ("phantom_omni", "panda") if (root / f"control_{r}").is_dir()]
+if control:
+    print()
+    print("| step | " + " | ".join(control) + " |")
+    print("|---|" + "---|" * len(control))
+    for law in laws:
+        cells = [median_ns(f"control_{r}", law) for r in control]
+        print(f"| {law} | " + " | ".join(fmt(c) if c else "-" for c in cells) + " |")

@@ -202,6 +202,29 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         Ok(TaskForce { J, Lambda_c, F })
     }
 
+    /// The dynamically consistent null-space projector `N = I - J^T JT#`,
+    /// `JT# = Lambda_c J inv(Mp) P` (spec 5.2): torques `N Gamma_0` never
+    /// change the task acceleration.
+    ///
+    /// # Errors
+    /// [`Error::Unsolvable`] if the task inertia does not exist (see [`Controller::compute`]).
+    pub fn null_space_projector<const K: usize>(
+        &self,
+        d: &ConstrainedDynamics<N, K>,
+    ) -> Result<SMatrix<f64, N, N>, Error> {
+        let force = self.task_force(d, &SVector::zeros())?;
+        Ok(Self::null_space(d, &force.J, &force.Lambda_c))
+    }
+
+    fn null_space<const K: usize>(
+        d: &ConstrainedDynamics<N, K>,
+        J: &SMatrix<f64, M, N>,
+        Lambda_c: &SMatrix<f64, M, M>,
+    ) -> SMatrix<f64, N, N> {
+        let JT_sharp = Lambda_c * J * d.Mp_inv * d.P;
+        SMatrix::<f64, N, N>::identity() - J.transpose() * JT_sharp
+    }
+
     /// The null-space compensation of the passive joints (4.34-4.35).
     fn compensate_null_space<const K: usize>(
         &self,
@@ -212,8 +235,7 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         if self.actuation.is_full() {
             return self.actuation.finish(Gamma_task, Gamma_task.norm());
         }
-        let JT_sharp = force.Lambda_c * force.J * d.Mp_inv * d.P;
-        let Nn = SMatrix::<f64, N, N>::identity() - force.J.transpose() * JT_sharp;
+        let Nn = Self::null_space(d, &force.J, &force.Lambda_c);
         let I_minus_B = self.actuation.I_minus_B();
         let X_pinv = Svd::new(&(I_minus_B * Nn), &d.tolerance).pseudo_inverse();
         let Gamma = Gamma_task - Nn * X_pinv * I_minus_B * Gamma_task;

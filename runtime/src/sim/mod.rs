@@ -29,6 +29,14 @@ use crate::{ConstrainedDynamics, Error, Options, RobotModel};
 use nalgebra::SVector;
 use plant::{constrained_acceleration, project_onto_constraint, PlantAcceleration};
 
+/// Gauss-Newton steps onto the constraint after each RK4 step: one step
+/// corrects an O(h^5) drift to rounding; a few more cover singular rows.
+const STEP_ITERATIONS: usize = 4;
+/// The start may be far from the constraint.
+const START_ITERATIONS: usize = 100;
+/// |phi| the start must reach (m or rad).
+const START_TOLERANCE: f64 = 1e-9;
+
 /// Settings of a [`Simulator`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig<const N: usize> {
@@ -133,7 +141,8 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
     ///
     /// # Errors
     /// [`Error::Invalid`] for a non-positive or non-finite `dt`, zero
-    /// substeps, a negative Baumgarte rate or noise; [`Error::NonFinite`] for `q0`.
+    /// substeps, a negative Baumgarte rate or noise; [`Error::NonFinite`] for
+    /// `q0`; [`Error::Unsolvable`] if no nearby state satisfies the constraint.
     pub fn new(
         model: R,
         constraint: C,
@@ -168,13 +177,24 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
         let (mut q, mut qd) = (q0, qd0);
-        project_onto_constraint::<R, C, N, K>(
+        let violation = project_onto_constraint::<R, C, N, K>(
             &model,
             &constraint,
             &mut q,
             &mut qd,
             &config.tolerance,
+            START_ITERATIONS,
         );
+        ensure_finite(
+            "q0 projected onto the constraint",
+            q.iter().chain(qd.iter()),
+        )?;
+        if violation.is_nan() || violation > START_TOLERANCE {
+            return Err(Error::Unsolvable {
+                what: "initial state onto the constraint (is the constraint reachable?)",
+                residual: violation,
+            });
+        }
         let filters = match config.velocity_filter {
             Some(wn) => Some((
                 VelocityFilter::new(wn, 0.707, config.dt, &q)?,
@@ -274,6 +294,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
                     &mut q,
                     &mut qd,
                     &self.config.tolerance,
+                    STEP_ITERATIONS,
                 );
             }
         }

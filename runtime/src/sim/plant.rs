@@ -89,9 +89,10 @@ pub fn constrained_acceleration<
     Ok(result)
 }
 
-/// Moves `(q, qd)` back onto the constraint: Gauss-Newton steps
-/// q <- q - pinv(Jc) phi, then qd <- qd - pinv(Jc) Jc qd (the nearest
-/// admissible velocity). Returns the remaining |phi|.
+/// Moves `(q, qd)` back onto the constraint: up to `iterations`
+/// Gauss-Newton steps q <- q - pinv(Jc) phi, then qd <- qd - pinv(Jc) Jc qd
+/// (the nearest admissible velocity). Returns the remaining |phi|, NaN if
+/// the state was not finite.
 #[allow(non_snake_case)]
 pub fn project_onto_constraint<
     R: RobotModel<N>,
@@ -104,17 +105,17 @@ pub fn project_onto_constraint<
     q: &mut SVector<f64, N>,
     qd: &mut SVector<f64, N>,
     tolerance: &Tolerance,
+    iterations: usize,
 ) -> f64 {
-    const ITERATIONS: usize = 4;
     let mut violation = 0.0;
-    for iteration in 0..=ITERATIONS {
+    for iteration in 0..=iterations {
         let tool = ToolKinematics::evaluate(model, q, qd);
         let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
         let Jc_pinv = Svd::new(&c.Jc.transpose(), tolerance)
             .pseudo_inverse()
             .transpose();
         violation = c.phi.norm();
-        if violation <= 1e-15 || iteration == ITERATIONS {
+        if violation <= 1e-15 || iteration == iterations || !violation.is_finite() {
             *qd -= Jc_pinv * (c.Jc * *qd);
             break;
         }

@@ -8,12 +8,13 @@
 
 use nalgebra::{SVector, Vector2};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane};
-use projdyn::control::*;
+use projdyn::control::Actuation;
 use projdyn::estimation::ForceEstimate;
 use projdyn::sim::{CurrentLimit, SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
 use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
+use projdyn_tests::laws::{Laws, NAMES};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 use std::process::ExitCode;
@@ -44,11 +45,6 @@ fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usi
     q: SVector<f64, N>,
 ) -> Vec<(&'static str, usize)> {
     let qd = SVector::<f64, N>::repeat(0.1);
-    let passive = Actuation::<N>::with_passive(&[N - 1]).unwrap();
-    let gains = JointGains::uniform(15.0, 10.0);
-    let reference = JointReference::hold(q + SVector::repeat(0.05));
-    let task = TaskSpace::axes([0, 1]).unwrap();
-    let target = TaskReference::hold(Vector2::new(0.1, 0.05));
     let evaluate = |inertia| {
         let options = Options {
             inertia,
@@ -57,95 +53,30 @@ fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usi
         ConstrainedDynamics::<N, K>::evaluate(model, constraint, &q, &qd, &options)
     };
     let d = evaluate(ConstraintInertia::default()).unwrap();
-    let gamma_d = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.2);
-    let motion = JointMotion {
-        gains,
-        actuation: Actuation::full(),
-    };
-    let mut rows = vec![];
-    rows.push((
-        "evaluate (a)",
-        allocations(|| consume(evaluate(ConstraintInertia::default()))),
-    ));
-    rows.push((
-        "evaluate (b)",
-        allocations(|| consume(evaluate(ConstraintInertia::Aghili))),
-    ));
-    rows.push((
-        "joint motion",
-        allocations(|| consume(motion.compute(&d, &reference))),
-    ));
-    let under = JointMotion {
-        gains,
-        actuation: passive,
-    };
-    rows.push((
-        "joint motion, passive",
-        allocations(|| consume(under.compute(&d, &reference))),
-    ));
-    let force = JointForceReference {
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d * 0.9,
-        Gamma_par: SVector::zeros(),
-    };
-    rows.push((
-        "joint force",
-        allocations(|| consume(JointForce { G_f: 0.7 }.compute(&d, &force))),
-    ));
-    let hybrid = JointHybrid {
-        motion: under,
-        G_f: 0.7,
-    };
-    let hybrid_reference = JointHybridReference {
-        motion: reference,
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d,
-    };
-    rows.push((
-        "joint hybrid, passive",
-        allocations(|| consume(hybrid.compute(&d, &hybrid_reference))),
-    ));
-    let priority = ForcePriority {
-        G_f: 0.7,
-        actuation: passive,
-    };
-    let priority_reference = ForcePriorityReference {
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d,
-        Gamma_free: SVector::zeros(),
-    };
-    rows.push((
-        "force priority",
-        allocations(|| consume(priority.compute(&d, &priority_reference))),
-    ));
-    let os = TaskMotion {
-        task,
-        gains: TaskGains::uniform(25.0, 10.0),
-        actuation: passive,
-    };
-    rows.push((
-        "task motion, passive",
-        allocations(|| consume(os.compute(&d, &target))),
-    ));
-    let os_hybrid = TaskHybrid {
-        motion: TaskMotion {
-            actuation: Actuation::full(),
-            ..os
-        },
-        K_f: 0.8,
-    };
-    let os_reference = TaskHybridReference {
-        motion: target,
-        F_d: SVector::repeat(-0.1),
-        Gamma_c_hat: gamma_d,
-    };
-    rows.push((
-        "task hybrid",
-        allocations(|| consume(os_hybrid.compute(&d, &os_reference))),
-    ));
+    let laws = Laws::new(
+        &d,
+        N - 1,
+        q + SVector::repeat(0.05),
+        Vector2::new(0.1, 0.05),
+    )
+    .unwrap();
+    let mut rows = vec![
+        (
+            "evaluate (a)",
+            allocations(|| consume(evaluate(ConstraintInertia::default()))),
+        ),
+        (
+            "evaluate (b)",
+            allocations(|| consume(evaluate(ConstraintInertia::Aghili))),
+        ),
+    ];
+    for (which, name) in NAMES.iter().enumerate() {
+        rows.push((*name, allocations(|| consume(laws.compute(which, &d)))));
+    }
+    let gamma = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.2);
     rows.push((
         "estimate",
-        allocations(|| consume(ForceEstimate::from_torque(&d, &gamma_d))),
+        allocations(|| consume(ForceEstimate::from_torque(&d, &gamma))),
     ));
     rows
 }

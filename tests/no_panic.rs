@@ -5,12 +5,13 @@
 
 use nalgebra::{SVector, Vector2, Vector3};
 use projdyn::constraint::{Constraint, ToolPlane, ToolPoint};
-use projdyn::control::*;
+use projdyn::control::Actuation;
 use projdyn::estimation::ForceEstimate;
 use projdyn::sim::{SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, Error, Options, RobotModel};
 use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
+use projdyn_tests::laws::{Laws, NAMES};
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 
@@ -47,65 +48,15 @@ fn exercise<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
     else {
         return;
     };
-    let passive = Actuation::<N>::with_passive(&[N - 1]).unwrap();
-    let motion = JointMotion {
-        gains: JointGains::uniform(15.0, 10.0),
-        actuation: passive,
-    };
-    torque_ok(motion.compute(&d, &JointReference::hold(target)));
-    let gamma_d = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.3);
-    let hybrid = JointHybrid { motion, G_f: 0.7 };
-    torque_ok(hybrid.compute(
-        &d,
-        &JointHybridReference {
-            motion: JointReference::hold(target),
-            Gamma_d: gamma_d,
-            Gamma_c_hat: target,
-        },
-    ));
-    let force = JointForceReference {
-        Gamma_d: gamma_d,
-        Gamma_c_hat: target,
-        Gamma_par: target,
-    };
-    torque_ok(JointForce { G_f: 0.5 }.compute(&d, &force));
-    let priority = ForcePriority {
-        G_f: 0.7,
-        actuation: passive,
-    };
-    torque_ok(priority.compute(
-        &d,
-        &ForcePriorityReference {
-            Gamma_d: gamma_d,
-            Gamma_c_hat: target,
-            Gamma_free: target,
-        },
-    ));
-    let task = TaskMotion {
-        task: TaskSpace::axes([0, 1]).unwrap(),
-        gains: TaskGains::uniform(25.0, 10.0),
-        actuation: passive,
-    };
-    let x = Vector2::new(target[0], target[1]);
-    torque_ok(task.compute(&d, &TaskReference::hold(x)));
-    let task_hybrid = TaskHybrid {
-        motion: TaskMotion {
-            actuation: Actuation::full(),
-            ..task
-        },
-        K_f: 0.8,
-    };
-    let reference = TaskHybridReference {
-        motion: TaskReference::hold(x),
-        F_d: SVector::repeat(-0.1),
-        Gamma_c_hat: target,
-    };
-    torque_ok(task_hybrid.compute(&d, &reference));
+    let laws = Laws::new(&d, N - 1, target, Vector2::new(target[0], target[1])).unwrap();
+    for which in 0..NAMES.len() {
+        torque_ok(laws.compute(which, &d));
+    }
     let _ = ForceEstimate::from_torque(&d, &target);
     let _ = ForceEstimate::from_acceleration(&d, &target, &qd);
 
     let config = SimConfig {
-        actuation: passive,
+        actuation: Actuation::with_passive(&[N - 1]).unwrap(),
         ..SimConfig::default()
     };
     if let Ok(mut sim) = Simulator::<R, C, N, K>::with_velocity(model, constraint, q, qd, config) {

@@ -10,12 +10,12 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{SVector, Vector1, Vector2};
 use projdyn::constraint::ToolPlane;
-use projdyn::control::*;
 use projdyn::estimation::ForceEstimate;
 use projdyn::sim::{SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, Options, RobotModel};
 use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
+use projdyn_tests::laws::{Laws, NAMES};
 use std::time::Duration;
 
 fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
@@ -31,95 +31,24 @@ fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
         ConstrainedDynamics::<N, 1>::evaluate(&model, &plane, q, &qd, &options).unwrap()
     };
     let d = evaluate(&q);
-    let gamma_d = d.constraint.Jc.transpose() * Vector1::new(-0.3);
-    let reference = JointReference::hold(q + SVector::repeat(0.05));
-    let gains = JointGains::uniform(15.0, 10.0);
-    let under = Actuation::with_passive(&[passive]).unwrap();
-    let motion = JointMotion {
-        gains,
-        actuation: Actuation::full(),
-    };
-    let motion_passive = JointMotion {
-        gains,
-        actuation: under,
-    };
-    let force = JointForce { G_f: 0.7 };
-    let force_reference = JointForceReference {
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d * 0.9,
-        Gamma_par: SVector::zeros(),
-    };
-    let hybrid = JointHybrid { motion, G_f: 0.7 };
-    let hybrid_reference = JointHybridReference {
-        motion: reference,
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d * 0.9,
-    };
-    let priority = ForcePriority {
-        G_f: 0.7,
-        actuation: under,
-    };
-    let priority_reference = ForcePriorityReference {
-        Gamma_d: gamma_d,
-        Gamma_c_hat: gamma_d,
-        Gamma_free: SVector::zeros(),
-    };
-    let x = Vector2::new(d.tool.position().x + 0.01, d.tool.position().y);
-    let task = TaskMotion {
-        task: TaskSpace::axes([0, 1]).unwrap(),
-        gains: TaskGains::uniform(25.0, 10.0),
-        actuation: Actuation::full(),
-    };
-    let task_passive = TaskMotion {
-        actuation: under,
-        ..task
-    };
-    let task_hybrid = TaskHybrid {
-        motion: task,
-        K_f: 0.8,
-    };
-    let task_hybrid_reference = TaskHybridReference {
-        motion: TaskReference::hold(x),
-        F_d: Vector1::new(-0.1),
-        Gamma_c_hat: gamma_d,
-    };
-    // Every law must succeed at this state, or the figures would time an error path.
-    motion_passive.compute(&d, &reference).unwrap();
-    priority.compute(&d, &priority_reference).unwrap();
-    task_passive.compute(&d, &TaskReference::hold(x)).unwrap();
-
+    let x_d = Vector2::new(d.tool.position().x + 0.01, d.tool.position().y);
+    let laws = Laws::new(&d, passive, q + SVector::repeat(0.05), x_d).unwrap();
     let mut group = c.benchmark_group(format!("control_{}", R::NAME));
     group.bench_function("evaluate", |b| b.iter(|| evaluate(black_box(&q))));
-    group.bench_function("joint_motion", |b| {
-        b.iter(|| motion.compute(&evaluate(black_box(&q)), &reference))
-    });
-    group.bench_function("joint_motion_passive", |b| {
-        b.iter(|| motion_passive.compute(&evaluate(black_box(&q)), &reference))
-    });
-    group.bench_function("joint_force", |b| {
-        b.iter(|| force.compute(&evaluate(black_box(&q)), &force_reference))
-    });
-    group.bench_function("joint_hybrid", |b| {
-        b.iter(|| hybrid.compute(&evaluate(black_box(&q)), &hybrid_reference))
-    });
-    group.bench_function("force_priority", |b| {
-        b.iter(|| priority.compute(&evaluate(black_box(&q)), &priority_reference))
-    });
-    group.bench_function("task_motion", |b| {
-        b.iter(|| task.compute(&evaluate(black_box(&q)), &TaskReference::hold(x)))
-    });
-    group.bench_function("task_motion_passive", |b| {
-        b.iter(|| task_passive.compute(&evaluate(black_box(&q)), &TaskReference::hold(x)))
-    });
-    group.bench_function("task_hybrid", |b| {
-        b.iter(|| task_hybrid.compute(&evaluate(black_box(&q)), &task_hybrid_reference))
-    });
+    for (which, name) in NAMES.iter().enumerate() {
+        // Every law must succeed at this state, or the figure would time an error path.
+        laws.compute(which, &d).unwrap();
+        group.bench_function(*name, |b| {
+            b.iter(|| laws.compute(which, &evaluate(black_box(&q))))
+        });
+    }
+    let gamma = d.constraint.Jc.transpose() * Vector1::new(-0.3);
     group.bench_function("estimate", |b| {
-        b.iter(|| ForceEstimate::from_torque(&evaluate(black_box(&q)), &gamma_d))
+        b.iter(|| ForceEstimate::from_torque(&evaluate(black_box(&q)), &gamma))
     });
     let mut sim =
         Simulator::<R, ToolPlane, N, 1>::new(model, plane, q, SimConfig::default()).unwrap();
-    let tau = motion.compute(&d, &reference).unwrap();
+    let tau = laws.compute(0, &d).unwrap();
     group.bench_function("sim_step", |b| b.iter(|| sim.step(black_box(&tau))));
     group.finish();
 }

@@ -80,3 +80,132 @@ pub fn relative_error(got: &[f64], reference: &[f64]) -> (f64, usize) {
 pub fn entries(m: &DMatrix<f64>) -> Vec<f64> {
     m.as_slice().to_vec()
 }
+
+/// Every control law of the runtime, set up for one state with a reference
+/// each: what the allocation test, the no-panic property and the control
+/// benchmarks all run, so a new law is added to them in one place.
+pub mod laws {
+    use nalgebra::{SVector, Vector2};
+    use projdyn::control::*;
+    use projdyn::{ConstrainedDynamics, Error};
+
+    /// The laws, in the order of [`NAMES`].
+    pub const NAMES: [&str; 8] = [
+        "joint_motion",
+        "joint_motion_passive",
+        "joint_force",
+        "joint_hybrid",
+        "force_priority",
+        "task_motion",
+        "task_motion_passive",
+        "task_hybrid",
+    ];
+
+    /// The laws and their references.
+    pub struct Laws<const N: usize, const K: usize> {
+        motion: JointMotion<N>,
+        motion_passive: JointMotion<N>,
+        reference: JointReference<N>,
+        force: JointForceReference<N>,
+        hybrid: JointHybridReference<N>,
+        priority: ForcePriority<N>,
+        priority_reference: ForcePriorityReference<N>,
+        task: TaskMotion<N, 2>,
+        task_passive: TaskMotion<N, 2>,
+        target: TaskReference<2>,
+        task_force: TaskHybridReference<2, N, K>,
+    }
+
+    impl<const N: usize, const K: usize> Laws<N, K> {
+        /// The laws at the state of `d`: joint `passive` unpowered where a law
+        /// has passive joints, `q_d` the joint target, `x_d` the (x, y) tool target,
+        /// the contact pushed with lambda = -0.3 on every constraint row.
+        ///
+        /// # Errors
+        /// [`Error::Invalid`] for `passive >= N`.
+        pub fn new(
+            d: &ConstrainedDynamics<N, K>,
+            passive: usize,
+            q_d: SVector<f64, N>,
+            x_d: Vector2<f64>,
+        ) -> Result<Self, Error> {
+            let gains = JointGains::uniform(15.0, 10.0);
+            let under = Actuation::with_passive(&[passive])?;
+            let gamma_d = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.3);
+            let reference = JointReference::hold(q_d);
+            let task = TaskMotion {
+                task: TaskSpace::axes([0, 1])?,
+                gains: TaskGains::uniform(25.0, 10.0),
+                actuation: Actuation::full(),
+            };
+            let target = TaskReference::hold(x_d);
+            Ok(Laws {
+                motion: JointMotion {
+                    gains,
+                    actuation: Actuation::full(),
+                },
+                motion_passive: JointMotion {
+                    gains,
+                    actuation: under,
+                },
+                reference,
+                force: JointForceReference {
+                    Gamma_d: gamma_d,
+                    Gamma_c_hat: gamma_d * 0.9,
+                    Gamma_par: SVector::zeros(),
+                },
+                hybrid: JointHybridReference {
+                    motion: reference,
+                    Gamma_d: gamma_d,
+                    Gamma_c_hat: gamma_d * 0.9,
+                },
+                priority: ForcePriority {
+                    G_f: 0.7,
+                    actuation: under,
+                },
+                priority_reference: ForcePriorityReference {
+                    Gamma_d: gamma_d,
+                    Gamma_c_hat: gamma_d,
+                    Gamma_free: SVector::zeros(),
+                },
+                task,
+                task_passive: TaskMotion {
+                    actuation: under,
+                    ..task
+                },
+                target,
+                task_force: TaskHybridReference {
+                    motion: target,
+                    F_d: SVector::repeat(-0.3),
+                    Gamma_c_hat: gamma_d,
+                },
+            })
+        }
+
+        /// The torque of law `NAMES[which]` at the state of `d`.
+        pub fn compute(
+            &self,
+            which: usize,
+            d: &ConstrainedDynamics<N, K>,
+        ) -> Result<SVector<f64, N>, Error> {
+            match which {
+                0 => self.motion.compute(d, &self.reference),
+                1 => self.motion_passive.compute(d, &self.reference),
+                2 => JointForce { G_f: 0.7 }.compute(d, &self.force),
+                3 => JointHybrid {
+                    motion: self.motion_passive,
+                    G_f: 0.7,
+                }
+                .compute(d, &self.hybrid),
+                4 => self.priority.compute(d, &self.priority_reference),
+                5 => self.task.compute(d, &self.target),
+                6 => self.task_passive.compute(d, &self.target),
+                _ => TaskHybrid {
+                    motion: self.task,
+                    K_f: 0.8,
+                }
+                .compute(d, &self.task_force),
+            }
+        }
+    }
+}

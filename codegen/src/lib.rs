@@ -79,7 +79,7 @@ pub fn generate_file(path: &Path, display: &str, options: Options) -> Result<Gen
 ///
 /// # Errors
 /// Any I/O failure; the target is then left as it was.
-pub fn write_atomically(path: &Path, contents: &str) -> std::io::Result<()> {
+pub fn write_atomically(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Result<()> {
     let directory = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
@@ -91,7 +91,7 @@ pub fn write_atomically(path: &Path, contents: &str) -> std::io::Result<()> {
     let temporary = directory.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let result = (|| {
         let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(contents.as_bytes())?;
+        file.write_all(contents.as_ref())?;
         file.sync_all()?;
         std::fs::rename(&temporary, path)
     })();

@@ -1,0 +1,23 @@
+//! projdyn-scenario: replays constrained-control scenarios on the generated
+//! robots and shows them: a CSV of the time series, PNG plots in the style
+//! of the thesis's figures, and a results table.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`format`] | the scenario YAML and its validation |
+//! | [`run`] | robot, constraint and law dispatch; the simulation loop |
+//! | [`record`] | the samples and their CSV |
+//! | [`report`] | errors, peak torque, bounds, the results table |
+//! | [`plot`] | the PNG figures |
+
+pub mod error;
+pub mod format;
+pub mod plot;
+pub mod record;
+pub mod report;
+pub mod run;
+
+pub use error::{Error, ErrorKind};
+pub use format::{load, Scenario};
+pub use record::Recording;
+pub use report::Summary;

@@ -1,0 +1,154 @@
+//! What a run achieved: position and force errors, peak torque, the bounds
+//! the scenario expects, and the table that sets them beside the thesis.
+
+use crate::format::Law;
+use crate::record::{Recording, Sample};
+
+/// The figures of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Scenario name.
+    pub name: String,
+    /// Law name.
+    pub law: &'static str,
+    /// Passive joints, 1-based.
+    pub passive: Vec<usize>,
+    /// Position error unit: rad for joint laws, m for task laws.
+    pub unit: &'static str,
+    /// Largest position error over the run.
+    pub max_position_error: f64,
+    /// Largest position error from `settle` to the end.
+    pub steady_position_error: f64,
+    /// Largest force error from `settle` to the end (force laws only).
+    pub steady_force_error: Option<f64>,
+    /// Largest |tau_i| over the run (N m).
+    pub peak_torque: f64,
+    /// `Some(true)` when every bound the scenario states holds.
+    pub bounds_met: Option<bool>,
+    /// What the thesis reports.
+    pub thesis: Option<String>,
+}
+
+fn position_error(law: Law, axes: &[usize], s: &Sample) -> f64 {
+    if law.is_task_space() {
+        axes.iter()
+            .zip(&s.x_d)
+            .map(|(a, x_d)| (s.x[*a] - x_d).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    } else {
+        s.q.iter()
+            .zip(&s.q_d)
+            .map(|(q, q_d)| (q - q_d).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+fn force_error(law: Law, lambda_d: Option<&[f64]>, s: &Sample) -> f64 {
+    match (law, lambda_d) {
+        (Law::TaskHybrid, Some(l)) => s
+            .lambda
+            .iter()
+            .zip(l)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max),
+        _ => s
+            .gamma_c
+            .iter()
+            .zip(&s.gamma_d)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max),
+    }
+}
+
+impl Summary {
+    /// The figures of `recording`.
+    pub fn of(recording: &Recording) -> Self {
+        let s = &recording.scenario;
+        let lambda_d = match &s.force {
+            Some(crate::format::ForceSpec::Lambda(l)) => Some(l.as_slice()),
+            _ => None,
+        };
+        let steady = || recording.samples.iter().filter(|x| x.t >= s.settle);
+        let max_of = |it: &mut dyn Iterator<Item = f64>| it.fold(0.0, f64::max);
+        let max_position_error = max_of(
+            &mut recording
+                .samples
+                .iter()
+                .map(|x| position_error(s.law, &s.task_axes, x)),
+        );
+        let steady_position_error =
+            max_of(&mut steady().map(|x| position_error(s.law, &s.task_axes, x)));
+        let steady_force_error = s
+            .law
+            .controls_force()
+            .then(|| max_of(&mut steady().map(|x| force_error(s.law, lambda_d, x))));
+        let peak_torque = max_of(
+            &mut recording
+                .samples
+                .iter()
+                .flat_map(|x| x.tau.iter().map(|t| t.abs())),
+        );
+        let checks: Vec<bool> = [
+            s.expect_position.map(|b| steady_position_error <= b),
+            s.expect_force.zip(steady_force_error).map(|(b, e)| e <= b),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        Summary {
+            name: s.name.clone(),
+            law: s.law.name(),
+            passive: s.passive.iter().map(|j| j + 1).collect(),
+            unit: if s.law.is_task_space() { "m" } else { "rad" },
+            max_position_error,
+            steady_position_error,
+            steady_force_error,
+            peak_torque,
+            bounds_met: (!checks.is_empty()).then(|| checks.iter().all(|c| *c)),
+            thesis: s.thesis.clone(),
+        }
+    }
+}
+
+/// The results table (Markdown) of several runs.
+pub fn table(summaries: &[Summary]) -> String {
+    let mut out = String::from(
+        "| scenario | law | passive | max error | steady error | steady force error | peak torque | bounds | thesis reports |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for s in summaries {
+        let passive = if s.passive.is_empty() {
+            "-".to_string()
+        } else {
+            s.passive
+                .iter()
+                .map(|p| p.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let force = s
+            .steady_force_error
+            .map_or("-".to_string(), |e| format!("{e:.1e}"));
+        let bounds = match s.bounds_met {
+            Some(true) => "met",
+            Some(false) => "MISSED",
+            None => "-",
+        };
+        out.push_str(&format!(
+            "| {} | {} | {} | {:.2e} {} | {:.2e} {} | {} | {:.3} N m | {} | {} |\n",
+            s.name,
+            s.law,
+            passive,
+            s.max_position_error,
+            s.unit,
+            s.steady_position_error,
+            s.unit,
+            force,
+            s.peak_torque,
+            bounds,
+            s.thesis.as_deref().unwrap_or("-").replace('|', "\\|"),
+        ));
+    }
+    out
+}

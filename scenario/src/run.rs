@@ -1,0 +1,396 @@
+//! Runs a [`Scenario`]: picks the generated robot, builds its constraint and
+//! law, and steps `projdyn::sim` for the duration, recording every sample.
+//!
+//! ```text
+//!   each sample t:  d = evaluate(measured state)        projected dynamics
+//!                   tau = law(d, reference(t), Gamma_c_hat[t - dt])
+//!                   sim.step(tau)                        plant, RK4, projection
+//!                   Gamma_c_hat[t] = estimate(d, applied torque)    (spec 6, 2.15)
+//! ```
+
+use crate::error::{Error, ErrorKind};
+use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, Scenario, Signal};
+use crate::record::{Recording, Sample};
+use nalgebra::{SVector, Vector3};
+use projdyn::constraint::{
+    Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
+};
+use projdyn::control::*;
+use projdyn::estimation::ForceEstimate;
+use projdyn::kinematics::ToolKinematics;
+use projdyn::sim::{CurrentLimit, SimConfig, Simulator};
+use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
+
+/// The joint count of a generated robot, `None` if there is no such robot.
+pub fn dof(robot: &str) -> Option<usize> {
+    macro_rules! lookup {
+        ($module:ident, $type:ident, $file:literal) => {
+            if robot == stringify!($module) {
+                return Some(projdyn_robots::$module::DOF);
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(lookup);
+    None
+}
+
+/// Simulates `scenario`, calling `progress` with the fraction done.
+///
+/// # Errors
+/// [`ErrorKind::Simulation`] with the time and the runtime's error when a
+/// law has no solution or the state diverges; [`ErrorKind::Invalid`] for a
+/// constraint the robot cannot start on.
+pub fn run(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Recording, Error> {
+    macro_rules! dispatch {
+        ($module:ident, $type:ident, $file:literal) => {
+            if scenario.robot == stringify!($module) {
+                return with_constraint::<_, { projdyn_robots::$module::DOF }>(
+                    projdyn_robots::$module::$type,
+                    scenario,
+                    progress,
+                );
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(dispatch);
+    Err(Error::invalid(
+        &scenario.file,
+        "robot",
+        format!("unknown robot `{}`", scenario.robot),
+    ))
+}
+
+fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
+    model: R,
+    s: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Recording, Error> {
+    let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
+    let start = ToolKinematics::evaluate(&model, &q0, &SVector::zeros()).position();
+    let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
+    match &s.constraint {
+        ConstraintSpec::None => simulate::<R, _, N, 0>(model, Unconstrained, s, progress),
+        ConstraintSpec::Plane { normal, offset } => {
+            let n = Vector3::from(*normal);
+            let offset = match offset {
+                Anchor::Value(v) => *v,
+                Anchor::Start => n.dot(&start),
+            };
+            simulate::<R, _, N, 1>(
+                model,
+                ToolPlane::new(n, offset).map_err(invalid)?,
+                s,
+                progress,
+            )
+        }
+        ConstraintSpec::Point(target) => {
+            let target = target.map_or(start, Vector3::from);
+            simulate::<R, _, N, 3>(model, ToolPoint::new(target), s, progress)
+        }
+        ConstraintSpec::Joint { index, value } => {
+            let value = match value {
+                Anchor::Value(v) => *v,
+                Anchor::Start => q0[*index],
+            };
+            simulate::<R, _, N, 1>(
+                model,
+                FixedJoint::<N>::new(*index, value).map_err(invalid)?,
+                s,
+                progress,
+            )
+        }
+    }
+}
+
+/// The desired values of one sample.
+struct Desired<const N: usize> {
+    q: SVector<f64, N>,
+    qd: SVector<f64, N>,
+    qdd: SVector<f64, N>,
+    x: Vec<[f64; 3]>,
+}
+
+/// The joint reference at `t`, a `solve` joint put on the constraint.
+fn joint_reference<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    signals: &[Signal],
+    t: f64,
+    guess: &SVector<f64, N>,
+) -> Desired<N> {
+    let at = |t: f64| -> [SVector<f64, N>; 3] {
+        let mut out = [SVector::zeros(); 3];
+        for (i, signal) in signals.iter().enumerate() {
+            let v = signal.at(t);
+            for (o, value) in out.iter_mut().zip(v) {
+                o[i] = value;
+            }
+        }
+        out
+    };
+    let [mut q, mut qd, mut qdd] = at(t);
+    if let Some(j) = signals.iter().position(|s| *s == Signal::Solve) {
+        // Central differences of the solved joint give its velocity and acceleration.
+        let h = 1e-4;
+        let solved = |t: f64| solve_joint::<R, C, N, K>(model, constraint, &at(t)[0], j, guess[j]);
+        let (before, now, after) = (solved(t - h), solved(t), solved(t + h));
+        q[j] = now;
+        qd[j] = (after - before) / (2.0 * h);
+        qdd[j] = (after - 2.0 * now + before) / (h * h);
+    }
+    Desired {
+        q,
+        qd,
+        qdd,
+        x: vec![],
+    }
+}
+
+/// Newton on joint `j` alone so that the one-row constraint holds at `q`.
+fn solve_joint<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    q: &SVector<f64, N>,
+    j: usize,
+    guess: f64,
+) -> f64 {
+    let mut q = *q;
+    q[j] = guess;
+    for _ in 0..50 {
+        let tool = ToolKinematics::evaluate(model, &q, &SVector::zeros());
+        let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
+        let slope = c.Jc[(0, j)];
+        if c.phi[0].abs() < 1e-14 || slope.abs() < 1e-12 {
+            break;
+        }
+        q[j] -= c.phi[0] / slope;
+    }
+    q[j]
+}
+
+/// A law ready to run: the torque for a state, a time and the previous estimate.
+type Step<'a, const N: usize, const K: usize> = Box<
+    dyn FnMut(
+            &ConstrainedDynamics<N, K>,
+            f64,
+            &SVector<f64, N>,
+        ) -> Result<(SVector<f64, N>, Desired<N>), projdyn::Error>
+        + 'a,
+>;
+
+fn law<'a, R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &'a R,
+    constraint: &'a C,
+    s: &'a Scenario,
+    actuation: Actuation<N>,
+) -> Result<Step<'a, N, K>, Error> {
+    let gains = JointGains::uniform(s.kp, s.kd);
+    let motion = JointMotion { gains, actuation };
+    let mut guess = SVector::<f64, N>::from_column_slice(&s.q0);
+    let mut reference = move |t: f64| {
+        let desired =
+            joint_reference::<R, C, N, K>(model, constraint, &s.joint_reference, t, &guess);
+        guess = desired.q;
+        desired
+    };
+    let gamma_d = move |d: &ConstrainedDynamics<N, K>| -> SVector<f64, N> {
+        match &s.force {
+            Some(ForceSpec::Lambda(l)) => {
+                d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
+            }
+            Some(ForceSpec::Joint(g)) => SVector::from_column_slice(g),
+            None => SVector::zeros(),
+        }
+    };
+    Ok(match s.law {
+        Law::JointMotion => Box::new(move |d, t, _| {
+            let desired = reference(t);
+            let r = JointReference {
+                q: desired.q,
+                qd: desired.qd,
+                qdd: desired.qdd,
+            };
+            Ok((motion.compute(d, &r)?, desired))
+        }),
+        Law::JointHybrid => Box::new(move |d, t, estimate| {
+            let desired = reference(t);
+            let motion_reference = JointReference {
+                q: desired.q,
+                qd: desired.qd,
+                qdd: desired.qdd,
+            };
+            let law = JointHybrid {
+                motion,
+                G_f: s.force_gain,
+            };
+            let r = JointHybridReference {
+                motion: motion_reference,
+                Gamma_d: gamma_d(d),
+                Gamma_c_hat: *estimate,
+            };
+            Ok((law.compute(d, &r)?, desired))
+        }),
+        Law::ForcePriority => Box::new(move |d, t, estimate| {
+            let desired = reference(t);
+            // The free directions carry the joint-space motion law toward the reference.
+            let free = JointMotion {
+                gains,
+                actuation: Actuation::full(),
+            };
+            let motion_reference = JointReference {
+                q: desired.q,
+                qd: desired.qd,
+                qdd: desired.qdd,
+            };
+            let law = ForcePriority {
+                G_f: s.force_gain,
+                actuation,
+            };
+            let r = ForcePriorityReference {
+                Gamma_d: gamma_d(d),
+                Gamma_c_hat: *estimate,
+                Gamma_free: free.compute(d, &motion_reference)?,
+            };
+            Ok((law.compute(d, &r)?, desired))
+        }),
+        Law::TaskMotion | Law::TaskHybrid => match s.task_axes.len() {
+            2 => task_law::<N, K, 2>(s, actuation)?,
+            _ => task_law::<N, K, 3>(s, actuation)?,
+        },
+    })
+}
+
+fn task_law<'a, const N: usize, const K: usize, const M: usize>(
+    s: &'a Scenario,
+    actuation: Actuation<N>,
+) -> Result<Step<'a, N, K>, Error> {
+    let mut axes = [0; M];
+    axes.copy_from_slice(&s.task_axes);
+    let task = TaskSpace::axes(axes)
+        .map_err(|e| Error::invalid(&s.file, "controller.task", e.to_string()))?;
+    let motion = TaskMotion {
+        task,
+        gains: TaskGains::uniform(s.kp, s.kd),
+        actuation,
+    };
+    let reference = move |t: f64| {
+        let mut r = TaskReference::<M>::hold(SVector::zeros());
+        for (i, signal) in s.task_reference.iter().enumerate() {
+            let [x, xd, xdd] = signal.at(t);
+            (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
+        }
+        r
+    };
+    let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
+        q: *d.q(),
+        qd: *d.qd(),
+        qdd: SVector::zeros(),
+        x: (0..M).map(|i| [r.x[i], r.xd[i], r.xdd[i]]).collect(),
+    };
+    Ok(match s.law {
+        Law::TaskHybrid => Box::new(move |d, t, estimate| {
+            let r = reference(t);
+            let f_d = match &s.force {
+                Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
+                _ => SVector::zeros(),
+            };
+            let law = TaskHybrid {
+                motion,
+                K_f: s.force_gain,
+            };
+            let tau = law.compute(
+                d,
+                &TaskHybridReference {
+                    motion: r,
+                    F_d: f_d,
+                    Gamma_c_hat: *estimate,
+                },
+            )?;
+            Ok((tau, desired(&r, d)))
+        }),
+        _ => Box::new(move |d, t, _| {
+            let r = reference(t);
+            Ok((motion.compute(d, &r)?, desired(&r, d)))
+        }),
+    })
+}
+
+/// Runs the loop; the model and constraint are small `Copy` values, shared
+/// by the plant and the reference (which solves joints onto the constraint).
+fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
+    model: R,
+    constraint: C,
+    s: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Recording, Error> {
+    let actuation = Actuation::<N>::with_passive(&s.passive)
+        .map_err(|e| Error::invalid(&s.file, "passive", e.to_string()))?;
+    let mut config = SimConfig {
+        dt: s.dt,
+        actuation,
+        ..SimConfig::default()
+    };
+    if let Some((kt, channel, total)) = &s.saturation {
+        let limit = CurrentLimit::new(SVector::from_column_slice(kt), *channel, *total)
+            .map_err(|e| Error::invalid(&s.file, "saturation", e.to_string()))?;
+        config.current_limit = Some(limit);
+    }
+    if let Some((encoder, filter, seed)) = s.noise {
+        (config.encoder_noise, config.velocity_filter, config.seed) = (encoder, filter, seed);
+    }
+    let stopped = |t: f64| {
+        move |error: projdyn::Error| Error::at(&s.file, "", ErrorKind::Simulation { t, error })
+    };
+    let (q0, qd0) = (
+        SVector::from_column_slice(&s.q0),
+        SVector::from_column_slice(&s.qd0),
+    );
+    let mut sim = Simulator::<R, C, N, K>::with_velocity(model, constraint, q0, qd0, config)
+        .map_err(stopped(0.0))?;
+    let options = Options {
+        inertia: if s.aghili {
+            ConstraintInertia::Aghili
+        } else {
+            ConstraintInertia::default()
+        },
+        ..Options::default()
+    };
+    let mut step_law = law::<R, C, N, K>(&model, &constraint, s, actuation)?;
+    let steps = (s.duration / s.dt).round() as usize;
+    let mut recording = Recording::new(s, N, K);
+    let mut estimate = SVector::<f64, N>::zeros();
+    for step in 0..steps {
+        let (t, q, qd) = (sim.time(), *sim.q(), *sim.qd());
+        let d = sim.dynamics(&options).map_err(stopped(t))?;
+        let (tau, desired) = step_law(&d, t, &estimate).map_err(stopped(t))?;
+        let report = sim.step(&tau).map_err(stopped(t))?;
+        estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
+        let reachable: SVector<f64, N> = match &s.force {
+            Some(ForceSpec::Lambda(l)) => {
+                d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
+            }
+            Some(ForceSpec::Joint(g)) => d.I_minus_P * SVector::<f64, N>::from_column_slice(g),
+            None => SVector::zeros(),
+        };
+        let tool = ToolKinematics::evaluate(&model, &q, &qd).position();
+        recording.samples.push(Sample {
+            t,
+            q: q.as_slice().to_vec(),
+            qd: qd.as_slice().to_vec(),
+            q_d: desired.q.as_slice().to_vec(),
+            qd_d: desired.qd.as_slice().to_vec(),
+            x: [tool.x, tool.y, tool.z],
+            x_d: desired.x.iter().map(|v| v[0]).collect(),
+            tau: report.applied.as_slice().to_vec(),
+            gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
+            gamma_c_hat: estimate.as_slice().to_vec(),
+            gamma_d: reachable.as_slice().to_vec(),
+            lambda: report.plant.lambda.as_slice().to_vec(),
+        });
+        if step % 256 == 0 {
+            progress(step as f64 / steps as f64);
+        }
+    }
+    progress(1.0);
+    Ok(recording)
+}

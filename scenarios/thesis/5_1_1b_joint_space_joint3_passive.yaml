@@ -1,0 +1,15 @@
+description: >-
+  Thesis 5.1.1 (Fig. 5.6-5.9): joint-space motion control of the
+  underactuated arm (4.19) on the vertical constraint, joint 3 passive.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: start}   # the plane's height is not stated: through the start
+passive: [3]
+controller: {law: joint_motion, kp: 10, kd: 10}
+initial: {q: [0, pi/3, -pi/6]}
+reference:
+  joints: [{amplitude: 0.1, omega: 1}, pi/4, solve]
+duration: 20
+settle: 18
+expect: {position_error: 1e-3}
+thesis: tracks, tau3 = 0

@@ -1,0 +1,15 @@
+description: >-
+  Thesis 5.2 (Fig. 5.20-5.22): operational-space motion control (4.35) on the
+  horizontal constraint x = 0.132 m, joint 3 passive: the tool up to z = 0.03.
+robot: phantom_omni
+constraint:
+  plane: {normal: [1, 0, 0], offset: 0.132}   # the horizontal constraint x = 0.132 m (spec 8, item 22)
+passive: [3]
+controller: {law: task_motion, task: [y, z], kp: 15, kd: 5}
+initial: {q: [0, pi/3, -2*pi/3]}
+reference:
+  task: [0, 0.03]
+duration: 10
+settle: 8
+expect: {position_error: 1e-5}
+thesis: q1 stays at q1(0); small drift in other axes

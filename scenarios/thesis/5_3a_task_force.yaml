@@ -1,0 +1,17 @@
+description: >-
+  Thesis 5.3 (Fig. 5.26-5.27): operational-space force control (4.36) on
+  z = 0 from x0, pressing down with 1 N while holding the tool.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: 0}
+# The thesis states only K_f 0.4; the motion part holds x0 with Kp 25, Kd 10.
+controller: {law: task_hybrid, task: [x, y], kp: 25, kd: 10, force_gain: 0.4}
+initial: {q: [0, pi/3, -2*pi/3]}
+reference:
+  task: [0.132, 0]
+force:
+  lambda: [-1]   # N along the plane normal; negative: the robot pushes down (spec 3)
+duration: 5
+settle: 1
+expect: {position_error: 1e-6, force_error: 1e-6}
+thesis: reached within a short period

@@ -1,0 +1,16 @@
+description: >-
+  Thesis 5.3 (Fig. 5.32-5.35): operational-space hybrid control (4.39) on
+  z = 0, fully actuated: a sinusoid in y while pressing with 0.1 N.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: 0}
+controller: {law: task_hybrid, task: [x, y], kp: 65, kd: 5, force_gain: 0.8}
+initial: {q: [0, pi/3, -2*pi/3]}
+reference:
+  task: [0.132, {amplitude: 0.02, omega: 1}]   # amplitude not given in the thesis
+force:
+  lambda: [-0.1]
+duration: 10
+settle: 8
+expect: {position_error: 1e-5, force_error: 1e-6}
+thesis: tracks

@@ -1,0 +1,12 @@
+description: >-
+  Thesis 6.3, experiment 7 (Fig. 6.22-6.23): as E6 with x = x0 + 0.001 sin(2 pi t).
+robot: phantom_omni
+# No constraint: P = I, Khatib's law (spec 5).
+controller: {law: task_motion, task: [x, y, z], kp: 25, kd: 10}
+initial: {q: [0, -0.26, 3.78 - pi]}
+reference:
+  task: [{amplitude: 0.001, omega: 2*pi, offset: 0.132}, 0.03, -0.035]
+duration: 5
+settle: 4
+expect: {position_error: 1e-5}
+thesis: plots only

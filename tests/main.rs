@@ -14,6 +14,7 @@ mod generality;
 mod identities;
 mod no_panic;
 mod projection;
+mod scenarios;
 mod simulation;
 mod snapshots;
 mod thesis;

@@ -38,7 +38,7 @@ impl fmt::Display for Error {
             Error::NonFinite { quantity } => write!(f, "{quantity} is NaN or infinite"),
             Error::Invalid { what } => f.write_str(what),
             Error::Unsolvable { what, residual } => {
-                write!(f, "{what} has no solution here (residual {residual:e})")
+                write!(f, "{what} has no solution here (residual {residual:.3e})")
             }
         }
     }

@@ -17,9 +17,12 @@ pub struct Error {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
-    /// The file or folder could not be read, or an output not written.
+    /// A scenario file or folder could not be read.
     #[error("{0}")]
-    Io(String),
+    Read(String),
+    /// An output could not be written.
+    #[error("{0}")]
+    Write(String),
     /// YAML syntax, a wrong type, or an unknown, duplicated or missing field.
     #[error("{0}")]
     Yaml(String),
@@ -75,7 +78,10 @@ impl Error {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self.kind,
-            ErrorKind::Yaml(_) | ErrorKind::Expression { .. } | ErrorKind::Invalid { .. }
+            ErrorKind::Read(_)
+                | ErrorKind::Yaml(_)
+                | ErrorKind::Expression { .. }
+                | ErrorKind::Invalid { .. }
         )
     }
 }

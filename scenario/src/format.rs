@@ -44,11 +44,69 @@ impl<'de> Deserialize<'de> for Scalar {
 
 /// One component of a reference: a constant, `A sin(w t + phase) + offset`,
 /// or `solve` (a joint set so the reference satisfies a one-row constraint).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 enum RawSignal {
     Sine(RawSine),
     Scalar(Scalar),
+}
+
+impl<'de> Deserialize<'de> for RawSignal {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct SignalVisitor;
+        impl<'de> Visitor<'de> for SignalVisitor {
+            type Value = RawSignal;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a number, an expression, `solve`, or {amplitude, omega, offset, phase}",
+                )
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v)))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v as f64)))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v as f64)))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Text(v.to_string())))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<RawSignal, A::Error> {
+                // Deserialised as the struct, so a missing or unknown key is named.
+                RawSine::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(RawSignal::Sine)
+            }
+        }
+        deserializer.deserialize_any(SignalVisitor)
+    }
+}
+
+/// A point: three numbers, or `start`.
+#[derive(Clone, Debug, PartialEq)]
+enum RawPoint {
+    At(Vec<Scalar>),
+    Named(String),
+}
+
+impl<'de> Deserialize<'de> for RawPoint {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct PointVisitor;
+        impl<'de> Visitor<'de> for PointVisitor {
+            type Value = RawPoint;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("[x, y, z] or `start`")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawPoint, E> {
+                Ok(RawPoint::Named(v.to_string()))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, seq: A) -> Result<RawPoint, A::Error> {
+                Vec::<Scalar>::deserialize(de::value::SeqAccessDeserializer::new(seq))
+                    .map(RawPoint::At)
+            }
+        }
+        deserializer.deserialize_any(PointVisitor)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -101,7 +159,7 @@ struct RawConstraint {
     #[serde(default)]
     plane: Option<RawPlane>,
     #[serde(default)]
-    point: Option<Vec<Scalar>>,
+    point: Option<RawPoint>,
     #[serde(default)]
     joint: Option<RawJoint>,
 }
@@ -388,7 +446,7 @@ pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
         Error::at(
             display,
             "",
-            ErrorKind::Io(format!("cannot read the file: {e}")),
+            ErrorKind::Read(format!("cannot read the file: {e}")),
         )
     })?;
     let name = path
@@ -502,7 +560,7 @@ impl Validator<'_> {
         scalars
             .iter()
             .enumerate()
-            .map(|(i, s)| self.number(&format!("{field}[{}]", i + 1), s))
+            .map(|(i, s)| self.number(&format!("{field}[{i}]"), s))
             .collect()
     }
 
@@ -547,7 +605,7 @@ impl Validator<'_> {
         }
         raw.iter()
             .enumerate()
-            .map(|(i, s)| self.signal(&format!("{field}[{}]", i + 1), s))
+            .map(|(i, s)| self.signal(&format!("{field}[{i}]"), s))
             .collect()
     }
 
@@ -568,7 +626,7 @@ impl Validator<'_> {
         for (i, &joint) in raw.passive.iter().enumerate() {
             if joint == 0 || joint > dof {
                 return Err(self.invalid(
-                    &format!("passive[{}]", i + 1),
+                    &format!("passive[{i}]"),
                     format!("joint {joint} does not exist; joints are 1 to {dof}"),
                 ));
             }
@@ -675,7 +733,7 @@ impl Validator<'_> {
         if let Some((kt, _, _)) = &saturation {
             if let Some(i) = kt.iter().position(|k| *k <= 0.0) {
                 return Err(self.invalid(
-                    &format!("saturation.torque_constant[{}]", i + 1),
+                    &format!("saturation.torque_constant[{i}]"),
                     "must be > 0 (N m/A)",
                 ));
             }
@@ -763,14 +821,21 @@ impl Validator<'_> {
                 offset: self.anchor("constraint.plane.offset", &plane.offset)?,
             });
         }
-        if let Some(point) = &raw.point {
-            if let [Scalar::Text(t)] = point.as_slice() {
-                if t.trim() == "start" {
-                    return Ok(ConstraintSpec::Point(None));
-                }
+        match &raw.point {
+            Some(RawPoint::Named(name)) if name.trim() == "start" => {
+                return Ok(ConstraintSpec::Point(None))
             }
-            let p = self.numbers("constraint.point", point, 3, "a point")?;
-            return Ok(ConstraintSpec::Point(Some([p[0], p[1], p[2]])));
+            Some(RawPoint::Named(name)) => {
+                return Err(self.invalid(
+                    "constraint.point",
+                    format!("`{name}` is not a point; give [x, y, z] or `start`"),
+                ));
+            }
+            Some(RawPoint::At(point)) => {
+                let p = self.numbers("constraint.point", point, 3, "a point")?;
+                return Ok(ConstraintSpec::Point(Some([p[0], p[1], p[2]])));
+            }
+            None => {}
         }
         let Some(joint) = &raw.joint else {
             return Ok(ConstraintSpec::None);

@@ -69,7 +69,13 @@ fn scenario_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = vec![];
     for input in inputs {
         if input.is_dir() {
-            let entries = std::fs::read_dir(input).map_err(|e| io_error(input, e))?;
+            let entries = std::fs::read_dir(input).map_err(|e| {
+                Error::at(
+                    &input.display().to_string(),
+                    "",
+                    ErrorKind::Read(e.to_string()),
+                )
+            })?;
             let mut found: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| p.extension().is_some_and(|x| x == "yaml" || x == "yml"))
@@ -94,7 +100,7 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
     Error::at(
         &path.display().to_string(),
         "",
-        ErrorKind::Io(e.to_string()),
+        ErrorKind::Write(e.to_string()),
     )
 }
 
@@ -133,8 +139,13 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
     let csv = folder.join("series.csv");
     write_atomically(&csv, recording.csv()).map_err(|e| io_error(&csv, e))?;
     if args.plots {
-        let figures = plot::figures(&recording)
-            .map_err(|e| Error::at(&display, "", ErrorKind::Io(format!("plotting failed: {e}"))))?;
+        let figures = plot::figures(&recording).map_err(|e| {
+            Error::at(
+                &display,
+                "",
+                ErrorKind::Write(format!("plotting failed: {e}")),
+            )
+        })?;
         for (stem, png) in figures {
             let path = folder.join(format!("{stem}.png"));
             write_atomically(&path, png).map_err(|e| io_error(&path, e))?;
@@ -173,7 +184,9 @@ fn main() -> ExitCode {
         }
     }
     let table = report::table(&summaries);
-    print!("{table}");
+    if !summaries.is_empty() {
+        print!("{table}");
+    }
     let results = args.output.join("results.md");
     if let Err(e) =
         std::fs::create_dir_all(&args.output).and_then(|_| write_atomically(&results, &table))

@@ -345,8 +345,9 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
         SVector::from_column_slice(&s.q0),
         SVector::from_column_slice(&s.qd0),
     );
+    // A start the simulator refuses is a property of the file: bad input.
     let mut sim = Simulator::<R, C, N, K>::with_velocity(model, constraint, q0, qd0, config)
-        .map_err(stopped(0.0))?;
+        .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
     let options = Options {
         inertia: if s.aghili {
             ConstraintInertia::Aghili

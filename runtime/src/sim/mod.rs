@@ -191,7 +191,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         )?;
         if violation.is_nan() || violation > START_TOLERANCE {
             return Err(Error::Unsolvable {
-                what: "initial state onto the constraint (is the constraint reachable?)",
+                what: "projecting the initial state onto the constraint (is it within reach?)",
                 residual: violation,
             });
         }

@@ -1,0 +1,7 @@
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: start}
+initial: {q: [0, pi/3, -pi/6]}
+reference:
+  joints: [0, pi/4, solve]
+duration: 1

@@ -1,0 +1,148 @@
+//! The thesis scenario set: every file runs to completion within its stated
+//! bounds; the CSV and PNG figures are written and well formed; bad scenario
+//! files get one clear message each.
+
+use projdyn_scenario::{format, plot, run, Summary};
+use projdyn_tests::workspace;
+use std::path::PathBuf;
+
+fn yaml_files(folder: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace().join(folder))
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+fn load(path: &std::path::Path) -> format::Scenario {
+    let display = path
+        .strip_prefix(workspace())
+        .unwrap_or(path)
+        .display()
+        .to_string();
+    format::load(path, &display).unwrap()
+}
+
+#[test]
+fn every_thesis_scenario_runs_and_meets_its_bounds() {
+    let files = yaml_files("scenarios/thesis");
+    assert!(files.len() >= 18, "the thesis set: {files:?}");
+    for file in &files {
+        let scenario = load(file);
+        let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            recording.samples.len(),
+            (scenario.duration / scenario.dt).round() as usize
+        );
+        for sample in &recording.samples {
+            for &joint in &scenario.passive {
+                assert_eq!(
+                    sample.tau[joint],
+                    0.0,
+                    "{}: passive joint {} at t = {}",
+                    scenario.name,
+                    joint + 1,
+                    sample.t
+                );
+            }
+        }
+        let summary = Summary::of(&recording);
+        assert_eq!(
+            summary.bounds_met,
+            Some(true),
+            "{}: {summary:?}",
+            scenario.name
+        );
+    }
+}
+
+/// Thesis 5.3d: with joint 2 passive the hybrid law keeps the motion but not the force.
+#[test]
+fn hybrid_control_with_joint_2_passive_loses_the_force_as_the_thesis_found() {
+    let scenario = load(&workspace().join("scenarios/thesis/5_3d_task_hybrid_joint2_passive.yaml"));
+    let summary = Summary::of(&run::run(&scenario, &mut |_| {}).unwrap());
+    assert!(summary.steady_position_error < 1e-5, "{summary:?}");
+    assert!(
+        summary.steady_force_error.unwrap_or(0.0) > 1e-2,
+        "{summary:?}"
+    );
+}
+
+#[test]
+fn csv_and_figures_are_written_and_well_formed() {
+    let mut scenario = load(&workspace().join("scenarios/thesis/E3_joint_hybrid.yaml"));
+    scenario.duration = 1.0;
+    scenario.settle = 0.5;
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let csv = recording.csv();
+    let mut lines = csv.lines();
+    let columns = lines.next().unwrap_or_default().split(',').count();
+    assert_eq!(
+        columns,
+        1 + 8 * 3 + 3 + 1,
+        "t, 8 per-joint quantities, x y z, lambda1"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 200, "1 s at output_dt 5 ms");
+    assert!(
+        rows.iter()
+            .all(|r| r.split(',').count() == columns
+                && r.split(',').all(|v| v.parse::<f64>().is_ok()))
+    );
+
+    let figures = plot::figures(&recording).unwrap();
+    let names: Vec<&str> = figures.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, ["joints", "velocities", "torques", "forces", "tool"]);
+    for (name, bytes) in &figures {
+        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        let mut reader = decoder
+            .read_info()
+            .unwrap_or_else(|e| panic!("{name}.png: {e}"));
+        let mut pixels = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut pixels).unwrap();
+        assert_eq!(
+            (info.width, info.height),
+            (plot::WIDTH, plot::HEIGHT),
+            "{name}.png"
+        );
+        // Curves and text were drawn: a good share of the pixels is not white.
+        let inked = pixels
+            .chunks(3)
+            .filter(|p| p.iter().any(|c| *c < 200))
+            .count();
+        assert!(inked > 5_000, "{name}.png has only {inked} dark pixels");
+    }
+}
+
+#[test]
+fn every_bad_scenario_file_is_rejected_with_its_message() {
+    let files = yaml_files("tests/bad_scenarios");
+    assert!(files.len() >= 20, "{files:?}");
+    let messages: Vec<String> = files
+        .iter()
+        .map(|path| {
+            let display = path
+                .strip_prefix(workspace())
+                .unwrap_or(path)
+                .display()
+                .to_string();
+            match format::load(path, &display).and_then(|s| run::run(&s, &mut |_| {}).map(|_| ())) {
+                Ok(()) => format!("{display}: accepted"),
+                Err(e) => {
+                    assert!(e.is_bad_input(), "{e}");
+                    e.to_string()
+                }
+            }
+        })
+        .collect();
+    for m in &messages {
+        assert!(!m.ends_with(": accepted"), "{m}");
+        assert!(m.starts_with("tests/bad_scenarios/"), "{m}");
+    }
+    insta::assert_snapshot!("bad_scenario_messages", messages.join("\n"));
+}

@@ -371,6 +371,13 @@ fn force_priority<R: RobotModel<N>, const N: usize>(model: &R, file: &str) -> us
     solvable
 }
 
+/// Whether the tool's linear velocity spans 3-D (not a planar arm) at a random state.
+fn spatial_reach<R: RobotModel<N>, const N: usize>(model: &R, file: &str) -> bool {
+    let q: SVector<f64, N> = Rng::new(3).joint_vector(&load(file), 1.0);
+    let j = ToolKinematics::evaluate(model, &q, &SVector::zeros()).linear_jacobian();
+    projdyn::linalg::Svd::new(&j, &Default::default()).rank() == 3
+}
+
 macro_rules! controller_tests {
     ($module:ident, $type:ident, $file:literal) => {
         mod $module {
@@ -398,7 +405,8 @@ macro_rules! controller_tests {
 
             #[test]
             fn operational_space_laws_achieve_the_task_acceleration() {
-                if projdyn_robots::$module::DOF >= 3 {
+                // The task is two directions in a random plane: the tool must move in 3-D.
+                if spatial_reach(&$type, $file) {
                     let checked = operational_space(&$type, $file);
                     assert!(
                         checked > STATES / 2,

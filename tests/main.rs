@@ -9,6 +9,7 @@ mod agreement;
 mod bad_input;
 mod closed_form;
 mod closed_loop;
+mod combined;
 mod controllers;
 mod generality;
 mod identities;

@@ -117,8 +117,9 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         ensure_finite("q", q.iter())?;
         ensure_finite("qd", qd.iter())?;
         let tool = ToolKinematics::evaluate(model, q, qd);
-        let M = model.mass_matrix(q);
-        let h = model.nonlinear_effects(q, qd);
+        let dynamics = model.dynamics(q, qd);
+        let M = dynamics.mass_matrix;
+        let h = dynamics.coriolis + dynamics.gravity;
         let constraint = ConstraintState::<N, K>::evaluate(constraint, &tool);
         ensure_finite("model output", M.iter().chain(h.iter()))?;
         ensure_finite(

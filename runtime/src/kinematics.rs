@@ -20,18 +20,19 @@ pub struct ToolKinematics<const N: usize> {
 }
 
 impl<const N: usize> ToolKinematics<N> {
-    /// Evaluates the model's forward kinematics, Jacobian and J-dot qd.
+    /// Evaluates the model's forward kinematics, Jacobian and J-dot qd ([`RobotModel::kinematics`]).
     pub fn evaluate<M: RobotModel<N>>(
         model: &M,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
     ) -> Self {
+        let k = model.kinematics(q, qd);
         ToolKinematics {
             q: *q,
             qd: *qd,
-            pose: model.forward_kinematics(q),
-            jacobian: model.jacobian(q),
-            jacobian_dot_qd: model.jacobian_dot_qd(q, qd),
+            pose: k.pose,
+            jacobian: k.jacobian,
+            jacobian_dot_qd: k.jacobian_dot_qd,
         }
     }
 

@@ -2,6 +2,28 @@
 
 use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
 
+/// M, b and g at one state, as [`RobotModel::dynamics`] returns them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics<const N: usize> {
+    /// M(q) (N x N), symmetric positive definite.
+    pub mass_matrix: SMatrix<f64, N, N>,
+    /// b(q, qd) = C(q, qd) qd (N).
+    pub coriolis: SVector<f64, N>,
+    /// g(q) (N).
+    pub gravity: SVector<f64, N>,
+}
+
+/// The tool pose, J and J-dot qd at one state, as [`RobotModel::kinematics`] returns them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kinematics<const N: usize> {
+    /// Tool frame in the base frame, a homogeneous transform.
+    pub pose: Matrix4<f64>,
+    /// Geometric Jacobian (6 x N), rows as in [`RobotModel::jacobian`].
+    pub jacobian: SMatrix<f64, 6, N>,
+    /// J-dot qd (6).
+    pub jacobian_dot_qd: Vector6<f64>,
+}
+
 /// The rigid-body model of an `N`-joint serial robot (spec section 1).
 ///
 /// Units are SI; revolute joints in rad, prismatic joints in m. Frames: the
@@ -68,6 +90,25 @@ pub trait RobotModel<const N: usize> {
         qd: &SVector<f64, N>,
         qdd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
+
+    /// M, b and g together. Generated robots override this with one function
+    /// sharing the subexpressions of all three, cheaper than the three calls.
+    fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Dynamics<N> {
+        Dynamics {
+            mass_matrix: self.mass_matrix(q),
+            coriolis: self.coriolis(q, qd),
+            gravity: self.gravity(q),
+        }
+    }
+
+    /// Tool pose, J and J-dot qd together; generated robots override it with one pass.
+    fn kinematics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Kinematics<N> {
+        Kinematics {
+            pose: self.forward_kinematics(q),
+            jacobian: self.jacobian(q),
+            jacobian_dot_qd: self.jacobian_dot_qd(q, qd),
+        }
+    }
 
     /// h = b + g (spec section 1), the torque that holds the robot at qdd = 0.
     fn nonlinear_effects(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {

@@ -22,6 +22,42 @@ pub enum Shape {
         /// Entries per column.
         rows: usize,
     },
+    /// A struct literal `path { field: .. }`, each field taking the next
+    /// `count` outputs in its own shape.
+    Struct {
+        /// The struct's path, e.g. `projdyn::model::Dynamics`.
+        path: &'static str,
+        /// `(field, shape, count)` in output order.
+        fields: Vec<(&'static str, Shape, usize)>,
+    },
+}
+
+impl Shape {
+    /// The Rust expression building this shape from rendered entries.
+    fn build(&self, entries: &[String]) -> String {
+        match self {
+            Shape::Matrix4 => format!("Matrix4::new({})", entries.join(", ")),
+            Shape::Vector6 => format!("Vector6::new({})", entries.join(", ")),
+            Shape::Vector => format!("SVector::from([{}])", entries.join(", ")),
+            Shape::Columns { rows } => {
+                let columns: Vec<String> = entries
+                    .chunks(*rows)
+                    .map(|column| format!("[{}]", column.join(", ")))
+                    .collect();
+                format!("SMatrix::from([{}])", columns.join(", "))
+            }
+            Shape::Struct { path, fields } => {
+                let mut rest = entries;
+                let mut parts = Vec::new();
+                for (field, shape, count) in fields {
+                    let (mine, others) = rest.split_at((*count).min(rest.len()));
+                    parts.push(format!("{field}: {}", shape.build(mine)));
+                    rest = others;
+                }
+                format!("{path} {{ {} }}", parts.join(", "))
+            }
+        }
+    }
 }
 
 /// The body of one function, as Rust source, and the arguments it reads.
@@ -67,19 +103,7 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
         }
     }
     let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
-    let result = match shape {
-        Shape::Matrix4 => format!("Matrix4::new({})", entries.join(", ")),
-        Shape::Vector6 => format!("Vector6::new({})", entries.join(", ")),
-        Shape::Vector => format!("SVector::from([{}])", entries.join(", ")),
-        Shape::Columns { rows } => {
-            let columns: Vec<String> = entries
-                .chunks(*rows)
-                .map(|column| format!("[{}]", column.join(", ")))
-                .collect();
-            format!("SMatrix::from([{}])", columns.join(", "))
-        }
-    };
-    emitter.source.push_str(&result);
+    emitter.source.push_str(&shape.build(&entries));
     Body {
         source: emitter.source,
         used_arguments: emitter.used_arguments,

@@ -1,7 +1,8 @@
 //! Rust source for a robot: one self-contained module body (no `mod`, no inner
 //! attributes), deterministic, formatted by prettyplease.
 //!
-//! The file holds `DOF`, `JOINT_NAMES`, the seven functions and a unit struct
+//! The file holds `DOF`, `JOINT_NAMES`, the seven functions, the combined
+//! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `nalgebra` and `projdyn`.
 
@@ -88,6 +89,48 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             shape: Shape::Vector,
         },
         FunctionSpec {
+            name: "dynamics",
+            summary: "M(q), b(q, qd) and g(q) in one pass, sharing every common subexpression: what a controller needs each sample.",
+            algorithm: "the composite-rigid-body algorithm and recursive Newton-Euler on one expression graph",
+            arguments: &["q", "qd"],
+            returns: quote!(projdyn::model::Dynamics<DOF>),
+            outputs: [
+                out.mass_matrix.iter().flatten().copied().collect::<Vec<_>>(),
+                out.coriolis.clone(),
+                out.gravity.clone(),
+            ]
+            .concat(),
+            shape: Shape::Struct {
+                path: "projdyn::model::Dynamics",
+                fields: vec![
+                    ("mass_matrix", Shape::Columns { rows: n }, n * n),
+                    ("coriolis", Shape::Vector, n),
+                    ("gravity", Shape::Vector, n),
+                ],
+            },
+        },
+        FunctionSpec {
+            name: "kinematics",
+            summary: "The tool pose, J(q) and J-dot qd in one pass, sharing every common subexpression.",
+            algorithm: "the forward recursion of body poses and the Newton-Euler forward pass on one expression graph",
+            arguments: &["q", "qd"],
+            returns: quote!(projdyn::model::Kinematics<DOF>),
+            outputs: [
+                out.forward_kinematics.iter().flatten().copied().collect::<Vec<_>>(),
+                out.jacobian.iter().flatten().copied().collect(),
+                out.jacobian_dot_qd.to_vec(),
+            ]
+            .concat(),
+            shape: Shape::Struct {
+                path: "projdyn::model::Kinematics",
+                fields: vec![
+                    ("pose", Shape::Matrix4, 16),
+                    ("jacobian", Shape::Columns { rows: 6 }, 6 * n),
+                    ("jacobian_dot_qd", Shape::Vector6, 6),
+                ],
+            },
+        },
+        FunctionSpec {
             name: "inverse_dynamics",
             summary: "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) (DOF): joint torques (N m) or forces (N).",
             algorithm: "recursive Newton-Euler",
@@ -169,6 +212,8 @@ fn model_impl(robot: &Robot) -> TokenStream {
             fn coriolis(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { coriolis(q, qd) }
             fn gravity(&self, q: &SVector<f64, DOF>) -> SVector<f64, DOF> { gravity(q) }
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
+            fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
+            fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
         }
     }
 }

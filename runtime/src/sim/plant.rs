@@ -57,8 +57,9 @@ pub fn constrained_acceleration<
     ensure_finite("qd", qd.iter())?;
     let tool = ToolKinematics::evaluate(model, q, qd);
     let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
-    let M = model.mass_matrix(q);
-    let h = model.nonlinear_effects(q, qd);
+    let dynamics = model.dynamics(q, qd);
+    let M = dynamics.mass_matrix;
+    let h = dynamics.coriolis + dynamics.gravity;
     ensure_finite("model output", M.iter().chain(h.iter()).chain(c.Jc.iter()))?;
     let L_inv = M
         .cholesky()

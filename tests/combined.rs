@@ -1,0 +1,64 @@
+//! The combined `dynamics` and `kinematics` functions return exactly what
+//! the separate functions do (they render the same graph nodes), on every robot.
+
+use nalgebra::SVector;
+use projdyn::RobotModel;
+use projdyn_tests::{load, Rng};
+
+fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
+    let robot = load(file);
+    let mut rng = Rng::new(0xc0b1);
+    for state in 0..200 {
+        let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
+        let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
+        let d = model.dynamics(&q, &qd);
+        assert_eq!(
+            d.mass_matrix,
+            model.mass_matrix(&q),
+            "{}: state {state}: M",
+            R::NAME
+        );
+        assert_eq!(
+            d.coriolis,
+            model.coriolis(&q, &qd),
+            "{}: state {state}: b",
+            R::NAME
+        );
+        assert_eq!(
+            d.gravity,
+            model.gravity(&q),
+            "{}: state {state}: g",
+            R::NAME
+        );
+        let k = model.kinematics(&q, &qd);
+        assert_eq!(
+            k.pose,
+            model.forward_kinematics(&q),
+            "{}: state {state}: pose",
+            R::NAME
+        );
+        assert_eq!(
+            k.jacobian,
+            model.jacobian(&q),
+            "{}: state {state}: J",
+            R::NAME
+        );
+        assert_eq!(
+            k.jacobian_dot_qd,
+            model.jacobian_dot_qd(&q, &qd),
+            "{}: state {state}: Jd qd",
+            R::NAME
+        );
+    }
+}
+
+macro_rules! combined_tests {
+    ($module:ident, $type:ident, $file:literal) => {
+        #[test]
+        fn $module() {
+            check(projdyn_robots::$module::$type, $file);
+        }
+    };
+}
+
+projdyn_robots::for_each_robot!(combined_tests);

@@ -14,6 +14,7 @@ mod controllers;
 mod generality;
 mod identities;
 mod no_panic;
+mod operations;
 mod projection;
 mod scenarios;
 mod simulation;

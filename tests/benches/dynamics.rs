@@ -71,6 +71,21 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
             )
         })
     });
+    group.bench_function("generated/dynamics", |b| {
+        b.iter(|| model.dynamics(black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("generated/fk_j_jdqd", |b| {
+        b.iter(|| {
+            (
+                model.forward_kinematics(black_box(&q)),
+                model.jacobian(black_box(&q)),
+                model.jacobian_dot_qd(black_box(&q), black_box(&qd)),
+            )
+        })
+    });
+    group.bench_function("generated/kinematics", |b| {
+        b.iter(|| model.kinematics(black_box(&q), black_box(&qd)))
+    });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))
     });

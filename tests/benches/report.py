@@ -24,15 +24,23 @@ def fmt(ns):
 
 robots = sorted(p.name for p in root.iterdir()
                 if p.is_dir() and p.name not in ("generate", "report") and not p.name.startswith("control_"))
-functions = ["mass_matrix", "coriolis", "gravity", "m_b_g", "inverse_dynamics", "jacobian"]
+functions = ["mass_matrix", "coriolis", "gravity", "m_b_g", "dynamics", "inverse_dynamics", "jacobian"]
 print("| robot | function | generated | reference | speed-up |")
 print("|---|---|---|---|---|")
 for robot in robots:
     for function in functions:
         g = median_ns(robot, f"generated_{function}")
-        r = median_ns(robot, f"reference_{function}")
+        r = median_ns(robot, f"reference_{'m_b_g' if function == 'dynamics' else function}")
         if g and r:
             print(f"| {robot} | {function} | {fmt(g)} | {fmt(r)} | {r / g:.1f}x |")
+print()
+print("| robot | dynamics (M, b, g in one pass) | M, b, g separately | one pass saves | kinematics (pose, J, Jd qd) | separately | one pass saves |")
+print("|---|---|---|---|---|---|---|")
+for robot in robots:
+    d, s = median_ns(robot, "generated_dynamics"), median_ns(robot, "generated_m_b_g")
+    k, t = median_ns(robot, "generated_kinematics"), median_ns(robot, "generated_fk_j_jdqd")
+    if d and s and k and t:
+        print(f"| {robot} | {fmt(d)} | {fmt(s)} | {100 * (1 - d / s):.0f} % | {fmt(k)} | {fmt(t)} | {100 * (1 - k / t):.0f} % |")
 print()
 print("| robot | generation (parse, derive, emit, format) |")
 print("|---|---|")

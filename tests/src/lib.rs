@@ -209,3 +209,84 @@ pub mod laws {
         }
     }
 }
+
+/// Random general serial chains, for property tests and the scaling benchmark.
+pub mod chains {
+    use super::Rng;
+    use nalgebra::Matrix3;
+    use projdyn_codegen::parse::{Convention, DhRow, Joint, JointKind, Link, Robot};
+    use std::f64::consts::FRAC_PI_2;
+
+    fn random_angle(rng: &mut Rng) -> f64 {
+        // Half the angles are exact multiples of pi/2, to exercise the folding.
+        if rng.unit() < 0.5 {
+            FRAC_PI_2 * (rng.uniform(-2.0, 2.99).floor())
+        } else {
+            rng.uniform(-3.1, 3.1)
+        }
+    }
+
+    fn random_row(rng: &mut Rng) -> DhRow {
+        DhRow {
+            a: if rng.unit() < 0.4 {
+                0.0
+            } else {
+                rng.uniform(-0.5, 0.5)
+            },
+            alpha: random_angle(rng),
+            d: if rng.unit() < 0.4 {
+                0.0
+            } else {
+                rng.uniform(-0.5, 0.5)
+            },
+            theta: if rng.unit() < 0.5 {
+                0.0
+            } else {
+                random_angle(rng)
+            },
+        }
+    }
+
+    fn random_inertia(rng: &mut Rng) -> [[f64; 3]; 3] {
+        let a = Matrix3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
+        let i = a * a.transpose() + Matrix3::identity() * 1e-3;
+        [0, 1, 2].map(|r| [0, 1, 2].map(|c| i[(r, c)]))
+    }
+
+    /// A random robot of `n` joints from a seed.
+    pub fn random_robot(seed: u64, n: usize) -> Robot {
+        let mut rng = Rng::new(seed);
+        let convention = if rng.unit() < 0.5 {
+            Convention::Modified
+        } else {
+            Convention::Standard
+        };
+        let joints = (0..n)
+            .map(|i| Joint {
+                name: format!("j{}", i + 1),
+                kind: if rng.unit() < 0.25 {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                },
+                dh: random_row(&mut rng),
+                limits: None,
+                link: Link {
+                    mass: rng.uniform(0.0, 5.0),
+                    com: [0, 1, 2].map(|_| rng.uniform(-0.3, 0.3)),
+                    inertia: random_inertia(&mut rng),
+                },
+            })
+            .collect();
+        let tool = (rng.unit() < 0.7).then(|| random_row(&mut rng));
+        let gravity = [0, 1, 2].map(|_| rng.uniform(-10.0, 10.0));
+        Robot {
+            name: "random".into(),
+            description: String::new(),
+            convention,
+            gravity,
+            joints,
+            tool,
+        }
+    }
+}

@@ -30,12 +30,10 @@ fn planar_6r_inverse_dynamics_takes_at_most_symoros_346_operations() {
 }
 
 #[test]
-fn puma560_inverse_dynamics_does_not_regress() {
-    // The Robotics Toolbox's symbolic Newton-Euler after CSE: 866. Issue 5
-    // asks for 450; the generator is at 467 today, so this guards the count
-    // without claiming the target.
+fn puma560_inverse_dynamics_takes_at_most_450_operations() {
+    // The Robotics Toolbox's symbolic Newton-Euler after CSE: 866.
     let total = operations("robots/puma560.yaml", "inverse_dynamics");
-    assert!(total <= 467, "{total}");
+    assert!(total <= 450, "{total}");
 }
 
 #[test]

@@ -5,6 +5,7 @@
 //! | forward_kinematics    | forward recursion of body poses             | kinematics.rs |
 //! | jacobian              | geometric Jacobian from base-frame axes     | kinematics.rs |
 //! | jacobian_dot_qd       | RNEA forward pass with qdd = 0, no gravity  | kinematics.rs |
+//! | (parameters)          | grouping of what a joint cannot move        | grouping.rs   |
 //! | mass_matrix           | composite-rigid-body algorithm              | crba.rs       |
 //! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
 //!
@@ -13,6 +14,7 @@
 
 pub mod crba;
 pub mod dh;
+pub mod grouping;
 pub mod joints;
 pub mod kinematics;
 pub mod rnea;
@@ -105,10 +107,9 @@ pub fn derive(chain: &Chain) -> Derivation {
     let jacobian = kinematics::jacobian(&mut g, chain, &poses, &tool);
     let forward_kinematics = tool.homogeneous(&mut g);
     let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut g, chain, &links, &poses, &inputs);
-    let inertias: Vec<rnea::OriginInertia> = chain
-        .bodies
+    let inertias: Vec<rnea::OriginInertia> = grouping::grouped_parameters(chain)
         .iter()
-        .map(|body| rnea::origin_inertia(&mut g, &body.inertia))
+        .map(|parameters| rnea::origin_inertia(&mut g, parameters))
         .collect();
     let mass_matrix = crba::mass_matrix(&mut g, chain, &links, &inertias);
     let zeros = vec![g.zero(); n];

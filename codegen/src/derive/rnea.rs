@@ -25,9 +25,10 @@
 //! | vd       | linear acceleration of the body origin             |
 //! | f, n     | force and moment the parent exerts, about the origin |
 
+use super::grouping::OriginParameters;
 use super::joints::LinkTransform;
 use super::spatial::{Mat3, Vec3};
-use crate::chain::{Chain, Inertia};
+use crate::chain::Chain;
 use crate::graph::{Graph, Id};
 use crate::parse::JointKind;
 
@@ -53,24 +54,14 @@ pub struct OriginInertia {
     pub rotational: Mat3,
 }
 
-/// Lifts a body's inertia about its COM to the body origin: I_o = I_c + m (|c|^2 1 - c c^T).
-/// Folded at generation time; [`super::derive`] calls it once per body, the single
-/// place where inertial parameters enter the graph.
-pub fn origin_inertia(g: &mut Graph, inertia: &Inertia) -> OriginInertia {
-    let m = inertia.mass;
-    let c = inertia.com;
-    let c2: f64 = c.iter().map(|x| x * x).sum();
-    let mut rotational = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let parallel_axis = if i == j { c2 } else { 0.0 } - c[i] * c[j];
-            rotational[i][j] = inertia.about_com[i][j] + m * parallel_axis;
-        }
-    }
+/// The graph constants of a body's (grouped) parameters; [`super::derive`]
+/// calls it once per body, the single place where inertial parameters enter
+/// the graph.
+pub fn origin_inertia(g: &mut Graph, parameters: &OriginParameters) -> OriginInertia {
     OriginInertia {
-        mass: g.constant(m),
-        first_moment: g.const3(c.map(|x| m * x)),
-        rotational: g.const33(rotational),
+        mass: g.constant(parameters.mass),
+        first_moment: g.const3(parameters.first_moment),
+        rotational: g.const33(parameters.rotational),
     }
 }
 

@@ -32,6 +32,7 @@ fn load(path: &std::path::Path) -> format::Scenario {
 fn every_thesis_scenario_runs_and_meets_its_bounds() {
     let files = yaml_files("scenarios/thesis");
     assert!(files.len() >= 18, "the thesis set: {files:?}");
+    let mut summaries = vec![];
     for file in &files {
         let scenario = load(file);
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
@@ -58,7 +59,15 @@ fn every_thesis_scenario_runs_and_meets_its_bounds() {
             "{}: {summary:?}",
             scenario.name
         );
+        summaries.push(summary);
     }
+    // README.md shows this very table; a change to a scenario or a law must update it.
+    let readme = std::fs::read_to_string(workspace().join("README.md")).unwrap();
+    let table = projdyn_scenario::report::table(&summaries);
+    assert!(
+        readme.contains(&table),
+        "README.md's results table is stale; the runner now prints:\n{table}"
+    );
 }
 
 /// Thesis 5.3d: with joint 2 passive the hybrid law keeps the motion but not the force.

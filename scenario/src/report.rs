@@ -111,6 +111,16 @@ impl Summary {
     }
 }
 
+/// Errors below 1e-12 are rounding, whose digits differ between machines
+/// and builds: the table says so instead of printing them.
+fn at_rounding_level(value: f64, text: String) -> String {
+    if value < 1e-12 {
+        "< 1e-12".to_string()
+    } else {
+        text
+    }
+}
+
 /// The results table (Markdown) of several runs.
 pub fn table(summaries: &[Summary]) -> String {
     let mut out = String::from(
@@ -127,22 +137,26 @@ pub fn table(summaries: &[Summary]) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let force = s
-            .steady_force_error
-            .map_or("-".to_string(), |e| format!("{e:.1e}"));
+        let force = s.steady_force_error.map_or("-".to_string(), |e| {
+            at_rounding_level(e, format!("{e:.1e}"))
+        });
+        let steady = at_rounding_level(
+            s.steady_position_error,
+            format!("{:.2e}", s.steady_position_error),
+        );
         let bounds = match s.bounds_met {
             Some(true) => "met",
             Some(false) => "MISSED",
             None => "-",
         };
         out.push_str(&format!(
-            "| {} | {} | {} | {:.2e} {} | {:.2e} {} | {} | {:.3} N m | {} | {} |\n",
+            "| {} | {} | {} | {:.2e} {} | {} {} | {} | {:.3} N m | {} | {} |\n",
             s.name,
             s.law,
             passive,
             s.max_position_error,
             s.unit,
-            s.steady_position_error,
+            steady,
             s.unit,
             force,
             s.peak_torque,

@@ -142,7 +142,8 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
     /// # Errors
     /// [`Error::Invalid`] for a non-positive or non-finite `dt`, zero
     /// substeps, a negative Baumgarte rate or noise; [`Error::NonFinite`] for
-    /// `q0`; [`Error::Unsolvable`] if no nearby state satisfies the constraint.
+    /// `q0`; [`Error::Unsolvable`] if no nearby state satisfies the constraint,
+    /// with |phi(q0)| as the residual.
     pub fn new(
         model: R,
         constraint: C,
@@ -177,6 +178,12 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
         let (mut q, mut qd) = (q0, qd0);
+        let start_violation = {
+            let tool = crate::kinematics::ToolKinematics::evaluate(&model, &q0, &SVector::zeros());
+            crate::constraint::ConstraintState::<N, K>::evaluate(&constraint, &tool)
+                .phi
+                .norm()
+        };
         let violation = project_onto_constraint::<R, C, N, K>(
             &model,
             &constraint,
@@ -190,9 +197,10 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
             q.iter().chain(qd.iter()),
         )?;
         if violation.is_nan() || violation > START_TOLERANCE {
+            // The residual is how far q0 is off: the failed iteration's own end is arbitrary.
             return Err(Error::Unsolvable {
                 what: "projecting the initial state onto the constraint (is it within reach?)",
-                residual: violation,
+                residual: start_violation,
             });
         }
         let filters = match config.velocity_filter {

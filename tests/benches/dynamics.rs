@@ -86,6 +86,10 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
     group.bench_function("generated/kinematics", |b| {
         b.iter(|| model.kinematics(black_box(&q), black_box(&qd)))
     });
+    // What the generated code spends in libm: one sine and one cosine per joint.
+    group.bench_function("generated/sin_cos", |b| {
+        b.iter(|| black_box(&q).map(|x| x.sin() * x.cos()))
+    });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))
     });

@@ -42,6 +42,13 @@ for robot in robots:
     if d and s and k and t:
         print(f"| {robot} | {fmt(d)} | {fmt(s)} | {100 * (1 - d / s):.0f} % | {fmt(k)} | {fmt(t)} | {100 * (1 - k / t):.0f} % |")
 print()
+print("| robot | sine and cosine of every joint (libm) | inverse dynamics | share |")
+print("|---|---|---|---|")
+for robot in robots:
+    t, i = median_ns(robot, "generated_sin_cos"), median_ns(robot, "generated_inverse_dynamics")
+    if t and i:
+        print(f"| {robot} | {fmt(t)} | {fmt(i)} | {100 * t / i:.0f} % |")
+print()
 print("| robot | generation (parse, derive, emit, format) |")
 print("|---|---|")
 for robot in robots:

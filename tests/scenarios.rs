@@ -155,3 +155,51 @@ fn every_bad_scenario_file_is_rejected_with_its_message() {
     }
     insta::assert_snapshot!("bad_scenario_messages", messages.join("\n"));
 }
+
+/// Saturation and noise, which no thesis case uses: the currents stay within
+/// 1.6 A a channel and 2.2 A in total, and a seed replays bit for bit.
+#[test]
+fn saturation_and_noise_are_applied_and_seeded() {
+    let text = "
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: 0}
+passive: [3]
+controller: {law: joint_motion, kp: 40, kd: 5}
+initial: {q: [0, -0.26, 3.78 - pi]}
+reference:
+  joints: [{amplitude: 0.1, omega: 0.4*pi}, -pi/4, pi/2]
+duration: 2
+saturation: {torque_constant: [0.004, 0.004, 0.004]}
+noise: {encoder: 2e-5, filter_wn: 300, seed: 11}
+";
+    let scenario = format::parse(text, "inline.yaml", "inline").unwrap();
+    let a = run::run(&scenario, &mut |_| {}).unwrap();
+    let b = run::run(&scenario, &mut |_| {}).unwrap();
+    assert_eq!(a, b, "the same seed gives the same run");
+    let mut clipped = 0;
+    for s in &a.samples {
+        let currents: Vec<f64> = s.tau.iter().map(|t| (t / 0.004).abs()).collect();
+        assert!(
+            currents.iter().all(|i| *i <= 1.6 + 1e-12)
+                && currents.iter().sum::<f64>() <= 2.2 + 1e-12,
+            "t = {}: {currents:?}",
+            s.t
+        );
+        clipped += usize::from(
+            currents.iter().sum::<f64>() > 2.2 - 1e-9 || currents.iter().any(|i| *i > 1.6 - 1e-9),
+        );
+        assert_eq!(s.tau[2], 0.0);
+    }
+    assert!(
+        clipped > 0,
+        "the limits never bit: the test would prove nothing"
+    );
+    let other = format::parse(
+        &text.replace("seed: 11", "seed: 12"),
+        "inline.yaml",
+        "inline",
+    )
+    .unwrap();
+    assert_ne!(run::run(&other, &mut |_| {}).unwrap().samples, a.samples);
+}

@@ -332,3 +332,24 @@ fn r3_unreachable_constraint_at_the_start_is_an_error() {
         out_of_reach.err()
     );
 }
+
+/// Spec 3: the floor pushes while lambda <= 0; lifting the tool makes the
+/// bilateral plant pull, which the report flags.
+#[test]
+fn a_pulling_contact_is_reported_as_separating() {
+    let q0 = Vector3::new(0.0, -FRAC_PI_4, FRAC_PI_2);
+    let mut sim =
+        Simulator::<_, _, 3, 1>::new(PhantomOmni, ToolPlane::z(0.0), q0, SimConfig::default())
+            .unwrap();
+    let resting = sim.step(&Vector3::zeros()).unwrap();
+    assert!(resting.plant.lambda[0] < 0.0 && !resting.separating());
+    let d = sim.dynamics(&Options::default()).unwrap();
+    // Gravity compensation plus an upward pull of 0.5 N at the tool: Gamma = h + Jc^T (+0.5).
+    let lift = d.h + d.constraint.Jc.transpose() * Vector1::new(0.5);
+    let lifting = sim.step(&lift).unwrap();
+    assert!(
+        lifting.plant.lambda[0] > 0.4 && lifting.separating(),
+        "{}",
+        lifting.plant.lambda
+    );
+}

@@ -105,6 +105,20 @@ pub struct StepReport<const N: usize, const K: usize> {
     pub violation: f64,
 }
 
+impl<const N: usize, const K: usize> StepReport<N, K> {
+    /// Whether a unilateral contact would let go during this step: the
+    /// simulator holds every constraint bilaterally, but a floor or a wall
+    /// can only push. With phi >= 0 on the free side (a [`ToolPlane`]
+    /// whose normal points away from the surface), the surface pushes while
+    /// every lambda <= 0 (spec 3); a positive one means the robot pulls on
+    /// it, and a real contact would separate.
+    ///
+    /// [`ToolPlane`]: crate::constraint::ToolPlane
+    pub fn separating(&self) -> bool {
+        self.plant.lambda.iter().any(|l| *l > 0.0)
+    }
+}
+
 /// A robot under a constraint, stepped at a fixed control period.
 ///
 /// ```

@@ -4,43 +4,11 @@
 //! Number fields take a number or an expression in `pi` (`pi/3`, `-2*pi/3`).
 
 use crate::error::{Error, ErrorKind, Location};
-use projdyn_codegen::parse::expr;
+use projdyn_codegen::parse::{expr, Scalar};
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::fmt;
 use std::path::Path;
-
-/// A number or an expression, as written.
-#[derive(Clone, Debug, PartialEq)]
-enum Scalar {
-    Number(f64),
-    Text(String),
-}
-
-impl<'de> Deserialize<'de> for Scalar {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct ScalarVisitor;
-        impl Visitor<'_> for ScalarVisitor {
-            type Value = Scalar;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a number or an expression such as pi/3")
-            }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Scalar, E> {
-                Ok(Scalar::Number(v))
-            }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scalar, E> {
-                Ok(Scalar::Number(v as f64))
-            }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Scalar, E> {
-                Ok(Scalar::Number(v as f64))
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<Scalar, E> {
-                Ok(Scalar::Text(v.to_string()))
-            }
-        }
-        deserializer.deserialize_any(ScalarVisitor)
-    }
-}
 
 /// One component of a reference: a constant, `A sin(w t + phase) + offset`,
 /// or `solve` (a joint set so the reference satisfies a one-row constraint).

@@ -52,10 +52,13 @@ fn yaml_error(error: &serde_yaml::Error, file: &str) -> Error {
     }
 }
 
-/// A number field as written: a number or an expression.
-#[derive(Clone, Debug)]
-enum Scalar {
+/// A number field as written: a number or an expression (also used by the
+/// scenario files, which share the expression syntax).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Scalar {
+    /// A YAML number.
     Number(f64),
+    /// A string: an expression, or a keyword the field allows.
     Text(String),
 }
 

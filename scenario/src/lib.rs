@@ -4,7 +4,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`format`] | the scenario YAML and its validation |
+//! | [`format`](mod@format) | the scenario YAML and its validation |
 //! | [`run`] | robot, constraint and law dispatch; the simulation loop |
 //! | [`record`] | the samples and their CSV |
 //! | [`report`] | errors, peak torque, bounds, the results table |

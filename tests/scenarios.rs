@@ -93,8 +93,8 @@ fn csv_and_figures_are_written_and_well_formed() {
     let columns = lines.next().unwrap_or_default().split(',').count();
     assert_eq!(
         columns,
-        1 + 8 * 3 + 3 + 1,
-        "t, 8 per-joint quantities, x y z, lambda1"
+        1 + 8 * 3 + 3 + 2 + 3,
+        "t, 8 per-joint quantities, x y z, lambda1 and lambda_d1, fx fy fz"
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 200, "1 s at output_dt 5 ms");
@@ -106,7 +106,17 @@ fn csv_and_figures_are_written_and_well_formed() {
 
     let figures = plot::figures(&recording).unwrap();
     let names: Vec<&str> = figures.iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, ["joints", "velocities", "torques", "forces", "tool"]);
+    assert_eq!(
+        names,
+        [
+            "joints",
+            "velocities",
+            "torques",
+            "forces",
+            "contact",
+            "tool"
+        ]
+    );
     for (name, bytes) in &figures {
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut reader = decoder

@@ -1,6 +1,7 @@
 //! PNG figures of a run in the style of the thesis's: joint positions and
 //! velocities against the desired, input torques, constraint forces (the
-//! plant's, the estimate and the desired), and the tool position.
+//! plant's, the estimate and the desired), the end-effector force (the
+//! multipliers and the tool force), and the tool position.
 //!
 //! Rendered in memory with plotters and a bundled font (no system font or
 //! graphics library), encoded with `png`, written atomically by the caller.
@@ -150,6 +151,27 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
             "forces",
             render(&format!("{name}: constraint forces"), &forces)?,
         ));
+        let mut contact: Vec<Panel> = (0..recording.rows)
+            .map(|k| Panel {
+                y_label: format!("lambda{} (N)", k + 1),
+                series: vec![
+                    series("plant", ACTUAL, s, |x| x.lambda[k]),
+                    series("desired", DESIRED, s, |x| x.lambda_d[k]),
+                ],
+            })
+            .collect();
+        let axes = ["F_x", "F_y", "F_z"];
+        contact.extend((0..3).map(|a| Panel {
+            y_label: format!("{} (N)", axes[a]),
+            series: vec![series(axes[a], ACTUAL, s, |x| x.tool_force[a])],
+        }));
+        out.push((
+            "contact",
+            render(
+                &format!("{name}: end-effector force on the environment"),
+                &contact,
+            )?,
+        ));
     }
     let axes = ["x", "y", "z"];
     let tool: Vec<Panel> = (0..3)
@@ -211,7 +233,8 @@ fn draw_panel<DB: DrawingBackend>(
         (t0, t1, y0, y1) = (0.0, 1.0, -1.0, 1.0);
     }
     // A flat curve gets a band around it, so its axis still has ticks.
-    let pad = if y1 - y0 > 1e-12 * y0.abs().max(y1.abs()).max(1e-300) {
+    // Ranges under 1e-12 (in SI units) are rounding noise: drawn as flat.
+    let pad = if y1 - y0 > 1e-12 * y0.abs().max(y1.abs()).max(1.0) {
         (y1 - y0) * 0.08
     } else {
         (0.1 * y0.abs()).max(1e-3)

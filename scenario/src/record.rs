@@ -29,8 +29,13 @@ pub struct Sample {
     pub gamma_c_hat: Vec<f64>,
     /// The reachable desired force (I - P) Gamma_d (zero without a force law).
     pub gamma_d: Vec<f64>,
-    /// The plant's multiplier lambda (k).
+    /// The plant's multiplier lambda (k): the contact force in constraint
+    /// coordinates (N for tool constraints; negative pushes on a floor).
     pub lambda: Vec<f64>,
+    /// The desired multiplier, pinv(Jc^T) of the reachable desired force (k).
+    pub lambda_d: Vec<f64>,
+    /// The tool's force on the environment, pinv(J_lin^T) Gamma_c (N, base frame).
+    pub tool_force: [f64; 3],
 }
 
 /// A run of a scenario.
@@ -92,6 +97,8 @@ impl Recording {
                 .map(|a| format!("{}_d", ["x", "y", "z"][*a])),
         );
         columns.extend((1..=self.rows).map(|i| format!("lambda{i}")));
+        columns.extend((1..=self.rows).map(|i| format!("lambda_d{i}")));
+        columns.extend(["fx", "fy", "fz"].map(String::from));
         columns.join(",")
     }
 
@@ -116,6 +123,8 @@ impl Recording {
             fields.extend(s.x);
             fields.extend(&s.x_d);
             fields.extend(&s.lambda);
+            fields.extend(&s.lambda_d);
+            fields.extend(s.tool_force);
             let line: Vec<String> = fields.iter().map(|v| format!("{v:.9e}")).collect();
             let _ = writeln!(out, "{}", line.join(","));
         }

@@ -315,6 +315,18 @@ fn task_law<'a, const N: usize, const K: usize, const M: usize>(
     })
 }
 
+/// The force of the tool on the environment (base frame, N) that produces
+/// `gamma_c`: pinv(J_lin^T) Gamma_c, as the thesis converts joint torques.
+fn tool_force<const N: usize, const K: usize>(
+    d: &ConstrainedDynamics<N, K>,
+    gamma_c: &SVector<f64, N>,
+) -> [f64; 3] {
+    let pinv = projdyn::linalg::Svd::new(&d.tool.linear_jacobian().transpose(), &d.tolerance)
+        .pseudo_inverse();
+    let f = pinv * gamma_c;
+    [f.x, f.y, f.z]
+}
+
 /// Runs the loop; the model and constraint are small `Copy` values, shared
 /// by the plant and the reference (which solves joints onto the constraint).
 fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
@@ -387,6 +399,8 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
             gamma_c_hat: estimate.as_slice().to_vec(),
             gamma_d: reachable.as_slice().to_vec(),
             lambda: report.plant.lambda.as_slice().to_vec(),
+            lambda_d: d.multiplier(&reachable).as_slice().to_vec(),
+            tool_force: tool_force(&d, &report.plant.Gamma_c),
         });
         if step % 256 == 0 {
             progress(step as f64 / steps as f64);

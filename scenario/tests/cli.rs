@@ -58,6 +58,7 @@ fn a_scenario_writes_its_series_figures_and_table() {
         "velocities.png",
         "torques.png",
         "forces.png",
+        "contact.png",
         "tool.png",
     ] {
         let size = std::fs::metadata(folder.join(file))

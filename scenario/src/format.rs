@@ -890,7 +890,12 @@ impl Validator<'_> {
         }
         let joints = match &raw.joints {
             Some(j) => self.signals("reference.joints", j, dof, robot_has)?,
-            None => vec![],
+            None => {
+                return Err(self.invalid(
+                    "reference.joints",
+                    format!("missing: `{}` follows one signal per joint", law.name()),
+                ))
+            }
         };
         let solved = joints.iter().filter(|s| **s == Signal::Solve).count();
         let one_row = matches!(
@@ -902,6 +907,19 @@ impl Validator<'_> {
                 "reference.joints",
                 "`solve` needs a one-row constraint (plane or joint) and at most one solved joint",
             ));
+        }
+        if let ConstraintSpec::Joint { index, .. } = constraint {
+            let solved_joint = joints.iter().position(|s| *s == Signal::Solve);
+            if solved_joint.is_some_and(|j| j != *index) {
+                return Err(self.invalid(
+                    "reference.joints",
+                    format!(
+                        "with joint {} held, `solve` can only stand for joint {}",
+                        index + 1,
+                        index + 1
+                    ),
+                ));
+            }
         }
         Ok((joints, vec![]))
     }

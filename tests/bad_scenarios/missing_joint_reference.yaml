@@ -1,0 +1,6 @@
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: start}
+controller: {law: joint_motion, kp: 10, kd: 5}
+initial: {q: [0, pi/3, -pi/6]}
+duration: 1

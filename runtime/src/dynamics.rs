@@ -124,7 +124,11 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         ensure_finite("model output", M.iter().chain(h.iter()))?;
         ensure_finite(
             "constraint",
-            constraint.Jc.iter().chain(constraint.Jcd_qd.iter()),
+            constraint
+                .Jc
+                .iter()
+                .chain(constraint.Jcd_qd.iter())
+                .chain(constraint.phi.iter()),
         )?;
         ensure_finite("tool kinematics", tool.pose.iter())?;
         let projection = Projection::new(&constraint.Jc, &options.tolerance);

@@ -11,6 +11,7 @@
 
 pub mod chain;
 pub mod derive;
+#[cfg(feature = "emit")]
 pub mod emit;
 pub mod graph;
 pub mod parse;
@@ -19,10 +20,12 @@ pub mod reference;
 use std::io::Write;
 use std::path::Path;
 
+#[cfg(feature = "emit")]
 pub use emit::FunctionCounts;
 pub use parse::{Error, ErrorKind, Robot, Warning};
 
 /// A generated module and what the generator noticed on the way.
+#[cfg(feature = "emit")]
 #[derive(Debug)]
 pub struct Generated {
     /// The validated robot.
@@ -43,6 +46,7 @@ pub struct Options {
 }
 
 /// Generates the module of a parsed robot. `source_path` is named in the docs.
+#[cfg(feature = "emit")]
 pub fn generate_robot(robot: Robot, source_path: &str) -> Generated {
     let chain = derive::dh::chain_from_dh(&robot);
     let derivation = derive::derive(&chain);
@@ -63,6 +67,7 @@ pub fn generate_robot(robot: Robot, source_path: &str) -> Generated {
 ///
 /// # Errors
 /// Any problem with the file; with `strict`, the first warning too.
+#[cfg(feature = "emit")]
 pub fn generate_file(path: &Path, display: &str, options: Options) -> Result<Generated, Error> {
     let (robot, warnings) = parse::load_robot(path, display)?;
     if options.strict {

@@ -211,6 +211,13 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         self.I_minus_P * (Gamma - self.h - self.M * qdd)
     }
 
+    /// The force at the tool origin (base frame, N) that produces the joint
+    /// torques `Gamma_c`: the min-norm pinv(J_lin^T) Gamma_c (spec 6).
+    pub fn tool_force(&self, Gamma_c: &SVector<f64, N>) -> nalgebra::Vector3<f64> {
+        let J_lin_T = self.tool.linear_jacobian().transpose();
+        crate::linalg::Svd::new(&J_lin_T, &self.tolerance).pseudo_inverse() * Gamma_c
+    }
+
     /// The min-norm multiplier lambda = pinv(Jc^T) Gamma_c (k).
     pub fn multiplier(&self, Gamma_c: &SVector<f64, N>) -> SVector<f64, K> {
         self.projection.multiplier(Gamma_c)

@@ -11,7 +11,6 @@
 //! sample as the command only returns the command (spec 6), so a force loop
 //! uses the previous sample's estimate.
 
-use crate::linalg::Svd;
 use crate::ConstrainedDynamics;
 use nalgebra::{SVector, Vector3};
 
@@ -60,11 +59,10 @@ impl<const N: usize, const K: usize> ForceEstimate<N, K> {
     }
 
     fn from_generalized(dynamics: &ConstrainedDynamics<N, K>, Gamma_c: SVector<f64, N>) -> Self {
-        let J_lin_T = dynamics.tool.linear_jacobian().transpose();
         ForceEstimate {
             Gamma_c,
             lambda: dynamics.multiplier(&Gamma_c),
-            tool_force: Svd::new(&J_lin_T, &dynamics.tolerance).pseudo_inverse() * Gamma_c,
+            tool_force: dynamics.tool_force(&Gamma_c),
         }
     }
 }

@@ -102,12 +102,26 @@ fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
     }
 }
 
-/// The desired values of one sample.
+/// The desired values of one sample: the joint reference (the state itself
+/// under a task law) and the desired task coordinates (task laws).
 struct Desired<const N: usize> {
-    q: SVector<f64, N>,
-    qd: SVector<f64, N>,
-    qdd: SVector<f64, N>,
-    x: Vec<[f64; 3]>,
+    joint: JointReference<N>,
+    x: Vec<f64>,
+}
+
+/// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
+/// torques as given (not yet projected), or zero without a force law.
+fn desired_force<const N: usize, const K: usize>(
+    s: &Scenario,
+    d: &ConstrainedDynamics<N, K>,
+) -> SVector<f64, N> {
+    match &s.force {
+        Some(ForceSpec::Lambda(l)) => {
+            d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
+        }
+        Some(ForceSpec::Joint(g)) => SVector::from_column_slice(g),
+        None => SVector::zeros(),
+    }
 }
 
 /// The joint reference at `t`, a `solve` joint put on the constraint.
@@ -139,9 +153,7 @@ fn joint_reference<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: 
         qdd[j] = (after - 2.0 * now + before) / (h * h);
     }
     Desired {
-        q,
-        qd,
-        qdd,
+        joint: JointReference { q, qd, qdd },
         x: vec![],
     }
 }
@@ -190,42 +202,23 @@ fn law<'a, R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
     let mut reference = move |t: f64| {
         let desired =
             joint_reference::<R, C, N, K>(model, constraint, &s.joint_reference, t, &guess);
-        guess = desired.q;
+        guess = desired.joint.q;
         desired
-    };
-    let gamma_d = move |d: &ConstrainedDynamics<N, K>| -> SVector<f64, N> {
-        match &s.force {
-            Some(ForceSpec::Lambda(l)) => {
-                d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
-            }
-            Some(ForceSpec::Joint(g)) => SVector::from_column_slice(g),
-            None => SVector::zeros(),
-        }
     };
     Ok(match s.law {
         Law::JointMotion => Box::new(move |d, t, _| {
             let desired = reference(t);
-            let r = JointReference {
-                q: desired.q,
-                qd: desired.qd,
-                qdd: desired.qdd,
-            };
-            Ok((motion.compute(d, &r)?, desired))
+            Ok((motion.compute(d, &desired.joint)?, desired))
         }),
         Law::JointHybrid => Box::new(move |d, t, estimate| {
             let desired = reference(t);
-            let motion_reference = JointReference {
-                q: desired.q,
-                qd: desired.qd,
-                qdd: desired.qdd,
-            };
             let law = JointHybrid {
                 motion,
                 G_f: s.force_gain,
             };
             let r = JointHybridReference {
-                motion: motion_reference,
-                Gamma_d: gamma_d(d),
+                motion: desired.joint,
+                Gamma_d: desired_force(s, d),
                 Gamma_c_hat: *estimate,
             };
             Ok((law.compute(d, &r)?, desired))
@@ -237,19 +230,14 @@ fn law<'a, R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
                 gains,
                 actuation: Actuation::full(),
             };
-            let motion_reference = JointReference {
-                q: desired.q,
-                qd: desired.qd,
-                qdd: desired.qdd,
-            };
             let law = ForcePriority {
                 G_f: s.force_gain,
                 actuation,
             };
             let r = ForcePriorityReference {
-                Gamma_d: gamma_d(d),
+                Gamma_d: desired_force(s, d),
                 Gamma_c_hat: *estimate,
-                Gamma_free: free.compute(d, &motion_reference)?,
+                Gamma_free: free.compute(d, &desired.joint)?,
             };
             Ok((law.compute(d, &r)?, desired))
         }),
@@ -282,10 +270,12 @@ fn task_law<'a, const N: usize, const K: usize, const M: usize>(
         r
     };
     let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
-        q: *d.q(),
-        qd: *d.qd(),
-        qdd: SVector::zeros(),
-        x: (0..M).map(|i| [r.x[i], r.xd[i], r.xdd[i]]).collect(),
+        joint: JointReference {
+            q: *d.q(),
+            qd: *d.qd(),
+            qdd: SVector::zeros(),
+        },
+        x: r.x.iter().copied().collect(),
     };
     Ok(match s.law {
         Law::TaskHybrid => Box::new(move |d, t, estimate| {
@@ -313,18 +303,6 @@ fn task_law<'a, const N: usize, const K: usize, const M: usize>(
             Ok((motion.compute(d, &r)?, desired(&r, d)))
         }),
     })
-}
-
-/// The force of the tool on the environment (base frame, N) that produces
-/// `gamma_c`: pinv(J_lin^T) Gamma_c, as the thesis converts joint torques.
-fn tool_force<const N: usize, const K: usize>(
-    d: &ConstrainedDynamics<N, K>,
-    gamma_c: &SVector<f64, N>,
-) -> [f64; 3] {
-    let pinv = projdyn::linalg::Svd::new(&d.tool.linear_jacobian().transpose(), &d.tolerance)
-        .pseudo_inverse();
-    let f = pinv * gamma_c;
-    [f.x, f.y, f.z]
 }
 
 /// Runs the loop; the model and constraint are small `Copy` values, shared
@@ -373,34 +351,31 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
     let mut recording = Recording::new(s, N, K);
     let mut estimate = SVector::<f64, N>::zeros();
     for step in 0..steps {
-        let (t, q, qd) = (sim.time(), *sim.q(), *sim.qd());
+        let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
         let d = sim.dynamics(&options).map_err(stopped(t))?;
         let (tau, desired) = step_law(&d, t, &estimate).map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
         estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
-        let reachable: SVector<f64, N> = match &s.force {
-            Some(ForceSpec::Lambda(l)) => {
-                d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
-            }
-            Some(ForceSpec::Joint(g)) => d.I_minus_P * SVector::<f64, N>::from_column_slice(g),
-            None => SVector::zeros(),
+        // Per-joint values outside range(I - P) cannot be reached (spec 4.2).
+        let reachable = match &s.force {
+            Some(ForceSpec::Joint(_)) => d.I_minus_P * desired_force(s, &d),
+            _ => desired_force(s, &d),
         };
-        let tool = ToolKinematics::evaluate(&model, &q, &qd).position();
         recording.samples.push(Sample {
             t,
             q: q.as_slice().to_vec(),
             qd: qd.as_slice().to_vec(),
-            q_d: desired.q.as_slice().to_vec(),
-            qd_d: desired.qd.as_slice().to_vec(),
+            q_d: desired.joint.q.as_slice().to_vec(),
+            qd_d: desired.joint.qd.as_slice().to_vec(),
             x: [tool.x, tool.y, tool.z],
-            x_d: desired.x.iter().map(|v| v[0]).collect(),
+            x_d: desired.x,
             tau: report.applied.as_slice().to_vec(),
             gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
             gamma_c_hat: estimate.as_slice().to_vec(),
             gamma_d: reachable.as_slice().to_vec(),
             lambda: report.plant.lambda.as_slice().to_vec(),
             lambda_d: d.multiplier(&reachable).as_slice().to_vec(),
-            tool_force: tool_force(&d, &report.plant.Gamma_c),
+            tool_force: d.tool_force(&report.plant.Gamma_c).into(),
         });
         if step % 256 == 0 {
             progress(step as f64 / steps as f64);

@@ -8,6 +8,7 @@
 //!   per control period dt:
 //!     Gamma  = B saturate(command)                    (passive joints: 0)
 //!     substeps x RK4 on (q, qd) with qdd from plant::constrained_acceleration
+//!                 (the first stage reuses the start's, which the report needs anyway)
 //!                 each followed by plant::project_onto_constraint
 //!     measure: q_m = q + noise, qd_m = filter(q_m), qdd_m = filter(qd_m)
 //! ```
@@ -119,6 +120,19 @@ impl<const N: usize, const K: usize> StepReport<N, K> {
     }
 }
 
+/// |phi(q)|, the constraint violation at `q`.
+fn violation<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    q: &SVector<f64, N>,
+) -> f64 {
+    // phi depends on q alone; the velocity argument only feeds J-dot qd.
+    let tool = crate::kinematics::ToolKinematics::evaluate(model, q, &SVector::zeros());
+    crate::constraint::ConstraintState::<N, K>::evaluate(constraint, &tool)
+        .phi
+        .norm()
+}
+
 /// A robot under a constraint, stepped at a fixed control period.
 ///
 /// ```
@@ -192,12 +206,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
         let (mut q, mut qd) = (q0, qd0);
-        let start_violation = {
-            let tool = crate::kinematics::ToolKinematics::evaluate(&model, &q0, &SVector::zeros());
-            crate::constraint::ConstraintState::<N, K>::evaluate(&constraint, &tool)
-                .phi
-                .norm()
-        };
+        let start_violation = violation::<R, C, N, K>(&model, &constraint, &q0);
         let violation = project_onto_constraint::<R, C, N, K>(
             &model,
             &constraint,
@@ -307,8 +316,10 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         let h = self.config.dt / self.config.substeps as f64;
         let (mut q, mut qd) = (self.q, self.qd);
         let mut violation = 0.0;
+        // The first stage of the first substep is the plant at the start, already solved.
+        let mut start = Some(plant.qdd);
         for _ in 0..self.config.substeps {
-            (q, qd) = self.rk4(&q, &qd, &applied, h)?;
+            (q, qd) = self.rk4(&q, &qd, start.take(), &applied, h)?;
             if self.config.project {
                 violation = project_onto_constraint::<R, C, N, K>(
                     &self.model,
@@ -342,11 +353,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
     }
 
     fn violation_at(&self, q: &SVector<f64, N>) -> f64 {
-        // phi depends on q alone; the velocity argument only feeds J-dot qd.
-        let tool = crate::kinematics::ToolKinematics::evaluate(&self.model, q, &SVector::zeros());
-        crate::constraint::ConstraintState::<N, K>::evaluate(&self.constraint, &tool)
-            .phi
-            .norm()
+        violation::<R, C, N, K>(&self.model, &self.constraint, q)
     }
 
     fn acceleration(
@@ -368,14 +375,19 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
 
     /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)).
     #[allow(clippy::type_complexity)]
+    /// `a1`, the acceleration at `(q, qd)`, when the caller has it already.
     fn rk4(
         &self,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
+        a1: Option<SVector<f64, N>>,
         applied: &SVector<f64, N>,
         h: f64,
     ) -> Result<(SVector<f64, N>, SVector<f64, N>), Error> {
-        let a1 = self.acceleration(q, qd, applied)?.qdd;
+        let a1 = match a1 {
+            Some(a1) => a1,
+            None => self.acceleration(q, qd, applied)?.qdd,
+        };
         let (q2, v2) = (q + qd * (h / 2.0), qd + a1 * (h / 2.0));
         let a2 = self.acceleration(&q2, &v2, applied)?.qdd;
         let (q3, v3) = (q + v2 * (h / 2.0), qd + a2 * (h / 2.0));

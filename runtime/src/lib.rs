@@ -14,6 +14,7 @@
 //! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
 //! | [`estimation`] | 6 | sensorless constraint force |
 //! | [`sim`] | 3, 7.4 | constrained plant, RK4, actuators, filter, noise |
+//! | [`trig`] | | sin and cos of all joint angles at once, for generated code |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
@@ -30,6 +31,7 @@ pub mod linalg;
 pub mod model;
 pub mod projection;
 pub mod sim;
+pub mod trig;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

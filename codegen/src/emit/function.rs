@@ -1,8 +1,10 @@
 //! One generated function: the nodes its outputs reach, a `let` for each
 //! node used twice or more, everything else inlined in graph order.
 //!
-//! Parentheses follow the graph exactly (`a + (b + c)` stays so), so the
-//! compiled code rounds exactly as [`Graph::evaluate`] does.
+//! The sines and cosines come first, all from one `projdyn::trig::sin_cos`
+//! call over every angle, which evaluates them side by side (within 1.2e-16
+//! of libm). Parentheses follow the graph exactly (`a + (b + c)` stays so),
+//! so the rest of the compiled code rounds exactly as [`Graph::evaluate`] does.
 
 use crate::graph::{Graph, Id, Node, SymbolSource};
 use std::collections::{HashMap, HashSet};
@@ -91,15 +93,15 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
         used_arguments: HashSet::new(),
     };
     for (index, node) in graph.nodes().iter().enumerate() {
-        if !reachable[index] {
-            continue;
+        if let (true, Node::Symbol(s)) = (reachable[index], node) {
+            emitter.bind_symbol(Id(index as u32), *s as usize);
         }
+    }
+    emitter.bind_trig(&trig_angles(graph, &reachable), &uses);
+    for (index, &needed) in reachable.iter().enumerate() {
         let id = Id(index as u32);
-        match node {
-            Node::Const(_) => {}
-            Node::Symbol(s) => emitter.bind_symbol(id, *s as usize),
-            _ if uses[index] >= 2 => emitter.bind(id),
-            _ => {}
+        if needed && emitter.wants_let(id, &uses) {
+            emitter.bind(id);
         }
     }
     let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
@@ -108,6 +110,49 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
         source: emitter.source,
         used_arguments: emitter.used_arguments,
     }
+}
+
+/// One angle of the batched trig call: its node and the sin and cos nodes of it
+/// that the function needs.
+struct TrigAngle {
+    angle: Id,
+    sin: Option<Id>,
+    cos: Option<Id>,
+}
+
+/// The angles whose sine or cosine the outputs reach, in graph order; an angle
+/// that itself contains a sine or cosine stays out (it is rendered inline).
+fn trig_angles(graph: &Graph, reachable: &[bool]) -> Vec<TrigAngle> {
+    let mut angles: Vec<TrigAngle> = Vec::new();
+    for (index, node) in graph.nodes().iter().enumerate() {
+        let (angle, is_sin) = match node {
+            Node::Sin(a) => (*a, true),
+            Node::Cos(a) => (*a, false),
+            _ => continue,
+        };
+        if !reachable[index] || graph.contains_trig(angle) {
+            continue;
+        }
+        let id = Id(index as u32);
+        let position = match angles.iter().position(|entry| entry.angle == angle) {
+            Some(position) => position,
+            None => {
+                angles.push(TrigAngle {
+                    angle,
+                    sin: None,
+                    cos: None,
+                });
+                angles.len() - 1
+            }
+        };
+        let entry = &mut angles[position];
+        if is_sin {
+            entry.sin = Some(id);
+        } else {
+            entry.cos = Some(id);
+        }
+    }
+    angles
 }
 
 struct Emitter<'g> {
@@ -155,6 +200,50 @@ impl Emitter<'_> {
             let _ = writeln!(self.source, "let {name} = {vector}[{index}];");
         }
         self.bound.insert(id, name);
+    }
+
+    /// A node used twice or more gets a `let`, once; constants stay literals.
+    fn wants_let(&self, id: Id, uses: &[usize]) -> bool {
+        uses[id.index()] >= 2
+            && !self.bound.contains_key(&id)
+            && !matches!(self.graph.node(id), Node::Const(_))
+    }
+
+    /// `let ([s1, s2], [c1, c2]) = projdyn::trig::sin_cos([q1, q2]);`, after
+    /// binding what the angles share with the rest of the function.
+    fn bind_trig(&mut self, angles: &[TrigAngle], uses: &[usize]) {
+        if angles.is_empty() {
+            return;
+        }
+        for entry in angles {
+            for id in self.graph.subtree(entry.angle) {
+                if self.wants_let(id, uses) {
+                    self.bind(id);
+                }
+            }
+        }
+        let arguments: Vec<String> = angles.iter().map(|e| self.render(e.angle, 0)).collect();
+        let mut names = |ids: Vec<Option<Id>>| -> Vec<String> {
+            ids.into_iter()
+                .map(|id| match id {
+                    Some(id) => {
+                        let name = self.fresh_name(self.graph.name_of(id));
+                        self.bound.insert(id, name.clone());
+                        name
+                    }
+                    None => "_".to_string(),
+                })
+                .collect()
+        };
+        let sines = names(angles.iter().map(|e| e.sin).collect());
+        let cosines = names(angles.iter().map(|e| e.cos).collect());
+        let _ = writeln!(
+            self.source,
+            "let ([{}], [{}]) = projdyn::trig::sin_cos([{}]);",
+            sines.join(", "),
+            cosines.join(", "),
+            arguments.join(", ")
+        );
     }
 
     fn bind(&mut self, id: Id) {

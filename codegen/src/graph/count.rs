@@ -47,6 +47,22 @@ impl Graph {
         seen
     }
 
+    /// The nodes `id` depends on, itself included, children before parents.
+    pub fn subtree(&self, id: Id) -> Vec<Id> {
+        let seen = self.reachable(&[id]);
+        (0..seen.len())
+            .filter(|&i| seen[i])
+            .map(|i| Id(i as u32))
+            .collect()
+    }
+
+    /// Whether `id` depends on a sine or cosine.
+    pub fn contains_trig(&self, id: Id) -> bool {
+        self.subtree(id)
+            .into_iter()
+            .any(|node| matches!(self.node(node), Node::Sin(_) | Node::Cos(_)))
+    }
+
     /// Counts the operations of the nodes the outputs depend on.
     pub fn count(&self, outputs: &[Id]) -> OpCounts {
         let mut counts = OpCounts::default();

@@ -1,0 +1,233 @@
+//! Sines and cosines of all joint angles at once, for generated code.
+//!
+//! Every generated function starts by taking sin and cos of its joint angles
+//! (six to fourteen libm calls for a 7-joint arm, a third of the Panda's
+//! inverse dynamics). Taking them together in one branch-free loop lets the
+//! compiler run the angles side by side in SIMD lanes.
+//!
+//! ```text
+//! k = round(x 2/pi)                      (the 1.5 2^52 shift; k mod 4 in the low bits)
+//! r = x - k pi/2                         (pi/2 in three parts, Cody and Waite)
+//! sin r, cos r on |r| <= pi/4            (fdlibm's kernels __kernel_sin, __kernel_cos)
+//! (sin x, cos x) = (sin r, cos r) rotated by k quarter turns
+//! ```
+//!
+//! Within 1 ulp of 1 of libm for |x| <= [`LIMIT`] (within 1.2e-16 absolutely,
+//! and exact in relative terms near zero); larger or non-finite angles go
+//! to libm, so the result is libm's there. An angle gets the same bits
+//! whichever call and batch it is in, so functions sharing a graph node agree
+//! exactly.
+
+// The constants keep fdlibm's published decimal forms digit for digit.
+#![allow(clippy::excessive_precision)]
+
+use nalgebra::ComplexField;
+
+/// Largest |x| reduced here; beyond it k (pi/2) would lose bits, and libm's
+/// full reduction takes over. Joint angles in radians never come close.
+pub const LIMIT: f64 = 1.0e5;
+
+/// 1.5 2^52: adding it rounds to an integer and leaves that integer in the low bits.
+const SHIFTER: f64 = 6_755_399_441_055_744.0;
+
+// pi/2 = PIO2_1 + PIO2_2 + PIO2_3 to about 2^-150; PIO2_1 and PIO2_2 have 33
+// significant bits, so k * PIO2_1 and k * PIO2_2 are exact for |k| < 2^20.
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+const PIO2_3: f64 = 2.022_266_248_795_950_631_54e-21;
+
+// fdlibm's minimax coefficients for sin and cos on [-pi/4, pi/4].
+const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+
+/// `(sin x, cos x)` of every entry, entry by entry.
+///
+/// ```
+/// let (sin, cos) = projdyn::trig::sin_cos([0.0, 0.5, -2.0]);
+/// assert_eq!((sin[0], cos[0]), (0.0, 1.0));
+/// assert!((sin[1] - 0.5_f64.sin()).abs() <= f64::EPSILON);
+/// assert!((cos[2] - (-2.0_f64).cos()).abs() <= f64::EPSILON);
+/// ```
+#[inline]
+#[must_use]
+pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    // Fixed-width chunks without branches vectorise whatever N is (a loop over
+    // an odd N does not); the last chunk repeats the last angle.
+    for start in (0..N).step_by(LANES) {
+        let chunk = core::array::from_fn(|lane| x[(start + lane).min(N - 1)]);
+        let (s, c) = reduced_lanes(chunk);
+        let width = LANES.min(N - start);
+        sin[start..start + width].copy_from_slice(&s[..width]);
+        cos[start..start + width].copy_from_slice(&c[..width]);
+    }
+    for i in 0..N {
+        if x[i].is_nan() || x[i].abs() > LIMIT {
+            (sin[i], cos[i]) = ComplexField::sin_cos(x[i]);
+        }
+    }
+    (sin, cos)
+}
+
+/// Angles evaluated side by side.
+const LANES: usize = 4;
+
+/// [`reduced`] on each lane.
+#[inline(always)]
+fn reduced_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let mut sin = [0.0; LANES];
+    let mut cos = [0.0; LANES];
+    for lane in 0..LANES {
+        (sin[lane], cos[lane]) = reduced(x[lane]);
+    }
+    (sin, cos)
+}
+
+/// Sine and cosine by reduction to [-pi/4, pi/4], valid for |x| <= [`LIMIT`].
+#[inline(always)]
+fn reduced(x: f64) -> (f64, f64) {
+    let shifted = x * core::f64::consts::FRAC_2_PI + SHIFTER;
+    let quadrant = shifted.to_bits();
+    let k = shifted - SHIFTER;
+    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine,
+    // quadrants 1, 2 the cosine. Done on bits to stay branch-free.
+    let swap = (quadrant & 1).wrapping_neg();
+    let (s, c) = (s.to_bits(), c.to_bits());
+    let (s, c) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
+    let sin_sign = (quadrant & 2) << 62;
+    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+    (f64::from_bits(s ^ sin_sign), f64::from_bits(c ^ cos_sign))
+}
+
+/// sin r for |r| <= pi/4 (fdlibm `__kernel_sin` without the tail term).
+#[inline(always)]
+fn kernel_sin(r: f64) -> f64 {
+    let z = r * r;
+    let w = z * z;
+    let tail = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    r + z * r * (S1 + z * tail)
+}
+
+/// cos r for |r| <= pi/4 (fdlibm `__kernel_cos` without the tail term).
+#[inline(always)]
+fn kernel_cos(r: f64) -> f64 {
+    let z = r * r;
+    let w = z * z;
+    let tail = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let half = 0.5 * z;
+    let one_minus_half = 1.0 - half;
+    one_minus_half + (((1.0 - one_minus_half) - half) + z * tail)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// xorshift64*, uniform in [lo, hi).
+    fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
+        *state ^= *state >> 12;
+        *state ^= *state << 25;
+        *state ^= *state >> 27;
+        let bits = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
+    }
+
+    fn worst_error(lo: f64, hi: f64, samples: usize) -> f64 {
+        let mut state = 0x9e37_79b9_7f4a_7c15;
+        let mut worst: f64 = 0.0;
+        for _ in 0..samples {
+            let x = [uniform(&mut state, lo, hi)];
+            let (s, c) = sin_cos(x);
+            let (s_libm, c_libm) = ComplexField::sin_cos(x[0]);
+            worst = worst.max((s[0] - s_libm).abs()).max((c[0] - c_libm).abs());
+        }
+        worst
+    }
+
+    #[test]
+    fn agrees_with_libm_to_an_ulp_of_one_over_joint_ranges() {
+        assert!(worst_error(-2.0 * PI, 2.0 * PI, 200_000) <= 1.2e-16);
+        assert!(worst_error(-1e3, 1e3, 200_000) <= 1.2e-16);
+        assert!(worst_error(-LIMIT, LIMIT, 200_000) <= 1.2e-16);
+    }
+
+    #[test]
+    fn small_angles_keep_their_relative_accuracy() {
+        for x in [1e-300, -3e-200, 1e-20, 2e-9, -1e-5] {
+            let (s, c) = sin_cos([x]);
+            assert!(
+                (s[0] - ComplexField::sin(x)).abs() <= f64::EPSILON * x.abs(),
+                "{x}"
+            );
+            assert_eq!(c[0], ComplexField::cos(x), "{x}");
+        }
+    }
+
+    #[test]
+    fn quadrant_boundaries_hold_the_signs_of_libm() {
+        let mut x = -8.0 * FRAC_PI_2;
+        while x <= 8.0 * FRAC_PI_2 {
+            for offset in [-1e-9, 0.0, 1e-9, FRAC_PI_4] {
+                let angle = x + offset;
+                let (s, c) = sin_cos([angle]);
+                assert!(
+                    (s[0] - ComplexField::sin(angle)).abs() <= 1.2e-16,
+                    "sin {angle}"
+                );
+                assert!(
+                    (c[0] - ComplexField::cos(angle)).abs() <= 1.2e-16,
+                    "cos {angle}"
+                );
+            }
+            x += FRAC_PI_2;
+        }
+    }
+
+    #[test]
+    fn large_and_non_finite_angles_are_libm_s() {
+        let x = [LIMIT * 1.5, -1e300, f64::INFINITY, f64::NAN, 0.25];
+        let (s, c) = sin_cos(x);
+        for i in 0..2 {
+            assert_eq!((s[i], c[i]), ComplexField::sin_cos(x[i]));
+        }
+        assert!(s[2].is_nan() && c[2].is_nan() && s[3].is_nan() && c[3].is_nan());
+        assert!((s[4] - ComplexField::sin(0.25)).abs() <= f64::EPSILON);
+    }
+
+    #[test]
+    fn zero_gives_exactly_zero_and_one() {
+        assert_eq!(sin_cos([0.0; 4]), ([0.0; 4], [1.0; 4]));
+        assert_eq!(sin_cos([-0.0; 4]).1, [1.0; 4]);
+    }
+
+    #[test]
+    fn every_entry_of_an_odd_count_is_filled() {
+        let x = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7];
+        let (s, c) = sin_cos(x);
+        for i in 0..7 {
+            assert!((s[i] - ComplexField::sin(x[i])).abs() <= 1.2e-16);
+            assert!((c[i] - ComplexField::cos(x[i])).abs() <= 1.2e-16);
+        }
+    }
+
+    #[test]
+    fn an_angle_gets_the_same_bits_in_any_batch() {
+        let alone = sin_cos([0.7]);
+        let (s, c) = sin_cos([0.1, 0.2, 0.3, 0.4, 0.7]);
+        assert_eq!((alone.0[0], alone.1[0]), (s[4], c[4]));
+    }
+}

@@ -7,9 +7,10 @@
 //!   wp_i = E_i^T w_p
 //!   w_i  = wp_i + a_i qd_i                          (revolute; prismatic: w_i = wp_i)
 //!   wd_i = E_i^T wd_p + wp_i x a_i qd_i + a_i qdd_i (revolute; prismatic: E_i^T wd_p)
-//!   vd_i = E_i^T (vd_p + wd_p x p_i + w_p x (w_p x p_i))
+//!   U_i  = [wd_i]x + [w_i]x [w_i]x                  (v -> wd x v + w x (w x v))
+//!   vd_i = E_i^T (vd_p + U_p p_i)
 //!          + 2 w_i x a_i qd_i + a_i qdd_i           (prismatic only)
-//!   F_i  = m vd_i + wd_i x h + w_i x (w_i x h)
+//!   F_i  = m vd_i + U_i h
 //!   N_i  = I_o wd_i + w_i x (I_o w_i) + h x vd_i
 //! backward, i = n..1:
 //!   f_i = F_i + E_(i+1) f_(i+1)
@@ -22,6 +23,7 @@
 //! | E_i, p_i | parent_R_body and body origin in the parent frame  |
 //! | a_i      | joint axis in the body frame                       |
 //! | w, wd    | angular velocity and acceleration (body frame)     |
+//! | U        | Khalil's acceleration operator: one matrix serves the body's own F and its child's vd |
 //! | vd       | linear acceleration of the body origin             |
 //! | f, n     | force and moment the parent exerts, about the origin |
 
@@ -91,11 +93,9 @@ pub fn forward_pass(
         let wp = g.mat_t_vec(e, parent.w);
         let wdp = g.mat_t_vec(e, parent.wd);
         let origin_acc = {
-            let tangential = g.cross(parent.wd, link.origin);
-            let w_p = g.cross(parent.w, link.origin);
-            let centripetal = g.cross(parent.w, w_p);
-            let sum = g.add3(parent.vd, tangential);
-            let total = g.add3(sum, centripetal);
+            let u = acceleration_operator(g, &parent);
+            let relative = g.mat_vec(&u, link.origin);
+            let total = g.add3(parent.vd, relative);
             g.mat_t_vec(e, total)
         };
         let rate = g.scale3(qd[i], link.axis);
@@ -133,15 +133,36 @@ pub fn forward_pass(
     motions
 }
 
+/// U = [wd]x + [w]x [w]x, so that U v = wd x v + w x (w x v): the
+/// acceleration, relative to the body origin, of a point at v. Built from the
+/// six products w_i w_j once, and shared (by hash-consing) between the body's
+/// force and its child's origin acceleration.
+fn acceleration_operator(g: &mut Graph, motion: &BodyMotion) -> Mat3 {
+    let ([wx, wy, wz], [ax, ay, az]) = (motion.w, motion.wd);
+    let xx = g.mul(wx, wx);
+    let yy = g.mul(wy, wy);
+    let zz = g.mul(wz, wz);
+    let xy = g.mul(wx, wy);
+    let xz = g.mul(wx, wz);
+    let yz = g.mul(wy, wz);
+    let diagonal = |g: &mut Graph, a: Id, b: Id| {
+        let sum = g.add(a, b);
+        g.neg(sum)
+    };
+    [
+        [diagonal(g, yy, zz), g.sub(xy, az), g.add(xz, ay)],
+        [g.add(xy, az), diagonal(g, xx, zz), g.sub(yz, ax)],
+        [g.sub(xz, ay), g.add(yz, ax), diagonal(g, xx, yy)],
+    ]
+}
+
 /// The wrench (F, N) body `motion` needs, about its origin.
 fn body_wrench(g: &mut Graph, inertia: &OriginInertia, motion: &BodyMotion) -> (Vec3, Vec3) {
     let h = inertia.first_moment;
     let linear = g.scale3(inertia.mass, motion.vd);
-    let tangential = g.cross(motion.wd, h);
-    let w_h = g.cross(motion.w, h);
-    let centripetal = g.cross(motion.w, w_h);
-    let sum = g.add3(linear, tangential);
-    let force = g.add3(sum, centripetal);
+    let u = acceleration_operator(g, motion);
+    let relative = g.mat_vec(&u, h);
+    let force = g.add3(linear, relative);
     let i_wd = g.mat_vec(&inertia.rotational, motion.wd);
     let i_w = g.mat_vec(&inertia.rotational, motion.w);
     let gyroscopic = g.cross(motion.w, i_w);

@@ -14,7 +14,7 @@
 //! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
 //! | [`estimation`] | 6 | sensorless constraint force |
 //! | [`sim`] | 3, 7.4 | constrained plant, RK4, actuators, filter, noise |
-//! | [`trig`] | | sin and cos of all joint angles at once, for generated code |
+//! | [`trig`], [`fma`] | | for generated code: sin and cos of all joint angles at once, fused `a * b + c` |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
@@ -26,6 +26,7 @@ pub mod control;
 pub mod dynamics;
 mod error;
 pub mod estimation;
+pub mod fma;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;

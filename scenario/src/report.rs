@@ -140,21 +140,19 @@ pub fn table(summaries: &[Summary]) -> String {
         let force = s.steady_force_error.map_or("-".to_string(), |e| {
             at_rounding_level(e, format!("{e:.1e}"))
         });
-        let steady = at_rounding_level(
-            s.steady_position_error,
-            format!("{:.2e}", s.steady_position_error),
-        );
+        let error = |e: f64| at_rounding_level(e, format!("{e:.2e}"));
+        let (max, steady) = (error(s.max_position_error), error(s.steady_position_error));
         let bounds = match s.bounds_met {
             Some(true) => "met",
             Some(false) => "MISSED",
             None => "-",
         };
         out.push_str(&format!(
-            "| {} | {} | {} | {:.2e} {} | {} {} | {} | {:.3} N m | {} | {} |\n",
+            "| {} | {} | {} | {} {} | {} {} | {} | {:.3} N m | {} | {} |\n",
             s.name,
             s.law,
             passive,
-            s.max_position_error,
+            max,
             s.unit,
             steady,
             s.unit,

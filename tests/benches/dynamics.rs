@@ -86,9 +86,13 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
     group.bench_function("generated/kinematics", |b| {
         b.iter(|| model.kinematics(black_box(&q), black_box(&qd)))
     });
-    // What the generated code spends in libm: one sine and one cosine per joint.
-    group.bench_function("generated/sin_cos", |b| {
+    // The sine and cosine of every joint: by libm, and by the batched
+    // `projdyn::trig::sin_cos` the generated code calls.
+    group.bench_function("libm/sin_cos", |b| {
         b.iter(|| black_box(&q).map(|x| x.sin() * x.cos()))
+    });
+    group.bench_function("generated/sin_cos", |b| {
+        b.iter(|| projdyn::trig::sin_cos(black_box(q).into()))
     });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))

@@ -42,12 +42,13 @@ for robot in robots:
     if d and s and k and t:
         print(f"| {robot} | {fmt(d)} | {fmt(s)} | {100 * (1 - d / s):.0f} % | {fmt(k)} | {fmt(t)} | {100 * (1 - k / t):.0f} % |")
 print()
-print("| robot | sine and cosine of every joint (libm) | inverse dynamics | share |")
+print("| robot | sin and cos of every joint, libm | projdyn::trig::sin_cos | inverse dynamics |")
 print("|---|---|---|---|")
 for robot in robots:
-    t, i = median_ns(robot, "generated_sin_cos"), median_ns(robot, "generated_inverse_dynamics")
-    if t and i:
-        print(f"| {robot} | {fmt(t)} | {fmt(i)} | {100 * t / i:.0f} % |")
+    l, t = median_ns(robot, "libm_sin_cos"), median_ns(robot, "generated_sin_cos")
+    i = median_ns(robot, "generated_inverse_dynamics")
+    if l and t and i:
+        print(f"| {robot} | {fmt(l)} | {fmt(t)} | {fmt(i)} |")
 print()
 print("| robot | generation (parse, derive, emit, format) |")
 print("|---|---|")

@@ -3,10 +3,16 @@
 //!
 //! The sines and cosines come first, all from one `projdyn::trig::sin_cos`
 //! call over every angle, which evaluates them side by side (within 1.2e-16
-//! of libm). Parentheses follow the graph exactly (`a + (b + c)` stays so),
-//! so the rest of the compiled code rounds exactly as [`Graph::evaluate`] does.
+//! of libm). A sum with a product used nowhere else, `c + x y`, is written
+//! `mul_add(x, y, c)` (`projdyn::fma`): one instruction on targets with FMA,
+//! exactly `c + x y` elsewhere. Parentheses follow the graph exactly
+//! (`a + (b + c)` stays so), so without FMA the rest of the compiled code
+//! rounds exactly as [`Graph::evaluate`] does; with FMA, a fused step rounds
+//! once, and two functions that share a node may differ in its last bits
+//! when one of them uses the product elsewhere too.
 
 use crate::graph::{Graph, Id, Node, SymbolSource};
+use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
 
@@ -68,6 +74,8 @@ pub struct Body {
     pub source: String,
     /// The argument vectors it reads (`q`, `qd`, `qdd`).
     pub used_arguments: HashSet<&'static str>,
+    /// Whether it calls `mul_add`.
+    pub fused: bool,
 }
 
 /// Renders the body that returns `outputs` in `shape`.
@@ -86,6 +94,7 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     }
     let mut emitter = Emitter {
         graph,
+        fused: Cell::new(false),
         bound: HashMap::new(),
         taken: HashSet::new(),
         next_temporary: 1,
@@ -109,6 +118,7 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     Body {
         source: emitter.source,
         used_arguments: emitter.used_arguments,
+        fused: emitter.fused.get(),
     }
 }
 
@@ -157,6 +167,7 @@ fn trig_angles(graph: &Graph, reachable: &[bool]) -> Vec<TrigAngle> {
 
 struct Emitter<'g> {
     graph: &'g Graph,
+    fused: Cell<bool>,
     bound: HashMap<Id, String>,
     taken: HashSet<String>,
     next_temporary: usize,
@@ -259,6 +270,35 @@ impl Emitter<'_> {
         format!("{} {op} {}", self.render(a, own), self.render(b, own + 1))
     }
 
+    /// The factors of `id` if it is a product used once here, which fuses into
+    /// the sum that uses it.
+    fn product(&self, id: Id) -> Option<(Id, Id)> {
+        match self.graph.node(id) {
+            Node::Mul(x, y) if !self.bound.contains_key(&id) => Some((x, y)),
+            _ => None,
+        }
+    }
+
+    /// `mul_add(±x, y, ±c)`: `x y + c` with the signs given. Negating is
+    /// exact, so without FMA this rounds as `c + x y`, `c - x y` or `x y - c`.
+    fn mul_add(&self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> String {
+        self.fused.set(true);
+        format!(
+            "mul_add({}, {}, {})",
+            self.signed(x, negate_x),
+            self.render(y, 0),
+            self.signed(c, negate_c)
+        )
+    }
+
+    fn signed(&self, id: Id, negate: bool) -> String {
+        match (negate, self.graph.constant_value(id)) {
+            (false, _) => self.render(id, 0),
+            (true, Some(value)) if !self.bound.contains_key(&id) => float_literal(-value),
+            (true, _) => format!("-{}", self.render(id, UNARY)),
+        }
+    }
+
     /// Renders `id` so that it binds at least as tightly as `strength`.
     fn render(&self, id: Id, strength: u8) -> String {
         if let Some(name) = self.bound.get(&id) {
@@ -271,8 +311,16 @@ impl Emitter<'_> {
                 (float_literal(value), own)
             }
             Node::Symbol(s) => (self.graph.symbols()[s as usize].name.clone(), ATOM),
-            Node::Add(a, b) => (self.binary(a, "+", b, SUM), SUM),
-            Node::Sub(a, b) => (self.binary(a, "-", b, SUM), SUM),
+            Node::Add(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => (self.mul_add(x, y, false, a, false), ATOM),
+                (None, Some((x, y))) => (self.mul_add(x, y, false, b, false), ATOM),
+                (None, None) => (self.binary(a, "+", b, SUM), SUM),
+            },
+            Node::Sub(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => (self.mul_add(x, y, true, a, false), ATOM),
+                (None, Some((x, y))) => (self.mul_add(x, y, false, b, true), ATOM),
+                (None, None) => (self.binary(a, "-", b, SUM), SUM),
+            },
             Node::Mul(a, b) => (self.binary(a, "*", b, PRODUCT), PRODUCT),
             Node::Div(a, b) => (self.binary(a, "/", b, PRODUCT), PRODUCT),
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),

@@ -159,7 +159,7 @@ fn function_tokens(
     derivation: &Derivation,
     robot: &Robot,
     source_path: &str,
-) -> Result<(TokenStream, OpCounts), syn::Error> {
+) -> Result<(TokenStream, OpCounts, bool), syn::Error> {
     let counts = derivation.graph.count(&spec.outputs);
     let body = function::body(&derivation.graph, &spec.outputs, &spec.shape);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
@@ -190,7 +190,7 @@ fn function_tokens(
         #[must_use]
         pub fn #name(#(#arguments),*) -> #returns #block
     };
-    Ok((tokens, counts))
+    Ok((tokens, counts, body.fused))
 }
 
 fn model_impl(robot: &Robot) -> TokenStream {
@@ -241,10 +241,20 @@ pub fn module_source(
         pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
     }];
     let mut counts = Vec::new();
+    let mut fused = false;
     for spec in function_specs(derivation) {
-        let (tokens, count) = function_tokens(&spec, derivation, robot, source_path)?;
+        let (tokens, count, uses_mul_add) = function_tokens(&spec, derivation, robot, source_path)?;
         items.push(tokens);
         counts.push((spec.name, count));
+        fused |= uses_mul_add;
+    }
+    if fused {
+        items.insert(
+            1,
+            quote!(
+                use projdyn::fma::mul_add;
+            ),
+        );
     }
     items.push(model_impl(robot));
     let file: syn::File = syn::parse2(quote!(#(#items)*))?;

@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! k = round(x 2/pi)                      (the 1.5 2^52 shift; k mod 4 in the low bits)
-//! r = x - k pi/2                         (pi/2 in three parts, Cody and Waite)
+//! r = x - k pi/2                         (pi/2 in two parts, Cody and Waite)
 //! sin r, cos r on |r| <= pi/4            (fdlibm's kernels __kernel_sin, __kernel_cos)
 //! (sin x, cos x) = (sin r, cos r) rotated by k quarter turns
 //! ```
@@ -30,11 +30,13 @@ pub const LIMIT: f64 = 1.0e5;
 /// 1.5 2^52: adding it rounds to an integer and leaves that integer in the low bits.
 const SHIFTER: f64 = 6_755_399_441_055_744.0;
 
-// pi/2 = PIO2_1 + PIO2_2 + PIO2_3 to about 2^-150; PIO2_1 and PIO2_2 have 33
-// significant bits, so k * PIO2_1 and k * PIO2_2 are exact for |k| < 2^20.
+// pi/2 = PIO2_1 + PIO2_1T to about 2^-86 (fdlibm's pio2_1, pio2_1t): PIO2_1
+// has 33 significant bits, so k * PIO2_1 and x - k * PIO2_1 are exact for
+// |k| < 2^20, and k * PIO2_1T errs by 1e-26 k: absolute errors stay below
+// 1e-20 at LIMIT. (fdlibm adds a third part only where the cancellation
+// leaves r tiny, to keep its relative accuracy; here absolute is what counts.)
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
-const PIO2_3: f64 = 2.022_266_248_795_950_631_54e-21;
+const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
 
 // fdlibm's minimax coefficients for sin and cos on [-pi/4, pi/4].
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;
@@ -100,7 +102,7 @@ fn reduced(x: f64) -> (f64, f64) {
     let shifted = x * core::f64::consts::FRAC_2_PI + SHIFTER;
     let quadrant = shifted.to_bits();
     let k = shifted - SHIFTER;
-    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+    let r = (x - k * PIO2_1) - k * PIO2_1T;
     let (s, c) = (kernel_sin(r), kernel_cos(r));
     // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine,
     // quadrants 1, 2 the cosine. Done on bits to stay branch-free.

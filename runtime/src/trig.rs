@@ -114,24 +114,30 @@ fn reduced(x: f64) -> (f64, f64) {
     (f64::from_bits(s ^ sin_sign), f64::from_bits(c ^ cos_sign))
 }
 
-/// sin r for |r| <= pi/4 (fdlibm `__kernel_sin` without the tail term).
+/// sin r for |r| <= pi/4 (fdlibm's `__kernel_sin` coefficients).
 #[inline(always)]
 fn kernel_sin(r: f64) -> f64 {
+    // S1 + S2 z + .. + S6 z^5 by Estrin's scheme: three pairs side by side,
+    // eight dependent steps from r instead of Horner's ten.
     let z = r * r;
-    let w = z * z;
-    let tail = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    r + z * r * (S1 + z * tail)
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let p = (S1 + S2 * z) + z2 * (S3 + S4 * z) + z4 * (S5 + S6 * z);
+    r + (r * z) * p
 }
 
-/// cos r for |r| <= pi/4 (fdlibm `__kernel_cos` without the tail term).
+/// cos r for |r| <= pi/4 (fdlibm's `__kernel_cos` coefficients).
 #[inline(always)]
 fn kernel_cos(r: f64) -> f64 {
+    // 1 - z/2 + z^2 (C1 + .. + C6 z^5), the polynomial by Estrin's scheme, and
+    // 1 - z/2 split so that its rounding error is added back.
     let z = r * r;
-    let w = z * z;
-    let tail = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let q = (C1 + C2 * z) + z2 * (C3 + C4 * z) + z4 * (C5 + C6 * z);
     let half = 0.5 * z;
     let one_minus_half = 1.0 - half;
-    one_minus_half + (((1.0 - one_minus_half) - half) + z * tail)
+    one_minus_half + (((1.0 - one_minus_half) - half) + z2 * q)
 }
 
 #[cfg(test)]

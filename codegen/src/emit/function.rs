@@ -344,3 +344,76 @@ pub fn float_literal(value: f64) -> String {
         format!("{text}.0")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(g: &mut Graph, name: &str, index: usize) -> Id {
+        let source = SymbolSource::Input { vector: "q", index };
+        g.symbol(name, source)
+    }
+
+    fn source_of(g: &Graph, outputs: &[Id]) -> String {
+        body(g, outputs, &Shape::Vector).source
+    }
+
+    #[test]
+    fn a_product_used_once_fuses_with_the_signs_of_its_sum() {
+        let mut g = Graph::new();
+        let (a, x, y) = (
+            input(&mut g, "a", 0),
+            input(&mut g, "x", 1),
+            input(&mut g, "y", 2),
+        );
+        let xy = g.mul(x, y);
+        let plus = g.add(a, xy);
+        assert!(source_of(&g, &[plus]).contains("mul_add(x, y, a)"));
+        let minus = g.sub(a, xy);
+        let text = source_of(&g, &[minus]);
+        assert!(text.contains("mul_add(-x, y, a)"), "{text}");
+        let reversed = g.sub(xy, a);
+        assert!(source_of(&g, &[reversed]).contains("mul_add(x, y, -a)"));
+        let two = g.constant(2.0);
+        let scaled = g.mul(two, x);
+        let constant_side = g.sub(a, scaled);
+        assert!(source_of(&g, &[constant_side]).contains("mul_add(-2.0, x, a)"));
+    }
+
+    #[test]
+    fn a_product_used_twice_keeps_its_let_and_is_not_fused() {
+        let mut g = Graph::new();
+        let (a, x, y) = (
+            input(&mut g, "a", 0),
+            input(&mut g, "x", 1),
+            input(&mut g, "y", 2),
+        );
+        let xy = g.mul(x, y);
+        let sum = g.add(a, xy);
+        let text = source_of(&g, &[sum, xy]);
+        assert!(text.contains("let t1 = x * y;"), "{text}");
+        assert!(text.contains("a + t1"), "{text}");
+        assert!(!text.contains("mul_add"), "{text}");
+    }
+
+    #[test]
+    fn every_angle_shares_one_trig_call_and_unused_halves_are_skipped() {
+        let mut g = Graph::new();
+        let (q1, q2) = (input(&mut g, "q1", 0), input(&mut g, "q2", 1));
+        let s1 = g.sin(q1);
+        let c1 = g.cos(q1);
+        let c2 = g.cos(q2);
+        let sum = g.add(s1, c1);
+        let text = source_of(&g, &[sum, c2]);
+        assert_eq!(text.matches("projdyn::trig::sin_cos").count(), 1, "{text}");
+        assert!(
+            text.contains("= projdyn::trig::sin_cos([q1, q2]);"),
+            "{text}"
+        );
+        assert!(text.contains("], [") && text.contains(", _]"), "{text}");
+        assert!(
+            !text.contains(".sin()") && !text.contains(".cos()"),
+            "{text}"
+        );
+    }
+}

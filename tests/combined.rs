@@ -7,11 +7,9 @@ use nalgebra::{SMatrix, SVector};
 use projdyn::RobotModel;
 use projdyn_tests::{load, Rng};
 
-const FUSED: bool = cfg!(any(target_feature = "fma", target_arch = "aarch64"));
-
 /// Bit for bit without FMA; within 1e-13 relative to the larger entry with it.
 fn agree<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
-    if FUSED {
+    if projdyn::fma::FUSED {
         (a - b).amax() <= 1e-13 * a.amax().max(b.amax()).max(1.0)
     } else {
         a == b

@@ -8,7 +8,11 @@
 //! rounds as the expression graph does; with it, each fused step rounds once
 //! instead of twice (results move in the last bits, never further).
 
-/// `a * b + c`, fused where the target has FMA.
+/// Whether this build fuses: the target has an FMA instruction (every
+/// aarch64; x86-64 only when built for it, e.g. `-C target-cpu=native`).
+pub const FUSED: bool = cfg!(any(target_feature = "fma", target_arch = "aarch64"));
+
+/// `a * b + c`, fused where the target has FMA ([`FUSED`]).
 ///
 /// ```
 /// assert_eq!(projdyn::fma::mul_add(2.0, 3.0, 1.0), 7.0);
@@ -16,12 +20,10 @@
 #[inline(always)]
 #[must_use]
 pub fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-    #[cfg(any(target_feature = "fma", target_arch = "aarch64"))]
-    {
+    // Without the instruction, `mul_add` would be a slow software fma.
+    if FUSED {
         nalgebra::ComplexField::mul_add(a, b, c)
-    }
-    #[cfg(not(any(target_feature = "fma", target_arch = "aarch64")))]
-    {
+    } else {
         a * b + c
     }
 }

@@ -294,7 +294,7 @@ impl Emitter<'_> {
     fn signed(&self, id: Id, negate: bool) -> String {
         match (negate, self.graph.constant_value(id)) {
             (false, _) => self.render(id, 0),
-            (true, Some(value)) if !self.bound.contains_key(&id) => float_literal(-value),
+            (true, Some(value)) => float_literal(-value),
             (true, _) => format!("-{}", self.render(id, UNARY)),
         }
     }
@@ -354,6 +354,11 @@ mod tests {
         g.symbol(name, source)
     }
 
+    /// The inputs a, x, y.
+    fn three_inputs(g: &mut Graph) -> (Id, Id, Id) {
+        (input(g, "a", 0), input(g, "x", 1), input(g, "y", 2))
+    }
+
     fn source_of(g: &Graph, outputs: &[Id]) -> String {
         body(g, outputs, &Shape::Vector).source
     }
@@ -361,11 +366,7 @@ mod tests {
     #[test]
     fn a_product_used_once_fuses_with_the_signs_of_its_sum() {
         let mut g = Graph::new();
-        let (a, x, y) = (
-            input(&mut g, "a", 0),
-            input(&mut g, "x", 1),
-            input(&mut g, "y", 2),
-        );
+        let (a, x, y) = three_inputs(&mut g);
         let xy = g.mul(x, y);
         let plus = g.add(a, xy);
         assert!(source_of(&g, &[plus]).contains("mul_add(x, y, a)"));
@@ -383,11 +384,7 @@ mod tests {
     #[test]
     fn a_product_used_twice_keeps_its_let_and_is_not_fused() {
         let mut g = Graph::new();
-        let (a, x, y) = (
-            input(&mut g, "a", 0),
-            input(&mut g, "x", 1),
-            input(&mut g, "y", 2),
-        );
+        let (a, x, y) = three_inputs(&mut g);
         let xy = g.mul(x, y);
         let sum = g.add(a, xy);
         let text = source_of(&g, &[sum, xy]);

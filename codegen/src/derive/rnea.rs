@@ -11,7 +11,7 @@
 //!   vd_i = E_i^T (vd_p + U_p p_i)
 //!          + 2 w_i x a_i qd_i + a_i qdd_i           (prismatic only)
 //!   F_i  = m vd_i + U_i h
-//!   N_i  = I_o wd_i + w_i x (I_o w_i) + h x vd_i
+//!   N_i  = I_o wd_i + w_i x (I_o w_i) + h x vd_i    (Euler's part from U's entries)
 //! backward, i = n..1:
 //!   f_i = F_i + E_(i+1) f_(i+1)
 //!   n_i = N_i + E_(i+1) n_(i+1) + p_(i+1) x (E_(i+1) f_(i+1))
@@ -163,13 +163,41 @@ fn body_wrench(g: &mut Graph, inertia: &OriginInertia, motion: &BodyMotion) -> (
     let u = acceleration_operator(g, motion);
     let relative = g.mat_vec(&u, h);
     let force = g.add3(linear, relative);
-    let i_wd = g.mat_vec(&inertia.rotational, motion.wd);
-    let i_w = g.mat_vec(&inertia.rotational, motion.w);
-    let gyroscopic = g.cross(motion.w, i_w);
+    let euler = euler_moment(g, &inertia.rotational, motion, &u);
     let h_vd = g.cross(h, motion.vd);
-    let sum = g.add3(i_wd, gyroscopic);
-    let moment = g.add3(sum, h_vd);
+    let moment = g.add3(euler, h_vd);
     (force, moment)
+}
+
+/// Euler's moment I wd + w x (I w), written with the entries of U and the
+/// products w_j w_k that U is built from. For each cyclic (i, j, k):
+///
+/// ```text
+/// N_i = I_ii wd_i + I_ik U_ji - I_ij U_ki + I_jk (w_j^2 - w_k^2) + (I_kk - I_jj) w_j w_k
+/// ```
+///
+/// The off-diagonal products of I w pair with wd into U's entries
+/// (I_ik (w_i w_j + wd_k) = I_ik U_ji), which the body's force computes
+/// anyway: five products a row instead of the eight of I wd, I w and the
+/// cross product.
+fn euler_moment(g: &mut Graph, inertia: &Mat3, motion: &BodyMotion, u: &Mat3) -> Vec3 {
+    let (w, wd) = (motion.w, motion.wd);
+    [(0, 1, 2), (1, 2, 0), (2, 0, 1)].map(|(i, j, k)| {
+        let spin = g.mul(inertia[i][i], wd[i]);
+        let along_k = g.mul(inertia[i][k], u[j][i]);
+        let along_j = g.mul(inertia[i][j], u[k][i]);
+        let jj = g.mul(w[j], w[j]);
+        let kk = g.mul(w[k], w[k]);
+        let squares = g.sub(jj, kk);
+        let across = g.mul(inertia[j][k], squares);
+        let jk = g.mul(w[j], w[k]);
+        let difference = g.sub(inertia[k][k], inertia[j][j]);
+        let gyroscopic = g.mul(difference, jk);
+        let sum = g.add(spin, along_k);
+        let sum = g.sub(sum, along_j);
+        let sum = g.add(sum, across);
+        g.add(sum, gyroscopic)
+    })
 }
 
 /// Joint torques (forces for prismatic joints) for the given rates;
@@ -210,4 +238,47 @@ pub fn rnea(
         child = Some((f, moment, i));
     }
     tau
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::SymbolSource;
+
+    /// Euler's moment from U's entries equals I wd + w x (I w) computed
+    /// directly, with the inertia as symbols (a full, non-diagonal tensor).
+    #[test]
+    fn euler_moment_is_i_wd_plus_w_cross_i_w() {
+        let mut g = Graph::new();
+        let symbol = |g: &mut Graph, name: String| g.symbol(&name, SymbolSource::Parameter);
+        let w: Vec3 = [0, 1, 2].map(|i| symbol(&mut g, format!("w{i}")));
+        let wd: Vec3 = [0, 1, 2].map(|i| symbol(&mut g, format!("wd{i}")));
+        let upper: Vec<Id> = (0..6).map(|i| symbol(&mut g, format!("i{i}"))).collect();
+        let entry = |i: usize, k: usize| upper[[[0, 1, 2], [1, 3, 4], [2, 4, 5]][i][k]];
+        let inertia: Mat3 = [0, 1, 2].map(|i| [0, 1, 2].map(|k| entry(i, k)));
+        let motion = BodyMotion { w, wd, vd: w };
+        let u = acceleration_operator(&mut g, &motion);
+        let euler = euler_moment(&mut g, &inertia, &motion, &u);
+        for state in 0..50 {
+            let values: Vec<f64> = (0..12)
+                .map(|k| (((k * 31 + state * 17) % 23) as f64 - 11.0) / 7.0)
+                .collect();
+            let v = g.evaluate(&values);
+            let (w, wd) = (&values[0..3], &values[3..6]);
+            let i = |r: usize, c: usize| values[6 + [[0, 1, 2], [1, 3, 4], [2, 4, 5]][r][c]];
+            let i_w: Vec<f64> = (0..3)
+                .map(|r| (0..3).map(|c| i(r, c) * w[c]).sum())
+                .collect();
+            for (r, node) in euler.iter().enumerate() {
+                let (a, b) = ((r + 1) % 3, (r + 2) % 3);
+                let i_wd: f64 = (0..3).map(|c| i(r, c) * wd[c]).sum();
+                let expected = i_wd + w[a] * i_w[b] - w[b] * i_w[a];
+                let got = v[node.index()];
+                assert!(
+                    (got - expected).abs() <= 1e-12 * expected.abs().max(1.0),
+                    "state {state}, row {r}: {got} vs {expected}"
+                );
+            }
+        }
+    }
 }

@@ -9,7 +9,6 @@ mod agreement;
 mod bad_input;
 mod closed_form;
 mod closed_loop;
-mod combined;
 mod controllers;
 mod generality;
 mod identities;

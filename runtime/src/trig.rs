@@ -21,6 +21,7 @@
 // The constants keep fdlibm's published decimal forms digit for digit.
 #![allow(clippy::excessive_precision)]
 
+use crate::fma::mul_add;
 use nalgebra::ComplexField;
 
 /// Largest |x| reduced here; beyond it k (pi/2) would lose bits, and libm's
@@ -52,24 +53,26 @@ const C4: f64 = -2.755_731_435_139_066_330_35e-7;
 const C5: f64 = 2.087_572_321_298_174_827_90e-9;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
-/// `(sin x, cos x)` of every entry, entry by entry.
+/// `(sin x, cos x)` of every entry, entry by entry; `F` picks the fused or
+/// plain multiply-adds ([`crate::fma`]), and generated code passes its own.
+/// Always inlined, so that it compiles with the features of its caller.
 ///
 /// ```
-/// let (sin, cos) = projdyn::trig::sin_cos([0.0, 0.5, -2.0]);
+/// let (sin, cos) = projdyn::trig::sin_cos::<false, _>([0.0, 0.5, -2.0]);
 /// assert_eq!((sin[0], cos[0]), (0.0, 1.0));
 /// assert!((sin[1] - 0.5_f64.sin()).abs() <= f64::EPSILON);
 /// assert!((cos[2] - (-2.0_f64).cos()).abs() <= f64::EPSILON);
 /// ```
-#[inline]
+#[inline(always)]
 #[must_use]
-pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+pub fn sin_cos<const F: bool, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     // Fixed-width chunks without branches vectorise whatever N is (a loop over
     // an odd N does not); the last chunk repeats the last angle.
     for start in (0..N).step_by(LANES) {
         let chunk = core::array::from_fn(|lane| x[(start + lane).min(N - 1)]);
-        let (s, c) = reduced_lanes(chunk);
+        let (s, c) = reduced_lanes::<F>(chunk);
         let width = LANES.min(N - start);
         sin[start..start + width].copy_from_slice(&s[..width]);
         cos[start..start + width].copy_from_slice(&c[..width]);
@@ -87,23 +90,23 @@ const LANES: usize = 4;
 
 /// [`reduced`] on each lane.
 #[inline(always)]
-fn reduced_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+fn reduced_lanes<const F: bool>(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     let mut sin = [0.0; LANES];
     let mut cos = [0.0; LANES];
     for lane in 0..LANES {
-        (sin[lane], cos[lane]) = reduced(x[lane]);
+        (sin[lane], cos[lane]) = reduced::<F>(x[lane]);
     }
     (sin, cos)
 }
 
 /// Sine and cosine by reduction to [-pi/4, pi/4], valid for |x| <= [`LIMIT`].
 #[inline(always)]
-fn reduced(x: f64) -> (f64, f64) {
-    let shifted = x * core::f64::consts::FRAC_2_PI + SHIFTER;
+fn reduced<const F: bool>(x: f64) -> (f64, f64) {
+    let shifted = mul_add::<F>(x, core::f64::consts::FRAC_2_PI, SHIFTER);
     let quadrant = shifted.to_bits();
     let k = shifted - SHIFTER;
-    let r = (x - k * PIO2_1) - k * PIO2_1T;
-    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    let r = mul_add::<F>(-k, PIO2_1T, mul_add::<F>(-k, PIO2_1, x));
+    let (s, c) = (kernel_sin::<F>(r), kernel_cos::<F>(r));
     // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine,
     // quadrants 1, 2 the cosine. Done on bits to stay branch-free.
     let swap = (quadrant & 1).wrapping_neg();
@@ -116,34 +119,63 @@ fn reduced(x: f64) -> (f64, f64) {
 
 /// sin r for |r| <= pi/4 (fdlibm's `__kernel_sin` coefficients).
 #[inline(always)]
-fn kernel_sin(r: f64) -> f64 {
+fn kernel_sin<const F: bool>(r: f64) -> f64 {
     // S1 + S2 z + .. + S6 z^5 by Estrin's scheme: three pairs side by side,
     // eight dependent steps from r instead of Horner's ten.
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let p = (S1 + S2 * z) + z2 * (S3 + S4 * z) + z4 * (S5 + S6 * z);
-    r + (r * z) * p
+    let p = mul_add::<F>(
+        z4,
+        mul_add::<F>(S6, z, S5),
+        mul_add::<F>(z2, mul_add::<F>(S4, z, S3), mul_add::<F>(S2, z, S1)),
+    );
+    mul_add::<F>(r * z, p, r)
 }
 
 /// cos r for |r| <= pi/4 (fdlibm's `__kernel_cos` coefficients).
 #[inline(always)]
-fn kernel_cos(r: f64) -> f64 {
+fn kernel_cos<const F: bool>(r: f64) -> f64 {
     // 1 - z/2 + z^2 (C1 + .. + C6 z^5), the polynomial by Estrin's scheme, and
     // 1 - z/2 split so that its rounding error is added back.
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let q = (C1 + C2 * z) + z2 * (C3 + C4 * z) + z4 * (C5 + C6 * z);
+    let q = mul_add::<F>(
+        z4,
+        mul_add::<F>(C6, z, C5),
+        mul_add::<F>(z2, mul_add::<F>(C4, z, C3), mul_add::<F>(C2, z, C1)),
+    );
     let half = 0.5 * z;
     let one_minus_half = 1.0 - half;
-    one_minus_half + (((1.0 - one_minus_half) - half) + z2 * q)
+    one_minus_half + mul_add::<F>(z2, q, (1.0 - one_minus_half) - half)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// Each test runs on both paths: plain (`F = false`) and fused.
+    macro_rules! on_both_paths {
+        ($($name:ident => $check:ident;)*) => {$(
+            #[test]
+            fn $name() {
+                $check::<false>();
+                $check::<true>();
+            }
+        )*};
+    }
+
+    on_both_paths! {
+        agrees_with_libm_to_an_ulp_of_one_over_joint_ranges => over_joint_ranges;
+        small_angles_keep_their_relative_accuracy => small_angles;
+        quadrant_boundaries_hold_the_signs_of_libm => quadrant_boundaries;
+        large_and_non_finite_angles_are_libm_s => large_and_non_finite;
+        zero_gives_exactly_zero_and_one => zero;
+        every_entry_of_an_odd_count_is_filled => odd_count;
+        an_angle_gets_the_same_bits_in_any_batch => same_bits_in_any_batch;
+    }
 
     /// xorshift64*, uniform in [lo, hi).
     fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
@@ -154,29 +186,27 @@ mod tests {
         lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
     }
 
-    fn worst_error(lo: f64, hi: f64, samples: usize) -> f64 {
+    fn worst_error<const F: bool>(lo: f64, hi: f64, samples: usize) -> f64 {
         let mut state = 0x9e37_79b9_7f4a_7c15;
         let mut worst: f64 = 0.0;
         for _ in 0..samples {
             let x = [uniform(&mut state, lo, hi)];
-            let (s, c) = sin_cos(x);
+            let (s, c) = sin_cos::<F, 1>(x);
             let (s_libm, c_libm) = ComplexField::sin_cos(x[0]);
             worst = worst.max((s[0] - s_libm).abs()).max((c[0] - c_libm).abs());
         }
         worst
     }
 
-    #[test]
-    fn agrees_with_libm_to_an_ulp_of_one_over_joint_ranges() {
-        assert!(worst_error(-2.0 * PI, 2.0 * PI, 200_000) <= 1.2e-16);
-        assert!(worst_error(-1e3, 1e3, 200_000) <= 1.2e-16);
-        assert!(worst_error(-LIMIT, LIMIT, 200_000) <= 1.2e-16);
+    fn over_joint_ranges<const F: bool>() {
+        assert!(worst_error::<F>(-2.0 * PI, 2.0 * PI, 200_000) <= 1.2e-16);
+        assert!(worst_error::<F>(-1e3, 1e3, 200_000) <= 1.2e-16);
+        assert!(worst_error::<F>(-LIMIT, LIMIT, 200_000) <= 1.2e-16);
     }
 
-    #[test]
-    fn small_angles_keep_their_relative_accuracy() {
+    fn small_angles<const F: bool>() {
         for x in [1e-300, -3e-200, 1e-20, 2e-9, -1e-5] {
-            let (s, c) = sin_cos([x]);
+            let (s, c) = sin_cos::<F, 1>([x]);
             assert!(
                 (s[0] - ComplexField::sin(x)).abs() <= f64::EPSILON * x.abs(),
                 "{x}"
@@ -185,13 +215,12 @@ mod tests {
         }
     }
 
-    #[test]
-    fn quadrant_boundaries_hold_the_signs_of_libm() {
+    fn quadrant_boundaries<const F: bool>() {
         let mut x = -8.0 * FRAC_PI_2;
         while x <= 8.0 * FRAC_PI_2 {
             for offset in [-1e-9, 0.0, 1e-9, FRAC_PI_4] {
                 let angle = x + offset;
-                let (s, c) = sin_cos([angle]);
+                let (s, c) = sin_cos::<F, 1>([angle]);
                 assert!(
                     (s[0] - ComplexField::sin(angle)).abs() <= 1.2e-16,
                     "sin {angle}"
@@ -205,10 +234,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn large_and_non_finite_angles_are_libm_s() {
+    fn large_and_non_finite<const F: bool>() {
         let x = [LIMIT * 1.5, -1e300, f64::INFINITY, f64::NAN, 0.25];
-        let (s, c) = sin_cos(x);
+        let (s, c) = sin_cos::<F, 5>(x);
         for i in 0..2 {
             assert_eq!((s[i], c[i]), ComplexField::sin_cos(x[i]));
         }
@@ -216,26 +244,23 @@ mod tests {
         assert!((s[4] - ComplexField::sin(0.25)).abs() <= f64::EPSILON);
     }
 
-    #[test]
-    fn zero_gives_exactly_zero_and_one() {
-        assert_eq!(sin_cos([0.0; 4]), ([0.0; 4], [1.0; 4]));
-        assert_eq!(sin_cos([-0.0; 4]).1, [1.0; 4]);
+    fn zero<const F: bool>() {
+        assert_eq!(sin_cos::<F, 4>([0.0; 4]), ([0.0; 4], [1.0; 4]));
+        assert_eq!(sin_cos::<F, 4>([-0.0; 4]).1, [1.0; 4]);
     }
 
-    #[test]
-    fn every_entry_of_an_odd_count_is_filled() {
+    fn odd_count<const F: bool>() {
         let x = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7];
-        let (s, c) = sin_cos(x);
+        let (s, c) = sin_cos::<F, 7>(x);
         for i in 0..7 {
             assert!((s[i] - ComplexField::sin(x[i])).abs() <= 1.2e-16);
             assert!((c[i] - ComplexField::cos(x[i])).abs() <= 1.2e-16);
         }
     }
 
-    #[test]
-    fn an_angle_gets_the_same_bits_in_any_batch() {
-        let alone = sin_cos([0.7]);
-        let (s, c) = sin_cos([0.1, 0.2, 0.3, 0.4, 0.7]);
+    fn same_bits_in_any_batch<const F: bool>() {
+        let alone = sin_cos::<F, 1>([0.7]);
+        let (s, c) = sin_cos::<F, 5>([0.1, 0.2, 0.3, 0.4, 0.7]);
         assert_eq!((alone.0[0], alone.1[0]), (s[4], c[4]));
     }
 }

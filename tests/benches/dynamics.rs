@@ -71,6 +71,18 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
             )
         })
     });
+    // The plain path (`projdyn::fma::force_plain`): what a CPU without AVX2
+    // and FMA runs.
+    group.bench_function("plain/inverse_dynamics", |b| {
+        projdyn::fma::force_plain(true);
+        b.iter(|| model.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)));
+        projdyn::fma::force_plain(false);
+    });
+    group.bench_function("plain/dynamics", |b| {
+        projdyn::fma::force_plain(true);
+        b.iter(|| model.dynamics(black_box(&q), black_box(&qd)));
+        projdyn::fma::force_plain(false);
+    });
     group.bench_function("generated/dynamics", |b| {
         b.iter(|| model.dynamics(black_box(&q), black_box(&qd)))
     });
@@ -87,12 +99,12 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
         b.iter(|| model.kinematics(black_box(&q), black_box(&qd)))
     });
     // The sine and cosine of every joint: by libm, and by the batched
-    // `projdyn::trig::sin_cos` the generated code calls.
+    // `projdyn::trig::sin_cos` on the path the generated code takes.
     group.bench_function("libm/sin_cos", |b| {
         b.iter(|| black_box(&q).map(|x| x.sin() * x.cos()))
     });
     group.bench_function("generated/sin_cos", |b| {
-        b.iter(|| projdyn::trig::sin_cos(black_box(q).into()))
+        b.iter(|| sin_cos(black_box(q).into()))
     });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))
@@ -109,6 +121,21 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
         b.iter(|| generate_file(&path, file, Options::default()).map(|g| g.source.len()))
     });
     generation.finish();
+}
+
+/// `projdyn::trig::sin_cos` as a generated function calls it: fused, compiled
+/// for AVX2 and FMA, when `projdyn::fma::fused` says so.
+#[allow(unsafe_code)]
+fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+    if projdyn::fma::fused() {
+        #[target_feature(enable = "avx2,fma")]
+        fn fused<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+            projdyn::trig::sin_cos::<true, N>(x)
+        }
+        return unsafe { fused(x) };
+    }
+    projdyn::trig::sin_cos::<{ projdyn::fma::FUSED }, N>(x)
 }
 
 /// Every generated robot, so that adding a YAML file adds its benchmarks.

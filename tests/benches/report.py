@@ -42,6 +42,15 @@ for robot in robots:
     if d and s and k and t:
         print(f"| {robot} | {fmt(d)} | {fmt(s)} | {100 * (1 - d / s):.0f} % | {fmt(k)} | {fmt(t)} | {100 * (1 - k / t):.0f} % |")
 print()
+print("| robot | inverse dynamics, path taken | plain path | reference | speed-up, path taken | plain path | dynamics (M, b, g), path taken | plain path |")
+print("|---|---|---|---|---|---|---|---|")
+for robot in robots:
+    i, p = median_ns(robot, "generated_inverse_dynamics"), median_ns(robot, "plain_inverse_dynamics")
+    r = median_ns(robot, "reference_inverse_dynamics")
+    d, dp = median_ns(robot, "generated_dynamics"), median_ns(robot, "plain_dynamics")
+    if i and p and r and d and dp:
+        print(f"| {robot} | {fmt(i)} | {fmt(p)} | {fmt(r)} | {r / i:.1f}x | {r / p:.1f}x | {fmt(d)} | {fmt(dp)} |")
+print()
 print("| robot | sin and cos of every joint, libm | projdyn::trig::sin_cos | inverse dynamics |")
 print("|---|---|---|---|")
 for robot in robots:

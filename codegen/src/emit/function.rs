@@ -4,12 +4,13 @@
 //! The sines and cosines come first, all from one `projdyn::trig::sin_cos`
 //! call over every angle, which evaluates them side by side (within 1.2e-16
 //! of libm). A sum with a product used nowhere else, `c + x y`, is written
-//! `mul_add(x, y, c)` (`projdyn::fma`): one instruction on targets with FMA,
-//! exactly `c + x y` elsewhere. Parentheses follow the graph exactly
-//! (`a + (b + c)` stays so), so without FMA the rest of the compiled code
-//! rounds exactly as [`Graph::evaluate`] does; with FMA, a fused step rounds
-//! once, and two functions that share a node may differ in its last bits
-//! when one of them uses the product elsewhere too.
+//! `mul_add(x, y, c)`, bound at the top to `projdyn::fma::mul_add::<F>`: one
+//! rounding on the fused path (`F`), exactly `c + x y` on the plain one.
+//! Parentheses follow the graph exactly (`a + (b + c)` stays so), so on the
+//! plain path the compiled code rounds exactly as [`Graph::evaluate`] does; on
+//! the fused path a fused step rounds once, and two functions that share a
+//! node may differ in its last bits when one of them uses the product
+//! elsewhere too.
 
 use crate::graph::{Graph, Id, Node, SymbolSource};
 use std::cell::Cell;
@@ -74,8 +75,10 @@ pub struct Body {
     pub source: String,
     /// The argument vectors it reads (`q`, `qd`, `qdd`).
     pub used_arguments: HashSet<&'static str>,
-    /// Whether it calls `mul_add`.
-    pub fused: bool,
+    /// Whether it depends on the CPU path (`F`): it calls `mul_add` or
+    /// the batched trig. Such a body becomes a function generic over
+    /// `const F: bool`, and the public function picks `F` ([`projdyn::fma`]).
+    pub generic: bool,
 }
 
 /// Renders the body that returns `outputs` in `shape`.
@@ -95,6 +98,7 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     let mut emitter = Emitter {
         graph,
         fused: Cell::new(false),
+        trig: false,
         bound: HashMap::new(),
         taken: HashSet::new(),
         next_temporary: 1,
@@ -115,10 +119,19 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     }
     let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
     emitter.source.push_str(&shape.build(&entries));
+    let fused = emitter.fused.get();
+    let source = if fused {
+        format!(
+            "let mul_add = projdyn::fma::mul_add::<F>;\n{}",
+            emitter.source
+        )
+    } else {
+        emitter.source
+    };
     Body {
-        source: emitter.source,
+        source,
         used_arguments: emitter.used_arguments,
-        fused: emitter.fused.get(),
+        generic: fused || emitter.trig,
     }
 }
 
@@ -168,6 +181,7 @@ fn trig_angles(graph: &Graph, reachable: &[bool]) -> Vec<TrigAngle> {
 struct Emitter<'g> {
     graph: &'g Graph,
     fused: Cell<bool>,
+    trig: bool,
     bound: HashMap<Id, String>,
     taken: HashSet<String>,
     next_temporary: usize,
@@ -220,7 +234,7 @@ impl Emitter<'_> {
             && !matches!(self.graph.node(id), Node::Const(_))
     }
 
-    /// `let ([s1, s2], [c1, c2]) = projdyn::trig::sin_cos([q1, q2]);`, after
+    /// `let ([s1, s2], [c1, c2]) = projdyn::trig::sin_cos::<F, _>([q1, q2]);`, after
     /// binding what the angles share with the rest of the function.
     fn bind_trig(&mut self, angles: &[TrigAngle], uses: &[usize]) {
         if angles.is_empty() {
@@ -248,9 +262,10 @@ impl Emitter<'_> {
         };
         let sines = names(angles.iter().map(|e| e.sin).collect());
         let cosines = names(angles.iter().map(|e| e.cos).collect());
+        self.trig = true;
         let _ = writeln!(
             self.source,
-            "let ([{}], [{}]) = projdyn::trig::sin_cos([{}]);",
+            "let ([{}], [{}]) = projdyn::trig::sin_cos::<F, _>([{}]);",
             sines.join(", "),
             cosines.join(", "),
             arguments.join(", ")
@@ -404,7 +419,7 @@ mod tests {
         let text = source_of(&g, &[sum, c2]);
         assert_eq!(text.matches("projdyn::trig::sin_cos").count(), 1, "{text}");
         assert!(
-            text.contains("= projdyn::trig::sin_cos([q1, q2]);"),
+            text.contains("= projdyn::trig::sin_cos::<F, _>([q1, q2]);"),
             "{text}"
         );
         assert!(text.contains("], [") && text.contains(", _]"), "{text}");

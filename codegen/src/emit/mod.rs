@@ -159,18 +159,10 @@ fn function_tokens(
     derivation: &Derivation,
     robot: &Robot,
     source_path: &str,
-) -> Result<(TokenStream, OpCounts, bool), syn::Error> {
+) -> Result<(TokenStream, OpCounts), syn::Error> {
     let counts = derivation.graph.count(&spec.outputs);
     let body = function::body(&derivation.graph, &spec.outputs, &spec.shape);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
-    let arguments = spec.arguments.iter().map(|argument| {
-        let name = if body.used_arguments.contains(argument) {
-            format_ident!("{}", argument)
-        } else {
-            format_ident!("_{}", argument)
-        };
-        quote!(#name: &SVector<f64, DOF>)
-    });
     let docs = doc_lines(&[
         spec.summary.to_string(),
         String::new(),
@@ -184,13 +176,67 @@ fn function_tokens(
     ]);
     let name = format_ident!("{}", spec.name);
     let returns = &spec.returns;
+    let used = &body.used_arguments;
+    let parameters = |underscore_unused: bool| -> Vec<TokenStream> {
+        spec.arguments
+            .iter()
+            .map(|argument| {
+                let name = if underscore_unused && !used.contains(argument) {
+                    format_ident!("_{}", argument)
+                } else {
+                    format_ident!("{}", argument)
+                };
+                quote!(#name: &SVector<f64, DOF>)
+            })
+            .collect()
+    };
+    let allow = quote!(#[allow(clippy::approx_constant, clippy::excessive_precision)]);
+    if !body.generic {
+        let parameters = parameters(true);
+        let tokens = quote! {
+            #docs
+            #allow
+            #[must_use]
+            pub fn #name(#(#parameters),*) -> #returns #block
+        };
+        return Ok((tokens, counts));
+    }
+    let body_name = format_ident!("{}_body", spec.name);
+    let body_doc = format!(
+        " The body of [`{}`], its multiply-adds fused when `F`.",
+        spec.name
+    );
+    let arguments: Vec<_> = spec
+        .arguments
+        .iter()
+        .map(|a| format_ident!("{a}"))
+        .collect();
+    let (outer, nested, inner) = (parameters(false), parameters(false), parameters(true));
     let tokens = quote! {
         #docs
-        #[allow(clippy::approx_constant, clippy::excessive_precision)]
         #[must_use]
-        pub fn #name(#(#arguments),*) -> #returns #block
+        #[inline]
+        #[allow(unsafe_code)]
+        pub fn #name(#(#outer),*) -> #returns {
+            #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+            if projdyn::fma::fused() {
+                /// The fused path, compiled for AVX2 and FMA: called only
+                /// when `projdyn::fma::fused` says this CPU has them.
+                #[target_feature(enable = "avx2,fma")]
+                fn fused(#(#nested),*) -> #returns {
+                    #body_name::<true>(#(#arguments),*)
+                }
+                return unsafe { fused(#(#arguments),*) };
+            }
+            #body_name::<{ projdyn::fma::FUSED }>(#(#arguments),*)
+        }
+
+        #[doc = #body_doc]
+        #allow
+        #[inline(always)]
+        fn #body_name<const F: bool>(#(#inner),*) -> #returns #block
     };
-    Ok((tokens, counts, body.fused))
+    Ok((tokens, counts))
 }
 
 fn model_impl(robot: &Robot) -> TokenStream {
@@ -241,20 +287,10 @@ pub fn module_source(
         pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
     }];
     let mut counts = Vec::new();
-    let mut fused = false;
     for spec in function_specs(derivation) {
-        let (tokens, count, uses_mul_add) = function_tokens(&spec, derivation, robot, source_path)?;
+        let (tokens, count) = function_tokens(&spec, derivation, robot, source_path)?;
         items.push(tokens);
         counts.push((spec.name, count));
-        fused |= uses_mul_add;
-    }
-    if fused {
-        items.insert(
-            1,
-            quote!(
-                use projdyn::fma::mul_add;
-            ),
-        );
     }
     items.push(model_impl(robot));
     let file: syn::File = syn::parse2(quote!(#(#items)*))?;

@@ -1,0 +1,114 @@
+//! The two CPU paths of the generated code (`projdyn::fma`), on every robot:
+//!
+//! - on the plain path the combined `dynamics` and `kinematics` return
+//!   exactly what the separate functions do (they render the same graph
+//!   nodes);
+//! - on the fused path they agree to rounding instead, since a product one
+//!   function also uses elsewhere is not fused there;
+//! - the fused path agrees with the plain one to rounding.
+//!
+//! Its own test binary, and one test: the path is process-wide.
+
+// A failed set-up is a failed test.
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+use nalgebra::{SMatrix, SVector};
+use projdyn::fma;
+use projdyn::RobotModel;
+use projdyn_tests::{load, Rng};
+
+/// Every output of the seven separate functions and the two combined ones.
+struct Outputs {
+    separate: Vec<Vec<f64>>,
+    combined: Vec<Vec<f64>>,
+}
+
+fn entries<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<f64> {
+    m.iter().copied().collect()
+}
+
+fn outputs<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+) -> Outputs {
+    let d = model.dynamics(q, qd);
+    let k = model.kinematics(q, qd);
+    Outputs {
+        separate: vec![
+            entries(&model.mass_matrix(q)),
+            entries(&model.coriolis(q, qd)),
+            entries(&model.gravity(q)),
+            entries(&model.forward_kinematics(q)),
+            entries(&model.jacobian(q)),
+            entries(&model.jacobian_dot_qd(q, qd)),
+        ],
+        combined: vec![
+            entries(&d.mass_matrix),
+            entries(&d.coriolis),
+            entries(&d.gravity),
+            entries(&k.pose),
+            entries(&k.jacobian),
+            entries(&k.jacobian_dot_qd),
+        ],
+    }
+}
+
+const NAMES: [&str; 6] = ["M", "b", "g", "pose", "J", "Jd qd"];
+
+/// The largest difference relative to the larger entry (floor 1).
+fn relative(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().chain(b).fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
+    let robot = load(file);
+    let mut rng = Rng::new(0xc0b1);
+    for state in 0..200 {
+        let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
+        let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
+        fma::force_plain(false);
+        let on_default = outputs(&model, &q, &qd);
+        fma::force_plain(true);
+        let plain = outputs(&model, &q, &qd);
+        for (i, name) in NAMES.iter().enumerate() {
+            let at = || format!("{}: state {state}: {name}", R::NAME);
+            if fma::FUSED {
+                // Only the fused path exists.
+                assert!(
+                    relative(&plain.combined[i], &plain.separate[i]) <= 1e-13,
+                    "{}",
+                    at()
+                );
+            } else {
+                assert_eq!(plain.combined[i], plain.separate[i], "{}: plain path", at());
+            }
+            let fused = &on_default;
+            assert!(
+                relative(&fused.combined[i], &fused.separate[i]) <= 1e-13,
+                "{}: default path",
+                at()
+            );
+            assert!(
+                relative(&fused.separate[i], &plain.separate[i]) <= 1e-12,
+                "{}: the paths differ beyond rounding",
+                at()
+            );
+        }
+    }
+    fma::force_plain(false);
+}
+
+#[test]
+fn both_paths_on_every_robot() {
+    macro_rules! check_each {
+        ($module:ident, $type:ident, $file:literal) => {
+            check(projdyn_robots::$module::$type, $file);
+        };
+    }
+    projdyn_robots::for_each_robot!(check_each);
+}

@@ -215,7 +215,6 @@ fn function_tokens(
     let tokens = quote! {
         #docs
         #[must_use]
-        #[inline]
         #[allow(unsafe_code)]
         pub fn #name(#(#outer),*) -> #returns {
             #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]

@@ -77,7 +77,7 @@ pub struct Body {
     pub used_arguments: HashSet<&'static str>,
     /// Whether it depends on the CPU path (`F`): it calls `mul_add` or
     /// the batched trig. Such a body becomes a function generic over
-    /// `const F: bool`, and the public function picks `F` ([`projdyn::fma`]).
+    /// `const F: bool`, and the public function picks `F` (`projdyn::fma`).
     pub generic: bool,
 }
 

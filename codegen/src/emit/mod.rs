@@ -5,6 +5,12 @@
 //! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `nalgebra` and `projdyn`.
+//!
+//! A function whose body has multiply-adds or sines is two items: the body,
+//! `name_body<const F: bool>`, always inlined, and the public `name`, which
+//! picks the CPU path (`projdyn::fma`): in an x86-64 build that does not
+//! target FMA, a copy of the body compiled for AVX2 and FMA when
+//! `projdyn::fma::fused()`, else the body with `F = projdyn::fma::FUSED`.
 
 pub mod function;
 

@@ -428,4 +428,27 @@ mod tests {
             "{text}"
         );
     }
+
+    #[test]
+    fn only_bodies_with_multiply_adds_or_trig_depend_on_the_cpu_path() {
+        let mut g = Graph::new();
+        let (a, x, y) = three_inputs(&mut g);
+        let xy = g.mul(x, y);
+        let fused = g.add(a, xy);
+        let with_mul_add = body(&g, &[fused], &Shape::Vector);
+        assert!(with_mul_add.generic);
+        assert!(
+            with_mul_add
+                .source
+                .starts_with("let mul_add = projdyn::fma::mul_add::<F>;\n"),
+            "{}",
+            with_mul_add.source
+        );
+        let s = g.sin(x);
+        let with_trig = body(&g, &[s], &Shape::Vector);
+        assert!(with_trig.generic && !with_trig.source.contains("let mul_add"));
+        let plain = g.add(a, x);
+        let neither = body(&g, &[plain], &Shape::Vector);
+        assert!(!neither.generic && !neither.source.contains("mul_add"));
+    }
 }

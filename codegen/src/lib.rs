@@ -6,7 +6,7 @@
 //! robots/arm.yaml --parse--> Robot --derive::dh--> Chain --derive--> Graph + outputs --emit--> arm.rs
 //! ```
 //!
-//! [`reference`] is an independent numeric Newton-Euler on the parsed robot,
+//! [`reference`](mod@reference) is an independent numeric Newton-Euler on the parsed robot,
 //! used to check the generated code.
 
 pub mod chain;

@@ -94,8 +94,7 @@ pub fn forward_pass(
         let wdp = g.mat_t_vec(e, parent.wd);
         let origin_acc = {
             let u = acceleration_operator(g, &parent);
-            let relative = g.mat_vec(&u, link.origin);
-            let total = g.add3(parent.vd, relative);
+            let total = g.add_mat_vec(parent.vd, &u, link.origin);
             g.mat_t_vec(e, total)
         };
         let rate = g.scale3(qd[i], link.axis);
@@ -161,11 +160,9 @@ fn body_wrench(g: &mut Graph, inertia: &OriginInertia, motion: &BodyMotion) -> (
     let h = inertia.first_moment;
     let linear = g.scale3(inertia.mass, motion.vd);
     let u = acceleration_operator(g, motion);
-    let relative = g.mat_vec(&u, h);
-    let force = g.add3(linear, relative);
+    let force = g.add_mat_vec(linear, &u, h);
     let euler = euler_moment(g, &inertia.rotational, motion, &u);
-    let h_vd = g.cross(h, motion.vd);
-    let moment = g.add3(euler, h_vd);
+    let moment = g.add_cross(euler, h, motion.vd);
     (force, moment)
 }
 
@@ -222,11 +219,10 @@ pub fn rnea(
         if let Some((fc, nc, c)) = child {
             let e = &links[c].rotation;
             let f_child = g.mat_vec(e, fc);
-            let n_child = g.mat_vec(e, nc);
-            let lever = g.cross(links[c].origin, f_child);
             f = g.add3(f, f_child);
-            let sum = g.add3(moment, n_child);
-            moment = g.add3(sum, lever);
+            // The child's terms last in each chain: they arrive last.
+            let with_lever = g.add_cross(moment, links[c].origin, f_child);
+            moment = g.add_mat_vec(with_lever, e, nc);
         }
         let k = i + 1;
         g.name3(f, &format!("f{k}"));

@@ -54,6 +54,29 @@ impl Graph {
         m.map(|row| self.dot(&row, &v))
     }
 
+    /// `acc + m v`, each row the chain `acc_i + m_i0 v_0 + m_i1 v_1 + m_i2 v_2`,
+    /// so that the emitter fuses every product into the running sum
+    /// (`mul_add`) where `acc + m v` would add two finished sums.
+    pub fn add_mat_vec(&mut self, acc: Vec3, m: &Mat3, v: Vec3) -> Vec3 {
+        [0, 1, 2].map(|i| {
+            (0..3).fold(acc[i], |sum, k| {
+                let product = self.mul(m[i][k], v[k]);
+                self.add(sum, product)
+            })
+        })
+    }
+
+    /// `acc + a x b`, each row the chain `acc_i + a_j b_k - a_k b_j` (as
+    /// [`Graph::add_mat_vec`]).
+    pub fn add_cross(&mut self, acc: Vec3, a: Vec3, b: Vec3) -> Vec3 {
+        [(0, 1, 2), (1, 2, 0), (2, 0, 1)].map(|(i, j, k)| {
+            let plus = self.mul(a[j], b[k]);
+            let minus = self.mul(a[k], b[j]);
+            let sum = self.add(acc[i], plus);
+            self.sub(sum, minus)
+        })
+    }
+
     /// `m^T v`.
     pub fn mat_t_vec(&mut self, m: &Mat3, v: Vec3) -> Vec3 {
         [0, 1, 2].map(|j| {

@@ -19,7 +19,8 @@
 //! So a default build gets the fast path on the machines that have it, and
 //! rounds as the graph does on those that do not. [`fused`] says which path
 //! this process takes; a fused step rounds once instead of twice, so results
-//! of the two paths differ in their last bits, never further.
+//! of the two paths differ by rounding (within 1e-12 relative on every
+//! bundled robot, `tests/paths.rs`).
 
 use core::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 

@@ -77,24 +77,18 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
         let plain = outputs(&model, &q, &qd);
         for (i, name) in NAMES.iter().enumerate() {
             let at = || format!("{}: state {state}: {name}", R::NAME);
-            if fma::FUSED {
-                // Only the fused path exists.
-                assert!(
-                    relative(&plain.combined[i], &plain.separate[i]) <= 1e-13,
-                    "{}",
-                    at()
-                );
-            } else {
+            // A build that targets FMA has only the fused path: `plain` is
+            // `on_default` there, and the checks of `on_default` cover it.
+            if !fma::FUSED {
                 assert_eq!(plain.combined[i], plain.separate[i], "{}: plain path", at());
             }
-            let fused = &on_default;
             assert!(
-                relative(&fused.combined[i], &fused.separate[i]) <= 1e-13,
+                relative(&on_default.combined[i], &on_default.separate[i]) <= 1e-13,
                 "{}: default path",
                 at()
             );
             assert!(
-                relative(&fused.separate[i], &plain.separate[i]) <= 1e-12,
+                relative(&on_default.separate[i], &plain.separate[i]) <= 1e-12,
                 "{}: the paths differ beyond rounding",
                 at()
             );

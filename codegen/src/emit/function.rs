@@ -153,12 +153,13 @@ fn trig_angles(graph: &Graph, reachable: &[bool]) -> Vec<TrigAngle> {
             Node::Cos(a) => (*a, false),
             _ => continue,
         };
-        if !reachable[index] || graph.contains_trig(angle) {
+        if !reachable[index] {
             continue;
         }
         let id = Id(index as u32);
         let position = match angles.iter().position(|entry| entry.angle == angle) {
             Some(position) => position,
+            None if graph.contains_trig(angle) => continue,
             None => {
                 angles.push(TrigAngle {
                     angle,

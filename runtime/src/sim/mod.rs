@@ -206,8 +206,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
         let (mut q, mut qd) = (q0, qd0);
-        let start_violation = violation::<R, C, N, K>(&model, &constraint, &q0);
-        let violation = project_onto_constraint::<R, C, N, K>(
+        let projected = project_onto_constraint::<R, C, N, K>(
             &model,
             &constraint,
             &mut q,
@@ -219,11 +218,11 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
             "q0 projected onto the constraint",
             q.iter().chain(qd.iter()),
         )?;
-        if violation.is_nan() || violation > START_TOLERANCE {
+        if projected.is_nan() || projected > START_TOLERANCE {
             // The residual is how far q0 is off: the failed iteration's own end is arbitrary.
             return Err(Error::Unsolvable {
                 what: "projecting the initial state onto the constraint (is it within reach?)",
-                residual: start_violation,
+                residual: violation::<R, C, N, K>(&model, &constraint, &q0),
             });
         }
         let filters = match config.velocity_filter {
@@ -373,9 +372,9 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         )
     }
 
-    /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)).
+    /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)); `a1`,
+    /// the acceleration at `(q, qd)`, when the caller has it already.
     #[allow(clippy::type_complexity)]
-    /// `a1`, the acceleration at `(q, qd)`, when the caller has it already.
     fn rk4(
         &self,
         q: &SVector<f64, N>,

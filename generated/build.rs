@@ -32,14 +32,16 @@ fn run() -> Result<(), String> {
     let mut entries = String::new();
     let mut seen: Vec<(String, String)> = Vec::new();
     for path in &files {
-        println!("cargo:rerun-if-changed={}", path.display());
         let display = relative(path, workspace);
         let generated =
-            generate_file(path, &display, Options::default()).map_err(|e| e.to_string())?;
+            generate_file(path, &display, &Options::default()).map_err(|e| e.to_string())?;
+        for input in &generated.inputs {
+            println!("cargo:rerun-if-changed={}", input.display());
+        }
         for warning in &generated.warnings {
             println!("cargo:warning={warning}");
         }
-        let name = generated.robot.name.clone();
+        let name = generated.chain.name.clone();
         if let Some((_, other)) = seen.iter().find(|(n, _)| *n == name) {
             return Err(format!(
                 "{display}: name: robot name `{name}` is already used by {other}"
@@ -52,9 +54,9 @@ fn run() -> Result<(), String> {
         // `{:?}` writes a Rust string literal, escaping whatever the description holds.
         let doc = format!(
             "`{name}` ({}, {} DOF) from `{display}`: {}",
-            generated.robot.convention.name(),
-            generated.robot.dof(),
-            generated.robot.description
+            generated.chain.origin.name(),
+            generated.chain.dof(),
+            generated.chain.description
         );
         let _ = writeln!(
             index,
@@ -63,7 +65,7 @@ fn run() -> Result<(), String> {
         let _ = writeln!(
             entries,
             "        $callback!({name}, {}, {display:?});",
-            generated.robot.type_name()
+            projdyn_codegen::emit::names::type_name(&name)
         );
     }
     let names: Vec<String> = seen.iter().map(|(n, _)| format!("\"{n}\"")).collect();

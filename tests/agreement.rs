@@ -73,7 +73,7 @@ fn check_agreement<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             g.as_slice(),
             TOLERANCE
         );
-        let tau = reference::inverse_dynamics(&robot, &dq, &dqd, &dqdd, true);
+        let tau = reference::inverse_dynamics(&robot, &dq, &dqd, &dqdd);
         assert_close!(
             name,
             "inverse_dynamics",

@@ -8,7 +8,7 @@ use projdyn_tests::workspace;
 
 fn message(file: &str) -> String {
     let path = workspace().join(file);
-    match generate_file(&path, file, Options::default()) {
+    match generate_file(&path, file, &Options::default()) {
         Ok(_) => format!("{file}: accepted"),
         Err(e) => e.to_string(),
     }
@@ -111,9 +111,16 @@ fn a_malformed_expression_quotes_its_text() {
 #[test]
 fn warnings_become_errors_only_when_strict() {
     let path = workspace().join("robots/puma560.yaml");
-    let lenient = generate_file(&path, "robots/puma560.yaml", Options::default());
+    let lenient = generate_file(&path, "robots/puma560.yaml", &Options::default());
     assert!(lenient.is_ok_and(|g| g.warnings.len() == 2));
-    let strict = generate_file(&path, "robots/puma560.yaml", Options { strict: true });
+    let strict = generate_file(
+        &path,
+        "robots/puma560.yaml",
+        &Options {
+            strict: true,
+            ..Options::default()
+        },
+    );
     let e = strict.map(|_| ()).unwrap_err().to_string();
     assert!(
         e.starts_with(

@@ -3,11 +3,11 @@
 
 use nalgebra::{Matrix2, Vector2};
 use projdyn_robots::planar_2r;
-use projdyn_tests::{load, Rng};
+use projdyn_tests::{load_dh, Rng};
 
 #[test]
 fn planar_2r_matches_the_textbook_closed_form() {
-    let robot = load("robots/planar_2r.yaml");
+    let robot = load_dh("robots/planar_2r.yaml");
     let (l1, l2) = (robot.joints[0].dh.a, robot.joints[1].dh.a);
     let (m1, m2) = (robot.joints[0].link.mass, robot.joints[1].link.mass);
     let (i1, i2) = (

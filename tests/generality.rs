@@ -1,18 +1,23 @@
 //! The symbolic derivation holds for any serial chain, not just the bundled
-//! robots: random robots (both conventions, revolute and prismatic joints,
+//! robots: random DH robots (both conventions, revolute and prismatic joints,
 //! general twists, off-axis centres of mass, non-diagonal inertias, tool
-//! frames) are derived, their graphs evaluated, and every output compared
-//! with the numeric reference.
+//! frames) and random general chains (any placement, any unit axis, as URDF
+//! gives them), with armature and friction on some joints, are derived, their
+//! graphs evaluated, and every output compared with the numeric reference.
+//! The DH front end itself is checked against the DH matrices of its
+//! convention, by the tool pose and by the energies of the links.
 
-use nalgebra::{DMatrix, DVector};
-use projdyn_codegen::derive::{derive, dh::chain_from_dh};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
+use projdyn_codegen::chain::Chain;
+use projdyn_codegen::derive::derive;
+use projdyn_codegen::parse::{dh::chain_from_dh, Convention, DhRow, JointKind, Robot};
 use projdyn_codegen::reference;
-use projdyn_tests::chains::random_robot;
+use projdyn_tests::chains::{random_chain, random_dh_chain, random_robot};
 use projdyn_tests::{relative_error, Rng};
 
-fn check(seed: u64, n: usize) {
-    let robot = random_robot(seed, n);
-    let derivation = derive(&chain_from_dh(&robot));
+fn check(chain: &Chain, seed: u64) {
+    let n = chain.dof();
+    let derivation = derive(chain);
     let out = &derivation.outputs;
     let mut rng = Rng::new(seed ^ 0xabcdef);
     for state in 0..20 {
@@ -32,9 +37,9 @@ fn check(seed: u64, n: usize) {
                 .collect::<Vec<f64>>()
         };
         let row_major = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
-        let fk = reference::forward_kinematics(&robot, &q);
-        let tau = reference::inverse_dynamics(&robot, &q, &qd, &qdd, true);
-        let cases: [(&str, Vec<f64>, Vec<f64>); 7] = [
+        let fk = reference::forward_kinematics(chain, &q);
+        let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
+        let cases: [(&str, Vec<f64>, Vec<f64>); 8] = [
             (
                 "forward_kinematics",
                 at(&out.forward_kinematics.concat()),
@@ -43,29 +48,34 @@ fn check(seed: u64, n: usize) {
             (
                 "jacobian",
                 at(&out.jacobian.concat()),
-                reference::jacobian(&robot, &q).as_slice().to_vec(),
+                reference::jacobian(chain, &q).as_slice().to_vec(),
             ),
             (
                 "jacobian_dot_qd",
                 at(&out.jacobian_dot_qd),
-                reference::jacobian_dot_qd(&robot, &q, &qd)
+                reference::jacobian_dot_qd(chain, &q, &qd)
                     .as_slice()
                     .to_vec(),
             ),
             (
                 "mass_matrix",
                 at(&out.mass_matrix.concat()),
-                row_major(&reference::mass_matrix(&robot, &q)),
+                row_major(&reference::mass_matrix(chain, &q)),
             ),
             (
                 "coriolis",
                 at(&out.coriolis),
-                reference::coriolis(&robot, &q, &qd).as_slice().to_vec(),
+                reference::coriolis(chain, &q, &qd).as_slice().to_vec(),
             ),
             (
                 "gravity",
                 at(&out.gravity),
-                reference::gravity(&robot, &q).as_slice().to_vec(),
+                reference::gravity(chain, &q).as_slice().to_vec(),
+            ),
+            (
+                "friction",
+                at(&out.friction),
+                reference::friction(chain, &qd).as_slice().to_vec(),
             ),
             (
                 "inverse_dynamics",
@@ -77,8 +87,8 @@ fn check(seed: u64, n: usize) {
             let (error, entry) = relative_error(&got, &want);
             assert!(
                 error < 1e-10,
-                "random robot seed {seed} ({n} joints, {:?}): {function}: state {state}: entry {entry} off by {error:.2e}\n got  {got:?}\n want {want:?}",
-                robot.convention
+                "random chain seed {seed} ({n} joints, {}): {function}: state {state}: entry {entry} off by {error:.2e}\n got  {got:?}\n want {want:?}",
+                chain.origin.name()
             );
         }
     }
@@ -87,12 +97,136 @@ fn check(seed: u64, n: usize) {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 96, failure_persistence: None, ..Default::default() })]
     #[test]
-    fn random_chains_agree_with_the_reference(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
-        check(seed, n);
+    fn random_dh_chains_agree_with_the_reference(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
+        check(&random_dh_chain(seed, n), seed);
+    }
+
+    #[test]
+    fn random_general_chains_agree_with_the_reference(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
+        check(&random_chain(seed, n), seed);
+    }
+
+    #[test]
+    fn the_dh_front_end_places_frames_and_links_as_the_dh_matrices_do(seed in proptest::prelude::any::<u64>(), n in 1usize..=6) {
+        dh_front_end_matches_dh_matrices(&random_robot(seed, n), seed);
     }
 }
 
 #[test]
 fn a_twelve_joint_chain_agrees_with_the_reference() {
-    check(12, 12);
+    check(&random_dh_chain(12, 12), 12);
+    check(&random_chain(12, 12), 12);
+}
+
+/// The DH matrix of one row with the joint variable added (the convention's
+/// textbook form, written out: independent of the front end's composition).
+fn dh_matrix(row: &DhRow, kind: JointKind, q: f64, convention: Convention) -> Matrix4<f64> {
+    let (theta, d) = match kind {
+        JointKind::Revolute => (row.theta + q, row.d),
+        JointKind::Prismatic => (row.theta, row.d + q),
+    };
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = row.alpha.sin_cos();
+    let a = row.a;
+    #[rustfmt::skip]
+    let t = match convention {
+        // Rz(theta) Tz(d) Tx(a) Rx(alpha)
+        Convention::Standard => Matrix4::new(
+            ct, -st * ca, st * sa, a * ct,
+            st, ct * ca, -ct * sa, a * st,
+            0.0, sa, ca, d,
+            0.0, 0.0, 0.0, 1.0,
+        ),
+        // Rx(alpha) Tx(a) Rz(theta) Tz(d)
+        Convention::Modified => Matrix4::new(
+            ct, -st, 0.0, a,
+            st * ca, ct * ca, -sa, -sa * d,
+            st * sa, ct * sa, ca, ca * d,
+            0.0, 0.0, 0.0, 1.0,
+        ),
+    };
+    t
+}
+
+/// Link frame i of the table (DH frame i of the convention), and the tool frame.
+fn dh_frames(robot: &Robot, q: &DVector<f64>) -> (Vec<Matrix4<f64>>, Matrix4<f64>) {
+    let mut t = Matrix4::identity();
+    let mut frames = Vec::new();
+    for (i, joint) in robot.joints.iter().enumerate() {
+        t *= dh_matrix(&joint.dh, joint.kind, q[i], robot.convention);
+        frames.push(t);
+    }
+    let tool = robot
+        .tool
+        .map(|row| dh_matrix(&row, JointKind::Revolute, 0.0, robot.convention))
+        .unwrap_or_else(Matrix4::identity);
+    (frames, t * tool)
+}
+
+/// Kinetic and potential energy of the links at (q, qd), from the DH frames:
+/// each link's centre of mass and orientation, their rates by central
+/// differences along qd.
+fn dh_energies(robot: &Robot, q: &DVector<f64>, qd: &DVector<f64>) -> (f64, f64) {
+    let h = 1e-6;
+    let (now, _) = dh_frames(robot, q);
+    let (ahead, _) = dh_frames(robot, &(q + qd * h));
+    let (behind, _) = dh_frames(robot, &(q - qd * h));
+    let gravity = Vector3::from(robot.gravity);
+    let (mut kinetic, mut potential) = (0.0, 0.0);
+    for (i, joint) in robot.joints.iter().enumerate() {
+        let link = &joint.link;
+        let com = |t: &Matrix4<f64>| (t * Vector3::from(link.com).push(1.0)).xyz();
+        let rotation = |t: &Matrix4<f64>| t.fixed_view::<3, 3>(0, 0).into_owned();
+        let v = (com(&ahead[i]) - com(&behind[i])) / (2.0 * h);
+        let r = rotation(&now[i]);
+        let w_skew = (rotation(&ahead[i]) - rotation(&behind[i])) / (2.0 * h) * r.transpose();
+        let w = Vector3::new(w_skew[(2, 1)], w_skew[(0, 2)], w_skew[(1, 0)]);
+        let inertia = r * Matrix3::from_fn(|a, b| link.inertia[a][b]) * r.transpose();
+        kinetic += 0.5 * link.mass * v.norm_squared() + 0.5 * w.dot(&(inertia * w));
+        potential -= link.mass * gravity.dot(&com(&now[i]));
+    }
+    (kinetic, potential)
+}
+
+/// The chain's tool pose is the DH product; its M gives the links' kinetic
+/// energy, 1/2 qd' M qd; its g is the gradient of their potential energy.
+fn dh_front_end_matches_dh_matrices(robot: &Robot, seed: u64) {
+    let chain = chain_from_dh(robot, "random");
+    let n = chain.dof();
+    let mut rng = Rng::new(seed ^ 0x5eed);
+    let q = DVector::from_fn(n, |_, _| rng.uniform(-3.0, 3.0));
+    let qd = DVector::from_fn(n, |_, _| rng.uniform(-2.0, 2.0));
+    let (_, tool) = dh_frames(robot, &q);
+    let pose = reference::forward_kinematics(&chain, &q);
+    assert!(
+        (pose - tool).abs().max() < 1e-12,
+        "seed {seed}: tool pose {pose} against the DH product {tool}"
+    );
+    let armature: f64 = chain
+        .bodies
+        .iter()
+        .zip(qd.iter())
+        .map(|(b, v)| b.actuator.armature * v * v)
+        .sum();
+    let m = reference::mass_matrix(&chain, &q);
+    let kinetic = 0.5 * (qd.dot(&(&m * &qd)) - armature);
+    let (want, _) = dh_energies(robot, &q, &qd);
+    assert!(
+        (kinetic - want).abs() < 1e-6 * want.abs().max(1.0),
+        "seed {seed}: kinetic energy {kinetic} against {want} from the DH frames"
+    );
+    let g = reference::gravity(&chain, &q);
+    for i in 0..n {
+        let h = 1e-6;
+        let mut step = DVector::zeros(n);
+        step[i] = h;
+        let up = dh_energies(robot, &(&q + &step), &qd).1;
+        let down = dh_energies(robot, &(&q - &step), &qd).1;
+        let gradient = (up - down) / (2.0 * h);
+        assert!(
+            (g[i] - gradient).abs() < 1e-6 * gradient.abs().max(1.0),
+            "seed {seed}: g[{i}] = {} against the potential's gradient {gradient}",
+            g[i]
+        );
+    }
 }

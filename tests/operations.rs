@@ -6,7 +6,7 @@ use projdyn_tests::workspace;
 
 /// Total operations of each function of a bundled robot.
 fn operations(file: &str, function: &str) -> usize {
-    let generated = generate_file(&workspace().join(file), file, Options::default()).unwrap();
+    let generated = generate_file(&workspace().join(file), file, &Options::default()).unwrap();
     generated
         .counts
         .iter()

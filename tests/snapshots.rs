@@ -5,7 +5,7 @@ use projdyn_codegen::{generate_file, Options};
 use projdyn_tests::workspace;
 
 fn generated_source(file: &str) -> String {
-    match generate_file(&workspace().join(file), file, Options::default()) {
+    match generate_file(&workspace().join(file), file, &Options::default()) {
         Ok(generated) => generated.source,
         Err(e) => unreachable!("bundled robot does not generate: {e}"),
     }

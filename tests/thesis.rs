@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use projdyn_robots::phantom_omni;
-use projdyn_tests::{load, Rng};
+use projdyn_tests::{load_dh, Rng};
 
 /// The parameters the closed forms are written in.
 struct Parameters {
@@ -24,7 +24,7 @@ struct Parameters {
 }
 
 fn parameters() -> Parameters {
-    let robot = load("robots/phantom_omni.yaml");
+    let robot = load_dh("robots/phantom_omni.yaml");
     let link = |i: usize| robot.joints[i].link;
     let tool = robot.tool.map(|t| t.a).unwrap_or_default();
     Parameters {

@@ -1,15 +1,25 @@
-//! The general kinematic model the derivations work on: a serial chain of
-//! bodies, each placed by a fixed transform from its parent and moved by one
-//! joint along or about an axis of that placed frame.
+//! The one model every stage after the front ends works on: a serial chain
+//! of bodies, each placed by a fixed transform from its parent and moved by
+//! one joint along or about an axis of that placed frame, with the joint's
+//! actuator (armature, friction) and limits.
 //!
 //! ```text
 //! parent body frame --placement (R, p)--> joint frame --motion(q, axis)--> body frame
 //! ```
 //!
-//! A DH table is one way to fill it ([`crate::derive::dh`]); URDF is another.
-//! Inertial data is held about the centre of mass in the body frame.
+//! The front ends fill it: a DH table ([`crate::parse::dh`]) or a URDF file
+//! ([`crate::parse::urdf`]). The derivations, the emitter and the numeric
+//! reference read nothing else. Inertial data is held about the centre of
+//! mass in the body frame.
 
-use crate::parse::JointKind;
+/// What a joint's variable moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// A rotation about the axis (rad).
+    Revolute,
+    /// A translation along the axis (m).
+    Prismatic,
+}
 
 /// A fixed rigid transform: `rotation` maps child coordinates to parent ones,
 /// `translation` is the child origin in the parent frame.
@@ -58,10 +68,112 @@ pub struct Inertia {
     pub about_com: [[f64; 3]; 3],
 }
 
+impl Inertia {
+    /// No mass.
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        com: [0.0; 3],
+        about_com: [[0.0; 3]; 3],
+    };
+
+    /// The same body seen from the frame in which `transform` places this
+    /// body's frame: centre of mass `R c + p`, inertia `R I R^T`.
+    pub fn moved(&self, transform: &Placement) -> Inertia {
+        let r = &transform.rotation;
+        let mut com = transform.translation;
+        let mut about_com = [[0.0; 3]; 3];
+        for i in 0..3 {
+            com[i] += (0..3).map(|k| r[i][k] * self.com[k]).sum::<f64>();
+            for j in 0..3 {
+                about_com[i][j] = (0..3)
+                    .flat_map(|k| (0..3).map(move |l| (k, l)))
+                    .map(|(k, l)| r[i][k] * self.about_com[k][l] * r[j][l])
+                    .sum();
+            }
+        }
+        Inertia {
+            mass: self.mass,
+            com,
+            about_com,
+        }
+    }
+
+    /// Two bodies fixed to each other, both given in the same frame: the
+    /// masses add, the centre of mass is the weighted mean, and each inertia
+    /// moves to it by the parallel-axis theorem.
+    pub fn combined(&self, other: &Inertia) -> Inertia {
+        let mass = self.mass + other.mass;
+        if mass == 0.0 {
+            return Inertia::ZERO;
+        }
+        let com: [f64; 3] =
+            [0, 1, 2].map(|i| (self.mass * self.com[i] + other.mass * other.com[i]) / mass);
+        let mut about_com = [[0.0; 3]; 3];
+        for body in [self, other] {
+            let d = [0, 1, 2].map(|i| body.com[i] - com[i]);
+            let d2: f64 = d.iter().map(|x| x * x).sum();
+            for (i, row) in about_com.iter_mut().enumerate() {
+                for (j, entry) in row.iter_mut().enumerate() {
+                    let identity = if i == j { 1.0 } else { 0.0 };
+                    *entry += body.about_com[i][j] + body.mass * (d2 * identity - d[i] * d[j]);
+                }
+            }
+        }
+        Inertia {
+            mass,
+            com,
+            about_com,
+        }
+    }
+}
+
+/// Joint friction, `viscous * qd + coulomb * sgn(qd) + offset` with sgn(0) = 0
+/// (Khalil and Dombre's identification model). N m s/rad, N m, N m for a
+/// revolute joint; N s/m, N, N for a prismatic one.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Friction {
+    /// Viscous coefficient.
+    pub viscous: f64,
+    /// Coulomb (dry) friction magnitude.
+    pub coulomb: f64,
+    /// Constant offset.
+    pub offset: f64,
+}
+
+impl Friction {
+    /// Whether every coefficient is zero.
+    pub fn is_zero(&self) -> bool {
+        self.viscous == 0.0 && self.coulomb == 0.0 && self.offset == 0.0
+    }
+}
+
+/// What the joint's motor adds to the rigid body: the rotor inertia seen at
+/// the joint (kg m^2, kg for prismatic) on M's diagonal, and friction.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Actuator {
+    /// I_rotor * ratio^2.
+    pub armature: f64,
+    /// Joint friction.
+    pub friction: Friction,
+}
+
+/// Optional joint limits; position in rad or m, velocity and effort in SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Limits {
+    /// Lowest position.
+    pub lower: Option<f64>,
+    /// Highest position.
+    pub upper: Option<f64>,
+    /// Largest speed magnitude.
+    pub velocity: Option<f64>,
+    /// Largest torque or force magnitude.
+    pub effort: Option<f64>,
+}
+
 /// One body and the joint that moves it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
-    /// The joint's name.
+    /// The joint's name, as the robot file gives it.
     pub name: String,
     /// Revolute or prismatic.
     pub kind: JointKind,
@@ -71,15 +183,78 @@ pub struct Body {
     pub axis: [f64; 3],
     /// Inertial parameters in the body frame.
     pub inertia: Inertia,
+    /// Armature and friction.
+    pub actuator: Actuator,
+    /// Limits (absent where the file gives none).
+    pub limits: Limits,
+}
+
+/// Which front end a chain came from, for summaries and docs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// A DH table of the named convention (`modified` or `standard`).
+    Dh(&'static str),
+    /// A URDF file, as the robot file names it, and the tip link.
+    Urdf {
+        /// The URDF file, as named in messages.
+        file: String,
+        /// The link the chain ends at.
+        tip: String,
+    },
+}
+
+impl Origin {
+    /// One word for summaries: `modified`, `standard` or `urdf`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Origin::Dh(convention) => convention,
+            Origin::Urdf { .. } => "urdf",
+        }
+    }
 }
 
 /// A serial chain from the fixed base to the tool.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
+    /// snake_case identifier: the generated module's name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The robot file, as named in messages and generated docs.
+    pub source: String,
+    /// The front end it came from.
+    pub origin: Origin,
     /// Bodies from base to tip.
     pub bodies: Vec<Body>,
     /// Tool frame relative to the last body frame.
     pub tool: Placement,
     /// Gravity in the base frame (m/s^2).
     pub gravity: [f64; 3],
+}
+
+impl Chain {
+    /// Degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_point_masses_combine_about_their_midpoint() {
+        let point = |x: f64| Inertia {
+            mass: 1.0,
+            com: [x, 0.0, 0.0],
+            about_com: [[0.0; 3]; 3],
+        };
+        let both = point(-1.0).combined(&point(1.0));
+        assert_eq!(both.mass, 2.0);
+        assert_eq!(both.com, [0.0; 3]);
+        assert_eq!(both.about_com[1][1], 2.0);
+        assert_eq!(both.about_com[2][2], 2.0);
+        assert_eq!(both.about_com[0][0], 0.0);
+    }
 }

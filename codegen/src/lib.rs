@@ -1,13 +1,14 @@
-//! projdyn-codegen: closed-form robot dynamics from a DH robot description.
+//! projdyn-codegen: closed-form robot dynamics from a robot description (a DH
+//! table or a URDF file).
 //!
 //! The stages, one module each:
 //!
 //! ```text
-//! robots/arm.yaml --parse--> Robot --derive::dh--> Chain --derive--> Graph + outputs --emit--> arm.rs
+//! robots/arm.yaml | arm.urdf --parse (dh | urdf)--> Chain --derive--> Graph + outputs --emit--> arm.rs
 //! ```
 //!
-//! [`reference`](mod@reference) is an independent numeric Newton-Euler on the parsed robot,
-//! used to check the generated code.
+//! [`reference`](mod@reference) is an independent numeric Newton-Euler on the
+//! chain, used to check the generated code.
 
 pub mod chain;
 pub mod derive;
@@ -18,8 +19,9 @@ pub mod parse;
 pub mod reference;
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+pub use chain::Chain;
 #[cfg(feature = "emit")]
 pub use emit::FunctionCounts;
 pub use parse::{Error, ErrorKind, Robot, Warning};
@@ -28,55 +30,64 @@ pub use parse::{Error, ErrorKind, Robot, Warning};
 #[cfg(feature = "emit")]
 #[derive(Debug)]
 pub struct Generated {
-    /// The validated robot.
-    pub robot: Robot,
+    /// The chain it was generated from.
+    pub chain: Chain,
     /// The module body, formatted.
     pub source: String,
     /// Operation count of each function.
     pub counts: FunctionCounts,
     /// Allowed but suspicious input.
     pub warnings: Vec<Warning>,
+    /// Every file read (the robot file, and the URDF it names).
+    pub inputs: Vec<PathBuf>,
 }
 
 /// Options of a generator run.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Options {
     /// Treat warnings (triangle-inequality violations) as errors.
     pub strict: bool,
+    /// The tip link of a `.urdf` file given directly (robot YAML names its own).
+    pub tip: Option<String>,
 }
 
-/// Generates the module of a parsed robot. `source_path` is named in the docs.
+/// Generates the module of a chain.
 #[cfg(feature = "emit")]
-pub fn generate_robot(robot: Robot, source_path: &str) -> Generated {
-    let chain = derive::dh::chain_from_dh(&robot);
+pub fn generate_chain(chain: Chain) -> Generated {
     let derivation = derive::derive(&chain);
-    let (source, counts) = match emit::module_source(&robot, source_path, &derivation) {
+    let (source, counts) = match emit::module_source(&chain, &derivation) {
         Ok(ok) => ok,
         // The emitter writes only what it can parse back; failing here is a generator bug.
-        Err(e) => unreachable!("projdyn-codegen emitted invalid Rust for {source_path}: {e}"),
+        Err(e) => unreachable!(
+            "projdyn-codegen emitted invalid Rust for {}: {e}",
+            chain.source
+        ),
     };
     Generated {
-        robot,
+        chain,
         source,
         counts,
         warnings: Vec::new(),
+        inputs: Vec::new(),
     }
 }
 
-/// Parses, validates and generates a robot file. `display` names it in messages and docs.
+/// Reads, validates and generates a robot file (robot YAML of either form, or
+/// a `.urdf` file). `display` names it in messages and docs.
 ///
 /// # Errors
 /// Any problem with the file; with `strict`, the first warning too.
 #[cfg(feature = "emit")]
-pub fn generate_file(path: &Path, display: &str, options: Options) -> Result<Generated, Error> {
-    let (robot, warnings) = parse::load_robot(path, display)?;
+pub fn generate_file(path: &Path, display: &str, options: &Options) -> Result<Generated, Error> {
+    let loaded = parse::load_chain(path, display, options.tip.as_deref())?;
     if options.strict {
-        if let Some(warning) = warnings.first() {
+        if let Some(warning) = loaded.warnings.first() {
             return Err(warning.clone().into());
         }
     }
-    let mut generated = generate_robot(robot, display);
-    generated.warnings = warnings;
+    let mut generated = generate_chain(loaded.chain);
+    generated.warnings = loaded.warnings;
+    generated.inputs = loaded.inputs;
     Ok(generated)
 }
 

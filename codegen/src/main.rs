@@ -5,12 +5,15 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const HELP: &str = "\
-projdyn-codegen: closed-form robot dynamics from a DH robot description
+projdyn-codegen: closed-form robot dynamics from a DH table or a URDF file
 
 USAGE:
-    projdyn-codegen generate ROBOT.yaml [-o FILE.rs] [--strict]
-    projdyn-codegen check ROBOT.yaml [--strict]
+    projdyn-codegen generate ROBOT [-o FILE.rs] [--strict] [--tip LINK]
+    projdyn-codegen check ROBOT [--strict] [--tip LINK]
     projdyn-codegen --help
+
+ROBOT is robot YAML (a DH table, or the URDF form naming a .urdf file) or a
+.urdf file itself.
 
 COMMANDS:
     generate   Write the generated Rust module (stdout, or FILE.rs written atomically)
@@ -19,6 +22,7 @@ COMMANDS:
 OPTIONS:
     -o, --output FILE   Where `generate` writes (default: stdout)
     --strict            Treat warnings (e.g. inertia triangle-inequality violations) as errors
+    --tip LINK          The chain's last link, for a .urdf file (default: its only leaf link)
     -h, --help          Print this help
 
 The format is described in the project's robot-yaml spec. Bad input exits with code 2.
@@ -32,6 +36,7 @@ struct Command {
     robot: PathBuf,
     output: Option<PathBuf>,
     strict: bool,
+    tip: Option<String>,
 }
 
 fn parse_arguments(arguments: &[String]) -> Result<Option<Command>, String> {
@@ -39,11 +44,16 @@ fn parse_arguments(arguments: &[String]) -> Result<Option<Command>, String> {
     let mut robot = None;
     let mut output = None;
     let mut strict = false;
+    let mut tip = None;
     let mut rest = arguments.iter();
     while let Some(argument) = rest.next() {
         match argument.as_str() {
             "-h" | "--help" => return Ok(None),
             "--strict" => strict = true,
+            "--tip" => match rest.next() {
+                Some(link) => tip = Some(link.clone()),
+                None => return Err("`--tip` needs a link name".to_string()),
+            },
             "-o" | "--output" => match rest.next() {
                 Some(file) => output = Some(PathBuf::from(file)),
                 None => return Err(format!("`{argument}` needs a file name")),
@@ -69,6 +79,7 @@ fn parse_arguments(arguments: &[String]) -> Result<Option<Command>, String> {
         robot,
         output,
         strict,
+        tip,
     }))
 }
 
@@ -76,17 +87,18 @@ fn run(command: &Command) -> Result<(), (u8, String)> {
     let display = command.robot.display().to_string();
     let options = Options {
         strict: command.strict,
+        tip: command.tip.clone(),
     };
-    let generated =
-        generate_file(&command.robot, &display, options).map_err(|e| (BAD_INPUT, e.to_string()))?;
+    let generated = generate_file(&command.robot, &display, &options)
+        .map_err(|e| (BAD_INPUT, e.to_string()))?;
     for warning in &generated.warnings {
         eprintln!("warning: {warning}");
     }
     if command.name == "check" {
-        let robot = &generated.robot;
-        println!("robot: {}", robot.name);
-        println!("dof: {}", robot.dof());
-        println!("convention: {}", robot.convention.name());
+        let chain = &generated.chain;
+        println!("robot: {}", chain.name);
+        println!("dof: {}", chain.dof());
+        println!("convention: {}", chain.origin.name());
         println!("operations:");
         for (name, counts) in &generated.counts {
             println!("  {name:<20} {counts} ({} total)", counts.total());

@@ -62,13 +62,7 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
     });
     group.bench_function("reference/inverse_dynamics", |b| {
         b.iter(|| {
-            reference::inverse_dynamics(
-                &robot,
-                black_box(&dq),
-                black_box(&dqd),
-                black_box(&dqdd),
-                true,
-            )
+            reference::inverse_dynamics(&robot, black_box(&dq), black_box(&dqd), black_box(&dqdd))
         })
     });
     // The plain path (`projdyn::fma::force_plain`): what a CPU without AVX2
@@ -118,7 +112,7 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
     generation.sample_size(10);
     let path = workspace().join(file);
     generation.bench_function(name, |b| {
-        b.iter(|| generate_file(&path, file, Options::default()).map(|g| g.source.len()))
+        b.iter(|| generate_file(&path, file, &Options::default()).map(|g| g.source.len()))
     });
     generation.finish();
 }

@@ -10,7 +10,9 @@
 // A benchmark without the harness; a failed set-up should stop it.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-use projdyn_codegen::generate_robot;
+use projdyn_codegen::chain::{Actuator, Chain};
+use projdyn_codegen::generate_chain;
+use projdyn_codegen::parse::dh::chain_from_dh;
 use projdyn_tests::chains::random_robot;
 use projdyn_tests::workspace;
 use std::path::Path;
@@ -27,9 +29,14 @@ const FUNCTIONS: [&str; 7] = [
     "inverse_dynamics",
 ];
 
-/// The chain of `n` joints every run uses.
-fn chain(n: usize) -> projdyn_codegen::Robot {
-    random_robot(0x5ca1e + n as u64, n)
+/// The chain of `n` joints every run uses: rigid bodies, as in every run
+/// before actuators existed.
+fn chain(n: usize) -> Chain {
+    let mut robot = random_robot(0x5ca1e + n as u64, n);
+    for joint in &mut robot.joints {
+        joint.actuator = Actuator::default();
+    }
+    chain_from_dh(&robot, "random.yaml")
 }
 
 /// Peak resident memory of this process so far (KiB), from /proc.
@@ -48,7 +55,7 @@ fn peak_kib() -> u64 {
 fn one(n: usize) {
     let robot = chain(n);
     let start = Instant::now();
-    let generated = generate_robot(robot, "random.yaml");
+    let generated = generate_chain(robot);
     let seconds = start.elapsed().as_secs_f64();
     let ops: Vec<String> = FUNCTIONS
         .iter()
@@ -163,10 +170,10 @@ fn compile_times() {
     let panda = projdyn_codegen::generate_file(
         &workspace().join("robots/panda.yaml"),
         "robots/panda.yaml",
-        Default::default(),
+        &Default::default(),
     )
     .unwrap();
-    let twelve = generate_robot(chain(12), "random.yaml");
+    let twelve = generate_chain(chain(12));
     println!();
     println!("| module | source | release compile |");
     println!("|---|---|---|");

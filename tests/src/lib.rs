@@ -3,7 +3,8 @@
 //! reference's dynamic types.
 
 use nalgebra::{DMatrix, DVector, SVector};
-use projdyn_codegen::parse::{JointKind, Robot};
+use projdyn_codegen::chain::{Chain, JointKind};
+use projdyn_codegen::parse::Robot;
 use std::path::PathBuf;
 
 /// The workspace root.
@@ -14,14 +15,26 @@ pub fn workspace() -> PathBuf {
         .unwrap_or_default()
 }
 
-/// Parses a bundled robot by its workspace-relative path (`robots/arm.yaml`).
+/// Reads a bundled robot's chain by its workspace-relative path (`robots/arm.yaml`).
 ///
 /// # Panics
 /// If the file does not parse; the bundled robots always do.
-pub fn load(relative: &str) -> Robot {
+pub fn load(relative: &str) -> Chain {
+    match projdyn_codegen::parse::load_chain(&workspace().join(relative), relative, None) {
+        Ok(loaded) => loaded.chain,
+        Err(e) => unreachable!("bundled robot does not parse: {e}"),
+    }
+}
+
+/// Parses a bundled DH-form robot's table (`robots/arm.yaml`), for tests of
+/// the DH front end and of printed equations that name DH parameters.
+///
+/// # Panics
+/// If the file does not parse as a DH table.
+pub fn load_dh(relative: &str) -> Robot {
     match projdyn_codegen::parse::load_robot(&workspace().join(relative), relative) {
         Ok((robot, _)) => robot,
-        Err(e) => unreachable!("bundled robot does not parse: {e}"),
+        Err(e) => unreachable!("bundled DH robot does not parse: {e}"),
     }
 }
 
@@ -51,8 +64,8 @@ impl Rng {
     }
 
     /// A joint-space vector: revolute in [-pi, pi], prismatic in [-0.3, 0.3] m, scaled.
-    pub fn joint_vector<const N: usize>(&mut self, robot: &Robot, scale: f64) -> SVector<f64, N> {
-        SVector::from_fn(|i, _| match robot.joints[i].kind {
+    pub fn joint_vector<const N: usize>(&mut self, chain: &Chain, scale: f64) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| match chain.bodies[i].kind {
             JointKind::Revolute => {
                 scale * self.uniform(-std::f64::consts::PI, std::f64::consts::PI)
             }
@@ -213,8 +226,13 @@ pub mod laws {
 /// Random general serial chains, for property tests and the scaling benchmark.
 pub mod chains {
     use super::Rng;
-    use nalgebra::Matrix3;
-    use projdyn_codegen::parse::{Convention, DhRow, Joint, JointKind, Link, Robot};
+    use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+    use projdyn_codegen::chain::{
+        Actuator, Body, Chain, Friction, Inertia, Limits, Origin, Placement,
+    };
+    use projdyn_codegen::parse::{
+        dh::chain_from_dh, Convention, DhRow, Joint, JointKind, Link, Robot,
+    };
     use std::f64::consts::FRAC_PI_2;
 
     fn random_angle(rng: &mut Rng) -> f64 {
@@ -256,6 +274,8 @@ pub mod chains {
     /// A random robot of `n` joints from a seed.
     pub fn random_robot(seed: u64, n: usize) -> Robot {
         let mut rng = Rng::new(seed);
+        // Their own stream, so the tables are those of the seeds before actuators existed.
+        let mut actuators = Rng::new(seed ^ 0xac7_u64);
         let convention = if rng.unit() < 0.5 {
             Convention::Modified
         } else {
@@ -276,6 +296,7 @@ pub mod chains {
                     com: [0, 1, 2].map(|_| rng.uniform(-0.3, 0.3)),
                     inertia: random_inertia(&mut rng),
                 },
+                actuator: random_actuator(&mut actuators),
             })
             .collect();
         let tool = (rng.unit() < 0.7).then(|| random_row(&mut rng));
@@ -288,5 +309,91 @@ pub mod chains {
             joints,
             tool,
         }
+    }
+
+    /// Armature and friction on about half the joints, zero on the others.
+    fn random_actuator(rng: &mut Rng) -> Actuator {
+        if rng.unit() < 0.5 {
+            return Actuator::default();
+        }
+        Actuator {
+            armature: rng.uniform(0.0, 0.5),
+            friction: Friction {
+                viscous: rng.uniform(0.0, 1.0),
+                coulomb: rng.uniform(0.0, 1.0),
+                offset: rng.uniform(-0.5, 0.5),
+            },
+        }
+    }
+
+    /// A random rotation: about a random axis by a random angle, or a
+    /// multiple of a quarter turn about a coordinate axis.
+    fn random_rotation(rng: &mut Rng) -> [[f64; 3]; 3] {
+        let axis = Vector3::from_fn(|_, _| rng.uniform(-1.0, 1.0));
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), rng.uniform(-3.1, 3.1));
+        [0, 1, 2].map(|i| [0, 1, 2].map(|j| r[(i, j)]))
+    }
+
+    fn random_axis(rng: &mut Rng) -> [f64; 3] {
+        if rng.unit() < 0.4 {
+            let mut axis = [0.0; 3];
+            axis[(rng.unit() * 3.0) as usize % 3] = if rng.unit() < 0.5 { 1.0 } else { -1.0 };
+            return axis;
+        }
+        let v = Vector3::from_fn(|_, _| rng.uniform(-1.0, 1.0)).normalize();
+        [v.x, v.y, v.z]
+    }
+
+    fn random_placement(rng: &mut Rng) -> Placement {
+        Placement {
+            rotation: if rng.unit() < 0.3 {
+                Placement::IDENTITY.rotation
+            } else {
+                random_rotation(rng)
+            },
+            translation: [0, 1, 2].map(|_| rng.uniform(-0.4, 0.4)),
+        }
+    }
+
+    /// A random chain in the general form a URDF gives: any placement, any
+    /// unit axis, armature and friction on some joints.
+    pub fn random_chain(seed: u64, n: usize) -> Chain {
+        let mut rng = Rng::new(seed);
+        let bodies = (0..n)
+            .map(|i| Body {
+                name: format!("j{}", i + 1),
+                kind: if rng.unit() < 0.25 {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                },
+                placement: random_placement(&mut rng),
+                axis: random_axis(&mut rng),
+                inertia: Inertia {
+                    mass: rng.uniform(0.0, 5.0),
+                    com: [0, 1, 2].map(|_| rng.uniform(-0.3, 0.3)),
+                    about_com: random_inertia(&mut rng),
+                },
+                actuator: random_actuator(&mut rng),
+                limits: Limits::default(),
+            })
+            .collect();
+        Chain {
+            name: "random".into(),
+            description: String::new(),
+            source: "random".into(),
+            origin: Origin::Urdf {
+                file: "random".into(),
+                tip: "tip".into(),
+            },
+            bodies,
+            tool: random_placement(&mut rng),
+            gravity: [0, 1, 2].map(|_| rng.uniform(-10.0, 10.0)),
+        }
+    }
+
+    /// The chain of [`random_robot`].
+    pub fn random_dh_chain(seed: u64, n: usize) -> Chain {
+        chain_from_dh(&random_robot(seed, n), "random")
     }
 }

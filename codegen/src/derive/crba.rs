@@ -105,7 +105,9 @@ pub fn mass_matrix(
             JointKind::Revolute => (g.cross(a, c.first_moment), g.mat_vec(&c.rotational, a)),
             JointKind::Prismatic => (g.scale3(c.mass, a), g.cross(c.first_moment, a)),
         };
-        m[j][j] = project(g, j, f, moment);
+        let armature = g.constant(chain.bodies[j].actuator.armature);
+        let rigid = project(g, j, f, moment);
+        m[j][j] = g.add(rigid, armature);
         for i in (0..j).rev() {
             let link = &links[i + 1];
             f = g.mat_vec(&link.rotation, f);

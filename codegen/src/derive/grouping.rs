@@ -153,7 +153,7 @@ fn add(target: &mut OriginParameters, extra: &OriginParameters) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::chain::{Body, Placement};
+    use crate::chain::{Actuator, Body, Limits, Origin, Placement};
     use crate::derive::{joints, rnea, Inputs};
     use crate::graph::Graph;
 
@@ -191,9 +191,15 @@ mod tests {
                         [-0.001, 0.003, 0.025],
                     ],
                 },
+                actuator: Actuator::default(),
+                limits: Limits::default(),
             })
             .collect();
         Chain {
+            name: "tilted".into(),
+            description: String::new(),
+            source: "tilted".into(),
+            origin: Origin::Dh("modified"),
             bodies,
             tool: Placement::IDENTITY,
             gravity: [0.3, -1.0, -9.81],

@@ -8,12 +8,16 @@
 //! | (parameters)          | grouping of what a joint cannot move        | grouping.rs   |
 //! | mass_matrix           | composite-rigid-body algorithm              | crba.rs       |
 //! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
+//! | friction              | viscous, Coulomb and offset per joint       | actuator.rs   |
+//!
+//! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
+//! enters inverse dynamics; b and g are the rigid bodies' alone.
 //!
 //! The functions share the graph, so a subexpression two of them need is one
 //! node; the emitter gives each function only the nodes it reaches.
 
+pub mod actuator;
 pub mod crba;
-pub mod dh;
 pub mod grouping;
 pub mod joints;
 pub mod kinematics;
@@ -81,7 +85,9 @@ pub struct Outputs {
     pub coriolis: Vec<Id>,
     /// Gravity torques g (n).
     pub gravity: Vec<Id>,
-    /// Inverse dynamics tau (n).
+    /// Joint friction (n).
+    pub friction: Vec<Id>,
+    /// Inverse dynamics tau (n), friction included.
     pub inverse_dynamics: Vec<Id>,
 }
 
@@ -116,7 +122,12 @@ pub fn derive(chain: &Chain) -> Derivation {
     let (qd, qdd) = (&inputs.qd, &inputs.qdd);
     let gravity = rnea::rnea(&mut g, chain, &links, &inertias, &zeros, &zeros, true);
     let coriolis = rnea::rnea(&mut g, chain, &links, &inertias, qd, &zeros, false);
-    let inverse_dynamics = rnea::rnea(&mut g, chain, &links, &inertias, qd, qdd, true);
+    let rigid_body = rnea::rnea(&mut g, chain, &links, &inertias, qd, qdd, true);
+    let friction = actuator::friction(&mut g, chain, qd);
+    let inverse_dynamics = actuator::motor_torques(&mut g, chain, &rigid_body, qdd, &friction);
+    for (i, &id) in friction.iter().enumerate() {
+        g.name(id, format!("friction{}", i + 1));
+    }
     for (i, &id) in gravity.iter().enumerate() {
         g.name(id, format!("g{}", i + 1));
     }
@@ -136,6 +147,7 @@ pub fn derive(chain: &Chain) -> Derivation {
             mass_matrix,
             coriolis,
             gravity,
+            friction,
             inverse_dynamics,
         },
     }

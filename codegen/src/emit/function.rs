@@ -342,6 +342,10 @@ impl Emitter<'_> {
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),
+            Node::Sign(a) => (
+                format!("projdyn::friction::sign({})", self.render(a, 0)),
+                ATOM,
+            ),
         };
         if own < strength {
             format!("({text})")

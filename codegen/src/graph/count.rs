@@ -6,7 +6,7 @@ use std::fmt;
 /// Operations needed to evaluate some outputs, each shared node counted once.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OpCounts {
-    /// Additions, subtractions and negations.
+    /// Additions, subtractions, negations and signs (a comparison each).
     pub add: usize,
     /// Multiplications.
     pub mul: usize,
@@ -72,7 +72,7 @@ impl Graph {
             }
             match node {
                 Node::Const(_) | Node::Symbol(_) => {}
-                Node::Add(..) | Node::Sub(..) | Node::Neg(_) => counts.add += 1,
+                Node::Add(..) | Node::Sub(..) | Node::Neg(_) | Node::Sign(_) => counts.add += 1,
                 Node::Mul(..) => counts.mul += 1,
                 Node::Div(..) => counts.div += 1,
                 Node::Sin(_) | Node::Cos(_) => counts.trig += 1,

@@ -18,6 +18,16 @@ impl Graph {
                 Node::Neg(a) => -v(a),
                 Node::Sin(a) => v(a).sin(),
                 Node::Cos(a) => v(a).cos(),
+                Node::Sign(a) => {
+                    let x = v(a);
+                    if x > 0.0 {
+                        1.0
+                    } else if x < 0.0 {
+                        -1.0
+                    } else {
+                        x * 0.0
+                    }
+                }
             };
             values.push(value);
         }

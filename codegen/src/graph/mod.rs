@@ -45,6 +45,8 @@ pub enum Node {
     Sin(Id),
     /// `cos a`.
     Cos(Id),
+    /// `sgn a`: 1, -1, or 0 at 0 (Coulomb friction's direction).
+    Sign(Id),
 }
 
 impl Node {
@@ -52,7 +54,7 @@ impl Node {
     pub fn children(&self) -> impl Iterator<Item = Id> {
         let (a, b) = match *self {
             Node::Const(_) | Node::Symbol(_) => (None, None),
-            Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => (Some(a), None),
+            Node::Neg(a) | Node::Sin(a) | Node::Cos(a) | Node::Sign(a) => (Some(a), None),
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 (Some(a), Some(b))
             }
@@ -330,6 +332,25 @@ impl Graph {
             return self.cos(inner);
         }
         self.intern(Node::Cos(a))
+    }
+
+    /// `sgn a`, with sgn(0) = 0; `sgn(-x) = -sgn x`.
+    pub fn sign(&mut self, a: Id) -> Id {
+        if let Some(x) = self.constant_value(a) {
+            let s = if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            return self.constant(s);
+        }
+        if let Some(inner) = self.negated(a) {
+            let s = self.sign(inner);
+            return self.neg(s);
+        }
+        self.intern(Node::Sign(a))
     }
 
     /// The sum of several terms, left to right (`0` when empty).

@@ -17,6 +17,8 @@ pub struct Location {
     pub line_col: Option<(usize, usize)>,
     /// 1-based joint index and joint name.
     pub joint: Option<(usize, String)>,
+    /// An element of a URDF file: ``joint `elbow` `` or ``link `forearm` ``.
+    pub element: Option<String>,
     /// The field, dotted from the joint (`link.inertia`) or the document root.
     pub field: Option<String>,
 }
@@ -33,6 +35,9 @@ impl fmt::Display for Location {
             } else {
                 write!(f, ": joint {index} ({name})")?;
             }
+        }
+        if let Some(element) = &self.element {
+            write!(f, ": {element}")?;
         }
         if let Some(field) = &self.field {
             write!(f, ": {field}")?;
@@ -155,6 +160,124 @@ pub enum ErrorKind {
         got: usize,
         /// Entries expected.
         expected: String,
+    },
+    /// Joint armature or a friction coefficient below zero.
+    #[error("must be zero or positive (got {value})")]
+    NegativeCoefficient {
+        /// The value as given.
+        value: f64,
+    },
+    /// A URDF file that is not well-formed XML.
+    #[error("{0}")]
+    Xml(String),
+    /// An XML file whose root element is not `<robot>`.
+    #[error("the root element is `<{found}>`; a URDF file has `<robot>`")]
+    NotUrdf {
+        /// The root element's name.
+        found: String,
+    },
+    /// A URDF that still holds xacro macros.
+    #[error("`xacro:{element}` is a xacro macro; expand the file first (`xacro robot.urdf.xacro > robot.urdf`)")]
+    XacroNotExpanded {
+        /// The macro element's name.
+        element: String,
+    },
+    /// A required attribute is missing.
+    #[error("missing attribute `{attribute}`")]
+    MissingAttribute {
+        /// The attribute's name.
+        attribute: String,
+    },
+    /// A required child element is missing.
+    #[error("missing element `<{element}>`")]
+    MissingElement {
+        /// The element's name.
+        element: String,
+    },
+    /// Two links or two joints with the same name.
+    #[error("{what} name `{name}` is used twice")]
+    DuplicateName {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// An attribute that is not the expected count of numbers.
+    #[error("`{text}` is not {expected} number(s) separated by spaces")]
+    MalformedNumbers {
+        /// The attribute as written.
+        text: String,
+        /// How many numbers it must hold.
+        expected: usize,
+    },
+    /// A `floating` or `planar` joint.
+    #[error("`{kind}` joints are not supported: projdyn models fixed-base chains of revolute, continuous, prismatic and fixed joints")]
+    UnsupportedJoint {
+        /// The joint type.
+        kind: String,
+    },
+    /// A joint type URDF does not define.
+    #[error("unknown joint type `{kind}`; expected revolute, continuous, prismatic or fixed")]
+    UnknownJointType {
+        /// The type as written.
+        kind: String,
+    },
+    /// A joint that names a link the file does not define.
+    #[error("no link is named `{name}`")]
+    UnknownLink {
+        /// The missing link.
+        name: String,
+    },
+    /// A movable joint whose axis has no direction.
+    #[error("the axis is zero; a movable joint needs a direction")]
+    ZeroAxis,
+    /// A `mimic` joint on the chain's path.
+    #[error("a mimic joint on the path to the tip is not supported; its variable would depend on another joint's")]
+    MimicOnPath,
+    /// A link that is the child of two joints.
+    #[error("link `{link}` is already the child of joint `{first}`; a URDF is a tree")]
+    SeveralParents {
+        /// The link.
+        link: String,
+        /// The first joint that has it as its child.
+        first: String,
+    },
+    /// A URDF without links.
+    #[error("has no links")]
+    NoLinks,
+    /// Joints that form a cycle.
+    #[error("link `{link}` cannot be reached from the root: the joints form a cycle")]
+    Cycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// More than one link without a parent joint.
+    #[error("has several root links ({roots}); a URDF is one tree")]
+    SeveralRoots {
+        /// The roots, quoted, comma separated.
+        roots: String,
+    },
+    /// A tip link the file does not define.
+    #[error("tip link `{tip}` not found; the leaf links are {leaves}")]
+    TipNotFound {
+        /// The tip as given.
+        tip: String,
+        /// The leaf links, quoted, comma separated.
+        leaves: String,
+    },
+    /// No tip given, and more than one leaf link to choose from.
+    #[error("the URDF has several leaf links ({leaves}); name the tip (`tip:` in the robot file, `--tip LINK` on the command line)")]
+    NoTip {
+        /// The leaf links, quoted, comma separated.
+        leaves: String,
+    },
+    /// An override naming a joint that is not on the chain.
+    #[error("`{name}` is not a movable joint of the chain; the chain's joints are {joints}")]
+    UnknownOverride {
+        /// The name as given.
+        name: String,
+        /// The chain's joints, quoted, comma separated.
+        joints: String,
     },
     /// Two robot files that give the same robot name.
     #[error("robot name `{name}` is already used by {other}")]

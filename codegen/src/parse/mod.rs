@@ -1,14 +1,27 @@
-//! From YAML text to a validated [`Robot`]: deserialize the raw document
-//! (syntax, types, unknown/duplicate/missing fields, with line and column),
-//! evaluate every number expression, then validate the physics.
+//! The front ends: from a robot file to the [`Chain`] every later stage reads.
+//!
+//! ```text
+//! robot.yaml (DH form)   --YAML, expressions, validate--> Robot --dh--> Chain
+//! robot.yaml (URDF form) --YAML, expressions--> urdf: file, tip, overrides --urdf--> Chain
+//! robot.urdf             ------------------------------------------------urdf--> Chain
+//! ```
+//!
+//! YAML is deserialized into raw types (syntax, types, unknown, duplicate and
+//! missing fields, with line and column), every number expression is
+//! evaluated, then the physics is validated.
 
+pub mod dh;
 mod error;
 pub mod expr;
 mod robot;
+pub mod urdf;
 mod validate;
 
 pub use error::{Error, ErrorKind, Location, Warning};
-pub use robot::{Convention, DhRow, Joint, JointKind, Limits, Link, Robot};
+pub use robot::{Actuator, Convention, DhRow, Friction, Joint, JointKind, Limits, Link, Robot};
+
+use crate::chain::Chain;
+use std::path::PathBuf;
 
 use expr::{Expr, Scope, ScopeError};
 use serde::de::{self, Deserializer, Visitor};
@@ -16,24 +29,94 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Reads and validates a robot file. `display` is how the file is named in messages.
+/// Reads and validates a DH-form robot file. `display` is how the file is named in messages.
 pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error {
-        location: Location {
-            file: display.to_string(),
-            ..Location::default()
-        },
-        kind: ErrorKind::Io(e.to_string()),
-    })?;
-    parse_robot(&text, display)
+    parse_robot(&read(path, display)?, display)
 }
 
-/// Parses and validates robot YAML. `file` names the source in messages.
+/// Parses and validates DH-form robot YAML. `file` names the source in messages.
 pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
     let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file))?;
     let robot = Evaluator::new(file, &raw.parameters.0)?.robot(raw)?;
     let warnings = validate::validate(&robot, file)?;
     Ok((robot, warnings))
+}
+
+/// A robot file read into its chain.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The chain.
+    pub chain: Chain,
+    /// Allowed but suspicious input.
+    pub warnings: Vec<Warning>,
+    /// Every file the chain was read from (the robot file, and the URDF it
+    /// names), for build scripts' `rerun-if-changed`.
+    pub inputs: Vec<PathBuf>,
+}
+
+/// Reads any robot file: a `.urdf` file (with `tip`, or its only leaf link),
+/// or robot YAML in the DH or the URDF form. `display` names it in messages.
+///
+/// # Errors
+/// Any problem with the file, or with the URDF file it names.
+pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loaded, Error> {
+    let text = read(path, display)?;
+    let is_urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xml"));
+    if is_urdf {
+        let urdf = urdf::chain_from_urdf(&text, display, tip)?;
+        return Ok(Loaded {
+            chain: urdf.chain,
+            warnings: urdf.warnings,
+            inputs: vec![path.to_path_buf()],
+        });
+    }
+    if !names_urdf(&text) {
+        let (robot, warnings) = parse_robot(&text, display)?;
+        return Ok(Loaded {
+            chain: dh::chain_from_dh(&robot, display),
+            warnings,
+            inputs: vec![path.to_path_buf()],
+        });
+    }
+    let raw: RawUrdfRobot = serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, display))?;
+    let urdf_path = path.parent().unwrap_or(Path::new("")).join(&raw.urdf);
+    let urdf_display = match display.rfind('/') {
+        Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
+        None => raw.urdf.clone(),
+    };
+    let urdf_text = read(&urdf_path, &urdf_display)?;
+    let urdf = urdf::chain_from_urdf(&urdf_text, &urdf_display, Some(&raw.tip))?;
+    let mut evaluator = Evaluator::new(display, &raw.parameters.0)?;
+    let chain = evaluator.urdf_robot(&raw, urdf.chain)?;
+    validate::check_robot_name(&chain.name).map_err(|kind| evaluator.error("name", kind))?;
+    Ok(Loaded {
+        chain,
+        warnings: urdf.warnings,
+        inputs: vec![path.to_path_buf(), urdf_path],
+    })
+}
+
+fn read(path: &Path, display: &str) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|e| Error {
+        location: Location {
+            file: display.to_string(),
+            ..Location::default()
+        },
+        kind: ErrorKind::Io(e.to_string()),
+    })
+}
+
+/// Whether robot YAML is in the URDF form (it has a top-level `urdf` key).
+/// Text that is not a YAML map is not: the DH parser reports what is wrong.
+fn names_urdf(text: &str) -> bool {
+    #[derive(Deserialize)]
+    struct Probe {
+        #[serde(default)]
+        urdf: Option<de::IgnoredAny>,
+    }
+    serde_yaml::from_str::<Probe>(text).is_ok_and(|probe| probe.urdf.is_some())
 }
 
 fn yaml_error(error: &serde_yaml::Error, file: &str) -> Error {
@@ -192,6 +275,50 @@ struct RawJoint {
     #[serde(default)]
     limits: Option<RawLimits>,
     link: RawLink,
+    #[serde(default)]
+    armature: Option<Scalar>,
+    #[serde(default)]
+    friction: Option<RawFriction>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFriction {
+    #[serde(default)]
+    viscous: Option<Scalar>,
+    #[serde(default)]
+    coulomb: Option<Scalar>,
+    #[serde(default)]
+    offset: Option<Scalar>,
+}
+
+/// The URDF form: a URDF file, its tip link, and what URDF cannot say.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawUrdfRobot {
+    name: String,
+    #[serde(default)]
+    description: String,
+    urdf: String,
+    tip: String,
+    #[serde(default)]
+    gravity: Option<Vec<Scalar>>,
+    #[serde(default)]
+    parameters: Parameters,
+    #[serde(default)]
+    joints: BTreeMap<String, RawOverride>,
+}
+
+/// Per-joint overrides of the URDF form, by URDF joint name.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOverride {
+    #[serde(default)]
+    armature: Option<Scalar>,
+    #[serde(default)]
+    friction: Option<RawFriction>,
+    #[serde(default)]
+    limits: Option<RawLimits>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -251,9 +378,9 @@ impl<'a> Evaluator<'a> {
         Error {
             location: Location {
                 file: self.file.to_string(),
-                line_col: None,
                 joint: self.joint.clone(),
                 field: Some(field.to_string()),
+                ..Location::default()
             },
             kind,
         }
@@ -370,13 +497,9 @@ impl<'a> Evaluator<'a> {
         let dh = self.dh([&raw.a, &raw.alpha, &raw.d, &raw.theta], "")?;
         let limits = match &raw.limits {
             None => None,
-            Some(l) => Some(Limits {
-                lower: self.optional(&l.lower, "limits.lower")?,
-                upper: self.optional(&l.upper, "limits.upper")?,
-                velocity: self.optional(&l.velocity, "limits.velocity")?,
-                effort: self.optional(&l.effort, "limits.effort")?,
-            }),
+            Some(l) => Some(self.limits(l, Limits::default())?),
         };
+        let actuator = self.actuator(&raw.armature, &raw.friction, Actuator::default())?;
         let link = Link {
             mass: self.number(&raw.link.mass, "link.mass")?,
             com: self.vector::<3>(&raw.link.com, "link.com")?,
@@ -393,7 +516,87 @@ impl<'a> Evaluator<'a> {
             dh,
             limits,
             link,
+            actuator,
         })
+    }
+
+    /// Limits as written, each absent one taken from `base`.
+    fn limits(&mut self, raw: &RawLimits, base: Limits) -> Result<Limits, Error> {
+        Ok(Limits {
+            lower: self.optional(&raw.lower, "limits.lower")?.or(base.lower),
+            upper: self.optional(&raw.upper, "limits.upper")?.or(base.upper),
+            velocity: self
+                .optional(&raw.velocity, "limits.velocity")?
+                .or(base.velocity),
+            effort: self.optional(&raw.effort, "limits.effort")?.or(base.effort),
+        })
+    }
+
+    /// Armature and friction as written, each absent one taken from `base`.
+    fn actuator(
+        &mut self,
+        armature: &Option<Scalar>,
+        friction: &Option<RawFriction>,
+        base: Actuator,
+    ) -> Result<Actuator, Error> {
+        let mut actuator = base;
+        if let Some(value) = self.optional(armature, "armature")? {
+            actuator.armature = value;
+        }
+        if let Some(f) = friction {
+            let current = actuator.friction;
+            actuator.friction = Friction {
+                viscous: self
+                    .optional(&f.viscous, "friction.viscous")?
+                    .unwrap_or(current.viscous),
+                coulomb: self
+                    .optional(&f.coulomb, "friction.coulomb")?
+                    .unwrap_or(current.coulomb),
+                offset: self
+                    .optional(&f.offset, "friction.offset")?
+                    .unwrap_or(current.offset),
+            };
+        }
+        Ok(actuator)
+    }
+
+    /// The URDF chain with the robot file's name, gravity and overrides.
+    fn urdf_robot(&mut self, raw: &RawUrdfRobot, mut chain: Chain) -> Result<Chain, Error> {
+        if let Some(items) = &raw.gravity {
+            chain.gravity = self.vector::<3>(items, "gravity")?;
+        }
+        for (name, overrides) in &raw.joints {
+            let Some(index) = chain.bodies.iter().position(|b| &b.name == name) else {
+                let joints: Vec<String> = chain
+                    .bodies
+                    .iter()
+                    .map(|b| format!("`{}`", b.name))
+                    .collect();
+                let kind = ErrorKind::UnknownOverride {
+                    name: name.clone(),
+                    joints: joints.join(", "),
+                };
+                return Err(self.error(&format!("joints.{name}"), kind));
+            };
+            self.joint = Some((index + 1, name.clone()));
+            let body = &mut chain.bodies[index];
+            body.actuator =
+                self.actuator(&overrides.armature, &overrides.friction, body.actuator)?;
+            if let Some(limits) = &overrides.limits {
+                body.limits = self.limits(limits, body.limits)?;
+            }
+            validate::check_joint_data(&body.actuator, &body.limits)
+                .map_err(|(field, kind)| self.error(field, kind))?;
+            self.joint = None;
+        }
+        chain.name = raw.name.clone();
+        chain.description = if raw.description.is_empty() {
+            chain.description
+        } else {
+            raw.description.clone()
+        };
+        chain.source = self.file.to_string();
+        Ok(chain)
     }
 
     fn robot(mut self, raw: RawRobot) -> Result<Robot, Error> {

@@ -1,5 +1,8 @@
-//! The validated robot: a DH table with rigid-body parameters, every number
-//! evaluated and checked.
+//! The validated DH robot: a table with rigid-body parameters, actuators and
+//! limits, every number evaluated and checked. [`super::dh`] turns it into the
+//! [`crate::chain::Chain`] every later stage reads.
+
+pub use crate::chain::{Actuator, Friction, JointKind, Limits};
 
 /// The Denavit-Hartenberg convention of a table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,15 +23,6 @@ impl Convention {
     }
 }
 
-/// What a joint's variable moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointKind {
-    /// The variable is added to theta (rad).
-    Revolute,
-    /// The variable is added to d (m).
-    Prismatic,
-}
-
 /// One DH row: link length a (m), twist alpha (rad), offset d (m), angle theta (rad).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DhRow {
@@ -40,19 +34,6 @@ pub struct DhRow {
     pub d: f64,
     /// Joint angle (rad); the variable of a revolute joint is added.
     pub theta: f64,
-}
-
-/// Optional joint limits; position in rad or m, velocity and effort in SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Limits {
-    /// Lowest position.
-    pub lower: Option<f64>,
-    /// Highest position.
-    pub upper: Option<f64>,
-    /// Largest speed magnitude.
-    pub velocity: Option<f64>,
-    /// Largest torque or force magnitude.
-    pub effort: Option<f64>,
 }
 
 /// Rigid-body parameters of the link a joint moves, in that link's DH frame.
@@ -79,6 +60,8 @@ pub struct Joint {
     pub limits: Option<Limits>,
     /// The moved link.
     pub link: Link,
+    /// Armature and friction (zero where the file gives none).
+    pub actuator: Actuator,
 }
 
 /// A validated serial robot.
@@ -102,52 +85,5 @@ impl Robot {
     /// Degrees of freedom.
     pub fn dof(&self) -> usize {
         self.joints.len()
-    }
-
-    /// The module's unit struct name: the robot name in UpperCamelCase, with
-    /// `Robot` appended where that would be empty or shadow a name the module imports.
-    pub fn type_name(&self) -> String {
-        let camel: String = self
-            .name
-            .split('_')
-            .filter(|part| !part.is_empty())
-            .map(|part| {
-                let mut chars = part.chars();
-                chars
-                    .next()
-                    .map(|first| first.to_ascii_uppercase().to_string() + chars.as_str())
-                    .unwrap_or_default()
-            })
-            .collect();
-        const IMPORTED: [&str; 4] = ["Matrix4", "SMatrix", "SVector", "Vector6"];
-        if camel.is_empty() || IMPORTED.contains(&camel.as_str()) {
-            camel + "Robot"
-        } else {
-            camel
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn named(name: &str) -> Robot {
-        Robot {
-            name: name.to_string(),
-            description: String::new(),
-            convention: Convention::Modified,
-            gravity: [0.0; 3],
-            joints: Vec::new(),
-            tool: None,
-        }
-    }
-
-    #[test]
-    fn type_names_are_upper_camel_case_and_never_shadow_imports() {
-        assert_eq!(named("phantom_omni").type_name(), "PhantomOmni");
-        assert_eq!(named("ur5e").type_name(), "Ur5e");
-        assert_eq!(named("s_vector").type_name(), "SVectorRobot");
-        assert_eq!(named("__").type_name(), "Robot");
     }
 }

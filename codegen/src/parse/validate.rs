@@ -1,6 +1,6 @@
 //! Physical and naming checks on an evaluated robot.
 
-use super::{Error, ErrorKind, Location, Robot, Warning};
+use super::{Actuator, Error, ErrorKind, Limits, Location, Robot, Warning};
 use nalgebra::{Matrix3, SymmetricEigen};
 
 /// Rust keywords that cannot name a module or joint.
@@ -35,6 +35,59 @@ pub(super) fn check_identifier(name: &str) -> Result<(), ErrorKind> {
     Ok(())
 }
 
+/// Crates a generated module refers to by path: a robot module of that name
+/// would shadow them.
+const CRATE_NAMES: [&str; 5] = ["projdyn", "nalgebra", "std", "core", "alloc"];
+
+/// Checks a robot name: an identifier, snake_case, not a crate the generated code names.
+pub(super) fn check_robot_name(name: &str) -> Result<(), ErrorKind> {
+    check_identifier(name)?;
+    let invalid = |reason: &str| ErrorKind::InvalidName {
+        name: name.to_string(),
+        reason: reason.to_string(),
+    };
+    if name.chars().any(|c| c.is_ascii_uppercase()) {
+        return Err(invalid(
+            "a robot name is snake_case (lowercase letters, digits and `_`)",
+        ));
+    }
+    if CRATE_NAMES.contains(&name) {
+        return Err(invalid("it is the name of a crate the generated code uses"));
+    }
+    Ok(())
+}
+
+/// Checks a joint's actuator and limits; the error names the field.
+pub(super) fn check_joint_data(
+    actuator: &Actuator,
+    limits: &Limits,
+) -> Result<(), (&'static str, ErrorKind)> {
+    let friction = &actuator.friction;
+    for (field, value) in [
+        ("armature", actuator.armature),
+        ("friction.viscous", friction.viscous),
+        ("friction.coulomb", friction.coulomb),
+    ] {
+        if value < 0.0 {
+            return Err((field, ErrorKind::NegativeCoefficient { value }));
+        }
+    }
+    if let (Some(lower), Some(upper)) = (limits.lower, limits.upper) {
+        if lower > upper {
+            return Err(("limits", ErrorKind::InvertedLimits { lower, upper }));
+        }
+    }
+    for (field, value) in [
+        ("limits.velocity", limits.velocity),
+        ("limits.effort", limits.effort),
+    ] {
+        if let Some(value) = value.filter(|v| *v <= 0.0) {
+            return Err((field, ErrorKind::NonPositiveLimit { value }));
+        }
+    }
+    Ok(())
+}
+
 /// Largest relative violation of symmetry or the triangle inequality that counts as rounding.
 const ROUNDING: f64 = 1e-12;
 
@@ -42,22 +95,15 @@ const ROUNDING: f64 = 1e-12;
 pub(super) fn validate(robot: &Robot, file: &str) -> Result<Vec<Warning>, Error> {
     let at = |joint: Option<usize>, field: &str| Location {
         file: file.to_string(),
-        line_col: None,
         joint: joint.map(|i| (i + 1, robot.joints[i].name.clone())),
         field: (!field.is_empty()).then(|| field.to_string()),
+        ..Location::default()
     };
     let fail = |joint, field: &str, kind| Error {
         location: at(joint, field),
         kind,
     };
-    check_identifier(&robot.name).map_err(|kind| fail(None, "name", kind))?;
-    if robot.name.chars().any(|c| c.is_ascii_uppercase()) {
-        let kind = ErrorKind::InvalidName {
-            name: robot.name.clone(),
-            reason: "a robot name is snake_case (lowercase letters, digits and `_`)".to_string(),
-        };
-        return Err(fail(None, "name", kind));
-    }
+    check_robot_name(&robot.name).map_err(|kind| fail(None, "name", kind))?;
     if robot.joints.is_empty() {
         return Err(fail(None, "joints", ErrorKind::NoJoints));
     }
@@ -86,22 +132,8 @@ pub(super) fn validate(robot: &Robot, file: &str) -> Result<Vec<Warning>, Error>
                 kind,
             });
         }
-        if let Some(limits) = &joint.limits {
-            if let (Some(lower), Some(upper)) = (limits.lower, limits.upper) {
-                if lower > upper {
-                    let kind = ErrorKind::InvertedLimits { lower, upper };
-                    return Err(fail(Some(i), "limits", kind));
-                }
-            }
-            for (field, value) in [
-                ("limits.velocity", limits.velocity),
-                ("limits.effort", limits.effort),
-            ] {
-                if let Some(value) = value.filter(|v| *v <= 0.0) {
-                    return Err(fail(Some(i), field, ErrorKind::NonPositiveLimit { value }));
-                }
-            }
-        }
+        check_joint_data(&joint.actuator, &joint.limits.unwrap_or_default())
+            .map_err(|(field, kind)| fail(Some(i), field, kind))?;
     }
     Ok(warnings)
 }
@@ -113,7 +145,7 @@ fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
     moments
 }
 
-fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
+pub(super) fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
     let scale = inertia
         .iter()
         .flatten()
@@ -135,7 +167,7 @@ fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
     })
 }
 
-fn triangle_violation(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
+pub(super) fn triangle_violation(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
     let moments = principal_moments(inertia);
     let [a, b, c] = moments;
     let sum_of_others = a + b;

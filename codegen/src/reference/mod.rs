@@ -1,12 +1,14 @@
-//! Numeric reference dynamics, evaluated directly on a parsed DH robot at run
-//! time (dynamic sizes). It shares no code with the symbolic derivation: it
-//! builds 4x4 DH matrices per call and runs Newton-Euler in the base frame
-//! with the inertia about the centre of mass, so an error in either path
+//! Numeric reference dynamics, evaluated directly on a [`Chain`] at run time
+//! (dynamic sizes). It shares no code with the symbolic derivation: it
+//! composes the bodies' frames in the base frame per call (nalgebra's
+//! axis-angle rotation for the joint motion) and runs Newton-Euler in the base
+//! frame with the inertia about the centre of mass, so an error in either path
 //! shows as a disagreement. For tests and benchmarks only.
 //!
 //! ```text
-//! frames:    T_i = T_(i-1) A_i(q_i)          (DH matrix of either convention)
-//! axis:      z_i, through point o_i          (modified: frame i; standard: frame i-1)
+//! frames:    joint frame i = body frame (i-1) . placement_i
+//!            body frame i  = joint frame i . Rot(axis_i, q_i)  or  . Trans(axis_i q_i)
+//! axis:      z_i = R_joint_i axis_i, through point o_i (the joint frame's origin)
 //! forward:   w_i  = w_(i-1) + z_i qd_i                              (revolute)
 //!            wd_i = wd_(i-1) + z_i qdd_i + w_(i-1) x z_i qd_i
 //!            a(O_i) from a(O_(i-1)) through the joint axis point (rigid-body transfer,
@@ -15,123 +17,98 @@
 //! backward:  f_i = m_i a_ci + f_(i+1)
 //!            n_i = I_i wd_i + w_i x I_i w_i + (c_i - o_i) x m_i a_ci
 //!                  + n_(i+1) + (o_(i+1) - o_i) x f_(i+1)
-//!            tau_i = z_i . n_i (revolute), z_i . f_i (prismatic)
+//!            tau_i = z_i . n_i (revolute), z_i . f_i (prismatic), + armature_i qdd_i
+//! friction:  viscous qd + coulomb sgn(qd) + offset, sgn(0) = 0
 //! ```
 
-use crate::parse::{Convention, DhRow, JointKind, Robot};
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3, Vector6};
+use crate::chain::{Chain, JointKind, Placement};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Rotation3, Unit, Vector3, Vector6};
 
-/// The DH matrix of one row with the joint variable added.
-fn dh_matrix(row: &DhRow, kind: JointKind, q: f64, convention: Convention) -> Matrix4<f64> {
-    let (theta, d) = match kind {
-        JointKind::Revolute => (row.theta + q, row.d),
-        JointKind::Prismatic => (row.theta, row.d + q),
-    };
-    let (st, ct) = theta.sin_cos();
-    let (sa, ca) = row.alpha.sin_cos();
-    let a = row.a;
-    match convention {
-        // Rz(theta) Tz(d) Tx(a) Rx(alpha)
-        Convention::Standard => Matrix4::new(
-            ct,
-            -st * ca,
-            st * sa,
-            a * ct, //
-            st,
-            ct * ca,
-            -ct * sa,
-            a * st, //
-            0.0,
-            sa,
-            ca,
-            d, //
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        ),
-        // Rx(alpha) Tx(a) Rz(theta) Tz(d)
-        Convention::Modified => Matrix4::new(
-            ct,
-            -st,
-            0.0,
-            a, //
-            st * ca,
-            ct * ca,
-            -sa,
-            -sa * d, //
-            st * sa,
-            ct * sa,
-            ca,
-            ca * d, //
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        ),
+/// A rigid transform in the base frame.
+#[derive(Clone, Copy)]
+struct Frame {
+    rotation: Matrix3<f64>,
+    origin: Vector3<f64>,
+}
+
+impl Frame {
+    fn then(&self, placement: &Placement) -> Frame {
+        let r = Matrix3::from_fn(|i, j| placement.rotation[i][j]);
+        let p = Vector3::from(placement.translation);
+        Frame {
+            rotation: self.rotation * r,
+            origin: self.origin + self.rotation * p,
+        }
+    }
+
+    fn homogeneous(&self) -> Matrix4<f64> {
+        let mut t = Matrix4::identity();
+        t.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        t.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.origin);
+        t
     }
 }
 
-fn rotation(t: &Matrix4<f64>) -> Matrix3<f64> {
-    t.fixed_view::<3, 3>(0, 0).into_owned()
-}
-
-fn origin(t: &Matrix4<f64>) -> Vector3<f64> {
-    t.fixed_view::<3, 1>(0, 3).into_owned()
-}
-
-/// The frames, joint axes and centres of mass of one configuration.
+/// The frames, joint axes and axis points of one configuration, base frame.
 struct Frames {
-    /// Link frame i in the base frame (DH frame i of the convention).
-    link: Vec<Matrix4<f64>>,
-    /// Joint axis direction, base frame.
+    /// Body frame i.
+    body: Vec<Frame>,
+    /// Joint axis direction.
     axis: Vec<Vector3<f64>>,
-    /// A point on the joint axis, base frame.
+    /// A point on the joint axis.
     axis_point: Vec<Vector3<f64>>,
-    /// The tool frame in the base frame.
-    tool: Matrix4<f64>,
+    /// The tool frame.
+    tool: Frame,
 }
 
-fn frames(robot: &Robot, q: &DVector<f64>) -> Frames {
-    let mut t = Matrix4::identity();
+fn frames(chain: &Chain, q: &DVector<f64>) -> Frames {
+    let mut current = Frame {
+        rotation: Matrix3::identity(),
+        origin: Vector3::zeros(),
+    };
     let mut out = Frames {
-        link: Vec::new(),
+        body: Vec::new(),
         axis: Vec::new(),
         axis_point: Vec::new(),
-        tool: Matrix4::identity(),
+        tool: current,
     };
-    for (i, joint) in robot.joints.iter().enumerate() {
-        let previous = t;
-        t = previous * dh_matrix(&joint.dh, joint.kind, q[i], robot.convention);
-        let axis_frame = match robot.convention {
-            Convention::Modified => t,
-            Convention::Standard => previous,
+    for (i, body) in chain.bodies.iter().enumerate() {
+        let joint = current.then(&body.placement);
+        let local_axis = Vector3::from(body.axis);
+        current = match body.kind {
+            JointKind::Revolute => {
+                let motion = Rotation3::from_axis_angle(&Unit::new_unchecked(local_axis), q[i]);
+                Frame {
+                    rotation: joint.rotation * motion.matrix(),
+                    origin: joint.origin,
+                }
+            }
+            JointKind::Prismatic => Frame {
+                rotation: joint.rotation,
+                origin: joint.origin + joint.rotation * local_axis * q[i],
+            },
         };
-        out.axis.push(rotation(&axis_frame).column(2).into_owned());
-        out.axis_point.push(origin(&axis_frame));
-        out.link.push(t);
+        out.axis.push(joint.rotation * local_axis);
+        out.axis_point.push(joint.origin);
+        out.body.push(current);
     }
-    let tool = robot
-        .tool
-        .map(|row| dh_matrix(&row, JointKind::Revolute, 0.0, robot.convention))
-        .unwrap_or_else(Matrix4::identity);
-    out.tool = t * tool;
+    out.tool = current.then(&chain.tool);
     out
 }
 
 /// The tool frame in the base frame.
-pub fn forward_kinematics(robot: &Robot, q: &DVector<f64>) -> Matrix4<f64> {
-    frames(robot, q).tool
+pub fn forward_kinematics(chain: &Chain, q: &DVector<f64>) -> Matrix4<f64> {
+    frames(chain, q).tool.homogeneous()
 }
 
 /// The 6 x n geometric Jacobian of the tool origin (linear rows first), base frame.
-pub fn jacobian(robot: &Robot, q: &DVector<f64>) -> DMatrix<f64> {
-    let f = frames(robot, q);
-    let tip = origin(&f.tool);
-    let mut j = DMatrix::zeros(6, robot.dof());
-    for (i, joint) in robot.joints.iter().enumerate() {
+pub fn jacobian(chain: &Chain, q: &DVector<f64>) -> DMatrix<f64> {
+    let f = frames(chain, q);
+    let tip = f.tool.origin;
+    let mut j = DMatrix::zeros(6, chain.dof());
+    for (i, body) in chain.bodies.iter().enumerate() {
         let z = f.axis[i];
-        let (linear, angular) = match joint.kind {
+        let (linear, angular) = match body.kind {
             JointKind::Revolute => (z.cross(&(tip - f.axis_point[i])), z),
             JointKind::Prismatic => (z, Vector3::zeros()),
         };
@@ -141,17 +118,17 @@ pub fn jacobian(robot: &Robot, q: &DVector<f64>) -> DMatrix<f64> {
     j
 }
 
-/// Velocities and accelerations of every link, base frame.
+/// Velocities and accelerations of every body, base frame.
 struct Motion {
     w: Vec<Vector3<f64>>,
     wd: Vec<Vector3<f64>>,
-    /// Acceleration of each link frame's origin.
+    /// Acceleration of each body frame's origin.
     origin_acc: Vec<Vector3<f64>>,
 }
 
 fn motion(
     f: &Frames,
-    robot: &Robot,
+    chain: &Chain,
     qd: &DVector<f64>,
     qdd: &DVector<f64>,
     base_acc: Vector3<f64>,
@@ -163,17 +140,17 @@ fn motion(
         wd: Vec::new(),
         origin_acc: Vec::new(),
     };
-    for (i, joint) in robot.joints.iter().enumerate() {
+    let transfer = |acc: Vector3<f64>, w: Vector3<f64>, wd: Vector3<f64>, r: Vector3<f64>| {
+        acc + wd.cross(&r) + w.cross(&w.cross(&r))
+    };
+    for (i, body) in chain.bodies.iter().enumerate() {
         let z = f.axis[i];
-        let here = origin(&f.link[i]);
-        let transfer = |acc: Vector3<f64>, w: Vector3<f64>, wd: Vector3<f64>, r: Vector3<f64>| {
-            acc + wd.cross(&r) + w.cross(&w.cross(&r))
-        };
-        match joint.kind {
+        let here = f.body[i].origin;
+        match body.kind {
             JointKind::Revolute => {
                 let w_new = w + z * qd[i];
                 let wd_new = wd + z * qdd[i] + w.cross(&(z * qd[i]));
-                // Through the axis point, which both links share.
+                // Through the axis point, which both bodies share.
                 let axis_acc = transfer(acc, w, wd, f.axis_point[i] - previous_origin);
                 acc = transfer(axis_acc, w_new, wd_new, here - f.axis_point[i]);
                 w = w_new;
@@ -194,12 +171,12 @@ fn motion(
 }
 
 /// J-dot * qd: the tool's linear and angular acceleration at qdd = 0.
-pub fn jacobian_dot_qd(robot: &Robot, q: &DVector<f64>, qd: &DVector<f64>) -> Vector6<f64> {
-    let f = frames(robot, q);
-    let zeros = DVector::zeros(robot.dof());
-    let m = motion(&f, robot, qd, &zeros, Vector3::zeros());
-    let n = robot.dof() - 1;
-    let r = origin(&f.tool) - origin(&f.link[n]);
+pub fn jacobian_dot_qd(chain: &Chain, q: &DVector<f64>, qd: &DVector<f64>) -> Vector6<f64> {
+    let f = frames(chain, q);
+    let zeros = DVector::zeros(chain.dof());
+    let m = motion(&f, chain, qd, &zeros, Vector3::zeros());
+    let n = chain.dof() - 1;
+    let r = f.tool.origin - f.body[n].origin;
     let linear = m.origin_acc[n] + m.wd[n].cross(&r) + m.w[n].cross(&m.w[n].cross(&r));
     let mut out = Vector6::zeros();
     out.fixed_rows_mut::<3>(0).copy_from(&linear);
@@ -207,36 +184,38 @@ pub fn jacobian_dot_qd(robot: &Robot, q: &DVector<f64>, qd: &DVector<f64>) -> Ve
     out
 }
 
-/// Joint torques tau(q, qd, qdd), with or without gravity.
-pub fn inverse_dynamics(
-    robot: &Robot,
+/// The torques of the rigid bodies and the armature, without friction, with
+/// or without gravity.
+fn rigid_body_torques(
+    chain: &Chain,
     q: &DVector<f64>,
     qd: &DVector<f64>,
     qdd: &DVector<f64>,
     with_gravity: bool,
 ) -> DVector<f64> {
-    let f = frames(robot, q);
-    let gravity = Vector3::from(robot.gravity);
+    let f = frames(chain, q);
     let base_acc = if with_gravity {
-        -gravity
+        -Vector3::from(chain.gravity)
     } else {
         Vector3::zeros()
     };
-    let m = motion(&f, robot, qd, qdd, base_acc);
-    let n = robot.dof();
+    let m = motion(&f, chain, qd, qdd, base_acc);
+    let n = chain.dof();
     let mut tau = DVector::zeros(n);
     let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
     for i in (0..n).rev() {
-        let link = &robot.joints[i].link;
-        let r = rotation(&f.link[i]);
-        let com = origin(&f.link[i]) + r * Vector3::from(link.com);
-        let inertia = r * Matrix3::from_fn(|a, b| link.inertia[a][b]) * r.transpose();
+        let body = &chain.bodies[i];
+        let inertia = &body.inertia;
+        let frame = &f.body[i];
+        let r = frame.rotation;
+        let com = frame.origin + r * Vector3::from(inertia.com);
+        let about_com = r * Matrix3::from_fn(|a, b| inertia.about_com[a][b]) * r.transpose();
         let com_acc = {
-            let arm = com - origin(&f.link[i]);
+            let arm = com - frame.origin;
             m.origin_acc[i] + m.wd[i].cross(&arm) + m.w[i].cross(&m.w[i].cross(&arm))
         };
-        let body_force = link.mass * com_acc;
-        let body_moment = inertia * m.wd[i] + m.w[i].cross(&(inertia * m.w[i]));
+        let body_force = inertia.mass * com_acc;
+        let body_moment = about_com * m.wd[i] + m.w[i].cross(&(about_com * m.w[i]));
         // Moments about this joint's axis point; the child's wrench acts at its own.
         let child_lever = if i + 1 < n {
             f.axis_point[i + 1] - f.axis_point[i]
@@ -248,33 +227,59 @@ pub fn inverse_dynamics(
             + moment
             + child_lever.cross(&force);
         force += body_force;
-        tau[i] = match robot.joints[i].kind {
+        tau[i] = match body.kind {
             JointKind::Revolute => f.axis[i].dot(&moment),
             JointKind::Prismatic => f.axis[i].dot(&force),
-        };
+        } + body.actuator.armature * qdd[i];
     }
     tau
 }
 
-/// M(q), column i = tau(q, 0, e_i) without gravity.
-pub fn mass_matrix(robot: &Robot, q: &DVector<f64>) -> DMatrix<f64> {
-    let n = robot.dof();
+/// Joint friction: viscous qd + coulomb sgn(qd) + offset, with sgn(0) = 0.
+pub fn friction(chain: &Chain, qd: &DVector<f64>) -> DVector<f64> {
+    DVector::from_fn(chain.dof(), |i, _| {
+        let f = &chain.bodies[i].actuator.friction;
+        let sign = if qd[i] > 0.0 {
+            1.0
+        } else if qd[i] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        f.viscous * qd[i] + f.coulomb * sign + f.offset
+    })
+}
+
+/// Joint torques tau = M(q) qdd + b(q, qd) + g(q) + friction(qd).
+pub fn inverse_dynamics(
+    chain: &Chain,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+) -> DVector<f64> {
+    rigid_body_torques(chain, q, qd, qdd, true) + friction(chain, qd)
+}
+
+/// M(q) with the armature on its diagonal: column i = the rigid-body torques
+/// at (q, 0, e_i) without gravity.
+pub fn mass_matrix(chain: &Chain, q: &DVector<f64>) -> DMatrix<f64> {
+    let n = chain.dof();
     let zeros = DVector::zeros(n);
     let mut m = DMatrix::zeros(n, n);
     for i in 0..n {
         let unit = DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
-        m.set_column(i, &inverse_dynamics(robot, q, &zeros, &unit, false));
+        m.set_column(i, &rigid_body_torques(chain, q, &zeros, &unit, false));
     }
     m
 }
 
-/// b(q, qd) = tau(q, qd, 0) without gravity.
-pub fn coriolis(robot: &Robot, q: &DVector<f64>, qd: &DVector<f64>) -> DVector<f64> {
-    inverse_dynamics(robot, q, qd, &DVector::zeros(robot.dof()), false)
+/// b(q, qd): the rigid-body torques at qdd = 0 without gravity.
+pub fn coriolis(chain: &Chain, q: &DVector<f64>, qd: &DVector<f64>) -> DVector<f64> {
+    rigid_body_torques(chain, q, qd, &DVector::zeros(chain.dof()), false)
 }
 
-/// g(q) = tau(q, 0, 0) with gravity.
-pub fn gravity(robot: &Robot, q: &DVector<f64>) -> DVector<f64> {
-    let zeros = DVector::zeros(robot.dof());
-    inverse_dynamics(robot, q, &zeros, &zeros, true)
+/// g(q): the rigid-body torques at rest.
+pub fn gravity(chain: &Chain, q: &DVector<f64>) -> DVector<f64> {
+    let zeros = DVector::zeros(chain.dof());
+    rigid_body_torques(chain, q, &zeros, &zeros, true)
 }

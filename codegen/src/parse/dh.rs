@@ -1,4 +1,4 @@
-//! Denavit-Hartenberg tables as chains.
+//! The DH front end: a Denavit-Hartenberg table as a [`Chain`].
 //!
 //! ```text
 //! modified (Craig):  T_i = T_(i-1) Rx(alpha) Tx(a) Rz(theta) Tz(d) . motion(q_i about/along z)
@@ -10,9 +10,9 @@
 //! Revolute motion Rz(q) commutes with Tz(d) and prismatic Tz(q) with Rz(theta),
 //! which is what lets both conventions put the motion last or first.
 
-use crate::chain::{Body, Chain, Inertia, Placement};
+use super::{Convention, DhRow, Robot};
+use crate::chain::{Body, Chain, Inertia, Origin, Placement};
 use crate::graph::trig::sin_cos;
-use crate::parse::{Convention, DhRow, Robot};
 
 fn rot_x(angle: f64) -> Placement {
     let (s, c) = sin_cos(angle);
@@ -51,29 +51,8 @@ pub fn row_transform(row: &DhRow, convention: Convention) -> Placement {
     }
 }
 
-/// Expresses inertial data given in frame `to` in frame `from`, where `transform` maps `to` into `from`.
-fn moved_inertia(inertia: &Inertia, transform: &Placement) -> Inertia {
-    let r = &transform.rotation;
-    let mut com = transform.translation;
-    let mut about_com = [[0.0; 3]; 3];
-    for i in 0..3 {
-        com[i] += (0..3).map(|k| r[i][k] * inertia.com[k]).sum::<f64>();
-        for j in 0..3 {
-            about_com[i][j] = (0..3)
-                .flat_map(|k| (0..3).map(move |l| (k, l)))
-                .map(|(k, l)| r[i][k] * inertia.about_com[k][l] * r[j][l])
-                .sum();
-        }
-    }
-    Inertia {
-        mass: inertia.mass,
-        com,
-        about_com,
-    }
-}
-
-/// The chain a DH robot describes.
-pub fn chain_from_dh(robot: &Robot) -> Chain {
+/// The chain a DH robot describes; `source` names the file in generated docs.
+pub fn chain_from_dh(robot: &Robot, source: &str) -> Chain {
     let convention = robot.convention;
     let rows: Vec<Placement> = robot
         .joints
@@ -98,7 +77,7 @@ pub fn chain_from_dh(robot: &Robot) -> Chain {
                 } else {
                     rows[i - 1]
                 };
-                (placement, moved_inertia(&link, &rows[i]))
+                (placement, link.moved(&rows[i]))
             }
         };
         Body {
@@ -107,6 +86,8 @@ pub fn chain_from_dh(robot: &Robot) -> Chain {
             placement,
             axis: [0.0, 0.0, 1.0],
             inertia,
+            actuator: joint.actuator,
+            limits: joint.limits.unwrap_or_default(),
         }
     });
     let bodies: Vec<Body> = bodies.collect();
@@ -115,6 +96,10 @@ pub fn chain_from_dh(robot: &Robot) -> Chain {
         _ => tool,
     };
     Chain {
+        name: robot.name.clone(),
+        description: robot.description.clone(),
+        source: source.to_string(),
+        origin: Origin::Dh(convention.name()),
         bodies,
         tool,
         gravity: robot.gravity,

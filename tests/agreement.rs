@@ -1,5 +1,6 @@
 //! Every generated function agrees with the numeric reference on 1000 random
-//! states of every bundled robot.
+//! states of every bundled robot (DH and URDF, with and without armature and
+//! friction), and the one-pass `dynamics` carries the same friction.
 
 use crate::assert_close;
 use nalgebra::SVector;
@@ -73,6 +74,15 @@ fn check_agreement<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             g.as_slice(),
             TOLERANCE
         );
+        let friction = reference::friction(&robot, &dqd);
+        assert_close!(
+            name,
+            "friction",
+            state,
+            model.friction(&qd).as_slice(),
+            friction.as_slice(),
+            TOLERANCE
+        );
         let tau = reference::inverse_dynamics(&robot, &dq, &dqd, &dqdd);
         assert_close!(
             name,
@@ -80,6 +90,14 @@ fn check_agreement<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             state,
             model.inverse_dynamics(&q, &qd, &qdd).as_slice(),
             tau.as_slice(),
+            TOLERANCE
+        );
+        assert_close!(
+            name,
+            "dynamics.friction",
+            state,
+            model.dynamics(&q, &qd).friction.as_slice(),
+            friction.as_slice(),
             TOLERANCE
         );
     }

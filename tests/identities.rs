@@ -36,13 +36,14 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             "{name}: state {state}: M is not positive definite: {m}"
         );
 
-        // Column i of M is tau(q, 0, e_i) without gravity.
+        // Column i of M is tau(q, 0, e_i) without gravity and the friction at rest.
+        let at_rest = model.friction(&SVector::zeros());
         for i in 0..N {
             let unit = SVector::<f64, N>::from_fn(|k, _| if k == i { 1.0 } else { 0.0 });
-            let column = model.inverse_dynamics(&q, &SVector::zeros(), &unit) - g;
+            let column = model.inverse_dynamics(&q, &SVector::zeros(), &unit) - g - at_rest;
             assert_close!(
                 name,
-                "M column = tau(q, 0, e_i) - g",
+                "M column = tau(q, 0, e_i) - g - friction(0)",
                 state,
                 column.as_slice(),
                 m.column(i).as_slice(),
@@ -50,11 +51,11 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             );
         }
 
-        // tau = M qdd + b + g.
-        let split = m * qdd + model.coriolis(&q, &qd) + g;
+        // tau = M qdd + b + g + friction.
+        let split = m * qdd + model.coriolis(&q, &qd) + g + model.friction(&qd);
         assert_close!(
             name,
-            "tau = M qdd + b + g",
+            "tau = M qdd + b + g + friction",
             state,
             model.inverse_dynamics(&q, &qd, &qdd).as_slice(),
             split.as_slice(),

@@ -19,6 +19,7 @@ mod scenarios;
 mod simulation;
 mod snapshots;
 mod thesis;
+mod urdf;
 
 /// Asserts `got` is within `tol` of `reference` (relative, floor 1), naming robot, function, seed and entry.
 #[macro_export]

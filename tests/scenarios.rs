@@ -163,6 +163,19 @@ fn every_bad_scenario_file_is_rejected_with_its_message() {
         assert!(!m.ends_with(": accepted"), "{m}");
         assert!(m.starts_with("tests/bad_scenarios/"), "{m}");
     }
+    // The list of generated robots grows with every robot a user adds: the
+    // snapshot holds the message with the list checked here and cut out.
+    let list = format!("generated robots: {}", projdyn_robots::ROBOTS.join(", "));
+    let messages: Vec<String> = messages
+        .iter()
+        .map(|m| {
+            if m.contains(&list) {
+                m.replace(&list, "generated robots: (every module of projdyn-robots)")
+            } else {
+                m.clone()
+            }
+        })
+        .collect();
     insta::assert_snapshot!("bad_scenario_messages", messages.join("\n"));
 }
 

@@ -119,7 +119,7 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         let tool = ToolKinematics::evaluate(model, q, qd);
         let dynamics = model.dynamics(q, qd);
         let M = dynamics.mass_matrix;
-        let h = dynamics.coriolis + dynamics.gravity;
+        let h = dynamics.nonlinear_effects();
         let constraint = ConstraintState::<N, K>::evaluate(constraint, &tool);
         ensure_finite("model output", M.iter().chain(h.iter()))?;
         ensure_finite(

@@ -14,7 +14,7 @@
 //! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
 //! | [`estimation`] | 6 | sensorless constraint force |
 //! | [`sim`] | 3, 7.4 | constrained plant, RK4, actuators, filter, noise |
-//! | [`trig`], [`fma`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA |
+//! | [`trig`], [`fma`], [`friction`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
@@ -27,6 +27,7 @@ pub mod dynamics;
 mod error;
 pub mod estimation;
 pub mod fma;
+pub mod friction;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;

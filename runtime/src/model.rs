@@ -2,15 +2,26 @@
 
 use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
 
-/// M, b and g at one state, as [`RobotModel::dynamics`] returns them.
+/// M, b, g and friction at one state, as [`RobotModel::dynamics`] returns them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dynamics<const N: usize> {
-    /// M(q) (N x N), symmetric positive definite.
+    /// M(q) (N x N), symmetric positive definite, the armature on its diagonal.
     pub mass_matrix: SMatrix<f64, N, N>,
     /// b(q, qd) = C(q, qd) qd (N).
     pub coriolis: SVector<f64, N>,
     /// g(q) (N).
     pub gravity: SVector<f64, N>,
+    /// Joint friction(qd) (N), see [`RobotModel::friction`].
+    pub friction: SVector<f64, N>,
+}
+
+impl<const N: usize> Dynamics<N> {
+    /// h = b + g + friction (spec section 1, with the joints' friction): the
+    /// torque that holds the robot at qdd = 0, so M qdd + h = tau. Every
+    /// runtime computation that needs h takes it from here.
+    pub fn nonlinear_effects(&self) -> SVector<f64, N> {
+        self.coriolis + self.gravity + self.friction
+    }
 }
 
 /// The tool pose, J and J-dot qd at one state, as [`RobotModel::kinematics`] returns them.
@@ -83,7 +94,30 @@ pub trait RobotModel<const N: usize> {
     /// Gravity torques g(q).
     fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
 
-    /// Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q).
+    /// Joint friction viscous qd + coulomb sgn(qd) + offset, with sgn(0) = 0
+    /// (N m, or N for prismatic joints); zero for a model without friction.
+    fn friction(&self, _qd: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::zeros()
+    }
+
+    /// Position limits (lower, upper) per joint, rad or m; infinite where
+    /// the robot file gives none.
+    fn position_limits(&self) -> [(f64, f64); N] {
+        [(f64::NEG_INFINITY, f64::INFINITY); N]
+    }
+
+    /// Speed limits per joint (rad/s or m/s); infinite where none is given.
+    fn velocity_limits(&self) -> [f64; N] {
+        [f64::INFINITY; N]
+    }
+
+    /// Torque or force limits per joint (N m or N); infinite where none is given.
+    fn effort_limits(&self) -> [f64; N] {
+        [f64::INFINITY; N]
+    }
+
+    /// Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd): the
+    /// torque each joint's motor delivers.
     fn inverse_dynamics(
         &self,
         q: &SVector<f64, N>,
@@ -91,13 +125,14 @@ pub trait RobotModel<const N: usize> {
         qdd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
 
-    /// M, b and g together. Generated robots override this with one function
-    /// sharing the subexpressions of all three, cheaper than the three calls.
+    /// M, b, g and friction together. Generated robots override this with one
+    /// function sharing the subexpressions of all of them, cheaper than the calls.
     fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Dynamics<N> {
         Dynamics {
             mass_matrix: self.mass_matrix(q),
             coriolis: self.coriolis(q, qd),
             gravity: self.gravity(q),
+            friction: self.friction(qd),
         }
     }
 
@@ -110,8 +145,9 @@ pub trait RobotModel<const N: usize> {
         }
     }
 
-    /// h = b + g (spec section 1), the torque that holds the robot at qdd = 0.
+    /// h = b + g + friction, the torque that holds the robot at qdd = 0
+    /// ([`Dynamics::nonlinear_effects`]).
     fn nonlinear_effects(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
-        self.coriolis(q, qd) + self.gravity(q)
+        self.dynamics(q, qd).nonlinear_effects()
     }
 }

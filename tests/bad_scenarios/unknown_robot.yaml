@@ -1,4 +1,4 @@
-robot: ur5
+robot: no_such_robot
 constraint:
   plane: {normal: [0, 0, 1], offset: start}
 controller: {law: joint_motion, kp: 10, kd: 5}

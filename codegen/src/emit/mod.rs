@@ -1,7 +1,8 @@
 //! Rust source for a robot: one self-contained module body (no `mod`, no inner
 //! attributes), deterministic, formatted by prettyplease.
 //!
-//! The file holds `DOF`, `JOINT_NAMES`, the seven functions, the combined
+//! The file holds `DOF`, `JOINT_NAMES`, the limits (`POSITION_LIMITS`,
+//! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the eight functions, the combined
 //! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `nalgebra` and `projdyn`.
@@ -71,7 +72,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
         },
         FunctionSpec {
             name: "mass_matrix",
-            summary: "Joint-space inertia matrix M(q) (DOF x DOF), symmetric positive definite.",
+            summary: "Joint-space inertia matrix M(q) (DOF x DOF), symmetric positive definite, each joint's armature on its diagonal.",
             algorithm: "composite-rigid-body algorithm",
             arguments: &["q"],
             returns: quote!(SMatrix<f64, DOF, DOF>),
@@ -97,8 +98,17 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             shape: Shape::Vector,
         },
         FunctionSpec {
+            name: "friction",
+            summary: "Joint friction viscous qd + coulomb sgn(qd) + offset (DOF), sgn(0) = 0: N m (N for prismatic joints).",
+            algorithm: "each joint's friction coefficients",
+            arguments: &["qd"],
+            returns: quote!(SVector<f64, DOF>),
+            outputs: out.friction.clone(),
+            shape: Shape::Vector,
+        },
+        FunctionSpec {
             name: "dynamics",
-            summary: "M(q), b(q, qd) and g(q) in one pass, sharing every common subexpression: what a controller needs each sample.",
+            summary: "M(q), b(q, qd), g(q) and friction(qd) in one pass, sharing every common subexpression: what a controller needs each sample.",
             algorithm: "the composite-rigid-body algorithm and recursive Newton-Euler on one expression graph",
             arguments: &["q", "qd"],
             returns: quote!(projdyn::model::Dynamics<DOF>),
@@ -106,6 +116,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                 out.mass_matrix.iter().flatten().copied().collect::<Vec<_>>(),
                 out.coriolis.clone(),
                 out.gravity.clone(),
+                out.friction.clone(),
             ]
             .concat(),
             shape: Shape::Struct {
@@ -114,6 +125,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("mass_matrix", Shape::Columns { rows: n }, n * n),
                     ("coriolis", Shape::Vector, n),
                     ("gravity", Shape::Vector, n),
+                    ("friction", Shape::Vector, n),
                 ],
             },
         },
@@ -140,7 +152,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
         },
         FunctionSpec {
             name: "inverse_dynamics",
-            summary: "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) (DOF): joint torques (N m) or forces (N).",
+            summary: "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd) (DOF): the joint torques (N m) or forces (N) the motors deliver.",
             algorithm: "recursive Newton-Euler",
             arguments: &["q", "qd", "qdd"],
             returns: quote!(SVector<f64, DOF>),
@@ -306,10 +318,64 @@ fn model_impl(chain: &Chain) -> TokenStream {
             fn mass_matrix(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix(q) }
             fn coriolis(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { coriolis(q, qd) }
             fn gravity(&self, q: &SVector<f64, DOF>) -> SVector<f64, DOF> { gravity(q) }
+            fn friction(&self, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { friction(qd) }
+            fn position_limits(&self) -> [(f64, f64); DOF] { POSITION_LIMITS }
+            fn velocity_limits(&self) -> [f64; DOF] { VELOCITY_LIMITS }
+            fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
             fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
             fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
         }
+    }
+}
+
+/// A limit as a literal; an absent one is infinite.
+fn limit_literal(value: Option<f64>, absent: TokenStream) -> TokenStream {
+    match value {
+        Some(v) => {
+            let literal: TokenStream = function::float_literal(v).parse().unwrap_or(absent);
+            literal
+        }
+        None => absent,
+    }
+}
+
+/// `POSITION_LIMITS`, `VELOCITY_LIMITS` and `EFFORT_LIMITS`, from the robot file.
+fn limit_constants(chain: &Chain) -> TokenStream {
+    let infinite = quote!(f64::INFINITY);
+    let position = chain.bodies.iter().map(|b| {
+        let lower = limit_literal(b.limits.lower, quote!(f64::NEG_INFINITY));
+        let upper = limit_literal(b.limits.upper, infinite.clone());
+        quote!((#lower, #upper))
+    });
+    let velocity = chain
+        .bodies
+        .iter()
+        .map(|b| limit_literal(b.limits.velocity, infinite.clone()));
+    let effort = chain
+        .bodies
+        .iter()
+        .map(|b| limit_literal(b.limits.effort, infinite.clone()));
+    let name = &chain.name;
+    let position_doc = format!(" Position limits (lower, upper) of `{name}` per joint, rad or m; infinite where the robot file gives none.");
+    let velocity_doc =
+        format!(" Speed limits of `{name}` per joint, rad/s or m/s; infinite where none is given.");
+    let effort_doc = format!(
+        " Torque or force limits of `{name}` per joint, N m or N; infinite where none is given."
+    );
+    let allow = allow_literals();
+    quote! {
+        #[doc = #position_doc]
+        #allow
+        pub const POSITION_LIMITS: [(f64, f64); DOF] = [#(#position),*];
+
+        #[doc = #velocity_doc]
+        #allow
+        pub const VELOCITY_LIMITS: [f64; DOF] = [#(#velocity),*];
+
+        #[doc = #effort_doc]
+        #allow
+        pub const EFFORT_LIMITS: [f64; DOF] = [#(#effort),*];
     }
 }
 
@@ -334,6 +400,7 @@ pub fn module_source(
         #[doc = #names_doc]
         pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
     }];
+    items.push(limit_constants(chain));
     let mut counts = Vec::new();
     for spec in function_specs(derivation) {
         let (tokens, count) = function_tokens(&spec, derivation, chain)?;

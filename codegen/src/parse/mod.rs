@@ -86,7 +86,14 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
         Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
         None => raw.urdf.clone(),
     };
-    let urdf_text = read(&urdf_path, &urdf_display)?;
+    let urdf_text = std::fs::read_to_string(&urdf_path).map_err(|e| Error {
+        location: Location {
+            file: display.to_string(),
+            field: Some("urdf".to_string()),
+            ..Location::default()
+        },
+        kind: ErrorKind::Io(format!("`{urdf_display}`: {e}")),
+    })?;
     let urdf = urdf::chain_from_urdf(&urdf_text, &urdf_display, Some(&raw.tip))?;
     let mut evaluator = Evaluator::new(display, &raw.parameters.0)?;
     let chain = evaluator.urdf_robot(&raw, urdf.chain)?;

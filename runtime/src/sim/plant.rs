@@ -59,7 +59,7 @@ pub fn constrained_acceleration<
     let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
     let dynamics = model.dynamics(q, qd);
     let M = dynamics.mass_matrix;
-    let h = dynamics.coriolis + dynamics.gravity;
+    let h = dynamics.nonlinear_effects();
     ensure_finite("model output", M.iter().chain(h.iter()).chain(c.Jc.iter()))?;
     let L_inv = M
         .cholesky()

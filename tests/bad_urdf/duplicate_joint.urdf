@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="a"/>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/></joint>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="tip"/></joint>
+</robot>

@@ -1,0 +1,3 @@
+name: Bad Name
+urdf: ../urdf/tree.urdf
+tip: tool

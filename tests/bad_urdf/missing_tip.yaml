@@ -1,0 +1,2 @@
+name: no_tip
+urdf: ../urdf/tree.urdf

@@ -1,0 +1,3 @@
+name: missing_urdf
+urdf: no_such.urdf
+tip: tool

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="other"/>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/></joint>
+</robot>

@@ -1,0 +1,420 @@
+//! The URDF front end. The Panda written as URDF generates the same M, b, g,
+//! tau, pose and J as its DH table (armature and friction, which only the
+//! URDF form's robot file adds, taken out); a tree with every rule of the
+//! front end in it (fixed joints with rpy, unaligned and non-unit axes, a
+//! locked side branch, a gripper with a mimic finger beyond the tip, links
+//! without inertials) has the M, g and tool pose that an independent
+//! evaluation of all its links gives; bad URDFs get one line each; mutated
+//! URDFs never panic.
+
+use crate::assert_close;
+use nalgebra::{DVector, Matrix3, Matrix4, Rotation3, SVector, Unit, Vector3};
+use projdyn::RobotModel;
+use projdyn_codegen::chain::Chain;
+use projdyn_codegen::parse::load_chain;
+use projdyn_codegen::{generate_file, reference, Options};
+use projdyn_robots::{panda, panda_urdf};
+use projdyn_tests::{load, workspace, Rng};
+use std::collections::HashMap;
+
+#[test]
+fn the_panda_as_urdf_and_as_a_dh_table_agree_to_1e_12() {
+    let urdf = load("robots/panda_urdf.yaml");
+    let armature = SVector::<f64, 7>::from_fn(|i, _| urdf.bodies[i].actuator.armature);
+    assert!(
+        armature.iter().all(|&a| a > 0.0),
+        "the URDF form adds armature"
+    );
+    let mut rng = Rng::new(0x0dd);
+    for state in 0..1000 {
+        let q: SVector<f64, 7> = rng.joint_vector(&urdf, 1.0);
+        let qd: SVector<f64, 7> = rng.joint_vector(&urdf, 0.7);
+        let qdd: SVector<f64, 7> = rng.joint_vector(&urdf, 1.5);
+        let (a, b) = (panda::Panda, panda_urdf::PandaUrdf);
+        let close = |what: &str, got: &[f64], want: &[f64]| {
+            assert_close!("panda_urdf", what, state, got, want, 1e-12);
+        };
+        close(
+            "forward_kinematics",
+            b.forward_kinematics(&q).as_slice(),
+            a.forward_kinematics(&q).as_slice(),
+        );
+        close(
+            "jacobian",
+            b.jacobian(&q).as_slice(),
+            a.jacobian(&q).as_slice(),
+        );
+        close(
+            "jacobian_dot_qd",
+            b.jacobian_dot_qd(&q, &qd).as_slice(),
+            a.jacobian_dot_qd(&q, &qd).as_slice(),
+        );
+        let rigid_m = b.mass_matrix(&q) - nalgebra::SMatrix::<f64, 7, 7>::from_diagonal(&armature);
+        close(
+            "M - armature",
+            rigid_m.as_slice(),
+            a.mass_matrix(&q).as_slice(),
+        );
+        close(
+            "b",
+            b.coriolis(&q, &qd).as_slice(),
+            a.coriolis(&q, &qd).as_slice(),
+        );
+        close("g", b.gravity(&q).as_slice(), a.gravity(&q).as_slice());
+        let rigid_tau =
+            b.inverse_dynamics(&q, &qd, &qdd) - armature.component_mul(&qdd) - b.friction(&qd);
+        close(
+            "tau - armature qdd - friction",
+            rigid_tau.as_slice(),
+            a.inverse_dynamics(&q, &qd, &qdd).as_slice(),
+        );
+    }
+}
+
+#[test]
+fn the_panda_urdf_carries_its_limits_and_the_robot_file_s_actuators() {
+    let limits = panda_urdf::POSITION_LIMITS;
+    assert_eq!(limits, panda::POSITION_LIMITS);
+    assert_eq!(panda_urdf::EFFORT_LIMITS, panda::EFFORT_LIMITS);
+    assert_eq!(panda_urdf::VELOCITY_LIMITS, panda::VELOCITY_LIMITS);
+    let qd = SVector::<f64, 7>::from([0.5, -0.5, 0.0, 0.0, 1.0, 0.0, 0.0]);
+    let friction = panda_urdf::friction(&qd);
+    assert_eq!(friction[0], 0.2 * 0.5 + 0.4);
+    assert_eq!(friction[1], -(0.2 * 0.5 + 0.4));
+    assert_eq!(friction[2], 0.0, "sgn(0) = 0");
+    assert_eq!(friction[3], -0.05, "the offset acts at rest");
+    assert_eq!(panda_urdf::JOINT_NAMES[0], "panda_joint1");
+}
+
+/// A link with mass: its frame in the root frame, its mass, and its centre
+/// of mass and inertia in its own frame.
+type MassiveLink = (Matrix4<f64>, f64, Vector3<f64>, Matrix3<f64>);
+
+/// An independent reading of a URDF tree: every link's frame in the root
+/// frame at a configuration (the named movable joints at their values, every
+/// other joint at zero), and its inertial data.
+struct Links {
+    links: Vec<MassiveLink>,
+    tip: Matrix4<f64>,
+}
+
+fn numbers(text: Option<&str>, default: [f64; 3]) -> [f64; 3] {
+    match text {
+        None => default,
+        Some(t) => {
+            let v: Vec<f64> = t.split_whitespace().map(|w| w.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        }
+    }
+}
+
+fn origin_of(node: roxmltree::Node) -> Matrix4<f64> {
+    let origin = node.children().find(|n| n.has_tag_name("origin"));
+    let xyz = numbers(origin.and_then(|o| o.attribute("xyz")), [0.0; 3]);
+    let [r, p, y] = numbers(origin.and_then(|o| o.attribute("rpy")), [0.0; 3]);
+    let rotation = Rotation3::from_axis_angle(&Vector3::z_axis(), y)
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), p)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), r);
+    let mut t = rotation.to_homogeneous();
+    t.fixed_view_mut::<3, 1>(0, 3)
+        .copy_from(&Vector3::from(xyz));
+    t
+}
+
+fn read_links(text: &str, tip: &str, q: &HashMap<String, f64>) -> Links {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let robot = doc.root_element();
+    let joints: Vec<roxmltree::Node> = robot
+        .children()
+        .filter(|n| n.has_tag_name("joint"))
+        .collect();
+    let link_of = |joint: &roxmltree::Node, role: &str| {
+        let node = joint.children().find(|n| n.has_tag_name(role)).unwrap();
+        node.attribute("link").unwrap().to_string()
+    };
+    let mut world: HashMap<String, Matrix4<f64>> = HashMap::new();
+    let children: Vec<String> = joints.iter().map(|j| link_of(j, "child")).collect();
+    let root = robot
+        .children()
+        .filter(|n| n.has_tag_name("link"))
+        .map(|n| n.attribute("name").unwrap().to_string())
+        .find(|name| !children.contains(name))
+        .unwrap();
+    world.insert(root, Matrix4::identity());
+    while world.len() <= joints.len() {
+        for joint in &joints {
+            let (parent, child) = (link_of(joint, "parent"), link_of(joint, "child"));
+            let Some(&parent_frame) = world.get(&parent) else {
+                continue;
+            };
+            if world.contains_key(&child) {
+                continue;
+            }
+            let value = q
+                .get(joint.attribute("name").unwrap())
+                .copied()
+                .unwrap_or(0.0);
+            let axis = numbers(
+                joint
+                    .children()
+                    .find(|n| n.has_tag_name("axis"))
+                    .and_then(|a| a.attribute("xyz")),
+                [1.0, 0.0, 0.0],
+            );
+            let axis = Unit::new_normalize(Vector3::from(axis));
+            let motion = match joint.attribute("type").unwrap() {
+                "revolute" | "continuous" => {
+                    Rotation3::from_axis_angle(&axis, value).to_homogeneous()
+                }
+                "prismatic" => Matrix4::new_translation(&(axis.into_inner() * value)),
+                _ => Matrix4::identity(),
+            };
+            world.insert(child, parent_frame * origin_of(*joint) * motion);
+        }
+    }
+    let mut links = Vec::new();
+    for link in robot.children().filter(|n| n.has_tag_name("link")) {
+        let Some(inertial) = link.children().find(|n| n.has_tag_name("inertial")) else {
+            continue;
+        };
+        let mass: f64 = inertial
+            .children()
+            .find(|n| n.has_tag_name("mass"))
+            .and_then(|m| m.attribute("value"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let node = inertial
+            .children()
+            .find(|n| n.has_tag_name("inertia"))
+            .unwrap();
+        let get = |a: &str| -> f64 { node.attribute(a).unwrap().parse().unwrap() };
+        let frame = origin_of(inertial);
+        let r = frame.fixed_view::<3, 3>(0, 0).into_owned();
+        let tensor = Matrix3::new(
+            get("ixx"),
+            get("ixy"),
+            get("ixz"),
+            get("ixy"),
+            get("iyy"),
+            get("iyz"),
+            get("ixz"),
+            get("iyz"),
+            get("izz"),
+        );
+        let com = frame.fixed_view::<3, 1>(0, 3).into_owned();
+        let name = link.attribute("name").unwrap();
+        links.push((world[name], mass, com, r * tensor * r.transpose()));
+    }
+    Links {
+        links,
+        tip: world[tip],
+    }
+}
+
+/// Kinetic and potential energy of every link, rates by central differences along qd.
+fn energies(
+    text: &str,
+    tip: &str,
+    chain: &Chain,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+) -> (f64, f64) {
+    let at = |q: &DVector<f64>| {
+        let values: HashMap<String, f64> = chain
+            .bodies
+            .iter()
+            .zip(q.iter())
+            .map(|(b, &v)| (b.name.clone(), v))
+            .collect();
+        read_links(text, tip, &values)
+    };
+    let h = 1e-6;
+    let (now, ahead, behind) = (at(q), at(&(q + qd * h)), at(&(q - qd * h)));
+    let gravity = Vector3::from(chain.gravity);
+    let (mut kinetic, mut potential) = (0.0, 0.0);
+    for i in 0..now.links.len() {
+        let (t, m, c, inertia) = &now.links[i];
+        let com = |t: &Matrix4<f64>| (t * c.push(1.0)).xyz();
+        let rotation = |t: &Matrix4<f64>| t.fixed_view::<3, 3>(0, 0).into_owned();
+        let v = (com(&ahead.links[i].0) - com(&behind.links[i].0)) / (2.0 * h);
+        let w_skew = (rotation(&ahead.links[i].0) - rotation(&behind.links[i].0)) / (2.0 * h)
+            * rotation(t).transpose();
+        let w = Vector3::new(w_skew[(2, 1)], w_skew[(0, 2)], w_skew[(1, 0)]);
+        let world_inertia = rotation(t) * inertia * rotation(t).transpose();
+        kinetic += 0.5 * m * v.norm_squared() + 0.5 * w.dot(&(world_inertia * w));
+        potential -= m * gravity.dot(&com(t));
+    }
+    (kinetic, potential)
+}
+
+#[test]
+fn a_urdf_tree_has_the_dynamics_of_all_its_links() {
+    let file = "tests/urdf/tree.urdf";
+    let text = std::fs::read_to_string(workspace().join(file)).unwrap();
+    let chain = load_chain(&workspace().join(file), file, Some("tool"))
+        .unwrap()
+        .chain;
+    let names: Vec<&str> = chain.bodies.iter().map(|b| b.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["shoulder", "elbow", "slide"],
+        "the movable joints on the path"
+    );
+    assert_eq!(chain.bodies[0].actuator.friction.viscous, 0.3);
+    assert_eq!(
+        chain.bodies[0].limits.lower, None,
+        "a continuous joint has no position limits"
+    );
+    assert_eq!(chain.bodies[0].limits.effort, Some(50.0));
+    let mut rng = Rng::new(0x7ee);
+    for state in 0..50 {
+        let q = DVector::from_fn(3, |_, _| rng.uniform(-2.0, 2.0));
+        let qd = DVector::from_fn(3, |_, _| rng.uniform(-1.5, 1.5));
+        let pose = reference::forward_kinematics(&chain, &q);
+        let values: HashMap<String, f64> = names
+            .iter()
+            .zip(q.iter())
+            .map(|(n, &v)| (n.to_string(), v))
+            .collect();
+        let tip = read_links(&text, "tool", &values).tip;
+        assert!(
+            (pose - tip).abs().max() < 1e-12,
+            "state {state}: pose {pose} against {tip}"
+        );
+        let m = reference::mass_matrix(&chain, &q);
+        let (kinetic, _) = energies(&text, "tool", &chain, &q, &qd);
+        // The base and the links on it do not move; every other link counts.
+        let from_m = 0.5 * qd.dot(&(&m * &qd));
+        assert!(
+            (from_m - kinetic).abs() < 1e-7 * kinetic.max(1.0),
+            "state {state}: 1/2 qd' M qd = {from_m}, the links' kinetic energy {kinetic}"
+        );
+        let g = reference::gravity(&chain, &q);
+        for i in 0..3 {
+            let mut step = DVector::zeros(3);
+            step[i] = 1e-6;
+            let up = energies(&text, "tool", &chain, &(&q + &step), &qd).1;
+            let down = energies(&text, "tool", &chain, &(&q - &step), &qd).1;
+            let gradient = (up - down) / 2e-6;
+            assert!(
+                (g[i] - gradient).abs() < 1e-6 * gradient.abs().max(1.0),
+                "state {state}: g[{i}] = {} against the potential's gradient {gradient}",
+                g[i]
+            );
+        }
+    }
+}
+
+fn message(file: &str, tip: Option<&str>) -> String {
+    let options = Options {
+        tip: tip.map(str::to_string),
+        ..Options::default()
+    };
+    match generate_file(&workspace().join(file), file, &options) {
+        Ok(_) => format!("{file}: accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn every_bad_urdf_is_rejected_with_its_message() {
+    let folder = workspace().join("tests/bad_urdf");
+    let mut files: Vec<String> = std::fs::read_dir(&folder)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".urdf") || name.ends_with(".yaml"))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 20,
+        "expected the bad_urdf corpus, found {files:?}"
+    );
+    let messages: Vec<String> = files
+        .iter()
+        .map(|f| message(&format!("tests/bad_urdf/{f}"), Some("tip")))
+        .collect();
+    for m in &messages {
+        assert!(!m.ends_with(": accepted"), "{m}");
+        assert!(!m.contains('\n'), "one line: {m}");
+        assert!(m.starts_with("tests/bad_urdf/"), "names the file: {m}");
+    }
+    insta::assert_snapshot!("bad_urdf_messages", messages.join("\n"));
+}
+
+#[test]
+fn a_tip_that_is_not_a_link_lists_the_leaf_links() {
+    let m = message("tests/urdf/tree.urdf", Some("hand"));
+    assert_eq!(
+        m,
+        "tests/urdf/tree.urdf:10:1: tip link `hand` not found; the leaf links are `sensor`, `camera`, `left_finger`, `right_finger`"
+    );
+}
+
+/// Byte-level mutations of a URDF: a deleted range, a duplicated range, a
+/// number replaced by junk.
+fn mutate(text: &str, seed: u64) -> String {
+    let mut rng = Rng::new(seed);
+    let bytes = text.as_bytes();
+    let mut out = bytes.to_vec();
+    let pick =
+        |rng: &mut Rng, n: usize| ((rng.unit() * n as f64) as usize).min(n.saturating_sub(1));
+    for _ in 0..1 + pick(&mut rng, 3) {
+        let n = out.len();
+        if n == 0 {
+            break;
+        }
+        let start = pick(&mut rng, n);
+        let end = (start + 1 + pick(&mut rng, 40)).min(n);
+        match pick(&mut rng, 4) {
+            0 => {
+                out.drain(start..end);
+            }
+            1 => {
+                let copy = out[start..end].to_vec();
+                out.splice(start..start, copy);
+            }
+            2 => {
+                let junk: &[&[u8]] = &[
+                    b"nan",
+                    b"-1e400",
+                    b"1e308",
+                    b"-0.5",
+                    b" ",
+                    b"\"",
+                    b"<",
+                    b"0 0",
+                    b"floating",
+                    b"&amp;",
+                ];
+                let j = junk[pick(&mut rng, junk.len())];
+                out.splice(start..end, j.iter().copied());
+            }
+            _ => out.swap(start, end - 1),
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 300, failure_persistence: None, ..Default::default() })]
+    /// Mutated URDFs are accepted or rejected with one line naming the file; nothing panics.
+    #[test]
+    fn mutated_urdfs_never_panic(seed in proptest::prelude::any::<u64>(), which in 0usize..2) {
+        let (file, tip) = [("robots/panda.urdf", "panda_link8"), ("tests/urdf/tree.urdf", "tool")][which];
+        let text = std::fs::read_to_string(workspace().join(file)).unwrap();
+        let mutated = mutate(&text, seed);
+        let display = "mutated.urdf";
+        match projdyn_codegen::parse::urdf::chain_from_urdf(&mutated, display, Some(tip)) {
+            Ok(urdf) => {
+                let generated = projdyn_codegen::generate_chain(urdf.chain);
+                proptest::prop_assert!(generated.source.contains("pub const DOF"));
+            }
+            Err(e) => {
+                let m = e.to_string();
+                proptest::prop_assert!(m.starts_with(display) && !m.contains('\n'), "{}", m);
+            }
+        }
+    }
+}

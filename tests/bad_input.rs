@@ -144,3 +144,15 @@ proptest::proptest! {
         }
     }
 }
+
+/// A UTF-8 byte-order mark before the document is not part of it.
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let with_mark = format!("\u{feff}{GOOD}");
+    let (robot, _) = parse_robot(&with_mark, "bom.yaml").unwrap();
+    assert_eq!(
+        robot.joints.len(),
+        parse_robot(GOOD, "plain.yaml").unwrap().0.joints.len()
+    );
+    assert_eq!(robot.name, "arm");
+}

@@ -76,6 +76,13 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             FD_TOLERANCE
         );
 
+        // Friction dissipates: what it takes beyond its value at rest opposes the motion.
+        let dissipated = qd.dot(&(model.friction(&qd) - model.friction(&SVector::zeros())));
+        assert!(
+            dissipated >= 0.0,
+            "{name}: state {state}: friction feeds power in: qd . (F(qd) - F(0)) = {dissipated}"
+        );
+
         check_jacobian(&model, &q, &qd, name, state);
     }
 }

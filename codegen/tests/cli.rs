@@ -134,3 +134,45 @@ fn usage_errors_exit_with_code_two_and_help_exits_zero() {
     let help = cli().arg("--help").output().unwrap();
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("USAGE"));
 }
+
+#[test]
+fn a_urdf_file_is_checked_and_generated_with_its_tip() {
+    let out = cli()
+        .arg("check")
+        .arg(robot("panda.urdf"))
+        .arg("--tip")
+        .arg("panda_link8")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("robot: panda\n"), "{text}");
+    assert!(text.contains("dof: 7"), "{text}");
+    assert!(text.contains("convention: urdf"), "{text}");
+    let generated = cli()
+        .arg("generate")
+        .arg(robot("panda_urdf.yaml"))
+        .output()
+        .unwrap();
+    assert!(generated.status.success());
+    let source = String::from_utf8_lossy(&generated.stdout);
+    assert!(source.contains("pub struct PandaUrdf;"), "{source}");
+    assert!(source.contains("pub fn friction("), "{source}");
+    let bad = cli()
+        .arg("check")
+        .arg(robot("panda.urdf"))
+        .arg("--tip")
+        .arg("hand")
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        message.contains("tip link `hand` not found; the leaf links are `panda_link8`"),
+        "{message}"
+    );
+}

@@ -2,7 +2,7 @@
 //! generated at build time by `projdyn-codegen` (see `build.rs`).
 //!
 //! Each robot is a module named after its YAML `name`, with `DOF`,
-//! `JOINT_NAMES`, the seven dynamics functions and a unit struct that
+//! `JOINT_NAMES`, the limit constants, the dynamics functions and a unit struct that
 //! implements [`projdyn::RobotModel`]. Adding a YAML file adds a module.
 //!
 //! ```

@@ -40,6 +40,12 @@ pub mod trig;
 #[doc = include_str!("../../README.md")]
 pub struct ReadmeExamples;
 
+/// The nalgebra this crate is built on (0.33), whose static types every
+/// generated function takes and returns. Generated code names it through
+/// this path, so a crate that uses another nalgebra version (or none)
+/// compiles generated robots all the same.
+pub use nalgebra;
+
 pub use dynamics::{ConstrainedDynamics, ConstraintInertia, Options};
 pub use error::Error;
 pub use model::RobotModel;

@@ -5,7 +5,8 @@
 //! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the eight functions, the combined
 //! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
-//! compiles in any crate that depends on `nalgebra` and `projdyn`.
+//! compiles in any crate that depends on `projdyn` (the nalgebra types come
+//! through `projdyn::nalgebra`, whatever nalgebra version the crate uses).
 //!
 //! A function whose body has multiply-adds or sines is two items: the body,
 //! `name_body<const F: bool>`, always inlined, and the public `name`, which
@@ -392,7 +393,7 @@ pub fn module_source(
     let dof_doc = format!(" Degrees of freedom of `{}`.", chain.name);
     let names_doc = format!(" Joint names of `{}`, base to tip.", chain.name);
     let mut items = vec![quote! {
-        use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
+        use projdyn::nalgebra::{Matrix4, SMatrix, SVector, Vector6};
 
         #[doc = #dof_doc]
         pub const DOF: usize = #dof_literal;

@@ -36,6 +36,7 @@ pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), E
 
 /// Parses and validates DH-form robot YAML. `file` names the source in messages.
 pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
+    let text = without_bom(text);
     let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file))?;
     let robot = Evaluator::new(file, &raw.parameters.0)?.robot(raw)?;
     let warnings = validate::validate(&robot, file)?;
@@ -80,7 +81,8 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
             inputs: vec![path.to_path_buf()],
         });
     }
-    let raw: RawUrdfRobot = serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, display))?;
+    let raw: RawUrdfRobot =
+        serde_yaml::from_str(without_bom(&text)).map_err(|e| yaml_error(&e, display))?;
     let urdf_path = path.parent().unwrap_or(Path::new("")).join(&raw.urdf);
     let urdf_display = match display.rfind('/') {
         Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
@@ -115,6 +117,11 @@ fn read(path: &Path, display: &str) -> Result<String, Error> {
     })
 }
 
+/// The text after a UTF-8 byte-order mark, which is not part of the document.
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 /// Whether robot YAML is in the URDF form (it has a top-level `urdf` key).
 /// Text that is not a YAML map is not: the DH parser reports what is wrong.
 fn names_urdf(text: &str) -> bool {
@@ -123,7 +130,7 @@ fn names_urdf(text: &str) -> bool {
         #[serde(default)]
         urdf: Option<de::IgnoredAny>,
     }
-    serde_yaml::from_str::<Probe>(text).is_ok_and(|probe| probe.urdf.is_some())
+    serde_yaml::from_str::<Probe>(without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
 }
 
 fn yaml_error(error: &serde_yaml::Error, file: &str) -> Error {

@@ -12,6 +12,7 @@ mod closed_loop;
 mod controllers;
 mod generality;
 mod identities;
+mod limits;
 mod no_panic;
 mod operations;
 mod projection;

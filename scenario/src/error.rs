@@ -27,7 +27,10 @@ pub enum ErrorKind {
     #[error("{0}")]
     Yaml(String),
     /// A number expression that does not parse or names something unknown.
-    #[error("malformed expression `{text}`: {reason}")]
+    #[error(
+        "malformed expression `{}`: {reason}",
+        projdyn_codegen::parse::shortened(text)
+    )]
     Expression {
         /// The expression as written.
         text: String,

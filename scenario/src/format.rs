@@ -4,7 +4,7 @@
 //! Number fields take a number or an expression in `pi` (`pi/3`, `-2*pi/3`).
 
 use crate::error::{Error, ErrorKind, Location};
-use projdyn_codegen::parse::{expr, Scalar};
+use projdyn_codegen::parse::{expr, source, Scalar};
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::fmt;
@@ -410,13 +410,8 @@ pub struct Scenario {
 /// # Errors
 /// An [`Error`] naming the file, line and column where known, and the field.
 pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Error::at(
-            display,
-            "",
-            ErrorKind::Read(format!("cannot read the file: {e}")),
-        )
-    })?;
+    let text = source::read_text(path, source::MAX_YAML_BYTES)
+        .map_err(|reason| Error::at(display, "", ErrorKind::Read(reason)))?;
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -434,15 +429,20 @@ pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
 /// # Errors
 /// As [`load`].
 pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if let Some(line_col) = source::too_deep(text) {
+        let message = format!("brackets nest more than {} deep", source::MAX_NESTING);
+        return Err(Error {
+            location: Location {
+                file: file.to_string(),
+                line_col: Some(line_col),
+                ..Location::default()
+            },
+            kind: ErrorKind::Yaml(message),
+        });
+    }
     let raw: RawScenario = serde_yaml::from_str(text).map_err(|e| {
-        let line_col = e.location().map(|l| (l.line(), l.column()));
-        let message = e.to_string();
-        // serde_yaml appends " at line L column C"; the location says it already.
-        let message = message
-            .split(" at line ")
-            .next()
-            .unwrap_or(&message)
-            .to_string();
+        let (line_col, message) = source::yaml_error_parts(&e, text);
         Error {
             location: Location {
                 file: file.to_string(),

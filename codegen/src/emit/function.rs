@@ -13,9 +13,13 @@
 //! elsewhere too.
 
 use crate::graph::{Graph, Id, Node, SymbolSource};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
+
+/// The deepest an expression nests before a sum in it is given a `let`.
+/// Sums only: binding a product would keep it from fusing into its sum.
+const MAX_INLINE_DEPTH: usize = 48;
 
 /// How a function's outputs become its return value.
 #[derive(Clone, Debug)]
@@ -102,7 +106,8 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
         bound: HashMap::new(),
         taken: HashSet::new(),
         next_temporary: 1,
-        source: String::new(),
+        statements: Vec::new(),
+        reads: RefCell::new(Vec::new()),
         used_arguments: HashSet::new(),
     };
     for (index, node) in graph.nodes().iter().enumerate() {
@@ -111,22 +116,41 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
         }
     }
     emitter.bind_trig(&trig_angles(graph, &reachable), &uses);
+    // How deeply each node's inline expression nests; a sum deeper than
+    // MAX_INLINE_DEPTH gets a `let` of its own, so no expression nests
+    // without bound (rustc's stack does not survive that on long chains).
+    let mut depth = vec![0usize; graph.nodes().len()];
     for (index, &needed) in reachable.iter().enumerate() {
         let id = Id(index as u32);
-        if needed && emitter.wants_let(id, &uses) {
+        if !needed {
+            continue;
+        }
+        if emitter.wants_let(id, &uses) {
             emitter.bind(id);
         }
+        depth[index] = if emitter.bound.contains_key(&id) {
+            0
+        } else {
+            let node = graph.node(id);
+            let inner = node.children().map(|c| depth[c.index()]).max().unwrap_or(0);
+            let own = inner + usize::from(!matches!(node, Node::Const(_) | Node::Symbol(_)));
+            if own > MAX_INLINE_DEPTH && matches!(node, Node::Add(..) | Node::Sub(..)) {
+                emitter.bind(id);
+                0
+            } else {
+                own
+            }
+        };
     }
     let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
-    emitter.source.push_str(&shape.build(&entries));
+    let result = shape.build(&entries);
+    let result_reads = emitter.reads.take();
+    let statements = in_blocks(&emitter.statements, &result_reads);
     let fused = emitter.fused.get();
     let source = if fused {
-        format!(
-            "let mul_add = projdyn::fma::mul_add::<F>;\n{}",
-            emitter.source
-        )
+        format!("let mul_add = projdyn::fma::mul_add::<F>;\n{statements}{result}")
     } else {
-        emitter.source
+        format!("{statements}{result}")
     };
     Body {
         source,
@@ -179,6 +203,59 @@ fn trig_angles(graph: &Graph, reachable: &[bool]) -> Vec<TrigAngle> {
     angles
 }
 
+/// One `let` of a body: the names it binds, the names it reads, its text.
+struct Statement {
+    binds: Vec<String>,
+    reads: Vec<String>,
+    text: String,
+}
+
+/// The most statements one block of a body holds. rustc's stack overflows
+/// on a few thousand `let`s in one block (each opens a scope inside the
+/// last); the bodies of long chains are far longer.
+const MAX_BLOCK: usize = 1000;
+
+/// The statements as source. Up to [`MAX_BLOCK`] of them stand as they are;
+/// more are cut into blocks, each but the last one a
+/// `let (a, b) = { ..; (a, b) };` that hands on what later statements read.
+fn in_blocks(statements: &[Statement], result_reads: &[String]) -> String {
+    if statements.len() <= MAX_BLOCK {
+        return statements.iter().map(|s| s.text.as_str()).collect();
+    }
+    let blocks: Vec<&[Statement]> = statements.chunks(MAX_BLOCK).collect();
+    // What the blocks after each one (and the result) read.
+    let mut read_later: Vec<HashSet<&str>> = vec![HashSet::new(); blocks.len()];
+    let mut reads: HashSet<&str> = result_reads.iter().map(String::as_str).collect();
+    for (k, block) in blocks.iter().enumerate().rev() {
+        read_later[k] = reads.clone();
+        reads.extend(
+            block
+                .iter()
+                .flat_map(|s| s.reads.iter().map(String::as_str)),
+        );
+    }
+    let mut out = String::new();
+    let last = blocks.len() - 1;
+    for (k, block) in blocks.iter().enumerate() {
+        let body: String = block.iter().map(|s| s.text.as_str()).collect();
+        if k == last {
+            out.push_str(&body);
+            continue;
+        }
+        let handed_on: Vec<&str> = block
+            .iter()
+            .flat_map(|s| s.binds.iter().map(String::as_str))
+            .filter(|name| read_later[k].contains(name))
+            .collect();
+        let names = match handed_on.as_slice() {
+            [one] => one.to_string(),
+            many => format!("({})", many.join(", ")),
+        };
+        let _ = writeln!(out, "let {names} = {{\n{body}{names}\n}};");
+    }
+    out
+}
+
 struct Emitter<'g> {
     graph: &'g Graph,
     fused: Cell<bool>,
@@ -186,7 +263,9 @@ struct Emitter<'g> {
     bound: HashMap<Id, String>,
     taken: HashSet<String>,
     next_temporary: usize,
-    source: String,
+    statements: Vec<Statement>,
+    /// The bound names the statement being rendered reads.
+    reads: RefCell<Vec<String>>,
     used_arguments: HashSet<&'static str>,
 }
 
@@ -223,7 +302,11 @@ impl Emitter<'_> {
         let name = self.fresh_name(Some(&symbol.name));
         if let SymbolSource::Input { vector, index } = symbol.source {
             self.used_arguments.insert(vector);
-            let _ = writeln!(self.source, "let {name} = {vector}[{index}];");
+            self.statements.push(Statement {
+                binds: vec![name.clone()],
+                reads: Vec::new(),
+                text: format!("let {name} = {vector}[{index}];\n"),
+            });
         }
         self.bound.insert(id, name);
     }
@@ -264,19 +347,29 @@ impl Emitter<'_> {
         let sines = names(angles.iter().map(|e| e.sin).collect());
         let cosines = names(angles.iter().map(|e| e.cos).collect());
         self.trig = true;
-        let _ = writeln!(
-            self.source,
-            "let ([{}], [{}]) = projdyn::trig::sin_cos::<F, _>([{}]);",
+        let text = format!(
+            "let ([{}], [{}]) = projdyn::trig::sin_cos::<F, _>([{}]);\n",
             sines.join(", "),
             cosines.join(", "),
             arguments.join(", ")
         );
+        let binds = sines
+            .into_iter()
+            .chain(cosines)
+            .filter(|name| name != "_")
+            .collect();
+        let reads = self.reads.take();
+        self.statements.push(Statement { binds, reads, text });
     }
 
     fn bind(&mut self, id: Id) {
         let expression = self.render(id, 0);
         let name = self.fresh_name(self.graph.name_of(id));
-        let _ = writeln!(self.source, "let {name} = {expression};");
+        self.statements.push(Statement {
+            binds: vec![name.clone()],
+            reads: self.reads.take(),
+            text: format!("let {name} = {expression};\n"),
+        });
         self.bound.insert(id, name);
     }
 
@@ -318,6 +411,7 @@ impl Emitter<'_> {
     /// Renders `id` so that it binds at least as tightly as `strength`.
     fn render(&self, id: Id, strength: u8) -> String {
         if let Some(name) = self.bound.get(&id) {
+            self.reads.borrow_mut().push(name.clone());
             return name.clone();
         }
         let (text, own) = match self.graph.node(id) {

@@ -8,6 +8,18 @@ fn rounded(value: f64) -> f64 {
     format!("{value:.9e}").parse().unwrap_or(value)
 }
 
+/// An expression as a message quotes it: whole up to 60 characters, else its
+/// start and its length.
+pub fn shortened(text: &str) -> String {
+    let length = text.chars().count();
+    if length <= 60 {
+        text.to_string()
+    } else {
+        let start: String = text.chars().take(40).collect();
+        format!("{start}... ({length} characters)")
+    }
+}
+
 /// Where in a robot file a problem sits.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Location {
@@ -51,13 +63,13 @@ impl fmt::Display for Location {
 #[non_exhaustive]
 pub enum ErrorKind {
     /// The file could not be read.
-    #[error("cannot read the file: {0}")]
+    #[error("{0}")]
     Io(String),
     /// YAML syntax, a wrong type, or an unknown, duplicated or missing field.
     #[error("{0}")]
     Yaml(String),
     /// An expression that does not parse.
-    #[error("malformed expression `{text}`: {reason}")]
+    #[error("malformed expression `{}`: {reason}", shortened(text))]
     MalformedExpression {
         /// The expression as written.
         text: String,
@@ -65,7 +77,10 @@ pub enum ErrorKind {
         reason: String,
     },
     /// An expression names a parameter that is not defined.
-    #[error("unknown parameter `{name}` in `{text}` (defined: {defined})")]
+    #[error(
+        "unknown parameter `{name}` in `{}` (defined: {defined})",
+        shortened(text)
+    )]
     UnknownParameter {
         /// The unknown name.
         name: String,
@@ -80,6 +95,14 @@ pub enum ErrorKind {
         /// The cycle, as `a -> b -> a`.
         cycle: String,
     },
+    /// Parameters defined through a chain longer than expressions allow.
+    #[error(
+        "parameters refer to each other more than 64 deep ({chain}); define them more directly"
+    )]
+    ParameterChain {
+        /// The start and the end of the chain.
+        chain: String,
+    },
     /// A number that is NaN or infinite.
     #[error("is not finite ({value}); every number must be finite")]
     NonFinite {
@@ -89,6 +112,12 @@ pub enum ErrorKind {
     /// A robot without joints.
     #[error("has no joints; a robot needs at least one joint")]
     NoJoints,
+    /// More joints than [`crate::chain::MAX_JOINTS`].
+    #[error("has {count} joints; projdyn generates chains of at most {} joints (beyond that the generated code grows too large to compile and call at control rates)", crate::chain::MAX_JOINTS)]
+    TooManyJoints {
+        /// The joints given.
+        count: usize,
+    },
     /// Two joints with the same name.
     #[error("duplicate joint name `{name}` (also joint {first})")]
     DuplicateJoint {

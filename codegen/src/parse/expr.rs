@@ -39,10 +39,31 @@ pub enum BinaryOp {
     Div,
 }
 
+/// The longest expression accepted (characters): enough for any formula a
+/// robot or scenario file needs, and a bound on the work and the recursion
+/// that parsing, evaluating and dropping it take.
+pub const MAX_LENGTH: usize = 1000;
+
+/// The deepest nesting of parentheses and unary signs accepted.
+pub const MAX_DEPTH: usize = 64;
+
+/// The longest chain of parameters defined through each other.
+pub const MAX_CHAIN: usize = 64;
+
 /// Parses an expression; the error says what was expected and where.
 pub fn parse(text: &str) -> Result<Expr, String> {
+    let length = text.chars().count();
+    if length > MAX_LENGTH {
+        return Err(format!(
+            "it has {length} characters; an expression has at most {MAX_LENGTH}"
+        ));
+    }
     let tokens = tokenize(text)?;
-    let mut parser = Parser { tokens, pos: 0 };
+    let mut parser = Parser {
+        tokens,
+        pos: 0,
+        depth: 0,
+    };
     let expr = parser.sum()?;
     match parser.peek() {
         None => Ok(expr),
@@ -93,6 +114,8 @@ pub enum ScopeError {
     Unknown(String),
     /// Parameters defined through each other; the cycle in order.
     Circular(Vec<String>),
+    /// A chain of parameters longer than [`MAX_CHAIN`], from the first.
+    TooDeep(Vec<String>),
 }
 
 /// Named parameters with cycle-checked evaluation.
@@ -145,6 +168,12 @@ impl Scope {
             .get(name)
             .cloned()
             .ok_or_else(|| ScopeError::Unknown(name.to_string()))?;
+        if stack.len() >= MAX_CHAIN {
+            let mut chain = stack[..3].to_vec();
+            chain.push("...".to_string());
+            chain.push(name.to_string());
+            return Err(ScopeError::TooDeep(chain));
+        }
         stack.push(name.to_string());
         let value = expr.evaluate(&mut |inner| self.resolve(inner, stack))?;
         stack.pop();
@@ -221,6 +250,8 @@ fn tokenize(text: &str) -> Result<Vec<Token>, String> {
 struct Parser {
     tokens: Vec<Token>,
     pos: usize,
+    /// Open parentheses and unary signs around the current position.
+    depth: usize,
 }
 
 impl Parser {
@@ -267,11 +298,27 @@ impl Parser {
         }
     }
 
+    /// Enters one level of nesting, refusing more than [`MAX_DEPTH`].
+    fn nested<T>(
+        &mut self,
+        inner: impl FnOnce(&mut Self) -> Result<T, String>,
+    ) -> Result<T, String> {
+        if self.depth >= MAX_DEPTH {
+            return Err(format!(
+                "parentheses and signs nest more than {MAX_DEPTH} deep"
+            ));
+        }
+        self.depth += 1;
+        let result = inner(self);
+        self.depth -= 1;
+        result
+    }
+
     fn unary(&mut self) -> Result<Expr, String> {
         if self.eat('-') {
-            Ok(Expr::Neg(Box::new(self.unary()?)))
+            self.nested(|p| Ok(Expr::Neg(Box::new(p.unary()?))))
         } else if self.eat('+') {
-            self.unary()
+            self.nested(Self::unary)
         } else {
             self.atom()
         }
@@ -284,7 +331,7 @@ impl Parser {
             Some(Token::Number(value, _)) => Ok(Expr::Number(value)),
             Some(Token::Name(name)) => Ok(Expr::Name(name)),
             Some(Token::Symbol('(')) => {
-                let inner = self.sum()?;
+                let inner = self.nested(Self::sum)?;
                 if self.eat(')') {
                     Ok(inner)
                 } else {
@@ -329,6 +376,36 @@ mod tests {
         assert!(parse("(1 + 2").is_err_and(|e| e.contains("missing `)`")));
         assert!(parse("2 ^ 3").is_err_and(|e| e.contains("`^`")));
         assert!(parse("l1 l2").is_err_and(|e| e.contains("unexpected `l2`")));
+    }
+
+    #[test]
+    fn nesting_and_length_are_bounded_with_a_message() {
+        let deep = format!("{}1{}", "(".repeat(13_400), ")".repeat(13_400));
+        assert!(parse(&deep).is_err_and(|e| e.contains("at most 1000")));
+        let parens = format!("{}1{}", "(".repeat(65), ")".repeat(65));
+        assert!(parse(&parens).is_err_and(|e| e.contains("nest more than 64")));
+        assert!(parse(&"-".repeat(999)).is_err_and(|e| e.contains("nest more than 64")));
+        let inside = format!("{}1{}", "(".repeat(60), ")".repeat(60));
+        assert!(parse(&inside).is_ok());
+        let sum = vec!["1"; 66_000].join("+");
+        assert!(parse(&sum).is_err());
+        assert_eq!(value(&vec!["1"; 400].join("+")), 400.0);
+    }
+
+    #[test]
+    fn a_long_chain_of_parameters_is_refused_not_recursed() {
+        let defs: BTreeMap<String, Expr> = (0..30_000)
+            .map(|i| {
+                (
+                    format!("p{i}"),
+                    parse(&format!("p{} + 1", i + 1)).unwrap_or(Expr::Number(0.0)),
+                )
+            })
+            .chain([("p30000".to_string(), Expr::Number(0.0))])
+            .collect();
+        let mut scope = Scope::new(defs);
+        assert!(matches!(scope.value("p0"), Err(ScopeError::TooDeep(_))));
+        assert_eq!(scope.value("p29990"), Ok(10.0));
     }
 
     #[test]

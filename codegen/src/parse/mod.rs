@@ -14,10 +14,11 @@ pub mod dh;
 mod error;
 pub mod expr;
 mod robot;
+pub mod source;
 pub mod urdf;
 mod validate;
 
-pub use error::{Error, ErrorKind, Location, Warning};
+pub use error::{shortened, Error, ErrorKind, Location, Warning};
 pub use robot::{Actuator, Convention, DhRow, Friction, Joint, JointKind, Limits, Link, Robot};
 
 use crate::chain::Chain;
@@ -31,13 +32,14 @@ use std::path::Path;
 
 /// Reads and validates a DH-form robot file. `display` is how the file is named in messages.
 pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), Error> {
-    parse_robot(&read(path, display)?, display)
+    parse_robot(&read(path, display, source::MAX_YAML_BYTES)?, display)
 }
 
 /// Parses and validates DH-form robot YAML. `file` names the source in messages.
 pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
     let text = without_bom(text);
-    let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file))?;
+    check_nesting(text, file)?;
+    let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file, text))?;
     let robot = Evaluator::new(file, &raw.parameters.0)?.robot(raw)?;
     let warnings = validate::validate(&robot, file)?;
     Ok((robot, warnings))
@@ -61,10 +63,15 @@ pub struct Loaded {
 /// # Errors
 /// Any problem with the file, or with the URDF file it names.
 pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loaded, Error> {
-    let text = read(path, display)?;
     let is_urdf = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xml"));
+    let limit = if is_urdf {
+        source::MAX_URDF_BYTES
+    } else {
+        source::MAX_YAML_BYTES
+    };
+    let text = read(path, display, limit)?;
     if is_urdf {
         let urdf = urdf::chain_from_urdf(&text, display, tip)?;
         return Ok(Loaded {
@@ -81,21 +88,23 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
             inputs: vec![path.to_path_buf()],
         });
     }
+    check_nesting(&text, display)?;
     let raw: RawUrdfRobot =
-        serde_yaml::from_str(without_bom(&text)).map_err(|e| yaml_error(&e, display))?;
+        serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, display, &text))?;
     let urdf_path = path.parent().unwrap_or(Path::new("")).join(&raw.urdf);
     let urdf_display = match display.rfind('/') {
         Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
         None => raw.urdf.clone(),
     };
-    let urdf_text = std::fs::read_to_string(&urdf_path).map_err(|e| Error {
-        location: Location {
-            file: display.to_string(),
-            field: Some("urdf".to_string()),
-            ..Location::default()
-        },
-        kind: ErrorKind::Io(format!("`{urdf_display}`: {e}")),
-    })?;
+    let urdf_text =
+        source::read_text(&urdf_path, source::MAX_URDF_BYTES).map_err(|reason| Error {
+            location: Location {
+                file: display.to_string(),
+                field: Some("urdf".to_string()),
+                ..Location::default()
+            },
+            kind: ErrorKind::Io(format!("`{urdf_display}`: {reason}")),
+        })?;
     let urdf = urdf::chain_from_urdf(&urdf_text, &urdf_display, Some(&raw.tip))?;
     let mut evaluator = Evaluator::new(display, &raw.parameters.0)?;
     let chain = evaluator.urdf_robot(&raw, urdf.chain)?;
@@ -107,14 +116,32 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
     })
 }
 
-fn read(path: &Path, display: &str) -> Result<String, Error> {
-    std::fs::read_to_string(path).map_err(|e| Error {
+fn read(path: &Path, display: &str, limit: u64) -> Result<String, Error> {
+    source::read_text(path, limit).map_err(|reason| Error {
         location: Location {
             file: display.to_string(),
             ..Location::default()
         },
-        kind: ErrorKind::Io(e.to_string()),
+        kind: ErrorKind::Io(reason),
     })
+}
+
+/// YAML text within the nesting bound, else the error at the place it is exceeded.
+fn check_nesting(text: &str, file: &str) -> Result<(), Error> {
+    match source::too_deep(text) {
+        None => Ok(()),
+        Some(line_col) => Err(Error {
+            location: Location {
+                file: file.to_string(),
+                line_col: Some(line_col),
+                ..Location::default()
+            },
+            kind: ErrorKind::Yaml(format!(
+                "brackets nest more than {} deep",
+                source::MAX_NESTING
+            )),
+        }),
+    }
 }
 
 /// The text after a UTF-8 byte-order mark, which is not part of the document.
@@ -133,16 +160,12 @@ fn names_urdf(text: &str) -> bool {
     serde_yaml::from_str::<Probe>(without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
 }
 
-fn yaml_error(error: &serde_yaml::Error, file: &str) -> Error {
-    let mut message = error.to_string();
-    // serde_yaml appends " at line L column C"; the location carries it instead.
-    if let Some(cut) = message.find(" at line ") {
-        message.truncate(cut);
-    }
+fn yaml_error(error: &serde_yaml::Error, file: &str, text: &str) -> Error {
+    let (line_col, message) = source::yaml_error_parts(error, text);
     Error {
         location: Location {
             file: file.to_string(),
-            line_col: error.location().map(|l| (l.line(), l.column())),
+            line_col,
             ..Location::default()
         },
         kind: ErrorKind::Yaml(message),
@@ -410,6 +433,9 @@ impl<'a> Evaluator<'a> {
             ScopeError::Circular(cycle) => ErrorKind::CircularParameter {
                 cycle: cycle.join(" -> "),
             },
+            ScopeError::TooDeep(chain) => ErrorKind::ParameterChain {
+                chain: chain.join(" -> "),
+            },
         };
         self.error(field, kind)
     }
@@ -614,6 +640,12 @@ impl<'a> Evaluator<'a> {
     }
 
     fn robot(mut self, raw: RawRobot) -> Result<Robot, Error> {
+        if raw.joints.len() > crate::chain::MAX_JOINTS {
+            let kind = ErrorKind::TooManyJoints {
+                count: raw.joints.len(),
+            };
+            return Err(self.error("joints", kind));
+        }
         let gravity = match &raw.gravity {
             Some(items) => self.vector::<3>(items, "gravity")?,
             None => [0.0, 0.0, -9.81],

@@ -549,6 +549,13 @@ impl<'a> Reader<'a> {
             let element = Some(format!("link `{}`", links[tip].name));
             return Err(self.error(robot, element, "", ErrorKind::NoJoints));
         }
+        if bodies.len() > crate::chain::MAX_JOINTS {
+            let element = Some(format!("link `{}`", links[tip].name));
+            let kind = ErrorKind::TooManyJoints {
+                count: bodies.len(),
+            };
+            return Err(self.error(robot, element, "", kind));
+        }
         for (link, body, frame) in tree.carriers(joints, &on_path) {
             if let Some(body) = body {
                 let inertia = &mut bodies[body].inertia;

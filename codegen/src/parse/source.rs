@@ -1,0 +1,172 @@
+//! Reading an input file within bounds: every robot, URDF and scenario file
+//! goes through here, so no input can make a tool read without end, and YAML
+//! that nests without end is refused before the YAML parser sees it (its
+//! time grows with the square of the nesting).
+
+use std::io::Read;
+use std::path::Path;
+
+/// The largest robot or scenario YAML file read (bytes). The largest bundled
+/// one is under 4 KiB; a 64-joint table is under 40 KiB.
+pub const MAX_YAML_BYTES: u64 = 1 << 20;
+
+/// The largest URDF file read (bytes). URDFs keep their meshes in other
+/// files; the largest manufacturer URDFs are a few hundred KiB.
+pub const MAX_URDF_BYTES: u64 = 16 << 20;
+
+/// The deepest nesting of YAML flow collections (`[..]`, `{..}`) accepted.
+pub const MAX_NESTING: usize = 32;
+
+/// Reads a text file of at most `limit` bytes. The error says why, in the
+/// words a message after the file name needs.
+pub fn read_text(path: &Path, limit: u64) -> Result<String, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read the file: {e}"))?;
+    if bytes.len() as u64 > limit {
+        return Err(format!(
+            "the file is larger than {} KiB, the most a robot or scenario file may be",
+            limit / 1024
+        ));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|e| format!("cannot read the file: it is not UTF-8 text ({e})"))?;
+    // A byte-order mark is not part of the document (editors on Windows write one).
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
+}
+
+/// Where YAML's flow collections nest deeper than [`MAX_NESTING`], as a
+/// 1-based line and column. Brackets in quoted strings and comments do not count.
+pub fn too_deep(text: &str) -> Option<(usize, usize)> {
+    let (mut depth, mut line, mut column) = (0usize, 1usize, 0usize);
+    let mut quote: Option<char> = None;
+    let mut comment = false;
+    let mut previous = '\n';
+    for c in text.chars() {
+        column += 1;
+        if c == '\n' {
+            line += 1;
+            column = 0;
+            comment = false;
+            previous = c;
+            continue;
+        }
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None if comment => {}
+            None => match c {
+                '"' | '\'' => quote = Some(c),
+                '#' if previous.is_whitespace() => comment = true,
+                '[' | '{' => {
+                    depth += 1;
+                    if depth > MAX_NESTING {
+                        return Some((line, column));
+                    }
+                }
+                ']' | '}' => depth = depth.saturating_sub(1),
+                _ => {}
+            },
+        }
+        previous = c;
+    }
+    None
+}
+
+/// The location and the message of a YAML error, in the words of the file:
+/// list entries under `joints` become ``joint 3 (elbow)``, the parser's
+/// internal type names and tag jargon are gone, and the position serde_yaml
+/// appends moves into the location.
+pub fn yaml_error_parts(error: &serde_yaml::Error, text: &str) -> (Option<(usize, usize)>, String) {
+    let mut message = error.to_string();
+    if let Some(cut) = message.find(" at line ") {
+        message.truncate(cut);
+    }
+    let message = message
+        .replace(
+            "expected a YAML tag starting with '!'",
+            "expected a single name, not a list or a map",
+        )
+        .replace(" as u128", "")
+        .replace(" as i128", "");
+    let message = without_type_names(&message);
+    let line_col = error.location().map(|l| (l.line(), l.column()));
+    (line_col, with_joint_names(&message, text))
+}
+
+/// `struct RawLink` (or any `Raw...` type) becomes "a map of fields".
+fn without_type_names(message: &str) -> String {
+    let mut out = String::new();
+    let mut rest = message;
+    while let Some(start) = rest.find("struct Raw") {
+        out.push_str(&rest[..start]);
+        let after = &rest[start + "struct ".len()..];
+        let end = after
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .unwrap_or(after.len());
+        out.push_str("a map of fields");
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// `joints[2]` at the start of a message becomes `joint 3 (name)`, the name
+/// read from the document where it has one.
+fn with_joint_names(message: &str, text: &str) -> String {
+    let Some(rest) = message.strip_prefix("joints[") else {
+        return message.to_string();
+    };
+    let Some((index, rest)) = rest.split_once(']') else {
+        return message.to_string();
+    };
+    let Ok(index) = index.parse::<usize>() else {
+        return message.to_string();
+    };
+    let name = serde_yaml::from_str::<serde_yaml::Value>(text)
+        .ok()
+        .and_then(|doc| {
+            doc.get("joints")?
+                .get(index)?
+                .get("name")?
+                .as_str()
+                .map(str::to_string)
+        });
+    let joint = match name {
+        Some(name) => format!("joint {} ({name})", index + 1),
+        None => format!("joint {}", index + 1),
+    };
+    let rest = rest
+        .strip_prefix('.')
+        .map_or_else(|| rest.to_string(), |field| format!(": {field}"));
+    format!("{joint}{rest}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deep_flow_nesting_is_found_and_quoted_brackets_are_not() {
+        let deep = format!("a: {}1{}", "[".repeat(40), "]".repeat(40));
+        assert_eq!(too_deep(&deep), Some((1, 4 + MAX_NESTING)));
+        let fine = format!("a: {}1{}", "[".repeat(5), "]".repeat(5));
+        assert_eq!(too_deep(&fine), None);
+        let quoted = format!("description: \"{}\"\n# {}", "[".repeat(40), "{".repeat(40));
+        assert_eq!(too_deep(&quoted), None);
+    }
+
+    #[test]
+    fn a_device_that_never_ends_is_cut_at_the_limit() {
+        let zero = Path::new("/dev/zero");
+        if zero.exists() {
+            let error = read_text(zero, 4096).unwrap_err();
+            assert!(error.contains("larger than 4 KiB"), "{error}");
+        }
+    }
+}

@@ -36,22 +36,14 @@ fn every_thesis_scenario_runs_and_meets_its_bounds() {
     for file in &files {
         let scenario = load(file);
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let steps = (scenario.duration / scenario.dt).round() as usize;
+        assert_eq!(recording.steps, steps);
+        assert_eq!(recording.samples.len(), steps.div_ceil(recording.stride));
         assert_eq!(
-            recording.samples.len(),
-            (scenario.duration / scenario.dt).round() as usize
+            recording.figures.peak_passive_torque, 0.0,
+            "{}: a passive joint got torque",
+            scenario.name
         );
-        for sample in &recording.samples {
-            for &joint in &scenario.passive {
-                assert_eq!(
-                    sample.tau[joint],
-                    0.0,
-                    "{}: passive joint {} at t = {}",
-                    scenario.name,
-                    joint + 1,
-                    sample.t
-                );
-            }
-        }
         let summary = Summary::of(&recording);
         assert_eq!(
             summary.bounds_met,

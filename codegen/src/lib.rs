@@ -15,11 +15,13 @@ pub mod derive;
 #[cfg(feature = "emit")]
 pub mod emit;
 pub mod graph;
+pub mod output;
 pub mod parse;
 pub mod reference;
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+#[cfg(feature = "emit")]
+use std::path::PathBuf;
 
 pub use chain::Chain;
 #[cfg(feature = "emit")]
@@ -91,28 +93,4 @@ pub fn generate_file(path: &Path, display: &str, options: &Options) -> Result<Ge
     Ok(generated)
 }
 
-/// Writes `contents` to `path` atomically: a temporary file beside it, then a rename.
-///
-/// # Errors
-/// Any I/O failure; the target is then left as it was.
-pub fn write_atomically(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Result<()> {
-    let directory = match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    };
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temporary = directory.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(contents.as_ref())?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result
-}
+pub use output::write_atomically;

@@ -176,3 +176,69 @@ fn a_urdf_file_is_checked_and_generated_with_its_tip() {
         "{message}"
     );
 }
+
+#[test]
+fn a_closed_pipe_is_quiet_and_a_full_disk_is_an_error() {
+    let mut child = cli()
+        .arg("generate")
+        .arg(robot("panda.yaml"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::File::create("/dev/full").unwrap();
+        let out = cli()
+            .arg("check")
+            .arg(robot("panda.yaml"))
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains("cannot write to standard output"),
+            "{stderr}"
+        );
+        let device = cli()
+            .arg("generate")
+            .arg(robot("planar_2r.yaml"))
+            .arg("-o")
+            .arg("/dev/full")
+            .output()
+            .unwrap();
+        assert_eq!(device.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&device.stderr).contains("not a regular file"));
+        assert!(!std::fs::metadata("/dev/full").unwrap().is_file());
+    }
+}
+
+#[test]
+fn check_takes_several_files_and_version_exits_zero() {
+    let out = cli()
+        .arg("check")
+        .arg(robot("planar_2r.yaml"))
+        .arg(robot("no_such.yaml"))
+        .arg(robot("scara.yaml"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(stdout.lines().count(), 2, "{stdout}");
+    assert!(
+        stdout.contains("planar_2r.yaml: ok: planar_2r (2 DOF, standard)"),
+        "{stdout}"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no_such.yaml: cannot read the file"));
+    let version = cli().arg("--version").output().unwrap();
+    assert_eq!(version.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&version.stdout).starts_with("projdyn-codegen "));
+}

@@ -22,11 +22,25 @@ struct Arguments {
     plots: bool,
 }
 
-fn arguments() -> Result<Arguments, String> {
+/// What the command line asks for.
+enum Request {
+    Simulate(Arguments),
+    /// `--help` or `--version`: print this and exit 0.
+    Print(String),
+}
+
+fn arguments() -> Result<Request, String> {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("simulate") => {}
-        Some("-h" | "--help") | None => return Err(USAGE.to_string()),
+        Some("-h" | "--help") => return Ok(Request::Print(format!("{USAGE}\n"))),
+        Some("-V" | "--version") => {
+            return Ok(Request::Print(format!(
+                "projdyn {}\n",
+                env!("CARGO_PKG_VERSION")
+            )))
+        }
+        None => return Err(USAGE.to_string()),
         Some(other) => return Err(format!("unknown command `{other}`\n{USAGE}")),
     }
     let mut parsed = Arguments {
@@ -51,7 +65,7 @@ fn arguments() -> Result<Arguments, String> {
                 parsed.duration = Some(seconds);
             }
             "--no-plots" => parsed.plots = false,
-            "-h" | "--help" => return Err(USAGE.to_string()),
+            "-h" | "--help" => return Ok(Request::Print(format!("{USAGE}\n"))),
             flag if flag.starts_with('-') => {
                 return Err(format!("unknown option `{flag}`\n{USAGE}"))
             }
@@ -61,7 +75,39 @@ fn arguments() -> Result<Arguments, String> {
     if parsed.inputs.is_empty() {
         return Err(format!("no scenario given\n{USAGE}"));
     }
-    Ok(parsed)
+    Ok(Request::Simulate(parsed))
+}
+
+/// Writes to stdout. A closed pipe (`| head`) ends the program quietly with
+/// success; any other failure is an error naming stdout.
+fn print_out(text: &str) -> Result<(), ExitCode> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ExitCode::SUCCESS),
+        Err(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            Err(ExitCode::FAILURE)
+        }
+    }
+}
+
+/// The output folder, made and found writable before any run starts.
+fn prepare_output(folder: &Path) -> Result<(), String> {
+    if folder.exists() && !folder.is_dir() {
+        return Err(format!(
+            "{}: the output (-o) is a file; it must be a folder",
+            folder.display()
+        ));
+    }
+    std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    let probe = folder.join(format!(".projdyn-write-test.{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| format!("{}: cannot write into it: {e}", folder.display()))
 }
 
 /// The scenario files named by `inputs`, folders expanded to their `*.yaml`, sorted.
@@ -155,20 +201,34 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
 }
 
 fn main() -> ExitCode {
+    match run_command() {
+        Ok(code) | Err(code) => code,
+    }
+}
+
+fn run_command() -> Result<ExitCode, ExitCode> {
     let args = match arguments() {
-        Ok(args) => args,
+        Ok(Request::Simulate(args)) => args,
+        Ok(Request::Print(text)) => {
+            print_out(&text)?;
+            return Ok(ExitCode::SUCCESS);
+        }
         Err(message) => {
             eprintln!("{message}");
-            return ExitCode::from(2);
+            return Ok(ExitCode::from(2));
         }
     };
     let files = match scenario_files(&args.inputs) {
         Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");
-            return ExitCode::from(2);
+            return Ok(ExitCode::from(2));
         }
     };
+    if let Err(message) = prepare_output(&args.output) {
+        eprintln!("error: {message}");
+        return Ok(ExitCode::from(2));
+    }
     let (mut summaries, mut bad_input, mut failed) = (vec![], false, false);
     for file in &files {
         match simulate(file, &args) {
@@ -183,27 +243,27 @@ fn main() -> ExitCode {
             }
         }
     }
-    let table = report::table(&summaries);
+    // Only runs that produced figures make a table; without any, the
+    // previous results.md stays as it was.
     if !summaries.is_empty() {
-        print!("{table}");
+        let table = report::table(&summaries);
+        print_out(&table)?;
+        let results = args.output.join("results.md");
+        if let Err(e) = write_atomically(&results, &table) {
+            eprintln!("error: {}: {e}", results.display());
+            failed = true;
+        }
     }
-    let results = args.output.join("results.md");
-    if let Err(e) =
-        std::fs::create_dir_all(&args.output).and_then(|_| write_atomically(&results, &table))
-    {
-        eprintln!("error: {}: {e}", results.display());
-        failed = true;
-    }
-    println!(
-        "\n{} scenarios; CSV and figures in {}",
+    print_out(&format!(
+        "\n{} scenarios; CSV and figures in {}\n",
         summaries.len(),
         args.output.display()
-    );
-    if bad_input {
+    ))?;
+    Ok(if bad_input {
         ExitCode::from(2)
     } else if failed {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
-    }
+    })
 }

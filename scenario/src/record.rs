@@ -1,7 +1,20 @@
-//! The time series of a run and its CSV form.
+//! The time series of a run and its CSV form. Every control step feeds the
+//! run's figures ([`Figures`]); only the samples the CSV and the figures
+//! show (one every `output_dt`, at most [`MAX_ROWS`]) are kept, so a run's
+//! memory is bounded whatever its length.
 
 use crate::format::Scenario;
+use crate::report::Figures;
 use std::fmt::Write;
+
+/// The most control steps one run may take (duration / dt): 10^7 is 2.8 hours
+/// at 1 kHz, and about 30 minutes of computing for a 7-joint arm.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// The most samples a run keeps for its CSV and figures. A run whose
+/// `output_dt` would give more is written at the coarser interval that gives
+/// this many.
+pub const MAX_ROWS: usize = 200_000;
 
 /// One control sample: the state at `t`, what was wanted, what was applied
 /// over `[t, t + dt)` and the contact force it produced.
@@ -47,26 +60,45 @@ pub struct Recording {
     pub dof: usize,
     /// Constraint rows.
     pub rows: usize,
-    /// The samples, in time order.
+    /// The kept samples, one every `stride` steps, in time order.
     pub samples: Vec<Sample>,
+    /// Steps between kept samples.
+    pub stride: usize,
+    /// Steps taken.
+    pub steps: usize,
+    /// Errors and peaks over every step.
+    pub figures: Figures,
 }
 
 impl Recording {
-    /// An empty recording.
-    pub fn new(scenario: &Scenario, dof: usize, rows: usize) -> Self {
+    /// An empty recording of a run of `steps` steps.
+    pub fn new(scenario: &Scenario, dof: usize, rows: usize, steps: usize) -> Self {
+        let output = ((scenario.output_dt / scenario.dt).round() as usize).max(1);
+        let stride = output.max(steps.div_ceil(MAX_ROWS));
         Recording {
             scenario: scenario.clone(),
             dof,
             rows,
-            samples: vec![],
+            samples: Vec::with_capacity(steps.div_ceil(stride)),
+            stride,
+            steps: 0,
+            figures: Figures::default(),
         }
     }
 
-    /// The samples written out: one every `output_dt` of the scenario
-    /// (errors and peaks are taken over all samples).
+    /// Takes one step's sample: into the figures always, into the kept
+    /// samples once every `stride` steps.
+    pub fn push(&mut self, sample: Sample) {
+        self.figures.add(&self.scenario, &sample);
+        if self.steps % self.stride == 0 {
+            self.samples.push(sample);
+        }
+        self.steps += 1;
+    }
+
+    /// The samples written out.
     pub fn output_samples(&self) -> impl Iterator<Item = &Sample> {
-        let stride = ((self.scenario.output_dt / self.scenario.dt).round() as usize).max(1);
-        self.samples.iter().step_by(stride)
+        self.samples.iter()
     }
 
     /// The CSV header: `t`, then each quantity per joint or axis, 1-based.

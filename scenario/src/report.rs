@@ -1,7 +1,7 @@
 //! What a run achieved: position and force errors, peak torque, the bounds
 //! the scenario expects, and the table that sets them beside the thesis.
 
-use crate::format::Law;
+use crate::format::{Law, Scenario};
 use crate::record::{Recording, Sample};
 
 /// The figures of one run.
@@ -61,34 +61,56 @@ fn force_error(law: Law, lambda_d: Option<&[f64]>, s: &Sample) -> f64 {
     }
 }
 
-impl Summary {
-    /// The figures of `recording`.
-    pub fn of(recording: &Recording) -> Self {
-        let s = &recording.scenario;
+/// Errors and peaks of a run, gathered step by step (every step counts,
+/// not only the samples a recording keeps).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Figures {
+    /// Largest position error over the run.
+    pub max_position_error: f64,
+    /// Largest position error from `settle` on.
+    pub steady_position_error: f64,
+    /// Largest force error from `settle` on.
+    pub steady_force_error: f64,
+    /// Largest |tau_i| over the run.
+    pub peak_torque: f64,
+    /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
+    pub peak_passive_torque: f64,
+}
+
+impl Figures {
+    /// Takes one step's sample into the figures.
+    pub fn add(&mut self, s: &Scenario, sample: &Sample) {
         let lambda_d = match &s.force {
             Some(crate::format::ForceSpec::Lambda(l)) => Some(l.as_slice()),
             _ => None,
         };
-        let steady = || recording.samples.iter().filter(|x| x.t >= s.settle);
-        let max_of = |it: &mut dyn Iterator<Item = f64>| it.fold(0.0, f64::max);
-        let max_position_error = max_of(
-            &mut recording
-                .samples
-                .iter()
-                .map(|x| position_error(s.law, &s.task_axes, x)),
-        );
-        let steady_position_error =
-            max_of(&mut steady().map(|x| position_error(s.law, &s.task_axes, x)));
-        let steady_force_error = s
-            .law
-            .controls_force()
-            .then(|| max_of(&mut steady().map(|x| force_error(s.law, lambda_d, x))));
-        let peak_torque = max_of(
-            &mut recording
-                .samples
-                .iter()
-                .flat_map(|x| x.tau.iter().map(|t| t.abs())),
-        );
+        let position = position_error(s.law, &s.task_axes, sample);
+        self.max_position_error = self.max_position_error.max(position);
+        if sample.t >= s.settle {
+            self.steady_position_error = self.steady_position_error.max(position);
+            if s.law.controls_force() {
+                let force = force_error(s.law, lambda_d, sample);
+                self.steady_force_error = self.steady_force_error.max(force);
+            }
+        }
+        let peak = sample.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs()));
+        self.peak_torque = self.peak_torque.max(peak);
+        for &joint in &s.passive {
+            let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
+            self.peak_passive_torque = self.peak_passive_torque.max(passive);
+        }
+    }
+}
+
+impl Summary {
+    /// The figures of `recording`.
+    pub fn of(recording: &Recording) -> Self {
+        let s = &recording.scenario;
+        let figures = &recording.figures;
+        let max_position_error = figures.max_position_error;
+        let steady_position_error = figures.steady_position_error;
+        let steady_force_error = s.law.controls_force().then_some(figures.steady_force_error);
+        let peak_torque = figures.peak_torque;
         let checks: Vec<bool> = [
             s.expect_position.map(|b| steady_position_error <= b),
             s.expect_force.zip(steady_force_error).map(|(b, e)| e <= b),

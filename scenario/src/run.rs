@@ -10,7 +10,7 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, Scenario, Signal};
-use crate::record::{Recording, Sample};
+use crate::record::{Recording, Sample, MAX_STEPS};
 use nalgebra::{SVector, Vector3};
 use projdyn::constraint::{
     Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
@@ -305,6 +305,26 @@ fn task_law<'a, const N: usize, const K: usize, const M: usize>(
     })
 }
 
+/// The control steps of a run: at least one, at most [`MAX_STEPS`].
+fn step_count(s: &Scenario) -> Result<usize, Error> {
+    let steps = (s.duration / s.dt).round();
+    if steps < 1.0 {
+        let message = format!(
+            "the run ({:?} s) is shorter than one step (dt = {:?} s): nothing would be simulated",
+            s.duration, s.dt
+        );
+        return Err(Error::invalid(&s.file, "duration", message));
+    }
+    if steps > MAX_STEPS as f64 {
+        let message = format!(
+            "{:?} s at dt = {:?} s is {steps:.3e} steps; a run takes at most {MAX_STEPS} (raise dt or shorten the run)",
+            s.duration, s.dt
+        );
+        return Err(Error::invalid(&s.file, "duration", message));
+    }
+    Ok(steps as usize)
+}
+
 /// Runs the loop; the model and constraint are small `Copy` values, shared
 /// by the plant and the reference (which solves joints onto the constraint).
 fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
@@ -347,8 +367,8 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
         ..Options::default()
     };
     let mut step_law = law::<R, C, N, K>(&model, &constraint, s, actuation)?;
-    let steps = (s.duration / s.dt).round() as usize;
-    let mut recording = Recording::new(s, N, K);
+    let steps = step_count(s)?;
+    let mut recording = Recording::new(s, N, K, steps);
     let mut estimate = SVector::<f64, N>::zeros();
     for step in 0..steps {
         let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
@@ -361,7 +381,7 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
             Some(ForceSpec::Joint(_)) => d.I_minus_P * desired_force(s, &d),
             _ => desired_force(s, &d),
         };
-        recording.samples.push(Sample {
+        recording.push(Sample {
             t,
             q: q.as_slice().to_vec(),
             qd: qd.as_slice().to_vec(),

@@ -113,3 +113,89 @@ fn bad_input_exits_with_2_and_one_line_naming_the_file_and_field() {
         assert_eq!(simulate(args).status.code(), Some(2), "{args:?}");
     }
 }
+
+fn projdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .current_dir(workspace())
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn help_and_version_exit_zero() {
+    for flag in ["--help", "-h"] {
+        let run = projdyn(&[flag]);
+        assert_eq!(run.status.code(), Some(0), "{flag}");
+        assert!(String::from_utf8_lossy(&run.stdout).starts_with("usage: projdyn simulate"));
+    }
+    let version = projdyn(&["--version"]);
+    assert_eq!(version.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&version.stdout).starts_with("projdyn 0."));
+}
+
+#[test]
+fn a_closed_pipe_ends_the_run_quietly() {
+    let dir = scratch("pipe");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .current_dir(workspace())
+        .args([
+            "simulate",
+            "scenarios/thesis/5_3a_task_force.yaml",
+            "--no-plots",
+            "-o",
+        ])
+        .arg(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away, as `| head -c1` does
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn an_output_that_is_a_file_or_unwritable_is_refused_before_any_run() {
+    let dir = scratch("output-file");
+    let file = dir.join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let run = simulate(&[
+        "scenarios/thesis/5_3a_task_force.yaml",
+        "-o",
+        &file.to_string_lossy(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("the output (-o) is a file; it must be a folder"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+}
+
+#[test]
+fn a_run_shorter_than_one_step_is_an_error_and_keeps_the_previous_results() {
+    let dir = scratch("no-step");
+    let results = dir.join("results.md");
+    std::fs::write(&results, "previous results\n").unwrap();
+    let run = simulate(&[
+        "scenarios/thesis/5_1_1b_joint_space_joint3_passive.yaml",
+        "--duration",
+        "1e-300",
+        "-o",
+        &dir.to_string_lossy(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("duration: the run (1e-300 s) is shorter than one step"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&results).unwrap(),
+        "previous results\n"
+    );
+}

@@ -1,0 +1,176 @@
+//! Writing the files the tools produce, so that a failure leaves the target
+//! as it was and nothing but the target is ever touched.
+//!
+//! The contents go to a temporary file beside the target, created
+//! exclusively under an unpredictable name (a file planted in advance is
+//! never written through), then renamed over the target. A target that is a
+//! symbolic link is written through: the file it points to is replaced, the
+//! link stays. A target that exists but is not a regular file (a device, a
+//! folder, a pipe) is refused. A replaced file keeps its permissions and,
+//! where the process may set them, its owner.
+
+use std::collections::hash_map::RandomState;
+use std::hash::{BuildHasher, Hasher};
+use std::io::{Error, ErrorKind, Write};
+use std::path::{Path, PathBuf};
+
+/// Writes `contents` to `path` atomically.
+///
+/// # Errors
+/// Any I/O failure, or a target that is not a regular file; the target is
+/// then left as it was and no temporary file remains.
+pub fn write_atomically(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Result<()> {
+    let target = through_links(path)?;
+    let existing = match std::fs::metadata(&target) {
+        Ok(metadata) if metadata.is_file() => Some(metadata),
+        Ok(_) => {
+            return Err(Error::new(
+                ErrorKind::InvalidInput,
+                "it is not a regular file; refusing to replace it",
+            ))
+        }
+        Err(e) if e.kind() == ErrorKind::NotFound => None,
+        Err(e) => return Err(e),
+    };
+    let directory = match target.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let (temporary, mut file) = create_temporary(&directory, &name)?;
+    let result = (|| {
+        file.write_all(contents.as_ref())?;
+        if let Some(metadata) = &existing {
+            file.set_permissions(metadata.permissions())?;
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::MetadataExt;
+                // Only a privileged process may give a file away; others keep theirs.
+                let _ =
+                    std::os::unix::fs::fchown(&file, Some(metadata.uid()), Some(metadata.gid()));
+            }
+        }
+        file.sync_all()?;
+        std::fs::rename(&temporary, &target)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
+}
+
+/// The file a path names, through any symbolic links (a dangling link names
+/// the file it would point to).
+fn through_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut current = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&current) {
+            Ok(metadata) if metadata.file_type().is_symlink() => {
+                let link = std::fs::read_link(&current)?;
+                current = match current.parent() {
+                    Some(parent) if link.is_relative() => parent.join(link),
+                    _ => link,
+                };
+            }
+            Ok(_) => return Ok(current),
+            Err(e) if e.kind() == ErrorKind::NotFound => return Ok(current),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(Error::new(
+        ErrorKind::InvalidInput,
+        "too many levels of symbolic links",
+    ))
+}
+
+/// A new file `.name.<random>.tmp` in `directory`, created exclusively.
+fn create_temporary(directory: &Path, name: &str) -> std::io::Result<(PathBuf, std::fs::File)> {
+    let mut last = None;
+    for attempt in 0u64..16 {
+        let mut hasher = RandomState::new().build_hasher();
+        hasher.write_u64(attempt);
+        hasher.write_u32(std::process::id());
+        if let Ok(now) = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH) {
+            hasher.write_u128(now.as_nanos());
+        }
+        let path = directory.join(format!(".{name}.{:016x}.tmp", hasher.finish()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+        {
+            Ok(file) => return Ok((path, file)),
+            Err(e) if e.kind() == ErrorKind::AlreadyExists => last = Some(e),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| Error::other("no temporary file could be created")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(tag: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("projdyn-output-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap_or_default();
+        dir
+    }
+
+    #[test]
+    fn a_symlink_is_written_through_and_stays_a_link() {
+        let dir = scratch("link");
+        let victim = dir.join("target.rs");
+        std::fs::write(&victim, "old").unwrap_or_default();
+        let link = dir.join("link.rs");
+        #[cfg(unix)]
+        {
+            let _ = std::os::unix::fs::symlink(&victim, &link);
+            assert!(write_atomically(&link, "new").is_ok());
+            assert!(std::fs::symlink_metadata(&link).is_ok_and(|m| m.file_type().is_symlink()));
+            assert_eq!(std::fs::read_to_string(&victim).unwrap_or_default(), "new");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn what_is_not_a_regular_file_is_refused_and_left_alone() {
+        let dir = scratch("device");
+        let error = write_atomically(&dir, "x").err();
+        assert!(error.is_some_and(|e| e.to_string().contains("not a regular file")));
+        assert!(dir.is_dir());
+        let full = Path::new("/dev/full");
+        if full.exists() {
+            assert!(write_atomically(full, "x").is_err());
+            assert!(!std::fs::metadata(full).is_ok_and(|m| m.is_file()));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_replaced_file_keeps_its_permissions_and_no_temporary_remains() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("mode");
+        let target = dir.join("out.rs");
+        std::fs::write(&target, "old").unwrap_or_default();
+        let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o600));
+        assert!(write_atomically(&target, "new").is_ok());
+        let mode = std::fs::metadata(&target).map(|m| m.permissions().mode() & 0o777);
+        assert_eq!(mode.ok(), Some(0o600));
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .map(|entries| {
+                entries
+                    .filter_map(|e| e.ok())
+                    .map(|e| e.file_name())
+                    .collect()
+            })
+            .unwrap_or_default();
+        assert_eq!(left.len(), 1, "{left:?}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

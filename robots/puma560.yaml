@@ -18,6 +18,7 @@ joints:
       mass: 0
       com: [0, 0, 0]
       inertia: [0, 0.35, 0, 0, 0, 0]
+      known_violations: [triangle_inequality]   # as published; kept for comparison
   - name: shoulder
     type: revolute
     a: 0.4318
@@ -40,6 +41,7 @@ joints:
       mass: 4.8
       com: [-0.0203, -0.0141, 0.070]
       inertia: [0.066, 0.086, 0.0125, 0, 0, 0]
+      known_violations: [triangle_inequality]   # as published; kept for comparison
   - name: wrist_roll
     type: revolute
     a: 0

@@ -110,12 +110,26 @@ fn a_malformed_expression_quotes_its_text() {
 
 #[test]
 fn warnings_become_errors_only_when_strict() {
-    let path = workspace().join("robots/puma560.yaml");
-    let lenient = generate_file(&path, "robots/puma560.yaml", &Options::default());
+    // The bundled PUMA acknowledges its published violations: it builds quietly.
+    let bundled = workspace().join("robots/puma560.yaml");
+    let quiet = generate_file(&bundled, "robots/puma560.yaml", &Options::default());
+    assert!(quiet.is_ok_and(|g| g.warnings.is_empty()));
+    // Without the acknowledgement, each violation warns, and --strict refuses.
+    let text = std::fs::read_to_string(&bundled).unwrap();
+    let unacknowledged: String = text
+        .lines()
+        .filter(|l| !l.contains("known_violations"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let dir = workspace().join("target/bad-input");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("puma560.yaml");
+    std::fs::write(&path, unacknowledged).unwrap();
+    let lenient = generate_file(&path, "puma560.yaml", &Options::default());
     assert!(lenient.is_ok_and(|g| g.warnings.len() == 2));
     let strict = generate_file(
         &path,
-        "robots/puma560.yaml",
+        "puma560.yaml",
         &Options {
             strict: true,
             ..Options::default()
@@ -124,9 +138,46 @@ fn warnings_become_errors_only_when_strict() {
     let e = strict.map(|_| ()).unwrap_err().to_string();
     assert!(
         e.starts_with(
-            "robots/puma560.yaml: joint 1 (waist): link.inertia: breaks the triangle inequality"
+            "puma560.yaml: joint 1 (waist): link.inertia: breaks the triangle inequality"
         ),
         "{e}"
+    );
+}
+
+/// Values that are almost certainly unit mistakes warn with what was meant.
+#[test]
+fn unit_mistakes_warn_with_what_was_probably_meant() {
+    let text = GOOD
+        .replace("alpha: -pi/2", "alpha: 90")
+        .replace("a: 0.3", "a: 300")
+        .replacen("link: {mass: 1,", "link: {mass: 5000,", 1);
+    let (_, warnings) = parse_robot(&text, "units.yaml").unwrap();
+    let messages: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+    assert_eq!(
+        messages,
+        [
+            "units.yaml: joint 1 (shoulder): link.mass: is 5000 kg; grams? (5000 g is 5 kg)",
+            "units.yaml: joint 2 (elbow): alpha: is 90 rad, more than a full turn; degrees? (90 degrees is 1.570796327 rad)",
+            "units.yaml: joint 2 (elbow): a: is 300 m; millimetres? (300 mm is 0.3 m)",
+        ],
+        "{messages:#?}"
+    );
+    let near = GOOD.replace("alpha: -pi/2", "alpha: -1.5708");
+    let (_, warnings) = parse_robot(&near, "near.yaml").unwrap();
+    assert_eq!(
+        warnings[0].to_string(),
+        "near.yaml: joint 2 (elbow): alpha: is -1.5708, within 1e-4 of -1 * pi/2 but not equal: write it with pi (e.g. `pi/2`) for exact zeros, which make the generated code cheaper"
+    );
+}
+
+/// A number whose products would overflow is refused with its field.
+#[test]
+fn huge_lengths_are_refused_not_folded_to_infinity() {
+    let text = GOOD.replace("a: 0.3", "a: 1e160");
+    let e = parse_robot(&text, "huge.yaml").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "huge.yaml: joint 2 (elbow): a: is 1e160; a length must be within +-1000000 m"
     );
 }
 

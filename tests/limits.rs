@@ -18,7 +18,7 @@ fn state(i: usize) -> (f64, f64, f64) {
 #[test]
 fn a_chain_of_the_most_joints_compiles_and_agrees_with_the_reference() {
     let chain = random_chain(0x3a7, MAX_JOINTS);
-    let generated = generate_chain(chain.clone());
+    let generated = generate_chain(chain.clone()).unwrap();
     let root = workspace().join("target/max-joints");
     let src = root.join("src");
     std::fs::create_dir_all(&src).unwrap();

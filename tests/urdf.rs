@@ -407,10 +407,10 @@ proptest::proptest! {
         let mutated = mutate(&text, seed);
         let display = "mutated.urdf";
         match projdyn_codegen::parse::urdf::chain_from_urdf(&mutated, display, Some(tip)) {
-            Ok(urdf) => {
-                let generated = projdyn_codegen::generate_chain(urdf.chain);
-                proptest::prop_assert!(generated.source.contains("pub const DOF"));
-            }
+            Ok(urdf) => match projdyn_codegen::generate_chain(urdf.chain) {
+                Ok(generated) => proptest::prop_assert!(generated.source.contains("pub const DOF")),
+                Err(e) => proptest::prop_assert!(!e.to_string().contains('\n'), "{}", e),
+            },
             Err(e) => {
                 let m = e.to_string();
                 proptest::prop_assert!(m.starts_with(display) && !m.contains('\n'), "{}", m);

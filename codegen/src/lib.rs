@@ -54,9 +54,23 @@ pub struct Options {
 }
 
 /// Generates the module of a chain.
+///
+/// # Errors
+/// A constant of the generated code that is not finite: the chain's numbers
+/// are too large for f64 arithmetic (the front ends refuse the values that
+/// lead there, so this is the last line of defence).
 #[cfg(feature = "emit")]
-pub fn generate_chain(chain: Chain) -> Generated {
+pub fn generate_chain(chain: Chain) -> Result<Generated, Error> {
     let derivation = derive::derive(&chain);
+    if let Some(function) = emit::non_finite_function(&derivation) {
+        return Err(Error {
+            location: parse::Location {
+                file: chain.source.clone(),
+                ..parse::Location::default()
+            },
+            kind: ErrorKind::Overflow { function },
+        });
+    }
     let (source, counts) = match emit::module_source(&chain, &derivation) {
         Ok(ok) => ok,
         // The emitter writes only what it can parse back; failing here is a generator bug.
@@ -65,13 +79,13 @@ pub fn generate_chain(chain: Chain) -> Generated {
             chain.source
         ),
     };
-    Generated {
+    Ok(Generated {
         chain,
         source,
         counts,
         warnings: Vec::new(),
         inputs: Vec::new(),
-    }
+    })
 }
 
 /// Reads, validates and generates a robot file (robot YAML of either form, or
@@ -87,7 +101,7 @@ pub fn generate_file(path: &Path, display: &str, options: &Options) -> Result<Ge
             return Err(warning.clone().into());
         }
     }
-    let mut generated = generate_chain(loaded.chain);
+    let mut generated = generate_chain(loaded.chain)?;
     generated.warnings = loaded.warnings;
     generated.inputs = loaded.inputs;
     Ok(generated)

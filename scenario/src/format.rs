@@ -603,6 +603,12 @@ impl Validator<'_> {
                     format!("joint {joint} does not exist; joints are 1 to {dof}"),
                 ));
             }
+            if passive.contains(&(joint - 1)) {
+                return Err(self.invalid(
+                    &format!("passive[{i}]"),
+                    format!("joint {joint} is listed twice; name each passive joint once"),
+                ));
+            }
             passive.push(joint - 1);
         }
         let c = &raw.controller;

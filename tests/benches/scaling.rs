@@ -55,7 +55,7 @@ fn peak_kib() -> u64 {
 fn one(n: usize) {
     let robot = chain(n);
     let start = Instant::now();
-    let generated = generate_chain(robot);
+    let generated = generate_chain(robot).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     let ops: Vec<String> = FUNCTIONS
         .iter()
@@ -173,7 +173,7 @@ fn compile_times() {
         &Default::default(),
     )
     .unwrap();
-    let twelve = generate_chain(chain(12));
+    let twelve = generate_chain(chain(12)).unwrap();
     println!();
     println!("| module | source | release compile |");
     println!("|---|---|---|");

@@ -295,6 +295,7 @@ pub mod chains {
                     mass: rng.uniform(0.0, 5.0),
                     com: [0, 1, 2].map(|_| rng.uniform(-0.3, 0.3)),
                     inertia: random_inertia(&mut rng),
+                    known_triangle_violation: false,
                 },
                 actuator: random_actuator(&mut actuators),
             })

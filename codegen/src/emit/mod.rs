@@ -163,6 +163,19 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
     ]
 }
 
+/// The first function whose outputs reach a constant that is not finite
+/// (a product of huge numbers folded to infinity), if any.
+pub fn non_finite_function(derivation: &Derivation) -> Option<&'static str> {
+    let graph = &derivation.graph;
+    function_specs(derivation).into_iter().find_map(|spec| {
+        let reachable = graph.reachable(&spec.outputs);
+        let bad = graph.nodes().iter().zip(&reachable).any(|(node, &needed)| {
+            needed && matches!(node, crate::graph::Node::Const(bits) if !f64::from_bits(*bits).is_finite())
+        });
+        bad.then_some(spec.name)
+    })
+}
+
 fn doc_lines(lines: &[String]) -> TokenStream {
     let attributes = lines.iter().map(|line| {
         let line = if line.is_empty() {

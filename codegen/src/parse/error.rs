@@ -308,6 +308,50 @@ pub enum ErrorKind {
         /// The chain's joints, quoted, comma separated.
         joints: String,
     },
+    /// An angle beyond a full turn: probably degrees.
+    #[error("is {value} rad, more than a full turn; degrees? ({value} degrees is {} rad)", rounded(value.to_radians()))]
+    LikelyDegrees {
+        /// The angle as given.
+        value: f64,
+    },
+    /// A length over 10 m: probably millimetres.
+    #[error("is {value} m; millimetres? ({value} mm is {} m)", rounded(value / 1000.0))]
+    LikelyMillimetres {
+        /// The length as given.
+        value: f64,
+    },
+    /// A link mass over 1000 kg: probably grams.
+    #[error("is {mass} kg; grams? ({mass} g is {} kg)", rounded(mass / 1000.0))]
+    LikelyGrams {
+        /// The mass as given.
+        mass: f64,
+    },
+    /// An angle near a multiple of pi/2 that is not one.
+    #[error("is {value}, within 1e-4 of {quarter_turns} * pi/2 but not equal: write it with pi (e.g. `pi/2`) for exact zeros, which make the generated code cheaper")]
+    NearQuarterTurn {
+        /// The angle as given.
+        value: f64,
+        /// The multiple of pi/2 it is near.
+        quarter_turns: i64,
+    },
+    /// Numbers whose products overflow f64 in the generated code.
+    #[error("the robot's numbers overflow f64 arithmetic in `{function}` (a constant would be infinite); look for a length, mass or inertia of extreme size")]
+    Overflow {
+        /// The first generated function affected.
+        function: &'static str,
+    },
+    /// A value beyond the range any robot has.
+    #[error("is {value:e}; {what} must be within +-{limit} {unit}")]
+    OutOfRange {
+        /// The value as given.
+        value: f64,
+        /// What the field holds (`a length`).
+        what: &'static str,
+        /// The largest magnitude accepted.
+        limit: f64,
+        /// Its unit.
+        unit: &'static str,
+    },
     /// Two robot files that give the same robot name.
     #[error("robot name `{name}` is already used by {other}")]
     DuplicateRobot {

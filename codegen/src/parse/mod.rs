@@ -377,6 +377,15 @@ struct RawLink {
     mass: Scalar,
     com: Vec<Scalar>,
     inertia: RawInertia,
+    #[serde(default)]
+    known_violations: Vec<KnownViolation>,
+}
+
+/// What a file may acknowledge about published parameters it keeps.
+#[derive(Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum KnownViolation {
+    TriangleInequality,
 }
 
 /// Evaluates raw fields in the parameter scope, naming each failing field.
@@ -544,6 +553,10 @@ impl<'a> Evaluator<'a> {
             mass: self.number(&raw.link.mass, "link.mass")?,
             com: self.vector::<3>(&raw.link.com, "link.com")?,
             inertia: self.inertia(&raw.link.inertia)?,
+            known_triangle_violation: raw
+                .link
+                .known_violations
+                .contains(&KnownViolation::TriangleInequality),
         };
         let kind = match raw.kind {
             RawKind::Revolute => JointKind::Revolute,

@@ -45,6 +45,9 @@ pub struct Link {
     pub com: [f64; 3],
     /// Inertia tensor about the centre of mass (kg m^2), link-frame axes, symmetric PSD.
     pub inertia: [[f64; 3]; 3],
+    /// The file acknowledges that the inertia breaks the triangle inequality
+    /// (`known_violations: [triangle_inequality]`), so it does not warn.
+    pub known_triangle_violation: bool,
 }
 
 /// One joint: its DH row, the link it moves, its limits.

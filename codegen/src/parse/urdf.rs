@@ -18,7 +18,9 @@
 //! dynamics does not use (visual, collision, transmission, gazebo, ros2_control
 //! and any other) are never read.
 
-use super::validate::{inertia_error, triangle_violation};
+use super::validate::{
+    in_range, inertia_error, triangle_violation, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
+};
 use super::{Error, ErrorKind, Location, Warning};
 use crate::chain::{
     Actuator, Body, Chain, Friction, Inertia, JointKind, Limits, Origin, Placement,
@@ -194,6 +196,8 @@ impl<'a> Reader<'a> {
             let kind = ErrorKind::NegativeMass { mass };
             return Err(self.error(mass_node, element.clone(), "inertial.mass.value", kind));
         }
+        in_range(mass, "a mass", MAX_MASS, "kg")
+            .map_err(|kind| self.error(mass_node, element.clone(), "inertial.mass.value", kind))?;
         let inertia_node = self.required_child(node, "inertia", element, "inertial")?;
         let mut entries = [0.0; 6];
         for (entry, attribute) in entries
@@ -202,6 +206,8 @@ impl<'a> Reader<'a> {
         {
             let field = format!("inertial.inertia.{attribute}");
             *entry = self.number(inertia_node, attribute, element, &field)?;
+            in_range(*entry, "an inertia", MAX_INERTIA, "kg m^2")
+                .map_err(|kind| self.error(inertia_node, element.clone(), &field, kind))?;
         }
         let [ixx, iyy, izz, ixy, ixz, iyz] = entries;
         let about_com = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
@@ -312,6 +318,11 @@ impl<'a> Reader<'a> {
             return Ok(Placement::IDENTITY);
         };
         let xyz = self.numbers::<3>(origin, "xyz", element, &format!("{field}.xyz"))?;
+        for value in xyz.iter().flatten() {
+            in_range(*value, "a length", MAX_LENGTH, "m").map_err(|kind| {
+                self.error(origin, element.clone(), &format!("{field}.xyz"), kind)
+            })?;
+        }
         let rpy = self.numbers::<3>(origin, "rpy", element, &format!("{field}.rpy"))?;
         Ok(Placement {
             rotation: rpy_rotation(rpy.unwrap_or([0.0; 3])),
@@ -492,7 +503,10 @@ impl<'a> Reader<'a> {
                     let kind = ErrorKind::NegativeCoefficient { value: v };
                     Err(self.error(dynamics, element.clone(), &field, kind))
                 }
-                v => Ok(v.unwrap_or(0.0)),
+                Some(v) => in_range(v, "a friction coefficient", MAX_INERTIA, "(SI)")
+                    .map(|()| v)
+                    .map_err(|kind| self.error(dynamics, element.clone(), &field, kind)),
+                None => Ok(0.0),
             }
         };
         Ok(Friction {

@@ -127,15 +127,161 @@ pub(super) fn validate(robot: &Robot, file: &str) -> Result<Vec<Warning>, Error>
             return Err(fail(Some(i), "link.inertia", kind));
         }
         if let Some(kind) = triangle_violation(&joint.link.inertia) {
-            warnings.push(Warning {
-                location: at(Some(i), "link.inertia"),
-                kind,
-            });
+            if !joint.link.known_triangle_violation {
+                warnings.push(Warning {
+                    location: at(Some(i), "link.inertia"),
+                    kind,
+                });
+            }
         }
         check_joint_data(&joint.actuator, &joint.limits.unwrap_or_default())
             .map_err(|(field, kind)| fail(Some(i), field, kind))?;
+        check_ranges(joint).map_err(|(field, kind)| fail(Some(i), field, kind))?;
+        for (field, kind) in unit_warnings(joint) {
+            warnings.push(Warning {
+                location: at(Some(i), field),
+                kind,
+            });
+        }
+    }
+    if let Some(tool) = &robot.tool {
+        for (field, value) in [("tool.a", tool.a), ("tool.d", tool.d)] {
+            in_range(value, "a length", MAX_LENGTH, "m").map_err(|kind| fail(None, field, kind))?;
+        }
+        for (field, value) in [("tool.alpha", tool.alpha), ("tool.theta", tool.theta)] {
+            in_range(value, "an angle", MAX_ANGLE, "rad")
+                .map_err(|kind| fail(None, field, kind))?;
+        }
+    }
+    for value in robot.gravity {
+        in_range(value, "gravity", MAX_GRAVITY, "m/s^2")
+            .map_err(|kind| fail(None, "gravity", kind))?;
     }
     Ok(warnings)
+}
+
+/// The largest length (m) a robot file may give: past it, products of the
+/// generated code leave f64's range long before anything physical is meant.
+pub(super) const MAX_LENGTH: f64 = 1e6;
+/// The largest angle (rad): past it an angle has no digits left below a turn.
+pub(super) const MAX_ANGLE: f64 = 1e6;
+/// The largest mass (kg).
+pub(super) const MAX_MASS: f64 = 1e9;
+/// The largest inertia entry (kg m^2), armature or friction coefficient.
+pub(super) const MAX_INERTIA: f64 = 1e12;
+/// The largest gravity component (m/s^2).
+const MAX_GRAVITY: f64 = 1e6;
+
+/// `value` within +-`limit`, else the error saying what the field holds.
+pub(super) fn in_range(
+    value: f64,
+    what: &'static str,
+    limit: f64,
+    unit: &'static str,
+) -> Result<(), ErrorKind> {
+    if value.abs() <= limit {
+        Ok(())
+    } else {
+        Err(ErrorKind::OutOfRange {
+            value,
+            what,
+            limit,
+            unit,
+        })
+    }
+}
+
+/// Every number of a joint within the range a robot can have.
+fn check_ranges(joint: &super::Joint) -> Result<(), (&'static str, ErrorKind)> {
+    let dh = &joint.dh;
+    let link = &joint.link;
+    let checks: [(&'static str, f64, &'static str, f64, &'static str); 6] = [
+        ("a", dh.a, "a length", MAX_LENGTH, "m"),
+        ("d", dh.d, "a length", MAX_LENGTH, "m"),
+        ("alpha", dh.alpha, "an angle", MAX_ANGLE, "rad"),
+        ("theta", dh.theta, "an angle", MAX_ANGLE, "rad"),
+        ("link.mass", link.mass, "a mass", MAX_MASS, "kg"),
+        (
+            "armature",
+            joint.actuator.armature,
+            "an armature",
+            MAX_INERTIA,
+            "kg m^2",
+        ),
+    ];
+    for (field, value, what, limit, unit) in checks {
+        in_range(value, what, limit, unit).map_err(|kind| (field, kind))?;
+    }
+    for value in link.com {
+        in_range(value, "a length", MAX_LENGTH, "m").map_err(|kind| ("link.com", kind))?;
+    }
+    for value in link.inertia.iter().flatten() {
+        in_range(value.abs(), "an inertia", MAX_INERTIA, "kg m^2")
+            .map_err(|kind| ("link.inertia", kind))?;
+    }
+    let f = &joint.actuator.friction;
+    for (field, value) in [
+        ("friction.viscous", f.viscous),
+        ("friction.coulomb", f.coulomb),
+        ("friction.offset", f.offset),
+    ] {
+        in_range(value, "a friction coefficient", MAX_INERTIA, "(SI)")
+            .map_err(|kind| (field, kind))?;
+    }
+    Ok(())
+}
+
+/// Values that are almost certainly a unit mistake, with what was probably meant.
+fn unit_warnings(joint: &super::Joint) -> Vec<(&'static str, ErrorKind)> {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let mut out = Vec::new();
+    for (field, value) in [("alpha", joint.dh.alpha), ("theta", joint.dh.theta)] {
+        if value.abs() > TAU {
+            out.push((field, ErrorKind::LikelyDegrees { value }));
+            continue;
+        }
+        let quarter_turns = value / FRAC_PI_2;
+        let nearest = quarter_turns.round();
+        let off = (quarter_turns - nearest).abs() * FRAC_PI_2;
+        // Within 1e-4 rad of a multiple of pi/2, but not snapped to it.
+        if off < 1e-4
+            && crate::graph::trig::sin_cos(value)
+                != crate::graph::trig::sin_cos(nearest * FRAC_PI_2)
+        {
+            out.push((
+                field,
+                ErrorKind::NearQuarterTurn {
+                    value,
+                    quarter_turns: nearest as i64,
+                },
+            ));
+        }
+    }
+    for (field, value) in [("a", joint.dh.a), ("d", joint.dh.d)] {
+        if value.abs() > 10.0 {
+            out.push((field, ErrorKind::LikelyMillimetres { value }));
+        }
+    }
+    if joint.link.mass > 1000.0 {
+        out.push((
+            "link.mass",
+            ErrorKind::LikelyGrams {
+                mass: joint.link.mass,
+            },
+        ));
+    }
+    let revolute = joint.kind == super::JointKind::Revolute;
+    if let (true, Some(limits)) = (revolute, &joint.limits) {
+        for (field, value) in [
+            ("limits.lower", limits.lower),
+            ("limits.upper", limits.upper),
+        ] {
+            if let Some(value) = value.filter(|v| v.abs() > TAU) {
+                out.push((field, ErrorKind::LikelyDegrees { value }));
+            }
+        }
+    }
+    out
 }
 
 fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {

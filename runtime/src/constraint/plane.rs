@@ -28,15 +28,17 @@ impl ToolPlane {
     /// # Errors
     /// [`Error::Invalid`] if `normal` is zero or anything is not finite.
     pub fn new(normal: Vector3<f64>, offset: f64) -> Result<Self, Error> {
-        let length = normal.norm();
-        if !(length.is_finite() && offset.is_finite()) || length == 0.0 {
+        // Scaled by its largest entry first, so a normal of 1e300s has a length.
+        let scale = normal.amax();
+        if !(scale.is_finite() && offset.is_finite()) || scale == 0.0 {
             return Err(Error::Invalid {
                 what: "plane normal must be finite and non-zero",
             });
         }
+        let length = (normal / scale).norm();
         Ok(ToolPlane {
-            normal: normal / length,
-            offset: offset / length,
+            normal: normal / scale / length,
+            offset: offset / scale / length,
         })
     }
 
@@ -71,5 +73,20 @@ impl<const N: usize> Constraint<N> for ToolPlane {
             jacobian: self.normal.transpose() * tool.linear_jacobian(),
             jacobian_dot_qd: self.normal.dot(&tool.linear_jacobian_dot_qd()),
         }
+    }
+}
+
+#[cfg(test)]
+mod huge_normal {
+    use super::*;
+
+    #[test]
+    fn a_huge_normal_is_normalised_not_overflowed() {
+        let plane = ToolPlane::new(Vector3::new(1e300, 1e300, 0.0), 1e300);
+        let expected = core::f64::consts::FRAC_1_SQRT_2;
+        assert!(plane.is_ok_and(
+            |p| (p.normal.x - expected).abs() < 1e-15 && (p.offset - expected).abs() < 1e-15
+        ));
+        assert!(ToolPlane::new(Vector3::zeros(), 0.0).is_err());
     }
 }

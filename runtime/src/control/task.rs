@@ -39,13 +39,15 @@ impl<const M: usize> TaskSpace<M> {
     pub fn new(directions: [Vector3<f64>; M]) -> Result<Self, Error> {
         let mut selection = SMatrix::<f64, M, 3>::zeros();
         for (i, d) in directions.iter().enumerate() {
-            let length = d.norm();
-            if !length.is_finite() || length == 0.0 {
+            // Scaled by its largest entry first, so huge entries have a length.
+            let scale = d.amax();
+            if !scale.is_finite() || scale == 0.0 {
                 return Err(Error::Invalid {
                     what: "task direction must be finite and non-zero",
                 });
             }
-            selection.set_row(i, &(d / length).transpose());
+            let unit = d / scale;
+            selection.set_row(i, &(unit / unit.norm()).transpose());
         }
         Ok(TaskSpace { selection })
     }

@@ -1,7 +1,8 @@
 //! The documented limits hold: a chain of `MAX_JOINTS` joints of the most
 //! general form generates code that rustc compiles (its long bodies cut into
 //! blocks) and that computes what the reference computes; one joint more is
-//! refused with a message.
+//! refused with a message. Robots named like the module's own items
+//! (`self_`, `f`, `d_o_f`, `mul_add`) compile beside it.
 
 use projdyn_codegen::chain::MAX_JOINTS;
 use projdyn_codegen::{generate_chain, reference};
@@ -31,8 +32,19 @@ fn a_chain_of_the_most_joints_compiles_and_agrees_with_the_reference() {
     std::fs::write(root.join("Cargo.toml"), manifest).unwrap();
     std::fs::copy(workspace().join("Cargo.lock"), root.join("Cargo.lock")).unwrap();
     std::fs::write(src.join("big.rs"), &generated.source).unwrap();
+    // Names whose struct would collide with the module's own items or Rust's.
+    let mut colliding = String::new();
+    for name in ["self_", "f", "d_o_f", "mul_add"] {
+        let mut small = random_chain(7, 2);
+        small.name = name.to_string();
+        let module = generate_chain(small).unwrap();
+        std::fs::write(src.join(format!("{name}.rs")), &module.source).unwrap();
+        colliding.push_str(&format!(
+            "#[allow(dead_code)] mod {name} {{ include!(\"{name}.rs\"); }}\n"
+        ));
+    }
     let main = format!(
-        "mod big {{ include!(\"big.rs\"); }}\n\
+        "{colliding}mod big {{ include!(\"big.rs\"); }}\n\
          fn main() {{\n\
              type V = projdyn::nalgebra::SVector<f64, {MAX_JOINTS}>;\n\
              let q = V::from_fn(|i, _| (0.37 * i as f64).sin());\n\

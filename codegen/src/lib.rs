@@ -10,6 +10,8 @@
 //! [`reference`](mod@reference) is an independent numeric Newton-Euler on the
 //! chain, used to check the generated code.
 
+#[cfg(feature = "emit")]
+pub mod build;
 pub mod chain;
 pub mod derive;
 #[cfg(feature = "emit")]

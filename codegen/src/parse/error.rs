@@ -352,14 +352,6 @@ pub enum ErrorKind {
         /// Its unit.
         unit: &'static str,
     },
-    /// Two robot files that give the same robot name.
-    #[error("robot name `{name}` is already used by {other}")]
-    DuplicateRobot {
-        /// The robot name.
-        name: String,
-        /// The other file.
-        other: String,
-    },
 }
 
 /// A problem with a robot description, with where it is.

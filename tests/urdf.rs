@@ -14,7 +14,7 @@ use projdyn_codegen::chain::Chain;
 use projdyn_codegen::parse::load_chain;
 use projdyn_codegen::{generate_file, reference, Options};
 use projdyn_robots::{panda, panda_urdf};
-use projdyn_tests::{load, workspace, Rng};
+use projdyn_tests::{load, mutate, workspace, Rng};
 use std::collections::HashMap;
 
 #[test]
@@ -350,51 +350,6 @@ fn a_tip_that_is_not_a_link_lists_the_leaf_links() {
         m,
         "tests/urdf/tree.urdf:10:1: tip link `hand` not found; the leaf links are `sensor`, `camera`, `left_finger`, `right_finger`"
     );
-}
-
-/// Byte-level mutations of a URDF: a deleted range, a duplicated range, a
-/// number replaced by junk.
-fn mutate(text: &str, seed: u64) -> String {
-    let mut rng = Rng::new(seed);
-    let bytes = text.as_bytes();
-    let mut out = bytes.to_vec();
-    let pick =
-        |rng: &mut Rng, n: usize| ((rng.unit() * n as f64) as usize).min(n.saturating_sub(1));
-    for _ in 0..1 + pick(&mut rng, 3) {
-        let n = out.len();
-        if n == 0 {
-            break;
-        }
-        let start = pick(&mut rng, n);
-        let end = (start + 1 + pick(&mut rng, 40)).min(n);
-        match pick(&mut rng, 4) {
-            0 => {
-                out.drain(start..end);
-            }
-            1 => {
-                let copy = out[start..end].to_vec();
-                out.splice(start..start, copy);
-            }
-            2 => {
-                let junk: &[&[u8]] = &[
-                    b"nan",
-                    b"-1e400",
-                    b"1e308",
-                    b"-0.5",
-                    b" ",
-                    b"\"",
-                    b"<",
-                    b"0 0",
-                    b"floating",
-                    b"&amp;",
-                ];
-                let j = junk[pick(&mut rng, junk.len())];
-                out.splice(start..end, j.iter().copied());
-            }
-            _ => out.swap(start, end - 1),
-        }
-    }
-    String::from_utf8_lossy(&out).into_owned()
 }
 
 proptest::proptest! {

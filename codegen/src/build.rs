@@ -3,11 +3,9 @@
 //!
 //! ```no_run
 //! // build.rs of a crate with `projdyn-codegen` in [build-dependencies]
-//! // and `projdyn` in [dependencies]:
-//! fn main() {
-//!     if projdyn_codegen::build::generate_dir("robots").is_err() {
-//!         std::process::exit(1); // the reasons are already printed for cargo
-//!     }
+//! // and `projdyn` in [dependencies], inside its `fn main`:
+//! if projdyn_codegen::build::generate_dir("robots").is_err() {
+//!     std::process::exit(1); // the reasons are already printed for cargo
 //! }
 //! ```
 //!

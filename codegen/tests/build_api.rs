@@ -5,7 +5,6 @@
 #![allow(clippy::unwrap_used)]
 
 use projdyn_codegen::build::generate_dir;
-use std::path::PathBuf;
 
 const ARM: &str = "name: arm
 convention: modified
@@ -43,6 +42,6 @@ fn a_folder_generates_its_good_files_and_reports_every_bad_one() {
         (modules[0].name.as_str(), modules[0].type_name.as_str()),
         ("arm", "Arm")
     );
-    assert_eq!(modules[0].file, PathBuf::from(out.join("arm.rs")));
+    assert_eq!(modules[0].file, out.join("arm.rs"));
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -5,7 +5,7 @@ pub use projdyn_codegen::parse::Location;
 
 /// A scenario that cannot be loaded or run.
 #[derive(Debug, thiserror::Error)]
-#[error("{location}: {kind}")]
+#[error("{}", projdyn_codegen::parse::one_line(&format!("{location}: {kind}")))]
 pub struct Error {
     /// Where: file, line and column, field.
     pub location: Location,

@@ -74,6 +74,56 @@ impl Rng {
     }
 }
 
+/// Byte-level mutations of a file's text, for the no-panic tests of the
+/// front ends: 1 to 3 of a deleted range, a duplicated range, a range
+/// replaced by junk (non-finite or huge numbers, quotes, brackets, keywords),
+/// two bytes swapped.
+pub fn mutate(text: &str, seed: u64) -> String {
+    let mut rng = Rng::new(seed);
+    let mut out = text.as_bytes().to_vec();
+    let pick =
+        |rng: &mut Rng, n: usize| ((rng.unit() * n as f64) as usize).min(n.saturating_sub(1));
+    for _ in 0..1 + pick(&mut rng, 3) {
+        let n = out.len();
+        if n == 0 {
+            break;
+        }
+        let start = pick(&mut rng, n);
+        let end = (start + 1 + pick(&mut rng, 40)).min(n);
+        match pick(&mut rng, 4) {
+            0 => {
+                out.drain(start..end);
+            }
+            1 => {
+                let copy = out[start..end].to_vec();
+                out.splice(start..start, copy);
+            }
+            2 => {
+                const JUNK: [&[u8]; 14] = [
+                    b"nan",
+                    b"-1e400",
+                    b"1e308",
+                    b"-0.5",
+                    b" ",
+                    b"\"",
+                    b"<",
+                    b"0 0",
+                    b"floating",
+                    b"&amp;",
+                    b"[[[[",
+                    b"}",
+                    b"pi/0",
+                    b"\n  - ",
+                ];
+                let junk = JUNK[pick(&mut rng, JUNK.len())];
+                out.splice(start..end, junk.iter().copied());
+            }
+            _ => out.swap(start, end - 1),
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
 /// A static vector as the reference's dynamic one.
 pub fn dynamic<const N: usize>(v: &SVector<f64, N>) -> DVector<f64> {
     DVector::from_column_slice(v.as_slice())

@@ -354,9 +354,20 @@ pub enum ErrorKind {
     },
 }
 
+/// `text` on one line: control characters (a line break quoted from the
+/// file, a tab in a name) shown escaped, as `\n`.
+pub fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            c if c.is_control() => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
 /// A problem with a robot description, with where it is.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{location}: {kind}")]
+#[error("{}", one_line(&format!("{location}: {kind}")))]
 pub struct Error {
     /// Where the problem is.
     pub location: Location,
@@ -366,7 +377,7 @@ pub struct Error {
 
 /// Something suspicious that is allowed unless `strict` is set.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{location}: {kind}")]
+#[error("{}", one_line(&format!("{location}: {kind}")))]
 pub struct Warning {
     /// Where the problem is.
     pub location: Location,

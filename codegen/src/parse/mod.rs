@@ -18,7 +18,7 @@ pub mod source;
 pub mod urdf;
 mod validate;
 
-pub use error::{shortened, Error, ErrorKind, Location, Warning};
+pub use error::{one_line, shortened, Error, ErrorKind, Location, Warning};
 pub use robot::{Actuator, Convention, DhRow, Friction, Joint, JointKind, Limits, Link, Robot};
 
 use crate::chain::Chain;

@@ -14,7 +14,16 @@ fn planar_2r_matches_the_textbook_closed_form() {
         robot.joints[0].link.inertia[2][2],
         robot.joints[1].link.inertia[2][2],
     );
-    let (lc1, lc2) = (l1 / 2.0, l2 / 2.0);
+    // Standard DH: each centre of mass is given in the distal frame, on the
+    // link's x axis, so its distance from the proximal joint is a + com_x.
+    let (lc1, lc2) = (
+        l1 + robot.joints[0].link.com[0],
+        l2 + robot.joints[1].link.com[0],
+    );
+    assert!(robot
+        .joints
+        .iter()
+        .all(|j| j.link.com[1] == 0.0 && j.link.com[2] == 0.0));
     let g = -robot.gravity[1];
     let mut rng = Rng::new(74);
     for state in 0..1000 {

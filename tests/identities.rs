@@ -1,10 +1,12 @@
-//! Identities every rigid-body model satisfies, on the generated code alone
-//! (finite differences where derivatives are involved).
+//! Identities every rigid-body model satisfies, on the generated code
+//! (finite differences where derivatives are involved; M's symmetry against
+//! the reference, which builds M column by column).
 
 use crate::assert_close;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use projdyn::RobotModel;
-use projdyn_tests::{load, Rng};
+use projdyn_codegen::reference;
+use projdyn_tests::{dynamic, load, Rng};
 
 const STATES: u64 = 1000;
 /// Central-difference step; truncation error ~h^2, rounding ~eps/h.
@@ -22,15 +24,21 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         let m = model.mass_matrix(&q);
         let g = model.gravity(&q);
 
-        // M is symmetric positive definite.
+        // M is symmetric: the reference builds it column by column, as
+        // tau(q, 0, e_i), so its symmetry is a property of the dynamics, not of
+        // the construction; the generated upper triangle (CRBA fills it and
+        // mirrors it) equals the reference's lower one.
+        let reference_m = reference::mass_matrix(&robot, &dynamic(&q));
+        let lower = SMatrix::<f64, N, N>::from_fn(|r, c| reference_m[(r.max(c), r.min(c))]);
         assert_close!(
             name,
-            "M symmetric",
+            "M upper = reference M lower",
             state,
             m.as_slice(),
-            m.transpose().as_slice(),
-            0.0
+            lower.as_slice(),
+            1e-12
         );
+        // M is positive definite.
         assert!(
             m.cholesky().is_some(),
             "{name}: state {state}: M is not positive definite: {m}"

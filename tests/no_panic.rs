@@ -1,4 +1,4 @@
-//! No panic on the control path for any finite input (issue 3, point 6):
+//! No panic on the control path for any finite input (README, "What is checked"):
 //! random states from everyday to 1e308, singular configurations included,
 //! through the dynamics, every law, the estimator and a simulator step.
 //! Results may be errors; they may not be panics or non-finite torques.

@@ -1,4 +1,4 @@
-//! Operation counts of the generated code (issue 5's targets, deterministic,
+//! Operation counts of the generated code (the targets of BENCHMARKS.md, deterministic,
 //! so asserted here; the timings live in the benchmarks).
 
 use projdyn_codegen::{generate_file, Options};

@@ -21,10 +21,3 @@ macro_rules! snapshot_tests {
 }
 
 projdyn_robots::for_each_robot!(snapshot_tests);
-
-#[test]
-fn generation_is_byte_identical_across_runs() {
-    for file in ["robots/panda.yaml", "robots/scara.yaml"] {
-        assert_eq!(generated_source(file), generated_source(file), "{file}");
-    }
-}

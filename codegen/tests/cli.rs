@@ -242,3 +242,22 @@ fn check_takes_several_files_and_version_exits_zero() {
     assert_eq!(version.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&version.stdout).starts_with("projdyn-codegen "));
 }
+
+/// Two processes (two hash seeds, two allocators' worth of addresses) write
+/// the same bytes: nothing in the output depends on iteration order or time.
+#[test]
+fn generation_is_byte_identical_across_processes() {
+    for file in ["panda.yaml", "panda_urdf.yaml", "scara.yaml"] {
+        let run = || {
+            cli()
+                .arg("generate")
+                .arg(robot(file))
+                .output()
+                .unwrap()
+                .stdout
+        };
+        let (first, second) = (run(), run());
+        assert!(!first.is_empty());
+        assert!(first == second, "{file}: two runs differ");
+    }
+}

@@ -7,7 +7,8 @@
 //! ```text
 //! body j on revolute joint j, axis a (its frame), parameters (m, h, I_o):
 //!   invariant under rotation about a:  m,  (a . h) a,  lambda (1 - a a^T)
-//!     lambda = I_o's entry on the next coordinate axis when a is one, else 0
+//!     lambda = I_o's entry on the following axis (x -> I_yy, y -> I_zz, z -> I_yy)
+//!              when a is a coordinate axis, else 0
 //!   body j keeps:    m = 0,  h - (a . h) a,  I_o - lambda (1 - a a^T)
 //!   parent gains, through the placement (R, p) of joint j:
 //!     m' = m,  h' = m p + R h_a,
@@ -83,7 +84,8 @@ pub fn grouped_parameters(chain: &Chain) -> Vec<OriginParameters> {
 fn split_invariant(p: &mut OriginParameters, axis: [f64; 3]) -> OriginParameters {
     let along: f64 = (0..3).map(|i| axis[i] * p.first_moment[i]).sum();
     let h_axis = axis.map(|a| along * a);
-    // On a coordinate axis k, lambda zeroes the entry of the next axis.
+    // On a coordinate axis, lambda is the diagonal entry the code zeroes:
+    // I_yy for x, I_zz for y, I_yy for z (any entry off the axis works).
     let lambda = match axis {
         [x, y, z] if x.abs() == 1.0 && y == 0.0 && z == 0.0 => p.rotational[1][1],
         [x, y, z] if y.abs() == 1.0 && x == 0.0 && z == 0.0 => p.rotational[2][2],

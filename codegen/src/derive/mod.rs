@@ -75,7 +75,7 @@ impl Inputs {
 pub struct Outputs {
     /// Tool pose, row-major 4x4.
     pub forward_kinematics: [[Id; 4]; 4],
-    /// 6 x n geometric Jacobian, row-major.
+    /// 6 x n geometric Jacobian, one column (6 entries) per joint.
     pub jacobian: Vec<[Id; 6]>,
     /// J-dot * qd (6).
     pub jacobian_dot_qd: [Id; 6],

@@ -37,6 +37,9 @@ const STEP_ITERATIONS: usize = 4;
 const START_ITERATIONS: usize = 100;
 /// |phi| the start must reach (m or rad).
 const START_TOLERANCE: f64 = 1e-9;
+/// Damping ratio of the velocity filter, 1/sqrt(2) rounded as the thesis
+/// gives it (spec 7.4): the flattest response without overshoot.
+const FILTER_DAMPING: f64 = 0.707;
 
 /// Settings of a [`Simulator`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,7 +96,6 @@ pub struct Measurement<const N: usize> {
 }
 
 /// What happened in one control period.
-#[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepReport<const N: usize, const K: usize> {
     /// Time at the end of the step (s).
@@ -227,8 +229,8 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         }
         let filters = match config.velocity_filter {
             Some(wn) => Some((
-                VelocityFilter::new(wn, 0.707, config.dt, &q)?,
-                VelocityFilter::new(wn, 0.707, config.dt, &qd)?,
+                VelocityFilter::new(wn, FILTER_DAMPING, config.dt, &q)?,
+                VelocityFilter::new(wn, FILTER_DAMPING, config.dt, &qd)?,
             )),
             None => None,
         };

@@ -31,6 +31,15 @@ fn index_source(modules: &[Module]) -> String {
         "/// The name of every generated robot, in file order.\npub const ROBOTS: &[&str] = &[{}];",
         names.join(", ")
     );
+    let dofs: Vec<String> = modules
+        .iter()
+        .map(|m| format!("(\"{}\", {})", m.name, m.dof))
+        .collect();
+    let _ = writeln!(
+        index,
+        "/// Each generated robot's name and joint count, in file order.\npub const ROBOT_DOFS: &[(&str, usize)] = &[{}];",
+        dofs.join(", ")
+    );
     let entries: String = modules
         .iter()
         .map(|m| {

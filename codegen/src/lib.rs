@@ -21,9 +21,8 @@ pub mod output;
 pub mod parse;
 pub mod reference;
 
-use std::path::Path;
 #[cfg(feature = "emit")]
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub use chain::Chain;
 #[cfg(feature = "emit")]

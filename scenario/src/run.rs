@@ -21,19 +21,6 @@ use projdyn::kinematics::ToolKinematics;
 use projdyn::sim::{CurrentLimit, SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
 
-/// The joint count of a generated robot, `None` if there is no such robot.
-pub fn dof(robot: &str) -> Option<usize> {
-    macro_rules! lookup {
-        ($module:ident, $type:ident, $file:literal) => {
-            if robot == stringify!($module) {
-                return Some(projdyn_robots::$module::DOF);
-            }
-        };
-    }
-    projdyn_robots::for_each_robot!(lookup);
-    None
-}
-
 /// Simulates `scenario`, calling `progress` with the fraction done.
 ///
 /// # Errors

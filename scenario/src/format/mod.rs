@@ -1,0 +1,69 @@
+//! The scenario file format (`scenarios/README.md` documents it for users):
+//!
+//! ```text
+//! text --raw (serde: syntax, types, unknown fields)--> RawScenario --validate--> Scenario
+//! ```
+//!
+//! Number fields take a number or an expression in `pi` (`pi/3`, `-2*pi/3`).
+
+mod raw;
+mod types;
+mod validate;
+
+pub use types::*;
+
+use crate::error::{Error, ErrorKind, Location};
+use projdyn_codegen::parse::source;
+use raw::RawScenario;
+use std::path::Path;
+use validate::Validator;
+
+/// Loads and validates a scenario; `display` is the path as the user gave it.
+///
+/// # Errors
+/// An [`Error`] naming the file, line and column where known, and the field.
+pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
+    let text = source::read_text(path, source::MAX_YAML_BYTES)
+        .map_err(|reason| Error::at(display, "", ErrorKind::Read(reason)))?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    // A byte-order mark is not part of the document (editors on Windows write one).
+    parse(
+        text.strip_prefix('\u{feff}').unwrap_or(&text),
+        display,
+        &name,
+    )
+}
+
+/// Parses and validates scenario text.
+///
+/// # Errors
+/// As [`load`].
+pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if let Some(line_col) = source::too_deep(text) {
+        let message = format!("brackets nest more than {} deep", source::MAX_NESTING);
+        return Err(Error {
+            location: Location {
+                file: file.to_string(),
+                line_col: Some(line_col),
+                ..Location::default()
+            },
+            kind: ErrorKind::Yaml(message),
+        });
+    }
+    let raw: RawScenario = serde_yaml::from_str(text).map_err(|e| {
+        let (line_col, message) = source::yaml_error_parts(&e, text);
+        Error {
+            location: Location {
+                file: file.to_string(),
+                line_col,
+                ..Location::default()
+            },
+            kind: ErrorKind::Yaml(message),
+        }
+    })?;
+    Validator { file }.scenario(raw, name)
+}

@@ -1,0 +1,215 @@
+//! The scenario YAML as serde reads it: every field optional where the
+//! format allows, unknown fields refused, numbers as written ([`Scalar`]).
+
+use projdyn_codegen::parse::Scalar;
+use serde::de::{self, Deserializer, Visitor};
+use serde::Deserialize;
+use std::fmt;
+
+/// One component of a reference: a constant, `A sin(w t + phase) + offset`,
+/// or `solve` (a joint set so the reference satisfies a one-row constraint).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum RawSignal {
+    Sine(RawSine),
+    Scalar(Scalar),
+}
+
+impl<'de> Deserialize<'de> for RawSignal {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct SignalVisitor;
+        impl<'de> Visitor<'de> for SignalVisitor {
+            type Value = RawSignal;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a number, an expression, `solve`, or {amplitude, omega, offset, phase}",
+                )
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v)))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v as f64)))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Number(v as f64)))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawSignal, E> {
+                Ok(RawSignal::Scalar(Scalar::Text(v.to_string())))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<RawSignal, A::Error> {
+                // Deserialised as the struct, so a missing or unknown key is named.
+                RawSine::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(RawSignal::Sine)
+            }
+        }
+        deserializer.deserialize_any(SignalVisitor)
+    }
+}
+
+/// A point: three numbers, or `start`.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum RawPoint {
+    At(Vec<Scalar>),
+    Named(String),
+}
+
+impl<'de> Deserialize<'de> for RawPoint {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct PointVisitor;
+        impl<'de> Visitor<'de> for PointVisitor {
+            type Value = RawPoint;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("[x, y, z] or `start`")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawPoint, E> {
+                Ok(RawPoint::Named(v.to_string()))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, seq: A) -> Result<RawPoint, A::Error> {
+                Vec::<Scalar>::deserialize(de::value::SeqAccessDeserializer::new(seq))
+                    .map(RawPoint::At)
+            }
+        }
+        deserializer.deserialize_any(PointVisitor)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSine {
+    pub(super) amplitude: Scalar,
+    pub(super) omega: Scalar,
+    #[serde(default)]
+    pub(super) offset: Option<Scalar>,
+    #[serde(default)]
+    pub(super) phase: Option<Scalar>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScenario {
+    #[serde(default)]
+    pub(super) description: String,
+    pub(super) robot: String,
+    #[serde(default)]
+    pub(super) constraint: Option<RawConstraint>,
+    #[serde(default)]
+    pub(super) passive: Vec<usize>,
+    pub(super) controller: RawController,
+    pub(super) initial: RawInitial,
+    #[serde(default)]
+    pub(super) reference: RawReference,
+    #[serde(default)]
+    pub(super) force: Option<RawForce>,
+    pub(super) duration: Scalar,
+    #[serde(default)]
+    pub(super) dt: Option<Scalar>,
+    #[serde(default)]
+    pub(super) settle: Option<Scalar>,
+    #[serde(default)]
+    pub(super) output_dt: Option<Scalar>,
+    #[serde(default)]
+    pub(super) saturation: Option<RawSaturation>,
+    #[serde(default)]
+    pub(super) noise: Option<RawNoise>,
+    #[serde(default)]
+    pub(super) expect: RawExpect,
+    #[serde(default)]
+    pub(super) thesis: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawConstraint {
+    #[serde(default)]
+    pub(super) plane: Option<RawPlane>,
+    #[serde(default)]
+    pub(super) point: Option<RawPoint>,
+    #[serde(default)]
+    pub(super) joint: Option<RawJoint>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPlane {
+    pub(super) normal: Vec<Scalar>,
+    pub(super) offset: Scalar,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawJoint {
+    pub(super) index: usize,
+    pub(super) value: Scalar,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawController {
+    pub(super) law: String,
+    #[serde(default)]
+    pub(super) kp: Option<Scalar>,
+    #[serde(default)]
+    pub(super) kd: Option<Scalar>,
+    #[serde(default)]
+    pub(super) force_gain: Option<Scalar>,
+    #[serde(default)]
+    pub(super) task: Option<Vec<String>>,
+    #[serde(default)]
+    pub(super) inertia: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawInitial {
+    pub(super) q: Vec<Scalar>,
+    #[serde(default)]
+    pub(super) qd: Option<Vec<Scalar>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawReference {
+    #[serde(default)]
+    pub(super) joints: Option<Vec<RawSignal>>,
+    #[serde(default)]
+    pub(super) task: Option<Vec<RawSignal>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawForce {
+    #[serde(default)]
+    pub(super) lambda: Option<Vec<Scalar>>,
+    #[serde(default)]
+    pub(super) joint: Option<Vec<Scalar>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSaturation {
+    pub(super) torque_constant: Vec<Scalar>,
+    #[serde(default)]
+    pub(super) channel: Option<Scalar>,
+    #[serde(default)]
+    pub(super) total: Option<Scalar>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawNoise {
+    #[serde(default)]
+    pub(super) encoder: Option<Scalar>,
+    #[serde(default)]
+    pub(super) filter_wn: Option<Scalar>,
+    #[serde(default)]
+    pub(super) seed: u64,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawExpect {
+    #[serde(default)]
+    pub(super) position_error: Option<Scalar>,
+    #[serde(default)]
+    pub(super) force_error: Option<Scalar>,
+}

@@ -1,0 +1,189 @@
+//! A validated scenario: what the runner simulates.
+
+/// A value given as a number, or `start` (taken from the initial state).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Anchor {
+    /// This value.
+    Value(f64),
+    /// Whatever the robot has at its initial state.
+    Start,
+}
+
+/// The constraint of a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConstraintSpec {
+    /// None: the free robot.
+    None,
+    /// The tool on the plane `normal . p = offset`.
+    Plane {
+        /// Plane normal (base frame).
+        normal: [f64; 3],
+        /// Offset (m) or `start`.
+        offset: Anchor,
+    },
+    /// The tool at a point (m), or where it starts.
+    Point(Option<[f64; 3]>),
+    /// Joint `index` (0-based) held at a value.
+    Joint {
+        /// 0-based joint.
+        index: usize,
+        /// Value (rad or m) or `start`.
+        value: Anchor,
+    },
+}
+
+/// One reference component.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Signal {
+    /// A constant.
+    Constant(f64),
+    /// `amplitude sin(omega t + phase) + offset`.
+    Sine {
+        /// A.
+        amplitude: f64,
+        /// w (rad/s).
+        omega: f64,
+        /// c.
+        offset: f64,
+        /// Phase (rad).
+        phase: f64,
+    },
+    /// A joint solved so that the joint reference satisfies the (one-row) constraint.
+    Solve,
+}
+
+impl Signal {
+    /// Value, first and second time derivative at `t` (`Solve` gives zeros).
+    pub fn at(&self, t: f64) -> [f64; 3] {
+        match *self {
+            Signal::Constant(c) => [c, 0.0, 0.0],
+            Signal::Sine {
+                amplitude,
+                omega,
+                offset,
+                phase,
+            } => {
+                let (s, c) = (omega * t + phase).sin_cos();
+                [
+                    amplitude * s + offset,
+                    amplitude * omega * c,
+                    -amplitude * omega * omega * s,
+                ]
+            }
+            Signal::Solve => [0.0; 3],
+        }
+    }
+}
+
+/// The control law families of `projdyn::control`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Law {
+    /// `JointMotion` (spec 4.1, 4.4).
+    JointMotion,
+    /// `JointHybrid` (spec 4.3, 4.5).
+    JointHybrid,
+    /// `ForcePriority` (spec 4.6).
+    ForcePriority,
+    /// `TaskMotion` (spec 5.1, 5.2).
+    TaskMotion,
+    /// `TaskHybrid` (spec 5.3).
+    TaskHybrid,
+}
+
+impl Law {
+    /// Each law's name in scenario files.
+    pub const NAMES: [(&'static str, Law); 5] = [
+        ("joint_motion", Law::JointMotion),
+        ("joint_hybrid", Law::JointHybrid),
+        ("force_priority", Law::ForcePriority),
+        ("task_motion", Law::TaskMotion),
+        ("task_hybrid", Law::TaskHybrid),
+    ];
+
+    /// The name used in scenario files.
+    pub fn name(&self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, law)| law == self)
+            .map_or("?", |(name, _)| name)
+    }
+
+    /// Whether the law works in task (tool) coordinates.
+    pub fn is_task_space(&self) -> bool {
+        matches!(self, Law::TaskMotion | Law::TaskHybrid)
+    }
+
+    /// Whether the law controls a contact force.
+    pub fn controls_force(&self) -> bool {
+        matches!(
+            self,
+            Law::JointHybrid | Law::ForcePriority | Law::TaskHybrid
+        )
+    }
+}
+
+/// The desired contact force.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ForceSpec {
+    /// lambda_d in constraint coordinates (k values; N for tool constraints).
+    Lambda(Vec<f64>),
+    /// Gamma_d in joint space (n values, N m).
+    Joint(Vec<f64>),
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The file stem.
+    pub name: String,
+    /// The file as given.
+    pub file: String,
+    /// What it replays.
+    pub description: String,
+    /// A generated robot's name.
+    pub robot: String,
+    /// The constraint.
+    pub constraint: ConstraintSpec,
+    /// Passive joints, 0-based.
+    pub passive: Vec<usize>,
+    /// The law.
+    pub law: Law,
+    /// Kp / G_P.
+    pub kp: f64,
+    /// Kd / G_D.
+    pub kd: f64,
+    /// G_f / K_f.
+    pub force_gain: f64,
+    /// Task axes (0 = x, 1 = y, 2 = z) for task laws.
+    pub task_axes: Vec<usize>,
+    /// Use Aghili's Mp (spec 3 (b)) instead of the default (a).
+    pub aghili: bool,
+    /// Initial q.
+    pub q0: Vec<f64>,
+    /// Initial qd.
+    pub qd0: Vec<f64>,
+    /// Joint reference (one per joint) for joint laws.
+    pub joint_reference: Vec<Signal>,
+    /// Task reference (one per task axis) for task laws.
+    pub task_reference: Vec<Signal>,
+    /// The desired force, for force laws.
+    pub force: Option<ForceSpec>,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Control period (s).
+    pub dt: f64,
+    /// Steady state starts here (s).
+    pub settle: f64,
+    /// Sampling of the CSV and plots (s), a multiple of `dt`.
+    pub output_dt: f64,
+    /// `(torque constants, channel A, total A)`.
+    pub saturation: Option<(Vec<f64>, f64, f64)>,
+    /// `(encoder noise std, filter wn, seed)`.
+    pub noise: Option<(f64, Option<f64>, u64)>,
+    /// Bound on the steady-state position error (rad or m).
+    pub expect_position: Option<f64>,
+    /// Bound on the steady-state force error (N m or N).
+    pub expect_force: Option<f64>,
+    /// What the thesis reports for this case.
+    pub thesis: Option<String>,
+}

@@ -1,0 +1,604 @@
+//! From the raw YAML to a [`Scenario`]: every number evaluated, every
+//! value checked against the robot it names, each error naming its field.
+
+use super::raw::*;
+use super::types::*;
+use crate::error::{Error, ErrorKind};
+use projdyn_codegen::parse::{expr, Scalar};
+
+/// Checks one file's fields, naming the file in every error.
+pub(super) struct Validator<'a> {
+    pub(super) file: &'a str,
+}
+
+impl Validator<'_> {
+    fn invalid(&self, field: &str, message: impl Into<String>) -> Error {
+        Error::invalid(self.file, field, message)
+    }
+
+    fn number(&self, field: &str, scalar: &Scalar) -> Result<f64, Error> {
+        let value = match scalar {
+            Scalar::Number(x) => *x,
+            Scalar::Text(text) => {
+                let expression = |reason: String| {
+                    Error::at(
+                        self.file,
+                        field,
+                        ErrorKind::Expression {
+                            text: text.clone(),
+                            reason,
+                        },
+                    )
+                };
+                let parsed = expr::parse(text).map_err(expression)?;
+                // The robot files' evaluator, with no parameters: only `pi` is a name.
+                expr::Scope::default()
+                    .evaluate(&parsed)
+                    .map_err(|e| match e {
+                        expr::ScopeError::Unknown(n) => {
+                            expression(format!("unknown name `{n}` (only pi is defined)"))
+                        }
+                        other => expression(format!("{other:?}")),
+                    })?
+            }
+        };
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, format!("must be finite (got {value})")))
+        }
+    }
+
+    fn non_negative(&self, field: &str, scalar: &Scalar) -> Result<f64, Error> {
+        let value = self.number(field, scalar)?;
+        if value < 0.0 {
+            return Err(self.invalid(field, format!("must be >= 0 (got {value})")));
+        }
+        Ok(value)
+    }
+
+    fn positive(&self, field: &str, scalar: &Scalar) -> Result<f64, Error> {
+        let value = self.number(field, scalar)?;
+        if value <= 0.0 {
+            return Err(self.invalid(field, format!("must be > 0 (got {value})")));
+        }
+        Ok(value)
+    }
+
+    fn numbers(
+        &self,
+        field: &str,
+        scalars: &[Scalar],
+        expected: usize,
+        of: &str,
+    ) -> Result<Vec<f64>, Error> {
+        if scalars.len() != expected {
+            return Err(self.invalid(
+                field,
+                format!("has {} values, {of} needs {expected}", scalars.len()),
+            ));
+        }
+        scalars
+            .iter()
+            .enumerate()
+            .map(|(i, s)| self.number(&format!("{field}[{i}]"), s))
+            .collect()
+    }
+
+    fn anchor(&self, field: &str, scalar: &Scalar) -> Result<Anchor, Error> {
+        match scalar {
+            Scalar::Text(t) if t.trim() == "start" => Ok(Anchor::Start),
+            other => Ok(Anchor::Value(self.number(field, other)?)),
+        }
+    }
+
+    fn signal(&self, field: &str, raw: &RawSignal) -> Result<Signal, Error> {
+        match raw {
+            RawSignal::Scalar(Scalar::Text(t)) if t.trim() == "solve" => Ok(Signal::Solve),
+            RawSignal::Scalar(s) => Ok(Signal::Constant(self.number(field, s)?)),
+            RawSignal::Sine(sine) => Ok(Signal::Sine {
+                amplitude: self.number(&format!("{field}.amplitude"), &sine.amplitude)?,
+                omega: self.number(&format!("{field}.omega"), &sine.omega)?,
+                offset: sine
+                    .offset
+                    .as_ref()
+                    .map_or(Ok(0.0), |s| self.number(&format!("{field}.offset"), s))?,
+                phase: sine
+                    .phase
+                    .as_ref()
+                    .map_or(Ok(0.0), |s| self.number(&format!("{field}.phase"), s))?,
+            }),
+        }
+    }
+
+    fn signals(
+        &self,
+        field: &str,
+        raw: &[RawSignal],
+        expected: usize,
+        of: &str,
+    ) -> Result<Vec<Signal>, Error> {
+        if raw.len() != expected {
+            return Err(self.invalid(
+                field,
+                format!("has {} components, {of} needs {expected}", raw.len()),
+            ));
+        }
+        raw.iter()
+            .enumerate()
+            .map(|(i, s)| self.signal(&format!("{field}[{i}]"), s))
+            .collect()
+    }
+
+    pub(super) fn scenario(&self, raw: RawScenario, name: &str) -> Result<Scenario, Error> {
+        let dof = self.robot_dof(&raw.robot)?;
+        let robot_has = format!("{} ({dof} joints)", raw.robot);
+        let constraint = self.constraint(raw.constraint.as_ref(), dof)?;
+        let passive = self.passive(&raw.passive, dof)?;
+        let controller = self.controller(&raw.controller)?;
+        let law = controller.law;
+        let task_axes = self.task_axes(&raw.controller, law)?;
+        let q0 = self.numbers("initial.q", &raw.initial.q, dof, &robot_has)?;
+        let qd0 = match &raw.initial.qd {
+            Some(qd) => self.numbers("initial.qd", qd, dof, &robot_has)?,
+            None => vec![0.0; dof],
+        };
+        let (joint_reference, task_reference) = self.references(
+            &raw.reference,
+            law,
+            dof,
+            &robot_has,
+            &task_axes,
+            &constraint,
+        )?;
+        let force = self.force(raw.force.as_ref(), law, dof, &constraint)?;
+        let timing = self.timing(&raw)?;
+        Ok(Scenario {
+            name: name.to_string(),
+            file: self.file.to_string(),
+            description: raw.description.trim().to_string(),
+            robot: raw.robot.clone(),
+            constraint,
+            passive,
+            law,
+            kp: controller.kp,
+            kd: controller.kd,
+            force_gain: controller.force_gain,
+            task_axes,
+            aghili: controller.aghili,
+            q0,
+            qd0,
+            joint_reference,
+            task_reference,
+            force,
+            duration: timing.duration,
+            dt: timing.dt,
+            settle: timing.settle,
+            output_dt: timing.output_dt,
+            saturation: self.saturation(raw.saturation.as_ref(), dof, &robot_has)?,
+            noise: self.noise(raw.noise.as_ref())?,
+            expect_position: self
+                .optional_positive("expect.position_error", &raw.expect.position_error)?,
+            expect_force: self.optional_positive("expect.force_error", &raw.expect.force_error)?,
+            thesis: raw.thesis,
+        })
+    }
+
+    /// The joint count of a generated robot, from the table `projdyn-robots`'s
+    /// build script writes.
+    fn robot_dof(&self, robot: &str) -> Result<usize, Error> {
+        projdyn_robots::ROBOT_DOFS
+            .iter()
+            .find(|(name, _)| *name == robot)
+            .map(|(_, dof)| *dof)
+            .ok_or_else(|| {
+                self.invalid(
+                    "robot",
+                    format!(
+                        "unknown robot `{robot}`; generated robots: {}",
+                        projdyn_robots::ROBOTS.join(", ")
+                    ),
+                )
+            })
+    }
+
+    /// Passive joints, 1-based in the file, 0-based here; each once.
+    fn passive(&self, joints: &[usize], dof: usize) -> Result<Vec<usize>, Error> {
+        let mut passive = vec![];
+        for (i, &joint) in joints.iter().enumerate() {
+            if joint == 0 || joint > dof {
+                return Err(self.invalid(
+                    &format!("passive[{i}]"),
+                    format!("joint {joint} does not exist; joints are 1 to {dof}"),
+                ));
+            }
+            if passive.contains(&(joint - 1)) {
+                return Err(self.invalid(
+                    &format!("passive[{i}]"),
+                    format!("joint {joint} is listed twice; name each passive joint once"),
+                ));
+            }
+            passive.push(joint - 1);
+        }
+        Ok(passive)
+    }
+
+    /// The law and its gains.
+    fn controller(&self, c: &RawController) -> Result<Controller, Error> {
+        let law = Law::NAMES
+            .iter()
+            .find(|(n, _)| *n == c.law)
+            .map(|(_, l)| *l)
+            .ok_or_else(|| {
+                let names: Vec<_> = Law::NAMES.iter().map(|(n, _)| *n).collect();
+                self.invalid(
+                    "controller.law",
+                    format!("unknown law `{}`; laws: {}", c.law, names.join(", ")),
+                )
+            })?;
+        let gain = |field: &str, scalar: &Option<Scalar>| {
+            scalar
+                .as_ref()
+                .map_or(Ok(0.0), |s| self.non_negative(field, s))
+        };
+        let force_gain = c
+            .force_gain
+            .as_ref()
+            .map_or(Ok(0.0), |s| self.number("controller.force_gain", s))?;
+        if force_gain.abs() >= 1.0 {
+            return Err(self.invalid("controller.force_gain", format!("must lie in (-1, 1) for the sampled force loop to converge (got {force_gain}), spec 4.2")));
+        }
+        let aghili = match c.inertia.as_deref() {
+            None | Some("mistry_righetti") => false,
+            Some("aghili") => true,
+            Some(other) => {
+                return Err(self.invalid(
+                    "controller.inertia",
+                    format!("unknown `{other}`; use mistry_righetti or aghili"),
+                ))
+            }
+        };
+        Ok(Controller {
+            law,
+            kp: gain("controller.kp", &c.kp)?,
+            kd: gain("controller.kd", &c.kd)?,
+            force_gain,
+            aghili,
+        })
+    }
+
+    /// Duration, control period, settle time and output interval, in order.
+    fn timing(&self, raw: &RawScenario) -> Result<Timing, Error> {
+        let duration = self.positive("duration", &raw.duration)?;
+        let dt = raw
+            .dt
+            .as_ref()
+            .map_or(Ok(1e-3), |s| self.positive("dt", s))?;
+        if dt > duration {
+            return Err(self.invalid(
+                "dt",
+                format!("is longer than the duration ({dt} > {duration})"),
+            ));
+        }
+        let settle = raw
+            .settle
+            .as_ref()
+            .map_or(Ok(0.8 * duration), |s| self.non_negative("settle", s))?;
+        if settle >= duration {
+            return Err(self.invalid(
+                "settle",
+                format!("must come before the end of the run ({settle} >= {duration})"),
+            ));
+        }
+        let output_dt = raw
+            .output_dt
+            .as_ref()
+            .map_or(Ok(dt.max(0.005)), |s| self.positive("output_dt", s))?;
+        if output_dt < dt {
+            return Err(self.invalid(
+                "output_dt",
+                format!("must be at least dt ({output_dt} < {dt})"),
+            ));
+        }
+        Ok(Timing {
+            duration,
+            dt,
+            settle,
+            output_dt,
+        })
+    }
+
+    /// The PHANTOM-style current limits: torque constants, channel and total (A).
+    #[allow(clippy::type_complexity)] // the Scenario field's own type
+    fn saturation(
+        &self,
+        raw: Option<&RawSaturation>,
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<Option<(Vec<f64>, f64, f64)>, Error> {
+        let Some(s) = raw else { return Ok(None) };
+        let kt = self.numbers(
+            "saturation.torque_constant",
+            &s.torque_constant,
+            dof,
+            robot_has,
+        )?;
+        if let Some(i) = kt.iter().position(|k| *k <= 0.0) {
+            return Err(self.invalid(
+                &format!("saturation.torque_constant[{i}]"),
+                "must be > 0 (N m/A)",
+            ));
+        }
+        let channel = s
+            .channel
+            .as_ref()
+            .map_or(Ok(1.6), |x| self.positive("saturation.channel", x))?;
+        let total = s
+            .total
+            .as_ref()
+            .map_or(Ok(2.2), |x| self.positive("saturation.total", x))?;
+        Ok(Some((kt, channel, total)))
+    }
+
+    /// Encoder noise, the velocity filter's natural frequency and the seed.
+    fn noise(&self, raw: Option<&RawNoise>) -> Result<Option<(f64, Option<f64>, u64)>, Error> {
+        let Some(n) = raw else { return Ok(None) };
+        Ok(Some((
+            n.encoder
+                .as_ref()
+                .map_or(Ok(0.0), |x| self.non_negative("noise.encoder", x))?,
+            n.filter_wn
+                .as_ref()
+                .map(|x| self.positive("noise.filter_wn", x))
+                .transpose()?,
+            n.seed,
+        )))
+    }
+
+    fn optional_positive(
+        &self,
+        field: &str,
+        scalar: &Option<Scalar>,
+    ) -> Result<Option<f64>, Error> {
+        scalar.as_ref().map(|s| self.positive(field, s)).transpose()
+    }
+
+    fn constraint(&self, raw: Option<&RawConstraint>, dof: usize) -> Result<ConstraintSpec, Error> {
+        let Some(raw) = raw else {
+            return Ok(ConstraintSpec::None);
+        };
+        let given = [
+            raw.plane.is_some(),
+            raw.point.is_some(),
+            raw.joint.is_some(),
+        ]
+        .iter()
+        .filter(|x| **x)
+        .count();
+        if given != 1 {
+            return Err(self.invalid(
+                "constraint",
+                format!(
+                    "needs exactly one of plane, point, joint (got {given}); leave it out for none"
+                ),
+            ));
+        }
+        if let Some(plane) = &raw.plane {
+            let n = self.numbers("constraint.plane.normal", &plane.normal, 3, "a normal")?;
+            if n.iter().all(|x| *x == 0.0) {
+                return Err(self.invalid("constraint.plane.normal", "must not be zero"));
+            }
+            return Ok(ConstraintSpec::Plane {
+                normal: [n[0], n[1], n[2]],
+                offset: self.anchor("constraint.plane.offset", &plane.offset)?,
+            });
+        }
+        match &raw.point {
+            Some(RawPoint::Named(name)) if name.trim() == "start" => {
+                return Ok(ConstraintSpec::Point(None))
+            }
+            Some(RawPoint::Named(name)) => {
+                return Err(self.invalid(
+                    "constraint.point",
+                    format!("`{name}` is not a point; give [x, y, z] or `start`"),
+                ));
+            }
+            Some(RawPoint::At(point)) => {
+                let p = self.numbers("constraint.point", point, 3, "a point")?;
+                return Ok(ConstraintSpec::Point(Some([p[0], p[1], p[2]])));
+            }
+            None => {}
+        }
+        let Some(joint) = &raw.joint else {
+            return Ok(ConstraintSpec::None);
+        };
+        if joint.index == 0 || joint.index > dof {
+            return Err(self.invalid(
+                "constraint.joint.index",
+                format!(
+                    "joint {} does not exist; joints are 1 to {dof}",
+                    joint.index
+                ),
+            ));
+        }
+        Ok(ConstraintSpec::Joint {
+            index: joint.index - 1,
+            value: self.anchor("constraint.joint.value", &joint.value)?,
+        })
+    }
+
+    fn task_axes(&self, c: &RawController, law: Law) -> Result<Vec<usize>, Error> {
+        match (&c.task, law.is_task_space()) {
+            (None, false) => Ok(vec![]),
+            (Some(_), false) => Err(self.invalid(
+                "controller.task",
+                format!(
+                    "only task laws take task axes; `{}` is a joint law",
+                    law.name()
+                ),
+            )),
+            (None, true) => Err(self.invalid(
+                "controller.task",
+                format!("`{}` needs the task axes, e.g. [x, y]", law.name()),
+            )),
+            (Some(axes), true) => {
+                if !(2..=3).contains(&axes.len()) {
+                    return Err(self.invalid(
+                        "controller.task",
+                        format!("needs 2 or 3 axes (got {})", axes.len()),
+                    ));
+                }
+                axes.iter()
+                    .map(|a| match a.as_str() {
+                        "x" => Ok(0),
+                        "y" => Ok(1),
+                        "z" => Ok(2),
+                        other => Err(self.invalid(
+                            "controller.task",
+                            format!("unknown axis `{other}`; axes are x, y, z"),
+                        )),
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn references(
+        &self,
+        raw: &RawReference,
+        law: Law,
+        dof: usize,
+        robot_has: &str,
+        task_axes: &[usize],
+        constraint: &ConstraintSpec,
+    ) -> Result<(Vec<Signal>, Vec<Signal>), Error> {
+        if law.is_task_space() {
+            if raw.joints.is_some() {
+                return Err(self.invalid("reference.joints", "a task law follows reference.task"));
+            }
+            let task = raw.task.as_ref().ok_or_else(|| {
+                self.invalid("reference.task", "missing: one signal per task axis")
+            })?;
+            let signals =
+                self.signals("reference.task", task, task_axes.len(), "controller.task")?;
+            if signals.contains(&Signal::Solve) {
+                return Err(
+                    self.invalid("reference.task", "`solve` applies to joint references only")
+                );
+            }
+            return Ok((vec![], signals));
+        }
+        if raw.task.is_some() {
+            return Err(self.invalid("reference.task", "a joint law follows reference.joints"));
+        }
+        let joints = match &raw.joints {
+            Some(j) => self.signals("reference.joints", j, dof, robot_has)?,
+            None => {
+                return Err(self.invalid(
+                    "reference.joints",
+                    format!("missing: `{}` follows one signal per joint", law.name()),
+                ))
+            }
+        };
+        let solved = joints.iter().filter(|s| **s == Signal::Solve).count();
+        let one_row = matches!(
+            constraint,
+            ConstraintSpec::Plane { .. } | ConstraintSpec::Joint { .. }
+        );
+        if solved > 1 || (solved == 1 && !one_row) {
+            return Err(self.invalid(
+                "reference.joints",
+                "`solve` needs a one-row constraint (plane or joint) and at most one solved joint",
+            ));
+        }
+        if let ConstraintSpec::Joint { index, .. } = constraint {
+            let solved_joint = joints.iter().position(|s| *s == Signal::Solve);
+            if solved_joint.is_some_and(|j| j != *index) {
+                return Err(self.invalid(
+                    "reference.joints",
+                    format!(
+                        "with joint {} held, `solve` can only stand for joint {}",
+                        index + 1,
+                        index + 1
+                    ),
+                ));
+            }
+        }
+        Ok((joints, vec![]))
+    }
+
+    fn force(
+        &self,
+        raw: Option<&RawForce>,
+        law: Law,
+        dof: usize,
+        constraint: &ConstraintSpec,
+    ) -> Result<Option<ForceSpec>, Error> {
+        let rows = match constraint {
+            ConstraintSpec::None => 0,
+            ConstraintSpec::Point(_) => 3,
+            _ => 1,
+        };
+        let Some(raw) = raw else {
+            if law.controls_force() {
+                return Err(self.invalid(
+                    "force",
+                    format!(
+                        "`{}` controls a contact force: give force.lambda or force.joint",
+                        law.name()
+                    ),
+                ));
+            }
+            return Ok(None);
+        };
+        if !law.controls_force() {
+            return Err(self.invalid(
+                "force",
+                format!("`{}` does not control a force", law.name()),
+            ));
+        }
+        if rows == 0 {
+            return Err(self.invalid("force", "a force law needs a constraint"));
+        }
+        match (&raw.lambda, &raw.joint) {
+            (Some(l), None) => Ok(Some(ForceSpec::Lambda(self.numbers(
+                "force.lambda",
+                l,
+                rows,
+                "the constraint",
+            )?))),
+            (None, Some(j)) if law != Law::TaskHybrid => Ok(Some(ForceSpec::Joint(self.numbers(
+                "force.joint",
+                j,
+                dof,
+                "the robot",
+            )?))),
+            (None, Some(_)) => Err(self.invalid(
+                "force.joint",
+                "task_hybrid takes the force in constraint coordinates: force.lambda",
+            )),
+            _ => Err(self.invalid(
+                "force",
+                "give exactly one of lambda (constraint coordinates) or joint (N m per joint)",
+            )),
+        }
+    }
+}
+
+/// The law and its gains, as validated.
+struct Controller {
+    law: Law,
+    kp: f64,
+    kd: f64,
+    force_gain: f64,
+    aghili: bool,
+}
+
+/// The run's times, as validated.
+struct Timing {
+    duration: f64,
+    dt: f64,
+    settle: f64,
+    output_dt: f64,
+}

@@ -218,3 +218,23 @@ noise: {encoder: 2e-5, filter_wn: 300, seed: 11}
     .unwrap();
     assert_ne!(run::run(&other, &mut |_| {}).unwrap().samples, a.samples);
 }
+
+/// A byte-order mark before a scenario is not part of it; a run's kept
+/// samples are bounded however long it is.
+#[test]
+fn a_byte_order_mark_is_skipped_and_kept_samples_are_bounded() {
+    let path = workspace().join("scenarios/thesis/5_3a_task_force.yaml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let plain = format::parse(&text, "plain.yaml", "plain").unwrap();
+    let marked = format::parse(&format!("\u{feff}{text}"), "marked.yaml", "plain").unwrap();
+    assert_eq!(marked.q0, plain.q0);
+    assert_eq!(marked.duration, plain.duration);
+    let mut long = plain.clone();
+    long.duration = 3600.0;
+    let recording = projdyn_scenario::Recording::new(&long, 3, 1, 3_600_000);
+    assert!(3_600_000usize.div_ceil(recording.stride) <= projdyn_scenario::record::MAX_ROWS);
+    assert_eq!(
+        projdyn_scenario::Recording::new(&plain, 3, 1, 5000).stride,
+        5
+    );
+}

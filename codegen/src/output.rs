@@ -137,6 +137,34 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
+    /// A link planted where a predictable temporary name would be is never
+    /// written through.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_temporary_is_not_written_through() {
+        let dir = scratch("planted");
+        let victim = dir.join("victim");
+        std::fs::write(&victim, "precious").unwrap_or_default();
+        let target = dir.join("o2.rs");
+        for name in [
+            format!(".o2.rs.{}.tmp", std::process::id()),
+            ".o2.rs.tmp".to_string(),
+        ] {
+            let _ = std::os::unix::fs::symlink(&victim, dir.join(name));
+        }
+        assert!(write_atomically(&target, "generated").is_ok());
+        assert_eq!(
+            std::fs::read_to_string(&victim).unwrap_or_default(),
+            "precious"
+        );
+        assert!(std::fs::symlink_metadata(&target).is_ok_and(|m| m.is_file()));
+        assert_eq!(
+            std::fs::read_to_string(&target).unwrap_or_default(),
+            "generated"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     #[test]
     fn what_is_not_a_regular_file_is_refused_and_left_alone() {
         let dir = scratch("device");

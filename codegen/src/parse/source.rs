@@ -93,7 +93,10 @@ pub fn yaml_error_parts(error: &serde_yaml::Error, text: &str) -> (Option<(usize
             "expected a single name, not a list or a map",
         )
         .replace(" as u128", "")
-        .replace(" as i128", "");
+        .replace(" as i128", "")
+        .replace("expected usize", "expected a whole number, 0 or more")
+        .replace("expected u64", "expected a whole number, 0 or more")
+        .replace("expected u32", "expected a whole number, 0 or more");
     let message = without_type_names(&message);
     let line_col = error.location().map(|l| (l.line(), l.column()));
     (line_col, with_joint_names(&message, text))
@@ -159,6 +162,23 @@ mod tests {
         assert_eq!(too_deep(&fine), None);
         let quoted = format!("description: \"{}\"\n# {}", "[".repeat(40), "{".repeat(40));
         assert_eq!(too_deep(&quoted), None);
+    }
+
+    #[test]
+    fn a_file_over_the_limit_is_refused_and_a_byte_order_mark_dropped() {
+        let dir = std::env::temp_dir().join(format!("projdyn-source-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let big = dir.join("big.yaml");
+        let _ = std::fs::write(&big, vec![b'#'; (MAX_YAML_BYTES + 1) as usize]);
+        let error = read_text(&big, MAX_YAML_BYTES).unwrap_err();
+        assert!(error.contains("larger than 1024 KiB"), "{error}");
+        let marked = dir.join("bom.yaml");
+        let _ = std::fs::write(&marked, "\u{feff}name: x\n");
+        assert_eq!(
+            read_text(&marked, MAX_YAML_BYTES).ok().as_deref(),
+            Some("name: x\n")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

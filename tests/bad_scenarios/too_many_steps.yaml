@@ -1,0 +1,16 @@
+description: >-
+  Thesis 5.1.1 (Fig. 5.2-5.5): joint-space motion control (4.6) on the
+  vertical constraint (tool on a horizontal plane), fully actuated.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: start}   # the plane's height is not stated: through the start
+controller: {law: joint_motion, kp: 15, kd: 10}
+initial: {q: [0, pi/3, -pi/6]}
+reference:
+  # The printed q_d = (0.1 sin t, pi/4, 0) lies 6.4 mm off the plane (spec 7.3);
+  # q3 is solved onto it instead.
+  joints: [{amplitude: 0.1, omega: 1}, pi/4, solve]
+duration: 1e9
+settle: 15
+expect: {position_error: 1e-5}
+thesis: tracks (plots only)

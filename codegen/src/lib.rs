@@ -9,6 +9,41 @@
 //!
 //! [`reference`](mod@reference) is an independent numeric Newton-Euler on the
 //! chain, used to check the generated code.
+//!
+//! The robot file formats (the DH form, the URDF form, `.urdf` files) are
+//! described in the repository's `docs/robot-format.md`.
+//!
+//! # Three ways in
+//!
+//! - **A build script** ([`build::generate_dir`]): every robot file of a
+//!   folder becomes `OUT_DIR/<name>.rs`, rebuilt when a file changes.
+//! - **The command line**: `projdyn-codegen generate robot.yaml -o robot.rs`,
+//!   `projdyn-codegen check robot.yaml`.
+//! - **This library**, as below: parse, derive, emit.
+//!
+//! ```
+//! use projdyn_codegen::parse::{dh::chain_from_dh, parse_robot};
+//!
+//! let yaml = "
+//! name: pendulum
+//! convention: modified
+//! joints:
+//!   - name: swing
+//!     type: revolute
+//!     a: 0
+//!     alpha: pi/2
+//!     d: 0
+//!     theta: 0
+//!     link: {mass: 1.5, com: [0.4, 0, 0], inertia: [0.001, 0.02, 0.02, 0, 0, 0]}
+//! ";
+//! let (robot, warnings) = parse_robot(yaml, "pendulum.yaml")?;
+//! assert!(warnings.is_empty());
+//! let generated = projdyn_codegen::generate_chain(chain_from_dh(&robot, "pendulum.yaml"))?;
+//! assert!(generated.source.contains("pub struct Pendulum;"));
+//! let (_, gravity) = generated.counts.iter().find(|(f, _)| *f == "gravity").unwrap();
+//! assert!(gravity.total() < 10, "g(q) = m g l cos(q): {gravity}");
+//! # Ok::<(), projdyn_codegen::Error>(())
+//! ```
 
 #[cfg(feature = "emit")]
 pub mod build;

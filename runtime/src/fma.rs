@@ -52,6 +52,44 @@ pub fn mul_add<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// Runs a generated function's body on this process's CPU path: `fused_body`
+/// (the body with `F = true`) compiled for AVX2 and FMA when [`fused`] says
+/// this CPU has them and the build does not target FMA already; else the
+/// body of [`FUSED`]'s path. The one place the generated code's CPU choice,
+/// and its one `unsafe` call, live: each generated function is
+/// `dispatch(|| body::<false>(q), || body::<true>(q))`.
+///
+/// ```
+/// use projdyn::fma::{dispatch, mul_add};
+/// let (a, b, c) = (0.1, 10.0, -1.0);
+/// let r = dispatch(|| mul_add::<false>(a, b, c), || mul_add::<true>(a, b, c));
+/// assert!(r == 0.0 || r == 5.551115123125783e-17);
+/// ```
+#[inline(always)]
+pub fn dispatch<T>(plain: impl FnOnce() -> T, fused_body: impl FnOnce() -> T) -> T {
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+    if fused() {
+        // SAFETY: `fused()` found AVX2 and FMA on this CPU, with the OS
+        // saving their registers: what `with_avx2_fma` is compiled for.
+        #[allow(unsafe_code)]
+        return unsafe { with_avx2_fma(fused_body) };
+    }
+    if FUSED {
+        fused_body()
+    } else {
+        plain()
+    }
+}
+
+/// Calls `body` in a function compiled for AVX2 and FMA, so that the body,
+/// inlined here, is compiled for them too (its `mul_add::<true>` one
+/// `vfmadd` instruction each).
+#[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+#[target_feature(enable = "avx2,fma")]
+fn with_avx2_fma<T>(body: impl FnOnce() -> T) -> T {
+    body()
+}
+
 /// Whether generated code takes its fused path in this process, now:
 /// [`FUSED`], or the CPU has AVX2 and FMA ([`detected`]) and
 /// [`force_plain`] has not been asked for.

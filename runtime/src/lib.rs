@@ -1,9 +1,43 @@
 //! projdyn: projected inverse-dynamics control of constrained and
-//! underactuated manipulators (spec `projected-control.md`), for any robot
-//! that implements [`RobotModel`].
+//! underactuated manipulators, for any robot that implements [`RobotModel`].
+//! The laws, their equations, frames and sign conventions are written out
+//! in the repository's `docs/control.md`; "spec N" in these docs is its
+//! section N.
 //!
-//! The robots themselves come from `projdyn-codegen`, which turns a DH robot
-//! description into closed-form Rust implementing [`RobotModel`].
+//! The robots themselves come from `projdyn-codegen`, which turns a robot
+//! file (a DH table or a URDF file) into closed-form Rust implementing
+//! [`RobotModel`]: in this repository `projdyn-robots` holds every bundled
+//! robot; a crate of its own calls `projdyn_codegen::build::generate_dir`
+//! from its build script. Generated code names nalgebra through
+//! [`nalgebra`](mod@nalgebra) (this crate's re-export), so use it too.
+//!
+//! # Quick start
+//!
+//! A 7-joint Panda holding a joint-space posture: evaluate the dynamics once a
+//! sample, compute the law, step the simulator.
+//!
+//! ```
+//! use projdyn::control::{Actuation, Controller, JointGains, JointMotion, JointReference};
+//! use projdyn::constraint::Unconstrained;
+//! use projdyn::nalgebra::SVector;
+//! use projdyn::sim::{SimConfig, Simulator};
+//! use projdyn::Options;
+//! use projdyn_robots::panda::Panda;
+//!
+//! let q0 = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]);
+//! let target = SVector::<f64, 7>::from([0.2, -0.2, 0.1, -1.8, 0.1, 1.6, 0.7]);
+//! let config = SimConfig::default();
+//! let mut sim = Simulator::<_, _, 7, 0>::new(Panda, Unconstrained, q0, config)?;
+//! let law = JointMotion { gains: JointGains::uniform(100.0, 20.0), actuation: Actuation::full() };
+//! let reference = JointReference::hold(target);
+//! for _ in 0..2000 {
+//!     // 2 s at 1 kHz
+//!     let tau = law.compute(&sim.dynamics(&Options::default())?, &reference)?;
+//!     sim.step(&tau)?;
+//! }
+//! assert!((sim.q() - target).norm() < 1e-3);
+//! # Ok::<(), projdyn::Error>(())
+//! ```
 //!
 //! | module | spec | what |
 //! |---|---|---|
@@ -13,7 +47,7 @@
 //! | [`dynamics`] | 3 | Mp, mu, constrained qdd, Gamma_c |
 //! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
 //! | [`estimation`] | 6 | sensorless constraint force |
-//! | [`sim`] | 3, 7.4 | constrained plant, RK4, actuators, filter, noise |
+//! | [`sim`] | 3, 7 | constrained plant, RK4, actuators, filter, noise |
 //! | [`trig`], [`fma`], [`friction`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,

@@ -9,10 +9,11 @@
 //! through `projdyn::nalgebra`, whatever nalgebra version the crate uses).
 //!
 //! A function whose body has multiply-adds or sines is two items: the body,
-//! `name_body<const F: bool>`, always inlined, and the public `name`, which
-//! picks the CPU path (`projdyn::fma`): in an x86-64 build that does not
-//! target FMA, a copy of the body compiled for AVX2 and FMA when
-//! `projdyn::fma::fused()`, else the body with `F = projdyn::fma::FUSED`.
+//! `name_body<const F: bool>`, always inlined, and the public `name`, one
+//! call of `projdyn::fma::dispatch`, which runs the body on the CPU path of
+//! this process (compiled for AVX2 and FMA where the CPU has them). The
+//! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
+//! can include it.
 
 pub mod function;
 pub mod names;
@@ -273,8 +274,8 @@ fn plain_function(docs: &TokenStream, signature: &Signature, block: &syn::Block)
     }
 }
 
-/// The public function, which picks the CPU path (`projdyn::fma`), and the
-/// body generic over it.
+/// The public function, which runs the body on this process's CPU path
+/// through `projdyn::fma::dispatch`, and the body, generic over that path.
 fn dispatched_function(
     docs: &TokenStream,
     signature: &Signature,
@@ -292,19 +293,11 @@ fn dispatched_function(
     quote! {
         #docs
         #[must_use]
-        #[allow(unsafe_code)]
         pub fn #name(#(#parameters),*) -> #returns {
-            #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
-            if projdyn::fma::fused() {
-                /// The fused path, compiled for AVX2 and FMA: called only
-                /// when `projdyn::fma::fused` says this CPU has them.
-                #[target_feature(enable = "avx2,fma")]
-                fn fused(#(#parameters),*) -> #returns {
-                    #body_name::<true>(#(#arguments),*)
-                }
-                return unsafe { fused(#(#arguments),*) };
-            }
-            #body_name::<{ projdyn::fma::FUSED }>(#(#arguments),*)
+            projdyn::fma::dispatch(
+                || #body_name::<false>(#(#arguments),*),
+                || #body_name::<true>(#(#arguments),*),
+            )
         }
 
         #[doc = #body_doc]

@@ -2,7 +2,7 @@
 //! RK4 with the torque held over each control period, drift held by
 //! Baumgarte stabilisation and projection back onto the constraint,
 //! passive joints at exactly zero torque, and optional actuator saturation,
-//! encoder noise and the velocity filter of spec 7.4.
+//! encoder noise and the velocity filter of spec 7.
 //!
 //! ```text
 //!   per control period dt:
@@ -38,7 +38,7 @@ const START_ITERATIONS: usize = 100;
 /// |phi| the start must reach (m or rad).
 const START_TOLERANCE: f64 = 1e-9;
 /// Damping ratio of the velocity filter, 1/sqrt(2) rounded as the thesis
-/// gives it (spec 7.4): the flattest response without overshoot.
+/// gives it (spec 7): the flattest response without overshoot.
 const FILTER_DAMPING: f64 = 0.707;
 
 /// Settings of a [`Simulator`].

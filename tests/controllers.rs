@@ -513,7 +513,7 @@ mod phantom {
             &Options::default(),
         );
         assert!(
-            matches!(r, Err(Error::NonFinite { quantity: "q" })),
+            matches!(r, Err(Error::NonFinite { quantity: "q", .. })),
             "{r:?}"
         );
         let d = on_floor(Vector3::from(Q));

@@ -121,7 +121,8 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         let M = dynamics.mass_matrix;
         let h = dynamics.nonlinear_effects();
         let constraint = ConstraintState::<N, K>::evaluate(constraint, &tool);
-        ensure_finite("model output", M.iter().chain(h.iter()))?;
+        ensure_finite("the model's M", M.iter())?;
+        ensure_finite("the model's h = b + g + friction", h.iter())?;
         ensure_finite(
             "constraint",
             constraint

@@ -13,6 +13,19 @@ pub enum Error {
     NonFinite {
         /// Which quantity: `"q"`, `"qd"`, `"reference"`, `"torque"`, ...
         quantity: &'static str,
+        /// The first entry that is not finite (0-based; for a matrix,
+        /// column-major), where known.
+        entry: Option<usize>,
+    },
+    /// A joint index past the robot's last joint (indices in the Rust API are
+    /// 0-based; robot and scenario files number joints from 1).
+    JointOutOfRange {
+        /// What the index was for: `"passive joint"`, ...
+        what: &'static str,
+        /// The index given (0-based).
+        index: usize,
+        /// The robot's joint count.
+        joints: usize,
     },
     /// A constructor argument is out of its domain (a zero plane normal, a
     /// joint index past the last joint, a non-positive time step).
@@ -35,7 +48,23 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::NonFinite { quantity } => write!(f, "{quantity} is NaN or infinite"),
+            Error::NonFinite {
+                quantity,
+                entry: None,
+            } => write!(f, "{quantity} is NaN or infinite"),
+            Error::NonFinite {
+                quantity,
+                entry: Some(i),
+            } => write!(f, "{quantity} is NaN or infinite (entry {i}, 0-based)"),
+            Error::JointOutOfRange {
+                what,
+                index,
+                joints,
+            } => write!(
+                f,
+                "{what} index {index} (0-based) is past the last joint: this robot's {joints} joints are 0 to {} (1 to {joints} in robot and scenario files)",
+                joints.saturating_sub(1)
+            ),
             Error::Invalid { what } => f.write_str(what),
             Error::Unsolvable { what, residual } => {
                 write!(f, "{what} has no solution here (residual {residual:.3e})")
@@ -51,9 +80,8 @@ pub(crate) fn ensure_finite<'a>(
     quantity: &'static str,
     values: impl IntoIterator<Item = &'a f64>,
 ) -> Result<(), Error> {
-    if values.into_iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { quantity })
+    match values.into_iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        entry => Err(Error::NonFinite { quantity, entry }),
     }
 }

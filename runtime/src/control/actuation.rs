@@ -51,13 +51,15 @@ impl<const N: usize> Actuation<N> {
     /// The given joints (0-based) passive, the rest actuated.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for an index `>= N`.
+    /// [`Error::JointOutOfRange`] for an index `>= N`, naming it and `N`.
     pub fn with_passive(passive: &[usize]) -> Result<Self, Error> {
         let mut actuation = Actuation::full();
         for &joint in passive {
             if joint >= N {
-                return Err(Error::Invalid {
-                    what: "passive joint index must be below the robot's joint count",
+                return Err(Error::JointOutOfRange {
+                    what: "passive joint",
+                    index: joint,
+                    joints: N,
                 });
             }
             actuation.actuated[joint] = false;
@@ -137,5 +139,21 @@ impl<const N: usize> Actuation<N> {
             });
         }
         Ok(self.apply(&Gamma))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::string::ToString;
+
+    #[test]
+    fn a_passive_joint_past_the_last_names_the_index_and_the_count() {
+        let error = Actuation::<3>::with_passive(&[3]).map(|_| ()).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "passive joint index 3 (0-based) is past the last joint: this robot's 3 joints are 0 to 2 (1 to 3 in robot and scenario files)"
+        );
     }
 }

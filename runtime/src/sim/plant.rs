@@ -60,7 +60,9 @@ pub fn constrained_acceleration<
     let dynamics = model.dynamics(q, qd);
     let M = dynamics.mass_matrix;
     let h = dynamics.nonlinear_effects();
-    ensure_finite("model output", M.iter().chain(h.iter()).chain(c.Jc.iter()))?;
+    ensure_finite("the model's M", M.iter())?;
+    ensure_finite("the model's h = b + g + friction", h.iter())?;
+    ensure_finite("the constraint Jacobian Jc", c.Jc.iter())?;
     let L_inv = M
         .cholesky()
         .and_then(|chol| {

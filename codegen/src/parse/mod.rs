@@ -37,9 +37,7 @@ pub fn load_robot(path: &Path, display: &str) -> Result<(Robot, Vec<Warning>), E
 
 /// Parses and validates DH-form robot YAML. `file` names the source in messages.
 pub fn parse_robot(text: &str, file: &str) -> Result<(Robot, Vec<Warning>), Error> {
-    let text = without_bom(text);
-    check_nesting(text, file)?;
-    let raw: RawRobot = serde_yaml::from_str(text).map_err(|e| yaml_error(&e, file, text))?;
+    let raw: RawRobot = source::from_yaml(text).map_err(|e| yaml_error(e, file))?;
     let robot = Evaluator::new(file, &raw.parameters.0)?.robot(raw)?;
     let warnings = validate::validate(&robot, file)?;
     Ok((robot, warnings))
@@ -88,9 +86,7 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
             inputs: vec![path.to_path_buf()],
         });
     }
-    check_nesting(&text, display)?;
-    let raw: RawUrdfRobot =
-        serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, display, &text))?;
+    let raw: RawUrdfRobot = source::from_yaml(&text).map_err(|e| yaml_error(e, display))?;
     let urdf_path = path.parent().unwrap_or(Path::new("")).join(&raw.urdf);
     let urdf_display = match display.rfind('/') {
         Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
@@ -126,24 +122,6 @@ fn read(path: &Path, display: &str, limit: u64) -> Result<String, Error> {
     })
 }
 
-/// YAML text within the nesting bound, else the error at the place it is exceeded.
-fn check_nesting(text: &str, file: &str) -> Result<(), Error> {
-    match source::too_deep(text) {
-        None => Ok(()),
-        Some(line_col) => Err(Error {
-            location: Location {
-                file: file.to_string(),
-                line_col: Some(line_col),
-                ..Location::default()
-            },
-            kind: ErrorKind::Yaml(format!(
-                "brackets nest more than {} deep",
-                source::MAX_NESTING
-            )),
-        }),
-    }
-}
-
 /// The text after a UTF-8 byte-order mark, which is not part of the document.
 fn without_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
@@ -160,8 +138,8 @@ fn names_urdf(text: &str) -> bool {
     serde_yaml::from_str::<Probe>(without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
 }
 
-fn yaml_error(error: &serde_yaml::Error, file: &str, text: &str) -> Error {
-    let (line_col, message) = source::yaml_error_parts(error, text);
+/// A YAML problem of `file`, at the place [`source::from_yaml`] found it.
+fn yaml_error((line_col, message): (Option<(usize, usize)>, String), file: &str) -> Error {
     Error {
         location: Location {
             file: file.to_string(),

@@ -78,6 +78,22 @@ pub fn too_deep(text: &str) -> Option<(usize, usize)> {
     None
 }
 
+/// Reads YAML text into `T`: a byte-order mark dropped, the nesting bound
+/// checked, then serde. The error is where (line and column, when known) and
+/// what, in the file's words ([`yaml_error_parts`]); the caller adds the file.
+pub fn from_yaml<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> Result<T, (Option<(usize, usize)>, String)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if let Some(line_col) = too_deep(text) {
+        return Err((
+            Some(line_col),
+            format!("brackets nest more than {MAX_NESTING} deep"),
+        ));
+    }
+    serde_yaml::from_str(text).map_err(|e| yaml_error_parts(&e, text))
+}
+
 /// The location and the message of a YAML error, in the words of the file:
 /// list entries under `joints` become ``joint 3 (elbow)``, the parser's
 /// internal type names and tag jargon are gone, and the position serde_yaml

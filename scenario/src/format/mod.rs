@@ -42,28 +42,13 @@ pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
 /// # Errors
 /// As [`load`].
 pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    if let Some(line_col) = source::too_deep(text) {
-        let message = format!("brackets nest more than {} deep", source::MAX_NESTING);
-        return Err(Error {
-            location: Location {
-                file: file.to_string(),
-                line_col: Some(line_col),
-                ..Location::default()
-            },
-            kind: ErrorKind::Yaml(message),
-        });
-    }
-    let raw: RawScenario = serde_yaml::from_str(text).map_err(|e| {
-        let (line_col, message) = source::yaml_error_parts(&e, text);
-        Error {
-            location: Location {
-                file: file.to_string(),
-                line_col,
-                ..Location::default()
-            },
-            kind: ErrorKind::Yaml(message),
-        }
+    let raw: RawScenario = source::from_yaml(text).map_err(|(line_col, message)| Error {
+        location: Location {
+            file: file.to_string(),
+            line_col,
+            ..Location::default()
+        },
+        kind: ErrorKind::Yaml(message),
     })?;
     Validator { file }.scenario(raw, name)
 }

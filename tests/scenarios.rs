@@ -233,8 +233,52 @@ fn a_byte_order_mark_is_skipped_and_kept_samples_are_bounded() {
     long.duration = 3600.0;
     let recording = projdyn_scenario::Recording::new(&long, 3, 1, 3_600_000);
     assert!(3_600_000usize.div_ceil(recording.stride) <= projdyn_scenario::record::MAX_ROWS);
+    assert_eq!(recording.output_stride, 5);
     assert_eq!(
         projdyn_scenario::Recording::new(&plain, 3, 1, 5000).stride,
         5
     );
+}
+
+/// The CSV streams every output sample while memory keeps a plot's worth:
+/// a run of more output samples than `MAX_ROWS` hands on every row and keeps
+/// at most `MAX_ROWS`; a shorter run's kept samples are its CSV.
+#[test]
+fn every_row_streams_and_only_a_plot_s_worth_is_kept() {
+    use projdyn_scenario::record::MAX_ROWS;
+    let path = workspace().join("scenarios/thesis/5_3a_task_force.yaml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut long = format::parse(&text, "long.yaml", "long").unwrap();
+    long.duration = 25.0;
+    long.settle = 20.0;
+    long.output_dt = long.dt;
+    let (mut rows, mut csv) = (0usize, String::new());
+    let recording = run::run_streaming(&long, &mut |_| {}, &mut |r, s| {
+        if rows == 0 {
+            csv = r.csv_header();
+        }
+        rows += 1;
+        if rows <= 3 {
+            csv.push('\n');
+            csv.push_str(projdyn_scenario::Recording::csv_row(s).trim_end());
+        }
+    })
+    .unwrap();
+    assert_eq!(rows, 25_000);
+    assert!(
+        recording.samples.len() <= MAX_ROWS,
+        "{}",
+        recording.samples.len()
+    );
+    assert!(csv.starts_with("t,q1,"), "{csv}");
+    let short = format::parse(&text, "short.yaml", "short").unwrap();
+    let mut streamed = String::new();
+    let kept = run::run_streaming(&short, &mut |_| {}, &mut |r, s| {
+        if streamed.is_empty() {
+            streamed = format!("{}\n", r.csv_header());
+        }
+        streamed.push_str(&projdyn_scenario::Recording::csv_row(s));
+    })
+    .unwrap();
+    assert_eq!(streamed, kept.csv());
 }

@@ -143,4 +143,4 @@ pub fn generate_file(path: &Path, display: &str, options: &Options) -> Result<Ge
     Ok(generated)
 }
 
-pub use output::write_atomically;
+pub use output::{write_atomically, AtomicFile};

@@ -20,46 +20,113 @@ use std::path::{Path, PathBuf};
 /// Any I/O failure, or a target that is not a regular file; the target is
 /// then left as it was and no temporary file remains.
 pub fn write_atomically(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Result<()> {
-    let target = through_links(path)?;
-    let existing = match std::fs::metadata(&target) {
-        Ok(metadata) if metadata.is_file() => Some(metadata),
-        Ok(_) => {
-            return Err(Error::new(
-                ErrorKind::InvalidInput,
-                "it is not a regular file; refusing to replace it",
-            ))
-        }
-        Err(e) if e.kind() == ErrorKind::NotFound => None,
-        Err(e) => return Err(e),
-    };
-    let directory = match target.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let (temporary, mut file) = create_temporary(&directory, &name)?;
-    let result = (|| {
-        file.write_all(contents.as_ref())?;
-        if let Some(metadata) = &existing {
-            file.set_permissions(metadata.permissions())?;
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::MetadataExt;
-                // Only a privileged process may give a file away; others keep theirs.
-                let _ =
-                    std::os::unix::fs::fchown(&file, Some(metadata.uid()), Some(metadata.gid()));
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(contents.as_ref())?;
+    file.commit()
+}
+
+/// A file written in pieces that appears at its path whole, or not at all:
+/// written into the temporary, renamed over the target by [`commit`]
+/// (AtomicFile::commit); dropped uncommitted, it leaves the target as it was.
+#[derive(Debug)]
+pub struct AtomicFile {
+    temporary: PathBuf,
+    target: PathBuf,
+    file: Option<std::fs::File>,
+    existing: Option<std::fs::Metadata>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    ///
+    /// # Errors
+    /// The target exists and is not a regular file, or the temporary cannot
+    /// be created.
+    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        let target = through_links(path)?;
+        let existing = match std::fs::metadata(&target) {
+            Ok(metadata) if metadata.is_file() => Some(metadata),
+            Ok(_) => {
+                return Err(Error::new(
+                    ErrorKind::InvalidInput,
+                    "it is not a regular file; refusing to replace it",
+                ))
             }
-        }
-        file.sync_all()?;
-        std::fs::rename(&temporary, &target)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
+            Err(e) if e.kind() == ErrorKind::NotFound => None,
+            Err(e) => return Err(e),
+        };
+        let directory = match target.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let (temporary, file) = create_temporary(&directory, &name)?;
+        Ok(AtomicFile {
+            temporary,
+            target,
+            file: Some(file),
+            existing,
+        })
     }
-    result
+
+    /// Puts the written file in place of the target, keeping a replaced
+    /// file's permissions (and its owner, where the process may set it).
+    ///
+    /// # Errors
+    /// Any I/O failure; the target is then left as it was.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        let Some(file) = self.file.take() else {
+            return Err(Error::other("the file was already committed"));
+        };
+        let result = (|| {
+            if let Some(metadata) = &self.existing {
+                file.set_permissions(metadata.permissions())?;
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::MetadataExt;
+                    // Only a privileged process may give a file away; others keep theirs.
+                    let _ = std::os::unix::fs::fchown(
+                        &file,
+                        Some(metadata.uid()),
+                        Some(metadata.gid()),
+                    );
+                }
+            }
+            file.sync_all()?;
+            std::fs::rename(&self.temporary, &self.target)
+        })();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+        result
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match &mut self.file {
+            Some(file) => file.write(buf),
+            None => Err(Error::other("the file was already committed")),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.file {
+            Some(file) => file.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+    }
 }
 
 /// The file a path names, through any symbolic links (a dangling link names
@@ -162,6 +229,40 @@ mod tests {
             std::fs::read_to_string(&target).unwrap_or_default(),
             "generated"
         );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_streamed_file_appears_whole_on_commit_and_not_at_all_when_dropped() {
+        let dir = scratch("stream");
+        let target = dir.join("series.csv");
+        std::fs::write(&target, "previous").unwrap_or_default();
+        if let Ok(mut file) = AtomicFile::create(&target) {
+            let _ = file.write_all(b"half a ");
+            assert_eq!(
+                std::fs::read_to_string(&target).unwrap_or_default(),
+                "previous"
+            );
+            drop(file);
+        }
+        assert_eq!(
+            std::fs::read_to_string(&target).unwrap_or_default(),
+            "previous"
+        );
+        let streamed = AtomicFile::create(&target).and_then(|mut file| {
+            file.write_all(b"row 1\n")?;
+            file.write_all(b"row 2\n")?;
+            file.commit()
+        });
+        assert!(streamed.is_ok());
+        assert_eq!(
+            std::fs::read_to_string(&target).unwrap_or_default(),
+            "row 1\nrow 2\n"
+        );
+        let left = std::fs::read_dir(&dir)
+            .map(|d| d.count())
+            .unwrap_or_default();
+        assert_eq!(left, 1);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

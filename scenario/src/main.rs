@@ -1,8 +1,9 @@
 //! `projdyn simulate`: runs scenario files (or every `*.yaml` of a folder),
 //! writes a CSV and PNG figures per scenario and prints the results table.
 
-use projdyn_codegen::write_atomically;
-use projdyn_scenario::{plot, report, run, Error, ErrorKind, Summary};
+use projdyn_codegen::{write_atomically, AtomicFile};
+use projdyn_scenario::record::Sample;
+use projdyn_scenario::{plot, report, run, Error, ErrorKind, Recording, Summary};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -176,14 +177,43 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
             let _ = std::io::stderr().flush();
         }
     };
-    let recording = run::run(&scenario, &mut progress)?;
+    let folder = args.output.join(&scenario.name);
+    let new_folder = !folder.exists();
+    std::fs::create_dir_all(&folder).map_err(|e| io_error(&folder, e))?;
+    // The CSV is written as the run goes, and appears only if the run ends.
+    let csv = folder.join("series.csv");
+    let file = AtomicFile::create(&csv).map_err(|e| io_error(&csv, e))?;
+    let mut file = std::io::BufWriter::new(file);
+    let mut written: std::io::Result<bool> = Ok(false);
+    let mut rows = |recording: &Recording, sample: &Sample| {
+        if let Ok(started) = &written {
+            let header = (!*started).then(|| format!("{}\n", recording.csv_header()));
+            let line = Recording::csv_row(sample);
+            written = header
+                .map_or(Ok(()), |h| file.write_all(h.as_bytes()))
+                .and_then(|()| file.write_all(line.as_bytes()))
+                .map(|()| true);
+        }
+    };
+    let recording = match run::run_streaming(&scenario, &mut progress, &mut rows) {
+        Ok(recording) => recording,
+        Err(e) => {
+            // Nothing of a failed run stays: its CSV was never put in place.
+            drop(file);
+            if new_folder {
+                let _ = std::fs::remove_dir(&folder);
+            }
+            return Err(e);
+        }
+    };
     if interactive && started.elapsed().as_secs_f64() > 1.0 {
         eprintln!();
     }
-    let folder = args.output.join(&scenario.name);
-    std::fs::create_dir_all(&folder).map_err(|e| io_error(&folder, e))?;
-    let csv = folder.join("series.csv");
-    write_atomically(&csv, recording.csv()).map_err(|e| io_error(&csv, e))?;
+    written.map_err(|e| io_error(&csv, e))?;
+    let file = file
+        .into_inner()
+        .map_err(|e| io_error(&csv, e.into_error()))?;
+    file.commit().map_err(|e| io_error(&csv, e))?;
     if args.plots {
         let figures = plot::figures(&recording).map_err(|e| {
             Error::at(

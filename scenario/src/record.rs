@@ -1,7 +1,8 @@
 //! The time series of a run and its CSV form. Every control step feeds the
-//! run's figures ([`Figures`]); only the samples the CSV and the figures
-//! show (one every `output_dt`, at most [`MAX_ROWS`]) are kept, so a run's
-//! memory is bounded whatever its length.
+//! run's figures ([`Figures`]); every output sample (one every `output_dt`)
+//! goes to a [`RowSink`] as it is made (the CLI streams it into
+//! `series.csv`); only the samples the plots show (at most [`MAX_ROWS`]) are
+//! kept, so a run's memory is bounded whatever its length.
 
 use crate::format::Scenario;
 use crate::report::Figures;
@@ -11,10 +12,14 @@ use std::fmt::Write;
 /// at 1 kHz, and about 30 minutes of computing for a 7-joint arm.
 pub const MAX_STEPS: usize = 10_000_000;
 
-/// The most samples a run keeps for its CSV and figures. A run whose
-/// `output_dt` would give more is written at the coarser interval that gives
-/// this many.
-pub const MAX_ROWS: usize = 200_000;
+/// The most samples a run keeps in memory, for its plots (a figure is 1000
+/// pixels wide). A run whose `output_dt` would give more keeps them at the
+/// coarser interval that gives this many; its CSV still has every row.
+pub const MAX_ROWS: usize = 20_000;
+
+/// Takes each output sample of a run as it is made, with the recording so
+/// far (whose [`Recording::csv_header`] names the columns).
+pub type RowSink<'a> = dyn FnMut(&Recording, &Sample) + 'a;
 
 /// One control sample: the state at `t`, what was wanted, what was applied
 /// over `[t, t + dt)` and the contact force it produced.
@@ -64,6 +69,8 @@ pub struct Recording {
     pub samples: Vec<Sample>,
     /// Steps between kept samples.
     pub stride: usize,
+    /// Steps between output samples (`output_dt / dt`).
+    pub output_stride: usize,
     /// Steps taken.
     pub steps: usize,
     /// Errors and peaks over every step.
@@ -81,15 +88,19 @@ impl Recording {
             rows,
             samples: Vec::with_capacity(steps.div_ceil(stride)),
             stride,
+            output_stride: output,
             steps: 0,
             figures: Figures::default(),
         }
     }
 
-    /// Takes one step's sample: into the figures always, into the kept
-    /// samples once every `stride` steps.
-    pub fn push(&mut self, sample: Sample) {
+    /// Takes one step's sample: into the figures always, to `rows` once
+    /// every `output_stride` steps, into the kept samples once every `stride`.
+    pub fn push(&mut self, rows: &mut RowSink, sample: Sample) {
         self.figures.add(&self.scenario, &sample);
+        if self.steps % self.output_stride == 0 {
+            rows(self, &sample);
+        }
         if self.steps % self.stride == 0 {
             self.samples.push(sample);
         }
@@ -134,31 +145,40 @@ impl Recording {
         columns.join(",")
     }
 
-    /// The whole series as CSV, one sample a line.
+    /// One sample as a CSV line (with its line break), columns as in the header.
+    pub fn csv_row(sample: &Sample) -> String {
+        let s = sample;
+        let mut fields = vec![s.t];
+        for v in [
+            &s.q,
+            &s.qd,
+            &s.q_d,
+            &s.qd_d,
+            &s.tau,
+            &s.gamma_c,
+            &s.gamma_c_hat,
+            &s.gamma_d,
+        ] {
+            fields.extend(v);
+        }
+        fields.extend(s.x);
+        fields.extend(&s.x_d);
+        fields.extend(&s.lambda);
+        fields.extend(&s.lambda_d);
+        fields.extend(s.tool_force);
+        let line: Vec<String> = fields.iter().map(|v| format!("{v:.9e}")).collect();
+        let mut out = line.join(",");
+        out.push('\n');
+        out
+    }
+
+    /// The kept samples as CSV (every output sample when the run kept them
+    /// all, as every run of at most [`MAX_ROWS`] output samples does).
     pub fn csv(&self) -> String {
         let mut out = self.csv_header();
         out.push('\n');
         for s in self.output_samples() {
-            let mut fields = vec![s.t];
-            for v in [
-                &s.q,
-                &s.qd,
-                &s.q_d,
-                &s.qd_d,
-                &s.tau,
-                &s.gamma_c,
-                &s.gamma_c_hat,
-                &s.gamma_d,
-            ] {
-                fields.extend(v);
-            }
-            fields.extend(s.x);
-            fields.extend(&s.x_d);
-            fields.extend(&s.lambda);
-            fields.extend(&s.lambda_d);
-            fields.extend(s.tool_force);
-            let line: Vec<String> = fields.iter().map(|v| format!("{v:.9e}")).collect();
-            let _ = writeln!(out, "{}", line.join(","));
+            let _ = write!(out, "{}", Self::csv_row(s));
         }
         out
     }

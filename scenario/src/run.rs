@@ -10,7 +10,7 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, Scenario, Signal};
-use crate::record::{Recording, Sample, MAX_STEPS};
+use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
 use nalgebra::{SVector, Vector3};
 use projdyn::constraint::{
     Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
@@ -28,6 +28,22 @@ use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
 /// law has no solution or the state diverges; [`ErrorKind::Invalid`] for a
 /// constraint the robot cannot start on.
 pub fn run(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Recording, Error> {
+    run_streaming(scenario, progress, &mut |_, _| {})
+}
+
+/// [`run`], handing each output sample (one every `output_dt`) to `rows` as
+/// the run goes, with the recording so far (for its CSV header): how the CLI
+/// streams `series.csv` to disk while keeping only a plot's worth of samples.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_streaming(
+    scenario: &Scenario,
+    progress: &mut dyn FnMut(f64),
+    rows: &mut RowSink,
+) -> Result<Recording, Error> {
+    let mut watch = Watch { progress, rows };
+    let progress = &mut watch;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if scenario.robot == stringify!($module) {
@@ -47,10 +63,16 @@ pub fn run(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Recordi
     ))
 }
 
+/// What a run reports as it goes: its progress, and each output sample.
+struct Watch<'a> {
+    progress: &'a mut dyn FnMut(f64),
+    rows: &'a mut RowSink<'a>,
+}
+
 fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
     model: R,
     s: &Scenario,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut Watch,
 ) -> Result<Recording, Error> {
     let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
     let start = ToolKinematics::evaluate(&model, &q0, &SVector::zeros()).position();
@@ -318,7 +340,7 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
     model: R,
     constraint: C,
     s: &Scenario,
-    progress: &mut dyn FnMut(f64),
+    watch: &mut Watch,
 ) -> Result<Recording, Error> {
     let actuation = Actuation::<N>::with_passive(&s.passive)
         .map_err(|e| Error::invalid(&s.file, "passive", e.to_string()))?;
@@ -368,26 +390,29 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
             Some(ForceSpec::Joint(_)) => d.I_minus_P * desired_force(s, &d),
             _ => desired_force(s, &d),
         };
-        recording.push(Sample {
-            t,
-            q: q.as_slice().to_vec(),
-            qd: qd.as_slice().to_vec(),
-            q_d: desired.joint.q.as_slice().to_vec(),
-            qd_d: desired.joint.qd.as_slice().to_vec(),
-            x: [tool.x, tool.y, tool.z],
-            x_d: desired.x,
-            tau: report.applied.as_slice().to_vec(),
-            gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
-            gamma_c_hat: estimate.as_slice().to_vec(),
-            gamma_d: reachable.as_slice().to_vec(),
-            lambda: report.plant.lambda.as_slice().to_vec(),
-            lambda_d: d.multiplier(&reachable).as_slice().to_vec(),
-            tool_force: d.tool_force(&report.plant.Gamma_c).into(),
-        });
+        recording.push(
+            &mut *watch.rows,
+            Sample {
+                t,
+                q: q.as_slice().to_vec(),
+                qd: qd.as_slice().to_vec(),
+                q_d: desired.joint.q.as_slice().to_vec(),
+                qd_d: desired.joint.qd.as_slice().to_vec(),
+                x: [tool.x, tool.y, tool.z],
+                x_d: desired.x,
+                tau: report.applied.as_slice().to_vec(),
+                gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
+                gamma_c_hat: estimate.as_slice().to_vec(),
+                gamma_d: reachable.as_slice().to_vec(),
+                lambda: report.plant.lambda.as_slice().to_vec(),
+                lambda_d: d.multiplier(&reachable).as_slice().to_vec(),
+                tool_force: d.tool_force(&report.plant.Gamma_c).into(),
+            },
+        );
         if step % 256 == 0 {
-            progress(step as f64 / steps as f64);
+            (watch.progress)(step as f64 / steps as f64);
         }
     }
-    progress(1.0);
+    (watch.progress)(1.0);
     Ok(recording)
 }

@@ -27,7 +27,7 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, String> {
         .map_err(|e| format!("cannot read the file: {e}"))?;
     if bytes.len() as u64 > limit {
         return Err(format!(
-            "the file is larger than {} KiB, the most a robot or scenario file may be",
+            "the file is larger than {} KiB, the most projdyn reads of a file of this kind",
             limit / 1024
         ));
     }

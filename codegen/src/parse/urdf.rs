@@ -60,7 +60,7 @@ struct Joint<'a> {
     mimic: bool,
 }
 
-/// A URDF chain and the URDF-specific names a robot file may refer to.
+/// The chain a URDF file describes, and the warnings its inertias raised.
 #[derive(Debug)]
 pub struct UrdfChain {
     /// The chain, named after `<robot name>` (made a snake_case identifier).

@@ -43,14 +43,13 @@ pub fn run_streaming(
     rows: &mut RowSink,
 ) -> Result<Recording, Error> {
     let mut watch = Watch { progress, rows };
-    let progress = &mut watch;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if scenario.robot == stringify!($module) {
                 return with_constraint::<_, { projdyn_robots::$module::DOF }>(
                     projdyn_robots::$module::$type,
                     scenario,
-                    progress,
+                    &mut watch,
                 );
             }
         };
@@ -72,29 +71,24 @@ struct Watch<'a> {
 fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
     model: R,
     s: &Scenario,
-    progress: &mut Watch,
+    watch: &mut Watch,
 ) -> Result<Recording, Error> {
     let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
     let start = ToolKinematics::evaluate(&model, &q0, &SVector::zeros()).position();
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     match &s.constraint {
-        ConstraintSpec::None => simulate::<R, _, N, 0>(model, Unconstrained, s, progress),
+        ConstraintSpec::None => simulate::<R, _, N, 0>(model, Unconstrained, s, watch),
         ConstraintSpec::Plane { normal, offset } => {
             let n = Vector3::from(*normal);
             let offset = match offset {
                 Anchor::Value(v) => *v,
                 Anchor::Start => n.dot(&start),
             };
-            simulate::<R, _, N, 1>(
-                model,
-                ToolPlane::new(n, offset).map_err(invalid)?,
-                s,
-                progress,
-            )
+            simulate::<R, _, N, 1>(model, ToolPlane::new(n, offset).map_err(invalid)?, s, watch)
         }
         ConstraintSpec::Point(target) => {
             let target = target.map_or(start, Vector3::from);
-            simulate::<R, _, N, 3>(model, ToolPoint::new(target), s, progress)
+            simulate::<R, _, N, 3>(model, ToolPoint::new(target), s, watch)
         }
         ConstraintSpec::Joint { index, value } => {
             let value = match value {
@@ -105,7 +99,7 @@ fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
                 model,
                 FixedJoint::<N>::new(*index, value).map_err(invalid)?,
                 s,
-                progress,
+                watch,
             )
         }
     }

@@ -122,11 +122,6 @@ fn read(path: &Path, display: &str, limit: u64) -> Result<String, Error> {
     })
 }
 
-/// The text after a UTF-8 byte-order mark, which is not part of the document.
-fn without_bom(text: &str) -> &str {
-    text.strip_prefix('\u{feff}').unwrap_or(text)
-}
-
 /// Whether robot YAML is in the URDF form (it has a top-level `urdf` key).
 /// Text that is not a YAML map is not: the DH parser reports what is wrong.
 fn names_urdf(text: &str) -> bool {
@@ -135,7 +130,7 @@ fn names_urdf(text: &str) -> bool {
         #[serde(default)]
         urdf: Option<de::IgnoredAny>,
     }
-    serde_yaml::from_str::<Probe>(without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
+    serde_yaml::from_str::<Probe>(source::without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
 }
 
 /// A YAML problem of `file`, at the place [`source::from_yaml`] found it.

@@ -33,11 +33,16 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, String> {
     }
     let text = String::from_utf8(bytes)
         .map_err(|e| format!("cannot read the file: it is not UTF-8 text ({e})"))?;
-    // A byte-order mark is not part of the document (editors on Windows write one).
-    Ok(match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_string(),
-        None => text,
+    Ok(match without_bom(&text).len() {
+        length if length == text.len() => text,
+        _ => without_bom(&text).to_string(),
     })
+}
+
+/// The text after a UTF-8 byte-order mark, which is not part of the
+/// document (editors on Windows write one).
+pub fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Where YAML's flow collections nest deeper than [`MAX_NESTING`], as a
@@ -84,7 +89,7 @@ pub fn too_deep(text: &str) -> Option<(usize, usize)> {
 pub fn from_yaml<T: serde::de::DeserializeOwned>(
     text: &str,
 ) -> Result<T, (Option<(usize, usize)>, String)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = without_bom(text);
     if let Some(line_col) = too_deep(text) {
         return Err((
             Some(line_col),

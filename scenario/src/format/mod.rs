@@ -29,12 +29,7 @@ pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    // A byte-order mark is not part of the document (editors on Windows write one).
-    parse(
-        text.strip_prefix('\u{feff}').unwrap_or(&text),
-        display,
-        &name,
-    )
+    parse(&text, display, &name)
 }
 
 /// Parses and validates scenario text.

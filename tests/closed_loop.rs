@@ -125,6 +125,7 @@ fn case_5_1_2(passive: &[usize], kp: f64, kd: f64, seconds: f64) -> f64 {
         task: TaskSpace::axes([0, 1]).unwrap(),
         gains: TaskGains::uniform(kp, kd),
         actuation: Actuation::with_passive(passive).unwrap(),
+        posture: None,
     };
     let target = TaskReference::hold(Vector2::new(0.152, 0.1));
     run(
@@ -167,6 +168,7 @@ fn task_motion_holds_case_5_2a_on_the_x_plane_with_joint_3_passive() {
         task: TaskSpace::axes([1, 2]).unwrap(),
         gains: TaskGains::uniform(15.0, 5.0),
         actuation: Actuation::with_passive(&[2]).unwrap(),
+        posture: None,
     };
     let target = TaskReference::hold(Vector2::new(0.0, 0.03));
     let error = run(
@@ -244,6 +246,7 @@ fn task_hybrid_holds_position_and_contact_force() {
         task: TaskSpace::axes([0, 1]).unwrap(),
         gains: TaskGains::uniform(55.0, 10.0),
         actuation: Actuation::full(),
+        posture: None,
     };
     let law = TaskHybrid { motion, K_f: 0.8 };
     let (x_d, f_d) = (Vector2::new(0.15, 0.03), Vector1::new(-0.1));
@@ -282,6 +285,7 @@ fn task_hybrid_with_joint_2_passive_moves_but_loses_the_force() {
         task: TaskSpace::axes([0, 1]).unwrap(),
         gains: TaskGains::uniform(25.0, 10.0),
         actuation,
+        posture: None,
     };
     let law = TaskHybrid { motion, K_f: 0.8 };
     let (x_d, f_d) = (Vector2::new(0.15, 0.03), Vector1::new(-0.1));
@@ -437,6 +441,7 @@ fn unconstrained_task_motion_reaches_a_3_d_target() {
         task: TaskSpace::axes([0, 1, 2]).unwrap(),
         gains: TaskGains::uniform(25.0, 10.0),
         actuation: Actuation::full(),
+        posture: None,
     };
     let target = TaskReference::hold(Vector3::new(0.132 + 0.02, 0.03, -0.035));
     while sim.time() < 5.0 {

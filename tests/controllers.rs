@@ -49,7 +49,31 @@ impl<R: RobotModel<N>, const N: usize> Case<'_, R, N> {
         TaskSpace::new([a, n.cross(&a)]).unwrap()
     }
 
-    fn task_acceleration(&self, task: &TaskSpace<2>, qdd: &SVector<f64, N>) -> Vector2<f64> {
+    /// Two directions in the plane and rotation about both: the tool moves
+    /// on the plane and keeps its orientation but for a turn about the normal.
+    fn pose_task(&self) -> TaskSpace<4> {
+        let [a, b] = self
+            .task()
+            .selection()
+            .row_iter()
+            .map(|r| Vector3::new(r[0], r[1], r[2]))
+            .collect::<Vec<_>>()
+            .try_into()
+            .unwrap();
+        TaskSpace::rows([
+            TaskAxis::Linear(a),
+            TaskAxis::Linear(b),
+            TaskAxis::Angular(a),
+            TaskAxis::Angular(b),
+        ])
+        .unwrap()
+    }
+
+    fn task_acceleration<const M: usize>(
+        &self,
+        task: &TaskSpace<M>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, M> {
         task.J(&self.d) * qdd + task.Jd_qd(&self.d)
     }
 }
@@ -255,22 +279,34 @@ fn underactuated_joint_space<R: RobotModel<N>, const N: usize>(model: &R, file: 
     solvable
 }
 
-/// Spec 5.1-5.3: the plant's task acceleration is xdd_des for the motion
-/// law (fully and under-actuated) and the hybrid law, whose force is Jc^T zeta.
-fn operational_space<R: RobotModel<N>, const N: usize>(model: &R, file: &str) -> u64 {
+/// Spec 5.1-5.4: the plant's task acceleration is xdd_des for the motion
+/// law (fully and under-actuated) and the hybrid law, whose force is Jc^T
+/// zeta; a posture changes neither the task acceleration nor Gamma_c.
+fn operational_space<R: RobotModel<N>, const N: usize, const M: usize>(
+    model: &R,
+    file: &str,
+    task_of: impl Fn(&Case<R, N>) -> TaskSpace<M>,
+) -> u64 {
     let mut checked = 0;
     cases(model, file, |c, rng| {
-        let task = c.task();
+        let task = task_of(c);
+        let random = |rng: &mut Rng, scale: f64| {
+            SVector::<f64, M>::from_fn(|_, _| rng.uniform(-scale, scale))
+        };
+        let tilt =
+            nalgebra::Rotation3::from_scaled_axis(Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3)));
+        let linear = SVector::<f64, M>::from_fn(|i, _| if task.is_angular(i) { 0.0 } else { 1.0 });
         let reference = TaskReference {
-            x: task.position(&c.d)
-                + Vector2::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)),
-            xd: Vector2::new(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
-            xdd: Vector2::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)),
+            x: task.position(&c.d) + random(rng, 0.05).component_mul(&linear),
+            xd: random(rng, 0.1),
+            xdd: random(rng, 0.5),
+            orientation: tilt.matrix() * c.d.tool.rotation(),
         };
         let law = TaskMotion {
             task,
             gains: TaskGains::uniform(25.0, 10.0),
             actuation: Actuation::full(),
+            posture: None,
         };
         let xdd_des = law.acceleration_command(&c.d, &reference);
         // Near kinematic singularities Lambda_c is ill-conditioned; skip those states.
@@ -283,11 +319,51 @@ fn operational_space<R: RobotModel<N>, const N: usize>(model: &R, file: &str) ->
         }
         checked += 1;
         let scale = xdd_des.amax().max(1.0);
-        let xdd = c.task_acceleration(&task, &c.plant(&gamma).qdd);
+        let plant = c.plant(&gamma);
+        let xdd = c.task_acceleration(&task, &plant.qdd);
         assert!(
             (xdd - xdd_des).amax() < 1e-7 * scale,
             "{}: task xdd = xdd_des",
             c.label
+        );
+        let posture = Posture {
+            q: c.reference.q,
+            kp: SVector::from_fn(|_, _| rng.uniform(0.0, 50.0)),
+            kd: SVector::from_fn(|_, _| rng.uniform(0.0, 10.0)),
+            torque: SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+        };
+        let postured = |law: TaskMotion<N, M>| TaskMotion {
+            posture: Some(posture),
+            ..law
+        };
+        // The posture neither moves the task nor loads the contact (spec 5.4).
+        let unmoved = |label: &str, without: &SVector<f64, N>, with: &SVector<f64, N>| {
+            let (a, b) = (c.plant(without), c.plant(with));
+            let size = without.amax().max(with.amax()).max(1.0);
+            let task_gap =
+                (c.task_acceleration(&task, &a.qdd) - c.task_acceleration(&task, &b.qdd)).amax();
+            let force_gap = (a.Gamma_c - b.Gamma_c).amax();
+            assert!(
+                task_gap < 1e-12 * size * scale,
+                "{}: {label}: posture moved the task by {task_gap:e}",
+                c.label
+            );
+            assert!(
+                force_gap < 1e-12 * size,
+                "{}: {label}: posture changed Gamma_c by {force_gap:e}",
+                c.label
+            );
+            // n - r - m spare directions (r = 1) are where it acts.
+            assert!(
+                label != "motion" || N < M + 2 || gap(&a.qdd, &b.qdd) > 1e-9,
+                "{}: {label}: the posture does nothing",
+                c.label
+            );
+        };
+        unmoved(
+            "motion",
+            &gamma,
+            &postured(law).compute(&c.d, &reference).unwrap(),
         );
 
         let passive = (rng.unit() * N as f64) as usize % N;
@@ -303,24 +379,20 @@ fn operational_space<R: RobotModel<N>, const N: usize>(model: &R, file: &str) ->
                 "{}: underactuated task xdd",
                 c.label
             );
+            let with = postured(under).compute(&c.d, &reference).unwrap();
+            assert_eq!(with[passive], 0.0, "{}: posture passive torque", c.label);
+            unmoved("passive", &gamma, &with);
         }
 
         let f_d = Vector1::new(rng.uniform(-1.0, 1.0));
         let gamma_c_hat = c.d.constraint.Jc.transpose() * Vector1::new(rng.uniform(-1.0, 1.0));
-        let hybrid = TaskHybrid {
-            motion: law,
-            K_f: 0.8,
+        let hybrid = |motion| TaskHybrid { motion, K_f: 0.8 };
+        let hybrid_reference = TaskHybridReference {
+            motion: reference,
+            F_d: f_d,
+            Gamma_c_hat: gamma_c_hat,
         };
-        let gamma = hybrid
-            .compute(
-                &c.d,
-                &TaskHybridReference {
-                    motion: reference,
-                    F_d: f_d,
-                    Gamma_c_hat: gamma_c_hat,
-                },
-            )
-            .unwrap();
+        let gamma = hybrid(law).compute(&c.d, &hybrid_reference).unwrap();
         let plant = c.plant(&gamma);
         let xdd = c.task_acceleration(&task, &plant.qdd);
         assert!(
@@ -334,6 +406,10 @@ fn operational_space<R: RobotModel<N>, const N: usize>(model: &R, file: &str) ->
             "{}: Gamma_c = Jc^T zeta",
             c.label
         );
+        let with = hybrid(postured(law))
+            .compute(&c.d, &hybrid_reference)
+            .unwrap();
+        unmoved("hybrid", &gamma, &with);
     });
     checked
 }
@@ -407,9 +483,21 @@ macro_rules! controller_tests {
             fn operational_space_laws_achieve_the_task_acceleration() {
                 // The task is two directions in a random plane: the tool must move in 3-D.
                 if spatial_reach(&$type, $file) {
-                    let checked = operational_space(&$type, $file);
+                    let checked = operational_space(&$type, $file, |c| c.task());
                     assert!(
                         checked > STATES / 2,
+                        "only {checked} well-conditioned states"
+                    );
+                }
+            }
+
+            #[test]
+            fn orientation_tasks_achieve_the_task_acceleration() {
+                // Two linear and two angular axes on a plane: five joints at least.
+                if spatial_reach(&$type, $file) && $type.joint_names().len() >= 5 {
+                    let checked = operational_space(&$type, $file, |c| c.pose_task());
+                    assert!(
+                        checked > STATES / 3,
                         "only {checked} well-conditioned states"
                     );
                 }
@@ -496,6 +584,7 @@ mod phantom {
             task: TaskSpace::axes([0, 1, 2]).unwrap(),
             gains: TaskGains::uniform(1.0, 1.0),
             actuation: Actuation::full(),
+            posture: None,
         };
         let r = law.compute(&d, &TaskReference::hold(Vector3::new(0.1, 0.0, 0.0)));
         assert!(matches!(r, Err(Error::Unsolvable { .. })), "{r:?}");
@@ -531,6 +620,7 @@ mod phantom {
             task: TaskSpace::axes([0, 1]).unwrap(),
             gains: TaskGains::uniform(1.0, 1.0),
             actuation: Actuation::full(),
+            posture: None,
         };
         assert!(matches!(
             task.compute(&d, &TaskReference::hold(Vector2::new(nan, 0.0))),
@@ -555,6 +645,7 @@ fn null_space_projector_satisfies_spec_5_2() {
             task: TaskSpace::axes([0, 1]).unwrap(),
             gains: TaskGains::uniform(1.0, 1.0),
             actuation: Actuation::full(),
+            posture: None,
         };
         let Ok(n) = law.null_space_projector(&d) else {
             continue;

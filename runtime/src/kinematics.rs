@@ -2,7 +2,7 @@
 //! shared by the constraints and the operational-space laws.
 
 use crate::RobotModel;
-use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 
 /// Tool kinematics at `(q, qd)`, base frame (see [`RobotModel::jacobian`] for the row order).
 #[derive(Clone, Copy, Debug)]
@@ -50,4 +50,41 @@ impl<const N: usize> ToolKinematics<N> {
     pub fn linear_jacobian_dot_qd(&self) -> Vector3<f64> {
         self.jacobian_dot_qd.fixed_rows::<3>(0).into_owned()
     }
+
+    /// Tool orientation R (3 x 3, base frame): the pose's rotation block.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        self.pose.fixed_view::<3, 3>(0, 0).into_owned()
+    }
+}
+
+/// The rotation that takes the orientation `R` to `R_d`, as a rotation
+/// vector in the base frame: `log(R_d R^T)` = axis * angle, angle in [0, pi].
+///
+/// Computed through the unit quaternion of `R_d R^T` (Shepperd's method in
+/// nalgebra), so it has no Euler-angle singularity and stays exact near
+/// pi, where the matrix logarithm's skew part vanishes. For a small error
+/// it is the familiar `(R_d R^T - R R_d^T)^vee / 2` to first order.
+///
+/// ```
+/// use nalgebra::{Matrix3, Rotation3, Vector3};
+/// let r = Matrix3::identity();
+/// let r_d = *Rotation3::from_scaled_axis(Vector3::new(0.0, 0.0, 3.0)).matrix();
+/// let e = projdyn::kinematics::orientation_error(&r_d, &r);
+/// assert!((e - Vector3::new(0.0, 0.0, 3.0)).norm() < 1e-12);
+/// ```
+#[allow(non_snake_case)]
+pub fn orientation_error(R_d: &Matrix3<f64>, R: &Matrix3<f64>) -> Vector3<f64> {
+    let error = Rotation3::from_matrix_unchecked(R_d * R.transpose());
+    let quaternion = UnitQuaternion::from_rotation_matrix(&error);
+    // q and -q are the same rotation; w >= 0 picks the angle in [0, pi].
+    let (w, v) = if quaternion.w < 0.0 {
+        (-quaternion.w, -quaternion.imag())
+    } else {
+        (quaternion.w, quaternion.imag())
+    };
+    let s = v.norm();
+    if s < 1e-300 {
+        return v * 2.0;
+    }
+    v * (2.0 * nalgebra::RealField::atan2(s, w) / s)
 }

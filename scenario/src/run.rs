@@ -263,6 +263,7 @@ fn task_law<'a, const N: usize, const K: usize, const M: usize>(
         task,
         gains: TaskGains::uniform(s.kp, s.kd),
         actuation,
+        posture: None,
     };
     let reference = move |t: f64| {
         let mut r = TaskReference::<M>::hold(SVector::zeros());

@@ -200,6 +200,7 @@ pub mod laws {
                 task: TaskSpace::axes([0, 1])?,
                 gains: TaskGains::uniform(25.0, 10.0),
                 actuation: Actuation::full(),
+                posture: None,
             };
             let target = TaskReference::hold(x_d);
             Ok(Laws {
@@ -234,6 +235,7 @@ pub mod laws {
                 task,
                 task_passive: TaskMotion {
                     actuation: under,
+                    posture: None,
                     ..task
                 },
                 target,

@@ -26,7 +26,10 @@ pub use force::{force_command, JointForce, JointForceReference};
 pub use force_priority::{ForcePriority, ForcePriorityReference};
 pub use hybrid::{JointHybrid, JointHybridReference};
 pub use motion::{JointGains, JointMotion, JointReference};
-pub use task::{TaskGains, TaskHybrid, TaskHybridReference, TaskMotion, TaskReference, TaskSpace};
+pub use task::{
+    Posture, TaskAxis, TaskGains, TaskHybrid, TaskHybridReference, TaskMotion, TaskReference,
+    TaskSpace,
+};
 
 use crate::{ConstrainedDynamics, Error};
 use nalgebra::SVector;

@@ -1,8 +1,11 @@
-//! Operational-space control of the tool position (spec 5, thesis 4.22-4.39).
+//! Operational-space control of the tool (spec 5, thesis 4.22-4.39): any
+//! subset of its six motion axes, with an optional joint posture in the
+//! null space of the task.
 //!
 //! ```text
-//!   x = S p(q), J = S J_lin, Jd qd = S (J-dot qd)_lin      S: the task directions (m x 3)
-//!   xdd_des  = xdd_d + Kd (xd_d - xd) + Kp (x_d - x)                           (4.31)
+//!   S (m x 6): one row per task axis, [d 0] linear or [0 d] angular (base frame)
+//!   e   = S [p_d - p; log(R_d R^T)]        J = S J_tool,  Jd qd = S (J-dot qd)_tool
+//!   xdd_des  = xdd_d + Kd (xd_d - J qd) + Kp e                                 (4.31)
 //!   Lambda_c = inv(J inv(Mp) P J^T)                                            (4.29)
 //!   F        = Lambda_c (xdd_des - Jd qd + J inv(Mp) (P h - Dp qd))
 //!   motion:  Gamma = J^T F                                 => xdd = xdd_des    (4.30)
@@ -10,35 +13,85 @@
 //!            Gamma = (I - N pinv((I - B) N)(I - B)) J^T F                      (4.35)
 //!   hybrid:  Gamma_par = P J^T F,  zeta = F_d + K_f (F_d - pinv(Jc^T) Gamma_c_hat)
 //!            Gamma = (I + H)(Gamma_par + Gamma_perp(Jc^T zeta))                (4.36-4.39)
+//!   posture: N_P = P N,  Q = (I + mu) N_P,  X = (I - B) Q
+//!            Gamma_0 = M (Kq (q_post - q) - Dq qd) + Gamma_user
+//!            Gamma += Q (I - pinv(X) X) Gamma_0
 //! ```
 //!
 //! The task must be free of the constraint: m <= n - r, e.g. (x, y) on a
 //! z-plane. Otherwise Lambda_c does not exist and `compute` says so.
+//!
+//! The posture term moves neither the task nor the contact: N_P = P N
+//! commutes with P (P N_P = N_P P = N_P, since JT# P = JT#) and
+//! J inv(Mp) N_P = 0, so it accelerates only along the constraint and
+//! never along the task; the (I + mu) part adds the constraint-space torque
+//! that cancels the contact force N_P Gamma_0 would cause (mu N_P, the same
+//! compensation as spec 4.2's Gamma_perp). With passive joints it is cut to
+//! the part of range(Q) that needs no passive torque (I - pinv(X) X).
 
 use super::force::constraint_torque;
 use super::{Actuation, Controller};
 use crate::error::ensure_finite;
+use crate::kinematics::orientation_error;
 use crate::linalg::Svd;
 use crate::{ConstrainedDynamics, Error};
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-/// The task coordinates: `M` directions in the base frame; x_i = d_i . p
-/// for the tool origin p. Orientation tasks are not covered.
+/// One task coordinate: a direction (base frame) of the tool origin's
+/// linear motion, or of the tool's angular motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TaskAxis {
+    /// x_i = d . p, the tool origin along d (m).
+    Linear(Vector3<f64>),
+    /// Rotation about d (rad): the error is d . log(R_d R^T), the velocity d . omega.
+    Angular(Vector3<f64>),
+}
+
+/// The task coordinates: `M` axes of the tool's motion in the base frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaskSpace<const M: usize> {
-    /// S (m x 3), one unit direction per row.
-    selection: SMatrix<f64, M, 3>,
+    /// S (m x 6), one unit row per axis: [d 0] linear, [0 d] angular.
+    selection: SMatrix<f64, M, 6>,
+    /// Which rows are angular.
+    angular: [bool; M],
 }
 
 #[allow(non_snake_case)]
 impl<const M: usize> TaskSpace<M> {
-    /// The task along the given directions (normalised).
+    /// The tool origin along the given directions (normalised): a position task.
     ///
     /// # Errors
     /// [`Error::Invalid`] for a zero or non-finite direction.
     pub fn new(directions: [Vector3<f64>; M]) -> Result<Self, Error> {
-        let mut selection = SMatrix::<f64, M, 3>::zeros();
-        for (i, d) in directions.iter().enumerate() {
+        Self::rows(directions.map(TaskAxis::Linear))
+    }
+
+    /// Any mix of linear and angular axes (directions normalised).
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use projdyn::control::{TaskAxis, TaskSpace};
+    /// // On a z-plane: move in x and y, keep the tool's axis along the normal.
+    /// let task = TaskSpace::rows([
+    ///     TaskAxis::Linear(Vector3::x()),
+    ///     TaskAxis::Linear(Vector3::y()),
+    ///     TaskAxis::Angular(Vector3::x()),
+    ///     TaskAxis::Angular(Vector3::y()),
+    /// ])?;
+    /// assert!(task.has_orientation());
+    /// # Ok::<(), projdyn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a zero or non-finite direction.
+    pub fn rows(axes: [TaskAxis; M]) -> Result<Self, Error> {
+        let mut selection = SMatrix::<f64, M, 6>::zeros();
+        let mut angular = [false; M];
+        for (i, axis) in axes.iter().enumerate() {
+            let (d, offset) = match axis {
+                TaskAxis::Linear(d) => (d, 0),
+                TaskAxis::Angular(d) => (d, 3),
+            };
             // Scaled by its largest entry first, so huge entries have a length.
             let scale = d.amax();
             if !scale.is_finite() || scale == 0.0 {
@@ -47,50 +100,109 @@ impl<const M: usize> TaskSpace<M> {
                 });
             }
             let unit = d / scale;
-            selection.set_row(i, &(unit / unit.norm()).transpose());
+            let unit = unit / unit.norm();
+            for (j, value) in unit.iter().enumerate() {
+                selection[(i, offset + j)] = *value;
+            }
+            angular[i] = offset == 3;
         }
-        Ok(TaskSpace { selection })
+        Ok(TaskSpace { selection, angular })
     }
 
-    /// The base-frame axes `axes` (0 = x, 1 = y, 2 = z), e.g. `[0, 1]` for (x, y).
+    /// The base-frame axes `axes`: 0, 1, 2 the tool origin along x, y, z;
+    /// 3, 4, 5 rotation about x, y, z. `[0, 1]` is (x, y); `[0, 1, 2, 3, 4, 5]` the whole pose.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for an axis above 2.
+    /// [`Error::Invalid`] for an axis above 5.
     pub fn axes(axes: [usize; M]) -> Result<Self, Error> {
-        let mut directions = [Vector3::zeros(); M];
-        for (d, &axis) in directions.iter_mut().zip(&axes) {
-            if axis > 2 {
-                return Err(Error::Invalid {
-                    what: "task axis must be 0 (x), 1 (y) or 2 (z)",
-                });
-            }
-            d[axis] = 1.0;
+        let mut rows = [TaskAxis::Linear(Vector3::x()); M];
+        for (row, &axis) in rows.iter_mut().zip(&axes) {
+            let mut d = Vector3::zeros();
+            *row = match axis {
+                0..=2 => {
+                    d[axis] = 1.0;
+                    TaskAxis::Linear(d)
+                }
+                3..=5 => {
+                    d[axis - 3] = 1.0;
+                    TaskAxis::Angular(d)
+                }
+                _ => return Err(Error::Invalid {
+                    what: "task axis must be 0, 1, 2 (x, y, z) or 3, 4, 5 (rotation about x, y, z)",
+                }),
+            };
         }
-        Self::new(directions)
+        Self::rows(rows)
     }
 
-    /// x = S p, the task coordinates of a tool position.
+    /// Whether any axis is angular (the reference's orientation is read).
+    pub fn has_orientation(&self) -> bool {
+        self.angular.iter().any(|a| *a)
+    }
+
+    /// Whether row `i` is an angular axis.
+    pub fn is_angular(&self, i: usize) -> bool {
+        self.angular.get(i).copied().unwrap_or(false)
+    }
+
+    /// S (m x 6).
+    pub fn selection(&self) -> &SMatrix<f64, M, 6> {
+        &self.selection
+    }
+
+    /// The linear coordinates d . p of the tool origin; angular rows, which
+    /// have no coordinate, read 0 (their error comes from [`Self::error`]).
     pub fn position<const N: usize, const K: usize>(
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SVector<f64, M> {
-        self.selection * d.tool.position()
+        let p = d.tool.position();
+        SVector::from_fn(|i, _| {
+            if self.angular[i] {
+                0.0
+            } else {
+                self.selection.fixed_view::<1, 3>(i, 0).dot(&p.transpose())
+            }
+        })
     }
 
-    /// J = S J_lin (m x n).
+    /// e = S [p_d - p; log(R_d R^T)]: linear rows x_d - d . p, angular rows
+    /// d . log(R_d R^T) with R_d the reference's orientation.
+    pub fn error<const N: usize, const K: usize>(
+        &self,
+        d: &ConstrainedDynamics<N, K>,
+        reference: &TaskReference<M>,
+    ) -> SVector<f64, M> {
+        let linear = reference.x - self.position(d);
+        if !self.has_orientation() {
+            return linear;
+        }
+        let rotation = orientation_error(&reference.orientation, &d.tool.rotation());
+        SVector::from_fn(|i, _| {
+            if self.angular[i] {
+                self.selection
+                    .fixed_view::<1, 3>(i, 3)
+                    .dot(&rotation.transpose())
+            } else {
+                linear[i]
+            }
+        })
+    }
+
+    /// J = S J_tool (m x n).
     pub fn J<const N: usize, const K: usize>(
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SMatrix<f64, M, N> {
-        self.selection * d.tool.linear_jacobian()
+        self.selection * d.tool.jacobian
     }
 
-    /// Jd qd = S (J-dot qd)_lin (m).
+    /// Jd qd = S (J-dot qd)_tool (m).
     pub fn Jd_qd<const N: usize, const K: usize>(
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SVector<f64, M> {
-        self.selection * d.tool.linear_jacobian_dot_qd()
+        self.selection * d.tool.jacobian_dot_qd
     }
 }
 
@@ -113,25 +225,114 @@ impl<const M: usize> TaskGains<M> {
     }
 }
 
-/// A task-space reference: position, velocity, acceleration (m, m/s, m/s^2).
+/// A task-space reference, one entry per task axis: position, velocity and
+/// acceleration (m, m/s, m/s^2 on linear axes; rad/s, rad/s^2 on angular
+/// ones), and the tool orientation R_d that angular axes hold.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaskReference<const M: usize> {
-    /// x_d.
+    /// x_d on linear axes (m). Angular axes have no coordinate: their
+    /// entries are not read (their error is d . log(R_d R^T)); keep them 0.
     pub x: SVector<f64, M>,
-    /// xd_d.
+    /// xd_d: d . v_d on linear axes, d . omega_d on angular ones.
     pub xd: SVector<f64, M>,
-    /// xdd_d.
+    /// xdd_d, likewise.
     pub xdd: SVector<f64, M>,
+    /// R_d, the desired tool orientation (base frame), read by angular axes.
+    pub orientation: Matrix3<f64>,
 }
 
 impl<const M: usize> TaskReference<M> {
-    /// A set-point: hold `x` at rest.
+    /// A set-point: hold `x` at rest (orientation R_d = I).
     pub fn hold(x: SVector<f64, M>) -> Self {
         TaskReference {
             x,
             xd: SVector::zeros(),
             xdd: SVector::zeros(),
+            orientation: Matrix3::identity(),
         }
+    }
+
+    /// The same reference with the desired orientation `R_d`.
+    #[must_use]
+    pub fn with_orientation(self, orientation: Matrix3<f64>) -> Self {
+        TaskReference {
+            orientation,
+            ..self
+        }
+    }
+
+    fn ensure_finite(&self) -> Result<(), Error> {
+        ensure_finite(
+            "task reference",
+            self.x
+                .iter()
+                .chain(&self.xd)
+                .chain(&self.xdd)
+                .chain(&self.orientation),
+        )
+    }
+}
+
+/// A joint posture for the null space of a task (spec 5.4): Gamma_0 =
+/// M (Kq (q_post - q) - Dq qd) + Gamma_user, applied through Q so it never
+/// changes the task acceleration or the contact force.
+///
+/// ```
+/// use nalgebra::SVector;
+/// use projdyn::control::Posture;
+/// let home = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]);
+/// let posture = Posture::hold(home, 25.0, 10.0);
+/// assert_eq!(posture.torque, SVector::<f64, 7>::zeros());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Posture<const N: usize> {
+    /// q_post, the preferred joint positions (rad or m).
+    pub q: SVector<f64, N>,
+    /// Kq (1/s^2), per joint.
+    pub kp: SVector<f64, N>,
+    /// Dq (1/s), per joint: damps the motion the task leaves free.
+    pub kd: SVector<f64, N>,
+    /// Gamma_user (N m), a torque of the user's own added to Gamma_0.
+    pub torque: SVector<f64, N>,
+}
+
+impl<const N: usize> Posture<N> {
+    /// Toward `q` with the same Kq and Dq on every joint.
+    pub fn hold(q: SVector<f64, N>, kp: f64, kd: f64) -> Self {
+        Posture {
+            q,
+            kp: SVector::repeat(kp),
+            kd: SVector::repeat(kd),
+            torque: SVector::zeros(),
+        }
+    }
+
+    /// Only a torque of the user's own, Gamma_0 = Gamma_user.
+    pub fn torque(torque: SVector<f64, N>) -> Self {
+        Posture {
+            q: SVector::zeros(),
+            kp: SVector::zeros(),
+            kd: SVector::zeros(),
+            torque,
+        }
+    }
+
+    /// Gamma_0 = M (Kq (q_post - q) - Dq qd) + Gamma_user.
+    #[allow(non_snake_case)]
+    pub fn Gamma_0<const K: usize>(&self, d: &ConstrainedDynamics<N, K>) -> SVector<f64, N> {
+        let u = self.kp.component_mul(&(self.q - d.q())) - self.kd.component_mul(d.qd());
+        d.M * u + self.torque
+    }
+
+    fn ensure_finite(&self) -> Result<(), Error> {
+        ensure_finite(
+            "posture reference",
+            self.q
+                .iter()
+                .chain(&self.kp)
+                .chain(&self.kd)
+                .chain(&self.torque),
+        )
     }
 }
 
@@ -146,7 +347,7 @@ impl<const M: usize> TaskReference<M> {
 ///
 /// let q = Vector3::new(0.0, std::f64::consts::FRAC_PI_3, -2.0 * std::f64::consts::FRAC_PI_3);
 /// let d = ConstrainedDynamics::<3, 1>::evaluate(&PhantomOmni, &ToolPlane::z(0.0), &q, &Vector3::zeros(), &Options::default())?;
-/// let law = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(0.1, 0.5), actuation: Actuation::with_passive(&[2])? };
+/// let law = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(0.1, 0.5), actuation: Actuation::with_passive(&[2])?, posture: None };
 /// let tau = law.compute(&d, &TaskReference::hold(Vector2::new(0.152, 0.1)))?;
 /// assert_eq!(tau[2], 0.0);
 /// # Ok::<(), projdyn::Error>(())
@@ -159,6 +360,8 @@ pub struct TaskMotion<const N: usize, const M: usize> {
     pub gains: TaskGains<M>,
     /// Which joints are passive.
     pub actuation: Actuation<N>,
+    /// The joint posture the task leaves free, if any.
+    pub posture: Option<Posture<N>>,
 }
 
 /// The operational-space quantities of one sample.
@@ -177,11 +380,10 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         d: &ConstrainedDynamics<N, K>,
         reference: &TaskReference<M>,
     ) -> SVector<f64, M> {
-        let x = self.task.position(d);
         let xd = self.task.J(d) * d.qd();
         reference.xdd
             + self.gains.kd.component_mul(&(reference.xd - xd))
-            + self.gains.kp.component_mul(&(reference.x - x))
+            + self.gains.kp.component_mul(&self.task.error(d, reference))
     }
 
     /// F and Lambda_c of (4.29) for the task acceleration `xdd_des`.
@@ -227,6 +429,56 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         SMatrix::<f64, N, N>::identity() - J.transpose() * JT_sharp
     }
 
+    /// Q = (I + mu) P N, the map from a posture torque Gamma_0 to the torque
+    /// that moves neither the task nor the contact force (module docs).
+    ///
+    /// # Errors
+    /// [`Error::Unsolvable`] if the task inertia does not exist.
+    pub fn posture_projector<const K: usize>(
+        &self,
+        d: &ConstrainedDynamics<N, K>,
+    ) -> Result<SMatrix<f64, N, N>, Error> {
+        let force = self.task_force(d, &SVector::zeros())?;
+        Ok(Self::posture_map(d, &force.J, &force.Lambda_c))
+    }
+
+    fn posture_map<const K: usize>(
+        d: &ConstrainedDynamics<N, K>,
+        J: &SMatrix<f64, M, N>,
+        Lambda_c: &SMatrix<f64, M, M>,
+    ) -> SMatrix<f64, N, N> {
+        let N_P = d.P * Self::null_space(d, J, Lambda_c);
+        N_P + d.mu * N_P
+    }
+
+    /// The posture's torque Q (I - pinv(X) X) Gamma_0, X = (I - B) Q: zero
+    /// on passive joints, zero without a posture.
+    fn posture_torque<const K: usize>(
+        &self,
+        d: &ConstrainedDynamics<N, K>,
+        force: &TaskForce<N, M>,
+    ) -> Result<SVector<f64, N>, Error> {
+        let Some(posture) = &self.posture else {
+            return Ok(SVector::zeros());
+        };
+        posture.ensure_finite()?;
+        let mut z = posture.Gamma_0(d);
+        if !self.actuation.is_full() {
+            let X = self.actuation.I_minus_B() * Self::posture_map(d, &force.J, &force.Lambda_c);
+            let X_pinv = Svd::new(&X, &d.tolerance).pseudo_inverse();
+            z -= X_pinv * (X * z);
+        }
+        // y = N_P z = P N z, applied as a vector twice over: N_P is
+        // idempotent, so the second pass changes y only by the rounding of
+        // the first, which an ill-conditioned Lambda_c would let reach the task.
+        let mut y = d.P * z;
+        for _ in 0..2 {
+            y -= d.P * (force.J.transpose() * (force.Lambda_c * (force.J * (d.Mp_inv * y))));
+        }
+        // (I + mu) y; exactly zero on the passive joints (it is, to rounding).
+        Ok(self.actuation.apply(&(y + d.mu * y)))
+    }
+
     /// The null-space compensation of the passive joints (4.34-4.35).
     fn compensate_null_space<const K: usize>(
         &self,
@@ -245,6 +497,7 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
     }
 }
 
+#[allow(non_snake_case)]
 impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMotion<N, M> {
     type Reference = TaskReference<M>;
 
@@ -253,17 +506,12 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMo
         dynamics: &ConstrainedDynamics<N, K>,
         reference: &TaskReference<M>,
     ) -> Result<SVector<f64, N>, Error> {
-        ensure_finite(
-            "task reference",
-            reference
-                .x
-                .iter()
-                .chain(&reference.xd)
-                .chain(&reference.xdd),
-        )?;
+        reference.ensure_finite()?;
         let xdd_des = self.acceleration_command(dynamics, reference);
         let force = self.task_force(dynamics, &xdd_des)?;
-        self.compensate_null_space(dynamics, &force)
+        let Gamma = self.compensate_null_space(dynamics, &force)?;
+        let Gamma_post = self.posture_torque(dynamics, &force)?;
+        Ok(Gamma + Gamma_post)
     }
 }
 
@@ -289,7 +537,7 @@ pub struct TaskHybridReference<const M: usize, const N: usize, const K: usize> {
 ///
 /// let q = Vector3::new(0.0, std::f64::consts::FRAC_PI_3, -2.0 * std::f64::consts::FRAC_PI_3);
 /// let d = ConstrainedDynamics::<3, 1>::evaluate(&PhantomOmni, &ToolPlane::z(0.0), &q, &Vector3::zeros(), &Options::default())?;
-/// let motion = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(55.0, 10.0), actuation: Actuation::full() };
+/// let motion = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(55.0, 10.0), actuation: Actuation::full(), posture: None };
 /// let law = TaskHybrid { motion, K_f: 0.8 };
 /// let F_d = Vector1::new(-0.1); // push down with 0.1 N
 /// let Gamma_c_hat = d.constraint.Jc.transpose() * F_d;
@@ -317,10 +565,7 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskHy
         reference: &TaskHybridReference<M, N, K>,
     ) -> Result<SVector<f64, N>, Error> {
         let r = reference;
-        ensure_finite(
-            "task reference",
-            r.motion.x.iter().chain(&r.motion.xd).chain(&r.motion.xdd),
-        )?;
+        r.motion.ensure_finite()?;
         ensure_finite("force reference", r.F_d.iter().chain(&r.Gamma_c_hat))?;
         let xdd_des = self.motion.acceleration_command(d, &r.motion);
         let force = self.motion.task_force(d, &xdd_des)?;
@@ -328,6 +573,7 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskHy
         let zeta = r.F_d + (r.F_d - d.multiplier(&r.Gamma_c_hat)) * self.K_f;
         let u_F = d.I_minus_P * d.constraint.Jc.transpose() * zeta;
         let Gamma_hyb = Gamma_par + constraint_torque(d, &Gamma_par, &u_F);
-        self.motion.actuation.compensate(d, &Gamma_hyb)
+        let Gamma = self.motion.actuation.compensate(d, &Gamma_hyb)?;
+        Ok(Gamma + self.motion.posture_torque(d, &force)?)
     }
 }

@@ -145,7 +145,7 @@ fn violation<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>
 ///
 /// let q0 = Vector3::new(0.0, std::f64::consts::FRAC_PI_3, -2.0 * std::f64::consts::FRAC_PI_3);
 /// let mut sim = Simulator::<_, _, 3, 1>::new(PhantomOmni, ToolPlane::z(0.0), q0, SimConfig::default())?;
-/// let law = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(25.0, 10.0), actuation: Actuation::full() };
+/// let law = TaskMotion { task: TaskSpace::axes([0, 1])?, gains: TaskGains::uniform(25.0, 10.0), actuation: Actuation::full(), posture: None };
 /// let target = TaskReference::hold(Vector2::new(0.152, 0.1));
 /// for _ in 0..3000 {
 ///     let tau = law.compute(&sim.dynamics(&Options::default())?, &target)?;

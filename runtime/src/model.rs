@@ -100,6 +100,11 @@ pub trait RobotModel<const N: usize> {
         SVector::zeros()
     }
 
+    /// The parameters behind [`Self::friction`], per joint, for a plant that
+    /// models stiction ([`crate::sim`]); none for a model without friction.
+    fn friction_parameters(&self) -> [crate::friction::JointFriction; N] {
+        [crate::friction::JointFriction::NONE; N]
+    }
     /// Position limits (lower, upper) per joint, rad or m; infinite where
     /// the robot file gives none.
     fn position_limits(&self) -> [(f64, f64); N] {

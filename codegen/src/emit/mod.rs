@@ -2,7 +2,8 @@
 //! attributes), deterministic, formatted by prettyplease.
 //!
 //! The file holds `DOF`, `JOINT_NAMES`, the limits (`POSITION_LIMITS`,
-//! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the eight functions, the combined
+//! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the friction parameters
+//! (`FRICTION`), the eight functions, the combined
 //! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `projdyn` (the nalgebra types come
@@ -329,6 +330,7 @@ fn model_impl(chain: &Chain) -> TokenStream {
             fn position_limits(&self) -> [(f64, f64); DOF] { POSITION_LIMITS }
             fn velocity_limits(&self) -> [f64; DOF] { VELOCITY_LIMITS }
             fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
+            fn friction_parameters(&self) -> [projdyn::friction::JointFriction; DOF] { FRICTION }
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
             fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
             fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
@@ -386,6 +388,31 @@ fn limit_constants(chain: &Chain) -> TokenStream {
     }
 }
 
+/// `FRICTION`, each joint's friction parameters, as `friction` uses them.
+fn friction_constant(chain: &Chain) -> TokenStream {
+    let literal = |v: f64| -> TokenStream {
+        function::float_literal(v)
+            .parse()
+            .unwrap_or_else(|_| quote!(0.0))
+    };
+    let joints = chain.bodies.iter().map(|b| {
+        let f = &b.actuator.friction;
+        let (viscous, coulomb, offset) =
+            (literal(f.viscous), literal(f.coulomb), literal(f.offset));
+        quote!(projdyn::friction::JointFriction::new(#viscous, #coulomb, #offset))
+    });
+    let doc = format!(
+        " Friction parameters of `{}` per joint, `JointFriction::new(viscous, coulomb, offset)`: `friction(qd)` in numbers, for a simulator's stiction model.",
+        chain.name
+    );
+    let allow = allow_literals();
+    quote! {
+        #[doc = #doc]
+        #allow
+        pub const FRICTION: [projdyn::friction::JointFriction; DOF] = [#(#joints),*];
+    }
+}
+
 /// The generated module body of `chain` and each function's operation count.
 ///
 /// # Errors
@@ -408,6 +435,7 @@ pub fn module_source(
         pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
     }];
     items.push(limit_constants(chain));
+    items.push(friction_constant(chain));
     let mut counts = Vec::new();
     for spec in function_specs(derivation) {
         let (tokens, count) = function_tokens(&spec, derivation, chain)?;

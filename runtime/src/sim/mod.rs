@@ -1,17 +1,32 @@
 //! Constrained simulation of a generated robot: the KKT plant of spec 3,
 //! RK4 with the torque held over each control period, drift held by
 //! Baumgarte stabilisation and projection back onto the constraint,
-//! passive joints at exactly zero torque, and optional actuator saturation,
-//! encoder noise and the velocity filter of spec 7.
+//! passive joints at exactly zero torque, the robot's effort limits, joint
+//! friction with stiction, and optional actuator saturation, encoder noise
+//! and the velocity filter of spec 7.
 //!
 //! ```text
 //!   per control period dt:
-//!     Gamma  = B saturate(command)                    (passive joints: 0)
-//!     substeps x RK4 on (q, qd) with qdd from plant::constrained_acceleration
-//!                 (the first stage reuses the start's, which the report needs anyway)
-//!                 each followed by plant::project_onto_constraint
+//!     Gamma  = B clamp(saturate(command), +-effort limit)    (passive joints: 0)
+//!     substeps x:
+//!       modes  = plant::friction_modes     stuck joints (at rest, held within
+//!                                          their Coulomb bound) or slip signs
+//!       RK4 on (q, qd), qdd from the KKT plant with those modes held
+//!                (the first stage reuses the modes' solve)
+//!       a joint whose velocity crossed zero stops there (qd_i = 0): it
+//!                sticks or slides back at the next substep's modes
+//!       plant::project_holding onto the constraint, stuck joints kept still
+//!     report: the plant at the start, |phi|, the energy friction took,
+//!             the first position or velocity limit left
 //!     measure: q_m = q + noise, qd_m = filter(q_m), qdd_m = filter(qd_m)
 //! ```
+//!
+//! Friction is f_i = Fv qd_i + Fc sgn(qd_i) + Fo (the model's `FRICTION`
+//! unless [`SimConfig::friction`] overrides it). A joint at rest stays at
+//! rest, exactly, while the torque that holds it satisfies |f_i - Fo| <= Fc
+//! (Karnopp's stick-slip model with the stuck joint as a constraint row, so
+//! there is no chattering); the sign of a sliding joint's Coulomb torque is
+//! held over a substep, and the zero crossing ends its slide.
 
 mod actuator;
 mod filter;
@@ -25,10 +40,12 @@ pub use noise::Gaussian;
 use crate::constraint::Constraint;
 use crate::control::Actuation;
 use crate::error::ensure_finite;
+use crate::friction::JointFriction;
 use crate::linalg::Tolerance;
 use crate::{ConstrainedDynamics, Error, Options, RobotModel};
 use nalgebra::SVector;
-use plant::{constrained_acceleration, project_onto_constraint, PlantAcceleration};
+pub use plant::PlantAcceleration;
+use plant::{friction_modes, project_holding, project_onto_constraint, FrictionModes, Plant};
 
 /// Gauss-Newton steps onto the constraint after each RK4 step: one step
 /// corrects an O(h^5) drift to rounding; a few more cover singular rows.
@@ -64,6 +81,13 @@ pub struct SimConfig<const N: usize> {
     pub seed: u64,
     /// Rank tolerance of the plant's pseudo-inverses.
     pub tolerance: Tolerance,
+    /// The plant's joint friction; `None` (default) takes the model's
+    /// [`RobotModel::friction_parameters`]. Set it to simulate a robot whose
+    /// friction differs from what its controller assumes.
+    pub friction: Option<[JointFriction; N]>,
+    /// Hold the applied torque within the model's effort limits and report
+    /// each step that leaves a position or velocity limit. Default on.
+    pub limits: bool,
 }
 
 impl<const N: usize> Default for SimConfig<N> {
@@ -79,6 +103,8 @@ impl<const N: usize> Default for SimConfig<N> {
             velocity_filter: None,
             seed: 0,
             tolerance: Tolerance::default(),
+            friction: None,
+            limits: true,
         }
     }
 }
@@ -106,6 +132,63 @@ pub struct StepReport<const N: usize, const K: usize> {
     pub plant: PlantAcceleration<N, K>,
     /// |phi| at the end of the step.
     pub violation: f64,
+    /// Energy the joint friction took from the robot during the step (J, >= 0).
+    pub dissipated: f64,
+    /// The first joint out of its position or velocity limit at the end of
+    /// the step, if any (with [`SimConfig::limits`] on).
+    pub limit: Option<LimitExit>,
+}
+
+/// Which limit a joint left.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitKind {
+    /// q below its lower or above its upper limit.
+    Position,
+    /// |qd| above its speed limit.
+    Velocity,
+}
+
+/// A joint outside its range: which, which limit, its value and the bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitExit {
+    /// The joint, 0-based.
+    pub joint: usize,
+    /// Position or velocity.
+    pub kind: LimitKind,
+    /// q_i (rad or m) or qd_i (rad/s or m/s).
+    pub value: f64,
+    /// The limit it passed.
+    pub bound: f64,
+}
+
+/// The first joint of `(q, qd)` outside the model's position or speed limits.
+fn limit_exit<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+) -> Option<LimitExit> {
+    let position = model.position_limits();
+    let velocity = model.velocity_limits();
+    (0..N).find_map(|joint| {
+        let (lower, upper) = position[joint];
+        let exit = |kind, value, bound| {
+            Some(LimitExit {
+                joint,
+                kind,
+                value,
+                bound,
+            })
+        };
+        if q[joint] < lower {
+            exit(LimitKind::Position, q[joint], lower)
+        } else if q[joint] > upper {
+            exit(LimitKind::Position, q[joint], upper)
+        } else if qd[joint].abs() > velocity[joint] {
+            exit(LimitKind::Velocity, qd[joint], velocity[joint])
+        } else {
+            None
+        }
+    })
 }
 
 impl<const N: usize, const K: usize> StepReport<N, K> {
@@ -164,6 +247,8 @@ pub struct Simulator<R, C, const N: usize, const K: usize> {
     measurement: Measurement<N>,
     filters: Option<(VelocityFilter<N>, VelocityFilter<N>)>,
     noise: Gaussian,
+    /// The plant's friction: the config's, else the model's.
+    friction: [JointFriction; N],
 }
 
 impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulator<R, C, N, K> {
@@ -207,6 +292,21 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
             });
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
+        let friction = config
+            .friction
+            .unwrap_or_else(|| model.friction_parameters());
+        let physical = |f: &JointFriction| {
+            f.viscous >= 0.0
+                && f.coulomb >= 0.0
+                && f.offset.is_finite()
+                && f.viscous.is_finite()
+                && f.coulomb.is_finite()
+        };
+        if !friction.iter().all(physical) {
+            return Err(Error::Invalid {
+                what: "plant friction needs viscous >= 0 and coulomb >= 0, all finite",
+            });
+        }
         let (mut q, mut qd) = (q0, qd0);
         let projected = project_onto_constraint::<R, C, N, K>(
             &model,
@@ -248,6 +348,7 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
             },
             filters,
             noise: Gaussian::new(config.seed),
+            friction,
         })
     }
 
@@ -302,6 +403,24 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         )
     }
 
+    /// The torque the joints receive for `command`: passive joints zero,
+    /// then the current limit, then the effort limits (with
+    /// [`SimConfig::limits`]).
+    pub fn applied_torque(&self, command: &SVector<f64, N>) -> SVector<f64, N> {
+        let actuation = &self.config.actuation;
+        let mut applied = actuation.apply(command);
+        if let Some(limit) = &self.config.current_limit {
+            applied = actuation.apply(&limit.saturate(&applied));
+        }
+        if self.config.limits {
+            let effort = self.model.effort_limits();
+            for (tau, bound) in applied.iter_mut().zip(effort) {
+                *tau = tau.clamp(-bound, bound);
+            }
+        }
+        applied
+    }
+
     /// Applies `command` for one control period.
     ///
     /// # Errors
@@ -309,29 +428,43 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
     /// (the state is then left as it was), [`Error::Unsolvable`] from the plant.
     pub fn step(&mut self, command: &SVector<f64, N>) -> Result<StepReport<N, K>, Error> {
         ensure_finite("torque command", command.iter())?;
-        let mut applied = self.config.actuation.apply(command);
-        if let Some(limit) = &self.config.current_limit {
-            applied = self.config.actuation.apply(&limit.saturate(&applied));
-        }
-        let plant = self.acceleration(&self.q, &self.qd, &applied)?;
+        let applied = self.applied_torque(command);
         let h = self.config.dt / self.config.substeps as f64;
         let (mut q, mut qd) = (self.q, self.qd);
-        let mut violation = 0.0;
-        // The first stage of the first substep is the plant at the start, already solved.
-        let mut start = Some(plant.qdd);
+        let (mut violation, mut dissipated) = (0.0, 0.0);
+        let mut start = None;
         for _ in 0..self.config.substeps {
-            (q, qd) = self.rk4(&q, &qd, start.take(), &applied, h)?;
+            let (modes, at_start) = self.friction_modes(&q, &qd, &applied)?;
+            start.get_or_insert(at_start);
+            let (q1, mut qd1, work) = self.rk4(&q, &qd, &at_start, &applied, &modes, h)?;
+            dissipated += work;
+            let mut held = modes.stuck;
+            let sliding = qd1;
+            // Stopping a joint takes its kinetic energy: friction's too.
+            let energy_before = self
+                .stop_reversed(&modes, &mut qd1, &mut held)
+                .then(|| self.kinetic_energy(&q1, &sliding));
+            (q, qd) = (q1, qd1);
             if self.config.project {
-                violation = project_onto_constraint::<R, C, N, K>(
+                violation = project_holding::<R, C, N, K>(
                     &self.model,
                     &self.constraint,
                     &mut q,
                     &mut qd,
+                    &held,
                     &self.config.tolerance,
                     STEP_ITERATIONS,
                 );
             }
+            if let Some(before) = energy_before {
+                dissipated += (before - self.kinetic_energy(&q, &qd)).max(0.0);
+            }
         }
+        let Some(plant) = start else {
+            return Err(Error::Invalid {
+                what: "simulator needs substeps >= 1",
+            });
+        };
         ensure_finite("simulated state", q.iter().chain(qd.iter()))?;
         if !self.config.project {
             violation = self.violation_at(&q);
@@ -340,11 +473,18 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         self.qd = qd;
         self.t += self.config.dt;
         self.measure(&plant.qdd);
+        let limit = if self.config.limits {
+            limit_exit(&self.model, &self.q, &self.qd)
+        } else {
+            None
+        };
         Ok(StepReport {
             t: self.t,
             applied,
             plant,
             violation,
+            dissipated,
+            limit,
         })
     }
 
@@ -353,51 +493,97 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         self.violation_at(&self.q)
     }
 
+    /// The plant's joint friction parameters.
+    pub fn friction(&self) -> &[JointFriction; N] {
+        &self.friction
+    }
+
     fn violation_at(&self, q: &SVector<f64, N>) -> f64 {
         violation::<R, C, N, K>(&self.model, &self.constraint, q)
     }
 
-    fn acceleration(
+    fn kinetic_energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
+        0.5 * qd.dot(&(self.model.mass_matrix(q) * qd))
+    }
+
+    fn friction_modes(
         &self,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
         applied: &SVector<f64, N>,
-    ) -> Result<PlantAcceleration<N, K>, Error> {
-        constrained_acceleration(
+    ) -> Result<(FrictionModes<N>, PlantAcceleration<N, K>), Error> {
+        friction_modes(
             &self.model,
             &self.constraint,
             q,
             qd,
             applied,
+            &self.friction,
             self.config.baumgarte,
             &self.config.tolerance,
         )
     }
 
-    /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)); `a1`,
-    /// the acceleration at `(q, qd)`, when the caller has it already.
+    /// Ends the slide of every joint whose velocity crossed zero: qd_i = 0
+    /// and held for the projection. Whether it sticks is the next modes' call.
+    fn stop_reversed(
+        &self,
+        modes: &FrictionModes<N>,
+        qd: &mut SVector<f64, N>,
+        held: &mut [bool; N],
+    ) -> bool {
+        let mut stopped = false;
+        for i in 0..N {
+            let sliding = !modes.stuck[i] && self.friction[i].coulomb > 0.0 && modes.sign[i] != 0.0;
+            if sliding && qd[i] * modes.sign[i] <= 0.0 {
+                qd[i] = 0.0;
+                held[i] = true;
+                stopped = true;
+            }
+        }
+        stopped
+    }
+
+    /// qdd at `(q, qd)` with the friction `modes` held.
+    fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        applied: &SVector<f64, N>,
+        modes: &FrictionModes<N>,
+    ) -> Result<PlantAcceleration<N, K>, Error> {
+        Plant::<N, K>::evaluate(&self.model, &self.constraint, q, qd, self.config.baumgarte)?
+            .with_friction(&self.friction, modes, qd)
+            .solve(applied, &modes.stuck, &self.config.tolerance)
+    }
+
+    /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)) from
+    /// `start`, the plant at `(q, qd)`, with the friction modes held; also
+    /// the work of friction over it by the same quadrature.
     #[allow(clippy::type_complexity)]
     fn rk4(
         &self,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
-        a1: Option<SVector<f64, N>>,
+        start: &PlantAcceleration<N, K>,
         applied: &SVector<f64, N>,
+        modes: &FrictionModes<N>,
         h: f64,
-    ) -> Result<(SVector<f64, N>, SVector<f64, N>), Error> {
-        let a1 = match a1 {
-            Some(a1) => a1,
-            None => self.acceleration(q, qd, applied)?.qdd,
-        };
+    ) -> Result<(SVector<f64, N>, SVector<f64, N>, f64), Error> {
+        let power = |plant: &PlantAcceleration<N, K>, v: &SVector<f64, N>| plant.friction.dot(v);
+        let (a1, p1) = (start.qdd, power(start, qd));
         let (q2, v2) = (q + qd * (h / 2.0), qd + a1 * (h / 2.0));
-        let a2 = self.acceleration(&q2, &v2, applied)?.qdd;
-        let (q3, v3) = (q + v2 * (h / 2.0), qd + a2 * (h / 2.0));
-        let a3 = self.acceleration(&q3, &v3, applied)?.qdd;
-        let (q4, v4) = (q + v3 * h, qd + a3 * h);
-        let a4 = self.acceleration(&q4, &v4, applied)?.qdd;
+        let s2 = self.acceleration(&q2, &v2, applied, modes)?;
+        let (q3, v3) = (q + v2 * (h / 2.0), qd + s2.qdd * (h / 2.0));
+        let s3 = self.acceleration(&q3, &v3, applied, modes)?;
+        let (q4, v4) = (q + v3 * h, qd + s3.qdd * h);
+        let s4 = self.acceleration(&q4, &v4, applied, modes)?;
+        let work =
+            (p1 + 2.0 * power(&s2, &v2) + 2.0 * power(&s3, &v3) + power(&s4, &v4)) * (h / 6.0);
         Ok((
             q + (qd + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0),
-            qd + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0),
+            qd + (a1 + s2.qdd * 2.0 + s3.qdd * 2.0 + s4.qdd) * (h / 6.0),
+            work,
         ))
     }
 

@@ -1,26 +1,32 @@
 //! The simulation plant: constrained forward dynamics by Lagrange
 //! multipliers (the KKT system of spec 3), independent of the projection
-//! machinery the controllers use, with Baumgarte stabilisation.
+//! machinery the controllers use, with Baumgarte stabilisation and joint
+//! friction that can hold a joint at rest.
 //!
 //! ```text
-//!   [ M   Jc^T ] [ qdd    ]   [ Gamma - h                              ]
+//!   [ M   Jc^T ] [ qdd    ]   [ Gamma - b - g - f                      ]
 //!   [ Jc  0    ] [ lambda ] = [ -Jcd qd - 2 alpha Jc qd - alpha^2 phi  ]
 //!
 //!   solved through M = L L^T and G = Jc L^-T:
-//!   y = L^-1 (Gamma - h),  r = G y - a_ref,  L^T qdd = y - pinv(G) r,
+//!   y = L^-1 (Gamma - b - g - f),  r = G y - a_ref,  L^T qdd = y - pinv(G) r,
 //!   lambda = pinv(G)^T pinv(G) r   (min norm, redundant rows allowed)
+//!
+//!   friction f_i = Fv qd_i + Fc s_i + Fo, s_i the sign the joint slides with;
+//!   a stuck joint (qd_i = 0, |f_i - Fo| <= Fc) is one more constraint row
+//!   qdd_i = 0, and f_i is whatever holds it (solved by eliminating the joint)
 //! ```
 //!
 //! Gamma_c = Jc^T lambda is the force of the robot on the environment.
 
 use crate::constraint::{Constraint, ConstraintState};
 use crate::error::ensure_finite;
+use crate::friction::{sign, JointFriction};
 use crate::kinematics::ToolKinematics;
 use crate::linalg::{Svd, Tolerance};
 use crate::{Error, RobotModel};
 use nalgebra::{SMatrix, SVector};
 
-/// Joint acceleration and contact multiplier of the constrained plant.
+/// Joint acceleration, contact multiplier and friction of the constrained plant.
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantAcceleration<const N: usize, const K: usize> {
@@ -30,10 +36,34 @@ pub struct PlantAcceleration<const N: usize, const K: usize> {
     pub lambda: SVector<f64, K>,
     /// Gamma_c = Jc^T lambda (n).
     pub Gamma_c: SVector<f64, N>,
+    /// The joint friction torque f (n); on a stuck joint, the torque that holds it.
+    pub friction: SVector<f64, N>,
+}
+
+/// How each joint's friction acts over one integration step: held at rest
+/// (stuck), or sliding with its Coulomb torque's sign fixed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrictionModes<const N: usize> {
+    /// Joints at rest that static friction holds: qd_i = qdd_i = 0.
+    pub stuck: [bool; N],
+    /// s_i, the sign of each sliding joint's Coulomb torque (0 where it has none).
+    pub sign: [f64; N],
+}
+
+impl<const N: usize> FrictionModes<N> {
+    /// Every joint sliding as its velocity says, sgn(0) = 0: the friction the
+    /// generated `friction(qd)` computes.
+    pub fn sliding(qd: &SVector<f64, N>) -> Self {
+        FrictionModes {
+            stuck: [false; N],
+            sign: core::array::from_fn(|i| sign(qd[i])),
+        }
+    }
 }
 
 /// Solves the KKT system at `(q, qd)` for the applied torque `Gamma`, with
-/// Baumgarte rate `alpha` (1/s; 0 for the exact acceleration constraint).
+/// the model's own friction (`friction(qd)`, no stiction) and Baumgarte rate
+/// `alpha` (1/s; 0 for the exact acceleration constraint).
 ///
 /// # Errors
 /// [`Error::NonFinite`] for a non-finite state or result, [`Error::Unsolvable`]
@@ -53,43 +83,171 @@ pub fn constrained_acceleration<
     alpha: f64,
     tolerance: &Tolerance,
 ) -> Result<PlantAcceleration<N, K>, Error> {
-    ensure_finite("q", q.iter())?;
-    ensure_finite("qd", qd.iter())?;
-    let tool = ToolKinematics::evaluate(model, q, qd);
-    let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
-    let dynamics = model.dynamics(q, qd);
-    let M = dynamics.mass_matrix;
-    let h = dynamics.nonlinear_effects();
-    ensure_finite("the model's M", M.iter())?;
-    ensure_finite("the model's h = b + g + friction", h.iter())?;
-    ensure_finite("the constraint Jacobian Jc", c.Jc.iter())?;
-    let L_inv = M
-        .cholesky()
-        .and_then(|chol| {
-            chol.l()
-                .solve_lower_triangular(&SMatrix::<f64, N, N>::identity())
+    let mut plant = Plant::<N, K>::evaluate(model, constraint, q, qd, alpha)?;
+    plant.friction_torque = model.friction(qd);
+    plant.solve(Gamma, &[false; N], tolerance)
+}
+
+/// The plant at one state, ready to be solved for any torque and set of
+/// stuck joints: what one RK4 stage or one stiction check needs.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy)]
+pub(crate) struct Plant<const N: usize, const K: usize> {
+    M: SMatrix<f64, N, N>,
+    /// b + g, without friction.
+    bias: SVector<f64, N>,
+    Jc: SMatrix<f64, K, N>,
+    a_ref: SVector<f64, K>,
+    /// f of the sliding joints at this velocity.
+    pub(crate) friction_torque: SVector<f64, N>,
+}
+
+#[allow(non_snake_case)]
+impl<const N: usize, const K: usize> Plant<N, K> {
+    pub(crate) fn evaluate<R: RobotModel<N>, C: Constraint<N>>(
+        model: &R,
+        constraint: &C,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        alpha: f64,
+    ) -> Result<Self, Error> {
+        ensure_finite("q", q.iter())?;
+        ensure_finite("qd", qd.iter())?;
+        let tool = ToolKinematics::evaluate(model, q, qd);
+        let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
+        let dynamics = model.dynamics(q, qd);
+        let M = dynamics.mass_matrix;
+        let bias = dynamics.coriolis + dynamics.gravity;
+        ensure_finite("the model's M", M.iter())?;
+        ensure_finite("the model's b + g", bias.iter())?;
+        ensure_finite("the constraint Jacobian Jc", c.Jc.iter())?;
+        let a_ref = -c.Jcd_qd - c.Jc * qd * (2.0 * alpha) - c.phi * (alpha * alpha);
+        Ok(Plant {
+            M,
+            bias,
+            Jc: c.Jc,
+            a_ref,
+            friction_torque: SVector::zeros(),
         })
-        .ok_or(Error::Unsolvable {
-            what: "mass matrix is not positive definite",
-            residual: 0.0,
-        })?;
-    let G = c.Jc * L_inv.transpose();
-    let a_ref = -c.Jcd_qd - c.Jc * qd * (2.0 * alpha) - c.phi * (alpha * alpha);
-    let y = L_inv * (Gamma - h);
-    let G_pinv = Svd::new(&G, tolerance).pseudo_inverse();
-    let correction = G_pinv * (G * y - a_ref);
-    let qdd = L_inv.transpose() * (y - correction);
-    let lambda = G_pinv.transpose() * correction;
-    let result = PlantAcceleration {
-        qdd,
-        lambda,
-        Gamma_c: c.Jc.transpose() * lambda,
-    };
-    ensure_finite(
-        "plant acceleration",
-        result.qdd.iter().chain(result.lambda.iter()),
-    )?;
-    Ok(result)
+    }
+
+    /// Sets the sliding friction Fv qd + Fc s + Fo of `modes` at speed `qd`.
+    pub(crate) fn with_friction(
+        mut self,
+        friction: &[JointFriction; N],
+        modes: &FrictionModes<N>,
+        qd: &SVector<f64, N>,
+    ) -> Self {
+        self.friction_torque = SVector::from_fn(|i, _| {
+            let f = &friction[i];
+            f.viscous * qd[i] + f.coulomb * modes.sign[i] + f.offset
+        });
+        self
+    }
+
+    /// qdd and lambda for `Gamma` with the `stuck` joints held (qdd_i = 0).
+    ///
+    /// A stuck joint is eliminated: its row and column of M become the
+    /// identity's, its column of Jc zero, its right-hand side zero, so the
+    /// same Cholesky-and-SVD solve gives qdd_i = 0 and the free joints'
+    /// constrained motion; its friction is then read off its own equation.
+    pub(crate) fn solve(
+        &self,
+        Gamma: &SVector<f64, N>,
+        stuck: &[bool; N],
+        tolerance: &Tolerance,
+    ) -> Result<PlantAcceleration<N, K>, Error> {
+        let free = SVector::<f64, N>::from_fn(|i, _| if stuck[i] { 0.0 } else { 1.0 });
+        let mut M = self.M;
+        let mut rhs = Gamma - self.bias - self.friction_torque;
+        for i in (0..N).filter(|i| stuck[*i]) {
+            M.row_mut(i).fill(0.0);
+            M.column_mut(i).fill(0.0);
+            M[(i, i)] = 1.0;
+            rhs[i] = 0.0;
+        }
+        let Jc = self.Jc * SMatrix::<f64, N, N>::from_diagonal(&free);
+        let L_inv = M
+            .cholesky()
+            .and_then(|chol| {
+                chol.l()
+                    .solve_lower_triangular(&SMatrix::<f64, N, N>::identity())
+            })
+            .ok_or(Error::Unsolvable {
+                what: "mass matrix is not positive definite",
+                residual: 0.0,
+            })?;
+        let G = Jc * L_inv.transpose();
+        let y = L_inv * rhs;
+        let G_pinv = Svd::new(&G, tolerance).pseudo_inverse();
+        let correction = G_pinv * (G * y - self.a_ref);
+        let qdd = L_inv.transpose() * (y - correction);
+        let lambda = G_pinv.transpose() * correction;
+        let Gamma_c = self.Jc.transpose() * lambda;
+        // A stuck joint's own equation: f_i = (Gamma - b - g - M qdd - Gamma_c)_i.
+        let holding = Gamma - self.bias - self.M * qdd - Gamma_c;
+        let friction = SVector::from_fn(|i, _| {
+            if stuck[i] {
+                holding[i]
+            } else {
+                self.friction_torque[i]
+            }
+        });
+        let result = PlantAcceleration {
+            qdd,
+            lambda,
+            Gamma_c,
+            friction,
+        };
+        ensure_finite(
+            "plant acceleration",
+            result.qdd.iter().chain(result.lambda.iter()),
+        )?;
+        Ok(result)
+    }
+}
+
+/// The friction modes at rest-or-moving state `(q, qd)` for torque `Gamma`
+/// and the plant's solution with them. Joints at rest with Coulomb friction
+/// start stuck; while one needs more holding torque than its Coulomb bound,
+/// the one that exceeds it most is released to slide the way it is pushed
+/// (at most n rounds, each a KKT solve).
+///
+/// # Errors
+/// As [`constrained_acceleration`].
+#[allow(non_snake_case, clippy::too_many_arguments)]
+pub fn friction_modes<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    Gamma: &SVector<f64, N>,
+    friction: &[JointFriction; N],
+    alpha: f64,
+    tolerance: &Tolerance,
+) -> Result<(FrictionModes<N>, PlantAcceleration<N, K>), Error> {
+    let plant = Plant::<N, K>::evaluate(model, constraint, q, qd, alpha)?;
+    let mut modes = FrictionModes::sliding(qd);
+    for i in 0..N {
+        modes.stuck[i] = qd[i] == 0.0 && friction[i].coulomb > 0.0;
+    }
+    loop {
+        let plant = plant.with_friction(friction, &modes, qd);
+        let solved = plant.solve(Gamma, &modes.stuck, tolerance)?;
+        let slipping = (0..N)
+            .filter(|i| modes.stuck[*i])
+            .map(|i| {
+                let excess = (solved.friction[i] - friction[i].offset).abs() - friction[i].coulomb;
+                (i, excess / friction[i].coulomb)
+            })
+            .filter(|(_, excess)| *excess > 0.0)
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((i, _)) = slipping else {
+            return Ok((modes, solved));
+        };
+        modes.stuck[i] = false;
+        modes.sign[i] = sign(solved.friction[i] - friction[i].offset);
+    }
 }
 
 /// Moves `(q, qd)` back onto the constraint: up to `iterations`
@@ -110,11 +268,37 @@ pub fn project_onto_constraint<
     tolerance: &Tolerance,
     iterations: usize,
 ) -> f64 {
+    project_holding::<R, C, N, K>(model, constraint, q, qd, &[false; N], tolerance, iterations)
+}
+
+/// [`project_onto_constraint`] moving only the joints not `held` (joints
+/// that static friction holds stay where they are): Jc's held columns are
+/// left out of every pseudo-inverse.
+#[allow(non_snake_case)]
+pub fn project_holding<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+    model: &R,
+    constraint: &C,
+    q: &mut SVector<f64, N>,
+    qd: &mut SVector<f64, N>,
+    held: &[bool; N],
+    tolerance: &Tolerance,
+    iterations: usize,
+) -> f64 {
+    let free =
+        SMatrix::<f64, N, N>::from_diagonal(&SVector::from_fn(
+            |i, _| {
+                if held[i] {
+                    0.0
+                } else {
+                    1.0
+                }
+            },
+        ));
     let mut violation = 0.0;
     for iteration in 0..=iterations {
         let tool = ToolKinematics::evaluate(model, q, qd);
         let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
-        let Jc_pinv = Svd::new(&c.Jc.transpose(), tolerance)
+        let Jc_pinv = Svd::new(&(c.Jc * free).transpose(), tolerance)
             .pseudo_inverse()
             .transpose();
         violation = c.phi.norm();

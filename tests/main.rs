@@ -10,6 +10,7 @@ mod bad_input;
 mod closed_form;
 mod closed_loop;
 mod controllers;
+mod friction;
 mod fuzz;
 mod generality;
 mod identities;

@@ -439,11 +439,13 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
             let (q1, mut qd1, work) = self.rk4(&q, &qd, &at_start, &applied, &modes, h)?;
             dissipated += work;
             let mut held = modes.stuck;
-            let sliding = qd1;
-            // Stopping a joint takes its kinetic energy: friction's too.
-            let energy_before = self
-                .stop_reversed(&modes, &mut qd1, &mut held)
-                .then(|| self.kinetic_energy(&q1, &sliding));
+            let mut energy_before = None;
+            if self.crossed_zero(&modes, &qd1, &mut held) {
+                // Stopping a joint takes its kinetic energy: friction's too.
+                energy_before = Some(self.kinetic_energy(&q1, &qd1));
+                qd1 = Plant::<N, K>::evaluate(&self.model, &self.constraint, &q1, &qd1, 0.0)?
+                    .stop(&qd1, &held, &self.config.tolerance)?;
+            }
             (q, qd) = (q1, qd1);
             if self.config.project {
                 violation = project_holding::<R, C, N, K>(
@@ -524,24 +526,24 @@ impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulat
         )
     }
 
-    /// Ends the slide of every joint whose velocity crossed zero: qd_i = 0
-    /// and held for the projection. Whether it sticks is the next modes' call.
-    fn stop_reversed(
+    /// Marks as held every sliding joint whose velocity crossed zero during
+    /// the substep (its slide ends there; whether it sticks is the next
+    /// modes' call). Whether there was any.
+    fn crossed_zero(
         &self,
         modes: &FrictionModes<N>,
-        qd: &mut SVector<f64, N>,
+        qd: &SVector<f64, N>,
         held: &mut [bool; N],
     ) -> bool {
-        let mut stopped = false;
+        let mut crossed = false;
         for i in 0..N {
             let sliding = !modes.stuck[i] && self.friction[i].coulomb > 0.0 && modes.sign[i] != 0.0;
             if sliding && qd[i] * modes.sign[i] <= 0.0 {
-                qd[i] = 0.0;
                 held[i] = true;
-                stopped = true;
+                crossed = true;
             }
         }
-        stopped
+        crossed
     }
 
     /// qdd at `(q, qd)` with the friction `modes` held.

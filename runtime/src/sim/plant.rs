@@ -146,43 +146,14 @@ impl<const N: usize, const K: usize> Plant<N, K> {
     }
 
     /// qdd and lambda for `Gamma` with the `stuck` joints held (qdd_i = 0).
-    ///
-    /// A stuck joint is eliminated: its row and column of M become the
-    /// identity's, its column of Jc zero, its right-hand side zero, so the
-    /// same Cholesky-and-SVD solve gives qdd_i = 0 and the free joints'
-    /// constrained motion; its friction is then read off its own equation.
     pub(crate) fn solve(
         &self,
         Gamma: &SVector<f64, N>,
         stuck: &[bool; N],
         tolerance: &Tolerance,
     ) -> Result<PlantAcceleration<N, K>, Error> {
-        let free = SVector::<f64, N>::from_fn(|i, _| if stuck[i] { 0.0 } else { 1.0 });
-        let mut M = self.M;
-        let mut rhs = Gamma - self.bias - self.friction_torque;
-        for i in (0..N).filter(|i| stuck[*i]) {
-            M.row_mut(i).fill(0.0);
-            M.column_mut(i).fill(0.0);
-            M[(i, i)] = 1.0;
-            rhs[i] = 0.0;
-        }
-        let Jc = self.Jc * SMatrix::<f64, N, N>::from_diagonal(&free);
-        let L_inv = M
-            .cholesky()
-            .and_then(|chol| {
-                chol.l()
-                    .solve_lower_triangular(&SMatrix::<f64, N, N>::identity())
-            })
-            .ok_or(Error::Unsolvable {
-                what: "mass matrix is not positive definite",
-                residual: 0.0,
-            })?;
-        let G = Jc * L_inv.transpose();
-        let y = L_inv * rhs;
-        let G_pinv = Svd::new(&G, tolerance).pseudo_inverse();
-        let correction = G_pinv * (G * y - self.a_ref);
-        let qdd = L_inv.transpose() * (y - correction);
-        let lambda = G_pinv.transpose() * correction;
+        let rhs = Gamma - self.bias - self.friction_torque;
+        let (qdd, lambda) = self.solve_held(rhs, &self.a_ref, stuck, tolerance)?;
         let Gamma_c = self.Jc.transpose() * lambda;
         // A stuck joint's own equation: f_i = (Gamma - b - g - M qdd - Gamma_c)_i.
         let holding = Gamma - self.bias - self.M * qdd - Gamma_c;
@@ -204,6 +175,64 @@ impl<const N: usize, const K: usize> Plant<N, K> {
             result.qdd.iter().chain(result.lambda.iter()),
         )?;
         Ok(result)
+    }
+
+    /// The velocity after friction impulses stop the `held` joints: the
+    /// admissible velocity with those joints at rest nearest `qd` in the
+    /// kinetic-energy metric, argmin (v - qd)^T M (v - qd). It is what
+    /// impulses on the held joints alone (and the contact's) give, and it
+    /// never adds kinetic energy, which zeroing the entries could.
+    pub(crate) fn stop(
+        &self,
+        qd: &SVector<f64, N>,
+        held: &[bool; N],
+        tolerance: &Tolerance,
+    ) -> Result<SVector<f64, N>, Error> {
+        let (v, _) = self.solve_held(self.M * qd, &SVector::zeros(), held, tolerance)?;
+        ensure_finite("velocity after a stop", v.iter())?;
+        Ok(v)
+    }
+
+    /// Solves M x + Jc^T lambda = rhs, Jc x = a_ref with x_i = 0 for the
+    /// `held` joints.
+    ///
+    /// A held joint is eliminated: its row and column of M become the
+    /// identity's, its column of Jc zero, its right-hand side zero, so the
+    /// same Cholesky-and-SVD solve gives x_i = 0 and the free joints'
+    /// constrained solution.
+    fn solve_held(
+        &self,
+        mut rhs: SVector<f64, N>,
+        a_ref: &SVector<f64, K>,
+        held: &[bool; N],
+        tolerance: &Tolerance,
+    ) -> Result<(SVector<f64, N>, SVector<f64, K>), Error> {
+        let free = SVector::<f64, N>::from_fn(|i, _| if held[i] { 0.0 } else { 1.0 });
+        let mut M = self.M;
+        for i in (0..N).filter(|i| held[*i]) {
+            M.row_mut(i).fill(0.0);
+            M.column_mut(i).fill(0.0);
+            M[(i, i)] = 1.0;
+            rhs[i] = 0.0;
+        }
+        let Jc = self.Jc * SMatrix::<f64, N, N>::from_diagonal(&free);
+        let L_inv = M
+            .cholesky()
+            .and_then(|chol| {
+                chol.l()
+                    .solve_lower_triangular(&SMatrix::<f64, N, N>::identity())
+            })
+            .ok_or(Error::Unsolvable {
+                what: "mass matrix is not positive definite",
+                residual: 0.0,
+            })?;
+        let G = Jc * L_inv.transpose();
+        let y = L_inv * rhs;
+        let G_pinv = Svd::new(&G, tolerance).pseudo_inverse();
+        let correction = G_pinv * (G * y - a_ref);
+        let x = L_inv.transpose() * (y - correction);
+        let lambda = G_pinv.transpose() * correction;
+        Ok((x, lambda))
     }
 }
 

@@ -6,6 +6,7 @@
 #![allow(clippy::unwrap_used, clippy::panic)]
 
 mod agreement;
+mod arms;
 mod bad_input;
 mod closed_form;
 mod closed_loop;

@@ -10,6 +10,7 @@
 //! | [`ForcePriority`] | 4.6 | (derived, E4/E5) |
 //! | [`TaskMotion`] | 5.1, 5.2 | 4.27-4.35 |
 //! | [`TaskHybrid`] | 5.3 | 4.36-4.39 |
+//! | [`Posture`] (in either task law) | 5.4 | (derived) |
 //!
 //! Passive joints are set per law by an [`Actuation`] (B = diag(beta));
 //! with every joint actuated the underactuated laws reduce to the full ones.

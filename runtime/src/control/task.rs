@@ -14,7 +14,7 @@
 //!   hybrid:  Gamma_par = P J^T F,  zeta = F_d + K_f (F_d - pinv(Jc^T) Gamma_c_hat)
 //!            Gamma = (I + H)(Gamma_par + Gamma_perp(Jc^T zeta))                (4.36-4.39)
 //!   posture: N_P = P N,  Q = (I + mu) N_P,  X = (I - B) Q
-//!            Gamma_0 = M (Kq (q_post - q) - Dq qd) + Gamma_user
+//!            Gamma_0 = M (Kq (q_post - q) - Dq qd) + h + Gamma_user
 //!            Gamma += Q (I - pinv(X) X) Gamma_0
 //! ```
 //!
@@ -274,8 +274,14 @@ impl<const M: usize> TaskReference<M> {
 }
 
 /// A joint posture for the null space of a task (spec 5.4): Gamma_0 =
-/// M (Kq (q_post - q) - Dq qd) + Gamma_user, applied through Q so it never
-/// changes the task acceleration or the contact force.
+/// M (Kq (q_post - q) - Dq qd) + h + Gamma_user, applied through Q so it
+/// never changes the task acceleration or the contact force.
+///
+/// The h in Gamma_0 is what the task force leaves of b + g in the null
+/// space: without it the spare joints would sag under gravity and drift
+/// with the Coriolis torques; with it a free arm's acceleration is the
+/// textbook J# (xdd_des - Jd qd) + (I - J# J) u, J# the dynamically
+/// consistent inverse, u the posture's PD.
 ///
 /// ```
 /// use nalgebra::SVector;
@@ -307,7 +313,7 @@ impl<const N: usize> Posture<N> {
         }
     }
 
-    /// Only a torque of the user's own, Gamma_0 = Gamma_user.
+    /// No posture PD, a torque of the user's own: Gamma_0 = h + Gamma_user.
     pub fn torque(torque: SVector<f64, N>) -> Self {
         Posture {
             q: SVector::zeros(),
@@ -317,11 +323,11 @@ impl<const N: usize> Posture<N> {
         }
     }
 
-    /// Gamma_0 = M (Kq (q_post - q) - Dq qd) + Gamma_user.
+    /// Gamma_0 = M (Kq (q_post - q) - Dq qd) + h + Gamma_user.
     #[allow(non_snake_case)]
     pub fn Gamma_0<const K: usize>(&self, d: &ConstrainedDynamics<N, K>) -> SVector<f64, N> {
         let u = self.kp.component_mul(&(self.q - d.q())) - self.kd.component_mul(d.qd());
-        d.M * u + self.torque
+        d.M * u + d.h + self.torque
     }
 
     fn ensure_finite(&self) -> Result<(), Error> {

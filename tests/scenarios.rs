@@ -28,15 +28,17 @@ fn load(path: &std::path::Path) -> format::Scenario {
     format::load(path, &display).unwrap()
 }
 
-#[test]
-fn every_thesis_scenario_runs_and_meets_its_bounds() {
-    let files = yaml_files("scenarios/thesis");
-    assert!(files.len() >= 18, "the thesis set: {files:?}");
+/// Runs every scenario of `folder` to its end within its bounds, and checks
+/// README.md shows the table the runner prints for them.
+fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
+    let files = yaml_files(folder);
+    assert!(files.len() >= at_least, "{folder}: {files:?}");
     let mut summaries = vec![];
     for file in &files {
         let scenario = load(file);
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let steps = (scenario.duration / scenario.dt).round() as usize;
+        assert_eq!(recording.failure, None, "{}", scenario.name);
         assert_eq!(recording.steps, steps);
         assert_eq!(recording.samples.len(), steps.div_ceil(recording.stride));
         assert_eq!(
@@ -58,7 +60,58 @@ fn every_thesis_scenario_runs_and_meets_its_bounds() {
     let table = projdyn_scenario::report::table(&summaries);
     assert!(
         readme.contains(&table),
-        "README.md's results table is stale; the runner now prints:\n{table}"
+        "README.md's results table for {folder} is stale; the runner now prints:\n{table}"
+    );
+}
+
+#[test]
+fn every_thesis_scenario_runs_and_meets_its_bounds() {
+    every_scenario_runs_and_meets_its_bounds("scenarios/thesis", 18);
+}
+
+#[test]
+fn every_redundant_arm_scenario_runs_and_meets_its_bounds() {
+    every_scenario_runs_and_meets_its_bounds("scenarios/arms", 4);
+}
+
+/// A run that leaves a joint's range fails, with the time, the joint and
+/// the value; the table says FAILED, never met.
+#[test]
+fn leaving_a_joint_limit_fails_the_run() {
+    let mut scenario = load(&workspace().join("scenarios/arms/panda_free_pose.yaml"));
+    // Without a posture the spare joint of a 5-axis task spins the wrist up.
+    scenario.task_axes.pop();
+    scenario.posture = None;
+    scenario.expect_orientation = None;
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let failure = recording
+        .failure
+        .clone()
+        .expect("the wrist leaves its speed limit");
+    assert!(
+        failure.contains("joint 7 (joint7) left its velocity limit"),
+        "{failure}"
+    );
+    assert!(recording.steps < 1000, "the run stops there, within the first second");
+    let summary = Summary::of(&recording);
+    assert_eq!(summary.bounds_met, Some(false));
+    let table = projdyn_scenario::report::table(&[summary]);
+    assert!(
+        table.contains("FAILED (t = ") && !table.contains("| met |"),
+        "{table}"
+    );
+}
+
+/// A pull on a unilateral plane fails the run: the contact would separate.
+#[test]
+fn pulling_on_a_unilateral_plane_fails_the_run() {
+    let mut scenario = load(&workspace().join("scenarios/thesis/5_3a_task_force.yaml"));
+    scenario.force = Some(format::ForceSpec::Lambda(vec![0.5])); // pull up
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let failure = recording.failure.expect("a pull separates");
+    assert!(
+        failure.contains("pulls on the unilateral plane"),
+        "{failure}"
     );
 }
 

@@ -263,6 +263,9 @@ fn run_command() -> Result<ExitCode, ExitCode> {
     for file in &files {
         match simulate(file, &args) {
             Ok(summary) => {
+                if let Some(why) = &summary.failure {
+                    eprintln!("failed: {}: {why}", file.display());
+                }
                 failed |= summary.bounds_met == Some(false);
                 summaries.push(summary);
             }

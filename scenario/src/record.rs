@@ -4,7 +4,7 @@
 //! `series.csv`); only the samples the plots show (at most [`MAX_ROWS`]) are
 //! kept, so a run's memory is bounded whatever its length.
 
-use crate::format::Scenario;
+use crate::format::{Scenario, AXIS_NAMES};
 use crate::report::Figures;
 use std::fmt::Write;
 
@@ -37,8 +37,10 @@ pub struct Sample {
     pub qd_d: Vec<f64>,
     /// Tool position (m, base frame).
     pub x: [f64; 3],
-    /// Desired task coordinates (task laws).
+    /// Desired coordinates of the linear task axes (task laws).
     pub x_d: Vec<f64>,
+    /// The task error e, one per task axis (m on linear, rad on angular axes).
+    pub task_error: Vec<f64>,
     /// Applied torque (after saturation; passive joints 0).
     pub tau: Vec<f64>,
     /// Constraint force of the plant, Gamma_c = Jc^T lambda.
@@ -75,6 +77,9 @@ pub struct Recording {
     pub steps: usize,
     /// Errors and peaks over every step.
     pub figures: Figures,
+    /// Why the run ended before its duration, if it did (a joint out of
+    /// range, a unilateral contact separating).
+    pub failure: Option<String>,
 }
 
 impl Recording {
@@ -91,6 +96,7 @@ impl Recording {
             output_stride: output,
             steps: 0,
             figures: Figures::default(),
+            failure: None,
         }
     }
 
@@ -135,9 +141,14 @@ impl Recording {
         columns.extend(["x", "y", "z"].map(String::from));
         columns.extend(
             self.scenario
+                .linear_axes()
+                .map(|a| format!("{}_d", AXIS_NAMES[a])),
+        );
+        columns.extend(
+            self.scenario
                 .task_axes
                 .iter()
-                .map(|a| format!("{}_d", ["x", "y", "z"][*a])),
+                .map(|a| format!("e_{}", AXIS_NAMES[*a])),
         );
         columns.extend((1..=self.rows).map(|i| format!("lambda{i}")));
         columns.extend((1..=self.rows).map(|i| format!("lambda_d{i}")));
@@ -163,6 +174,7 @@ impl Recording {
         }
         fields.extend(s.x);
         fields.extend(&s.x_d);
+        fields.extend(&s.task_error);
         fields.extend(&s.lambda);
         fields.extend(&s.lambda_d);
         fields.extend(s.tool_force);

@@ -21,21 +21,32 @@ pub struct Summary {
     pub steady_position_error: f64,
     /// Largest force error from `settle` to the end (force laws only).
     pub steady_force_error: Option<f64>,
+    /// Largest orientation error from `settle` to the end (rad; task laws with rotations).
+    pub steady_orientation_error: Option<f64>,
     /// Largest |tau_i| over the run (N m).
     pub peak_torque: f64,
-    /// `Some(true)` when every bound the scenario states holds.
+    /// `Some(true)` when every bound the scenario states holds; `Some(false)`
+    /// also for a run that ended early ([`Summary::failure`]).
     pub bounds_met: Option<bool>,
+    /// Why the run ended early: a joint out of range, a contact separating.
+    pub failure: Option<String>,
     /// What the thesis reports.
     pub thesis: Option<String>,
 }
 
+/// |e| over the task axes that are (`angular`) or are not rotations.
+fn task_error(axes: &[usize], s: &Sample, angular: bool) -> f64 {
+    axes.iter()
+        .zip(&s.task_error)
+        .filter(|(a, _)| (**a >= 3) == angular)
+        .map(|(_, e)| e * e)
+        .sum::<f64>()
+        .sqrt()
+}
+
 fn position_error(law: Law, axes: &[usize], s: &Sample) -> f64 {
     if law.is_task_space() {
-        axes.iter()
-            .zip(&s.x_d)
-            .map(|(a, x_d)| (s.x[*a] - x_d).powi(2))
-            .sum::<f64>()
-            .sqrt()
+        task_error(axes, s, false)
     } else {
         s.q.iter()
             .zip(&s.q_d)
@@ -75,6 +86,8 @@ pub struct Figures {
     pub peak_torque: f64,
     /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
     pub peak_passive_torque: f64,
+    /// Largest orientation error |e| of the angular task axes from `settle` on (rad).
+    pub steady_orientation_error: f64,
 }
 
 impl Figures {
@@ -88,6 +101,8 @@ impl Figures {
         self.max_position_error = self.max_position_error.max(position);
         if sample.t >= s.settle {
             self.steady_position_error = self.steady_position_error.max(position);
+            let orientation = task_error(&s.task_axes, sample, true);
+            self.steady_orientation_error = self.steady_orientation_error.max(orientation);
             if s.law.controls_force() {
                 let force = force_error(s.law, lambda_d, sample);
                 self.steady_force_error = self.steady_force_error.max(force);
@@ -111,9 +126,18 @@ impl Summary {
         let steady_position_error = figures.steady_position_error;
         let steady_force_error = s.law.controls_force().then_some(figures.steady_force_error);
         let peak_torque = figures.peak_torque;
+        let steady_orientation_error = s
+            .task_axes
+            .iter()
+            .any(|a| *a >= 3)
+            .then_some(figures.steady_orientation_error);
         let checks: Vec<bool> = [
             s.expect_position.map(|b| steady_position_error <= b),
             s.expect_force.zip(steady_force_error).map(|(b, e)| e <= b),
+            s.expect_orientation
+                .zip(steady_orientation_error)
+                .map(|(b, e)| e <= b),
+            recording.failure.as_ref().map(|_| false),
         ]
         .into_iter()
         .flatten()
@@ -126,8 +150,10 @@ impl Summary {
             max_position_error,
             steady_position_error,
             steady_force_error,
+            steady_orientation_error,
             peak_torque,
             bounds_met: (!checks.is_empty()).then(|| checks.iter().all(|c| *c)),
+            failure: recording.failure.clone(),
             thesis: s.thesis.clone(),
         }
     }
@@ -146,8 +172,8 @@ fn at_rounding_level(value: f64, text: String) -> String {
 /// The results table (Markdown) of several runs.
 pub fn table(summaries: &[Summary]) -> String {
     let mut out = String::from(
-        "| scenario | law | passive | max error | steady error | steady force error | peak torque | bounds | thesis reports |\n\
-         |---|---|---|---|---|---|---|---|---|\n",
+        "| scenario | law | passive | max error | steady error | steady orientation error | steady force error | peak torque | bounds | thesis reports |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for s in summaries {
         let passive = if s.passive.is_empty() {
@@ -163,22 +189,35 @@ pub fn table(summaries: &[Summary]) -> String {
             at_rounding_level(e, format!("{e:.1e}"))
         });
         let error = |e: f64| at_rounding_level(e, format!("{e:.2e}"));
-        let (max, steady) = (error(s.max_position_error), error(s.steady_position_error));
-        let bounds = match s.bounds_met {
-            Some(true) => "met",
-            Some(false) => "MISSED",
-            None => "-",
+        let max = error(s.max_position_error);
+        // A run that ended early has no steady state.
+        let steady_or_none = |e: String| {
+            if s.failure.is_some() {
+                "-".to_string()
+            } else {
+                e
+            }
+        };
+        let steady = steady_or_none(format!("{} {}", error(s.steady_position_error), s.unit));
+        let orientation = s.steady_orientation_error.map_or("-".to_string(), |e| {
+            steady_or_none(at_rounding_level(e, format!("{e:.2e} rad")))
+        });
+        let bounds = match (&s.failure, s.bounds_met) {
+            (Some(why), _) => format!("FAILED ({why})"),
+            (None, Some(true)) => "met".to_string(),
+            (None, Some(false)) => "MISSED".to_string(),
+            (None, None) => "-".to_string(),
         };
         out.push_str(&format!(
-            "| {} | {} | {} | {} {} | {} {} | {} | {:.3} N m | {} | {} |\n",
+            "| {} | {} | {} | {} {} | {} | {} | {} | {:.3} N m | {} | {} |\n",
             s.name,
             s.law,
             passive,
             max,
             s.unit,
             steady,
-            s.unit,
-            force,
+            orientation,
+            steady_or_none(force),
             s.peak_torque,
             bounds,
             s.thesis.as_deref().unwrap_or("-").replace('|', "\\|"),

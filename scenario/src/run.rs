@@ -9,16 +9,17 @@
 //! ```
 
 use crate::error::{Error, ErrorKind};
-use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, Scenario, Signal};
+use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, Scenario, Signal};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
-use nalgebra::{SVector, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 use projdyn::constraint::{
     Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
 };
 use projdyn::control::*;
 use projdyn::estimation::ForceEstimate;
+use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
-use projdyn::sim::{CurrentLimit, SimConfig, Simulator};
+use projdyn::sim::{CurrentLimit, LimitKind, SimConfig, Simulator, StepReport};
 use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
 
 /// Simulates `scenario`, calling `progress` with the fraction done.
@@ -78,7 +79,7 @@ fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     match &s.constraint {
         ConstraintSpec::None => simulate::<R, _, N, 0>(model, Unconstrained, s, watch),
-        ConstraintSpec::Plane { normal, offset } => {
+        ConstraintSpec::Plane { normal, offset, .. } => {
             let n = Vector3::from(*normal);
             let offset = match offset {
                 Anchor::Value(v) => *v,
@@ -106,10 +107,12 @@ fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
 }
 
 /// The desired values of one sample: the joint reference (the state itself
-/// under a task law) and the desired task coordinates (task laws).
+/// under a task law), the desired coordinates of the linear task axes and
+/// the task error e (one per task axis, m or rad; task laws).
 struct Desired<const N: usize> {
     joint: JointReference<N>,
     x: Vec<f64>,
+    task_error: Vec<f64>,
 }
 
 /// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
@@ -158,6 +161,7 @@ fn joint_reference<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: 
     Desired {
         joint: JointReference { q, qd, qdd },
         x: vec![],
+        task_error: vec![],
     }
 }
 
@@ -244,69 +248,114 @@ fn law<'a, R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
             };
             Ok((law.compute(d, &r)?, desired))
         }),
-        Law::TaskMotion | Law::TaskHybrid => match s.task_axes.len() {
-            2 => task_law::<N, K, 2>(s, actuation)?,
-            _ => task_law::<N, K, 3>(s, actuation)?,
-        },
+        Law::TaskMotion | Law::TaskHybrid => return task_law(model, s, actuation),
     })
 }
 
-fn task_law<'a, const N: usize, const K: usize, const M: usize>(
+/// A task law's step, for as many task axes as the scenario has.
+fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
+    model: &R,
     s: &'a Scenario,
     actuation: Actuation<N>,
 ) -> Result<Step<'a, N, K>, Error> {
-    let mut axes = [0; M];
-    axes.copy_from_slice(&s.task_axes);
-    let task = TaskSpace::axes(axes)
-        .map_err(|e| Error::invalid(&s.file, "controller.task", e.to_string()))?;
-    let motion = TaskMotion {
-        task,
-        gains: TaskGains::uniform(s.kp, s.kd),
+    let q0 = SVector::from_column_slice(&s.q0);
+    let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros());
+    let orientation = s
+        .orientation
+        .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
+    let task = TaskLaw {
+        s,
         actuation,
-        posture: None,
+        orientation,
     };
-    let reference = move |t: f64| {
-        let mut r = TaskReference::<M>::hold(SVector::zeros());
-        for (i, signal) in s.task_reference.iter().enumerate() {
-            let [x, xd, xdd] = signal.at(t);
-            (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
-        }
-        r
-    };
-    let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
-        joint: JointReference {
-            q: *d.q(),
-            qd: *d.qd(),
-            qdd: SVector::zeros(),
-        },
-        x: r.x.iter().copied().collect(),
-    };
-    Ok(match s.law {
-        Law::TaskHybrid => Box::new(move |d, t, estimate| {
-            let r = reference(t);
-            let f_d = match &s.force {
-                Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
-                _ => SVector::zeros(),
-            };
-            let law = TaskHybrid {
-                motion,
-                K_f: s.force_gain,
-            };
-            let tau = law.compute(
-                d,
-                &TaskHybridReference {
-                    motion: r,
-                    F_d: f_d,
-                    Gamma_c_hat: *estimate,
-                },
-            )?;
-            Ok((tau, desired(&r, d)))
-        }),
-        _ => Box::new(move |d, t, _| {
-            let r = reference(t);
-            Ok((motion.compute(d, &r)?, desired(&r, d)))
-        }),
-    })
+    match s.task_axes.len() {
+        1 => task.step::<K, 1>(),
+        2 => task.step::<K, 2>(),
+        3 => task.step::<K, 3>(),
+        4 => task.step::<K, 4>(),
+        5 => task.step::<K, 5>(),
+        _ => task.step::<K, 6>(),
+    }
+}
+
+/// What a task law's step is built from: the scenario, its passive joints
+/// and R_d (the scenario's, or the tool's at the start).
+struct TaskLaw<'a, const N: usize> {
+    s: &'a Scenario,
+    actuation: Actuation<N>,
+    orientation: Matrix3<f64>,
+}
+
+impl<'a, const N: usize> TaskLaw<'a, N> {
+    fn step<const K: usize, const M: usize>(self) -> Result<Step<'a, N, K>, Error> {
+        let TaskLaw {
+            s,
+            actuation,
+            orientation,
+        } = self;
+        let mut axes = [0; M];
+        axes.copy_from_slice(&s.task_axes);
+        let task = TaskSpace::axes(axes)
+            .map_err(|e| Error::invalid(&s.file, "controller.task", e.to_string()))?;
+        let posture = s.posture.as_ref().map(|p| {
+            let q = p.q.as_deref().unwrap_or(&s.q0);
+            Posture::hold(SVector::from_column_slice(q), p.kp, p.kd)
+        });
+        let motion = TaskMotion {
+            task,
+            gains: TaskGains::uniform(s.kp, s.kd),
+            actuation,
+            posture,
+        };
+        // The signals follow the linear axes in order; rotations hold R_d.
+        let reference = move |t: f64| {
+            let mut r = TaskReference::<M>::hold(SVector::zeros()).with_orientation(orientation);
+            let linear = (0..M).filter(|i| !s.is_angular(*i));
+            for (i, signal) in linear.zip(&s.task_reference) {
+                let [x, xd, xdd] = signal.at(t);
+                (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
+            }
+            r
+        };
+        let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
+            joint: JointReference {
+                q: *d.q(),
+                qd: *d.qd(),
+                qdd: SVector::zeros(),
+            },
+            x: (0..M)
+                .filter(|i| !s.is_angular(*i))
+                .map(|i| r.x[i])
+                .collect(),
+            task_error: task.error(d, r).iter().copied().collect(),
+        };
+        Ok(match s.law {
+            Law::TaskHybrid => Box::new(move |d, t, estimate| {
+                let r = reference(t);
+                let f_d = match &s.force {
+                    Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
+                    _ => SVector::zeros(),
+                };
+                let law = TaskHybrid {
+                    motion,
+                    K_f: s.force_gain,
+                };
+                let tau = law.compute(
+                    d,
+                    &TaskHybridReference {
+                        motion: r,
+                        F_d: f_d,
+                        Gamma_c_hat: *estimate,
+                    },
+                )?;
+                Ok((tau, desired(&r, d)))
+            }),
+            _ => Box::new(move |d, t, _| {
+                let r = reference(t);
+                Ok((motion.compute(d, &r)?, desired(&r, d)))
+            }),
+        })
+    }
 }
 
 /// The control steps of a run: at least one, at most [`MAX_STEPS`].
@@ -339,9 +388,18 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
 ) -> Result<Recording, Error> {
     let actuation = Actuation::<N>::with_passive(&s.passive)
         .map_err(|e| Error::invalid(&s.file, "passive", e.to_string()))?;
+    let friction = match &s.plant_friction {
+        PlantFriction::Model => None,
+        PlantFriction::Joints(joints) => Some(core::array::from_fn(|i| {
+            let [viscous, coulomb, offset] = joints[i];
+            JointFriction::new(viscous, coulomb, offset)
+        })),
+    };
     let mut config = SimConfig {
         dt: s.dt,
         actuation,
+        friction,
+        limits: s.limits,
         ..SimConfig::default()
     };
     if let Some((kt, channel, total)) = &s.saturation {
@@ -379,6 +437,7 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
         let d = sim.dynamics(&options).map_err(stopped(t))?;
         let (tau, desired) = step_law(&d, t, &estimate).map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
+        let failure = failure(&model, s, &report);
         estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
         // Per-joint values outside range(I - P) cannot be reached (spec 4.2).
         let reachable = match &s.force {
@@ -395,6 +454,7 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
                 qd_d: desired.joint.qd.as_slice().to_vec(),
                 x: [tool.x, tool.y, tool.z],
                 x_d: desired.x,
+                task_error: desired.task_error,
                 tau: report.applied.as_slice().to_vec(),
                 gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
                 gamma_c_hat: estimate.as_slice().to_vec(),
@@ -404,10 +464,51 @@ fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
                 tool_force: d.tool_force(&report.plant.Gamma_c).into(),
             },
         );
+        if let Some(failure) = failure {
+            recording.failure = Some(failure);
+            break;
+        }
         if step % 256 == 0 {
             (watch.progress)(step as f64 / steps as f64);
         }
     }
     (watch.progress)(1.0);
     Ok(recording)
+}
+
+/// Why a step ends the run as failed: a joint out of its range (with the
+/// limits on), or the tool pulling on a unilateral plane.
+fn failure<R: RobotModel<N>, const N: usize, const K: usize>(
+    model: &R,
+    s: &Scenario,
+    report: &StepReport<N, K>,
+) -> Option<String> {
+    let t = report.t;
+    if let Some(exit) = report.limit {
+        let name = model.joint_names()[exit.joint];
+        let (what, symbol) = match exit.kind {
+            LimitKind::Position => ("position", "q"),
+            LimitKind::Velocity => ("velocity", "qd"),
+        };
+        return Some(format!(
+            "t = {t:.3} s: joint {} ({name}) left its {what} limit: {symbol} = {:.4}, limit {}",
+            exit.joint + 1,
+            exit.value,
+            exit.bound
+        ));
+    }
+    let unilateral = matches!(
+        s.constraint,
+        ConstraintSpec::Plane {
+            unilateral: true,
+            ..
+        }
+    );
+    if unilateral && report.separating() {
+        return Some(format!(
+            "t = {t:.3} s: the tool pulls on the unilateral plane (lambda = {:.3e} N > 0): a real contact would separate",
+            report.plant.lambda.amax()
+        ));
+    }
+    None
 }

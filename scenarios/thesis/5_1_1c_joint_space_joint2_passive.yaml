@@ -13,3 +13,6 @@ duration: 20
 settle: 18
 expect: {position_error: 1e-3}
 thesis: tracks
+# The simulation chapter poses the arm in the model's angles, outside the
+# hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.
+plant: {limits: false}

@@ -13,3 +13,6 @@ duration: 10
 settle: 8
 expect: {position_error: 1e-5}
 thesis: q1 stays at q1(0); small drift in other axes
+# The simulation chapter poses the arm in the model's angles, outside the
+# hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.
+plant: {limits: false}

@@ -16,3 +16,6 @@ settle: 15
 # The remaining error (about 2e-5 m) is the 1 ms zero-order hold of the torque.
 expect: {position_error: 1e-4}
 thesis: q1, q2 both move
+# The simulation chapter poses the arm in the model's angles, outside the
+# hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.
+plant: {limits: false}

@@ -3,7 +3,7 @@ description: >-
   z = 0 from x0, pressing down with 1 N while holding the tool.
 robot: phantom_omni
 constraint:
-  plane: {normal: [0, 0, 1], offset: 0}
+  plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # a surface: it pushes, never pulls
 # The thesis states only K_f 0.4; the motion part holds x0 with Kp 25, Kd 10.
 controller: {law: task_hybrid, task: [x, y], kp: 25, kd: 10, force_gain: 0.4}
 initial: {q: [0, pi/3, -2*pi/3]}
@@ -15,3 +15,6 @@ duration: 5
 settle: 1
 expect: {position_error: 1e-6, force_error: 1e-6}
 thesis: reached within a short period
+# The simulation chapter poses the arm in the model's angles, outside the
+# hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.
+plant: {limits: false}

@@ -3,7 +3,7 @@ description: >-
   control, (4.21) with B = I, i.e. (4.12), pressing with (0, 0.1, 0.05) N m.
 robot: phantom_omni
 constraint:
-  plane: {normal: [0, 0, 1], offset: 0}   # the tip at z = 0 on the target (spec 7.3)
+  plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the tip at z = 0 on the target, a surface (spec 7.3)
 # G_P 40, G_D 1 assumed from E1/E2; G_f 0.7 (spec 7.3).
 controller: {law: joint_hybrid, kp: 40, kd: 1, force_gain: 0.7}
 # Hardware angles mapped to DH ones as spec 7.3 proposes: q3_DH = q3_hw - pi.

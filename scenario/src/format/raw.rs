@@ -112,6 +112,8 @@ pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) noise: Option<RawNoise>,
     #[serde(default)]
+    pub(super) plant: Option<RawPlant>,
+    #[serde(default)]
     pub(super) expect: RawExpect,
     #[serde(default)]
     pub(super) thesis: Option<String>,
@@ -133,6 +135,8 @@ pub(super) struct RawConstraint {
 pub(super) struct RawPlane {
     pub(super) normal: Vec<Scalar>,
     pub(super) offset: Scalar,
+    #[serde(default)]
+    pub(super) unilateral: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -156,6 +160,16 @@ pub(super) struct RawController {
     pub(super) task: Option<Vec<String>>,
     #[serde(default)]
     pub(super) inertia: Option<String>,
+    #[serde(default)]
+    pub(super) posture: Option<RawPosture>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPosture {
+    pub(super) q: RawPoint,
+    pub(super) kp: Scalar,
+    pub(super) kd: Scalar,
 }
 
 #[derive(Debug, Deserialize)]
@@ -173,6 +187,53 @@ pub(super) struct RawReference {
     pub(super) joints: Option<Vec<RawSignal>>,
     #[serde(default)]
     pub(super) task: Option<Vec<RawSignal>>,
+    #[serde(default)]
+    pub(super) orientation: Option<RawOrientation>,
+}
+
+/// `start`, or `{rpy: [roll, pitch, yaw]}`, or `{quaternion: [w, x, y, z]}`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawOrientation {
+    Named(String),
+    Given(RawRotation),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRotation {
+    #[serde(default)]
+    pub(super) rpy: Option<Vec<Scalar>>,
+    #[serde(default)]
+    pub(super) quaternion: Option<Vec<Scalar>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPlant {
+    #[serde(default)]
+    pub(super) friction: Option<RawPlantFriction>,
+    #[serde(default)]
+    pub(super) limits: Option<bool>,
+}
+
+/// `model`, `none`, or one `{viscous, coulomb, offset}` per joint.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawPlantFriction {
+    Named(String),
+    Joints(Vec<RawJointFriction>),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawJointFriction {
+    #[serde(default)]
+    pub(super) viscous: Option<Scalar>,
+    #[serde(default)]
+    pub(super) coulomb: Option<Scalar>,
+    #[serde(default)]
+    pub(super) offset: Option<Scalar>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -212,4 +273,6 @@ pub(super) struct RawExpect {
     pub(super) position_error: Option<Scalar>,
     #[serde(default)]
     pub(super) force_error: Option<Scalar>,
+    #[serde(default)]
+    pub(super) orientation_error: Option<Scalar>,
 }

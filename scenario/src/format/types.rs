@@ -20,6 +20,9 @@ pub enum ConstraintSpec {
         normal: [f64; 3],
         /// Offset (m) or `start`.
         offset: Anchor,
+        /// A real surface, which can push but not pull: a run whose tool
+        /// pulls on it (lambda > 0) fails, as the contact would separate.
+        unilateral: bool,
     },
     /// The tool at a point (m), or where it starts.
     Point(Option<[f64; 3]>),
@@ -72,6 +75,18 @@ impl Signal {
             }
             Signal::Solve => [0.0; 3],
         }
+    }
+}
+
+impl Scenario {
+    /// Whether task axis `i` (in `task_axes` order) is a rotation.
+    pub fn is_angular(&self, i: usize) -> bool {
+        self.task_axes.get(i).is_some_and(|a| *a >= 3)
+    }
+
+    /// The linear task axes (0 to 2), in order: the ones `task_reference` follows.
+    pub fn linear_axes(&self) -> impl Iterator<Item = usize> + '_ {
+        self.task_axes.iter().copied().filter(|a| *a < 3)
     }
 }
 
@@ -131,6 +146,30 @@ pub enum ForceSpec {
     Joint(Vec<f64>),
 }
 
+/// The task axes' names in scenario files: the tool origin along x, y, z;
+/// rotation about x, y, z (as `projdyn::control::TaskSpace::axes` numbers them).
+pub const AXIS_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+/// The plant's joint friction.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlantFriction {
+    /// The robot file's (the controller's model).
+    Model,
+    /// Given per joint: (viscous, coulomb, offset).
+    Joints(Vec<[f64; 3]>),
+}
+
+/// A posture for the null space of a task law.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PostureSpec {
+    /// q_post, or `None` for the initial q.
+    pub q: Option<Vec<f64>>,
+    /// Kq (1/s^2).
+    pub kp: f64,
+    /// Dq (1/s).
+    pub kd: f64,
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -154,8 +193,13 @@ pub struct Scenario {
     pub kd: f64,
     /// G_f / K_f.
     pub force_gain: f64,
-    /// Task axes (0 = x, 1 = y, 2 = z) for task laws.
+    /// Task axes for task laws: 0, 1, 2 the tool along x, y, z; 3, 4, 5
+    /// rotation about x, y, z ([`AXIS_NAMES`]).
     pub task_axes: Vec<usize>,
+    /// The joint posture in the task's null space (task laws).
+    pub posture: Option<PostureSpec>,
+    /// R_d, the tool orientation angular axes hold, row-major; `None` for the initial one.
+    pub orientation: Option<[[f64; 3]; 3]>,
     /// Use Aghili's Mp (spec 3 (b)) instead of the default (a).
     pub aghili: bool,
     /// Initial q.
@@ -164,7 +208,7 @@ pub struct Scenario {
     pub qd0: Vec<f64>,
     /// Joint reference (one per joint) for joint laws.
     pub joint_reference: Vec<Signal>,
-    /// Task reference (one per task axis) for task laws.
+    /// Task reference for task laws, one per linear task axis (angular axes hold `orientation`).
     pub task_reference: Vec<Signal>,
     /// The desired force, for force laws.
     pub force: Option<ForceSpec>,
@@ -184,6 +228,12 @@ pub struct Scenario {
     pub expect_position: Option<f64>,
     /// Bound on the steady-state force error (N m or N).
     pub expect_force: Option<f64>,
+    /// Bound on the steady-state orientation error (rad, task laws with angular axes).
+    pub expect_orientation: Option<f64>,
+    /// The plant's friction.
+    pub plant_friction: PlantFriction,
+    /// Effort limits clamp the torque and leaving a position or velocity limit fails the run.
+    pub limits: bool,
     /// What the thesis reports for this case.
     pub thesis: Option<String>,
 }

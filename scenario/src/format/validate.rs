@@ -153,6 +153,17 @@ impl Validator<'_> {
         )?;
         let force = self.force(raw.force.as_ref(), law, dof, &constraint)?;
         let timing = self.timing(&raw)?;
+        let orientation = self.orientation(&raw.reference, &task_axes)?;
+        let posture = self.posture(raw.controller.posture.as_ref(), law, dof, &robot_has)?;
+        let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;
+        let expect_orientation =
+            self.optional_positive("expect.orientation_error", &raw.expect.orientation_error)?;
+        if expect_orientation.is_some() && !task_axes.iter().any(|a| *a >= 3) {
+            return Err(self.invalid(
+                "expect.orientation_error",
+                "needs a rotation among controller.task (rx, ry, rz)",
+            ));
+        }
         Ok(Scenario {
             name: name.to_string(),
             file: self.file.to_string(),
@@ -165,6 +176,8 @@ impl Validator<'_> {
             kd: controller.kd,
             force_gain: controller.force_gain,
             task_axes,
+            posture,
+            orientation,
             aghili: controller.aghili,
             q0,
             qd0,
@@ -180,6 +193,9 @@ impl Validator<'_> {
             expect_position: self
                 .optional_positive("expect.position_error", &raw.expect.position_error)?,
             expect_force: self.optional_positive("expect.force_error", &raw.expect.force_error)?,
+            expect_orientation,
+            plant_friction,
+            limits,
             thesis: raw.thesis,
         })
     }
@@ -391,6 +407,7 @@ impl Validator<'_> {
             return Ok(ConstraintSpec::Plane {
                 normal: [n[0], n[1], n[2]],
                 offset: self.anchor("constraint.plane.offset", &plane.offset)?,
+                unilateral: plane.unilateral,
             });
         }
         match &raw.point {
@@ -427,6 +444,142 @@ impl Validator<'_> {
         })
     }
 
+    /// R_d of the angular axes: `start` (None), roll-pitch-yaw (URDF's fixed
+    /// x-y-z angles) or a unit quaternion (w, x, y, z).
+    fn orientation(
+        &self,
+        raw: &RawReference,
+        task_axes: &[usize],
+    ) -> Result<Option<[[f64; 3]; 3]>, Error> {
+        let field = "reference.orientation";
+        let Some(orientation) = &raw.orientation else {
+            return Ok(None);
+        };
+        if !task_axes.iter().any(|a| *a >= 3) {
+            return Err(self.invalid(
+                field,
+                "only rotation axes (rx, ry, rz in controller.task) follow an orientation",
+            ));
+        }
+        let rotation = match orientation {
+            RawOrientation::Named(name) if name.trim() == "start" => return Ok(None),
+            RawOrientation::Named(name) => {
+                return Err(self.invalid(
+                    field,
+                    format!("`{name}` is not an orientation; give `start`, {{rpy: [r, p, y]}} or {{quaternion: [w, x, y, z]}}"),
+                ))
+            }
+            RawOrientation::Given(RawRotation { rpy: Some(rpy), quaternion: None }) => {
+                let a = self.numbers(&format!("{field}.rpy"), rpy, 3, "roll, pitch, yaw")?;
+                nalgebra::Rotation3::from_euler_angles(a[0], a[1], a[2]).into_inner()
+            }
+            RawOrientation::Given(RawRotation { rpy: None, quaternion: Some(q) }) => {
+                let q = self.numbers(&format!("{field}.quaternion"), q, 4, "w, x, y, z")?;
+                let q = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
+                if q.norm() < 1e-9 {
+                    return Err(self.invalid(&format!("{field}.quaternion"), "must not be zero"));
+                }
+                nalgebra::UnitQuaternion::from_quaternion(q)
+                    .to_rotation_matrix()
+                    .into_inner()
+            }
+            RawOrientation::Given(_) => {
+                return Err(self.invalid(field, "needs exactly one of rpy, quaternion"))
+            }
+        };
+        Ok(Some(core::array::from_fn(|i| {
+            core::array::from_fn(|j| rotation[(i, j)])
+        })))
+    }
+
+    /// The posture of a task law: q (or `start`), Kq and Dq.
+    fn posture(
+        &self,
+        raw: Option<&RawPosture>,
+        law: Law,
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<Option<PostureSpec>, Error> {
+        let Some(p) = raw else { return Ok(None) };
+        if !law.is_task_space() {
+            return Err(self.invalid(
+                "controller.posture",
+                format!(
+                    "a posture fills a task's null space; `{}` is a joint law, whose reference sets every joint",
+                    law.name()
+                ),
+            ));
+        }
+        let q = match &p.q {
+            RawPoint::Named(name) if name.trim() == "start" => None,
+            RawPoint::Named(name) => {
+                return Err(self.invalid(
+                    "controller.posture.q",
+                    format!("`{name}` is not a posture; give one value per joint or `start`"),
+                ))
+            }
+            RawPoint::At(q) => Some(self.numbers("controller.posture.q", q, dof, robot_has)?),
+        };
+        Ok(Some(PostureSpec {
+            q,
+            kp: self.non_negative("controller.posture.kp", &p.kp)?,
+            kd: self.non_negative("controller.posture.kd", &p.kd)?,
+        }))
+    }
+
+    /// The plant's friction (`model` by default) and whether limits apply (yes by default).
+    fn plant(
+        &self,
+        raw: Option<&RawPlant>,
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<(PlantFriction, bool), Error> {
+        let Some(plant) = raw else {
+            return Ok((PlantFriction::Model, true));
+        };
+        let friction = match &plant.friction {
+            None => PlantFriction::Model,
+            Some(RawPlantFriction::Named(name)) => match name.trim() {
+                "model" => PlantFriction::Model,
+                "none" => PlantFriction::Joints(vec![[0.0; 3]; dof]),
+                other => {
+                    return Err(self.invalid(
+                        "plant.friction",
+                        format!("unknown `{other}`; give model, none, or one {{viscous, coulomb, offset}} per joint"),
+                    ))
+                }
+            },
+            Some(RawPlantFriction::Joints(joints)) => {
+                if joints.len() != dof {
+                    return Err(self.invalid(
+                        "plant.friction",
+                        format!("has {} entries, {robot_has} needs {dof}", joints.len()),
+                    ));
+                }
+                let mut out = vec![];
+                for (i, j) in joints.iter().enumerate() {
+                    let field = |name: &str| format!("plant.friction[{i}].{name}");
+                    let or_zero = |name: &str, s: &Option<Scalar>, signed: bool| {
+                        s.as_ref().map_or(Ok(0.0), |s| {
+                            if signed {
+                                self.number(&field(name), s)
+                            } else {
+                                self.non_negative(&field(name), s)
+                            }
+                        })
+                    };
+                    out.push([
+                        or_zero("viscous", &j.viscous, false)?,
+                        or_zero("coulomb", &j.coulomb, false)?,
+                        or_zero("offset", &j.offset, true)?,
+                    ]);
+                }
+                PlantFriction::Joints(out)
+            }
+        };
+        Ok((friction, plant.limits.unwrap_or(true)))
+    }
+
     fn task_axes(&self, c: &RawController, law: Law) -> Result<Vec<usize>, Error> {
         match (&c.task, law.is_task_space()) {
             (None, false) => Ok(vec![]),
@@ -442,23 +595,27 @@ impl Validator<'_> {
                 format!("`{}` needs the task axes, e.g. [x, y]", law.name()),
             )),
             (Some(axes), true) => {
-                if !(2..=3).contains(&axes.len()) {
+                if !(1..=6).contains(&axes.len()) {
                     return Err(self.invalid(
                         "controller.task",
-                        format!("needs 2 or 3 axes (got {})", axes.len()),
+                        format!("needs 1 to 6 axes (got {})", axes.len()),
                     ));
                 }
-                axes.iter()
-                    .map(|a| match a.as_str() {
-                        "x" => Ok(0),
-                        "y" => Ok(1),
-                        "z" => Ok(2),
-                        other => Err(self.invalid(
+                let mut numbers: Vec<usize> = vec![];
+                for name in axes {
+                    let Some(axis) = AXIS_NAMES.iter().position(|n| n == name) else {
+                        return Err(self.invalid(
                             "controller.task",
-                            format!("unknown axis `{other}`; axes are x, y, z"),
-                        )),
-                    })
-                    .collect()
+                            format!("unknown axis `{name}`; axes are {}", AXIS_NAMES.join(", ")),
+                        ));
+                    };
+                    if numbers.contains(&axis) {
+                        return Err(self
+                            .invalid("controller.task", format!("axis `{name}` is given twice")));
+                    }
+                    numbers.push(axis);
+                }
+                Ok(numbers)
             }
         }
     }
@@ -478,10 +635,22 @@ impl Validator<'_> {
                 return Err(self.invalid("reference.joints", "a task law follows reference.task"));
             }
             let task = raw.task.as_ref().ok_or_else(|| {
-                self.invalid("reference.task", "missing: one signal per task axis")
+                self.invalid(
+                    "reference.task",
+                    "missing: one signal per linear task axis (x, y, z)",
+                )
             })?;
-            let signals =
-                self.signals("reference.task", task, task_axes.len(), "controller.task")?;
+            let linear = task_axes.iter().filter(|a| **a < 3).count();
+            if task.len() != linear {
+                return Err(self.invalid(
+                    "reference.task",
+                    format!(
+                        "has {} components; controller.task has {linear} linear axes (x, y, z), one signal each (rotations follow reference.orientation)",
+                        task.len()
+                    ),
+                ));
+            }
+            let signals = self.signals("reference.task", task, linear, "controller.task")?;
             if signals.contains(&Signal::Solve) {
                 return Err(
                     self.invalid("reference.task", "`solve` applies to joint references only")

@@ -1,0 +1,9 @@
+robot: planar_2r
+controller: {law: joint_motion, kp: 1, kd: 1}
+initial: {q: [0, 0.5]}
+reference: {joints: [0, 0.5]}
+plant:
+  friction:
+    - {viscous: 0.1, coulomb: 0.5}
+    - {coulomb: -0.2}
+duration: 1

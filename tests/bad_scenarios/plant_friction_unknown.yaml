@@ -1,0 +1,6 @@
+robot: panda
+controller: {law: joint_motion, kp: 1, kd: 1}
+initial: {q: [0, -0.3, 0, -2, 0, 1.8, 0.8]}
+reference: {joints: [0, -0.3, 0, -2, 0, 1.8, 0.8]}
+plant: {friction: dry}
+duration: 1

@@ -71,6 +71,13 @@ fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usi
         ),
     ];
     for (which, name) in NAMES.iter().enumerate() {
+        // The pose laws are new here; they must be counted on their working path.
+        if which >= 8 && Laws::<N, K>::applies(which) {
+            assert!(
+                laws.compute(which, &d).is_ok(),
+                "{name} fails here: the count would time an error path"
+            );
+        }
         rows.push((*name, allocations(|| consume(laws.compute(which, &d)))));
     }
     let gamma = d.constraint.Jc.transpose() * SVector::<f64, K>::repeat(-0.2);
@@ -81,7 +88,8 @@ fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usi
     rows
 }
 
-/// One simulator step with saturation, noise and the velocity filter.
+/// One simulator step with saturation, noise, the velocity filter and
+/// friction (the arm held at rest, then slipping).
 fn simulator_step<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
     model: R,
     constraint: C,
@@ -93,6 +101,7 @@ fn simulator_step<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: u
         encoder_noise: 1e-5,
         velocity_filter: Some(200.0),
         substeps: 2,
+        friction: Some([projdyn::friction::JointFriction::new(0.1, 0.02, 0.0); N]),
         ..SimConfig::default()
     };
     let mut sim = Simulator::<R, C, N, K>::new(model, constraint, q, config).unwrap();

@@ -7,6 +7,7 @@ use nalgebra::{SVector, Vector2, Vector3};
 use projdyn::constraint::{Constraint, ToolPlane, ToolPoint};
 use projdyn::control::Actuation;
 use projdyn::estimation::ForceEstimate;
+use projdyn::friction::JointFriction;
 use projdyn::sim::{SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, Error, Options, RobotModel};
 use projdyn_robots::panda::Panda;
@@ -57,6 +58,7 @@ fn exercise<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, co
 
     let config = SimConfig {
         actuation: Actuation::with_passive(&[N - 1]).unwrap(),
+        friction: Some([JointFriction::new(0.1, 0.5, 0.01); N]),
         ..SimConfig::default()
     };
     if let Ok(mut sim) = Simulator::<R, C, N, K>::with_velocity(model, constraint, q, qd, config) {

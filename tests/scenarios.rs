@@ -92,7 +92,10 @@ fn leaving_a_joint_limit_fails_the_run() {
         failure.contains("joint 7 (joint7) left its velocity limit"),
         "{failure}"
     );
-    assert!(recording.steps < 1000, "the run stops there, within the first second");
+    assert!(
+        recording.steps < 1000,
+        "the run stops there, within the first second"
+    );
     let summary = Summary::of(&recording);
     assert_eq!(summary.bounds_met, Some(false));
     let table = projdyn_scenario::report::table(&[summary]);

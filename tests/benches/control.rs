@@ -1,6 +1,7 @@
 //! One control step of every law family (evaluating the projected dynamics
-//! at the state, then the law) and one simulator step, on the 3-joint
-//! PHANTOM and the 7-joint Panda, each under a plane. Run:
+//! at the state, then the law; on the Panda also tool pose tasks with a
+//! posture) and one simulator step, frictionless and with stiction, on the
+//! 3-joint PHANTOM and the 7-joint Panda, each under a plane. Run:
 //! `cargo bench -p projdyn-tests --bench control`.
 
 // criterion_group! defines undocumented functions; a set-up that fails
@@ -11,6 +12,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{SVector, Vector1, Vector2};
 use projdyn::constraint::ToolPlane;
 use projdyn::estimation::ForceEstimate;
+use projdyn::friction::JointFriction;
 use projdyn::sim::{SimConfig, Simulator};
 use projdyn::{ConstrainedDynamics, Options, RobotModel};
 use projdyn_robots::panda::Panda;
@@ -36,6 +38,9 @@ fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
     let mut group = c.benchmark_group(format!("control_{}", R::NAME));
     group.bench_function("evaluate", |b| b.iter(|| evaluate(black_box(&q))));
     for (which, name) in NAMES.iter().enumerate() {
+        if !Laws::<N, 1>::applies(which) {
+            continue;
+        }
         // Every law must succeed at this state, or the figure would time an error path.
         laws.compute(which, &d).unwrap();
         group.bench_function(*name, |b| {
@@ -50,6 +55,24 @@ fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
         Simulator::<R, ToolPlane, N, 1>::new(model, plane, q, SimConfig::default()).unwrap();
     let tau = laws.compute(0, &d).unwrap();
     group.bench_function("sim_step", |b| b.iter(|| sim.step(black_box(&tau))));
+    // Every joint with viscous and Coulomb friction, half of them pushed past
+    // their bound: each step sorts stuck from slipping joints (KKT solves
+    // with joints held) and integrates with the modes held.
+    let friction = [JointFriction::new(0.1, 0.5, 0.0); N];
+    let config = SimConfig {
+        friction: Some(friction),
+        ..SimConfig::default()
+    };
+    let mut sim = Simulator::<R, ToolPlane, N, 1>::new(model, plane, q, config).unwrap();
+    let hold = d.h + SVector::from_fn(|i, _| if i % 2 == 0 { 0.8 } else { 0.2 });
+    group.bench_function("sim_step_friction", |b| {
+        b.iter(|| {
+            if sim.time() > 0.2 {
+                sim = Simulator::<R, ToolPlane, N, 1>::new(model, plane, q, config).unwrap();
+            }
+            sim.step(black_box(&hold))
+        })
+    });
     group.finish();
 }
 

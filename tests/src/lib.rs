@@ -152,8 +152,10 @@ pub mod laws {
     use projdyn::control::*;
     use projdyn::{ConstrainedDynamics, Error};
 
-    /// The laws, in the order of [`NAMES`].
-    pub const NAMES: [&str; 8] = [
+    /// The laws, in the order of [`NAMES`]; the last three are tool pose
+    /// tasks (x, y and rotation about x and y) with a posture, which need
+    /// five joints free of the constraint ([`Laws::applies`]).
+    pub const NAMES: [&str; 11] = [
         "joint_motion",
         "joint_motion_passive",
         "joint_force",
@@ -162,6 +164,9 @@ pub mod laws {
         "task_motion",
         "task_motion_passive",
         "task_hybrid",
+        "task_pose_posture",
+        "task_pose_posture_passive",
+        "task_hybrid_pose_posture",
     ];
 
     /// The laws and their references.
@@ -177,6 +182,10 @@ pub mod laws {
         task_passive: TaskMotion<N, 2>,
         target: TaskReference<2>,
         task_force: TaskHybridReference<2, N, K>,
+        pose: TaskMotion<N, 4>,
+        pose_passive: TaskMotion<N, 4>,
+        pose_target: TaskReference<4>,
+        pose_force: TaskHybridReference<4, N, K>,
     }
 
     impl<const N: usize, const K: usize> Laws<N, K> {
@@ -203,6 +212,16 @@ pub mod laws {
                 posture: None,
             };
             let target = TaskReference::hold(x_d);
+            let pose = TaskMotion {
+                task: TaskSpace::axes([0, 1, 3, 4])?,
+                gains: TaskGains::uniform(25.0, 10.0),
+                actuation: Actuation::full(),
+                posture: Some(Posture::hold(q_d, 16.0, 8.0)),
+            };
+            // The tool's orientation turned 0.1 rad about x and y.
+            let tilt = nalgebra::Rotation3::from_scaled_axis(nalgebra::Vector3::new(0.1, 0.1, 0.0));
+            let pose_target = TaskReference::hold(SVector::from([x_d.x, x_d.y, 0.0, 0.0]))
+                .with_orientation(tilt.matrix() * d.tool.rotation());
             Ok(Laws {
                 motion: JointMotion {
                     gains,
@@ -244,7 +263,24 @@ pub mod laws {
                     F_d: SVector::repeat(-0.3),
                     Gamma_c_hat: gamma_d,
                 },
+                pose,
+                pose_passive: TaskMotion {
+                    actuation: under,
+                    ..pose
+                },
+                pose_target,
+                pose_force: TaskHybridReference {
+                    motion: pose_target,
+                    F_d: SVector::repeat(-0.3),
+                    Gamma_c_hat: gamma_d,
+                },
             })
+        }
+
+        /// Whether law `NAMES[which]` is meant for an `N`-joint robot under
+        /// `K` rows: the pose tasks need m = 4 <= n - k.
+        pub fn applies(which: usize) -> bool {
+            which < 8 || N >= 4 + K
         }
 
         /// The torque of law `NAMES[which]` at the state of `d`.
@@ -265,11 +301,18 @@ pub mod laws {
                 4 => self.priority.compute(d, &self.priority_reference),
                 5 => self.task.compute(d, &self.target),
                 6 => self.task_passive.compute(d, &self.target),
-                _ => TaskHybrid {
+                7 => TaskHybrid {
                     motion: self.task,
                     K_f: 0.8,
                 }
                 .compute(d, &self.task_force),
+                8 => self.pose.compute(d, &self.pose_target),
+                9 => self.pose_passive.compute(d, &self.pose_target),
+                _ => TaskHybrid {
+                    motion: self.pose,
+                    K_f: 0.8,
+                }
+                .compute(d, &self.pose_force),
             }
         }
     }

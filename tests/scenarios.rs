@@ -105,6 +105,21 @@ fn leaving_a_joint_limit_fails_the_run() {
     );
 }
 
+/// Rotation axes get their error columns and an orientation figure; the
+/// desired columns are the linear axes' alone, whatever the axis order.
+#[test]
+fn rotation_axes_have_error_columns_and_a_figure() {
+    let mut scenario = load(&workspace().join("scenarios/arms/panda_plane_force.yaml"));
+    scenario.task_axes = vec![3, 0, 4, 1]; // rotations first
+    scenario.duration = 0.2;
+    scenario.settle = 0.1;
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let header = recording.csv_header();
+    assert!(header.contains(",x_d,y_d,e_rx,e_x,e_ry,e_y,"), "{header}");
+    let figures = plot::figures(&recording).unwrap();
+    assert!(figures.iter().any(|(stem, _)| *stem == "orientation"));
+}
+
 /// A pull on a unilateral plane fails the run: the contact would separate.
 #[test]
 fn pulling_on_a_unilateral_plane_fails_the_run() {

@@ -177,7 +177,7 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
     let tool: Vec<Panel> = (0..3)
         .map(|a| {
             let mut curves = vec![series(axes[a], ACTUAL, s, |x| x.x[a])];
-            if let Some(k) = recording.scenario.task_axes.iter().position(|t| *t == a) {
+            if let Some(k) = recording.scenario.linear_axes().position(|t| t == a) {
                 curves.push(series(format!("{}_d", axes[a]), DESIRED, s, |x| x.x_d[k]));
             }
             Panel {
@@ -190,6 +190,28 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
         "tool",
         render(&format!("{name}: end-effector position"), &tool)?,
     ));
+    // Rotation axes have no coordinate to plot against a target: their error
+    // d . log(R_d R^T) is what converges.
+    let rotations: Vec<Panel> = recording
+        .scenario
+        .task_axes
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| **a >= 3)
+        .map(|(k, a)| {
+            let label = format!("e_{}", crate::format::AXIS_NAMES[*a]);
+            Panel {
+                y_label: format!("{label} (rad)"),
+                series: vec![series(label, ACTUAL, s, |x| x.task_error[k])],
+            }
+        })
+        .collect();
+    if !rotations.is_empty() {
+        out.push((
+            "orientation",
+            render(&format!("{name}: tool orientation error"), &rotations)?,
+        ));
+    }
     Ok(out)
 }
 

@@ -6,6 +6,7 @@
 // does not reach it; a failed set-up here is a failed test.
 #![allow(clippy::unwrap_used)]
 
+use nalgebra::Const;
 use nalgebra::{SVector, Vector2};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane};
 use projdyn::control::Actuation;
@@ -39,7 +40,12 @@ fn consume<T>(value: T) {
 }
 
 /// Every law and the estimator at one state of `model` under `constraint`.
-fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn control_path<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: SVector<f64, N>,
@@ -90,7 +96,12 @@ fn control_path<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usi
 
 /// One simulator step with saturation, noise, the velocity filter and
 /// friction (the arm held at rest, then slipping).
-fn simulator_step<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn simulator_step<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: R,
     constraint: C,
     q: SVector<f64, N>,

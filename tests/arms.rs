@@ -2,6 +2,7 @@
 //! tool pose tasks with angular axes and a posture in the null space, free
 //! and with the tool on a table, converging in task and posture.
 
+use nalgebra::Const;
 use nalgebra::{Rotation3, SVector, Vector3};
 use projdyn::constraint::{Constraint, ToolPlane, Unconstrained};
 use projdyn::control::*;
@@ -22,7 +23,7 @@ fn settle<R, C, const N: usize, const K: usize, const M: usize>(
 ) -> Simulator<R, C, N, K>
 where
     R: RobotModel<N>,
-    C: Constraint<N>,
+    C: Constraint<N, Rows = Const<K>>,
 {
     while sim.time() < seconds {
         let d = sim.dynamics(&Options::default()).unwrap();

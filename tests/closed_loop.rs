@@ -20,7 +20,7 @@ fn height(q2: f64, q3: f64) -> f64 {
     -(L1 * q2.sin() + L2 * (q2 + q3).sin())
 }
 
-fn simulator<C: Constraint<3>>(
+fn simulator<C: Constraint<3, Rows = nalgebra::Const<1>>>(
     constraint: C,
     q0: Vector3<f64>,
     passive: &[usize],
@@ -34,7 +34,7 @@ fn simulator<C: Constraint<3>>(
 
 /// Steps `sim` for `seconds` with `torque(dynamics, t)`; returns the largest
 /// value of `error(sim)` over the last `settled` seconds.
-fn run<C: Constraint<3>>(
+fn run<C: Constraint<3, Rows = nalgebra::Const<1>>>(
     sim: &mut Simulator<PhantomOmni, C, 3, 1>,
     seconds: f64,
     settled: f64,
@@ -58,7 +58,7 @@ fn run<C: Constraint<3>>(
     worst
 }
 
-fn sim_actuated<C: Constraint<3>>(sim: &Simulator<PhantomOmni, C, 3, 1>, joint: usize) -> bool {
+fn sim_actuated<C: Constraint<3, Rows = nalgebra::Const<1>>>(sim: &Simulator<PhantomOmni, C, 3, 1>, joint: usize) -> bool {
     sim.config().actuation.is_actuated(joint)
 }
 

@@ -4,6 +4,7 @@
 //! taking its share, effort limits clamp the torque and leaving a position
 //! or velocity limit is reported.
 
+use nalgebra::Const;
 use nalgebra::{Matrix4, SMatrix, SVector, Vector6};
 use projdyn::constraint::{Constraint, ToolPlane, Unconstrained};
 use projdyn::friction::JointFriction;
@@ -155,7 +156,7 @@ impl RobotModel<7> for Weightless {
 
 /// dT = sum Gamma . dq - dissipated over a run of random held torques,
 /// free and on a plane (whose force does no work).
-fn energy_balance<C: Constraint<7> + Copy, const K: usize>(
+fn energy_balance<C: Constraint<7, Rows = Const<K>> + Copy, const K: usize>(
     constraint: C,
     friction: [JointFriction; 7],
 ) -> (f64, f64) {

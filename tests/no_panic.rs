@@ -3,6 +3,7 @@
 //! through the dynamics, every law, the estimator and a simulator step.
 //! Results may be errors; they may not be panics or non-finite torques.
 
+use nalgebra::Const;
 use nalgebra::{SVector, Vector2, Vector3};
 use projdyn::constraint::{Constraint, ToolPlane, ToolPoint};
 use projdyn::control::Actuation;
@@ -37,7 +38,12 @@ fn torque_ok<const N: usize>(result: Result<SVector<f64, N>, Error>) {
     }
 }
 
-fn exercise<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
+fn exercise<
+    R: RobotModel<N> + Copy,
+    C: Constraint<N, Rows = Const<K>> + Copy,
+    const N: usize,
+    const K: usize,
+>(
     model: R,
     constraint: C,
     q: SVector<f64, N>,

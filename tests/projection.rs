@@ -3,6 +3,7 @@
 //! against the Lagrange-multiplier (KKT) plant on random admissible states,
 //! for single, stacked, redundant and singular constraints.
 
+use nalgebra::Const;
 use nalgebra::{SMatrix, SVector, Vector3};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane, ToolPoint};
 use projdyn::kinematics::ToolKinematics;
@@ -35,7 +36,12 @@ pub fn direction(rng: &mut Rng) -> Vector3<f64> {
 }
 
 /// A random state of `robot`: q, and a velocity made admissible for `constraint`.
-pub fn admissible_state<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+pub fn admissible_state<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: SVector<f64, N>,
@@ -55,7 +61,7 @@ fn check<R, C, const N: usize, const K: usize>(
     make: impl Fn(&ToolKinematics<N>, &mut Rng) -> C,
 ) where
     R: RobotModel<N>,
-    C: Constraint<N>,
+    C: Constraint<N, Rows = Const<K>>,
 {
     let robot = load(file);
     let mut rng = Rng::new(0x9_2013);

@@ -2,6 +2,7 @@
 //! with the sensorless estimate, actuator saturation, the velocity filter,
 //! seeded noise, and singular or redundant constraint sets.
 
+use nalgebra::Const;
 use nalgebra::{SVector, Vector1, Vector3};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane, ToolPoint};
 use projdyn::control::*;
@@ -14,7 +15,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4};
 
 /// Drives `sim` with a joint-space motion law toward `target` for `seconds`,
 /// returning the largest |phi| seen.
-fn drive<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn drive<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const K: usize>(
     sim: &mut Simulator<R, C, N, K>,
     target: impl Fn(f64) -> SVector<f64, N>,
     seconds: f64,

@@ -20,6 +20,7 @@ use crate::error::ensure_finite;
 use crate::kinematics::ToolKinematics;
 use crate::linalg::Tolerance;
 use crate::{Error, Projection, RobotModel};
+use nalgebra::Const;
 use nalgebra::{SMatrix, SVector};
 
 /// Which constraint inertia matrix Mp (spec 3) the dynamics use.
@@ -107,7 +108,7 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
     /// [`Error::NonFinite`] for a NaN or infinite state or model output,
     /// [`Error::Invalid`] for gamma = 0, [`Error::Unsolvable`] if Mp is
     /// numerically singular (it is invertible in exact arithmetic).
-    pub fn evaluate<M: RobotModel<N>, C: Constraint<N>>(
+    pub fn evaluate<M: RobotModel<N>, C: Constraint<N, Rows = Const<K>>>(
         model: &M,
         constraint: &C,
         q: &SVector<f64, N>,

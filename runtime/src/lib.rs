@@ -27,7 +27,7 @@
 //! let q0 = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]);
 //! let target = SVector::<f64, 7>::from([0.2, -0.2, 0.1, -1.8, 0.1, 1.6, 0.7]);
 //! let config = SimConfig::default();
-//! let mut sim = Simulator::<_, _, 7, 0>::new(Panda, Unconstrained, q0, config)?;
+//! let mut sim = Simulator::new(Panda, Unconstrained, q0, config)?; // N = 7, K = 0, inferred
 //! let law = JointMotion { gains: JointGains::uniform(100.0, 20.0), actuation: Actuation::full() };
 //! let reference = JointReference::hold(target);
 //! for _ in 0..2000 {

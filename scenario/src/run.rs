@@ -11,6 +11,7 @@
 use crate::error::{Error, ErrorKind};
 use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, Scenario, Signal};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
+use nalgebra::Const;
 use nalgebra::{Matrix3, SVector, Vector3};
 use projdyn::constraint::{
     Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
@@ -131,7 +132,12 @@ fn desired_force<const N: usize, const K: usize>(
 }
 
 /// The joint reference at `t`, a `solve` joint put on the constraint.
-fn joint_reference<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn joint_reference<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     signals: &[Signal],
@@ -166,7 +172,12 @@ fn joint_reference<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: 
 }
 
 /// Newton on joint `j` alone so that the one-row constraint holds at `q`.
-fn solve_joint<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn solve_joint<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: &SVector<f64, N>,
@@ -197,7 +208,7 @@ type Step<'a, const N: usize, const K: usize> = Box<
         + 'a,
 >;
 
-fn law<'a, R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn law<'a, R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const K: usize>(
     model: &'a R,
     constraint: &'a C,
     s: &'a Scenario,
@@ -380,7 +391,12 @@ fn step_count(s: &Scenario) -> Result<usize, Error> {
 
 /// Runs the loop; the model and constraint are small `Copy` values, shared
 /// by the plant and the reference (which solves joints onto the constraint).
-fn simulate<R: RobotModel<N> + Copy, C: Constraint<N> + Copy, const N: usize, const K: usize>(
+fn simulate<
+    R: RobotModel<N> + Copy,
+    C: Constraint<N, Rows = Const<K>> + Copy,
+    const N: usize,
+    const K: usize,
+>(
     model: R,
     constraint: C,
     s: &Scenario,

@@ -23,11 +23,14 @@ impl<const N: usize> FixedJoint<N> {
     /// Holds joint `joint` (0-based) at `value`.
     ///
     /// # Errors
-    /// [`Error::Invalid`] if `joint >= N` or `value` is not finite.
+    /// [`Error::JointOutOfRange`] if `joint >= N`, naming it and `N`;
+    /// [`Error::Invalid`] if `value` is not finite.
     pub fn new(joint: usize, value: f64) -> Result<Self, Error> {
         if joint >= N {
-            return Err(Error::Invalid {
-                what: "fixed joint index must be below the robot's joint count",
+            return Err(Error::JointOutOfRange {
+                what: "fixed joint",
+                index: joint,
+                joints: N,
             });
         }
         if !value.is_finite() {
@@ -40,7 +43,7 @@ impl<const N: usize> FixedJoint<N> {
 }
 
 impl<const N: usize> Constraint<N> for FixedJoint<N> {
-    const ROWS: usize = 1;
+    type Rows = nalgebra::Const<1>;
 
     fn row(&self, _i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
         let mut jacobian = RowSVector::zeros();

@@ -12,9 +12,35 @@
 //! a 2-row constraint. Rows may be linearly dependent or vanish at singular
 //! configurations; the projection (spec 2) is built for exactly that.
 //!
-//! The row count `K` of a constrained computation is a const generic chosen
-//! where the dynamics are evaluated; it must equal [`Constraint::ROWS`],
-//! which is checked when the code is compiled.
+//! The row count k is part of the constraint's type ([`Constraint::Rows`],
+//! `Const<k>`; a tuple's is the sum of its members'). Every constrained
+//! computation takes its `K` from there, so `K` is inferred from the
+//! constraint you pass, and a `K` written that differs is a type error at
+//! the line that writes it (checked by `cargo check`):
+//!
+//! ```
+//! use projdyn::constraint::{FixedJoint, Rows, ToolPlane};
+//! assert_eq!(Rows::<ToolPlane, 7>::K, 1);
+//! assert_eq!(Rows::<(ToolPlane, FixedJoint<7>), 7>::K, 2);
+//! ```
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use projdyn::{constraint::ToolPlane, ConstrainedDynamics, Options};
+//! use projdyn_robots::phantom_omni::PhantomOmni;
+//! // N from the robot, K from the constraint: ConstrainedDynamics<3, 1>.
+//! let d = ConstrainedDynamics::evaluate(&PhantomOmni, &ToolPlane::z(0.0), &Vector3::zeros(), &Vector3::zeros(), &Options::default())?;
+//! assert_eq!(d.constraint.Jc.nrows(), 1);
+//! # Ok::<(), projdyn::Error>(())
+//! ```
+//!
+//! ```compile_fail,E0271
+//! use nalgebra::Vector3;
+//! use projdyn::{constraint::ToolPlane, ConstrainedDynamics, Options};
+//! use projdyn_robots::phantom_omni::PhantomOmni;
+//! // A plane is one row, not two: `Rows == Const<2>` does not hold.
+//! let d = ConstrainedDynamics::<3, 2>::evaluate(&PhantomOmni, &ToolPlane::z(0.0), &Vector3::zeros(), &Vector3::zeros(), &Options::default());
+//! ```
 
 mod joint;
 mod plane;
@@ -25,7 +51,7 @@ pub use plane::ToolPlane;
 pub use point::ToolPoint;
 
 use crate::kinematics::ToolKinematics;
-use nalgebra::{RowSVector, SMatrix, SVector};
+use nalgebra::{Const, DimName, DimNameAdd, DimNameSum, RowSVector, SMatrix, SVector};
 
 /// One scalar constraint equation at one state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,13 +64,42 @@ pub struct ConstraintRow<const N: usize> {
     pub jacobian_dot_qd: f64,
 }
 
-/// A holonomic constraint of an `N`-joint robot, `ROWS` scalar equations.
+/// A holonomic constraint of an `N`-joint robot, k scalar equations.
+///
+/// ```
+/// use projdyn::constraint::{Constraint, ConstraintRow};
+/// use projdyn::kinematics::ToolKinematics;
+/// use projdyn::nalgebra::{Const, RowSVector};
+///
+/// /// The tool's height and its x held (two rows).
+/// struct HeightAndX { z: f64, x: f64 }
+/// impl<const N: usize> Constraint<N> for HeightAndX {
+///     type Rows = Const<2>;
+///     fn row(&self, i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
+///         let axis = if i == 0 { 2 } else { 0 };
+///         let target = if i == 0 { self.z } else { self.x };
+///         ConstraintRow {
+///             phi: tool.position()[axis] - target,
+///             jacobian: RowSVector::from(tool.jacobian.row(axis)),
+///             jacobian_dot_qd: tool.jacobian_dot_qd[axis],
+///         }
+///     }
+/// }
+/// ```
 pub trait Constraint<const N: usize> {
-    /// The number of scalar equations k.
-    const ROWS: usize;
+    /// k, the number of scalar equations, as nalgebra's `Const<k>`.
+    type Rows: DimName;
 
-    /// Row `i < ROWS` at the state `tool` was evaluated at.
+    /// Row `i < k` at the state `tool` was evaluated at.
     fn row(&self, i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N>;
+}
+
+/// The row count of a constraint type, `Rows::<C, N>::K`.
+pub struct Rows<C, const N: usize>(core::marker::PhantomData<C>);
+
+impl<C: Constraint<N>, const N: usize> Rows<C, N> {
+    /// k.
+    pub const K: usize = <C::Rows as DimName>::USIZE;
 }
 
 /// No constraint (k = 0): P = I, the free robot; the operational-space laws
@@ -53,7 +108,7 @@ pub trait Constraint<const N: usize> {
 pub struct Unconstrained;
 
 impl<const N: usize> Constraint<N> for Unconstrained {
-    const ROWS: usize = 0;
+    type Rows = Const<0>;
 
     fn row(&self, _i: usize, _tool: &ToolKinematics<N>) -> ConstraintRow<N> {
         ConstraintRow {
@@ -64,30 +119,38 @@ impl<const N: usize> Constraint<N> for Unconstrained {
     }
 }
 
-impl<const N: usize, A: Constraint<N>, B: Constraint<N>> Constraint<N> for (A, B) {
-    const ROWS: usize = A::ROWS + B::ROWS;
+impl<const N: usize, A: Constraint<N>, B: Constraint<N>> Constraint<N> for (A, B)
+where
+    A::Rows: DimNameAdd<B::Rows>,
+{
+    type Rows = DimNameSum<A::Rows, B::Rows>;
 
     fn row(&self, i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
-        if i < A::ROWS {
+        let a = Rows::<A, N>::K;
+        if i < a {
             self.0.row(i, tool)
         } else {
-            self.1.row(i - A::ROWS, tool)
+            self.1.row(i - a, tool)
         }
     }
 }
 
 impl<const N: usize, A: Constraint<N>, B: Constraint<N>, C: Constraint<N>> Constraint<N>
     for (A, B, C)
+where
+    A::Rows: DimNameAdd<B::Rows>,
+    DimNameSum<A::Rows, B::Rows>: DimNameAdd<C::Rows>,
 {
-    const ROWS: usize = A::ROWS + B::ROWS + C::ROWS;
+    type Rows = DimNameSum<DimNameSum<A::Rows, B::Rows>, C::Rows>;
 
     fn row(&self, i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
-        if i < A::ROWS {
+        let (a, b) = (Rows::<A, N>::K, Rows::<B, N>::K);
+        if i < a {
             self.0.row(i, tool)
-        } else if i < A::ROWS + B::ROWS {
-            self.1.row(i - A::ROWS, tool)
+        } else if i < a + b {
+            self.1.row(i - a, tool)
         } else {
-            self.2.row(i - A::ROWS - B::ROWS, tool)
+            self.2.row(i - a - b, tool)
         }
     }
 }
@@ -104,21 +167,12 @@ pub struct ConstraintState<const N: usize, const K: usize> {
     pub Jcd_qd: SVector<f64, K>,
 }
 
-/// Compile-time check that a constraint has the row count `K` it is used with.
-struct RowCount<C, const N: usize, const K: usize>(core::marker::PhantomData<C>);
-
-impl<C: Constraint<N>, const N: usize, const K: usize> RowCount<C, N, K> {
-    const MATCHES: () = assert!(
-        C::ROWS == K,
-        "the constraint's ROWS differs from the K it is evaluated with"
-    );
-}
-
 impl<const N: usize, const K: usize> ConstraintState<N, K> {
     /// Stacks the `K` rows of `constraint` at the state of `tool`.
-    pub fn evaluate<C: Constraint<N>>(constraint: &C, tool: &ToolKinematics<N>) -> Self {
-        #[allow(clippy::let_unit_value)]
-        let () = RowCount::<C, N, K>::MATCHES;
+    pub fn evaluate<C: Constraint<N, Rows = Const<K>>>(
+        constraint: &C,
+        tool: &ToolKinematics<N>,
+    ) -> Self {
         let mut state = ConstraintState::<N, K> {
             phi: SVector::zeros(),
             Jc: SMatrix::zeros(),

@@ -65,7 +65,7 @@ impl ToolPlane {
 }
 
 impl<const N: usize> Constraint<N> for ToolPlane {
-    const ROWS: usize = 1;
+    type Rows = nalgebra::Const<1>;
 
     fn row(&self, _i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
         ConstraintRow {

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 /// ```
 /// use projdyn::constraint::{Constraint, ToolPoint};
 /// let pin = ToolPoint::new([0.132, 0.0, 0.0].into());
-/// assert_eq!(<ToolPoint as Constraint<3>>::ROWS, 3);
+/// assert_eq!(projdyn::constraint::Rows::<ToolPoint, 3>::K, 3);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToolPoint {
@@ -26,7 +26,7 @@ impl ToolPoint {
 }
 
 impl<const N: usize> Constraint<N> for ToolPoint {
-    const ROWS: usize = 3;
+    type Rows = nalgebra::Const<3>;
 
     fn row(&self, i: usize, tool: &ToolKinematics<N>) -> ConstraintRow<N> {
         ConstraintRow {

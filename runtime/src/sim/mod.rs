@@ -43,6 +43,7 @@ use crate::error::ensure_finite;
 use crate::friction::JointFriction;
 use crate::linalg::Tolerance;
 use crate::{ConstrainedDynamics, Error, Options, RobotModel};
+use nalgebra::Const;
 use nalgebra::SVector;
 pub use plant::PlantAcceleration;
 use plant::{friction_modes, project_holding, project_onto_constraint, FrictionModes, Plant};
@@ -206,7 +207,12 @@ impl<const N: usize, const K: usize> StepReport<N, K> {
 }
 
 /// |phi(q)|, the constraint violation at `q`.
-fn violation<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+fn violation<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: &SVector<f64, N>,
@@ -251,7 +257,9 @@ pub struct Simulator<R, C, const N: usize, const K: usize> {
     friction: [JointFriction; N],
 }
 
-impl<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize> Simulator<R, C, N, K> {
+impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const K: usize>
+    Simulator<R, C, N, K>
+{
     /// A simulation starting at rest at `q0`, projected onto the constraint.
     ///
     /// # Errors

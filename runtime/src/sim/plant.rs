@@ -24,6 +24,7 @@ use crate::friction::{sign, JointFriction};
 use crate::kinematics::ToolKinematics;
 use crate::linalg::{Svd, Tolerance};
 use crate::{Error, RobotModel};
+use nalgebra::Const;
 use nalgebra::{SMatrix, SVector};
 
 /// Joint acceleration, contact multiplier and friction of the constrained plant.
@@ -71,7 +72,7 @@ impl<const N: usize> FrictionModes<N> {
 #[allow(non_snake_case)]
 pub fn constrained_acceleration<
     R: RobotModel<N>,
-    C: Constraint<N>,
+    C: Constraint<N, Rows = Const<K>>,
     const N: usize,
     const K: usize,
 >(
@@ -104,7 +105,7 @@ pub(crate) struct Plant<const N: usize, const K: usize> {
 
 #[allow(non_snake_case)]
 impl<const N: usize, const K: usize> Plant<N, K> {
-    pub(crate) fn evaluate<R: RobotModel<N>, C: Constraint<N>>(
+    pub(crate) fn evaluate<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>>(
         model: &R,
         constraint: &C,
         q: &SVector<f64, N>,
@@ -245,7 +246,12 @@ impl<const N: usize, const K: usize> Plant<N, K> {
 /// # Errors
 /// As [`constrained_acceleration`].
 #[allow(non_snake_case, clippy::too_many_arguments)]
-pub fn friction_modes<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+pub fn friction_modes<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: &SVector<f64, N>,
@@ -286,7 +292,7 @@ pub fn friction_modes<R: RobotModel<N>, C: Constraint<N>, const N: usize, const 
 #[allow(non_snake_case)]
 pub fn project_onto_constraint<
     R: RobotModel<N>,
-    C: Constraint<N>,
+    C: Constraint<N, Rows = Const<K>>,
     const N: usize,
     const K: usize,
 >(
@@ -304,7 +310,12 @@ pub fn project_onto_constraint<
 /// that static friction holds stay where they are): Jc's held columns are
 /// left out of every pseudo-inverse.
 #[allow(non_snake_case)]
-pub fn project_holding<R: RobotModel<N>, C: Constraint<N>, const N: usize, const K: usize>(
+pub fn project_holding<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
     model: &R,
     constraint: &C,
     q: &mut SVector<f64, N>,

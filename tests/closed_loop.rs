@@ -58,7 +58,10 @@ fn run<C: Constraint<3, Rows = nalgebra::Const<1>>>(
     worst
 }
 
-fn sim_actuated<C: Constraint<3, Rows = nalgebra::Const<1>>>(sim: &Simulator<PhantomOmni, C, 3, 1>, joint: usize) -> bool {
+fn sim_actuated<C: Constraint<3, Rows = nalgebra::Const<1>>>(
+    sim: &Simulator<PhantomOmni, C, 3, 1>,
+    joint: usize,
+) -> bool {
     sim.config().actuation.is_actuated(joint)
 }
 

@@ -45,5 +45,6 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
         },
         kind: ErrorKind::Yaml(message),
     })?;
-    Validator { file }.scenario(raw, name)
+    let joints = validate::joint_names(&raw.robot);
+    Validator { file, joints }.scenario(raw, name)
 }

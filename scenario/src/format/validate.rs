@@ -6,12 +6,37 @@ use super::types::*;
 use crate::error::{Error, ErrorKind};
 use projdyn_codegen::parse::{expr, Scalar};
 
-/// Checks one file's fields, naming the file in every error.
+/// Checks one file's fields, naming the file in every error, and each
+/// per-joint entry as "joint i (name)", 1-based, once the robot is known.
 pub(super) struct Validator<'a> {
     pub(super) file: &'a str,
+    /// The robot's joint names ([`joint_names`] of the file's robot).
+    pub(super) joints: &'static [&'static str],
+}
+
+/// A generated robot's joint names (empty for an unknown robot).
+pub(super) fn joint_names(robot: &str) -> &'static [&'static str] {
+    macro_rules! names {
+        ($module:ident, $type:ident, $file:literal) => {
+            if robot == stringify!($module) {
+                return &projdyn_robots::$module::JOINT_NAMES;
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(names);
+    &[]
 }
 
 impl Validator<'_> {
+    /// Entry `i` of `field`: "field, joint i+1 (name)" for a list with one
+    /// value per joint, "field[i]" for any other list.
+    fn entry(&self, field: &str, i: usize, per_joint: bool) -> String {
+        match self.joints.get(i) {
+            Some(name) if per_joint => format!("{field}, joint {} ({name})", i + 1),
+            _ => format!("{field}[{i}]"),
+        }
+    }
+
     fn invalid(&self, field: &str, message: impl Into<String>) -> Error {
         Error::invalid(self.file, field, message)
     }
@@ -78,10 +103,11 @@ impl Validator<'_> {
                 format!("has {} values, {of} needs {expected}", scalars.len()),
             ));
         }
+        let per_joint = expected == self.joints.len() && of.ends_with(" joints)");
         scalars
             .iter()
             .enumerate()
-            .map(|(i, s)| self.number(&format!("{field}[{i}]"), s))
+            .map(|(i, s)| self.number(&self.entry(field, i, per_joint), s))
             .collect()
     }
 
@@ -124,9 +150,10 @@ impl Validator<'_> {
                 format!("has {} components, {of} needs {expected}", raw.len()),
             ));
         }
+        let per_joint = expected == self.joints.len() && of.ends_with(" joints)");
         raw.iter()
             .enumerate()
-            .map(|(i, s)| self.signal(&format!("{field}[{i}]"), s))
+            .map(|(i, s)| self.signal(&self.entry(field, i, per_joint), s))
             .collect()
     }
 
@@ -341,7 +368,7 @@ impl Validator<'_> {
         )?;
         if let Some(i) = kt.iter().position(|k| *k <= 0.0) {
             return Err(self.invalid(
-                &format!("saturation.torque_constant[{i}]"),
+                &self.entry("saturation.torque_constant", i, true),
                 "must be > 0 (N m/A)",
             ));
         }
@@ -558,7 +585,7 @@ impl Validator<'_> {
                 }
                 let mut out = vec![];
                 for (i, j) in joints.iter().enumerate() {
-                    let field = |name: &str| format!("plant.friction[{i}].{name}");
+                    let field = |name: &str| format!("{}: {name}", self.entry("plant.friction", i, true));
                     let or_zero = |name: &str, s: &Option<Scalar>, signed: bool| {
                         s.as_ref().map_or(Ok(0.0), |s| {
                             if signed {

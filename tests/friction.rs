@@ -23,17 +23,23 @@ fn joint_2_friction() -> [JointFriction; 7] {
     friction
 }
 
-/// The Panda at Q0 with gravity compensated exactly but for `load` N m
-/// taken off joint 2, for `seconds`: joint 2's positions, one per step.
-fn loaded_joint_2(load: f64, seconds: f64) -> Vec<f64> {
+/// The Panda at rest at Q0, friction on joint 2 alone, and the torque that
+/// compensates gravity exactly but for `load` N m taken off joint 2.
+fn joint_2_loaded(load: f64) -> (Simulator<Panda, Unconstrained, 7, 0>, SVector<f64, 7>) {
     let q0 = SVector::from(Q0);
     let config = SimConfig {
         friction: Some(joint_2_friction()),
         ..SimConfig::default()
     };
-    let mut sim = Simulator::<_, _, 7, 0>::new(Panda, Unconstrained, q0, config).unwrap();
+    let sim = Simulator::new(Panda, Unconstrained, q0, config).unwrap();
     let mut command = Panda.gravity(&q0);
     command[1] -= load;
+    (sim, command)
+}
+
+/// Joint 2's positions, one per step, under [`joint_2_loaded`] for `seconds`.
+fn loaded_joint_2(load: f64, seconds: f64) -> Vec<f64> {
+    let (mut sim, command) = joint_2_loaded(load);
     let mut q2 = vec![];
     while sim.time() < seconds {
         sim.step(&command).unwrap();
@@ -54,23 +60,16 @@ fn a_joint_loaded_below_its_coulomb_bound_stays_still_without_chattering() {
 fn a_joint_loaded_above_its_coulomb_bound_slides() {
     let q2 = loaded_joint_2(2.1, 0.3);
     let moved = (q2.last().unwrap() - Q0[1]).abs();
-    assert!(moved > 1e-3, "moved {moved:e} rad in 1 s");
+    assert!(moved > 1e-3, "moved {moved:e} rad in 0.3 s");
     // Pulled by 0.1 N m of net torque, it accelerates: it moved more in the
-    // second half second than in the first.
+    // second half of the run than in the first.
     let half = q2[q2.len() / 2] - Q0[1];
     assert!((moved - half.abs()) > half.abs(), "{half} then {moved}");
 }
 
 #[test]
 fn the_stuck_joint_holds_with_the_torque_that_keeps_it() {
-    let q0 = SVector::from(Q0);
-    let config = SimConfig {
-        friction: Some(joint_2_friction()),
-        ..SimConfig::default()
-    };
-    let mut sim = Simulator::<_, _, 7, 0>::new(Panda, Unconstrained, q0, config).unwrap();
-    let mut command = Panda.gravity(&q0);
-    command[1] -= 1.5;
+    let (mut sim, command) = joint_2_loaded(1.5);
     let report = sim.step(&command).unwrap();
     assert!(
         (report.plant.friction[1] + 1.5).abs() < 1e-9,

@@ -321,10 +321,7 @@ fn task_hybrid_with_joint_2_passive_moves_but_loses_the_force() {
 fn force_priority_sets_the_contact_force_with_joint_2_passive() {
     let q0 = Vector3::new(0.0, -FRAC_PI_4, FRAC_PI_2);
     let mut sim = simulator(ToolPlane::z(0.0), q0, &[1]);
-    let law = ForcePriority {
-        G_f: 0.7,
-        actuation: Actuation::with_passive(&[1]).unwrap(),
-    };
+    let law = ForcePriority::new(0.7, Actuation::with_passive(&[1]).unwrap());
     let gamma_d = Vector3::new(0.0, 0.1, 0.05);
     let mut estimate = Vector3::zeros();
     let mut force_error = 0.0_f64;

@@ -419,10 +419,7 @@ fn force_priority<R: RobotModel<N>, const N: usize>(model: &R, file: &str) -> us
     let mut solvable = 0;
     cases(model, file, |c, rng| {
         let passive = (rng.unit() * N as f64) as usize % N;
-        let law = ForcePriority {
-            G_f: 0.7,
-            actuation: Actuation::<N>::with_passive(&[passive]).unwrap(),
-        };
+        let law = ForcePriority::new(0.7, Actuation::<N>::with_passive(&[passive]).unwrap());
         let gamma_d = c.d.constraint.Jc.transpose() * Vector1::new(rng.uniform(-2.0, 2.0));
         let reference = ForcePriorityReference {
             Gamma_d: gamma_d,

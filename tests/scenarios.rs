@@ -55,12 +55,23 @@ fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
         );
         summaries.push(summary);
     }
-    // README.md shows this very table; a change to a scenario or a law must update it.
+    // Every number the thesis gives relates to ours as its file says.
+    for summary in &summaries {
+        for c in &summary.compared {
+            assert!(c.holds, "{}: {c:?}", summary.name);
+        }
+    }
+    // README.md shows these very tables; a change to a scenario or a law must update them.
     let readme = std::fs::read_to_string(workspace().join("README.md")).unwrap();
     let table = projdyn_scenario::report::table(&summaries);
     assert!(
         readme.contains(&table),
         "README.md's results table for {folder} is stale; the runner now prints:\n{table}"
+    );
+    let compared = projdyn_scenario::report::comparison_table(&summaries);
+    assert!(
+        readme.contains(&compared),
+        "README.md's comparison with the thesis for {folder} is stale; the runner now prints:\n{compared}"
     );
 }
 
@@ -118,6 +129,46 @@ fn rotation_axes_have_error_columns_and_a_figure() {
     assert!(header.contains(",x_d,y_d,e_rx,e_x,e_ry,e_y,"), "{header}");
     let figures = plot::figures(&recording).unwrap();
     assert!(figures.iter().any(|(stem, _)| *stem == "orientation"));
+}
+
+/// E5's note: at the hardware start the force-priority law with joint 3
+/// passive saturates the motors and, within 40 ms, brings the arm to the
+/// singularity of W B, where it refuses rather than spike.
+#[test]
+fn e5_with_the_force_priority_law_reaches_its_singularity() {
+    let mut scenario =
+        load(&workspace().join("scenarios/thesis/E5_force_joint3_passive_hybrid.yaml"));
+    scenario.law = format::Law::ForcePriority;
+    let error = run::run(&scenario, &mut |_| {}).unwrap_err();
+    let text = error.to_string();
+    assert!(text.contains("near a singularity of W B"), "{text}");
+    let projdyn_scenario::ErrorKind::Simulation { t, .. } = error.kind else {
+        panic!("{text}");
+    };
+    assert!(t < 0.04, "at {t} s");
+}
+
+/// The force-priority law refuses near the singularity of W B instead of
+/// spiking: E5's arm, started where that law can act, crosses it.
+#[test]
+fn the_force_priority_law_refuses_near_its_singularity() {
+    let mut scenario =
+        load(&workspace().join("scenarios/thesis/E5_force_joint3_passive_hybrid.yaml"));
+    scenario.law = format::Law::ForcePriority;
+    scenario.saturation = None;
+    scenario.plant_friction = format::PlantFriction::Joints(vec![[0.0; 3]; 3]);
+    scenario.constraint = format::ConstraintSpec::Plane {
+        normal: [0.0, 0.0, 1.0],
+        offset: format::Anchor::Value(0.0),
+        unilateral: false,
+    };
+    scenario.q0 = vec![
+        0.0,
+        -std::f64::consts::FRAC_PI_4,
+        std::f64::consts::FRAC_PI_2,
+    ];
+    let error = run::run(&scenario, &mut |_| {}).unwrap_err().to_string();
+    assert!(error.contains("near a singularity of W B"), "{error}");
 }
 
 /// A pull on a unilateral plane fails the run: the contact would separate.

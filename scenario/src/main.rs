@@ -209,6 +209,15 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
     if interactive && started.elapsed().as_secs_f64() > 1.0 {
         eprintln!();
     }
+    if let Some(q) = &recording.projected_start {
+        let given: Vec<String> = scenario.q0.iter().map(|v| format!("{v:.4}")).collect();
+        let moved: Vec<String> = q.iter().map(|v| format!("{v:.4}")).collect();
+        eprintln!(
+            "note: {display}: initial.q lies off the constraint; the run starts from its projection [{}] (given [{}])",
+            moved.join(", "),
+            given.join(", ")
+        );
+    }
     written.map_err(|e| io_error(&csv, e))?;
     let file = file
         .into_inner()
@@ -279,7 +288,12 @@ fn run_command() -> Result<ExitCode, ExitCode> {
     // Only runs that produced figures make a table; without any, the
     // previous results.md stays as it was.
     if !summaries.is_empty() {
-        let table = report::table(&summaries);
+        let mut table = report::table(&summaries);
+        let compared = report::comparison_table(&summaries);
+        if !compared.is_empty() {
+            table.push_str("\nAgainst the thesis's numbers:\n\n");
+            table.push_str(&compared);
+        }
         print_out(&table)?;
         let results = args.output.join("results.md");
         if let Err(e) = write_atomically(&results, &table) {

@@ -80,6 +80,8 @@ pub struct Recording {
     /// Why the run ended before its duration, if it did (a joint out of
     /// range, a unilateral contact separating).
     pub failure: Option<String>,
+    /// Where the start was moved to when `initial.q` was off the constraint.
+    pub projected_start: Option<Vec<f64>>,
 }
 
 impl Recording {
@@ -95,8 +97,9 @@ impl Recording {
             stride,
             output_stride: output,
             steps: 0,
-            figures: Figures::default(),
+            figures: Figures::new(scenario, dof, rows),
             failure: None,
+            projected_start: None,
         }
     }
 

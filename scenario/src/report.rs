@@ -1,10 +1,235 @@
-//! What a run achieved: position and force errors, peak torque, the bounds
-//! the scenario expects, and the table that sets them beside the thesis.
+//! What a run achieved, per axis (each joint of a joint law, each task axis
+//! of a task law, each force component): the error from the first sample on
+//! the reference on, the steady error's max and mean over the settle window
+//! and its final value; the bounds the scenario expects; and the thesis's
+//! numbers beside the same figures.
 
-use crate::format::{Law, Scenario};
+use crate::format::{Agreement, Comparison, ForceSpec, Law, Metric, Scenario, AXIS_NAMES};
 use crate::record::{Recording, Sample};
 
-/// The figures of one run.
+/// An error counts as on its reference once it has crossed zero, or come
+/// within this fraction of its first value (or of 1e-6 absolutely).
+const ON_REFERENCE: f64 = 0.01;
+
+/// One axis's figures, gathered step by step (every step counts, not only
+/// the samples a recording keeps).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AxisFigures {
+    /// `e1`..., `x`, `rx`..., `f1`... or `lambda1`...
+    pub label: String,
+    /// rad, m, N m or N.
+    pub unit: &'static str,
+    /// Whether it is a rotation axis of a task.
+    pub rotation: bool,
+    /// The first error, once seen.
+    first: Option<f64>,
+    /// Whether the error has been on its reference yet.
+    on_reference: bool,
+    /// max |e| from the first sample on the reference on (None before it).
+    pub max_on_reference: Option<f64>,
+    /// max |e| over the settle window.
+    pub steady_max: f64,
+    steady_sum: f64,
+    steady_count: usize,
+    /// |e| at the last step.
+    pub last: f64,
+}
+
+impl AxisFigures {
+    fn new(label: String, unit: &'static str) -> Self {
+        AxisFigures {
+            label,
+            unit,
+            ..AxisFigures::default()
+        }
+    }
+
+    fn add(&mut self, error: f64, steady: bool) {
+        let first = *self.first.get_or_insert(error);
+        let crossed = error == 0.0 || error.signum() != first.signum();
+        if !self.on_reference && (crossed || error.abs() <= 1e-6 + ON_REFERENCE * first.abs()) {
+            self.on_reference = true;
+        }
+        if self.on_reference {
+            let max = self.max_on_reference.unwrap_or(0.0).max(error.abs());
+            self.max_on_reference = Some(max);
+        }
+        if steady {
+            self.steady_max = self.steady_max.max(error.abs());
+            self.steady_sum += error.abs();
+            self.steady_count += 1;
+        }
+        self.last = error.abs();
+    }
+
+    /// mean |e| over the settle window.
+    pub fn steady_mean(&self) -> f64 {
+        if self.steady_count == 0 {
+            0.0
+        } else {
+            self.steady_sum / self.steady_count as f64
+        }
+    }
+
+    /// The value of `metric` on this axis (max_error is 0 before the axis
+    /// first reaches its reference).
+    pub fn value(&self, metric: Metric) -> f64 {
+        match metric {
+            Metric::MaxError => self.max_on_reference.unwrap_or(0.0),
+            Metric::SteadyError | Metric::SteadyForceError => self.steady_max,
+            Metric::SteadyMeanError => self.steady_mean(),
+            Metric::FinalError => self.last,
+        }
+    }
+}
+
+/// A run's figures: per motion axis, per force component, and the torque peaks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Figures {
+    /// One per joint (joint laws) or task axis (task laws).
+    pub axes: Vec<AxisFigures>,
+    /// One per joint (`f1`...) or constraint row (`lambda1`..., task_hybrid), force laws only.
+    pub forces: Vec<AxisFigures>,
+    /// Largest |tau_i| over the run.
+    pub peak_torque: f64,
+    /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
+    pub peak_passive_torque: f64,
+}
+
+/// Whether the force error of `s` is in constraint coordinates (lambda).
+fn force_in_lambda(s: &Scenario) -> bool {
+    s.law == Law::TaskHybrid && matches!(s.force, Some(ForceSpec::Lambda(_)))
+}
+
+impl Figures {
+    /// The figures of a run of `s` on a robot of `dof` joints under `rows` constraint rows.
+    pub fn new(s: &Scenario, dof: usize, rows: usize) -> Self {
+        let axes = if s.law.is_task_space() {
+            s.task_axes
+                .iter()
+                .map(|a| AxisFigures {
+                    rotation: *a >= 3,
+                    ..AxisFigures::new(AXIS_NAMES[*a].to_string(), if *a < 3 { "m" } else { "rad" })
+                })
+                .collect()
+        } else {
+            (1..=dof)
+                .map(|i| AxisFigures::new(format!("e{i}"), "rad"))
+                .collect()
+        };
+        let forces = match (s.law.controls_force(), force_in_lambda(s)) {
+            (false, _) => vec![],
+            (true, true) => (1..=rows)
+                .map(|i| AxisFigures::new(format!("lambda{i}"), "N"))
+                .collect(),
+            (true, false) => (1..=dof)
+                .map(|i| AxisFigures::new(format!("f{i}"), "N m"))
+                .collect(),
+        };
+        Figures {
+            axes,
+            forces,
+            ..Figures::default()
+        }
+    }
+
+    /// Takes one step's sample into the figures.
+    pub fn add(&mut self, s: &Scenario, sample: &Sample) {
+        let steady = sample.t >= s.settle;
+        let errors: Vec<f64> = if s.law.is_task_space() {
+            sample.task_error.clone()
+        } else {
+            sample
+                .q_d
+                .iter()
+                .zip(&sample.q)
+                .map(|(d, q)| d - q)
+                .collect()
+        };
+        for (axis, e) in self.axes.iter_mut().zip(errors) {
+            axis.add(e, steady);
+        }
+        let forces: Vec<f64> = if force_in_lambda(s) {
+            let lambda_d = match &s.force {
+                Some(ForceSpec::Lambda(l)) => l.as_slice(),
+                _ => &[],
+            };
+            sample
+                .lambda
+                .iter()
+                .zip(lambda_d)
+                .map(|(a, b)| a - b)
+                .collect()
+        } else {
+            sample
+                .gamma_c
+                .iter()
+                .zip(&sample.gamma_d)
+                .map(|(a, b)| a - b)
+                .collect()
+        };
+        for (axis, e) in self.forces.iter_mut().zip(forces) {
+            axis.add(e, steady);
+        }
+        let peak = sample.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs()));
+        self.peak_torque = self.peak_torque.max(peak);
+        for &joint in &s.passive {
+            let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
+            self.peak_passive_torque = self.peak_passive_torque.max(passive);
+        }
+    }
+
+    /// The largest `metric` over the position axes (joints, or linear task
+    /// axes: `rotations` false) or over the rotation axes.
+    fn worst(&self, metric: Metric, rotations: bool) -> Option<f64> {
+        self.axes
+            .iter()
+            .filter(|a| a.rotation == rotations)
+            .map(|a| a.value(metric))
+            .reduce(f64::max)
+    }
+
+    /// The axis `label`'s figures, motion or force.
+    pub fn axis(&self, label: &str) -> Option<&AxisFigures> {
+        self.axes
+            .iter()
+            .chain(&self.forces)
+            .find(|a| a.label == label)
+    }
+}
+
+/// One thesis number beside ours.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compared {
+    /// What is compared.
+    pub comparison: Comparison,
+    /// Our value of the same metric on the same axis (None: no such axis).
+    pub ours: Option<f64>,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Whether ours relates to the thesis's as `comparison.agreement` says.
+    pub holds: bool,
+}
+
+impl Compared {
+    fn of(comparison: &Comparison, figures: &Figures) -> Self {
+        let axis = figures.axis(&comparison.axis);
+        let ours = axis.map(|a| a.value(comparison.metric));
+        let holds = ours.is_some_and(|v| match comparison.agreement {
+            Agreement::UpperBound => v <= comparison.thesis,
+            Agreement::Factor(f) => v <= comparison.thesis * f && v * f >= comparison.thesis,
+            Agreement::Differs => v > comparison.thesis,
+        });
+        Compared {
+            comparison: comparison.clone(),
+            ours,
+            unit: axis.map_or("", |a| a.unit),
+            holds,
+        }
+    }
+}
+
+/// The figures of one run, as the tables show them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     /// Scenario name.
@@ -15,106 +240,33 @@ pub struct Summary {
     pub passive: Vec<usize>,
     /// Position error unit: rad for joint laws, m for task laws.
     pub unit: &'static str,
-    /// Largest position error over the run.
-    pub max_position_error: f64,
+    /// Largest error from the first sample on the reference on, over the
+    /// joints (joint laws) or linear task axes.
+    pub max_error: f64,
     /// Largest position error from `settle` to the end.
     pub steady_position_error: f64,
+    /// Largest mean position error over the settle window.
+    pub steady_mean_error: f64,
+    /// Largest position error at the end.
+    pub final_error: f64,
     /// Largest force error from `settle` to the end (force laws only).
     pub steady_force_error: Option<f64>,
     /// Largest orientation error from `settle` to the end (rad; task laws with rotations).
     pub steady_orientation_error: Option<f64>,
     /// Largest |tau_i| over the run (N m).
     pub peak_torque: f64,
-    /// `Some(true)` when every bound the scenario states holds; `Some(false)`
-    /// also for a run that ended early ([`Summary::failure`]).
+    /// `Some(true)` when every bound the scenario states holds and every
+    /// thesis number agrees as stated; `Some(false)` also for a run that
+    /// ended early ([`Summary::failure`]).
     pub bounds_met: Option<bool>,
     /// Why the run ended early: a joint out of range, a contact separating.
     pub failure: Option<String>,
     /// What the thesis reports.
     pub thesis: Option<String>,
-}
-
-/// |e| over the task axes that are (`angular`) or are not rotations.
-fn task_error(axes: &[usize], s: &Sample, angular: bool) -> f64 {
-    axes.iter()
-        .zip(&s.task_error)
-        .filter(|(a, _)| (**a >= 3) == angular)
-        .map(|(_, e)| e * e)
-        .sum::<f64>()
-        .sqrt()
-}
-
-fn position_error(law: Law, axes: &[usize], s: &Sample) -> f64 {
-    if law.is_task_space() {
-        task_error(axes, s, false)
-    } else {
-        s.q.iter()
-            .zip(&s.q_d)
-            .map(|(q, q_d)| (q - q_d).abs())
-            .fold(0.0, f64::max)
-    }
-}
-
-fn force_error(law: Law, lambda_d: Option<&[f64]>, s: &Sample) -> f64 {
-    match (law, lambda_d) {
-        (Law::TaskHybrid, Some(l)) => s
-            .lambda
-            .iter()
-            .zip(l)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max),
-        _ => s
-            .gamma_c
-            .iter()
-            .zip(&s.gamma_d)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max),
-    }
-}
-
-/// Errors and peaks of a run, gathered step by step (every step counts,
-/// not only the samples a recording keeps).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Figures {
-    /// Largest position error over the run.
-    pub max_position_error: f64,
-    /// Largest position error from `settle` on.
-    pub steady_position_error: f64,
-    /// Largest force error from `settle` on.
-    pub steady_force_error: f64,
-    /// Largest |tau_i| over the run.
-    pub peak_torque: f64,
-    /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
-    pub peak_passive_torque: f64,
-    /// Largest orientation error |e| of the angular task axes from `settle` on (rad).
-    pub steady_orientation_error: f64,
-}
-
-impl Figures {
-    /// Takes one step's sample into the figures.
-    pub fn add(&mut self, s: &Scenario, sample: &Sample) {
-        let lambda_d = match &s.force {
-            Some(crate::format::ForceSpec::Lambda(l)) => Some(l.as_slice()),
-            _ => None,
-        };
-        let position = position_error(s.law, &s.task_axes, sample);
-        self.max_position_error = self.max_position_error.max(position);
-        if sample.t >= s.settle {
-            self.steady_position_error = self.steady_position_error.max(position);
-            let orientation = task_error(&s.task_axes, sample, true);
-            self.steady_orientation_error = self.steady_orientation_error.max(orientation);
-            if s.law.controls_force() {
-                let force = force_error(s.law, lambda_d, sample);
-                self.steady_force_error = self.steady_force_error.max(force);
-            }
-        }
-        let peak = sample.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs()));
-        self.peak_torque = self.peak_torque.max(peak);
-        for &joint in &s.passive {
-            let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
-            self.peak_passive_torque = self.peak_passive_torque.max(passive);
-        }
-    }
+    /// The thesis's numbers beside ours.
+    pub compared: Vec<Compared>,
+    /// Every axis's figures.
+    pub figures: Figures,
 }
 
 impl Summary {
@@ -122,17 +274,15 @@ impl Summary {
     pub fn of(recording: &Recording) -> Self {
         let s = &recording.scenario;
         let figures = &recording.figures;
-        let max_position_error = figures.max_position_error;
-        let steady_position_error = figures.steady_position_error;
-        let steady_force_error = s.law.controls_force().then_some(figures.steady_force_error);
-        let peak_torque = figures.peak_torque;
-        let steady_orientation_error = s
-            .task_axes
-            .iter()
-            .any(|a| *a >= 3)
-            .then_some(figures.steady_orientation_error);
+        let worst = |metric| figures.worst(metric, false).unwrap_or(0.0);
+        let steady_position_error = worst(Metric::SteadyError);
+        let max_error = worst(Metric::MaxError);
+        let steady_force_error = figures.forces.iter().map(|f| f.steady_max).reduce(f64::max);
+        let steady_orientation_error = figures.worst(Metric::SteadyError, true);
+        let compared: Vec<Compared> = s.compare.iter().map(|c| Compared::of(c, figures)).collect();
         let checks: Vec<bool> = [
             s.expect_position.map(|b| steady_position_error <= b),
+            s.expect_max.map(|b| max_error <= b),
             s.expect_force.zip(steady_force_error).map(|(b, e)| e <= b),
             s.expect_orientation
                 .zip(steady_orientation_error)
@@ -141,20 +291,25 @@ impl Summary {
         ]
         .into_iter()
         .flatten()
+        .chain(compared.iter().map(|c| c.holds))
         .collect();
         Summary {
             name: s.name.clone(),
             law: s.law.name(),
             passive: s.passive.iter().map(|j| j + 1).collect(),
             unit: if s.law.is_task_space() { "m" } else { "rad" },
-            max_position_error,
+            max_error,
             steady_position_error,
+            steady_mean_error: worst(Metric::SteadyMeanError),
+            final_error: worst(Metric::FinalError),
             steady_force_error,
             steady_orientation_error,
-            peak_torque,
+            peak_torque: figures.peak_torque,
             bounds_met: (!checks.is_empty()).then(|| checks.iter().all(|c| *c)),
             failure: recording.failure.clone(),
             thesis: s.thesis.clone(),
+            compared,
+            figures: figures.clone(),
         }
     }
 }
@@ -169,10 +324,15 @@ fn at_rounding_level(value: f64, text: String) -> String {
     }
 }
 
-/// The results table (Markdown) of several runs.
+fn error(value: f64) -> String {
+    at_rounding_level(value, format!("{value:.2e}"))
+}
+
+/// The results table (Markdown) of several runs: one row per run, each
+/// figure the worst over the run's axes (the comparison table has them per axis).
 pub fn table(summaries: &[Summary]) -> String {
     let mut out = String::from(
-        "| scenario | law | passive | max error | steady error | steady orientation error | steady force error | peak torque | bounds | thesis reports |\n\
+        "| scenario | law | passive | max error on reference | steady error: max, mean, final | steady orientation error | steady force error | peak torque | bounds | thesis reports |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for s in summaries {
@@ -185,11 +345,6 @@ pub fn table(summaries: &[Summary]) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let force = s.steady_force_error.map_or("-".to_string(), |e| {
-            at_rounding_level(e, format!("{e:.1e}"))
-        });
-        let error = |e: f64| at_rounding_level(e, format!("{e:.2e}"));
-        let max = error(s.max_position_error);
         // A run that ended early has no steady state.
         let steady_or_none = |e: String| {
             if s.failure.is_some() {
@@ -198,9 +353,18 @@ pub fn table(summaries: &[Summary]) -> String {
                 e
             }
         };
-        let steady = steady_or_none(format!("{} {}", error(s.steady_position_error), s.unit));
+        let steady = steady_or_none(format!(
+            "{}, {}, {} {}",
+            error(s.steady_position_error),
+            error(s.steady_mean_error),
+            error(s.final_error),
+            s.unit
+        ));
         let orientation = s.steady_orientation_error.map_or("-".to_string(), |e| {
-            steady_or_none(at_rounding_level(e, format!("{e:.2e} rad")))
+            steady_or_none(format!("{} rad", error(e)))
+        });
+        let force = s.steady_force_error.map_or("-".to_string(), |e| {
+            steady_or_none(at_rounding_level(e, format!("{e:.1e}")))
         });
         let bounds = match (&s.failure, s.bounds_met) {
             (Some(why), _) => format!("FAILED ({why})"),
@@ -213,15 +377,61 @@ pub fn table(summaries: &[Summary]) -> String {
             s.name,
             s.law,
             passive,
-            max,
+            error(s.max_error),
             s.unit,
             steady,
             orientation,
-            steady_or_none(force),
+            force,
             s.peak_torque,
             bounds,
             s.thesis.as_deref().unwrap_or("-").replace('|', "\\|"),
         ));
     }
+    out
+}
+
+/// The thesis's numbers beside ours (Markdown), one row per number; empty
+/// when no run states any.
+pub fn comparison_table(summaries: &[Summary]) -> String {
+    let rows: Vec<String> = summaries
+        .iter()
+        .flat_map(|s| {
+            s.compared.iter().map(move |c| {
+                let k = &c.comparison;
+                let ours = c.ours.map_or("no such axis".to_string(), |v| {
+                    format!("{} {}", error(v), c.unit)
+                });
+                let agreement = match k.agreement {
+                    Agreement::UpperBound => "at most the thesis's".to_string(),
+                    Agreement::Factor(f) => format!("within {f}x"),
+                    Agreement::Differs => "not reproduced".to_string(),
+                };
+                let why = if k.why.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", k.why)
+                };
+                format!(
+                    "| {} | {} {} | {} | {:.3e} {} | {}{} | {} |\n",
+                    s.name,
+                    k.metric.name(),
+                    k.axis,
+                    ours,
+                    k.thesis,
+                    c.unit,
+                    agreement,
+                    why.replace('|', "\\|"),
+                    if c.holds { "yes" } else { "NO" },
+                )
+            })
+        })
+        .collect();
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from(
+        "| scenario | metric | ours | thesis | expected | holds |\n|---|---|---|---|---|---|\n",
+    );
+    out.extend(rows);
     out
 }

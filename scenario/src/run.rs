@@ -248,10 +248,7 @@ fn law<'a, R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, 
                 gains,
                 actuation: Actuation::full(),
             };
-            let law = ForcePriority {
-                G_f: s.force_gain,
-                actuation,
-            };
+            let law = ForcePriority::new(s.force_gain, actuation);
             let r = ForcePriorityReference {
                 Gamma_d: desired_force(s, d),
                 Gamma_c_hat: *estimate,
@@ -444,9 +441,14 @@ fn simulate<
         },
         ..Options::default()
     };
-    let mut step_law = law::<R, C, N, K>(&model, &constraint, s, actuation)?;
+    let resolved = s.with_start(sim.q().as_slice());
+    let mut step_law = law::<R, C, N, K>(&model, &constraint, &resolved, actuation)?;
     let steps = step_count(s)?;
     let mut recording = Recording::new(s, N, K, steps);
+    // A start off the constraint is moved onto it; say where to.
+    if (sim.q() - q0).amax() > 1e-9 {
+        recording.projected_start = Some(sim.q().as_slice().to_vec());
+    }
     let mut estimate = SVector::<f64, N>::zeros();
     for step in 0..steps {
         let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());

@@ -77,8 +77,8 @@ fn a_missed_bound_exits_with_1() {
         std::fs::read_to_string(workspace().join("scenarios/thesis/5_1_1a_joint_space.yaml"))
             .unwrap();
     let strict = text.replace(
-        "expect: {position_error: 1e-5}",
-        "expect: {position_error: 1e-15}",
+        "expect: {steady_error: 1e-5}",
+        "expect: {steady_error: 1e-15}",
     );
     assert_ne!(strict, text);
     let file = dir.join("strict.yaml");

@@ -1,7 +1,7 @@
 description: >-
   Panda in free space with joint 1 (the base turn) passive, no motor: the
   tool to a target 0.13 m away, out of the arm's plane. The null space of
-  the three-axis task carries the torque the base cannot take (spec 5.2),
+  the three-axis task carries the torque the base cannot take (docs/control.md 5.2),
   and the posture acts only where it needs no passive torque.
 robot: panda
 passive: [1]
@@ -16,4 +16,4 @@ reference:
   task: [0.4, 0.1, 0.55]
 duration: 5
 settle: 4
-expect: {position_error: 1e-6}
+expect: {steady_error: 1e-6}

@@ -16,4 +16,4 @@ reference:
   orientation: {rpy: [pi, 0, 0]}   # the tool's axis straight down (URDF roll-pitch-yaw)
 duration: 5
 settle: 4
-expect: {position_error: 1e-6, orientation_error: 1e-6}
+expect: {steady_error: 1e-6, steady_orientation_error: 1e-6}

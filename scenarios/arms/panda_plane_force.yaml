@@ -25,4 +25,4 @@ force:
   lambda: [-5]   # N along the normal; negative: the tool pushes on the table
 duration: 8
 settle: 6
-expect: {position_error: 1e-4, orientation_error: 1e-3, force_error: 1e-3}
+expect: {steady_error: 1e-4, steady_orientation_error: 1e-3, steady_force_error: 1e-3}

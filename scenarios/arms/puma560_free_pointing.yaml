@@ -15,4 +15,4 @@ reference:
   orientation: {rpy: [0, 1.6, 0]}
 duration: 5
 settle: 4
-expect: {position_error: 1e-6, orientation_error: 1e-6}
+expect: {steady_error: 1e-6, steady_orientation_error: 1e-6}

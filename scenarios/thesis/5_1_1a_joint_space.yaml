@@ -7,12 +7,12 @@ constraint:
 controller: {law: joint_motion, kp: 15, kd: 10}
 initial: {q: [0, pi/3, -pi/6]}
 reference:
-  # The printed q_d = (0.1 sin t, pi/4, 0) lies 6.4 mm off the plane (spec 7.3);
+  # The printed q_d = (0.1 sin t, pi/4, 0) lies 6.4 mm off the plane through the start;
   # q3 is solved onto it instead.
   joints: [{amplitude: 0.1, omega: 1}, pi/4, solve]
 duration: 20
 settle: 15
-expect: {position_error: 1e-5}
+expect: {steady_error: 1e-5}
 thesis: tracks (plots only)
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

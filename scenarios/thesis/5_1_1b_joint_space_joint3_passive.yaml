@@ -11,7 +11,7 @@ reference:
   joints: [{amplitude: 0.1, omega: 1}, pi/4, solve]
 duration: 20
 settle: 18
-expect: {position_error: 1e-3}
+expect: {steady_error: 1e-3}
 thesis: tracks, tau3 = 0
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

@@ -10,7 +10,7 @@ reference:
   task: [0.152, 0.1]
 duration: 60
 settle: 55
-expect: {position_error: 1e-4}
+expect: {steady_error: 1e-4}
 thesis: plots only
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

@@ -11,8 +11,8 @@ reference:
   task: [0.152, 0.1]
 duration: 60
 settle: 59
-expect: {position_error: 1e-4}
-thesis: "plots only (spec 7.3 replay: |x - x_d| < 1e-4 m after 60 s, tau3 = 0)"
+expect: {steady_error: 1e-4}
+thesis: "plots only"
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.
 plant: {limits: false}

@@ -3,7 +3,7 @@ description: >-
   horizontal constraint x = 0.132 m, joint 3 passive: the tool up to z = 0.03.
 robot: phantom_omni
 constraint:
-  plane: {normal: [1, 0, 0], offset: 0.132}   # the horizontal constraint x = 0.132 m (spec 8, item 22)
+  plane: {normal: [1, 0, 0], offset: 0.132}   # the constraint x = 0.132 m, through x0
 passive: [3]
 controller: {law: task_motion, task: [y, z], kp: 15, kd: 5}
 initial: {q: [0, pi/3, -2*pi/3]}
@@ -11,7 +11,7 @@ reference:
   task: [0, 0.03]
 duration: 10
 settle: 8
-expect: {position_error: 1e-5}
+expect: {steady_error: 1e-5}
 thesis: q1 stays at q1(0); small drift in other axes
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

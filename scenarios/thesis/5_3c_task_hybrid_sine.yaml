@@ -12,7 +12,7 @@ force:
   lambda: [-0.1]
 duration: 10
 settle: 8
-expect: {position_error: 1e-5, force_error: 1e-6}
+expect: {steady_error: 1e-5, steady_force_error: 1e-6}
 thesis: tracks
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

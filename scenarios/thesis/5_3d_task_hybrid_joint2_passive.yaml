@@ -1,7 +1,7 @@
 description: >-
   Thesis 5.3 (Fig. 5.36-5.39): as 5.3c with joint 2 passive, (I + H) applied
   to the hybrid law. One plane and one passive joint leave no controllable
-  force (Pi = 0, spec 4.5): motion is kept, the force is not.
+  force (Pi = 0, docs/control.md 4.5): motion is kept, the force is not.
 robot: phantom_omni
 constraint:
   plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # a surface: it pushes, never pulls
@@ -14,7 +14,7 @@ force:
   lambda: [-0.1]
 duration: 10
 settle: 8
-expect: {position_error: 1e-5}
+expect: {steady_error: 1e-5}
 thesis: hybrid goal NOT achieved
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

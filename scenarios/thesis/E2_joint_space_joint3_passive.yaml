@@ -2,16 +2,25 @@ description: >-
   Thesis 6.3, experiment 2 (Fig. 6.9-6.11): as E1 with joint 3 passive.
 robot: phantom_omni
 constraint:
-  plane: {normal: [0, 0, 1], offset: 0}   # the tip at z = 0 on the target (spec 7.3)
+  plane: {normal: [0, 0, 1], offset: 0}   # the tip at z = 0 on the target
 passive: [3]
 controller: {law: joint_motion, kp: 40, kd: 1}
-# Hardware angles mapped to DH ones as spec 7.3 proposes: q3_DH = q3_hw - pi.
-# Start (0, -0.26, 3.78) hw; the simulator projects it onto the plane.
+# Hardware angles mapped to DH ones: q3_DH = q3_hw - pi, the map under which
+# the target's tip lies on the table and E3's (0, 0.1, 0.05) N m is Jc^T lambda.
+# Start (0, -0.26, 3.78) hw = (0, -0.26, 0.6384) DH lies 14.8 mm above the
+# table; the run starts from its projection (0, -0.3076, 0.6151).
 initial: {q: [0, -0.26, 3.78 - pi]}
 reference:
   # (0.1 sin(0.4 pi t), -pi/4, 3 pi/2) hw = (., -pi/4, pi/2) DH
   joints: [{amplitude: 0.1, omega: 0.4*pi}, -pi/4, pi/2]
 duration: 20
+# G_D = 1 leaves a damping ratio of about 0.08: the settle window (15 s on)
+# sees the tail of the start's transient, still decaying.
 settle: 15
-expect: {position_error: 0.021}
-thesis: max e1 0.021; ss e2 0.025, e3 0.032 rad
+expect: {steady_error: 1e-3}
+thesis:
+  reports: max e1 0.021; ss e2 0.025, e3 0.032 rad
+  compare:
+    - {metric: max_error, axis: e1, value: 0.021, factor: 2, why: "the same law and gains on estimated inertias (the thesis gives none): the same order"}
+    - {metric: steady_error, axis: e2, value: 0.025, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}
+    - {metric: steady_error, axis: e3, value: 0.032, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}

@@ -2,12 +2,14 @@ description: >-
   Thesis 6.3, experiment 6 (Fig. 6.20-6.21): operational-space motion
   control, fully actuated and unconstrained, to x0 + (0.02, 0.03, -0.035) m.
 robot: phantom_omni
-# No constraint: P = I, Khatib's law (spec 5).
+# No constraint: P = I, Khatib's law (docs/control.md 5).
 controller: {law: task_motion, task: [x, y, z], kp: 25, kd: 10}   # gains not given
-initial: {q: [0, -0.26, 3.78 - pi]}
+# The thesis's x(0) = x0 = (0.132, 0, 0) m: DH (0, -pi/3, 2 pi/3), hardware
+# (0, -1.047, 5.236), within Table 6.1; the reference is x(0) + the offsets.
+initial: {q: [0, -pi/3, 2*pi/3]}
 reference:
   task: [0.152, 0.03, -0.035]
 duration: 5
 settle: 4
-expect: {position_error: 1e-5}
+expect: {steady_error: 1e-5}
 thesis: plots only

@@ -1,12 +1,14 @@
 description: >-
   Thesis 6.3, experiment 7 (Fig. 6.22-6.23): as E6 with x = x0 + 0.001 sin(2 pi t).
 robot: phantom_omni
-# No constraint: P = I, Khatib's law (spec 5).
+# No constraint: P = I, Khatib's law (docs/control.md 5).
 controller: {law: task_motion, task: [x, y, z], kp: 25, kd: 10}
-initial: {q: [0, -0.26, 3.78 - pi]}
+# The thesis's x(0) = x0 = (0.132, 0, 0) m: DH (0, -pi/3, 2 pi/3), hardware
+# (0, -1.047, 5.236), within Table 6.1; the reference is x(0) + the offsets.
+initial: {q: [0, -pi/3, 2*pi/3]}
 reference:
   task: [{amplitude: 0.001, omega: 2*pi, offset: 0.132}, 0.03, -0.035]
 duration: 5
 settle: 4
-expect: {position_error: 1e-5}
+expect: {steady_error: 1e-5}
 thesis: plots only

@@ -242,10 +242,7 @@ pub mod laws {
                     Gamma_d: gamma_d,
                     Gamma_c_hat: gamma_d * 0.9,
                 },
-                priority: ForcePriority {
-                    G_f: 0.7,
-                    actuation: under,
-                },
+                priority: ForcePriority::new(0.7, under),
                 priority_reference: ForcePriorityReference {
                     Gamma_d: gamma_d,
                     Gamma_c_hat: gamma_d,

@@ -517,7 +517,9 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMo
         let force = self.task_force(dynamics, &xdd_des)?;
         let Gamma = self.compensate_null_space(dynamics, &force)?;
         let Gamma_post = self.posture_torque(dynamics, &force)?;
-        Ok(Gamma + Gamma_post)
+        let total = Gamma + Gamma_post;
+        ensure_finite("torque", total.iter())?;
+        Ok(total)
     }
 }
 
@@ -579,7 +581,9 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskHy
         let zeta = r.F_d + (r.F_d - d.multiplier(&r.Gamma_c_hat)) * self.K_f;
         let u_F = d.I_minus_P * d.constraint.Jc.transpose() * zeta;
         let Gamma_hyb = Gamma_par + constraint_torque(d, &Gamma_par, &u_F);
-        let Gamma = self.motion.actuation.compensate(d, &Gamma_hyb)?;
-        Ok(Gamma + self.motion.posture_torque(d, &force)?)
+        let Gamma = self.motion.actuation.compensate(d, &Gamma_hyb)?
+            + self.motion.posture_torque(d, &force)?;
+        ensure_finite("torque", Gamma.iter())?;
+        Ok(Gamma)
     }
 }

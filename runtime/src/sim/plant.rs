@@ -154,7 +154,10 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         tolerance: &Tolerance,
     ) -> Result<PlantAcceleration<N, K>, Error> {
         let rhs = Gamma - self.bias - self.friction_torque;
-        let (qdd, lambda) = self.solve_held(rhs, &self.a_ref, stuck, tolerance)?;
+        let (qdd, mut lambda) = self.solve_held(rhs, &self.a_ref, stuck, tolerance)?;
+        if stuck.iter().any(|s| *s) {
+            lambda += self.contact_share(Gamma, &qdd, &lambda, stuck, tolerance);
+        }
         let Gamma_c = self.Jc.transpose() * lambda;
         // A stuck joint's own equation: f_i = (Gamma - b - g - M qdd - Gamma_c)_i.
         let holding = Gamma - self.bias - self.M * qdd - Gamma_c;
@@ -176,6 +179,38 @@ impl<const N: usize, const K: usize> Plant<N, K> {
             result.qdd.iter().chain(result.lambda.iter()),
         )?;
         Ok(result)
+    }
+
+    /// Where joints are stuck the contact force is not determined by the
+    /// motion alone: multipliers lambda + z with Jc_F^T z = 0 (no effect on
+    /// the free joints) give the same accelerations, and the stuck joints'
+    /// friction takes the rest. The contact takes what it can: z is the
+    /// least-squares choice that leaves the stuck joints the least friction
+    /// torque (with every joint stuck, the contact alone would otherwise
+    /// carry nothing and friction everything).
+    fn contact_share(
+        &self,
+        Gamma: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        lambda: &SVector<f64, K>,
+        stuck: &[bool; N],
+        tolerance: &Tolerance,
+    ) -> SVector<f64, K> {
+        let held = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_fn(|i, _| {
+            if stuck[i] {
+                1.0
+            } else {
+                0.0
+            }
+        }));
+        let free = SMatrix::<f64, N, N>::identity() - held;
+        // Z: the projector onto null(Jc_F^T), the multipliers the free joints do not feel.
+        let Jc_F_T = free * self.Jc.transpose();
+        let Z =
+            SMatrix::<f64, K, K>::identity() - Svd::new(&Jc_F_T, tolerance).row_space_projector();
+        let holding = held * (Gamma - self.bias - self.M * qdd - self.Jc.transpose() * lambda);
+        let A = held * self.Jc.transpose() * Z;
+        Z * (Svd::new(&A, tolerance).pseudo_inverse() * holding)
     }
 
     /// The velocity after friction impulses stop the `held` joints: the

@@ -7,7 +7,8 @@ use serde::Deserialize;
 use std::fmt;
 
 /// One component of a reference: a constant, `A sin(w t + phase) + offset`,
-/// or `solve` (a joint set so the reference satisfies a one-row constraint).
+/// `solve` (a joint set so the reference satisfies a one-row constraint) or
+/// `start` (the joint's value at the start, held).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum RawSignal {
     Sine(RawSine),
@@ -116,7 +117,40 @@ pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) expect: RawExpect,
     #[serde(default)]
-    pub(super) thesis: Option<String>,
+    pub(super) thesis: Option<RawThesis>,
+}
+
+/// What the thesis reports: its words, or its words and its numbers.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawThesis {
+    Text(String),
+    Numbers(RawThesisNumbers),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawThesisNumbers {
+    pub(super) reports: String,
+    #[serde(default)]
+    pub(super) compare: Vec<RawComparison>,
+}
+
+/// One number of the thesis beside the same metric of the run.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawComparison {
+    pub(super) metric: String,
+    pub(super) axis: String,
+    pub(super) value: Scalar,
+    #[serde(default)]
+    pub(super) upper_bound: bool,
+    #[serde(default)]
+    pub(super) factor: Option<Scalar>,
+    #[serde(default)]
+    pub(super) differs: bool,
+    #[serde(default)]
+    pub(super) why: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -269,10 +303,12 @@ pub(super) struct RawNoise {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawExpect {
+    #[serde(default, alias = "position_error")]
+    pub(super) steady_error: Option<Scalar>,
     #[serde(default)]
-    pub(super) position_error: Option<Scalar>,
-    #[serde(default)]
-    pub(super) force_error: Option<Scalar>,
-    #[serde(default)]
-    pub(super) orientation_error: Option<Scalar>,
+    pub(super) max_error: Option<Scalar>,
+    #[serde(default, alias = "force_error")]
+    pub(super) steady_force_error: Option<Scalar>,
+    #[serde(default, alias = "orientation_error")]
+    pub(super) steady_orientation_error: Option<Scalar>,
 }

@@ -53,6 +53,10 @@ pub enum Signal {
     },
     /// A joint solved so that the joint reference satisfies the (one-row) constraint.
     Solve,
+    /// The joint's value at the start of the run (after projection onto
+    /// the constraint), held: what "keep the joints at their initial
+    /// positions" means on a constraint the given start lies off.
+    Start,
 }
 
 impl Signal {
@@ -73,12 +77,24 @@ impl Signal {
                     -amplitude * omega * omega * s,
                 ]
             }
-            Signal::Solve => [0.0; 3],
+            Signal::Solve | Signal::Start => [0.0; 3],
         }
     }
 }
 
 impl Scenario {
+    /// The scenario with every `start` joint reference replaced by that
+    /// joint's value in `q` (the run's actual start).
+    pub fn with_start(&self, q: &[f64]) -> Scenario {
+        let mut resolved = self.clone();
+        for (signal, value) in resolved.joint_reference.iter_mut().zip(q) {
+            if *signal == Signal::Start {
+                *signal = Signal::Constant(*value);
+            }
+        }
+        resolved
+    }
+
     /// Whether task axis `i` (in `task_axes` order) is a rotation.
     pub fn is_angular(&self, i: usize) -> bool {
         self.task_axes.get(i).is_some_and(|a| *a >= 3)
@@ -170,6 +186,70 @@ pub struct PostureSpec {
     pub kd: f64,
 }
 
+/// A figure of a run, per axis (a joint of a joint law, a task axis, a
+/// force component), as the results report it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// max |e_i| from the first sample on the reference to the end.
+    MaxError,
+    /// max |e_i| over the settle window.
+    SteadyError,
+    /// mean |e_i| over the settle window.
+    SteadyMeanError,
+    /// |e_i| at the end.
+    FinalError,
+    /// max |force error_i| over the settle window.
+    SteadyForceError,
+}
+
+impl Metric {
+    /// Each metric's name in scenario files.
+    pub const NAMES: [(&'static str, Metric); 5] = [
+        ("max_error", Metric::MaxError),
+        ("steady_error", Metric::SteadyError),
+        ("steady_mean_error", Metric::SteadyMeanError),
+        ("final_error", Metric::FinalError),
+        ("steady_force_error", Metric::SteadyForceError),
+    ];
+
+    /// The name used in scenario files.
+    pub fn name(&self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, m)| m == self)
+            .map_or("?", |(name, _)| name)
+    }
+}
+
+/// How a run's figure must relate to the thesis's number.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Agreement {
+    /// At most the thesis's (a model-exact replay has no friction, stylus
+    /// or noise, so its error should not exceed the hardware's).
+    UpperBound,
+    /// Within this factor of the thesis's, either way.
+    Factor(f64),
+    /// Not reproduced: ours is above the thesis's, for the reason given.
+    /// Checked, so a change that does reproduce it is noticed.
+    Differs,
+}
+
+/// One number the thesis reports, beside the same figure of the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Which figure.
+    pub metric: Metric,
+    /// Which axis: `e1`... (joints), `x`, `rx`... (task axes), `f1`...
+    /// (joint forces) or `lambda1`... (constraint coordinates).
+    pub axis: String,
+    /// The thesis's value (rad, m, N m or N).
+    pub thesis: f64,
+    /// How ours must relate to it.
+    pub agreement: Agreement,
+    /// Why that tolerance (shown in the comparison table).
+    pub why: String,
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -224,8 +304,10 @@ pub struct Scenario {
     pub saturation: Option<(Vec<f64>, f64, f64)>,
     /// `(encoder noise std, filter wn, seed)`.
     pub noise: Option<(f64, Option<f64>, u64)>,
-    /// Bound on the steady-state position error (rad or m).
+    /// Bound on the steady error (max over the settle window, rad or m).
     pub expect_position: Option<f64>,
+    /// Bound on the max error from the first sample on the reference (rad or m).
+    pub expect_max: Option<f64>,
     /// Bound on the steady-state force error (N m or N).
     pub expect_force: Option<f64>,
     /// Bound on the steady-state orientation error (rad, task laws with angular axes).
@@ -234,6 +316,8 @@ pub struct Scenario {
     pub plant_friction: PlantFriction,
     /// Effort limits clamp the torque and leaving a position or velocity limit fails the run.
     pub limits: bool,
-    /// What the thesis reports for this case.
+    /// What the thesis reports for this case, in its words.
     pub thesis: Option<String>,
+    /// The thesis's numbers, each beside the same figure of the run.
+    pub compare: Vec<Comparison>,
 }

@@ -121,6 +121,7 @@ impl Validator<'_> {
     fn signal(&self, field: &str, raw: &RawSignal) -> Result<Signal, Error> {
         match raw {
             RawSignal::Scalar(Scalar::Text(t)) if t.trim() == "solve" => Ok(Signal::Solve),
+            RawSignal::Scalar(Scalar::Text(t)) if t.trim() == "start" => Ok(Signal::Start),
             RawSignal::Scalar(s) => Ok(Signal::Constant(self.number(field, s)?)),
             RawSignal::Sine(sine) => Ok(Signal::Sine {
                 amplitude: self.number(&format!("{field}.amplitude"), &sine.amplitude)?,
@@ -183,11 +184,14 @@ impl Validator<'_> {
         let orientation = self.orientation(&raw.reference, &task_axes)?;
         let posture = self.posture(raw.controller.posture.as_ref(), law, dof, &robot_has)?;
         let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;
-        let expect_orientation =
-            self.optional_positive("expect.orientation_error", &raw.expect.orientation_error)?;
+        let (thesis, compare) = self.thesis(raw.thesis.as_ref(), dof)?;
+        let expect_orientation = self.optional_positive(
+            "expect.steady_orientation_error",
+            &raw.expect.steady_orientation_error,
+        )?;
         if expect_orientation.is_some() && !task_axes.iter().any(|a| *a >= 3) {
             return Err(self.invalid(
-                "expect.orientation_error",
+                "expect.steady_orientation_error",
                 "needs a rotation among controller.task (rx, ry, rz)",
             ));
         }
@@ -218,12 +222,15 @@ impl Validator<'_> {
             saturation: self.saturation(raw.saturation.as_ref(), dof, &robot_has)?,
             noise: self.noise(raw.noise.as_ref())?,
             expect_position: self
-                .optional_positive("expect.position_error", &raw.expect.position_error)?,
-            expect_force: self.optional_positive("expect.force_error", &raw.expect.force_error)?,
+                .optional_positive("expect.steady_error", &raw.expect.steady_error)?,
+            expect_max: self.optional_positive("expect.max_error", &raw.expect.max_error)?,
+            expect_force: self
+                .optional_positive("expect.steady_force_error", &raw.expect.steady_force_error)?,
             expect_orientation,
             plant_friction,
             limits,
-            thesis: raw.thesis,
+            thesis,
+            compare,
         })
     }
 
@@ -519,6 +526,88 @@ impl Validator<'_> {
         })))
     }
 
+    /// The thesis's words and numbers; each number names a metric and an
+    /// axis the run reports (`e1`... per joint, a task axis, `f1`... or
+    /// `lambda1`... for forces) and how ours must relate to it.
+    fn thesis(
+        &self,
+        raw: Option<&RawThesis>,
+        dof: usize,
+    ) -> Result<(Option<String>, Vec<Comparison>), Error> {
+        let numbers = match raw {
+            None => return Ok((None, vec![])),
+            Some(RawThesis::Text(text)) => return Ok((Some(text.clone()), vec![])),
+            Some(RawThesis::Numbers(numbers)) => numbers,
+        };
+        let mut compare = vec![];
+        for (i, c) in numbers.compare.iter().enumerate() {
+            let field = format!("thesis.compare[{i}]");
+            let metric = Metric::NAMES
+                .iter()
+                .find(|(name, _)| *name == c.metric)
+                .map(|(_, m)| *m)
+                .ok_or_else(|| {
+                    let names: Vec<_> = Metric::NAMES.iter().map(|(n, _)| *n).collect();
+                    self.invalid(
+                        &format!("{field}.metric"),
+                        format!(
+                            "unknown metric `{}`; metrics: {}",
+                            c.metric,
+                            names.join(", ")
+                        ),
+                    )
+                })?;
+            let known_axis = |prefix: &str| {
+                c.axis
+                    .strip_prefix(prefix)
+                    .and_then(|n| n.parse::<usize>().ok())
+                    .is_some_and(|n| (1..=dof).contains(&n))
+            };
+            let valid = known_axis("e")
+                || known_axis("f")
+                || known_axis("lambda")
+                || AXIS_NAMES.contains(&c.axis.as_str());
+            if !valid {
+                return Err(self.invalid(
+                    &format!("{field}.axis"),
+                    format!(
+                        "unknown axis `{}`; axes are e1 to e{dof} (joints), f1 to f{dof} (joint forces), lambda1... (constraint rows), or a task axis ({})",
+                        c.axis,
+                        AXIS_NAMES.join(", ")
+                    ),
+                ));
+            }
+            let agreement = match (c.upper_bound, &c.factor, c.differs) {
+                (true, None, false) => Agreement::UpperBound,
+                (false, None, true) => Agreement::Differs,
+                (false, Some(f), false) => {
+                    let factor = self.positive(&format!("{field}.factor"), f)?;
+                    if factor < 1.0 {
+                        return Err(self.invalid(
+                            &format!("{field}.factor"),
+                            format!("must be at least 1 (got {factor})"),
+                        ));
+                    }
+                    Agreement::Factor(factor)
+                }
+                _ => {
+                    return Err(self.invalid(
+                        &field,
+                        "needs exactly one of upper_bound: true, factor: F, differs: true",
+                    ))
+                }
+            };
+            compare.push(Comparison {
+                metric,
+                axis: c.axis.clone(),
+                thesis: self.positive(&format!("{field}.value"), &c.value)?,
+                agreement,
+                why: c.why.clone().unwrap_or_default(),
+            });
+        }
+        Ok((Some(numbers.reports.clone()), compare))
+    }
+
     /// The posture of a task law: q (or `start`), Kq and Dq.
     fn posture(
         &self,
@@ -678,10 +767,11 @@ impl Validator<'_> {
                 ));
             }
             let signals = self.signals("reference.task", task, linear, "controller.task")?;
-            if signals.contains(&Signal::Solve) {
-                return Err(
-                    self.invalid("reference.task", "`solve` applies to joint references only")
-                );
+            if signals.contains(&Signal::Solve) || signals.contains(&Signal::Start) {
+                return Err(self.invalid(
+                    "reference.task",
+                    "`solve` and `start` apply to joint references only",
+                ));
             }
             return Ok((vec![], signals));
         }

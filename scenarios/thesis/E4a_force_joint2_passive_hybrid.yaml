@@ -1,0 +1,35 @@
+description: >-
+  Thesis 6.3, experiment 4 (Fig. 6.8): force control with joint 2 passive,
+  the joints kept at their initial positions, with the law the thesis
+  names, 4.21: (I + H) Gamma_hyb with the passive joint's B (docs/control.md 4.5).
+  With one constraint and one passive joint Pi = 0: the law keeps the
+  motion and cannot control the force (the thesis: "only position or
+  constraint force can be controlled"). E4b runs the force-priority law.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the table: it pushes, never pulls
+passive: [2]
+controller: {law: joint_hybrid, kp: 40, kd: 1, force_gain: 0.7}   # E1-E3's gains and G_f
+# Hardware start (0, -0.26, 3.78) hw = (0, -0.26, 0.6384) DH (q3_DH = q3_hw - pi,
+# as in E1) lies 14.8 mm above the table; the run starts from its projection
+# (0, -0.3076, 0.6151), and "kept at their initial positions" holds that.
+initial: {q: [0, -0.26, 3.78 - pi]}
+reference:
+  joints: [start, start, start]
+force:
+  joint: [0, 0.1, 0.05]   # N m; at this start only its part (I - P) Gamma_d is reachable
+# Assumed, as the thesis gives neither: torque constants 0.1 N m/A (1.6 A is
+# then 0.16 N m, above what the experiment asks), and Coulomb friction of
+# 0.015 N m per joint, the least of 0.01, 0.015, 0.02 N m that holds E4b's
+# arm within 1e-4 rad (0.01 lets it creep 1e-4 rad; none lets it fold).
+saturation: {torque_constant: [0.1, 0.1, 0.1]}
+plant:
+  friction: [{coulomb: 0.015}, {coulomb: 0.015}, {coulomb: 0.015}]
+duration: 5
+settle: 4
+expect: {steady_error: 1e-9}
+thesis:
+  reports: force ss 0.0002, 0.001 N m
+  compare:
+    - {metric: steady_force_error, axis: f2, value: 0.0002, differs: true, why: "Pi = 0: this law cannot control the force with joint 2 passive (docs/control.md 4.5)"}
+    - {metric: steady_force_error, axis: f3, value: 0.001, differs: true, why: "Pi = 0, as above"}

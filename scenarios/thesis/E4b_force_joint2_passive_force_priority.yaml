@@ -1,0 +1,29 @@
+description: >-
+  Thesis 6.3, experiment 4 (Fig. 6.8) with the force-priority law
+  (docs/control.md 4.6, derived, not in the thesis): the constraint force first, joint 1's
+  PD toward the start in what is left. Nothing controls the arm's fall
+  with joint 2 passive: the plant's friction holds it, as the hardware's did.
+robot: phantom_omni
+constraint:
+  plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the table: it pushes, never pulls
+passive: [2]
+controller: {law: force_priority, kp: 40, kd: 1, force_gain: 0.7}
+# The projected hardware start, held, as in E4a.
+initial: {q: [0, -0.26, 3.78 - pi]}
+reference:
+  joints: [start, start, start]
+force:
+  joint: [0, 0.1, 0.05]
+# Torque constants and friction assumed as in E4a. Without friction the arm
+# folds and leaves joint 2's range within 0.15 s; 0.01 N m lets it creep.
+saturation: {torque_constant: [0.1, 0.1, 0.1]}
+plant:
+  friction: [{coulomb: 0.015}, {coulomb: 0.015}, {coulomb: 0.015}]
+duration: 5
+settle: 4
+expect: {steady_error: 1e-4}
+thesis:
+  reports: force ss 0.0002, 0.001 N m
+  compare:
+    - {metric: steady_force_error, axis: f2, value: 0.0002, differs: true, why: "the law's torque is the frictionless dynamics' answer; with the arm held by friction the table takes only part of it, and the model-based estimate it feeds back cannot see that"}
+    - {metric: steady_force_error, axis: f3, value: 0.001, differs: true, why: as for f2}

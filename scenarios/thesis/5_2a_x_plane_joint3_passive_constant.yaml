@@ -12,6 +12,9 @@ reference:
 duration: 10
 settle: 8
 expect: {steady_error: 1e-5}
+# The thesis's "small drift in the other axes" is not reproduced: from x0
+# the task and the plane are symmetric in y, so this model-exact replay
+# keeps y at 0 to rounding (the steady error is y's and z's).
 thesis: q1 stays at q1(0); small drift in other axes
 # The simulation chapter poses the arm in the model's angles, outside the
 # hardware ranges of Table 6.1 (robots/phantom_omni.yaml), which the E runs keep.

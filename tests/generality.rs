@@ -24,10 +24,13 @@ fn check(chain: &Chain, seed: u64) {
         let q = DVector::from_fn(n, |_, _| rng.uniform(-3.0, 3.0));
         let qd = DVector::from_fn(n, |_, _| rng.uniform(-2.0, 2.0));
         let qdd = DVector::from_fn(n, |_, _| rng.uniform(-2.0, 2.0));
+        // The torque that gives qdd: forward dynamics must return qdd for it.
+        let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
         let symbols: Vec<f64> = q
             .iter()
             .chain(qd.iter())
             .chain(qdd.iter())
+            .chain(tau.iter())
             .copied()
             .collect();
         let values = derivation.graph.evaluate(&symbols);
@@ -38,7 +41,7 @@ fn check(chain: &Chain, seed: u64) {
         };
         let row_major = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
         let fk = reference::forward_kinematics(chain, &q);
-        let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
+        let m = reference::mass_matrix(chain, &q);
         let cases: [(&str, Vec<f64>, Vec<f64>); 8] = [
             (
                 "forward_kinematics",
@@ -83,6 +86,28 @@ fn check(chain: &Chain, seed: u64) {
                 tau.as_slice().to_vec(),
             ),
         ];
+        // Solving with M loses up to cond(M) more: the random inertias reach
+        // condition numbers of 1e4, so these two are held to 1e-8.
+        let m_inverse = m.clone().try_inverse().unwrap();
+        let solves: [(&str, Vec<f64>, Vec<f64>); 2] = [
+            (
+                "forward_dynamics",
+                at(&out.forward_dynamics),
+                qdd.as_slice().to_vec(),
+            ),
+            (
+                "mass_matrix_inverse",
+                at(&out.mass_matrix_inverse.concat()),
+                row_major(&m_inverse),
+            ),
+        ];
+        for (function, got, want) in solves {
+            let (error, entry) = relative_error(&got, &want);
+            assert!(
+                error < 1e-8,
+                "random chain seed {seed} ({n} joints): {function}: state {state}: entry {entry} off by {error:.2e}"
+            );
+        }
         for (function, got, want) in cases {
             let (error, entry) = relative_error(&got, &want);
             assert!(

@@ -44,6 +44,27 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             "{name}: state {state}: M is not positive definite: {m}"
         );
 
+        // Forward dynamics undoes inverse dynamics; M^-1 is M's inverse.
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        assert_close!(
+            name,
+            "forward_dynamics(q, qd, inverse_dynamics(q, qd, qdd)) = qdd",
+            state,
+            model.forward_dynamics(&q, &qd, &tau).as_slice(),
+            qdd.as_slice(),
+            1e-10
+        );
+        let m_inverse = model.mass_matrix_inverse(&q);
+        assert_close!(
+            name,
+            "M^-1 M = I",
+            state,
+            (m_inverse * m).as_slice(),
+            SMatrix::<f64, N, N>::identity().as_slice(),
+            1e-10
+        );
+        assert_eq!(m_inverse, m_inverse.transpose(), "{name}: M^-1 symmetric");
+
         // Column i of M is tau(q, 0, e_i) without gravity and the friction at rest.
         let at_rest = model.friction(&SVector::zeros());
         for i in 0..N {

@@ -130,6 +130,30 @@ pub trait RobotModel<const N: usize> {
         qdd: &SVector<f64, N>,
     ) -> SVector<f64, N>;
 
+    /// M(q)^-1 (N x N). The default inverts [`Self::mass_matrix`] by
+    /// Cholesky; generated robots override it with a closed form (a symbolic
+    /// LDL^T). NaN entries if M is not positive definite.
+    fn mass_matrix_inverse(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        self.mass_matrix(q)
+            .cholesky()
+            .map_or(SMatrix::repeat(f64::NAN), |c| c.inverse())
+    }
+    /// Forward dynamics: qdd with M(q) qdd + b + g + friction(qd) = tau. The
+    /// default solves with [`Self::dynamics`] by Cholesky; generated robots
+    /// override it with a closed form. NaN if M is not positive definite.
+    fn forward_dynamics(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let d = self.dynamics(q, qd);
+        d.mass_matrix
+            .cholesky()
+            .map_or(SVector::repeat(f64::NAN), |c| {
+                c.solve(&(tau - d.nonlinear_effects()))
+            })
+    }
     /// M, b, g and friction together. Generated robots override this with one
     /// function sharing the subexpressions of all of them, cheaper than the calls.
     fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Dynamics<N> {

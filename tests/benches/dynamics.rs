@@ -100,6 +100,32 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
     group.bench_function("generated/sin_cos", |b| {
         b.iter(|| sin_cos(black_box(q).into()))
     });
+    // Forward dynamics and M^-1: the generated closed forms (a symbolic
+    // LDL^T of M) against the plain route, the generated M, b, g and
+    // friction followed by nalgebra's dense Cholesky.
+    let tau = model.inverse_dynamics(&q, &qd, &qdd);
+    group.bench_function("generated/forward_dynamics", |b| {
+        b.iter(|| model.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau)))
+    });
+    group.bench_function("cholesky/forward_dynamics", |b| {
+        b.iter(|| {
+            let d = model.dynamics(black_box(&q), black_box(&qd));
+            d.mass_matrix
+                .cholesky()
+                .map(|c| c.solve(&(black_box(tau) - d.nonlinear_effects())))
+        })
+    });
+    group.bench_function("generated/mass_matrix_inverse", |b| {
+        b.iter(|| model.mass_matrix_inverse(black_box(&q)))
+    });
+    group.bench_function("cholesky/mass_matrix_inverse", |b| {
+        b.iter(|| {
+            model
+                .mass_matrix(black_box(&q))
+                .cholesky()
+                .map(|c| c.inverse())
+        })
+    });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))
     });

@@ -9,6 +9,7 @@
 //! | mass_matrix           | composite-rigid-body algorithm              | crba.rs       |
 //! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
 //! | friction              | viscous, Coulomb and offset per joint       | actuator.rs   |
+//! | mass_matrix_inverse, forward_dynamics | symbolic LDL^T of M           | ldl.rs        |
 //!
 //! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
 //! enters inverse dynamics; b and g are the rigid bodies' alone.
@@ -21,6 +22,7 @@ pub mod crba;
 pub mod grouping;
 pub mod joints;
 pub mod kinematics;
+pub mod ldl;
 pub mod rnea;
 pub mod spatial;
 
@@ -36,27 +38,39 @@ pub struct Inputs {
     pub qd: Vec<Id>,
     /// Joint accelerations qdd1..qddn.
     pub qdd: Vec<Id>,
+    /// Joint torques tau1..taun (forward dynamics' input; made after every
+    /// other node, so the rest of the graph is numbered as without it).
+    pub tau: Vec<Id>,
+}
+
+/// The symbols `name1..namen` of the argument vector `name`.
+fn input_vector(g: &mut Graph, name: &'static str, n: usize) -> Vec<Id> {
+    (0..n)
+        .map(|i| {
+            let source = SymbolSource::Input {
+                vector: name,
+                index: i,
+            };
+            g.symbol(&format!("{name}{}", i + 1), source)
+        })
+        .collect()
 }
 
 impl Inputs {
-    /// Creates the input symbols of an `n`-joint robot.
+    /// Creates the input symbols of an `n`-joint robot (tau empty until
+    /// [`Inputs::add_torques`]).
     pub fn new(g: &mut Graph, n: usize) -> Self {
-        let mut vector = |name: &'static str| -> Vec<Id> {
-            (0..n)
-                .map(|i| {
-                    let source = SymbolSource::Input {
-                        vector: name,
-                        index: i,
-                    };
-                    g.symbol(&format!("{name}{}", i + 1), source)
-                })
-                .collect()
-        };
         Inputs {
-            q: vector("q"),
-            qd: vector("qd"),
-            qdd: vector("qdd"),
+            q: input_vector(g, "q", n),
+            qd: input_vector(g, "qd", n),
+            qdd: input_vector(g, "qdd", n),
+            tau: vec![],
         }
+    }
+
+    /// Creates tau1..taun.
+    pub fn add_torques(&mut self, g: &mut Graph) {
+        self.tau = input_vector(g, "tau", self.q.len());
     }
 
     /// `(sin q_i, cos q_i)`, named `s{i+1}` and `c{i+1}`.
@@ -89,6 +103,10 @@ pub struct Outputs {
     pub friction: Vec<Id>,
     /// Inverse dynamics tau (n), friction included.
     pub inverse_dynamics: Vec<Id>,
+    /// M^-1, row-major n x n, symmetric by construction.
+    pub mass_matrix_inverse: Vec<Vec<Id>>,
+    /// Forward dynamics qdd(q, qd, tau) (n).
+    pub forward_dynamics: Vec<Id>,
 }
 
 /// A robot's graph with the outputs of every function.
@@ -106,7 +124,7 @@ pub struct Derivation {
 pub fn derive(chain: &Chain) -> Derivation {
     let mut g = Graph::new();
     let n = chain.bodies.len();
-    let inputs = Inputs::new(&mut g, n);
+    let mut inputs = Inputs::new(&mut g, n);
     let links = joints::link_transforms(&mut g, chain, &inputs);
     let poses = kinematics::body_poses(&mut g, &links);
     let tool = kinematics::tool_pose(&mut g, chain, &poses);
@@ -137,6 +155,18 @@ pub fn derive(chain: &Chain) -> Derivation {
     for (i, &id) in inverse_dynamics.iter().enumerate() {
         g.name(id, format!("tau{}", i + 1));
     }
+    // Forward dynamics last: its nodes come after everything above.
+    inputs.add_torques(&mut g);
+    let factors = ldl::factorise(&mut g, &mass_matrix);
+    let mass_matrix_inverse = factors.inverse(&mut g);
+    let free: Vec<Id> = (0..n)
+        .map(|i| {
+            let h = g.add(coriolis[i], gravity[i]);
+            let h = g.add(h, friction[i]);
+            g.sub(inputs.tau[i], h)
+        })
+        .collect();
+    let forward_dynamics = factors.solve(&mut g, &free);
     Derivation {
         graph: g,
         inputs,
@@ -149,6 +179,8 @@ pub fn derive(chain: &Chain) -> Derivation {
             gravity,
             friction,
             inverse_dynamics,
+            mass_matrix_inverse,
+            forward_dynamics,
         },
     }
 }

@@ -3,7 +3,8 @@
 //!
 //! The file holds `DOF`, `JOINT_NAMES`, the limits (`POSITION_LIMITS`,
 //! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the friction parameters
-//! (`FRICTION`), the eight functions, the combined
+//! (`FRICTION`), the eight functions, `mass_matrix_inverse` and
+//! `forward_dynamics` (a symbolic LDL^T of M), the combined
 //! `dynamics` and `kinematics`, and a unit struct
 //! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `projdyn` (the nalgebra types come
@@ -160,6 +161,24 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             arguments: &["q", "qd", "qdd"],
             returns: quote!(SVector<f64, DOF>),
             outputs: out.inverse_dynamics.clone(),
+            shape: Shape::Vector,
+        },
+        FunctionSpec {
+            name: "mass_matrix_inverse",
+            summary: "The inverse of the joint-space inertia matrix, M(q)^-1 (DOF x DOF), symmetric positive definite.",
+            algorithm: "the composite-rigid-body algorithm and a symbolic LDL^T of M, inverted through its factors",
+            arguments: &["q"],
+            returns: quote!(SMatrix<f64, DOF, DOF>),
+            outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
+            shape: Shape::Columns { rows: n },
+        },
+        FunctionSpec {
+            name: "forward_dynamics",
+            summary: "Forward dynamics qdd(q, qd, tau) (DOF): the joint accelerations with M(q) qdd + b(q, qd) + g(q) + friction(qd) = tau.",
+            algorithm: "the composite-rigid-body algorithm, recursive Newton-Euler and a symbolic LDL^T solve of M",
+            arguments: &["q", "qd", "tau"],
+            returns: quote!(SVector<f64, DOF>),
+            outputs: out.forward_dynamics.clone(),
             shape: Shape::Vector,
         },
     ]
@@ -332,6 +351,8 @@ fn model_impl(chain: &Chain) -> TokenStream {
             fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
             fn friction_parameters(&self) -> [projdyn::friction::JointFriction; DOF] { FRICTION }
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
+            fn mass_matrix_inverse(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix_inverse(q) }
+            fn forward_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, tau: &SVector<f64, DOF>) -> SVector<f64, DOF> { forward_dynamics(q, qd, tau) }
             fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
             fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
         }

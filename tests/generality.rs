@@ -101,6 +101,27 @@ fn check(chain: &Chain, seed: u64) {
                 row_major(&m_inverse),
             ),
         ];
+        // d tau / d q and d tau / d qd against central differences of the reference.
+        let h = 1e-6;
+        for j in 0..n {
+            let unit = DVector::from_fn(n, |k, _| if k == j { h } else { 0.0 });
+            let by_q = (reference::inverse_dynamics(chain, &(&q + &unit), &qd, &qdd)
+                - reference::inverse_dynamics(chain, &(&q - &unit), &qd, &qdd))
+                / (2.0 * h);
+            let by_qd = (reference::inverse_dynamics(chain, &q, &(&qd + &unit), &qdd)
+                - reference::inverse_dynamics(chain, &q, &(&qd - &unit), &qdd))
+                / (2.0 * h);
+            for (what, ids, want) in [
+                ("d tau / d q", &out.inverse_dynamics_dq[j], by_q),
+                ("d tau / d qd", &out.inverse_dynamics_dqd[j], by_qd),
+            ] {
+                let (error, entry) = relative_error(&at(ids), want.as_slice());
+                assert!(
+                    error < 1e-6,
+                    "random chain seed {seed} ({n} joints): {what} column {j}: state {state}: entry {entry} off by {error:.2e}"
+                );
+            }
+        }
         for (function, got, want) in solves {
             let (error, entry) = relative_error(&got, &want);
             assert!(

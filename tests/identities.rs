@@ -65,6 +65,34 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         );
         assert_eq!(m_inverse, m_inverse.transpose(), "{name}: M^-1 symmetric");
 
+        // d tau / d q and d tau / d qd against central differences of tau.
+        let (dq, dqd) = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
+        for j in 0..N {
+            let unit = SVector::<f64, N>::from_fn(|k, _| if k == j { STEP } else { 0.0 });
+            let by_q = (model.inverse_dynamics(&(q + unit), &qd, &qdd)
+                - model.inverse_dynamics(&(q - unit), &qd, &qdd))
+                / (2.0 * STEP);
+            let by_qd = (model.inverse_dynamics(&q, &(qd + unit), &qdd)
+                - model.inverse_dynamics(&q, &(qd - unit), &qdd))
+                / (2.0 * STEP);
+            assert_close!(
+                name,
+                "d tau / d q",
+                state,
+                dq.column(j).as_slice(),
+                by_q.as_slice(),
+                FD_TOLERANCE
+            );
+            assert_close!(
+                name,
+                "d tau / d qd",
+                state,
+                dqd.column(j).as_slice(),
+                by_qd.as_slice(),
+                FD_TOLERANCE
+            );
+        }
+
         // Column i of M is tau(q, 0, e_i) without gravity and the friction at rest.
         let at_rest = model.friction(&SVector::zeros());
         for i in 0..N {

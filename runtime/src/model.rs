@@ -154,6 +154,36 @@ pub trait RobotModel<const N: usize> {
                 c.solve(&(tau - d.nonlinear_effects()))
             })
     }
+    /// (d tau / d q, d tau / d qd) of [`Self::inverse_dynamics`] (each N x N,
+    /// column j the derivative by joint j; d tau / d qdd is M). Friction's
+    /// Coulomb term contributes nothing (its derivative is zero away from
+    /// qd = 0). The default takes central differences (step 1e-6 scaled to
+    /// each coordinate, about 1e-9 relative); generated robots override it
+    /// with the exact closed form.
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let difference = |vary_q: bool| {
+            SMatrix::<f64, N, N>::from_fn(|i, j| {
+                let x = if vary_q { q[j] } else { qd[j] };
+                let h = 1e-6 * x.abs().max(1.0);
+                let shifted = |delta: f64| {
+                    let (mut q, mut qd) = (*q, *qd);
+                    if vary_q {
+                        q[j] += delta;
+                    } else {
+                        qd[j] += delta;
+                    }
+                    self.inverse_dynamics(&q, &qd, qdd)[i]
+                };
+                (shifted(h) - shifted(-h)) / (2.0 * h)
+            })
+        };
+        (difference(true), difference(false))
+    }
     /// M, b, g and friction together. Generated robots override this with one
     /// function sharing the subexpressions of all of them, cheaper than the calls.
     fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Dynamics<N> {

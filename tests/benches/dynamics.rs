@@ -115,6 +115,11 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
                 .map(|c| c.solve(&(black_box(tau) - d.nonlinear_effects())))
         })
     });
+    group.bench_function("generated/inverse_dynamics_derivatives", |b| {
+        b.iter(|| {
+            model.inverse_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&qdd))
+        })
+    });
     group.bench_function("generated/mass_matrix_inverse", |b| {
         b.iter(|| model.mass_matrix_inverse(black_box(&q)))
     });

@@ -10,6 +10,7 @@
 //! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
 //! | friction              | viscous, Coulomb and offset per joint       | actuator.rs   |
 //! | mass_matrix_inverse, forward_dynamics | symbolic LDL^T of M           | ldl.rs        |
+//! | inverse_dynamics_derivatives | forward-mode differentiation of tau | graph/diff.rs |
 //!
 //! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
 //! enters inverse dynamics; b and g are the rigid bodies' alone.
@@ -27,7 +28,7 @@ pub mod rnea;
 pub mod spatial;
 
 use crate::chain::Chain;
-use crate::graph::{Graph, Id, SymbolSource};
+use crate::graph::{diff, Graph, Id, SymbolSource};
 
 /// The symbols of the joint state and the sines and cosines of revolute angles.
 #[derive(Clone, Debug)]
@@ -107,6 +108,10 @@ pub struct Outputs {
     pub mass_matrix_inverse: Vec<Vec<Id>>,
     /// Forward dynamics qdd(q, qd, tau) (n).
     pub forward_dynamics: Vec<Id>,
+    /// d tau / d q, one column (n entries) per joint.
+    pub inverse_dynamics_dq: Vec<Vec<Id>>,
+    /// d tau / d qd, one column per joint.
+    pub inverse_dynamics_dqd: Vec<Vec<Id>>,
 }
 
 /// A robot's graph with the outputs of every function.
@@ -167,6 +172,10 @@ pub fn derive(chain: &Chain) -> Derivation {
         })
         .collect();
     let forward_dynamics = factors.solve(&mut g, &free);
+    // The derivatives of inverse dynamics, forward mode on the graph.
+    let column = |g: &mut Graph, symbol: Id| diff::derivatives(g, &inverse_dynamics, symbol);
+    let inverse_dynamics_dq = inputs.q.iter().map(|&q| column(&mut g, q)).collect();
+    let inverse_dynamics_dqd = inputs.qd.iter().map(|&qd| column(&mut g, qd)).collect();
     Derivation {
         graph: g,
         inputs,
@@ -181,6 +190,8 @@ pub fn derive(chain: &Chain) -> Derivation {
             inverse_dynamics,
             mass_matrix_inverse,
             forward_dynamics,
+            inverse_dynamics_dq,
+            inverse_dynamics_dqd,
         },
     }
 }

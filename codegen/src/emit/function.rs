@@ -35,6 +35,8 @@ pub enum Shape {
         /// Entries per column.
         rows: usize,
     },
+    /// A tuple `(.., ..)`, each element taking the next `count` outputs in its own shape.
+    Tuple(Vec<(Shape, usize)>),
     /// A struct literal `path { field: .. }`, each field taking the next
     /// `count` outputs in its own shape.
     Struct {
@@ -58,6 +60,16 @@ impl Shape {
                     .map(|column| format!("[{}]", column.join(", ")))
                     .collect();
                 format!("SMatrix::from([{}])", columns.join(", "))
+            }
+            Shape::Tuple(elements) => {
+                let mut rest = entries;
+                let mut parts = Vec::new();
+                for (shape, count) in elements {
+                    let (mine, others) = rest.split_at((*count).min(rest.len()));
+                    parts.push(shape.build(mine));
+                    rest = others;
+                }
+                format!("({})", parts.join(", "))
             }
             Shape::Struct { path, fields } => {
                 let mut rest = entries;

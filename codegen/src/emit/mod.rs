@@ -38,6 +38,11 @@ struct FunctionSpec {
     returns: TokenStream,
     outputs: Vec<Id>,
     shape: Shape,
+    /// Whether it gets the fused CPU path. Off for bodies so long that
+    /// LLVM leaves `projdyn::fma::dispatch`'s closure out of line, compiled
+    /// without FMA, where every fused step would be a software routine
+    /// (the Panda's derivatives ran 2.9x slower fused than plain).
+    fused: bool,
 }
 
 /// The operation count of each generated function, in emission order.
@@ -55,6 +60,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Matrix4<f64>),
             outputs: out.forward_kinematics.iter().flatten().copied().collect(),
             shape: Shape::Matrix4,
+            fused: true,
         },
         FunctionSpec {
             name: "jacobian",
@@ -64,6 +70,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
+            fused: true,
         },
         FunctionSpec {
             name: "jacobian_dot_qd",
@@ -73,6 +80,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Vector6<f64>),
             outputs: out.jacobian_dot_qd.to_vec(),
             shape: Shape::Vector6,
+            fused: true,
         },
         FunctionSpec {
             name: "mass_matrix",
@@ -82,6 +90,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            fused: true,
         },
         FunctionSpec {
             name: "coriolis",
@@ -91,6 +100,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.coriolis.clone(),
             shape: Shape::Vector,
+            fused: true,
         },
         FunctionSpec {
             name: "gravity",
@@ -100,6 +110,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.gravity.clone(),
             shape: Shape::Vector,
+            fused: true,
         },
         FunctionSpec {
             name: "friction",
@@ -109,6 +120,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.friction.clone(),
             shape: Shape::Vector,
+            fused: true,
         },
         FunctionSpec {
             name: "dynamics",
@@ -132,6 +144,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("friction", Shape::Vector, n),
                 ],
             },
+            fused: true,
         },
         FunctionSpec {
             name: "kinematics",
@@ -153,6 +166,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("jacobian_dot_qd", Shape::Vector6, 6),
                 ],
             },
+            fused: true,
         },
         FunctionSpec {
             name: "inverse_dynamics",
@@ -162,6 +176,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.inverse_dynamics.clone(),
             shape: Shape::Vector,
+            fused: true,
         },
         FunctionSpec {
             name: "mass_matrix_inverse",
@@ -171,6 +186,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            fused: true,
         },
         FunctionSpec {
             name: "forward_dynamics",
@@ -180,6 +196,24 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.forward_dynamics.clone(),
             shape: Shape::Vector,
+            fused: true,
+        },
+        FunctionSpec {
+            name: "inverse_dynamics_derivatives",
+            summary: "The derivatives of inverse dynamics (d tau / d q, d tau / d qd), each DOF x DOF, column j the derivative by joint j: friction's viscous part included, its Coulomb part's derivative zero (it is away from qd = 0, where sgn jumps). d tau / d qdd is M(q).",
+            algorithm: "forward-mode differentiation of the recursive Newton-Euler expression graph",
+            arguments: &["q", "qd", "qdd"],
+            returns: quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
+            outputs: [
+                out.inverse_dynamics_dq.concat(),
+                out.inverse_dynamics_dqd.concat(),
+            ]
+            .concat(),
+            shape: Shape::Tuple(vec![
+                (Shape::Columns { rows: n }, n * n),
+                (Shape::Columns { rows: n }, n * n),
+            ]),
+            fused: false,
         },
     ]
 }
@@ -310,14 +344,21 @@ fn dispatched_function(
     let (parameters, inner) = (signature.parameters(false), signature.parameters(true));
     let arguments = signature.arguments();
     let allow = allow_literals();
-    quote! {
-        #docs
-        #[must_use]
-        pub fn #name(#(#parameters),*) -> #returns {
+    let call = if signature.spec.fused {
+        quote! {
             projdyn::fma::dispatch(
                 || #body_name::<false>(#(#arguments),*),
                 || #body_name::<true>(#(#arguments),*),
             )
+        }
+    } else {
+        quote!(#body_name::<false>(#(#arguments),*))
+    };
+    quote! {
+        #docs
+        #[must_use]
+        pub fn #name(#(#parameters),*) -> #returns {
+            #call
         }
 
         #[doc = #body_doc]
@@ -353,6 +394,7 @@ fn model_impl(chain: &Chain) -> TokenStream {
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
             fn mass_matrix_inverse(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix_inverse(q) }
             fn forward_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, tau: &SVector<f64, DOF>) -> SVector<f64, DOF> { forward_dynamics(q, qd, tau) }
+            fn inverse_dynamics_derivatives(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> (SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>) { inverse_dynamics_derivatives(q, qd, qdd) }
             fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
             fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
         }

@@ -8,6 +8,7 @@
 //! than their parents, so `nodes` is a topological order.
 
 pub mod count;
+pub mod diff;
 pub mod eval;
 pub mod trig;
 

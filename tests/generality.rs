@@ -103,6 +103,15 @@ fn check(chain: &Chain, seed: u64) {
         ];
         // d tau / d q and d tau / d qd against central differences of the reference.
         let h = 1e-6;
+        let along = (reference::jacobian(chain, &(&q + &qd * h))
+            - reference::jacobian(chain, &(&q - &qd * h)))
+            / (2.0 * h);
+        let (error, entry) =
+            relative_error(&at(&out.jacobian_derivative.concat()), along.as_slice());
+        assert!(
+            error < 1e-6,
+            "random chain seed {seed} ({n} joints): J-dot: state {state}: entry {entry} off by {error:.2e}"
+        );
         for j in 0..n {
             let unit = DVector::from_fn(n, |k, _| if k == j { h } else { 0.0 });
             let by_q = (reference::inverse_dynamics(chain, &(&q + &unit), &qd, &qdd)

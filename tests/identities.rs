@@ -65,6 +65,62 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         );
         assert_eq!(m_inverse, m_inverse.transpose(), "{name}: M^-1 symmetric");
 
+        // J-dot: J-dot qd is the generated J-dot qd; J-dot against J's
+        // central difference along the motion.
+        let j_dot = model.jacobian_derivative(&q, &qd);
+        assert_close!(
+            name,
+            "J-dot qd",
+            state,
+            (j_dot * qd).as_slice(),
+            model.jacobian_dot_qd(&q, &qd).as_slice(),
+            1e-10
+        );
+        let along =
+            (model.jacobian(&(q + qd * STEP)) - model.jacobian(&(q - qd * STEP))) / (2.0 * STEP);
+        assert_close!(
+            name,
+            "J-dot = dJ/dt",
+            state,
+            j_dot.as_slice(),
+            along.as_slice(),
+            FD_TOLERANCE
+        );
+
+        // Forward dynamics' derivatives against its central differences.
+        let (fq, fqd, ftau) = model.forward_dynamics_derivatives(&q, &qd, &tau);
+        assert_eq!(
+            ftau,
+            model.mass_matrix_inverse(&q),
+            "{name}: d qdd / d tau = M^-1"
+        );
+        for j in 0..N {
+            let unit = SVector::<f64, N>::from_fn(|k, _| if k == j { STEP } else { 0.0 });
+            let by_q = (model.forward_dynamics(&(q + unit), &qd, &tau)
+                - model.forward_dynamics(&(q - unit), &qd, &tau))
+                / (2.0 * STEP);
+            let by_qd = (model.forward_dynamics(&q, &(qd + unit), &tau)
+                - model.forward_dynamics(&q, &(qd - unit), &tau))
+                / (2.0 * STEP);
+            // M^-1 amplifies the differences' rounding by cond(M).
+            assert_close!(
+                name,
+                "d qdd / d q",
+                state,
+                fq.column(j).as_slice(),
+                by_q.as_slice(),
+                1e-5
+            );
+            assert_close!(
+                name,
+                "d qdd / d qd",
+                state,
+                fqd.column(j).as_slice(),
+                by_qd.as_slice(),
+                1e-5
+            );
+        }
+
         // d tau / d q and d tau / d qd against central differences of tau.
         let (dq, dqd) = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
         for j in 0..N {

@@ -154,6 +154,31 @@ pub trait RobotModel<const N: usize> {
                 c.solve(&(tau - d.nonlinear_effects()))
             })
     }
+    /// J-dot(q, qd) (6 x N), the time derivative of [`Self::jacobian`]; J-dot
+    /// qd is [`Self::jacobian_dot_qd`]. The default takes central
+    /// differences of J along qd; generated robots override it with the
+    /// exact closed form.
+    fn jacobian_derivative(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, 6, N> {
+        let h = 1e-6 / qd.amax().max(1.0);
+        (self.jacobian(&(q + qd * h)) - self.jacobian(&(q - qd * h))) / (2.0 * h)
+    }
+    /// The derivatives of forward dynamics at (q, qd, tau): (d qdd / d q,
+    /// d qdd / d qd, d qdd / d tau = M^-1), from qdd = forward_dynamics and
+    /// d qdd = -M^-1 d tau at that qdd (differentiating M qdd + h = tau).
+    /// Composed of the generated forward dynamics, M^-1 and inverse-dynamics
+    /// derivatives; two N x N products.
+    #[allow(clippy::type_complexity)]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let qdd = self.forward_dynamics(q, qd, tau);
+        let (dq, dqd) = self.inverse_dynamics_derivatives(q, qd, &qdd);
+        let m_inverse = self.mass_matrix_inverse(q);
+        (-(m_inverse * dq), -(m_inverse * dqd), m_inverse)
+    }
     /// (d tau / d q, d tau / d qd) of [`Self::inverse_dynamics`] (each N x N,
     /// column j the derivative by joint j; d tau / d qdd is M). Friction's
     /// Coulomb term contributes nothing (its derivative is zero away from

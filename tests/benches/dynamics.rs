@@ -120,6 +120,14 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
             model.inverse_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&qdd))
         })
     });
+    group.bench_function("composed/forward_dynamics_derivatives", |b| {
+        b.iter(|| {
+            model.forward_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&tau))
+        })
+    });
+    group.bench_function("generated/jacobian_derivative", |b| {
+        b.iter(|| model.jacobian_derivative(black_box(&q), black_box(&qd)))
+    });
     group.bench_function("generated/mass_matrix_inverse", |b| {
         b.iter(|| model.mass_matrix_inverse(black_box(&q)))
     });

@@ -11,6 +11,7 @@
 //! | friction              | viscous, Coulomb and offset per joint       | actuator.rs   |
 //! | mass_matrix_inverse, forward_dynamics | symbolic LDL^T of M           | ldl.rs        |
 //! | inverse_dynamics_derivatives | forward-mode differentiation of tau | graph/diff.rs |
+//! | jacobian_derivative   | J differentiated along qd (J-dot)           | graph/diff.rs |
 //!
 //! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
 //! enters inverse dynamics; b and g are the rigid bodies' alone.
@@ -112,6 +113,8 @@ pub struct Outputs {
     pub inverse_dynamics_dq: Vec<Vec<Id>>,
     /// d tau / d qd, one column per joint.
     pub inverse_dynamics_dqd: Vec<Vec<Id>>,
+    /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
+    pub jacobian_derivative: Vec<[Id; 6]>,
 }
 
 /// A robot's graph with the outputs of every function.
@@ -176,6 +179,20 @@ pub fn derive(chain: &Chain) -> Derivation {
     let column = |g: &mut Graph, symbol: Id| diff::derivatives(g, &inverse_dynamics, symbol);
     let inverse_dynamics_dq = inputs.q.iter().map(|&q| column(&mut g, q)).collect();
     let inverse_dynamics_dqd = inputs.qd.iter().map(|&qd| column(&mut g, qd)).collect();
+    // J-dot: the derivative of J along the motion, each q_j moving at qd_j.
+    let seeds: Vec<(Id, Id)> = inputs
+        .q
+        .iter()
+        .copied()
+        .zip(inputs.qd.iter().copied())
+        .collect();
+    let jacobian_derivative = jacobian
+        .iter()
+        .map(|column| {
+            let d = diff::directional(&mut g, column, &seeds);
+            [d[0], d[1], d[2], d[3], d[4], d[5]]
+        })
+        .collect();
     Derivation {
         graph: g,
         inputs,
@@ -192,6 +209,7 @@ pub fn derive(chain: &Chain) -> Derivation {
             forward_dynamics,
             inverse_dynamics_dq,
             inverse_dynamics_dqd,
+            jacobian_derivative,
         },
     }
 }

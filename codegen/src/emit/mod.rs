@@ -199,6 +199,16 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             fused: true,
         },
         FunctionSpec {
+            name: "jacobian_derivative",
+            summary: "J-dot(q, qd) (6 x DOF), the time derivative of the geometric Jacobian: rows as in `jacobian`, base frame; J-dot qd is `jacobian_dot_qd`.",
+            algorithm: "forward-mode differentiation of the Jacobian along qd",
+            arguments: &["q", "qd"],
+            returns: quote!(SMatrix<f64, 6, DOF>),
+            outputs: out.jacobian_derivative.iter().flatten().copied().collect(),
+            shape: Shape::Columns { rows: 6 },
+            fused: true,
+        },
+        FunctionSpec {
             name: "inverse_dynamics_derivatives",
             summary: "The derivatives of inverse dynamics (d tau / d q, d tau / d qd), each DOF x DOF, column j the derivative by joint j: friction's viscous part included, its Coulomb part's derivative zero (it is away from qd = 0, where sgn jumps). d tau / d qdd is M(q).",
             algorithm: "forward-mode differentiation of the recursive Newton-Euler expression graph",
@@ -394,6 +404,7 @@ fn model_impl(chain: &Chain) -> TokenStream {
             fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
             fn mass_matrix_inverse(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix_inverse(q) }
             fn forward_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, tau: &SVector<f64, DOF>) -> SVector<f64, DOF> { forward_dynamics(q, qd, tau) }
+            fn jacobian_derivative(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64, 6, DOF> { jacobian_derivative(q, qd) }
             fn inverse_dynamics_derivatives(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> (SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>) { inverse_dynamics_derivatives(q, qd, qdd) }
             fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
             fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }

@@ -1,8 +1,9 @@
 //! Forward-mode differentiation on the graph: the derivative of every node
-//! with respect to one symbol, as new nodes of the same graph.
+//! with respect to one symbol, or along a direction (a tangent per symbol),
+//! as new nodes of the same graph.
 //!
 //! ```text
-//!   d const = 0          d x = 1 if x is the symbol, else 0
+//!   d const = 0          d x = x's tangent (1 for the symbol differentiated by), else 0
 //!   d(-a) = -da          d(a +- b) = da +- db
 //!   d(a b) = da b + a db d(a / b) = (da - (a / b) db) / b
 //!   d sin a = cos a da   d cos a = -sin a da     d sgn a = 0 (away from 0)
@@ -17,16 +18,26 @@ use std::collections::HashMap;
 
 /// d output / d `symbol` for each of `outputs`.
 pub fn derivatives(g: &mut Graph, outputs: &[Id], symbol: Id) -> Vec<Id> {
+    let one = g.constant(1.0);
+    directional(g, outputs, &[(symbol, one)])
+}
+
+/// The directional derivative of each of `outputs` along `seeds`: the sum
+/// over `(symbol, tangent)` of d output / d symbol times tangent (nodes
+/// that may be symbols themselves: J-dot = sum_j dJ/dq_j qd_j seeds each
+/// q_j with qd_j).
+pub fn directional(g: &mut Graph, outputs: &[Id], seeds: &[(Id, Id)]) -> Vec<Id> {
     let mut memo: HashMap<Id, Id> = HashMap::new();
+    let seeds: HashMap<Id, Id> = seeds.iter().copied().collect();
     outputs
         .iter()
-        .map(|&id| derivative(g, id, symbol, &mut memo))
+        .map(|&id| derivative(g, id, &seeds, &mut memo))
         .collect()
 }
 
 /// d `id` / d `symbol`, children first (nodes are in topological order, so
 /// the recursion is a walk over the older nodes `id` reaches).
-fn derivative(g: &mut Graph, id: Id, symbol: Id, memo: &mut HashMap<Id, Id>) -> Id {
+fn derivative(g: &mut Graph, id: Id, seeds: &HashMap<Id, Id>, memo: &mut HashMap<Id, Id>) -> Id {
     if let Some(&d) = memo.get(&id) {
         return d;
     }
@@ -47,24 +58,21 @@ fn derivative(g: &mut Graph, id: Id, symbol: Id, memo: &mut HashMap<Id, Id>) -> 
             continue;
         }
         stack.pop();
-        let d = local(g, top, symbol, memo);
+        let d = local(g, top, seeds, memo);
         memo.insert(top, d);
     }
     memo[&id]
 }
 
 /// The derivative of node `id` from its children's, already in `memo`.
-fn local(g: &mut Graph, id: Id, symbol: Id, memo: &HashMap<Id, Id>) -> Id {
+fn local(g: &mut Graph, id: Id, seeds: &HashMap<Id, Id>, memo: &HashMap<Id, Id>) -> Id {
     let d = |child: Id| memo[&child];
     match g.node(id) {
         Node::Const(_) => g.zero(),
-        Node::Symbol(_) => {
-            if id == symbol {
-                g.constant(1.0)
-            } else {
-                g.zero()
-            }
-        }
+        Node::Symbol(_) => match seeds.get(&id) {
+            Some(&tangent) => tangent,
+            None => g.zero(),
+        },
         Node::Neg(a) => {
             let da = d(a);
             g.neg(da)

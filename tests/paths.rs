@@ -71,10 +71,25 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
     for state in 0..200 {
         let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
         let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
+        let qdd: SVector<f64, N> = rng.joint_vector(&robot, 1.5);
         fma::force_plain(false);
         let on_default = outputs(&model, &q, &qd);
+        let derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
         fma::force_plain(true);
         let plain = outputs(&model, &q, &qd);
+        let plain_derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
+        // The long body of the derivatives runs through `fma::run`: its
+        // paths agree to rounding too.
+        for (default, plain) in [
+            (derivatives.0, plain_derivatives.0),
+            (derivatives.1, plain_derivatives.1),
+        ] {
+            assert!(
+                relative(&entries(&default), &entries(&plain)) <= 1e-12,
+                "{}: state {state}: the derivatives' paths differ beyond rounding",
+                R::NAME
+            );
+        }
         for (i, name) in NAMES.iter().enumerate() {
             let at = || format!("{}: state {state}: {name}", R::NAME);
             // A build that targets FMA has only the fused path: `plain` is

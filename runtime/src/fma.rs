@@ -81,6 +81,57 @@ pub fn dispatch<T>(plain: impl FnOnce() -> T, fused_body: impl FnOnce() -> T) ->
     }
 }
 
+/// A generated function's body as a type: `run::<F>` is the body with its
+/// multiply-adds fused when `F`. What [`run`] takes where a closure would be
+/// too long for LLVM to inline into the AVX2 and FMA copy: a closure holding
+/// a body of thousands of operations is left out of line, compiled without
+/// FMA, and every fused step becomes a software routine; `Body::run`, a
+/// static `#[inline(always)]` call, is inlined there whatever its length.
+pub trait Body<A> {
+    /// What the body returns.
+    type Output;
+    /// The body on the path `F` (fused when true).
+    fn run<const F: bool>(arguments: A) -> Self::Output;
+}
+
+/// [`dispatch`] for a [`Body`]: `B::run::<true>` compiled for AVX2 and FMA
+/// where [`fused`] says so, `B::run::<FUSED>` elsewhere.
+///
+/// ```
+/// use projdyn::fma::{mul_add, run, Body};
+/// struct Fma3;
+/// impl Body<(f64, f64, f64)> for Fma3 {
+///     type Output = f64;
+///     #[inline(always)]
+///     fn run<const F: bool>((a, b, c): (f64, f64, f64)) -> f64 { mul_add::<F>(a, b, c) }
+/// }
+/// let r = run::<Fma3, _>((0.1, 10.0, -1.0));
+/// assert!(r == 0.0 || r == 5.551115123125783e-17);
+/// ```
+#[inline(always)]
+pub fn run<B: Body<A>, A>(arguments: A) -> B::Output {
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+    if fused() {
+        // SAFETY: `fused()` found AVX2 and FMA on this CPU, with the OS
+        // saving their registers: what `run_with_avx2_fma` is compiled for.
+        #[allow(unsafe_code)]
+        return unsafe { run_with_avx2_fma::<B, A>(arguments) };
+    }
+    if FUSED {
+        B::run::<true>(arguments)
+    } else {
+        B::run::<false>(arguments)
+    }
+}
+
+/// `B::run::<true>` in a function compiled for AVX2 and FMA; the body, an
+/// `#[inline(always)]` static call, is inlined here and compiled for them.
+#[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+#[target_feature(enable = "avx2,fma")]
+fn run_with_avx2_fma<B: Body<A>, A>(arguments: A) -> B::Output {
+    B::run::<true>(arguments)
+}
+
 /// Calls `body` in a function compiled for AVX2 and FMA, so that the body,
 /// inlined here, is compiled for them too (its `mul_add::<true>` one
 /// `vfmadd` instruction each).

@@ -13,7 +13,10 @@
 //! A function whose body has multiply-adds or sines is two items: the body,
 //! `name_body<const F: bool>`, always inlined, and the public `name`, one
 //! call of `projdyn::fma::dispatch`, which runs the body on the CPU path of
-//! this process (compiled for AVX2 and FMA where the CPU has them). The
+//! this process (compiled for AVX2 and FMA where the CPU has them). A body
+//! of thousands of operations (`inverse_dynamics_derivatives`) is instead a
+//! `projdyn::fma::Body` type run by `projdyn::fma::run`, whose static call
+//! LLVM inlines into the AVX2 and FMA copy however long it is. The
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it.
 
@@ -38,11 +41,12 @@ struct FunctionSpec {
     returns: TokenStream,
     outputs: Vec<Id>,
     shape: Shape,
-    /// Whether it gets the fused CPU path. Off for bodies so long that
-    /// LLVM leaves `projdyn::fma::dispatch`'s closure out of line, compiled
-    /// without FMA, where every fused step would be a software routine
-    /// (the Panda's derivatives ran 2.9x slower fused than plain).
-    fused: bool,
+    /// Whether the body is long enough (thousands of operations) to be
+    /// emitted as a `projdyn::fma::Body` type rather than in a closure:
+    /// LLVM leaves a closure that long out of line, compiled without FMA,
+    /// where every fused step becomes a software routine (the Panda's
+    /// derivatives ran 3x slower fused than plain that way).
+    long: bool,
 }
 
 /// The operation count of each generated function, in emission order.
@@ -60,7 +64,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Matrix4<f64>),
             outputs: out.forward_kinematics.iter().flatten().copied().collect(),
             shape: Shape::Matrix4,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "jacobian",
@@ -70,7 +74,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "jacobian_dot_qd",
@@ -80,7 +84,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Vector6<f64>),
             outputs: out.jacobian_dot_qd.to_vec(),
             shape: Shape::Vector6,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "mass_matrix",
@@ -90,7 +94,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "coriolis",
@@ -100,7 +104,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.coriolis.clone(),
             shape: Shape::Vector,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "gravity",
@@ -110,7 +114,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.gravity.clone(),
             shape: Shape::Vector,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "friction",
@@ -120,7 +124,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.friction.clone(),
             shape: Shape::Vector,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "dynamics",
@@ -144,7 +148,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("friction", Shape::Vector, n),
                 ],
             },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "kinematics",
@@ -166,7 +170,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("jacobian_dot_qd", Shape::Vector6, 6),
                 ],
             },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "inverse_dynamics",
@@ -176,7 +180,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.inverse_dynamics.clone(),
             shape: Shape::Vector,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "mass_matrix_inverse",
@@ -186,7 +190,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "forward_dynamics",
@@ -196,7 +200,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.forward_dynamics.clone(),
             shape: Shape::Vector,
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "jacobian_derivative",
@@ -206,7 +210,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian_derivative.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
-            fused: true,
+            long: false,
         },
         FunctionSpec {
             name: "inverse_dynamics_derivatives",
@@ -223,7 +227,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                 (Shape::Columns { rows: n }, n * n),
                 (Shape::Columns { rows: n }, n * n),
             ]),
-            fused: false,
+            long: true,
         },
     ]
 }
@@ -282,6 +286,50 @@ fn function_tokens(
         plain_function(&docs, &signature, &block)
     };
     Ok((tokens, counts))
+}
+
+/// A long body as a `projdyn::fma::Body` type, run by `projdyn::fma::run`:
+/// the same CPU choice as `dispatch`, the body inlined into its AVX2 and FMA
+/// copy however long it is.
+fn long_function(docs: &TokenStream, signature: &Signature, block: &syn::Block) -> TokenStream {
+    let (name, returns) = (signature.name(), &signature.spec.returns);
+    let body_type = format_ident!("{}Body", names::type_name(signature.spec.name));
+    let body_doc = format!(
+        " The body of [`{}`], its multiply-adds fused when `F`.",
+        signature.spec.name
+    );
+    let parameters = signature.parameters(false);
+    let arguments = signature.arguments();
+    let argument_types: Vec<TokenStream> = arguments
+        .iter()
+        .map(|_| quote!(&'a SVector<f64, DOF>))
+        .collect();
+    let pattern = signature.spec.arguments.iter().map(|a| {
+        if signature.used.contains(a) {
+            format_ident!("{a}")
+        } else {
+            format_ident!("_{a}")
+        }
+    });
+    let allow = allow_literals();
+    quote! {
+        #docs
+        #[must_use]
+        pub fn #name(#(#parameters),*) -> #returns {
+            projdyn::fma::run::<#body_type, _>((#(#arguments,)*))
+        }
+
+        #[doc = #body_doc]
+        struct #body_type;
+
+        impl<'a> projdyn::fma::Body<(#(#argument_types,)*)> for #body_type {
+            type Output = #returns;
+
+            #allow
+            #[inline(always)]
+            fn run<const F: bool>((#(#pattern,)*): (#(#argument_types,)*)) -> #returns #block
+        }
+    }
 }
 
 /// A generated function's name, parameters and return type.
@@ -354,21 +402,17 @@ fn dispatched_function(
     let (parameters, inner) = (signature.parameters(false), signature.parameters(true));
     let arguments = signature.arguments();
     let allow = allow_literals();
-    let call = if signature.spec.fused {
-        quote! {
-            projdyn::fma::dispatch(
-                || #body_name::<false>(#(#arguments),*),
-                || #body_name::<true>(#(#arguments),*),
-            )
-        }
-    } else {
-        quote!(#body_name::<false>(#(#arguments),*))
-    };
+    if signature.spec.long {
+        return long_function(docs, signature, block);
+    }
     quote! {
         #docs
         #[must_use]
         pub fn #name(#(#parameters),*) -> #returns {
-            #call
+            projdyn::fma::dispatch(
+                || #body_name::<false>(#(#arguments),*),
+                || #body_name::<true>(#(#arguments),*),
+            )
         }
 
         #[doc = #body_doc]

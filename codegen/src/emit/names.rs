@@ -5,7 +5,15 @@
 
 /// Names the module defines or imports that a struct name could shadow, and
 /// the Rust keywords that UpperCamelCase can produce.
-const TAKEN: [&str; 6] = ["Matrix4", "SMatrix", "SVector", "Vector6", "Self", "Model"];
+const TAKEN: [&str; 7] = [
+    "Matrix4",
+    "SMatrix",
+    "SVector",
+    "Vector6",
+    "Self",
+    "Model",
+    "InverseDynamicsDerivativesBody",
+];
 
 /// The module's unit struct name: the robot name in UpperCamelCase, with
 /// `Robot` appended where that would be empty, a keyword, a name the module

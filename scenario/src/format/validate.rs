@@ -90,6 +90,7 @@ impl Validator<'_> {
         Ok(value)
     }
 
+    /// `expected` numbers for `of` (e.g. "a normal"), entries named `field[i]`.
     fn numbers(
         &self,
         field: &str,
@@ -97,13 +98,35 @@ impl Validator<'_> {
         expected: usize,
         of: &str,
     ) -> Result<Vec<f64>, Error> {
+        self.list_of_numbers(field, scalars, expected, of, false)
+    }
+
+    /// One number per joint of the robot (`robot_has` says which robot and
+    /// `dof`), entries named "joint i (name)".
+    fn joint_numbers(
+        &self,
+        field: &str,
+        scalars: &[Scalar],
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<Vec<f64>, Error> {
+        self.list_of_numbers(field, scalars, dof, robot_has, true)
+    }
+
+    fn list_of_numbers(
+        &self,
+        field: &str,
+        scalars: &[Scalar],
+        expected: usize,
+        of: &str,
+        per_joint: bool,
+    ) -> Result<Vec<f64>, Error> {
         if scalars.len() != expected {
             return Err(self.invalid(
                 field,
                 format!("has {} values, {of} needs {expected}", scalars.len()),
             ));
         }
-        let per_joint = expected == self.joints.len() && of.ends_with(" joints)");
         scalars
             .iter()
             .enumerate()
@@ -138,12 +161,15 @@ impl Validator<'_> {
         }
     }
 
+    /// `expected` signals, one per joint (`per_joint`: entries named
+    /// "joint i (name)") or per task axis of `of`.
     fn signals(
         &self,
         field: &str,
         raw: &[RawSignal],
         expected: usize,
         of: &str,
+        per_joint: bool,
     ) -> Result<Vec<Signal>, Error> {
         if raw.len() != expected {
             return Err(self.invalid(
@@ -151,7 +177,6 @@ impl Validator<'_> {
                 format!("has {} components, {of} needs {expected}", raw.len()),
             ));
         }
-        let per_joint = expected == self.joints.len() && of.ends_with(" joints)");
         raw.iter()
             .enumerate()
             .map(|(i, s)| self.signal(&self.entry(field, i, per_joint), s))
@@ -166,9 +191,9 @@ impl Validator<'_> {
         let controller = self.controller(&raw.controller)?;
         let law = controller.law;
         let task_axes = self.task_axes(&raw.controller, law)?;
-        let q0 = self.numbers("initial.q", &raw.initial.q, dof, &robot_has)?;
+        let q0 = self.joint_numbers("initial.q", &raw.initial.q, dof, &robot_has)?;
         let qd0 = match &raw.initial.qd {
-            Some(qd) => self.numbers("initial.qd", qd, dof, &robot_has)?,
+            Some(qd) => self.joint_numbers("initial.qd", qd, dof, &robot_has)?,
             None => vec![0.0; dof],
         };
         let (joint_reference, task_reference) = self.references(
@@ -367,7 +392,7 @@ impl Validator<'_> {
         robot_has: &str,
     ) -> Result<Option<(Vec<f64>, f64, f64)>, Error> {
         let Some(s) = raw else { return Ok(None) };
-        let kt = self.numbers(
+        let kt = self.joint_numbers(
             "saturation.torque_constant",
             &s.torque_constant,
             dof,
@@ -634,7 +659,9 @@ impl Validator<'_> {
                     format!("`{name}` is not a posture; give one value per joint or `start`"),
                 ))
             }
-            RawPoint::At(q) => Some(self.numbers("controller.posture.q", q, dof, robot_has)?),
+            RawPoint::At(q) => {
+                Some(self.joint_numbers("controller.posture.q", q, dof, robot_has)?)
+            }
         };
         Ok(Some(PostureSpec {
             q,
@@ -766,7 +793,7 @@ impl Validator<'_> {
                     ),
                 ));
             }
-            let signals = self.signals("reference.task", task, linear, "controller.task")?;
+            let signals = self.signals("reference.task", task, linear, "controller.task", false)?;
             if signals.contains(&Signal::Solve) || signals.contains(&Signal::Start) {
                 return Err(self.invalid(
                     "reference.task",
@@ -779,7 +806,7 @@ impl Validator<'_> {
             return Err(self.invalid("reference.task", "a joint law follows reference.joints"));
         }
         let joints = match &raw.joints {
-            Some(j) => self.signals("reference.joints", j, dof, robot_has)?,
+            Some(j) => self.signals("reference.joints", j, dof, robot_has, true)?,
             None => {
                 return Err(self.invalid(
                     "reference.joints",

@@ -196,14 +196,8 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         stuck: &[bool; N],
         tolerance: &Tolerance,
     ) -> SVector<f64, K> {
-        let held = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_fn(|i, _| {
-            if stuck[i] {
-                1.0
-            } else {
-                0.0
-            }
-        }));
-        let free = SMatrix::<f64, N, N>::identity() - held;
+        let held = selector(stuck, true);
+        let free = selector(stuck, false);
         // Z: the projector onto null(Jc_F^T), the multipliers the free joints do not feel.
         let Jc_F_T = free * self.Jc.transpose();
         let Z =
@@ -243,7 +237,6 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         held: &[bool; N],
         tolerance: &Tolerance,
     ) -> Result<(SVector<f64, N>, SVector<f64, K>), Error> {
-        let free = SVector::<f64, N>::from_fn(|i, _| if held[i] { 0.0 } else { 1.0 });
         let mut M = self.M;
         for i in (0..N).filter(|i| held[*i]) {
             M.row_mut(i).fill(0.0);
@@ -251,7 +244,7 @@ impl<const N: usize, const K: usize> Plant<N, K> {
             M[(i, i)] = 1.0;
             rhs[i] = 0.0;
         }
-        let Jc = self.Jc * SMatrix::<f64, N, N>::from_diagonal(&free);
+        let Jc = self.Jc * selector(held, false);
         let L_inv = M
             .cholesky()
             .and_then(|chol| {
@@ -270,6 +263,20 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         let lambda = G_pinv.transpose() * correction;
         Ok((x, lambda))
     }
+}
+
+/// The diagonal 0/1 matrix that keeps the joints whose flag is `which`
+/// (`selector(stuck, false)` keeps the free joints).
+fn selector<const N: usize>(flags: &[bool; N], which: bool) -> SMatrix<f64, N, N> {
+    SMatrix::from_diagonal(&SVector::from_fn(
+        |i, _| {
+            if flags[i] == which {
+                1.0
+            } else {
+                0.0
+            }
+        },
+    ))
 }
 
 /// The friction modes at rest-or-moving state `(q, qd)` for torque `Gamma`
@@ -359,16 +366,7 @@ pub fn project_holding<
     tolerance: &Tolerance,
     iterations: usize,
 ) -> f64 {
-    let free =
-        SMatrix::<f64, N, N>::from_diagonal(&SVector::from_fn(
-            |i, _| {
-                if held[i] {
-                    0.0
-                } else {
-                    1.0
-                }
-            },
-        ));
+    let free = selector(held, false);
     let mut violation = 0.0;
     for iteration in 0..=iterations {
         let tool = ToolKinematics::evaluate(model, q, qd);

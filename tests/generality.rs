@@ -131,6 +131,48 @@ fn check(chain: &Chain, seed: u64) {
                 );
             }
         }
+        // Forward dynamics' derivatives: -M^-1 d tau (tau's derivatives are
+        // at this qdd, which forward dynamics returns for this tau), and
+        // central differences of forward dynamics from the reference's M and
+        // h, held to 1e-5 for cond(M) as above.
+        let forward = |q: &DVector<f64>, qd: &DVector<f64>| {
+            let h = reference::inverse_dynamics(chain, q, qd, &DVector::zeros(n));
+            reference::mass_matrix(chain, q)
+                .lu()
+                .solve(&(&tau - h))
+                .unwrap()
+        };
+        for j in 0..n {
+            let unit = DVector::from_fn(n, |k, _| if k == j { h } else { 0.0 });
+            let by_q = (forward(&(&q + &unit), &qd) - forward(&(&q - &unit), &qd)) / (2.0 * h);
+            let by_qd = (forward(&q, &(&qd + &unit)) - forward(&q, &(&qd - &unit))) / (2.0 * h);
+            for (what, ids, dtau, want) in [
+                (
+                    "d qdd / d q",
+                    &out.forward_dynamics_dq[j],
+                    &out.inverse_dynamics_dq[j],
+                    by_q,
+                ),
+                (
+                    "d qdd / d qd",
+                    &out.forward_dynamics_dqd[j],
+                    &out.inverse_dynamics_dqd[j],
+                    by_qd,
+                ),
+            ] {
+                let identity = -(&m_inverse * DVector::from_vec(at(dtau)));
+                for (against, want, tolerance) in [
+                    ("-M^-1 d tau", identity.as_slice(), 1e-8),
+                    ("central differences", want.as_slice(), 1e-5),
+                ] {
+                    let (error, entry) = relative_error(&at(ids), want);
+                    assert!(
+                        error < tolerance,
+                        "random chain seed {seed} ({n} joints): {what} column {j} against {against}: state {state}: entry {entry} off by {error:.2e}"
+                    );
+                }
+            }
+        }
         for (function, got, want) in solves {
             let (error, entry) = relative_error(&got, &want);
             assert!(

@@ -94,6 +94,19 @@ fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
             model.mass_matrix_inverse(&q),
             "{name}: d qdd / d tau = M^-1"
         );
+        // d qdd / d x = -M^-1 d tau / d x at the qdd forward dynamics gives.
+        let (dq_at, dqd_at) =
+            model.inverse_dynamics_derivatives(&q, &qd, &model.forward_dynamics(&q, &qd, &tau));
+        for (what, got, dtau) in [("d qdd / d q", fq, dq_at), ("d qdd / d qd", fqd, dqd_at)] {
+            assert_close!(
+                name,
+                what,
+                state,
+                got.as_slice(),
+                (-(ftau * dtau)).as_slice(),
+                1e-10
+            );
+        }
         for j in 0..N {
             let unit = SVector::<f64, N>::from_fn(|k, _| if k == j { STEP } else { 0.0 });
             let by_q = (model.forward_dynamics(&(q + unit), &qd, &tau)

@@ -58,3 +58,46 @@ fn the_combined_functions_share_their_subexpressions() {
         );
     }
 }
+
+/// The operation counts of the derivatives on random DH chains of 2 to 12
+/// joints (the same seed each length): forward mode is one pass per joint
+/// coordinate, each at most as long as inverse dynamics, so d tau grows as
+/// n times inverse dynamics; the derivatives of forward dynamics add the
+/// n^3 of -M^-1 d tau.
+/// `cargo test -p projdyn-tests --test main growth -- --nocapture` prints
+/// the table in BENCHMARKS.md.
+#[test]
+fn derivative_operations_grow_no_faster_than_their_algorithms() {
+    use projdyn_codegen::{derive::derive, emit::module_source};
+    use projdyn_tests::chains::random_dh_chain;
+    let functions = [
+        "inverse_dynamics",
+        "mass_matrix_inverse",
+        "forward_dynamics",
+        "inverse_dynamics_derivatives",
+        "forward_dynamics_derivatives",
+    ];
+    println!("| joints | {} |", functions.join(" | "));
+    let mut totals = Vec::new();
+    for n in 2..=12 {
+        let chain = random_dh_chain(7, n);
+        let (_, counts) = module_source(&chain, &derive(&chain)).unwrap();
+        let row: Vec<usize> = functions
+            .iter()
+            .map(|f| counts.iter().find(|(name, _)| name == f).unwrap().1.total())
+            .collect();
+        let cells: Vec<String> = row.iter().map(ToString::to_string).collect();
+        println!("| {n} | {} |", cells.join(" | "));
+        totals.push(row);
+    }
+    for (i, row) in totals.iter().enumerate() {
+        let n = i + 2;
+        let [id, m_inverse, fd, dtau, dqdd] = [row[0], row[1], row[2], row[3], row[4]];
+        // Forward mode: 2n passes, none longer than inverse dynamics.
+        assert!(dtau <= 2 * n * id, "{n} joints: d tau {dtau} > 2n x {id}");
+        // One closed form costs less than its parts composed: forward
+        // dynamics, M^-1, d tau and the 2 n^2 dot products of n terms.
+        let composed = fd + m_inverse + dtau + 2 * n * n * (2 * n - 1);
+        assert!(dqdd < composed, "{n} joints: d qdd {dqdd} >= {composed}");
+    }
+}

@@ -165,8 +165,10 @@ pub trait RobotModel<const N: usize> {
     /// The derivatives of forward dynamics at (q, qd, tau): (d qdd / d q,
     /// d qdd / d qd, d qdd / d tau = M^-1), from qdd = forward_dynamics and
     /// d qdd = -M^-1 d tau at that qdd (differentiating M qdd + h = tau).
-    /// Composed of the generated forward dynamics, M^-1 and inverse-dynamics
-    /// derivatives; two N x N products.
+    /// The default composes [`Self::forward_dynamics`],
+    /// [`Self::inverse_dynamics_derivatives`] and [`Self::mass_matrix_inverse`];
+    /// generated robots override it with one closed form sharing their
+    /// subexpressions.
     #[allow(clippy::type_complexity)]
     fn forward_dynamics_derivatives(
         &self,

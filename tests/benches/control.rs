@@ -10,7 +10,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::{SVector, Vector1, Vector2};
-use projdyn::constraint::ToolPlane;
+use projdyn::constraint::{ToolPlane, Unconstrained};
 use projdyn::estimation::ForceEstimate;
 use projdyn::friction::JointFriction;
 use projdyn::sim::{SimConfig, Simulator};
@@ -55,6 +55,25 @@ fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
         Simulator::<R, ToolPlane, N, 1>::new(model, plane, q, SimConfig::default()).unwrap();
     let tau = laws.compute(0, &d).unwrap();
     group.bench_function("sim_step", |b| b.iter(|| sim.step(black_box(&tau))));
+    // The free robot (k = 0), held against gravity: the unconstrained plant.
+    let mut free =
+        Simulator::<R, Unconstrained, N, 0>::new(model, Unconstrained, q, SimConfig::default())
+            .unwrap();
+    let hold = d.h;
+    group.bench_function("sim_step_free", |b| {
+        b.iter(|| {
+            if free.time() > 0.2 {
+                free = Simulator::<R, Unconstrained, N, 0>::new(
+                    model,
+                    Unconstrained,
+                    q,
+                    SimConfig::default(),
+                )
+                .unwrap();
+            }
+            free.step(black_box(&hold))
+        })
+    });
     // Every joint with viscous and Coulomb friction, half of them pushed past
     // their bound: each step sorts stuck from slipping joints (KKT solves
     // with joints held) and integrates with the modes held.

@@ -120,9 +120,19 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
             model.inverse_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&qdd))
         })
     });
-    group.bench_function("composed/forward_dynamics_derivatives", |b| {
+    group.bench_function("generated/forward_dynamics_derivatives", |b| {
         b.iter(|| {
             model.forward_dynamics_derivatives(black_box(&q), black_box(&qd), black_box(&tau))
+        })
+    });
+    // The same from the generated parts, as `RobotModel`'s default composes them.
+    group.bench_function("composed/forward_dynamics_derivatives", |b| {
+        b.iter(|| {
+            let (q, qd) = (black_box(&q), black_box(&qd));
+            let qdd = model.forward_dynamics(q, qd, black_box(&tau));
+            let (dq, dqd) = model.inverse_dynamics_derivatives(q, qd, &qdd);
+            let m_inverse = model.mass_matrix_inverse(q);
+            (-(m_inverse * dq), -(m_inverse * dqd), m_inverse)
         })
     });
     group.bench_function("generated/jacobian_derivative", |b| {

@@ -10,8 +10,9 @@
 //! | coriolis, gravity, id | recursive Newton-Euler                      | rnea.rs       |
 //! | friction              | viscous, Coulomb and offset per joint       | actuator.rs   |
 //! | mass_matrix_inverse, forward_dynamics | symbolic LDL^T of M           | ldl.rs        |
-//! | inverse_dynamics_derivatives | forward-mode differentiation of tau | graph/diff.rs |
-//! | jacobian_derivative   | J differentiated along qd (J-dot)           | graph/diff.rs |
+//! | inverse_dynamics_derivatives | forward-mode differentiation of tau | derivatives.rs |
+//! | forward_dynamics_derivatives | -M^-1 d tau at qdd = forward dynamics | derivatives.rs |
+//! | jacobian_derivative   | J differentiated along qd (J-dot)           | derivatives.rs |
 //!
 //! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
 //! enters inverse dynamics; b and g are the rigid bodies' alone.
@@ -21,6 +22,7 @@
 
 pub mod actuator;
 pub mod crba;
+pub mod derivatives;
 pub mod grouping;
 pub mod joints;
 pub mod kinematics;
@@ -29,7 +31,7 @@ pub mod rnea;
 pub mod spatial;
 
 use crate::chain::Chain;
-use crate::graph::{diff, Graph, Id, SymbolSource};
+use crate::graph::{Graph, Id, SymbolSource};
 
 /// The symbols of the joint state and the sines and cosines of revolute angles.
 #[derive(Clone, Debug)]
@@ -113,6 +115,10 @@ pub struct Outputs {
     pub inverse_dynamics_dq: Vec<Vec<Id>>,
     /// d tau / d qd, one column per joint.
     pub inverse_dynamics_dqd: Vec<Vec<Id>>,
+    /// d qdd / d q of forward dynamics, one column per joint.
+    pub forward_dynamics_dq: Vec<Vec<Id>>,
+    /// d qdd / d qd of forward dynamics, one column per joint.
+    pub forward_dynamics_dqd: Vec<Vec<Id>>,
     /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
     pub jacobian_derivative: Vec<[Id; 6]>,
 }
@@ -167,32 +173,26 @@ pub fn derive(chain: &Chain) -> Derivation {
     inputs.add_torques(&mut g);
     let factors = ldl::factorise(&mut g, &mass_matrix);
     let mass_matrix_inverse = factors.inverse(&mut g);
+    // h = b + g + friction from one Newton-Euler pass with qdd = 0 (cheaper
+    // than the separate passes of b and g).
+    let rigid_body_h = rnea::rnea(&mut g, chain, &links, &inertias, &inputs.qd, &zeros, true);
     let free: Vec<Id> = (0..n)
         .map(|i| {
-            let h = g.add(coriolis[i], gravity[i]);
-            let h = g.add(h, friction[i]);
+            let h = g.add(rigid_body_h[i], friction[i]);
             g.sub(inputs.tau[i], h)
         })
         .collect();
     let forward_dynamics = factors.solve(&mut g, &free);
-    // The derivatives of inverse dynamics, forward mode on the graph.
-    let column = |g: &mut Graph, symbol: Id| diff::derivatives(g, &inverse_dynamics, symbol);
-    let inverse_dynamics_dq = inputs.q.iter().map(|&q| column(&mut g, q)).collect();
-    let inverse_dynamics_dqd = inputs.qd.iter().map(|&qd| column(&mut g, qd)).collect();
-    // J-dot: the derivative of J along the motion, each q_j moving at qd_j.
-    let seeds: Vec<(Id, Id)> = inputs
-        .q
-        .iter()
-        .copied()
-        .zip(inputs.qd.iter().copied())
-        .collect();
-    let jacobian_derivative = jacobian
-        .iter()
-        .map(|column| {
-            let d = diff::directional(&mut g, column, &seeds);
-            [d[0], d[1], d[2], d[3], d[4], d[5]]
-        })
-        .collect();
+    let (inverse_dynamics_dq, inverse_dynamics_dqd) =
+        derivatives::inverse_dynamics(&mut g, &inverse_dynamics, &inputs);
+    let (forward_dynamics_dq, forward_dynamics_dqd) = derivatives::forward_dynamics(
+        &mut g,
+        (&inverse_dynamics_dq, &inverse_dynamics_dqd),
+        &inputs,
+        &forward_dynamics,
+        &mass_matrix_inverse,
+    );
+    let jacobian_derivative = derivatives::jacobian(&mut g, &jacobian, &inputs);
     Derivation {
         graph: g,
         inputs,
@@ -209,6 +209,8 @@ pub fn derive(chain: &Chain) -> Derivation {
             forward_dynamics,
             inverse_dynamics_dq,
             inverse_dynamics_dqd,
+            forward_dynamics_dq,
+            forward_dynamics_dqd,
             jacobian_derivative,
         },
     }

@@ -3,10 +3,11 @@
 //!
 //! The file holds `DOF`, `JOINT_NAMES`, the limits (`POSITION_LIMITS`,
 //! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the friction parameters
-//! (`FRICTION`), the eight functions, `mass_matrix_inverse` and
-//! `forward_dynamics` (a symbolic LDL^T of M), the combined
-//! `dynamics` and `kinematics`, and a unit struct
-//! implementing `projdyn::RobotModel`, so `mod arm { include!("arm.rs"); }`
+//! (`FRICTION`), one function per `FunctionSpec` (the kinematics, the
+//! dynamics, forward dynamics and M^-1, the derivatives, the combined
+//! `dynamics` and `kinematics`), and a unit struct implementing
+//! `projdyn::RobotModel` with one method per spec calling its function, so
+//! adding a function is adding a spec. `mod arm { include!("arm.rs"); }`
 //! compiles in any crate that depends on `projdyn` (the nalgebra types come
 //! through `projdyn::nalgebra`, whatever nalgebra version the crate uses).
 //!
@@ -14,7 +15,7 @@
 //! `name_body<const F: bool>`, always inlined, and the public `name`, one
 //! call of `projdyn::fma::dispatch`, which runs the body on the CPU path of
 //! this process (compiled for AVX2 and FMA where the CPU has them). A body
-//! of thousands of operations (`inverse_dynamics_derivatives`) is instead a
+//! of thousands of operations (the derivatives of the dynamics) is instead a
 //! `projdyn::fma::Body` type run by `projdyn::fma::run`, whose static call
 //! LLVM inlines into the AVX2 and FMA copy however long it is. The
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
@@ -229,6 +230,25 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             ]),
             long: true,
         },
+        FunctionSpec {
+            name: "forward_dynamics_derivatives",
+            summary: "The derivatives of forward dynamics (d qdd / d q, d qdd / d qd, d qdd / d tau = M(q)^-1), each DOF x DOF, column j the derivative by joint j (by tau_j for the last), at qdd = forward_dynamics(q, qd, tau); friction as in `inverse_dynamics_derivatives`.",
+            algorithm: "-M^-1 times the forward-mode derivatives of recursive Newton-Euler at qdd = forward_dynamics, M^-1 and qdd by a symbolic LDL^T of M",
+            arguments: &["q", "qd", "tau"],
+            returns: quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
+            outputs: [
+                out.forward_dynamics_dq.concat(),
+                out.forward_dynamics_dqd.concat(),
+                out.mass_matrix_inverse.concat(),
+            ]
+            .concat(),
+            shape: Shape::Tuple(vec![
+                (Shape::Columns { rows: n }, n * n),
+                (Shape::Columns { rows: n }, n * n),
+                (Shape::Columns { rows: n }, n * n),
+            ]),
+            long: true,
+        },
     ]
 }
 
@@ -422,7 +442,18 @@ fn dispatched_function(
     }
 }
 
-fn model_impl(chain: &Chain) -> TokenStream {
+/// The unit struct implementing `projdyn::RobotModel`: the constants, and
+/// one method per generated function (each spec is a trait method of the
+/// same name and signature), calling it.
+fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
+    let methods = specs.iter().map(|spec| {
+        let name = format_ident!("{}", spec.name);
+        let returns = &spec.returns;
+        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
+        quote! {
+            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
+        }
+    });
     let name = &chain.name;
     let ty = format_ident!("{}", names::type_name(name));
     let doc = format!(" The `{name}` robot as a [`projdyn::RobotModel`]: every method calls the generated function of the same name.");
@@ -434,24 +465,11 @@ fn model_impl(chain: &Chain) -> TokenStream {
         impl projdyn::RobotModel<DOF> for #ty {
             const NAME: &'static str = #name;
             fn joint_names(&self) -> [&'static str; DOF] { JOINT_NAMES }
-            fn forward_kinematics(&self, q: &SVector<f64, DOF>) -> Matrix4<f64> { forward_kinematics(q) }
-            fn jacobian(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, 6, DOF> { jacobian(q) }
-            fn jacobian_dot_qd(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> Vector6<f64> { jacobian_dot_qd(q, qd) }
-            fn mass_matrix(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix(q) }
-            fn coriolis(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { coriolis(q, qd) }
-            fn gravity(&self, q: &SVector<f64, DOF>) -> SVector<f64, DOF> { gravity(q) }
-            fn friction(&self, qd: &SVector<f64, DOF>) -> SVector<f64, DOF> { friction(qd) }
+            #(#methods)*
             fn position_limits(&self) -> [(f64, f64); DOF] { POSITION_LIMITS }
             fn velocity_limits(&self) -> [f64; DOF] { VELOCITY_LIMITS }
             fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
             fn friction_parameters(&self) -> [projdyn::friction::JointFriction; DOF] { FRICTION }
-            fn inverse_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> SVector<f64, DOF> { inverse_dynamics(q, qd, qdd) }
-            fn mass_matrix_inverse(&self, q: &SVector<f64, DOF>) -> SMatrix<f64, DOF, DOF> { mass_matrix_inverse(q) }
-            fn forward_dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, tau: &SVector<f64, DOF>) -> SVector<f64, DOF> { forward_dynamics(q, qd, tau) }
-            fn jacobian_derivative(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64, 6, DOF> { jacobian_derivative(q, qd) }
-            fn inverse_dynamics_derivatives(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>, qdd: &SVector<f64, DOF>) -> (SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>) { inverse_dynamics_derivatives(q, qd, qdd) }
-            fn dynamics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Dynamics<DOF> { dynamics(q, qd) }
-            fn kinematics(&self, q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> projdyn::model::Kinematics<DOF> { kinematics(q, qd) }
         }
     }
 }
@@ -555,12 +573,13 @@ pub fn module_source(
     items.push(limit_constants(chain));
     items.push(friction_constant(chain));
     let mut counts = Vec::new();
-    for spec in function_specs(derivation) {
-        let (tokens, count) = function_tokens(&spec, derivation, chain)?;
+    let specs = function_specs(derivation);
+    for spec in &specs {
+        let (tokens, count) = function_tokens(spec, derivation, chain)?;
         items.push(tokens);
         counts.push((spec.name, count));
     }
-    items.push(model_impl(chain));
+    items.push(model_impl(chain, &specs));
     let file: syn::File = syn::parse2(quote!(#(#items)*))?;
     let header = format!(
         "// Closed-form dynamics of `{}`, generated by projdyn-codegen from `{}`.\n// Do not edit: change the YAML file and rebuild.\n\n",

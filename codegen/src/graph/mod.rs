@@ -10,6 +10,7 @@
 pub mod count;
 pub mod diff;
 pub mod eval;
+pub mod substitute;
 pub mod trig;
 
 use std::collections::HashMap;

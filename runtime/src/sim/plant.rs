@@ -99,6 +99,9 @@ pub(crate) struct Plant<const N: usize, const K: usize> {
     bias: SVector<f64, N>,
     Jc: SMatrix<f64, K, N>,
     a_ref: SVector<f64, K>,
+    /// M^-1 of a free robot (k = 0), from the model's closed form: with no
+    /// joint held, qdd = M^-1 rhs, no factorisation.
+    M_inverse: Option<SMatrix<f64, N, N>>,
     /// f of the sliding joints at this velocity.
     pub(crate) friction_torque: SVector<f64, N>,
 }
@@ -123,11 +126,25 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         ensure_finite("the model's b + g", bias.iter())?;
         ensure_finite("the constraint Jacobian Jc", c.Jc.iter())?;
         let a_ref = -c.Jcd_qd - c.Jc * qd * (2.0 * alpha) - c.phi * (alpha * alpha);
+        let M_inverse = if K == 0 {
+            let M_inverse = model.mass_matrix_inverse(q);
+            // The default inverse is NaN where M is not positive definite.
+            if !M_inverse.iter().all(|x| x.is_finite()) {
+                return Err(Error::Unsolvable {
+                    what: "mass matrix is not positive definite",
+                    residual: 0.0,
+                });
+            }
+            Some(M_inverse)
+        } else {
+            None
+        };
         Ok(Plant {
             M,
             bias,
             Jc: c.Jc,
             a_ref,
+            M_inverse,
             friction_torque: SVector::zeros(),
         })
     }
@@ -237,6 +254,9 @@ impl<const N: usize, const K: usize> Plant<N, K> {
         held: &[bool; N],
         tolerance: &Tolerance,
     ) -> Result<(SVector<f64, N>, SVector<f64, K>), Error> {
+        if let (Some(M_inverse), false) = (&self.M_inverse, held.iter().any(|h| *h)) {
+            return Ok((M_inverse * rhs, SVector::zeros()));
+        }
         let mut M = self.M;
         for i in (0..N).filter(|i| held[*i]) {
             M.row_mut(i).fill(0.0);

@@ -131,10 +131,10 @@ fn check(chain: &Chain, seed: u64) {
                 );
             }
         }
-        // Forward dynamics' derivatives: -M^-1 d tau (tau's derivatives are
-        // at this qdd, which forward dynamics returns for this tau), and
-        // central differences of forward dynamics from the reference's M and
-        // h, held to 1e-5 for cond(M) as above.
+        // Forward dynamics' derivatives: d tau at qdd = forward_dynamics is
+        // d tau at this qdd (forward dynamics returns it for this tau), and
+        // -M^-1 times it matches central differences of forward dynamics
+        // from the reference's M and h, held to 1e-5 for cond(M) as above.
         let forward = |q: &DVector<f64>, qd: &DVector<f64>| {
             let h = reference::inverse_dynamics(chain, q, qd, &DVector::zeros(n));
             reference::mass_matrix(chain, q)
@@ -149,23 +149,34 @@ fn check(chain: &Chain, seed: u64) {
             for (what, ids, dtau, want) in [
                 (
                     "d qdd / d q",
-                    &out.forward_dynamics_dq[j],
+                    &out.dtau_dq_at_forward_dynamics[j],
                     &out.inverse_dynamics_dq[j],
                     by_q,
                 ),
                 (
                     "d qdd / d qd",
-                    &out.forward_dynamics_dqd[j],
+                    &out.dtau_dqd_at_forward_dynamics[j],
                     &out.inverse_dynamics_dqd[j],
                     by_qd,
                 ),
             ] {
-                let identity = -(&m_inverse * DVector::from_vec(at(dtau)));
-                for (against, want, tolerance) in [
-                    ("-M^-1 d tau", identity.as_slice(), 1e-8),
-                    ("central differences", want.as_slice(), 1e-5),
+                let at_forward_dynamics = DVector::from_vec(at(ids));
+                let d_qdd = -(&m_inverse * &at_forward_dynamics);
+                for (against, got, want, tolerance) in [
+                    (
+                        "d tau at qdd",
+                        at_forward_dynamics.as_slice(),
+                        at(dtau),
+                        1e-8,
+                    ),
+                    (
+                        "central differences",
+                        d_qdd.as_slice(),
+                        want.as_slice().to_vec(),
+                        1e-5,
+                    ),
                 ] {
-                    let (error, entry) = relative_error(&at(ids), want);
+                    let (error, entry) = relative_error(got, &want);
                     assert!(
                         error < tolerance,
                         "random chain seed {seed} ({n} joints): {what} column {j} against {against}: state {state}: entry {entry} off by {error:.2e}"

@@ -62,8 +62,8 @@ fn the_combined_functions_share_their_subexpressions() {
 /// The operation counts of the derivatives on random DH chains of 2 to 12
 /// joints (the same seed each length): forward mode is one pass per joint
 /// coordinate, each at most as long as inverse dynamics, so d tau grows as
-/// n times inverse dynamics; the derivatives of forward dynamics add the
-/// n^3 of -M^-1 d tau.
+/// n times inverse dynamics; the derivatives of forward dynamics add M^-1
+/// and, at run time, the 4 n^3 operations of -M^-1 d tau.
 /// `cargo test -p projdyn-tests --test main growth -- --nocapture` prints
 /// the table in BENCHMARKS.md.
 #[test]
@@ -95,9 +95,10 @@ fn derivative_operations_grow_no_faster_than_their_algorithms() {
         let [id, m_inverse, fd, dtau, dqdd] = [row[0], row[1], row[2], row[3], row[4]];
         // Forward mode: 2n passes, none longer than inverse dynamics.
         assert!(dtau <= 2 * n * id, "{n} joints: d tau {dtau} > 2n x {id}");
-        // One closed form costs less than its parts composed: forward
-        // dynamics, M^-1, d tau and the 2 n^2 dot products of n terms.
-        let composed = fd + m_inverse + dtau + 2 * n * n * (2 * n - 1);
+        // One closed form (d tau at qdd = forward dynamics, and M^-1; the
+        // products -M^-1 d tau follow at run time) costs less than its
+        // parts as separate functions: forward dynamics, M^-1 and d tau.
+        let composed = fd + m_inverse + dtau;
         assert!(dqdd < composed, "{n} joints: d qdd {dqdd} >= {composed}");
     }
 }

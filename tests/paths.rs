@@ -75,9 +75,24 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
         fma::force_plain(false);
         let on_default = outputs(&model, &q, &qd);
         let derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let forward = model.forward_dynamics_derivatives(&q, &qd, &tau);
         fma::force_plain(true);
         let plain = outputs(&model, &q, &qd);
         let plain_derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
+        let plain_forward = model.forward_dynamics_derivatives(&q, &qd, &tau);
+        // Through M^-1 the rounding differences grow with cond(M).
+        for (default, plain) in [
+            (forward.0, plain_forward.0),
+            (forward.1, plain_forward.1),
+            (forward.2, plain_forward.2),
+        ] {
+            assert!(
+                relative(&entries(&default), &entries(&plain)) <= 1e-10,
+                "{}: state {state}: forward dynamics' derivatives' paths differ beyond rounding",
+                R::NAME
+            );
+        }
         // The long body of the derivatives runs through `fma::run`: its
         // paths agree to rounding too.
         for (default, plain) in [

@@ -57,6 +57,7 @@
 
 pub mod constraint;
 pub mod control;
+pub mod derivatives;
 pub mod dynamics;
 mod error;
 pub mod estimation;

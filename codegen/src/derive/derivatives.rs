@@ -5,7 +5,8 @@
 //! d tau / d q_j, d tau / d qd_j     one forward pass over tau per coordinate
 //! d qdd / d x  = -M^-1 d tau / d x  with qdd := forward_dynamics(q, qd, tau),
 //!                                   x = q or qd (M qdd + h = tau
-//!                                   differentiated with tau fixed)
+//!                                   differentiated with tau fixed); the
+//!                                   product is taken at run time
 //! d qdd / d tau = M^-1
 //! J-dot        = sum_j dJ/dq_j qd_j the Jacobian along the motion
 //! ```
@@ -28,16 +29,16 @@ pub fn inverse_dynamics(g: &mut Graph, tau: &[Id], inputs: &Inputs) -> (Columns,
 /// Matrices as columns: entry `[j][i]` is row i of column j.
 pub type Columns = Vec<Vec<Id>>;
 
-/// (d qdd / d q, d qdd / d qd) of forward dynamics, one column per joint:
-/// inverse dynamics' derivatives `dtau` (from [`inverse_dynamics`]) with the
-/// qdd symbols replaced by forward dynamics' nodes, multiplied by -M^-1
-/// (`mass_matrix_inverse`, row-major and symmetric).
-pub fn forward_dynamics(
+/// (d tau / d q, d tau / d qd) at qdd = forward_dynamics(q, qd, tau), one
+/// column per joint: `dtau` (from [`inverse_dynamics`]) with the qdd symbols
+/// replaced by forward dynamics' nodes. The derivatives of forward dynamics
+/// are -M^-1 times these; the generated function multiplies at run time
+/// (`projdyn::derivatives::forward_from_inverse`).
+pub fn at_forward_dynamics(
     g: &mut Graph,
     dtau: (&Columns, &Columns),
     inputs: &Inputs,
     forward_dynamics: &[Id],
-    mass_matrix_inverse: &[Vec<Id>],
 ) -> (Columns, Columns) {
     let at_forward_dynamics: HashMap<Id, Id> = inputs
         .qdd
@@ -45,16 +46,7 @@ pub fn forward_dynamics(
         .copied()
         .zip(forward_dynamics.iter().copied())
         .collect();
-    let mut column = |dtau: &Vec<Id>| {
-        let dtau = g.substitute(dtau, &at_forward_dynamics);
-        mass_matrix_inverse
-            .iter()
-            .map(|row| {
-                let product = g.dot(row, &dtau);
-                g.neg(product)
-            })
-            .collect()
-    };
+    let mut column = |dtau: &Vec<Id>| g.substitute(dtau, &at_forward_dynamics);
     let dq = dtau.0.iter().map(&mut column).collect();
     let dqd = dtau.1.iter().map(&mut column).collect();
     (dq, dqd)

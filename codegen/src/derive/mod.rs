@@ -115,10 +115,11 @@ pub struct Outputs {
     pub inverse_dynamics_dq: Vec<Vec<Id>>,
     /// d tau / d qd, one column per joint.
     pub inverse_dynamics_dqd: Vec<Vec<Id>>,
-    /// d qdd / d q of forward dynamics, one column per joint.
-    pub forward_dynamics_dq: Vec<Vec<Id>>,
-    /// d qdd / d qd of forward dynamics, one column per joint.
-    pub forward_dynamics_dqd: Vec<Vec<Id>>,
+    /// d tau / d q at qdd = forward_dynamics, one column per joint
+    /// (d qdd / d q is -M^-1 times it).
+    pub dtau_dq_at_forward_dynamics: Vec<Vec<Id>>,
+    /// d tau / d qd at qdd = forward_dynamics, one column per joint.
+    pub dtau_dqd_at_forward_dynamics: Vec<Vec<Id>>,
     /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
     pub jacobian_derivative: Vec<[Id; 6]>,
 }
@@ -173,8 +174,8 @@ pub fn derive(chain: &Chain) -> Derivation {
     inputs.add_torques(&mut g);
     let factors = ldl::factorise(&mut g, &mass_matrix);
     let mass_matrix_inverse = factors.inverse(&mut g);
-    // h = b + g + friction from one Newton-Euler pass with qdd = 0 (cheaper
-    // than the separate passes of b and g).
+    // h = b + g + friction from one Newton-Euler pass with qdd = 0: fewer
+    // operations than the separate passes of b and g (Panda 1261 against 1365).
     let rigid_body_h = rnea::rnea(&mut g, chain, &links, &inertias, &inputs.qd, &zeros, true);
     let free: Vec<Id> = (0..n)
         .map(|i| {
@@ -185,13 +186,13 @@ pub fn derive(chain: &Chain) -> Derivation {
     let forward_dynamics = factors.solve(&mut g, &free);
     let (inverse_dynamics_dq, inverse_dynamics_dqd) =
         derivatives::inverse_dynamics(&mut g, &inverse_dynamics, &inputs);
-    let (forward_dynamics_dq, forward_dynamics_dqd) = derivatives::forward_dynamics(
-        &mut g,
-        (&inverse_dynamics_dq, &inverse_dynamics_dqd),
-        &inputs,
-        &forward_dynamics,
-        &mass_matrix_inverse,
-    );
+    let (dtau_dq_at_forward_dynamics, dtau_dqd_at_forward_dynamics) =
+        derivatives::at_forward_dynamics(
+            &mut g,
+            (&inverse_dynamics_dq, &inverse_dynamics_dqd),
+            &inputs,
+            &forward_dynamics,
+        );
     let jacobian_derivative = derivatives::jacobian(&mut g, &jacobian, &inputs);
     Derivation {
         graph: g,
@@ -209,8 +210,8 @@ pub fn derive(chain: &Chain) -> Derivation {
             forward_dynamics,
             inverse_dynamics_dq,
             inverse_dynamics_dqd,
-            forward_dynamics_dq,
-            forward_dynamics_dqd,
+            dtau_dq_at_forward_dynamics,
+            dtau_dqd_at_forward_dynamics,
             jacobian_derivative,
         },
     }

@@ -37,6 +37,14 @@ pub enum Shape {
     },
     /// A tuple `(.., ..)`, each element taking the next `count` outputs in its own shape.
     Tuple(Vec<(Shape, usize)>),
+    /// `function(argument)`: the outputs in `argument`'s shape, passed to a
+    /// runtime function (which may name the body's `F`).
+    Call {
+        /// The function's path.
+        function: &'static str,
+        /// The shape of its one argument.
+        argument: Box<Shape>,
+    },
     /// A struct literal `path { field: .. }`, each field taking the next
     /// `count` outputs in its own shape.
     Struct {
@@ -48,6 +56,17 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// Whether it passes the outputs to a runtime function, which takes
+    /// the body's CPU path `F`.
+    fn calls(&self) -> bool {
+        match self {
+            Shape::Call { .. } => true,
+            Shape::Tuple(elements) => elements.iter().any(|(shape, _)| shape.calls()),
+            Shape::Struct { fields, .. } => fields.iter().any(|(_, shape, _)| shape.calls()),
+            _ => false,
+        }
+    }
+
     /// The Rust expression building this shape from rendered entries.
     fn build(&self, entries: &[String]) -> String {
         match self {
@@ -70,6 +89,9 @@ impl Shape {
                     rest = others;
                 }
                 format!("({})", parts.join(", "))
+            }
+            Shape::Call { function, argument } => {
+                format!("{function}({})", argument.build(entries))
             }
             Shape::Struct { path, fields } => {
                 let mut rest = entries;
@@ -97,8 +119,20 @@ pub struct Body {
     pub generic: bool,
 }
 
-/// Renders the body that returns `outputs` in `shape`.
-pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
+/// The order of the statements: the nodes `first` reaches, then the rest,
+/// each part in graph order (children before parents).
+fn schedule(reachable: &[bool], first: &[bool]) -> Vec<Id> {
+    let part = |early: bool| {
+        (0..reachable.len())
+            .filter(move |&i| reachable[i] && first[i] == early)
+            .map(|i| Id(i as u32))
+    };
+    part(true).chain(part(false)).collect()
+}
+
+/// Renders the body that returns `outputs` in `shape`, the nodes `first`
+/// reaches computed before the others.
+pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body {
     let reachable = graph.reachable(outputs);
     let mut uses = vec![0usize; graph.nodes().len()];
     for (index, node) in graph.nodes().iter().enumerate() {
@@ -132,11 +166,8 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     // MAX_INLINE_DEPTH gets a `let` of its own, so no expression nests
     // without bound (rustc's stack does not survive that on long chains).
     let mut depth = vec![0usize; graph.nodes().len()];
-    for (index, &needed) in reachable.iter().enumerate() {
-        let id = Id(index as u32);
-        if !needed {
-            continue;
-        }
+    for id in schedule(&reachable, &graph.reachable(first)) {
+        let index = id.index();
         if emitter.wants_let(id, &uses) {
             emitter.bind(id);
         }
@@ -167,7 +198,7 @@ pub fn body(graph: &Graph, outputs: &[Id], shape: &Shape) -> Body {
     Body {
         source,
         used_arguments: emitter.used_arguments,
-        generic: fused || emitter.trig,
+        generic: fused || emitter.trig || shape.calls(),
     }
 }
 
@@ -486,7 +517,7 @@ mod tests {
     }
 
     fn source_of(g: &Graph, outputs: &[Id]) -> String {
-        body(g, outputs, &Shape::Vector).source
+        body(g, outputs, &[], &Shape::Vector).source
     }
 
     #[test]
@@ -546,7 +577,7 @@ mod tests {
         let (a, x, y) = three_inputs(&mut g);
         let xy = g.mul(x, y);
         let fused = g.add(a, xy);
-        let with_mul_add = body(&g, &[fused], &Shape::Vector);
+        let with_mul_add = body(&g, &[fused], &[], &Shape::Vector);
         assert!(with_mul_add.generic);
         assert!(
             with_mul_add
@@ -556,10 +587,10 @@ mod tests {
             with_mul_add.source
         );
         let s = g.sin(x);
-        let with_trig = body(&g, &[s], &Shape::Vector);
+        let with_trig = body(&g, &[s], &[], &Shape::Vector);
         assert!(with_trig.generic && !with_trig.source.contains("let mul_add"));
         let plain = g.add(a, x);
-        let neither = body(&g, &[plain], &Shape::Vector);
+        let neither = body(&g, &[plain], &[], &Shape::Vector);
         assert!(!neither.generic && !neither.source.contains("mul_add"));
     }
 }

@@ -42,6 +42,9 @@ struct FunctionSpec {
     returns: TokenStream,
     outputs: Vec<Id>,
     shape: Shape,
+    /// Nodes to compute before the rest (with what they need), so that a
+    /// latency-bound chain starts early; the rest follow in graph order.
+    first: Vec<Id>,
     /// Whether the body is long enough (thousands of operations) to be
     /// emitted as a `projdyn::fma::Body` type rather than in a closure:
     /// LLVM leaves a closure that long out of line, compiled without FMA,
@@ -65,6 +68,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Matrix4<f64>),
             outputs: out.forward_kinematics.iter().flatten().copied().collect(),
             shape: Shape::Matrix4,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -75,6 +79,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -85,6 +90,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Vector6<f64>),
             outputs: out.jacobian_dot_qd.to_vec(),
             shape: Shape::Vector6,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -95,6 +101,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -105,6 +112,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.coriolis.clone(),
             shape: Shape::Vector,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -115,6 +123,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.gravity.clone(),
             shape: Shape::Vector,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -125,6 +134,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.friction.clone(),
             shape: Shape::Vector,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -149,6 +159,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("friction", Shape::Vector, n),
                 ],
             },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -171,6 +182,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("jacobian_dot_qd", Shape::Vector6, 6),
                 ],
             },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -181,6 +193,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.inverse_dynamics.clone(),
             shape: Shape::Vector,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -191,6 +204,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -201,6 +215,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.forward_dynamics.clone(),
             shape: Shape::Vector,
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -211,6 +226,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian_derivative.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
+            first: vec![],
             long: false,
         },
         FunctionSpec {
@@ -228,25 +244,33 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                 (Shape::Columns { rows: n }, n * n),
                 (Shape::Columns { rows: n }, n * n),
             ]),
+            first: vec![],
             long: true,
         },
         FunctionSpec {
             name: "forward_dynamics_derivatives",
             summary: "The derivatives of forward dynamics (d qdd / d q, d qdd / d qd, d qdd / d tau = M(q)^-1), each DOF x DOF, column j the derivative by joint j (by tau_j for the last), at qdd = forward_dynamics(q, qd, tau); friction as in `inverse_dynamics_derivatives`.",
-            algorithm: "-M^-1 times the forward-mode derivatives of recursive Newton-Euler at qdd = forward_dynamics, M^-1 and qdd by a symbolic LDL^T of M",
+            algorithm: "the forward-mode derivatives of recursive Newton-Euler at qdd = forward_dynamics and M^-1 by a symbolic LDL^T of M, in closed form, then the products -M^-1 d tau by `projdyn::derivatives::forward_from_inverse` (2 DOF^3 multiply-adds, not in the count below)",
             arguments: &["q", "qd", "tau"],
             returns: quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
             outputs: [
-                out.forward_dynamics_dq.concat(),
-                out.forward_dynamics_dqd.concat(),
+                out.dtau_dq_at_forward_dynamics.concat(),
+                out.dtau_dqd_at_forward_dynamics.concat(),
                 out.mass_matrix_inverse.concat(),
             ]
             .concat(),
-            shape: Shape::Tuple(vec![
-                (Shape::Columns { rows: n }, n * n),
-                (Shape::Columns { rows: n }, n * n),
-                (Shape::Columns { rows: n }, n * n),
-            ]),
+            shape: Shape::Call {
+                function: "projdyn::derivatives::forward_from_inverse::<F, DOF>",
+                argument: Box::new(Shape::Tuple(vec![
+                    (Shape::Columns { rows: n }, n * n),
+                    (Shape::Columns { rows: n }, n * n),
+                    (Shape::Columns { rows: n }, n * n),
+                ])),
+            },
+            // The factorisation is a chain of dependent divisions: started
+            // first, the derivatives' independent arithmetic overlaps it
+            // (0.77 us against 1.19 us in graph order, on the Panda).
+            first: out.mass_matrix_inverse.concat(),
             long: true,
         },
     ]
@@ -283,7 +307,7 @@ fn function_tokens(
     chain: &Chain,
 ) -> Result<(TokenStream, OpCounts), syn::Error> {
     let counts = derivation.graph.count(&spec.outputs);
-    let body = function::body(&derivation.graph, &spec.outputs, &spec.shape);
+    let body = function::body(&derivation.graph, &spec.outputs, &spec.first, &spec.shape);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
     let docs = doc_lines(&[
         spec.summary.to_string(),

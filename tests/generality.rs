@@ -220,10 +220,13 @@ proptest::proptest! {
     }
 }
 
+/// The longer chains, 8 to 12 joints, beyond the property tests' 7.
 #[test]
-fn a_twelve_joint_chain_agrees_with_the_reference() {
-    check(&random_dh_chain(12, 12), 12);
-    check(&random_chain(12, 12), 12);
+fn chains_of_eight_to_twelve_joints_agree_with_the_reference() {
+    for n in 8..=12 {
+        check(&random_dh_chain(n as u64, n), n as u64);
+        check(&random_chain(n as u64, n), n as u64);
+    }
 }
 
 /// The DH matrix of one row with the joint variable added (the convention's

@@ -18,6 +18,8 @@ mod identities;
 mod limits;
 mod no_panic;
 mod operations;
+mod parameters;
+mod payload;
 mod projection;
 mod scenarios;
 mod simulation;

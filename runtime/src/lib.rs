@@ -66,6 +66,8 @@ pub mod friction;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;
+pub mod parameters;
+pub mod payload;
 pub mod projection;
 pub mod sim;
 pub mod trig;

@@ -6,13 +6,19 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::SVector;
-use projdyn::RobotModel;
+use projdyn::parameters::LinearInParameters;
 use projdyn_codegen::reference;
 use projdyn_codegen::{generate_file, Options};
 use projdyn_tests::{dynamic, load, workspace, Rng};
 use std::time::Duration;
 
-fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, file: &str) {
+fn bench_robot<const N: usize, const P: usize, const B: usize, R>(
+    c: &mut Criterion,
+    model: R,
+    file: &str,
+) where
+    R: LinearInParameters<N, P, B>,
+{
     let robot = load(file);
     let mut rng = Rng::new(7);
     let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
@@ -149,6 +155,13 @@ fn bench_robot<const N: usize, R: RobotModel<N>>(c: &mut Criterion, model: R, fi
                 .map(|c| c.inverse())
         })
     });
+    // The regressors of identification (tau = Y theta = Y_b theta_b).
+    group.bench_function("generated/regressor", |b| {
+        b.iter(|| model.regressor(black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
+    group.bench_function("generated/base_regressor", |b| {
+        b.iter(|| model.base_regressor(black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
     group.bench_function("generated/jacobian", |b| {
         b.iter(|| model.jacobian(black_box(&q)))
     });
@@ -186,7 +199,12 @@ fn all_robots(c: &mut Criterion) {
     macro_rules! bench_each {
         ($robot:ident, $ty:ident, $file:literal) => {{
             use projdyn_robots::$robot as generated;
-            bench_robot::<{ generated::DOF }, _>(c, generated::$ty, $file);
+            bench_robot::<
+                { generated::DOF },
+                { generated::STANDARD_PARAMETER_COUNT },
+                { generated::BASE_PARAMETER_COUNT },
+                _,
+            >(c, generated::$ty, $file);
         }};
     }
     projdyn_robots::for_each_robot!(bench_each);

@@ -13,6 +13,9 @@
 //! | inverse_dynamics_derivatives | forward-mode differentiation of tau | derivatives.rs |
 //! | forward_dynamics_derivatives | -M^-1 d tau at qdd = forward dynamics | derivatives.rs |
 //! | jacobian_derivative   | J differentiated along qd (J-dot)           | derivatives.rs |
+//! | regressor             | tau differentiated by symbolic parameters   | regressor.rs  |
+//! | (base parameters)     | independent columns of Y at random states   | base.rs       |
+//! | payload_regressor     | a tool-frame body's torques, by parameter   | regressor.rs  |
 //!
 //! The armature enters M's diagonal (crba.rs) and inverse dynamics; friction
 //! enters inverse dynamics; b and g are the rigid bodies' alone.
@@ -21,12 +24,14 @@
 //! node; the emitter gives each function only the nodes it reaches.
 
 pub mod actuator;
+pub mod base;
 pub mod crba;
 pub mod derivatives;
 pub mod grouping;
 pub mod joints;
 pub mod kinematics;
 pub mod ldl;
+pub mod regressor;
 pub mod rnea;
 pub mod spatial;
 
@@ -122,6 +127,10 @@ pub struct Outputs {
     pub dtau_dqd_at_forward_dynamics: Vec<Vec<Id>>,
     /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
     pub jacobian_derivative: Vec<[Id; 6]>,
+    /// The regressor Y(q, qd, qdd), one column (n entries) per standard parameter.
+    pub regressor: Vec<Vec<Id>>,
+    /// The payload's regressor Y_p(q, qd, qdd), one column per payload parameter.
+    pub payload_regressor: Vec<Vec<Id>>,
 }
 
 /// A robot's graph with the outputs of every function.
@@ -133,6 +142,10 @@ pub struct Derivation {
     pub inputs: Inputs,
     /// The outputs.
     pub outputs: Outputs,
+    /// The standard parameters (the robot file's values, [`regressor::NAMES`] order).
+    pub standard_parameters: Vec<f64>,
+    /// The base parameters, from the regressor.
+    pub base_parameters: base::BaseParameters,
 }
 
 /// Derives every function of a chain.
@@ -194,9 +207,16 @@ pub fn derive(chain: &Chain) -> Derivation {
             &forward_dynamics,
         );
     let jacobian_derivative = derivatives::jacobian(&mut g, &jacobian, &inputs);
+    // The regressor last: its parameter symbols come after every input.
+    let regressor = regressor::regressor(&mut g, chain, &links, &inputs);
+    let payload_regressor = regressor::payload_regressor(&mut g, chain, &links, &inputs);
+    let standard_parameters = regressor::standard_parameters(chain);
+    let base_parameters = base::base_parameters(&g, &regressor, &standard_parameters);
     Derivation {
         graph: g,
         inputs,
+        standard_parameters,
+        base_parameters,
         outputs: Outputs {
             forward_kinematics,
             jacobian,
@@ -213,6 +233,8 @@ pub fn derive(chain: &Chain) -> Derivation {
             dtau_dq_at_forward_dynamics,
             dtau_dqd_at_forward_dynamics,
             jacobian_derivative,
+            regressor,
+            payload_regressor,
         },
     }
 }

@@ -42,6 +42,8 @@ struct FunctionSpec {
     returns: TokenStream,
     outputs: Vec<Id>,
     shape: Shape,
+    /// The trait whose method of the same name calls it.
+    method_of: Trait,
     /// Nodes to compute before the rest (with what they need), so that a
     /// latency-bound chain starts early; the rest follow in graph order.
     first: Vec<Id>,
@@ -51,6 +53,17 @@ struct FunctionSpec {
     /// where every fused step becomes a software routine (the Panda's
     /// derivatives ran 3x slower fused than plain that way).
     long: bool,
+}
+
+/// The trait a generated function is a method of.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Trait {
+    /// `projdyn::RobotModel`.
+    Robot,
+    /// `projdyn::parameters::LinearInParameters`.
+    Parameters,
+    /// `projdyn::payload::CarriesPayload`.
+    Payload,
 }
 
 /// The operation count of each generated function, in emission order.
@@ -68,6 +81,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Matrix4<f64>),
             outputs: out.forward_kinematics.iter().flatten().copied().collect(),
             shape: Shape::Matrix4,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -79,6 +93,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -90,6 +105,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(Vector6<f64>),
             outputs: out.jacobian_dot_qd.to_vec(),
             shape: Shape::Vector6,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -101,6 +117,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -112,6 +129,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.coriolis.clone(),
             shape: Shape::Vector,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -123,6 +141,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.gravity.clone(),
             shape: Shape::Vector,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -134,6 +153,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.friction.clone(),
             shape: Shape::Vector,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -159,6 +179,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("friction", Shape::Vector, n),
                 ],
             },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -182,6 +203,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("jacobian_dot_qd", Shape::Vector6, 6),
                 ],
             },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -193,6 +215,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.inverse_dynamics.clone(),
             shape: Shape::Vector,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -204,6 +227,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, DOF, DOF>),
             outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: n },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -215,6 +239,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SVector<f64, DOF>),
             outputs: out.forward_dynamics.clone(),
             shape: Shape::Vector,
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -226,6 +251,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             returns: quote!(SMatrix<f64, 6, DOF>),
             outputs: out.jacobian_derivative.iter().flatten().copied().collect(),
             shape: Shape::Columns { rows: 6 },
+            method_of: Trait::Robot,
             first: vec![],
             long: false,
         },
@@ -244,6 +270,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                 (Shape::Columns { rows: n }, n * n),
                 (Shape::Columns { rows: n }, n * n),
             ]),
+            method_of: Trait::Robot,
             first: vec![],
             long: true,
         },
@@ -270,8 +297,50 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             // The factorisation is a chain of dependent divisions: started
             // first, the derivatives' independent arithmetic overlaps it
             // (0.77 us against 1.19 us in graph order, on the Panda).
+            method_of: Trait::Robot,
             first: out.mass_matrix_inverse.concat(),
             long: true,
+        },
+        FunctionSpec {
+            name: "regressor",
+            summary: "The regressor Y(q, qd, qdd) (DOF x STANDARD_PARAMETER_COUNT): `regressor * STANDARD_PARAMETERS` is `inverse_dynamics`, column k the torques per unit of standard parameter k (`STANDARD_PARAMETER_NAMES`).",
+            algorithm: "forward-mode differentiation of recursive Newton-Euler by its inertial, armature and friction parameters as symbols",
+            arguments: &["q", "qd", "qdd"],
+            returns: quote!(SMatrix<f64, DOF, STANDARD_PARAMETER_COUNT>),
+            outputs: out.regressor.concat(),
+            shape: Shape::Columns { rows: n },
+            method_of: Trait::Parameters,
+            first: vec![],
+            long: false,
+        },
+        FunctionSpec {
+            name: "base_regressor",
+            summary: "The base regressor (DOF x BASE_PARAMETER_COUNT), the columns of `regressor` for the base parameters: `base_regressor * BASE_PARAMETERS` is `inverse_dynamics`, and stacked over exciting states it has full column rank.",
+            algorithm: "the regressor's columns of the base parameters",
+            arguments: &["q", "qd", "qdd"],
+            returns: quote!(SMatrix<f64, DOF, BASE_PARAMETER_COUNT>),
+            outputs: derivation
+                .base_parameters
+                .columns
+                .iter()
+                .flat_map(|&k| out.regressor[k].iter().copied())
+                .collect(),
+            shape: Shape::Columns { rows: n },
+            method_of: Trait::Parameters,
+            first: vec![],
+            long: false,
+        },
+        FunctionSpec {
+            name: "payload_regressor",
+            summary: "The payload's regressor Y_p(q, qd, qdd) (DOF x 10): the joint torques of a rigid body fixed to the tool frame, per unit of each of its parameters XXp, XYp, XZp, YYp, YZp, ZZp (inertia about the tool origin, tool axes), MXp, MYp, MZp (first moment m c, tool frame), Mp (mass); `projdyn::payload::WithPayload` adds Y_p pi to inverse dynamics.",
+            algorithm: "recursive Newton-Euler with the payload's parameters as symbols on the last body, differentiated by them",
+            arguments: &["q", "qd", "qdd"],
+            returns: quote!(SMatrix<f64, DOF, 10>),
+            outputs: out.payload_regressor.concat(),
+            shape: Shape::Columns { rows: n },
+            method_of: Trait::Payload,
+            first: vec![],
+            long: false,
         },
     ]
 }
@@ -470,7 +539,7 @@ fn dispatched_function(
 /// one method per generated function (each spec is a trait method of the
 /// same name and signature), calling it.
 fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
-    let methods = specs.iter().map(|spec| {
+    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Robot).map(|spec| {
         let name = format_ident!("{}", spec.name);
         let returns = &spec.returns;
         let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
@@ -495,6 +564,171 @@ fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
             fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
             fn friction_parameters(&self) -> [projdyn::friction::JointFriction; DOF] { FRICTION }
         }
+    }
+}
+
+/// `projdyn::parameters::LinearInParameters` for the unit struct.
+fn parameters_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
+    let ty = format_ident!("{}", names::type_name(&chain.name));
+    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Parameters).map(|spec| {
+        let name = format_ident!("{}", spec.name);
+        let returns = &spec.returns;
+        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
+        quote! {
+            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
+        }
+    });
+    quote! {
+        impl projdyn::parameters::LinearInParameters<DOF, STANDARD_PARAMETER_COUNT, BASE_PARAMETER_COUNT> for #ty {
+            fn standard_parameter_names(&self) -> [&'static str; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETER_NAMES }
+            fn standard_parameters(&self) -> [f64; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETERS }
+            fn base_parameter_names(&self) -> [&'static str; BASE_PARAMETER_COUNT] { BASE_PARAMETER_NAMES }
+            fn base_parameter_combinations(&self) -> [&'static [(usize, f64)]; BASE_PARAMETER_COUNT] { BASE_PARAMETER_COMBINATIONS }
+            fn base_parameters(&self) -> [f64; BASE_PARAMETER_COUNT] { BASE_PARAMETERS }
+            #(#methods)*
+        }
+    }
+}
+
+/// `projdyn::payload::CarriesPayload` for the unit struct, and `GRAVITY`.
+fn payload_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
+    let ty = format_ident!("{}", names::type_name(&chain.name));
+    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Payload).map(|spec| {
+        let name = format_ident!("{}", spec.name);
+        let returns = &spec.returns;
+        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
+        quote! {
+            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
+        }
+    });
+    let gravity = chain.gravity.map(|v| -> TokenStream {
+        function::float_literal(v)
+            .parse()
+            .unwrap_or_else(|_| quote!(0.0))
+    });
+    let doc = format!(
+        " The gravitational acceleration of `{}` in its base frame (m/s^2).",
+        chain.name
+    );
+    let allow = allow_literals();
+    quote! {
+        #[doc = #doc]
+        #allow
+        pub const GRAVITY: [f64; 3] = [#(#gravity),*];
+
+        impl projdyn::payload::CarriesPayload<DOF> for #ty {
+            #(#methods)*
+            fn gravity_acceleration(&self) -> projdyn::nalgebra::Vector3<f64> { projdyn::nalgebra::Vector3::from(GRAVITY) }
+        }
+    }
+}
+
+/// A coefficient as people read it: 12 significant digits.
+fn readable(value: f64) -> String {
+    let rounded: f64 = format!("{value:.11e}").parse().unwrap_or(value);
+    format!("{rounded}")
+}
+
+/// One base parameter's combination, `ZZ1R = ZZ1 + Ia1 + 0.0081 M3`.
+fn combination_text(name: &str, terms: &[(usize, f64)], standard: &[String]) -> String {
+    if terms.len() == 1 {
+        return name.to_string();
+    }
+    let mut text = format!("{name} = {}", standard[terms[0].0]);
+    for &(k, c) in &terms[1..] {
+        let (sign, magnitude) = if c < 0.0 { ("-", -c) } else { ("+", c) };
+        let factor = match readable(magnitude).as_str() {
+            "1" => String::new(),
+            shown => format!("{shown} "),
+        };
+        text.push_str(&format!(" {sign} {factor}{}", standard[k]));
+    }
+    text
+}
+
+/// The standard and base parameters as constants: names, values, and each
+/// base parameter's combination, as data and in the docs.
+fn parameter_constants(chain: &Chain, derivation: &Derivation) -> TokenStream {
+    let standard = crate::derive::regressor::standard_parameter_names(chain.dof());
+    let base = &derivation.base_parameters;
+    let base_names: Vec<String> = base
+        .combinations
+        .iter()
+        .map(|terms| {
+            let own = &standard[terms[0].0];
+            if terms.len() > 1 {
+                format!("{own}R")
+            } else {
+                own.clone()
+            }
+        })
+        .collect();
+    let literal = |v: f64| -> TokenStream {
+        function::float_literal(v)
+            .parse()
+            .unwrap_or_else(|_| quote!(0.0))
+    };
+    let (p, b) = (
+        proc_macro2::Literal::usize_unsuffixed(standard.len()),
+        proc_macro2::Literal::usize_unsuffixed(base_names.len()),
+    );
+    let standard_values = derivation.standard_parameters.iter().map(|&v| literal(v));
+    let base_values = base.values.iter().map(|&v| literal(v));
+    let combinations = base.combinations.iter().map(|terms| {
+        let terms = terms.iter().map(|&(k, c)| {
+            let (k, c) = (proc_macro2::Literal::usize_unsuffixed(k), literal(c));
+            quote!((#k, #c))
+        });
+        quote!(&[#(#terms),*])
+    });
+    let name = &chain.name;
+    let count_doc =
+        format!(" Standard parameters of `{name}`: 14 per joint (`projdyn::parameters`).");
+    let names_doc = format!(" Names of `{name}`'s standard parameters, joint by joint.");
+    let values_doc = format!(
+        " `{name}`'s standard parameters from its robot file, in `STANDARD_PARAMETER_NAMES` order."
+    );
+    let base_count_doc = format!(" Base parameters of `{name}`: the combinations of standard parameters its joint torques determine.");
+    let mut base_names_doc = vec![
+        format!(" Names of `{name}`'s base parameters; those marked `R` have others regrouped into them:"),
+        String::new(),
+        " ```text".to_string(),
+    ];
+    base_names_doc.extend(
+        base.combinations
+            .iter()
+            .zip(&base_names)
+            .map(|(terms, own)| format!(" {}", combination_text(own, terms, &standard))),
+    );
+    base_names_doc.push(" ```".to_string());
+    let base_names_doc = base_names_doc.iter().map(|line| quote!(#[doc = #line]));
+    let allow = allow_literals();
+    quote! {
+        #[doc = #count_doc]
+        pub const STANDARD_PARAMETER_COUNT: usize = #p;
+
+        #[doc = #names_doc]
+        pub const STANDARD_PARAMETER_NAMES: [&str; STANDARD_PARAMETER_COUNT] = [#(#standard),*];
+
+        #[doc = #values_doc]
+        #allow
+        pub const STANDARD_PARAMETERS: [f64; STANDARD_PARAMETER_COUNT] = [#(#standard_values),*];
+
+        #[doc = #base_count_doc]
+        pub const BASE_PARAMETER_COUNT: usize = #b;
+
+        #(#base_names_doc)*
+        pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETER_COUNT] = [#(#base_names),*];
+
+        /// Each base parameter as `(standard parameter index, coefficient)`
+        /// terms, its own standard parameter first: the combinations
+        /// listed at `BASE_PARAMETER_NAMES`, as data.
+        #allow
+        pub const BASE_PARAMETER_COMBINATIONS: [&[(usize, f64)]; BASE_PARAMETER_COUNT] = [#(#combinations),*];
+
+        /// The base parameters of `STANDARD_PARAMETERS`.
+        #allow
+        pub const BASE_PARAMETERS: [f64; BASE_PARAMETER_COUNT] = [#(#base_values),*];
     }
 }
 
@@ -596,6 +830,7 @@ pub fn module_source(
     }];
     items.push(limit_constants(chain));
     items.push(friction_constant(chain));
+    items.push(parameter_constants(chain, derivation));
     let mut counts = Vec::new();
     let specs = function_specs(derivation);
     for spec in &specs {
@@ -604,6 +839,8 @@ pub fn module_source(
         counts.push((spec.name, count));
     }
     items.push(model_impl(chain, &specs));
+    items.push(parameters_impl(chain, &specs));
+    items.push(payload_impl(chain, &specs));
     let file: syn::File = syn::parse2(quote!(#(#items)*))?;
     let header = format!(
         "// Closed-form dynamics of `{}`, generated by projdyn-codegen from `{}`.\n// Do not edit: change the YAML file and rebuild.\n\n",

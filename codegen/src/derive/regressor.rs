@@ -1,0 +1,193 @@
+//! Inverse dynamics as linear in the standard parameters (Khalil and Dombre,
+//! ch. 14): tau = Y(q, qd, qdd) theta.
+//!
+//! ```text
+//! theta_j = (XXj, XYj, XZj, YYj, YZj, ZZj,  inertia about the origin of
+//!                                            body frame j, its axes
+//!            MXj, MYj, MZj,                 first moment m c
+//!            Mj,                            mass
+//!            Iaj,                           armature
+//!            Fvj, Fcj, Foj)                 viscous, Coulomb, offset friction
+//! tau = rnea(theta symbolic) + Ia qdd + Fv qd + Fc sgn(qd) + Fo
+//! Y column k = d tau / d theta_k           (forward mode; tau is linear in
+//!                                            theta, so no theta is left in Y)
+//! ```
+//!
+//! The body frame is the chain's (`crate::chain`): for a DH table the link
+//! frame of the convention, for a URDF file the frame of the joint that moves
+//! the link. The parameters are not grouped: that is what the base
+//! parameters (base.rs) do, for every robot, from Y itself.
+
+use super::joints::LinkTransform;
+use super::rnea::{self, OriginInertia};
+use super::Inputs;
+use crate::chain::Chain;
+use crate::graph::{diff, Graph, Id, SymbolSource};
+
+/// Standard parameters per joint.
+pub const PER_JOINT: usize = 14;
+
+/// Their names, joint number appended (`XX1`, ..., `Fo7`).
+pub const NAMES: [&str; PER_JOINT] = [
+    "XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "Ia", "Fv", "Fc", "Fo",
+];
+
+/// The standard parameters of `chain`, joint by joint, in [`NAMES`] order:
+/// the robot file's values.
+pub fn standard_parameters(chain: &Chain) -> Vec<f64> {
+    chain
+        .bodies
+        .iter()
+        .flat_map(|body| {
+            let o = super::grouping::OriginParameters::of(&body.inertia);
+            let (i, h) = (o.rotational, o.first_moment);
+            let f = body.actuator.friction;
+            [
+                i[0][0],
+                i[0][1],
+                i[0][2],
+                i[1][1],
+                i[1][2],
+                i[2][2],
+                h[0],
+                h[1],
+                h[2],
+                o.mass,
+                body.actuator.armature,
+                f.viscous,
+                f.coulomb,
+                f.offset,
+            ]
+        })
+        .collect()
+}
+
+/// `XX1`, `XY1`, ... for an `n`-joint chain.
+pub fn standard_parameter_names(n: usize) -> Vec<String> {
+    (1..=n)
+        .flat_map(|j| NAMES.iter().map(move |name| format!("{name}{j}")))
+        .collect()
+}
+
+/// The columns of Y (one per standard parameter, each `n` entries).
+pub fn regressor(
+    g: &mut Graph,
+    chain: &Chain,
+    links: &[LinkTransform],
+    inputs: &Inputs,
+) -> Vec<Vec<Id>> {
+    let n = chain.bodies.len();
+    let theta: Vec<Id> = standard_parameter_names(n)
+        .iter()
+        .map(|name| g.symbol(name, SymbolSource::Parameter))
+        .collect();
+    let inertias: Vec<OriginInertia> = theta
+        .chunks(PER_JOINT)
+        .map(|p| OriginInertia {
+            rotational: [[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]],
+            first_moment: [p[6], p[7], p[8]],
+            mass: p[9],
+        })
+        .collect();
+    let rigid = rnea::rnea(g, chain, links, &inertias, &inputs.qd, &inputs.qdd, true);
+    let tau: Vec<Id> = (0..n)
+        .map(|i| {
+            let p = &theta[i * PER_JOINT..(i + 1) * PER_JOINT];
+            let (qd, qdd) = (inputs.qd[i], inputs.qdd[i]);
+            let armature = g.mul(p[10], qdd);
+            let viscous = g.mul(p[11], qd);
+            let direction = g.sign(qd);
+            let coulomb = g.mul(p[12], direction);
+            g.sum(&[rigid[i], armature, viscous, coulomb, p[13]])
+        })
+        .collect();
+    theta
+        .iter()
+        .map(|&parameter| diff::derivatives(g, &tau, parameter))
+        .collect()
+}
+
+/// The payload's 10 parameters, in the standard order of a body's first
+/// ten: inertia about the tool-frame origin in tool axes, first moment m c
+/// in the tool frame, mass.
+pub const PAYLOAD_NAMES: [&str; 10] = [
+    "XXp", "XYp", "XZp", "YYp", "YZp", "ZZp", "MXp", "MYp", "MZp", "Mp",
+];
+
+/// The columns of Y_p (10, each `n` entries): the joint torques of a rigid
+/// payload fixed to the tool frame, per unit of each of its parameters.
+///
+/// ```text
+/// in the last body's frame, with the tool at (R, p):
+///   m' = m,  h' = m p + R h,
+///   I' = R I R^T + m (|p|^2 1 - p p^T) + 2 (p . R h) 1 - p (R h)^T - (R h) p^T
+/// tau_p = rnea with I', h', m' on the last body and nothing elsewhere
+/// ```
+pub fn payload_regressor(
+    g: &mut Graph,
+    chain: &Chain,
+    links: &[LinkTransform],
+    inputs: &Inputs,
+) -> Vec<Vec<Id>> {
+    let n = chain.bodies.len();
+    if n == 0 {
+        return vec![vec![]; PAYLOAD_NAMES.len()];
+    }
+    let pi: Vec<Id> = PAYLOAD_NAMES
+        .iter()
+        .map(|name| g.symbol(name, SymbolSource::Parameter))
+        .collect();
+    let r = g.const33(chain.tool.rotation);
+    let p = g.const3(chain.tool.translation);
+    let inertia_tool = [
+        [pi[0], pi[1], pi[2]],
+        [pi[1], pi[3], pi[4]],
+        [pi[2], pi[4], pi[5]],
+    ];
+    let (h_tool, mass) = ([pi[6], pi[7], pi[8]], pi[9]);
+    let h_rotated = g.mat_vec(&r, h_tool);
+    let m_p = g.scale3(mass, p);
+    let first_moment = g.add3(m_p, h_rotated);
+    let rotated = g.congruence(&r, &inertia_tool);
+    let p_squared = g.dot3(p, p);
+    let p_dot_h = g.dot3(p, h_rotated);
+    let rotational: [[Id; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            // m (|p|^2 d_ij - p_i p_j) + 2 (p . R h) d_ij - p_i (R h)_j - (R h)_i p_j
+            let pp = g.mul(p[i], p[j]);
+            let parallel = if i == j {
+                g.sub(p_squared, pp)
+            } else {
+                g.neg(pp)
+            };
+            let shifted = g.mul(mass, parallel);
+            let twice = if i == j {
+                g.add(p_dot_h, p_dot_h)
+            } else {
+                g.zero()
+            };
+            let ph = g.mul(p[i], h_rotated[j]);
+            let hp = g.mul(h_rotated[i], p[j]);
+            let cross_terms = g.add(ph, hp);
+            let lever = g.sub(twice, cross_terms);
+            let sum = g.add(rotated[i][j], shifted);
+            g.add(sum, lever)
+        })
+    });
+    let zero = g.zero();
+    let nothing = OriginInertia {
+        mass: zero,
+        first_moment: [zero; 3],
+        rotational: [[zero; 3]; 3],
+    };
+    let mut inertias = vec![nothing; n];
+    inertias[n - 1] = OriginInertia {
+        mass,
+        first_moment,
+        rotational,
+    };
+    let tau = rnea::rnea(g, chain, links, &inertias, &inputs.qd, &inputs.qdd, true);
+    pi.iter()
+        .map(|&parameter| diff::derivatives(g, &tau, parameter))
+        .collect()
+}

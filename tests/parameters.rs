@@ -1,0 +1,153 @@
+//! The regressor and the base parameters: tau = Y theta = Y_b theta_b on
+//! every bundled robot and on random chains, and the base parameters are
+//! exactly as many as the regressor's numerical rank.
+
+use nalgebra::{DMatrix, DVector, SVector};
+use projdyn::parameters::LinearInParameters;
+use projdyn_codegen::chain::Chain;
+use projdyn_codegen::derive::{derive, regressor};
+use projdyn_codegen::reference;
+use projdyn_tests::chains::{random_chain, random_dh_chain};
+use projdyn_tests::{load, relative_error, Rng};
+
+/// Singular values under this fraction of the largest count as zero.
+const RANK_TOLERANCE: f64 = 1e-9;
+
+/// The numerical rank of `w` and its condition number on that rank.
+fn rank(w: &DMatrix<f64>) -> (usize, f64) {
+    let sigma = w.clone().singular_values();
+    let largest = sigma.max();
+    let kept: Vec<f64> = sigma
+        .iter()
+        .copied()
+        .filter(|s| *s > RANK_TOLERANCE * largest)
+        .collect();
+    let smallest = kept.iter().copied().fold(f64::INFINITY, f64::min);
+    (kept.len(), largest / smallest)
+}
+
+fn check_robot<R, const N: usize, const P: usize, const B: usize>(model: R, file: &str)
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let chain = load(file);
+    let mut rng = Rng::new(0x9e9e);
+    let theta = SVector::<f64, P>::from(model.standard_parameters());
+    let theta_b = SVector::<f64, B>::from(model.base_parameters());
+    assert_eq!(P, 14 * N, "{file}: 14 standard parameters a joint");
+    let recombined = model.base_parameters_of(&model.standard_parameters());
+    let (error, entry) = relative_error(&recombined, theta_b.as_slice());
+    assert!(
+        error < 1e-14,
+        "{file}: base parameter {entry} is not its combination"
+    );
+    let mut stacked = DMatrix::zeros(0, P);
+    let mut stacked_base = DMatrix::zeros(0, B);
+    for state in 0..1000 {
+        let q: SVector<f64, N> = rng.joint_vector(&chain, 1.0);
+        let qd: SVector<f64, N> = rng.joint_vector(&chain, 0.7);
+        let qdd: SVector<f64, N> = rng.joint_vector(&chain, 1.5);
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let y = model.regressor(&q, &qd, &qdd);
+        let y_b = model.base_regressor(&q, &qd, &qdd);
+        for (what, got) in [("Y theta", y * theta), ("Y_b theta_b", y_b * theta_b)] {
+            let (error, entry) = relative_error(got.as_slice(), tau.as_slice());
+            assert!(
+                error < 1e-12,
+                "{file}: {what} against tau, state {state}: joint {} off by {error:.1e}",
+                entry + 1
+            );
+        }
+        if state < 4 * P / N + 10 {
+            let rows = stacked.nrows();
+            stacked = stacked.insert_rows(rows, N, 0.0);
+            stacked.view_mut((rows, 0), (N, P)).copy_from(&y);
+            stacked_base = stacked_base.insert_rows(rows, N, 0.0);
+            stacked_base.view_mut((rows, 0), (N, B)).copy_from(&y_b);
+        }
+    }
+    // Gautier: the base parameters are as many as the rank of the stacked
+    // regressor, and their columns are independent.
+    let (full_rank, _) = rank(&stacked);
+    let (base_rank, condition) = rank(&stacked_base);
+    assert_eq!(full_rank, B, "{file}: rank of Y over random states");
+    assert_eq!(
+        base_rank, B,
+        "{file}: the base regressor loses rank (condition {condition:.1e})"
+    );
+}
+
+macro_rules! parameter_tests {
+    ($robot:ident, $ty:ident, $file:literal) => {
+        #[test]
+        fn $robot() {
+            use projdyn_robots::$robot as generated;
+            check_robot::<
+                _,
+                { generated::DOF },
+                { generated::STANDARD_PARAMETER_COUNT },
+                { generated::BASE_PARAMETER_COUNT },
+            >(generated::$ty, $file);
+        }
+    };
+}
+
+projdyn_robots::for_each_robot!(parameter_tests);
+
+/// The same on a random chain, through the graph: Y theta against the
+/// numeric reference's inverse dynamics, and the rank of Y.
+fn check_chain(chain: &Chain, seed: u64) {
+    let n = chain.dof();
+    let derivation = derive(chain);
+    let out = &derivation.outputs;
+    let theta = DVector::from_vec(regressor::standard_parameters(chain));
+    let base = &derivation.base_parameters;
+    let theta_b = DVector::from_vec(base.values.clone());
+    let p = theta.len();
+    let mut rng = Rng::new(seed ^ 0x7e57);
+    let states = 4 * p / n + 10;
+    let mut stacked = DMatrix::zeros(states * n, p);
+    for state in 0..states {
+        let q = DVector::from_fn(n, |_, _| rng.uniform(-3.0, 3.0));
+        let qd = DVector::from_fn(n, |_, _| rng.uniform(-2.0, 2.0));
+        let qdd = DVector::from_fn(n, |_, _| rng.uniform(-2.0, 2.0));
+        let symbols: Vec<f64> = q
+            .iter()
+            .chain(qd.iter())
+            .chain(qdd.iter())
+            .copied()
+            .collect();
+        let values = derivation.graph.evaluate(&symbols);
+        let y = DMatrix::from_fn(n, p, |i, k| values[out.regressor[k][i].index()]);
+        let y_b = DMatrix::from_fn(n, base.columns.len(), |i, k| y[(i, base.columns[k])]);
+        let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
+        for (what, got) in [("Y theta", &y * &theta), ("Y_b theta_b", &y_b * &theta_b)] {
+            let (error, entry) = relative_error(got.as_slice(), tau.as_slice());
+            assert!(
+                error < 1e-10,
+                "random chain seed {seed} ({n} joints): {what}: state {state}: joint {} off by {error:.1e}",
+                entry + 1
+            );
+        }
+        stacked.view_mut((state * n, 0), (n, p)).copy_from(&y);
+    }
+    let (full_rank, _) = rank(&stacked);
+    assert_eq!(
+        full_rank,
+        base.columns.len(),
+        "random chain seed {seed} ({n} joints): rank of Y"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 48, failure_persistence: None, ..Default::default() })]
+    #[test]
+    fn random_dh_chains_have_as_many_base_parameters_as_their_regressor_has_rank(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
+        check_chain(&random_dh_chain(seed, n), seed);
+    }
+
+    #[test]
+    fn random_general_chains_have_as_many_base_parameters_as_their_regressor_has_rank(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
+        check_chain(&random_chain(seed, n), seed);
+    }
+}

@@ -539,14 +539,7 @@ fn dispatched_function(
 /// one method per generated function (each spec is a trait method of the
 /// same name and signature), calling it.
 fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
-    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Robot).map(|spec| {
-        let name = format_ident!("{}", spec.name);
-        let returns = &spec.returns;
-        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
-        quote! {
-            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
-        }
-    });
+    let methods = trait_methods(specs, Trait::Robot);
     let name = &chain.name;
     let ty = format_ident!("{}", names::type_name(name));
     let doc = format!(" The `{name}` robot as a [`projdyn::RobotModel`]: every method calls the generated function of the same name.");
@@ -567,17 +560,26 @@ fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
     }
 }
 
+/// One method per spec of trait `which`, calling the function of its name.
+fn trait_methods(specs: &[FunctionSpec], which: Trait) -> Vec<TokenStream> {
+    specs
+        .iter()
+        .filter(|spec| spec.method_of == which)
+        .map(|spec| {
+            let name = format_ident!("{}", spec.name);
+            let returns = &spec.returns;
+            let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
+            quote! {
+                fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
+            }
+        })
+        .collect()
+}
+
 /// `projdyn::parameters::LinearInParameters` for the unit struct.
 fn parameters_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
     let ty = format_ident!("{}", names::type_name(&chain.name));
-    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Parameters).map(|spec| {
-        let name = format_ident!("{}", spec.name);
-        let returns = &spec.returns;
-        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
-        quote! {
-            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
-        }
-    });
+    let methods = trait_methods(specs, Trait::Parameters);
     quote! {
         impl projdyn::parameters::LinearInParameters<DOF, STANDARD_PARAMETER_COUNT, BASE_PARAMETER_COUNT> for #ty {
             fn standard_parameter_names(&self) -> [&'static str; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETER_NAMES }
@@ -593,14 +595,7 @@ fn parameters_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
 /// `projdyn::payload::CarriesPayload` for the unit struct, and `GRAVITY`.
 fn payload_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
     let ty = format_ident!("{}", names::type_name(&chain.name));
-    let methods = specs.iter().filter(|spec| spec.method_of == Trait::Payload).map(|spec| {
-        let name = format_ident!("{}", spec.name);
-        let returns = &spec.returns;
-        let arguments: Vec<_> = spec.arguments.iter().map(|a| format_ident!("{a}")).collect();
-        quote! {
-            fn #name(&self, #(#arguments: &SVector<f64, DOF>),*) -> #returns { #name(#(#arguments),*) }
-        }
-    });
+    let methods = trait_methods(specs, Trait::Payload);
     let gravity = chain.gravity.map(|v| -> TokenStream {
         function::float_literal(v)
             .parse()

@@ -48,7 +48,9 @@
 //! | [`control`] | 4, 5 | joint- and operational-space laws, passive joints |
 //! | [`estimation`] | 6 | sensorless constraint force |
 //! | [`sim`] | 3, 7 | constrained plant, RK4, actuators, filter, noise |
-//! | [`trig`], [`fma`], [`friction`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign |
+//! | [`parameters`] | | tau = Y theta: standard and base parameters, the regressors |
+//! | [`payload`] | | a tool-frame payload set at run time ([`payload::WithPayload`]) |
+//! | [`trig`], [`fma`], [`friction`], [`derivatives`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign; the products of forward dynamics' derivatives |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].

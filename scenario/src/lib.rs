@@ -9,9 +9,11 @@
 //! | [`record`] | the samples and their CSV |
 //! | [`report`] | errors, peak torque, bounds, the results table |
 //! | [`plot`] | the PNG figures |
+//! | [`identify`] | base parameters from measured torques, weighted least squares |
 
 pub mod error;
 pub mod format;
+pub mod identify;
 pub mod plot;
 pub mod record;
 pub mod report;

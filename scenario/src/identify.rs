@@ -1,0 +1,244 @@
+//! Parameter identification: the base parameters that best explain measured
+//! joint torques, by weighted least squares (Gautier 1990).
+//!
+//! ```text
+//! W = [Y_b(x_1); ...; Y_b(x_S)],  y = [tau_1; ...; tau_S]   S samples
+//! theta_ols = W^+ y,  rho_j = joint j's residuals
+//! sigma_j^2 = |rho_j|^2 / (S - B)                            each joint's noise
+//! G = diag(1 / sigma_j) W,  theta = G^+ (diag(1 / sigma_j) y)   weighted least squares
+//! C = s^2 (G^T G)^-1,  s^2 = |G theta - y_w|^2 / (S N - B)
+//! relative standard deviation of theta_i = 100 sqrt(C_ii) / |theta_i|  (%)
+//! ```
+//!
+//! The base parameters are those of the generated model
+//! (`projdyn::parameters`); data that does not excite them all (the
+//! observation matrix loses rank) is refused with the names of those it
+//! cannot separate.
+
+use nalgebra::{DMatrix, DVector, SVector};
+use projdyn::parameters::LinearInParameters;
+
+/// One sample: the joint state and the torques measured at it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observation<const N: usize> {
+    /// Joint positions.
+    pub q: SVector<f64, N>,
+    /// Joint velocities.
+    pub qd: SVector<f64, N>,
+    /// Joint accelerations.
+    pub qdd: SVector<f64, N>,
+    /// Measured joint torques.
+    pub tau: SVector<f64, N>,
+}
+
+/// The identified base parameters and how well the data determines them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fit {
+    /// The base parameters' names, as the model gives them.
+    pub names: Vec<&'static str>,
+    /// Their identified values.
+    pub values: Vec<f64>,
+    /// Each value's relative standard deviation (%).
+    pub relative_std_dev: Vec<f64>,
+    /// The condition number of the observation matrix W.
+    pub condition: f64,
+    /// Each joint's noise estimate sigma_j from the unweighted fit (its weight is 1 / sigma_j).
+    pub joint_sigma: Vec<f64>,
+    /// Each joint's RMS torque residual of the weighted fit.
+    pub residual_rms: Vec<f64>,
+}
+
+/// Why the data cannot be fitted.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IdentifyError {
+    /// Fewer samples than the weighting needs.
+    #[error("{samples} samples are too few: {needed} at least for {parameters} base parameters")]
+    TooFewSamples {
+        /// Samples given.
+        samples: usize,
+        /// Samples needed.
+        needed: usize,
+        /// Base parameters to fit.
+        parameters: usize,
+    },
+    /// A sample holds NaN or infinity.
+    #[error("sample {sample}: {field} of joint {joint} is not finite")]
+    NonFinite {
+        /// 0-based sample index.
+        sample: usize,
+        /// `q`, `qd`, `qdd` or `tau`.
+        field: &'static str,
+        /// 1-based joint.
+        joint: usize,
+    },
+    /// The samples do not excite every base parameter.
+    #[error("the data does not excite every base parameter (observation matrix rank {rank} of {parameters}); not identifiable from it: {names}")]
+    NotIdentifiable {
+        /// Numerical rank of the column-scaled observation matrix.
+        rank: usize,
+        /// Base parameters to fit.
+        parameters: usize,
+        /// The base parameters in the unexcited directions, comma separated.
+        names: String,
+    },
+}
+
+/// A scaled singular value under this fraction of the largest counts as zero.
+const RANK_TOLERANCE: f64 = 1e-9;
+
+/// Fits `model`'s base parameters to `samples` (module docs).
+///
+/// # Errors
+/// [`IdentifyError`] for too few samples, a non-finite value, or data that
+/// does not excite every base parameter.
+pub fn identify<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    samples: &[Observation<N>],
+) -> Result<Fit, IdentifyError>
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let needed = B + 2;
+    if samples.len() < needed {
+        return Err(IdentifyError::TooFewSamples {
+            samples: samples.len(),
+            needed,
+            parameters: B,
+        });
+    }
+    check_finite(samples)?;
+    let (w, y) = observations(model, samples);
+    let names = model.base_parameter_names().to_vec();
+    check_rank(&w, &names)?;
+    let condition = condition_number(&w);
+    // Unweighted fit, then each joint's noise from its residuals.
+    let ols = solve(&w, &y);
+    let residual = &w * &ols - &y;
+    let degrees = (samples.len() - B) as f64;
+    let joint_sigma: Vec<f64> = (0..N)
+        .map(|j| {
+            let sum: f64 = residual.iter().skip(j).step_by(N).map(|r| r * r).sum();
+            let scale = y
+                .iter()
+                .skip(j)
+                .step_by(N)
+                .fold(0.0, |m: f64, t| m.max(t.abs()));
+            // Noise-free data leaves rounding: a floor keeps the weights finite.
+            (sum / degrees).sqrt().max(1e-15 * scale.max(1.0))
+        })
+        .collect();
+    let weight = |row: usize| 1.0 / joint_sigma[row % N];
+    let g = DMatrix::from_fn(w.nrows(), B, |r, c| w[(r, c)] * weight(r));
+    let y_w = DVector::from_fn(y.len(), |r, _| y[r] * weight(r));
+    let theta = solve(&g, &y_w);
+    let weighted_residual = &g * &theta - &y_w;
+    let s2 = weighted_residual.norm_squared() / (w.nrows() - B) as f64;
+    let covariance = (g.transpose() * &g)
+        .try_inverse()
+        .unwrap_or_else(|| DMatrix::from_element(B, B, f64::NAN))
+        * s2;
+    let relative_std_dev = (0..B)
+        .map(|i| 100.0 * covariance[(i, i)].max(0.0).sqrt() / theta[i].abs())
+        .collect();
+    let fitted = &w * &theta - &y;
+    let residual_rms = (0..N)
+        .map(|j| {
+            let sum: f64 = fitted.iter().skip(j).step_by(N).map(|r| r * r).sum();
+            (sum / samples.len() as f64).sqrt()
+        })
+        .collect();
+    Ok(Fit {
+        names,
+        values: theta.iter().copied().collect(),
+        relative_std_dev,
+        condition,
+        joint_sigma,
+        residual_rms,
+    })
+}
+
+fn check_finite<const N: usize>(samples: &[Observation<N>]) -> Result<(), IdentifyError> {
+    for (sample, o) in samples.iter().enumerate() {
+        for (field, v) in [("q", &o.q), ("qd", &o.qd), ("qdd", &o.qdd), ("tau", &o.tau)] {
+            if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+                return Err(IdentifyError::NonFinite {
+                    sample,
+                    field,
+                    joint: j + 1,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// W and y, sample by sample (row `s N + j` is joint j of sample s).
+fn observations<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    samples: &[Observation<N>],
+) -> (DMatrix<f64>, DVector<f64>)
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let mut w = DMatrix::zeros(samples.len() * N, B);
+    let mut y = DVector::zeros(samples.len() * N);
+    for (s, o) in samples.iter().enumerate() {
+        let y_b = model.base_regressor(&o.q, &o.qd, &o.qdd);
+        w.view_mut((s * N, 0), (N, B)).copy_from(&y_b);
+        y.rows_mut(s * N, N).copy_from(&o.tau);
+    }
+    (w, y)
+}
+
+/// W with unit columns: how independent the columns are, whatever their units.
+fn scaled(w: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut scaled = w.clone();
+    for mut column in scaled.column_iter_mut() {
+        let norm = column.norm();
+        if norm > 0.0 {
+            column /= norm;
+        }
+    }
+    scaled
+}
+
+/// Refuses data whose scaled W loses rank, naming the base parameters of
+/// the unexcited directions (those a null vector weighs at 10 % or more).
+fn check_rank(w: &DMatrix<f64>, names: &[&'static str]) -> Result<(), IdentifyError> {
+    let svd = scaled(w).svd(false, true);
+    let largest = svd.singular_values.max();
+    let v_t = svd.v_t.unwrap_or_else(|| DMatrix::zeros(0, 0));
+    let weak: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| svd.singular_values[i] <= RANK_TOLERANCE * largest)
+        .collect();
+    if weak.is_empty() {
+        return Ok(());
+    }
+    let mut unexcited: Vec<&str> = Vec::new();
+    for &i in &weak {
+        for (k, name) in names.iter().enumerate() {
+            if i < v_t.nrows() && v_t[(i, k)].abs() >= 0.1 && !unexcited.contains(name) {
+                unexcited.push(name);
+            }
+        }
+    }
+    Err(IdentifyError::NotIdentifiable {
+        rank: names.len() - weak.len(),
+        parameters: names.len(),
+        names: unexcited.join(", "),
+    })
+}
+
+/// sigma_max / sigma_min of W.
+fn condition_number(w: &DMatrix<f64>) -> f64 {
+    let sigma = w.clone().singular_values();
+    sigma.max() / sigma.min()
+}
+
+/// The least-squares solution of `a x = b` (full column rank, checked).
+fn solve(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
+    a.clone()
+        .svd(true, true)
+        .solve(b, 0.0)
+        .unwrap_or_else(|_| DVector::from_element(a.ncols(), f64::NAN))
+}

@@ -1,0 +1,208 @@
+//! Identification round trip: torques of a bundled robot along a
+//! multi-sine trajectory, with Gaussian noise, give back its base
+//! parameters; and data that cannot be fitted is refused by name.
+
+#![allow(clippy::unwrap_used)]
+
+use nalgebra::SVector;
+use projdyn::parameters::LinearInParameters;
+use projdyn::RobotModel;
+use projdyn_robots::panda::Panda;
+use projdyn_robots::phantom_omni::PhantomOmni;
+use projdyn_scenario::identify::{identify, IdentifyError, Observation};
+
+/// SplitMix64 with Box-Muller: reproducible Gaussian noise.
+struct Noise(u64);
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn gaussian(&mut self) -> f64 {
+        let (u, v) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// A finite Fourier series per joint (Swevers et al.): five harmonics of
+/// 0.25 Hz, amplitudes and phases from `seed`, about `q0`; samples at 100 Hz.
+fn trajectory<const N: usize>(
+    q0: [f64; N],
+    amplitude: f64,
+    seed: u64,
+    samples: usize,
+) -> Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)> {
+    let mut rng = Noise(seed);
+    let w = std::f64::consts::TAU * 0.25;
+    let coefficients: Vec<[(f64, f64); 5]> = (0..N)
+        .map(|_| {
+            std::array::from_fn(|_| {
+                (
+                    amplitude * (rng.uniform() - 0.5),
+                    std::f64::consts::TAU * rng.uniform(),
+                )
+            })
+        })
+        .collect();
+    (0..samples)
+        .map(|s| {
+            let t = s as f64 * 0.01;
+            let mut q = SVector::<f64, N>::from(q0);
+            let (mut qd, mut qdd) = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
+            for j in 0..N {
+                for (k, &(a, phase)) in coefficients[j].iter().enumerate() {
+                    let wk = w * (k + 1) as f64;
+                    let x = wk * t + phase;
+                    q[j] += a / (k + 1) as f64 * x.sin();
+                    qd[j] += a * w * x.cos();
+                    qdd[j] -= a * w * wk * x.sin();
+                }
+            }
+            (q, qd, qdd)
+        })
+        .collect()
+}
+
+fn observations<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    states: &[(SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)],
+    sigma: f64,
+    seed: u64,
+) -> Vec<Observation<N>> {
+    let mut noise = Noise(seed);
+    states
+        .iter()
+        .map(|&(q, qd, qdd)| Observation {
+            q,
+            qd,
+            qdd,
+            tau: model.inverse_dynamics(&q, &qd, &qdd)
+                + SVector::from_fn(|_, _| sigma * noise.gaussian()),
+        })
+        .collect()
+}
+
+/// Identify on one trajectory, predict another: every base parameter comes
+/// back within 3.5 of its standard deviations, the well-determined ones
+/// (deviation under a third of a percent) within 1 %, and the prediction
+/// error on fresh data is the noise. Returns how many were well determined.
+fn round_trip<R: LinearInParameters<N, P, B>, const N: usize, const P: usize, const B: usize>(
+    model: R,
+    q0: [f64; N],
+    amplitude: f64,
+    sigma: f64,
+) -> (usize, f64) {
+    let fit = identify(
+        &model,
+        &observations(&model, &trajectory(q0, amplitude, 1, 6000), sigma, 2),
+    )
+    .unwrap();
+    let truth = model.base_parameters();
+    // Every value within 3.5 of its standard deviations; those determined
+    // to a third of a percent within 1 %.
+    let mut well = 0;
+    for (i, truth) in truth.iter().enumerate() {
+        let deviation = fit.relative_std_dev[i];
+        let off = (fit.values[i] - truth).abs();
+        let standard_deviation = deviation / 100.0 * fit.values[i].abs();
+        assert!(
+            off <= 3.5 * standard_deviation + 1e-9,
+            "{}: {} = {} against {} (deviation {deviation:.3} %)",
+            R::NAME,
+            fit.names[i],
+            fit.values[i],
+            truth
+        );
+        if deviation < 1.0 / 3.0 {
+            well += 1;
+            let error = 100.0 * off / truth.abs();
+            assert!(
+                error < 1.0,
+                "{}: {} {error:.3} % off",
+                R::NAME,
+                fit.names[i]
+            );
+        }
+    }
+    // Fresh data: the prediction's error is the noise alone.
+    let theta = SVector::<f64, B>::from_iterator(fit.values.iter().copied());
+    let fresh = observations(&model, &trajectory(q0, amplitude, 3, 2000), sigma, 4);
+    let mut sum = 0.0;
+    for o in &fresh {
+        sum += (model.base_regressor(&o.q, &o.qd, &o.qdd) * theta - o.tau).norm_squared();
+    }
+    let rms = (sum / (fresh.len() * N) as f64).sqrt();
+    assert!(
+        rms < 1.1 * sigma,
+        "{}: prediction RMS {rms:.4} against noise {sigma}",
+        R::NAME
+    );
+    for (j, s) in fit.joint_sigma.iter().enumerate() {
+        assert!(
+            (s - sigma).abs() < 0.1 * sigma,
+            "{}: joint {} noise estimate {s:.4} against {sigma}",
+            R::NAME,
+            j + 1
+        );
+    }
+    (well, rms)
+}
+
+/// The trajectory is a plain multi-sine, not optimised for the condition of
+/// W (about 1e4): the wrist's small inertias and the parameters that are
+/// zero (the Panda's friction) stay poorly determined, and the checks hold
+/// them to their deviations instead. (The PHANTOM's torques are too small
+/// for such a trajectory to determine any of its parameters to a third of
+/// a percent at a realistic noise; it awaits an optimised excitation.)
+#[test]
+fn the_panda_gives_back_its_base_parameters() {
+    let (well, rms) = round_trip(Panda, [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8], 1.2, 0.02);
+    assert!(
+        well >= 5,
+        "Panda: only {well} of 70 base parameters determined to a third of a percent"
+    );
+    assert!(rms > 0.0);
+}
+
+#[test]
+fn data_that_cannot_be_fitted_is_refused_by_name() {
+    let states = trajectory([0.0, 0.3, -0.5], 0.8, 5, 200);
+    let mut samples = observations(&PhantomOmni, &states, 0.01, 6);
+    let few = identify(&PhantomOmni, &samples[..10]).unwrap_err();
+    assert!(
+        matches!(
+            few,
+            IdentifyError::TooFewSamples {
+                samples: 10,
+                needed: 27,
+                parameters: 25
+            }
+        ),
+        "{few}"
+    );
+    // Joint 3 held still: its parameters are not excited.
+    for o in &mut samples {
+        o.q[2] = -0.5;
+        o.qd[2] = 0.0;
+        o.qdd[2] = 0.0;
+    }
+    let message = identify(&PhantomOmni, &samples).unwrap_err().to_string();
+    assert!(
+        message.contains("not identifiable from it") && message.contains("Fv3"),
+        "{message}"
+    );
+    samples[7].tau[1] = f64::NAN;
+    let nan = identify(&PhantomOmni, &samples).unwrap_err();
+    assert_eq!(
+        nan,
+        IdentifyError::NonFinite {
+            sample: 7,
+            field: "tau",
+            joint: 2
+        }
+    );
+}

@@ -10,10 +10,13 @@
 //! | [`report`] | errors, peak torque, bounds, the results table |
 //! | [`plot`] | the PNG figures |
 //! | [`identify`] | base parameters from measured torques, weighted least squares |
+//! | [`measured`] | the samples CSV; qd and qdd estimated by a zero-phase low-pass |
 
 pub mod error;
 pub mod format;
 pub mod identify;
+pub mod identify_command;
+pub mod measured;
 pub mod plot;
 pub mod record;
 pub mod report;

@@ -10,11 +10,19 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
+       projdyn identify <robot> <samples.csv> [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
 
-  Runs each scenario, writes <output>/<scenario>/series.csv and its PNG figures,
-  <output>/results.md, and prints the results table. Output defaults to `out`.
+  simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
+  figures, <output>/results.md, and prints the results table. Output defaults to `out`.
   --duration caps every run at that many simulated seconds.
-  Exit code: 0 all ran and met their bounds, 1 a run failed or missed a bound, 2 bad input.";
+  Exit code: 0 all ran and met their bounds, 1 a run failed or missed a bound, 2 bad input.
+
+  identify: fits a bundled robot's base parameters to measured torques (weighted
+  least squares); the CSV has columns t, q1.., tau1.. and optionally qd1.., qdd1..
+  (else estimated: zero-phase low-pass at --cutoff, 10 Hz, and central differences).
+  Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
+  and prints the parameters with their relative standard deviations.
+  Exit code: 0 fitted, 2 bad input or data that cannot be fitted.";
 
 struct Arguments {
     inputs: Vec<PathBuf>,
@@ -23,9 +31,18 @@ struct Arguments {
     plots: bool,
 }
 
+/// `projdyn identify`'s arguments.
+struct IdentifyArguments {
+    robot: String,
+    samples: PathBuf,
+    output: PathBuf,
+    preparation: projdyn_scenario::measured::Preparation,
+}
+
 /// What the command line asks for.
 enum Request {
     Simulate(Arguments),
+    Identify(IdentifyArguments),
     /// `--help` or `--version`: print this and exit 0.
     Print(String),
 }
@@ -34,6 +51,7 @@ fn arguments() -> Result<Request, String> {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("simulate") => {}
+        Some("identify") => return identify_arguments(args).map(Request::Identify),
         Some("-h" | "--help") => return Ok(Request::Print(format!("{USAGE}\n"))),
         Some("-V" | "--version") => {
             return Ok(Request::Print(format!(
@@ -77,6 +95,92 @@ fn arguments() -> Result<Request, String> {
         return Err(format!("no scenario given\n{USAGE}"));
     }
     Ok(Request::Simulate(parsed))
+}
+
+fn identify_arguments(mut args: impl Iterator<Item = String>) -> Result<IdentifyArguments, String> {
+    let mut positional = vec![];
+    let mut parsed = IdentifyArguments {
+        robot: String::new(),
+        samples: PathBuf::new(),
+        output: PathBuf::from("out/identify"),
+        preparation: projdyn_scenario::measured::Preparation::default(),
+    };
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "-o" | "--output" => {
+                parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a folder")?
+            }
+            "--cutoff" => {
+                let value = args.next().ok_or("--cutoff needs a frequency in Hz")?;
+                parsed.preparation.cutoff = value
+                    .parse()
+                    .ok()
+                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
+                    .ok_or(format!(
+                        "--cutoff must be a positive number of Hz (got {value})"
+                    ))?;
+            }
+            "--decimate" => {
+                let value = args.next().ok_or("--decimate needs a whole number")?;
+                parsed.preparation.decimate = value
+                    .parse()
+                    .ok()
+                    .filter(|k: &usize| *k >= 1)
+                    .ok_or(format!(
+                        "--decimate must be a whole number from 1 (got {value})"
+                    ))?;
+            }
+            flag if flag.starts_with('-') => {
+                return Err(format!("unknown option `{flag}`\n{USAGE}"))
+            }
+            value => positional.push(value.to_string()),
+        }
+    }
+    match positional.as_slice() {
+        [robot, samples] => {
+            parsed.robot = robot.clone();
+            parsed.samples = PathBuf::from(samples);
+            Ok(parsed)
+        }
+        _ => Err(format!(
+            "identify needs a robot and a samples file\n{USAGE}"
+        )),
+    }
+}
+
+/// Runs `projdyn identify`: exit code 0, or 2 with one line.
+fn identify_command(args: &IdentifyArguments) -> Result<ExitCode, ExitCode> {
+    if let Err(message) = prepare_output(&args.output) {
+        eprintln!("error: {message}");
+        return Ok(ExitCode::from(2));
+    }
+    let identified = match projdyn_scenario::identify_command::run(
+        &args.robot,
+        &args.samples,
+        &args.preparation,
+    ) {
+        Ok(identified) => identified,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(if e.is_bad_input() { 2 } else { 1 }));
+        }
+    };
+    for (name, contents) in [
+        ("identified.yaml", identified.yaml.into_bytes()),
+        ("prediction.png", identified.figure),
+    ] {
+        let path = args.output.join(name);
+        if let Err(e) = write_atomically(&path, contents) {
+            eprintln!("error: {}: {e}", path.display());
+            return Ok(ExitCode::FAILURE);
+        }
+    }
+    print_out(&identified.table)?;
+    print_out(&format!(
+        "\nwritten: {}\n",
+        args.output.join("identified.yaml").display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Writes to stdout. A closed pipe (`| head`) ends the program quietly with
@@ -248,6 +352,7 @@ fn main() -> ExitCode {
 fn run_command() -> Result<ExitCode, ExitCode> {
     let args = match arguments() {
         Ok(Request::Simulate(args)) => args,
+        Ok(Request::Identify(args)) => return identify_command(&args),
         Ok(Request::Print(text)) => {
             print_out(&text)?;
             return Ok(ExitCode::SUCCESS);

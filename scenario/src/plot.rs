@@ -215,6 +215,37 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
     Ok(out)
 }
 
+/// Measured against predicted torque, a panel per joint (up to 7): the
+/// identification's check figure. `measured[k]` and `predicted[k]` are
+/// sample k's torques.
+///
+/// # Errors
+/// A message if plotting or encoding fails.
+pub fn torque_prediction(
+    title: &str,
+    t: &[f64],
+    measured: &[Vec<f64>],
+    predicted: &[Vec<f64>],
+) -> Result<Vec<u8>, String> {
+    let joints = measured.first().map_or(0, Vec::len).min(PALETTE.len());
+    let curve = |label: String, color, dashed, rows: &[Vec<f64>], j: usize| Series {
+        label,
+        color,
+        dashed,
+        points: t.iter().zip(rows).map(|(&t, row)| (t, row[j])).collect(),
+    };
+    let panels: Vec<Panel> = (0..joints)
+        .map(|j| Panel {
+            y_label: format!("tau{} (N m)", j + 1),
+            series: vec![
+                curve("measured".to_string(), ACTUAL, false, measured, j),
+                curve("predicted".to_string(), DESIRED, true, predicted, j),
+            ],
+        })
+        .collect();
+    render(title, &panels)
+}
+
 fn render(title: &str, panels: &[Panel]) -> Result<Vec<u8>, String> {
     static REGISTER: std::sync::Once = std::sync::Once::new();
     REGISTER.call_once(|| {

@@ -163,7 +163,7 @@ fn the_panda_gives_back_its_base_parameters() {
     let (well, rms) = round_trip(Panda, [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8], 1.2, 0.02);
     assert!(
         well >= 5,
-        "Panda: only {well} of 70 base parameters determined to a third of a percent"
+        "Panda: only {well} of 69 base parameters determined to a third of a percent"
     );
     assert!(rms > 0.0);
 }

@@ -1,0 +1,323 @@
+//! Measured samples for identification: a CSV of time, joint positions and
+//! torques, with joint velocities and accelerations optional, and the
+//! velocities and accelerations estimated where they are absent.
+//!
+//! ```text
+//! header   t, q1..qn, tau1..taun [, qd1..qdn, qdd1..qddn]   (any order, more columns ignored)
+//! estimate q and tau low-passed without phase: a second-order Butterworth
+//!          filter run forward, then backward (cutoff --cutoff, 10 Hz by default)
+//!          qd, qdd by central differences of the filtered q; the first and
+//!          last fs / fc samples, where the filter settles, are dropped
+//! decimate every k-th sample kept, after the low-pass
+//! ```
+
+use crate::error::{Error, ErrorKind, Location};
+use crate::identify::Observation;
+use nalgebra::SVector;
+use std::io::Read;
+use std::path::Path;
+
+/// The largest samples file read (bytes).
+pub const MAX_CSV_BYTES: u64 = 512 << 20;
+
+/// A samples file: its header and numeric rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The file as the user named it.
+    pub file: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows, each as long as the header.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// How velocities and accelerations are estimated and samples thinned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Preparation {
+    /// Low-pass cutoff (Hz) for estimated qd and qdd.
+    pub cutoff: f64,
+    /// Keep every `decimate`-th sample.
+    pub decimate: usize,
+}
+
+impl Default for Preparation {
+    fn default() -> Self {
+        Preparation {
+            cutoff: 10.0,
+            decimate: 1,
+        }
+    }
+}
+
+fn at_line(file: &str, line: usize, column: usize, message: String) -> Error {
+    Error {
+        location: Location {
+            file: file.to_string(),
+            line_col: Some((line, column)),
+            ..Location::default()
+        },
+        kind: ErrorKind::Invalid { message },
+    }
+}
+
+/// Reads a samples file (bounded in size).
+///
+/// # Errors
+/// The file cannot be read, is too large, has no header or no rows, or a
+/// row with a wrong field count or a field that is not a finite number
+/// (named by line and column).
+pub fn read_csv(path: &Path, display: &str) -> Result<Table, Error> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
+    let mut text = String::new();
+    file.take(MAX_CSV_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
+    if text.len() as u64 > MAX_CSV_BYTES {
+        return Err(Error::invalid(
+            display,
+            "",
+            format!("is larger than {MAX_CSV_BYTES} bytes"),
+        ));
+    }
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((_, header_line)) = lines.next() else {
+        return Err(Error::invalid(
+            display,
+            "",
+            "is empty; the first line names the columns (t, q1.., tau1..)",
+        ));
+    };
+    let header: Vec<String> = header_line
+        .split(',')
+        .map(|h| h.trim().to_string())
+        .collect();
+    let mut rows = Vec::new();
+    for (index, line) in lines {
+        let mut row = Vec::with_capacity(header.len());
+        let mut column = 1;
+        for field in line.split(',') {
+            let value: f64 = field.trim().parse().map_err(|_| {
+                at_line(
+                    display,
+                    index + 1,
+                    column,
+                    format!("`{}` is not a number", field.trim()),
+                )
+            })?;
+            if !value.is_finite() {
+                return Err(at_line(
+                    display,
+                    index + 1,
+                    column,
+                    format!("`{}` is not finite", field.trim()),
+                ));
+            }
+            row.push(value);
+            column += field.chars().count() + 1;
+        }
+        if row.len() != header.len() {
+            return Err(at_line(
+                display,
+                index + 1,
+                1,
+                format!(
+                    "has {} fields; the header names {}",
+                    row.len(),
+                    header.len()
+                ),
+            ));
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(Error::invalid(display, "", "has a header but no samples"));
+    }
+    Ok(Table {
+        file: display.to_string(),
+        header,
+        rows,
+    })
+}
+
+impl Table {
+    fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+
+    fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
+        self.column(name).ok_or_else(|| {
+            Error::invalid(
+                &self.file,
+                "",
+                format!(
+                    "has no column `{name}` (the header: {})",
+                    self.header.join(", ")
+                ),
+            )
+        })
+    }
+
+    /// Per joint, the columns `prefix1..prefixN`, or None if none is there.
+    fn joints<const N: usize>(
+        &self,
+        prefix: &str,
+        required: bool,
+    ) -> Result<Option<[Vec<f64>; N]>, Error> {
+        let present = (1..=N)
+            .filter(|j| self.column(&format!("{prefix}{j}")).is_some())
+            .count();
+        if present == 0 && !required {
+            return Ok(None);
+        }
+        let mut columns: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
+        for (j, column) in columns.iter_mut().enumerate() {
+            *column = self.required(&format!("{prefix}{}", j + 1))?;
+        }
+        Ok(Some(columns))
+    }
+}
+
+/// The identification samples of `table` for an `N`-joint robot, and
+/// their times.
+///
+/// # Errors
+/// A missing column; times that do not increase uniformly where qd and qdd
+/// must be estimated.
+pub fn observations<const N: usize>(
+    table: &Table,
+    preparation: &Preparation,
+) -> Result<(Vec<f64>, Vec<Observation<N>>), Error> {
+    let t = table.required("t")?;
+    let q = table
+        .joints::<N>("q", true)?
+        .unwrap_or_else(|| std::array::from_fn(|_| Vec::new()));
+    let tau = table
+        .joints::<N>("tau", true)?
+        .unwrap_or_else(|| std::array::from_fn(|_| Vec::new()));
+    let given = (
+        table.joints::<N>("qd", false)?,
+        table.joints::<N>("qdd", false)?,
+    );
+    let (q, qd, qdd, tau, range) = match given {
+        (Some(qd), Some(qdd)) => (q, qd, qdd, tau, 0..t.len()),
+        _ => {
+            let dt = uniform_step(table, &t)?;
+            let (fs, fc) = (1.0 / dt, preparation.cutoff);
+            if !(fc > 0.0 && fc < 0.5 * fs) {
+                return Err(Error::invalid(
+                    &table.file,
+                    "",
+                    format!(
+                        "--cutoff {fc} Hz must lie between 0 and half the sampling rate ({:.4} Hz)",
+                        0.5 * fs
+                    ),
+                ));
+            }
+            let filtered = q.map(|x| zero_phase_low_pass(&x, fc / fs));
+            let qd = filtered.clone().map(|x| differentiate(&x, dt));
+            let qdd = qd.clone().map(|x| differentiate(&x, dt));
+            let tau = tau.map(|x| zero_phase_low_pass(&x, fc / fs));
+            let edge = (fs / fc).ceil() as usize;
+            (
+                filtered,
+                qd,
+                qdd,
+                tau,
+                edge.min(t.len())..t.len().saturating_sub(edge),
+            )
+        }
+    };
+    let step = preparation.decimate.max(1);
+    let vector =
+        |columns: &[Vec<f64>; N], s: usize| SVector::<f64, N>::from_fn(|j, _| columns[j][s]);
+    let kept: Vec<usize> = range.step_by(step).collect();
+    let observations = kept
+        .iter()
+        .map(|&s| Observation {
+            q: vector(&q, s),
+            qd: vector(&qd, s),
+            qdd: vector(&qdd, s),
+            tau: vector(&tau, s),
+        })
+        .collect();
+    Ok((kept.iter().map(|&s| t[s]).collect(), observations))
+}
+
+/// The sampling step, which the filter needs uniform (within 1 %).
+fn uniform_step(table: &Table, t: &[f64]) -> Result<f64, Error> {
+    if t.len() < 3 {
+        return Err(Error::invalid(
+            &table.file,
+            "t",
+            "needs at least 3 samples to estimate qd and qdd",
+        ));
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    for (i, pair) in t.windows(2).enumerate() {
+        let step = pair[1] - pair[0];
+        if !(step > 0.0 && (step - dt).abs() <= 0.01 * dt) {
+            return Err(Error::invalid(
+                &table.file,
+                "t",
+                format!("samples {} and {} are {step} s apart; estimating qd and qdd needs a uniform step ({dt} s), or give qd1.. and qdd1.. columns", i + 1, i + 2),
+            ));
+        }
+    }
+    Ok(dt)
+}
+
+/// A second-order Butterworth low-pass at `cutoff` (a fraction of the
+/// sampling rate) run forward and backward: no phase lag, the magnitude
+/// squared. The ends are padded with the signal's point reflection so the
+/// filter starts near its steady state.
+pub fn zero_phase_low_pass(x: &[f64], cutoff: f64) -> Vec<f64> {
+    let k = (std::f64::consts::PI * cutoff).tan();
+    let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
+    let b0 = k * k * norm;
+    let (b1, b2) = (2.0 * b0, b0);
+    let a1 = 2.0 * (k * k - 1.0) * norm;
+    let a2 = (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm;
+    let pass = |signal: &[f64]| -> Vec<f64> {
+        let (mut x1, mut x2, mut y1, mut y2) = (signal[0], signal[0], signal[0], signal[0]);
+        signal
+            .iter()
+            .map(|&x0| {
+                let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+                (x2, x1, y2, y1) = (x1, x0, y1, y0);
+                y0
+            })
+            .collect()
+    };
+    let n = x.len();
+    if n < 2 {
+        return x.to_vec();
+    }
+    let pad = (3.0 / cutoff).ceil().min((n - 1) as f64) as usize;
+    let mut padded = Vec::with_capacity(n + 2 * pad);
+    padded.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
+    padded.extend_from_slice(x);
+    padded.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+    let mut forward = pass(&padded);
+    forward.reverse();
+    let mut both = pass(&forward);
+    both.reverse();
+    both[pad..pad + n].to_vec()
+}
+
+/// Central differences, one-sided at the ends.
+pub fn differentiate(x: &[f64], dt: f64) -> Vec<f64> {
+    let n = x.len();
+    (0..n)
+        .map(|i| match (i, n) {
+            (_, 0 | 1) => 0.0,
+            (0, _) => (x[1] - x[0]) / dt,
+            (i, n) if i == n - 1 => (x[n - 1] - x[n - 2]) / dt,
+            (i, _) => (x[i + 1] - x[i - 1]) / (2.0 * dt),
+        })
+        .collect()
+}

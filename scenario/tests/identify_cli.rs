@@ -1,0 +1,188 @@
+//! `projdyn identify` end to end: a CSV of the Panda's positions and noisy
+//! torques along a multi-sine (no velocities or accelerations: the command
+//! estimates them) gives back its well-determined base parameters; bad
+//! files exit 2 with one line naming the file, line and column.
+
+// Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use nalgebra::SVector;
+use projdyn::parameters::LinearInParameters;
+use projdyn::RobotModel;
+use projdyn_robots::panda::Panda;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/cli-scratch")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn identify(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .arg("identify")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// 60 s at 200 Hz of a five-harmonic multi-sine (0.25 Hz) about a Panda
+/// posture; torques with 0.02 N m of Gaussian noise; columns t, q, tau.
+fn samples_csv() -> String {
+    let q0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
+    let w = std::f64::consts::TAU * 0.25;
+    let mut state = 11u64;
+    let mut uniform = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let coefficients: Vec<[(f64, f64); 5]> = (0..7)
+        .map(|_| {
+            std::array::from_fn(|_| (1.2 * (uniform() - 0.5), std::f64::consts::TAU * uniform()))
+        })
+        .collect();
+    let mut csv = String::from("t,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7\n");
+    for s in 0..12_000 {
+        let t = s as f64 / 200.0;
+        let (mut q, mut qd, mut qdd) = (
+            SVector::<f64, 7>::from(q0),
+            SVector::<f64, 7>::zeros(),
+            SVector::<f64, 7>::zeros(),
+        );
+        for j in 0..7 {
+            for (k, &(a, phase)) in coefficients[j].iter().enumerate() {
+                let wk = w * (k + 1) as f64;
+                let x = wk * t + phase;
+                q[j] += a / (k + 1) as f64 * x.sin();
+                qd[j] += a * w * x.cos();
+                qdd[j] -= a * w * wk * x.sin();
+            }
+        }
+        let tau = Panda.inverse_dynamics(&q, &qd, &qdd);
+        let _ = write!(csv, "{t}");
+        for x in q.iter() {
+            let _ = write!(csv, ",{x}");
+        }
+        for x in tau.iter() {
+            let (u, v) = (uniform().max(1e-300), uniform());
+            let noise = 0.02 * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+            let _ = write!(csv, ",{}", x + noise);
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+#[test]
+fn identify_fits_the_pandas_base_parameters_from_positions_and_torques() {
+    let dir = scratch("identify");
+    let csv = dir.join("samples.csv");
+    std::fs::write(&csv, samples_csv()).unwrap();
+    let out = dir.join("out");
+    let run = identify(&[
+        "panda",
+        csv.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--decimate",
+        "2",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("| ZZ1R |"), "{stdout}");
+    let png = std::fs::read(out.join("prediction.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let yaml: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(out.join("identified.yaml")).unwrap())
+            .unwrap();
+    let parameters = yaml["base_parameters"].as_sequence().unwrap();
+    assert_eq!(parameters.len(), Panda.base_parameter_names().len());
+    let truth = Panda.base_parameters();
+    let mut checked = 0;
+    for (p, truth) in parameters.iter().zip(truth) {
+        let (value, deviation) = (
+            p["value"].as_f64().unwrap(),
+            p["relative_std_dev_percent"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY),
+        );
+        // Estimated qd and qdd add their own error to the noise: the best
+        // determined ones within 2 %.
+        if deviation < 0.2 {
+            checked += 1;
+            let error = 100.0 * (value - truth).abs() / truth.abs();
+            assert!(
+                error < 2.0,
+                "{}: {value} against {truth} ({error:.2} %)",
+                p["name"].as_str().unwrap()
+            );
+        }
+    }
+    assert!(
+        checked >= 3,
+        "only {checked} parameters determined to 0.2 %"
+    );
+}
+
+#[test]
+fn bad_samples_exit_2_with_one_line() {
+    let dir = scratch("identify-bad");
+    for (name, text, expected) in [
+        (
+            "nan.csv",
+            "t,q1,q2,q3,tau1,tau2,tau3\n0,0,0,0,0,0,0\n0.01,0,x,0,0,0,0\n",
+            "nan.csv:3:8: `x` is not a number",
+        ),
+        (
+            "short.csv",
+            "t,q1,q2,q3,tau1,tau2,tau3\n0,0,0,0,0,0\n",
+            "nan.csv",
+        ),
+        (
+            "missing.csv",
+            "t,q1,q2,tau1,tau2,tau3\n0,0,0,0,0,0\n",
+            "has no column `q3`",
+        ),
+        ("empty.csv", "", "is empty"),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let run = identify(&[
+            "phantom_omni",
+            path.to_str().unwrap(),
+            "-o",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{name}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{name}: {stderr}");
+        if name != "short.csv" {
+            assert!(stderr.contains(expected), "{name}: {stderr}");
+        } else {
+            assert!(
+                stderr.contains("short.csv:2:1: has 6 fields; the header names 7"),
+                "{stderr}"
+            );
+        }
+    }
+    let unknown = identify(&[
+        "no_such_robot",
+        dir.join("nan.csv").to_str().unwrap(),
+        "-o",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown robot; bundled robots:"));
+}

@@ -151,3 +151,10 @@ proptest::proptest! {
         check_chain(&random_chain(seed, n), seed);
     }
 }
+
+/// A chain whose base-parameter coefficients lost 1.5e-10 before the
+/// least-squares fit equilibrated the regressor's columns.
+#[test]
+fn an_ill_scaled_chain_keeps_its_base_parameters_exact() {
+    check_chain(&random_dh_chain(677_240_126_682_131_376, 4), 677_240_126_682_131_376);
+}

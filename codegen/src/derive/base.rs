@@ -76,7 +76,12 @@ fn combinations(
     negligible: f64,
 ) -> Result<Vec<Vec<(usize, f64)>>, usize> {
     let w_kept = DMatrix::from_fn(w.nrows(), kept.len(), |r, c| w[(r, kept[c])]);
-    let svd = w_kept.clone().svd(true, true);
+    // Solved with unit columns: the columns' scales span orders of
+    // magnitude (a wrist's inertia beside a base's mass), and equilibrating
+    // them keeps the coefficients' rounding near the columns' own.
+    let norms: Vec<f64> = w_kept.column_iter().map(|c| c.norm()).collect();
+    let unit = DMatrix::from_fn(w_kept.nrows(), kept.len(), |r, c| w_kept[(r, c)] / norms[c]);
+    let svd = unit.svd(true, true);
     let mut combinations: Vec<Vec<(usize, f64)>> = kept.iter().map(|&k| vec![(k, 1.0)]).collect();
     for column in (0..w.ncols()).filter(|c| !kept.contains(c)) {
         let target = w.column(column).into_owned();
@@ -84,7 +89,8 @@ fn combinations(
         if scale <= negligible {
             continue; // a parameter the torques never see
         }
-        let beta = svd.solve(&target, 1e-14).map_err(|_| column)?;
+        let scaled_beta = svd.solve(&target, 1e-14).map_err(|_| column)?;
+        let beta = DVector::from_fn(kept.len(), |i, _| scaled_beta[i] / norms[i]);
         let residual = (&w_kept * &beta - &target).norm() / scale;
         if residual.is_nan() || residual > 1e-8 {
             return Err(column);

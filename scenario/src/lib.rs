@@ -13,6 +13,8 @@
 //! | [`measured`] | the samples CSV; qd and qdd estimated by a zero-phase low-pass |
 
 pub mod error;
+pub mod excite;
+pub mod excite_command;
 pub mod format;
 pub mod identify;
 pub mod identify_command;

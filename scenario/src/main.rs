@@ -11,6 +11,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
        projdyn identify <robot> <samples.csv> [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
+       projdyn excite <robot> [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
   figures, <output>/results.md, and prints the results table. Output defaults to `out`.
@@ -22,7 +23,12 @@ const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <ou
   (else estimated: zero-phase low-pass at --cutoff, 10 Hz, and central differences).
   Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
   and prints the parameters with their relative standard deviations.
-  Exit code: 0 fitted, 2 bad input or data that cannot be fitted.";
+  Exit code: 0 fitted, 2 bad input or data that cannot be fitted.
+
+  excite: a finite Fourier series per joint (5 harmonics of 0.1 Hz by default)
+  optimised for the condition number of the base observation matrix, within the
+  robot's position, speed and effort limits; writes t, q, qd, qdd at 100 Hz over
+  one period (default out/excitation.csv) and prints its condition number.";
 
 struct Arguments {
     inputs: Vec<PathBuf>,
@@ -39,8 +45,16 @@ struct IdentifyArguments {
     preparation: projdyn_scenario::measured::Preparation,
 }
 
+/// `projdyn excite`'s arguments.
+struct ExciteArguments {
+    robot: String,
+    output: PathBuf,
+    options: projdyn_scenario::excite::ExciteOptions,
+}
+
 /// What the command line asks for.
 enum Request {
+    Excite(ExciteArguments),
     Simulate(Arguments),
     Identify(IdentifyArguments),
     /// `--help` or `--version`: print this and exit 0.
@@ -52,6 +66,7 @@ fn arguments() -> Result<Request, String> {
     match args.next().as_deref() {
         Some("simulate") => {}
         Some("identify") => return identify_arguments(args).map(Request::Identify),
+        Some("excite") => return excite_arguments(args).map(Request::Excite),
         Some("-h" | "--help") => return Ok(Request::Print(format!("{USAGE}\n"))),
         Some("-V" | "--version") => {
             return Ok(Request::Print(format!(
@@ -146,6 +161,98 @@ fn identify_arguments(mut args: impl Iterator<Item = String>) -> Result<Identify
             "identify needs a robot and a samples file\n{USAGE}"
         )),
     }
+}
+
+/// `value` of `flag` parsed, or a message naming what is valid.
+fn number<T: std::str::FromStr>(
+    flag: &str,
+    value: Option<String>,
+    valid: impl Fn(&T) -> bool,
+    what: &str,
+) -> Result<T, String> {
+    let value = value.ok_or(format!("{flag} needs {what}"))?;
+    value
+        .parse()
+        .ok()
+        .filter(valid)
+        .ok_or(format!("{flag} must be {what} (got {value})"))
+}
+
+fn excite_arguments(mut args: impl Iterator<Item = String>) -> Result<ExciteArguments, String> {
+    let mut robot = None;
+    let mut parsed = ExciteArguments {
+        robot: String::new(),
+        output: PathBuf::from("out/excitation.csv"),
+        options: projdyn_scenario::excite::ExciteOptions::default(),
+    };
+    while let Some(arg) = args.next() {
+        let o = &mut parsed.options;
+        match arg.as_str() {
+            "-o" | "--output" => {
+                parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a file")?
+            }
+            "--harmonics" => {
+                o.harmonics = number(
+                    &arg,
+                    args.next(),
+                    |h: &usize| (1..=20).contains(h),
+                    "a whole number from 1 to 20",
+                )?
+            }
+            "--frequency" => {
+                o.frequency = number(
+                    &arg,
+                    args.next(),
+                    |f: &f64| f.is_finite() && *f > 0.0,
+                    "a positive number of Hz",
+                )?
+            }
+            "--iterations" => {
+                o.iterations = number(
+                    &arg,
+                    args.next(),
+                    |n: &usize| *n <= 100_000,
+                    "a whole number up to 100000",
+                )?
+            }
+            "--seed" => o.seed = number(&arg, args.next(), |_: &u64| true, "a whole number")?,
+            flag if flag.starts_with('-') => {
+                return Err(format!("unknown option `{flag}`\n{USAGE}"))
+            }
+            value if robot.is_none() => robot = Some(value.to_string()),
+            value => {
+                return Err(format!(
+                    "excite takes one robot (got `{value}` too)\n{USAGE}"
+                ))
+            }
+        }
+    }
+    parsed.robot = robot.ok_or(format!("excite needs a robot\n{USAGE}"))?;
+    Ok(parsed)
+}
+
+/// Runs `projdyn excite`: exit code 0, or 2 with one line.
+fn excite_command(args: &ExciteArguments) -> Result<ExitCode, ExitCode> {
+    let excited = match projdyn_scenario::excite_command::run(&args.robot, &args.options) {
+        Ok(excited) => excited,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(2));
+        }
+    };
+    if let Some(folder) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if let Err(message) = prepare_output(folder) {
+            eprintln!("error: {message}");
+            return Ok(ExitCode::from(2));
+        }
+    }
+    if let Err(e) = write_atomically(&args.output, &excited.csv) {
+        eprintln!("error: {}: {e}", args.output.display());
+        return Ok(ExitCode::FAILURE);
+    }
+    print_out(&excited.summary)?;
+    print_out(&format!("written: {}\n", args.output.display()))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Runs `projdyn identify`: exit code 0, or 2 with one line.
@@ -353,6 +460,7 @@ fn run_command() -> Result<ExitCode, ExitCode> {
     let args = match arguments() {
         Ok(Request::Simulate(args)) => args,
         Ok(Request::Identify(args)) => return identify_command(&args),
+        Ok(Request::Excite(args)) => return excite_command(&args),
         Ok(Request::Print(text)) => {
             print_out(&text)?;
             return Ok(ExitCode::SUCCESS);

@@ -186,3 +186,65 @@ fn bad_samples_exit_2_with_one_line() {
     assert_eq!(unknown.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown robot; bundled robots:"));
 }
+
+fn excite(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .arg("excite")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
+    let dir = scratch("excite");
+    let path = dir.join("phantom.csv");
+    let run = excite(&[
+        "phantom_omni",
+        "-o",
+        path.to_str().unwrap(),
+        "--iterations",
+        "200",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(String::from_utf8_lossy(&run.stdout)
+        .contains("condition number of the base observation matrix"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 1001, "10 s at 100 Hz, both ends");
+    let limits = projdyn_robots::phantom_omni::POSITION_LIMITS;
+    for row in &rows {
+        for j in 0..3 {
+            assert!(
+                row[1 + j] >= limits[j].0 && row[1 + j] <= limits[j].1,
+                "joint {} at {}",
+                j + 1,
+                row[1 + j]
+            );
+        }
+    }
+    for (args, expected) in [
+        (vec!["no_such_robot"], "unknown robot; bundled robots:"),
+        (
+            vec!["panda", "--harmonics", "0"],
+            "--harmonics must be a whole number from 1 to 20 (got 0)",
+        ),
+        (
+            vec!["panda", "--frequency", "fast"],
+            "--frequency must be a positive number of Hz (got fast)",
+        ),
+    ] {
+        let run = excite(&args);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+}

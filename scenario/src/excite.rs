@@ -1,0 +1,311 @@
+//! Excitation trajectories for identification: a finite Fourier series per
+//! joint (Swevers et al. 1997) whose coefficients are chosen to make the
+//! base observation matrix well conditioned, within the robot's limits.
+//!
+//! ```text
+//! q_j(t)  = q0_j + sum_k (a_jk / (w k)) sin(w k t) - (b_jk / (w k)) cos(w k t)
+//! qd_j    = sum_k a_jk cos(w k t) + b_jk sin(w k t)
+//! qdd_j   = sum_k w k (b_jk cos(w k t) - a_jk sin(w k t))      w = 2 pi f, k = 1..H
+//! cost    = cond(W), W the base regressor stacked over one period
+//! limits  position, speed and effort at 95 % of the robot's, on 4x the cost's grid
+//! search  a (1+1) evolution strategy from a small feasible start: a step is
+//!         kept if it stays within the limits and lowers the cost; the step
+//!         size grows by 1.5 after a success and shrinks by 0.9 after a failure
+//! ```
+//!
+//! Deterministic for a given seed.
+
+use nalgebra::{DMatrix, SVector};
+use projdyn::parameters::LinearInParameters;
+
+/// The trajectory's shape and the search's effort.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExciteOptions {
+    /// Harmonics per joint.
+    pub harmonics: usize,
+    /// Fundamental frequency (Hz); the trajectory's period is its inverse.
+    pub frequency: f64,
+    /// Evolution-strategy steps.
+    pub iterations: usize,
+    /// Samples per period where the cost is evaluated.
+    pub samples: usize,
+    /// The search's seed.
+    pub seed: u64,
+}
+
+impl Default for ExciteOptions {
+    fn default() -> Self {
+        ExciteOptions {
+            harmonics: 5,
+            frequency: 0.1,
+            iterations: 1500,
+            samples: 100,
+            seed: 1,
+        }
+    }
+}
+
+/// A finite Fourier series per joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Excitation<const N: usize> {
+    /// Fundamental frequency (Hz).
+    pub frequency: f64,
+    /// Offsets q0.
+    pub offset: SVector<f64, N>,
+    /// Sine coefficients a_jk (velocity amplitudes), `[joint][harmonic]`.
+    pub a: Vec<Vec<f64>>,
+    /// Cosine coefficients b_jk.
+    pub b: Vec<Vec<f64>>,
+    /// cond(W) over one period at the options' samples.
+    pub condition: f64,
+}
+
+/// q, qd, qdd at a time.
+pub type State<const N: usize> = (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>);
+
+impl<const N: usize> Excitation<N> {
+    /// The trajectory at time `t` (s).
+    pub fn at(&self, t: f64) -> State<N> {
+        let w = std::f64::consts::TAU * self.frequency;
+        let mut q = self.offset;
+        let (mut qd, mut qdd) = (SVector::zeros(), SVector::zeros());
+        for j in 0..N {
+            for (k, (a, b)) in self.a[j].iter().zip(&self.b[j]).enumerate() {
+                let wk = w * (k + 1) as f64;
+                let (s, c) = (wk * t).sin_cos();
+                q[j] += (a * s - b * c) / wk;
+                qd[j] += a * c + b * s;
+                qdd[j] += wk * (b * c - a * s);
+            }
+        }
+        (q, qd, qdd)
+    }
+
+    /// One period's duration (s).
+    pub fn period(&self) -> f64 {
+        1.0 / self.frequency
+    }
+}
+
+/// Why no excitation could be found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ExciteError {
+    /// Options outside their domain.
+    #[error("{0}")]
+    Options(String),
+    /// Even the smallest start leaves the limits (the rest posture does).
+    #[error("no trajectory about the middle of the joint ranges stays within the limits: {0}")]
+    NoFeasibleStart(String),
+}
+
+/// A well-conditioned excitation of `model` (module docs).
+///
+/// # Errors
+/// [`ExciteError`] for options out of range or limits nothing satisfies.
+pub fn excite<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    options: &ExciteOptions,
+) -> Result<Excitation<N>, ExciteError>
+where
+    R: LinearInParameters<N, P, B>,
+{
+    if options.harmonics == 0
+        || options.samples * N <= B
+        || !(options.frequency > 0.0 && options.frequency.is_finite())
+    {
+        return Err(ExciteError::Options(format!(
+            "need at least 1 harmonic, a positive frequency and more than {} samples (got {} harmonics, {} Hz, {} samples)",
+            B.div_ceil(N),
+            options.harmonics,
+            options.frequency,
+            options.samples
+        )));
+    }
+    let limits = Limits::of(model);
+    let mut rng = options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut gaussian = move || {
+        // xorshift64* with Box-Muller.
+        let mut uniform = || {
+            rng ^= rng >> 12;
+            rng ^= rng << 25;
+            rng ^= rng >> 27;
+            (rng.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (u, v) = (uniform().max(1e-300), uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    };
+    let h = options.harmonics;
+    let mut best = Excitation {
+        frequency: options.frequency,
+        offset: limits.middle,
+        a: vec![vec![0.0; h]; N],
+        b: vec![vec![0.0; h]; N],
+        condition: f64::INFINITY,
+    };
+    // A small random start, halved until it is within the limits.
+    let mut scale = 0.2;
+    let start: Vec<f64> = (0..2 * N * h).map(|_| gaussian()).collect();
+    loop {
+        let candidate = with_coefficients(&best, &start, scale);
+        if let Ok(()) = limits.check(model, &candidate, 4 * options.samples) {
+            best = candidate;
+            break;
+        }
+        scale *= 0.5;
+        if scale < 1e-4 {
+            let reason = limits
+                .check(
+                    model,
+                    &with_coefficients(&best, &start, scale),
+                    4 * options.samples,
+                )
+                .err()
+                .unwrap_or_default();
+            return Err(ExciteError::NoFeasibleStart(reason));
+        }
+    }
+    best.condition = condition(model, &best, options.samples);
+    let mut coefficients: Vec<f64> = flatten(&best);
+    let mut step = 0.3 * scale.max(0.05);
+    for _ in 0..options.iterations {
+        let trial: Vec<f64> = coefficients.iter().map(|c| c + step * gaussian()).collect();
+        let candidate = with_coefficients(&best, &trial, 1.0);
+        let better = limits.check(model, &candidate, 4 * options.samples).is_ok() && {
+            let cost = condition(model, &candidate, options.samples);
+            if cost < best.condition {
+                best = Excitation {
+                    condition: cost,
+                    ..candidate
+                };
+                true
+            } else {
+                false
+            }
+        };
+        if better {
+            coefficients = trial;
+            step *= 1.5;
+        } else {
+            step *= 0.9;
+        }
+        step = step.clamp(1e-4, 2.0);
+    }
+    Ok(best)
+}
+
+fn flatten<const N: usize>(e: &Excitation<N>) -> Vec<f64> {
+    e.a.iter().chain(&e.b).flatten().copied().collect()
+}
+
+fn with_coefficients<const N: usize>(
+    base: &Excitation<N>,
+    values: &[f64],
+    scale: f64,
+) -> Excitation<N> {
+    let h = base.a.first().map_or(0, Vec::len);
+    let row =
+        |offset: usize, j: usize| (0..h).map(|k| scale * values[offset + j * h + k]).collect();
+    Excitation {
+        frequency: base.frequency,
+        offset: base.offset,
+        a: (0..N).map(|j| row(0, j)).collect(),
+        b: (0..N).map(|j| row(N * h, j)).collect(),
+        condition: f64::INFINITY,
+    }
+}
+
+/// cond(W) of the base regressor over one period.
+fn condition<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    e: &Excitation<N>,
+    samples: usize,
+) -> f64
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let mut w = DMatrix::zeros(samples * N, B);
+    for s in 0..samples {
+        let (q, qd, qdd) = e.at(e.period() * s as f64 / samples as f64);
+        w.view_mut((s * N, 0), (N, B))
+            .copy_from(&model.base_regressor(&q, &qd, &qdd));
+    }
+    let sigma = w.singular_values();
+    let cost = sigma.max() / sigma.min();
+    if cost.is_finite() {
+        cost
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The limits an excitation keeps to, at 95 % of the robot's.
+struct Limits<const N: usize> {
+    lower: SVector<f64, N>,
+    upper: SVector<f64, N>,
+    middle: SVector<f64, N>,
+    speed: SVector<f64, N>,
+    effort: SVector<f64, N>,
+}
+
+impl<const N: usize> Limits<N> {
+    fn of<R: projdyn::RobotModel<N>>(model: &R) -> Self {
+        let position = model.position_limits();
+        // A joint without a range swings within +-pi (revolute) of zero.
+        let finite = |x: f64, default: f64| if x.is_finite() { x } else { default };
+        let lower = SVector::from_fn(|j, _| finite(position[j].0, -std::f64::consts::PI));
+        let upper = SVector::from_fn(|j, _| finite(position[j].1, std::f64::consts::PI));
+        let middle = (lower + upper) / 2.0;
+        let margin = (upper - lower) * 0.025;
+        let speed = SVector::from_fn(|j, _| 0.95 * finite(model.velocity_limits()[j], 2.0));
+        let effort = SVector::from_fn(|j, _| 0.95 * model.effort_limits()[j]);
+        Limits {
+            lower: lower + margin,
+            upper: upper - margin,
+            middle,
+            speed,
+            effort,
+        }
+    }
+
+    /// Ok, or what the trajectory exceeds first.
+    fn check<R: projdyn::RobotModel<N>>(
+        &self,
+        model: &R,
+        e: &Excitation<N>,
+        samples: usize,
+    ) -> Result<(), String> {
+        for s in 0..samples {
+            let t = e.period() * s as f64 / samples as f64;
+            let (q, qd, qdd) = e.at(t);
+            for j in 0..N {
+                if q[j] < self.lower[j] || q[j] > self.upper[j] {
+                    return Err(format!(
+                        "joint {} reaches {:.3} at t = {t:.2} s (range {:.3} to {:.3})",
+                        j + 1,
+                        q[j],
+                        self.lower[j],
+                        self.upper[j]
+                    ));
+                }
+                if qd[j].abs() > self.speed[j] {
+                    return Err(format!(
+                        "joint {} moves at {:.3} at t = {t:.2} s (limit {:.3})",
+                        j + 1,
+                        qd[j],
+                        self.speed[j]
+                    ));
+                }
+            }
+            let tau = model.inverse_dynamics(&q, &qd, &qdd);
+            if let Some(j) = (0..N).find(|&j| tau[j].abs() > self.effort[j]) {
+                return Err(format!(
+                    "joint {} needs {:.3} at t = {t:.2} s (limit {:.3})",
+                    j + 1,
+                    tau[j],
+                    self.effort[j]
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -156,5 +156,8 @@ proptest::proptest! {
 /// least-squares fit equilibrated the regressor's columns.
 #[test]
 fn an_ill_scaled_chain_keeps_its_base_parameters_exact() {
-    check_chain(&random_dh_chain(677_240_126_682_131_376, 4), 677_240_126_682_131_376);
+    check_chain(
+        &random_dh_chain(677_240_126_682_131_376, 4),
+        677_240_126_682_131_376,
+    );
 }

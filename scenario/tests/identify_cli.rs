@@ -248,3 +248,73 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
     }
 }
+
+/// The round trip through the simulator: the Panda tracks a sine on every
+/// joint (`panda_sines.yaml`: joint_motion, 1e-5 rad of encoder noise, the
+/// velocity filter), `projdyn simulate` writes its series, and `projdyn
+/// identify` fits the base parameters from its t, q and tau (qd and qdd
+/// estimated). The figures are the README's.
+#[test]
+fn the_simulators_series_identifies_the_panda() {
+    let dir = scratch("round-trip");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/panda_sines.yaml");
+    let simulated = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .args([
+            "simulate",
+            scenario.to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--no-plots",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        simulated.status.success(),
+        "{}",
+        String::from_utf8_lossy(&simulated.stderr)
+    );
+    let series = dir.join("panda_sines/series.csv");
+    let out = dir.join("identified");
+    let run = identify(&[
+        "panda",
+        series.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let yaml: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(out.join("identified.yaml")).unwrap())
+            .unwrap();
+    let (mut determined, mut within_1, mut within_5) = (0, 0, 0);
+    for (p, truth) in yaml["base_parameters"]
+        .as_sequence()
+        .unwrap()
+        .iter()
+        .zip(Panda.base_parameters())
+    {
+        let deviation = p["relative_std_dev_percent"]
+            .as_f64()
+            .unwrap_or(f64::INFINITY);
+        if deviation < 1.0 {
+            determined += 1;
+            let error = 100.0 * (p["value"].as_f64().unwrap() - truth).abs() / truth.abs();
+            within_1 += usize::from(error < 1.0);
+            within_5 += usize::from(error < 5.0);
+        }
+    }
+    eprintln!(
+        "{determined} determined to 1 %, {within_1} of them within 1 %, {within_5} within 5 %"
+    );
+    assert!(determined >= 30, "{determined}");
+    // The estimated accelerations and the controller's torque noise leave
+    // a bias of a few percent on some: all within 5 %, most within 1 %.
+    assert_eq!(within_5, determined);
+    assert!(
+        within_1 * 5 >= determined * 4,
+        "{within_1} of {determined} within 1 %"
+    );
+}

@@ -22,6 +22,7 @@ pub const RATE: f64 = 100.0;
 /// # Errors
 /// An unknown robot, or options or limits that allow no trajectory (bad input).
 pub fn run(robot: &str, options: &ExciteOptions) -> Result<Excited, Error> {
+    crate::identify_command::ensure_bundled(robot)?;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if robot == stringify!($module) {
@@ -35,15 +36,7 @@ pub fn run(robot: &str, options: &ExciteOptions) -> Result<Excited, Error> {
         };
     }
     projdyn_robots::for_each_robot!(dispatch);
-    let mut known = Vec::new();
-    macro_rules! name {
-        ($module:ident, $type:ident, $file:literal) => {
-            known.push(stringify!($module));
-        };
-    }
-    projdyn_robots::for_each_robot!(name);
-    let message = format!("unknown robot; bundled robots: {}", known.join(", "));
-    Err(Error::invalid(robot, "", message))
+    unreachable!("robot `{robot}` is bundled but not dispatched")
 }
 
 fn excite_robot<R, const N: usize, const P: usize, const B: usize>(

@@ -26,17 +26,7 @@ pub struct Identified {
 /// An unknown robot, a bad samples file, or samples that cannot be fitted
 /// (all bad input).
 pub fn run(robot: &str, csv: &Path, preparation: &Preparation) -> Result<Identified, Error> {
-    let mut known = Vec::new();
-    macro_rules! name {
-        ($module:ident, $type:ident, $file:literal) => {
-            known.push(stringify!($module));
-        };
-    }
-    projdyn_robots::for_each_robot!(name);
-    if !known.contains(&robot) {
-        let message = format!("unknown robot; bundled robots: {}", known.join(", "));
-        return Err(Error::invalid(robot, "", message));
-    }
+    ensure_bundled(robot)?;
     let display = csv.display().to_string();
     let table = read_csv(csv, &display)?;
     macro_rules! dispatch {
@@ -53,6 +43,31 @@ pub fn run(robot: &str, csv: &Path, preparation: &Preparation) -> Result<Identif
     }
     projdyn_robots::for_each_robot!(dispatch);
     unreachable!("robot `{robot}` is bundled but not dispatched")
+}
+
+/// The bundled robots' names.
+pub fn bundled_robots() -> Vec<&'static str> {
+    let mut known = Vec::new();
+    macro_rules! name {
+        ($module:ident, $type:ident, $file:literal) => {
+            known.push(stringify!($module));
+        };
+    }
+    projdyn_robots::for_each_robot!(name);
+    known
+}
+
+/// Ok for a bundled robot's name, else the error that lists them.
+///
+/// # Errors
+/// An unknown robot (bad input).
+pub fn ensure_bundled(robot: &str) -> Result<(), Error> {
+    let known = bundled_robots();
+    if known.contains(&robot) {
+        return Ok(());
+    }
+    let message = format!("unknown robot; bundled robots: {}", known.join(", "));
+    Err(Error::invalid(robot, "", message))
 }
 
 fn fit_robot<R, const N: usize, const P: usize, const B: usize>(

@@ -11,28 +11,22 @@ use projdyn_robots::panda::Panda;
 use projdyn_scenario::excite::{excite, Excitation, ExciteOptions};
 use projdyn_scenario::identify::{identify, Observation};
 
+mod common;
+
+use common::Noise;
+
 /// Samples of `e` over `periods` periods at 100 Hz, torques with 0.02 N m noise.
 fn samples<const N: usize, R: RobotModel<N>>(
     model: &R,
     e: &Excitation<N>,
     periods: usize,
 ) -> Vec<Observation<N>> {
-    let mut state = 5u64;
-    let mut uniform = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Noise(5);
     let count = (e.period() * 100.0) as usize * periods;
     (0..count)
         .map(|s| {
             let (q, qd, qdd) = e.at(s as f64 / 100.0);
-            let noise = SVector::from_fn(|_, _| {
-                let (u, v) = (uniform().max(1e-300), uniform());
-                0.02 * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-            });
+            let noise = SVector::from_fn(|_, _| 0.02 * rng.gaussian());
             Observation {
                 q,
                 qd,

@@ -11,60 +11,18 @@ use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
 use projdyn_scenario::identify::{identify, IdentifyError, Observation};
 
-/// SplitMix64 with Box-Muller: reproducible Gaussian noise.
-struct Noise(u64);
+mod common;
 
-impl Noise {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn gaussian(&mut self) -> f64 {
-        let (u, v) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-}
+use common::{multisine, Noise, State};
 
-/// A finite Fourier series per joint (Swevers et al.): five harmonics of
-/// 0.25 Hz, amplitudes and phases from `seed`, about `q0`; samples at 100 Hz.
+/// The multi-sine of `seed` at 100 Hz.
 fn trajectory<const N: usize>(
     q0: [f64; N],
     amplitude: f64,
     seed: u64,
     samples: usize,
-) -> Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)> {
-    let mut rng = Noise(seed);
-    let w = std::f64::consts::TAU * 0.25;
-    let coefficients: Vec<[(f64, f64); 5]> = (0..N)
-        .map(|_| {
-            std::array::from_fn(|_| {
-                (
-                    amplitude * (rng.uniform() - 0.5),
-                    std::f64::consts::TAU * rng.uniform(),
-                )
-            })
-        })
-        .collect();
-    (0..samples)
-        .map(|s| {
-            let t = s as f64 * 0.01;
-            let mut q = SVector::<f64, N>::from(q0);
-            let (mut qd, mut qdd) = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
-            for j in 0..N {
-                for (k, &(a, phase)) in coefficients[j].iter().enumerate() {
-                    let wk = w * (k + 1) as f64;
-                    let x = wk * t + phase;
-                    q[j] += a / (k + 1) as f64 * x.sin();
-                    qd[j] += a * w * x.cos();
-                    qdd[j] -= a * w * wk * x.sin();
-                }
-            }
-            (q, qd, qdd)
-        })
-        .collect()
+) -> Vec<State<N>> {
+    multisine(q0, amplitude, &mut Noise(seed), samples, 100.0)
 }
 
 fn observations<R: RobotModel<N>, const N: usize>(

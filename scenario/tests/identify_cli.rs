@@ -6,13 +6,16 @@
 // Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
 #![allow(clippy::unwrap_used)]
 
-use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 use projdyn::RobotModel;
 use projdyn_robots::panda::Panda;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+mod common;
+
+use common::{multisine, Noise};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -35,46 +38,18 @@ fn identify(args: &[&str]) -> Output {
 /// posture; torques with 0.02 N m of Gaussian noise; columns t, q, tau.
 fn samples_csv() -> String {
     let q0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
-    let w = std::f64::consts::TAU * 0.25;
-    let mut state = 11u64;
-    let mut uniform = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let coefficients: Vec<[(f64, f64); 5]> = (0..7)
-        .map(|_| {
-            std::array::from_fn(|_| (1.2 * (uniform() - 0.5), std::f64::consts::TAU * uniform()))
-        })
-        .collect();
+    let mut rng = Noise(11);
+    let states = multisine(q0, 1.2, &mut rng, 12_000, 200.0);
     let mut csv = String::from("t,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7\n");
-    for s in 0..12_000 {
+    for (s, (q, qd, qdd)) in states.iter().enumerate() {
         let t = s as f64 / 200.0;
-        let (mut q, mut qd, mut qdd) = (
-            SVector::<f64, 7>::from(q0),
-            SVector::<f64, 7>::zeros(),
-            SVector::<f64, 7>::zeros(),
-        );
-        for j in 0..7 {
-            for (k, &(a, phase)) in coefficients[j].iter().enumerate() {
-                let wk = w * (k + 1) as f64;
-                let x = wk * t + phase;
-                q[j] += a / (k + 1) as f64 * x.sin();
-                qd[j] += a * w * x.cos();
-                qdd[j] -= a * w * wk * x.sin();
-            }
-        }
-        let tau = Panda.inverse_dynamics(&q, &qd, &qdd);
+        let tau = Panda.inverse_dynamics(q, qd, qdd);
         let _ = write!(csv, "{t}");
         for x in q.iter() {
             let _ = write!(csv, ",{x}");
         }
         for x in tau.iter() {
-            let (u, v) = (uniform().max(1e-300), uniform());
-            let noise = 0.02 * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos();
-            let _ = write!(csv, ",{}", x + noise);
+            let _ = write!(csv, ",{}", x + 0.02 * rng.gaussian());
         }
         csv.push('\n');
     }

@@ -15,7 +15,8 @@
 //!
 //! Deterministic for a given seed.
 
-use nalgebra::{DMatrix, SVector};
+use crate::identify::{condition_number, observation_matrix};
+use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 
 /// The trajectory's shape and the search's effort.
@@ -147,21 +148,13 @@ where
     let start: Vec<f64> = (0..2 * N * h).map(|_| gaussian()).collect();
     loop {
         let candidate = with_coefficients(&best, &start, scale);
-        if let Ok(()) = limits.check(model, &candidate, 4 * options.samples) {
-            best = candidate;
-            break;
-        }
-        scale *= 0.5;
-        if scale < 1e-4 {
-            let reason = limits
-                .check(
-                    model,
-                    &with_coefficients(&best, &start, scale),
-                    4 * options.samples,
-                )
-                .err()
-                .unwrap_or_default();
-            return Err(ExciteError::NoFeasibleStart(reason));
+        match limits.check(model, &candidate, 4 * options.samples) {
+            Ok(()) => {
+                best = candidate;
+                break;
+            }
+            Err(reason) if scale < 1e-4 => return Err(ExciteError::NoFeasibleStart(reason)),
+            Err(_) => scale *= 0.5,
         }
     }
     best.condition = condition(model, &best, options.samples);
@@ -223,19 +216,9 @@ fn condition<R, const N: usize, const P: usize, const B: usize>(
 where
     R: LinearInParameters<N, P, B>,
 {
-    let mut w = DMatrix::zeros(samples * N, B);
-    for s in 0..samples {
-        let (q, qd, qdd) = e.at(e.period() * s as f64 / samples as f64);
-        w.view_mut((s * N, 0), (N, B))
-            .copy_from(&model.base_regressor(&q, &qd, &qdd));
-    }
-    let sigma = w.singular_values();
-    let cost = sigma.max() / sigma.min();
-    if cost.is_finite() {
-        cost
-    } else {
-        f64::INFINITY
-    }
+    let period = e.period();
+    let states = (0..samples).map(|s| e.at(period * s as f64 / samples as f64));
+    condition_number(&observation_matrix(model, states))
 }
 
 /// The limits an excitation keeps to, at 95 % of the robot's.

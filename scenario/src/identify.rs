@@ -180,14 +180,29 @@ fn observations<R, const N: usize, const P: usize, const B: usize>(
 where
     R: LinearInParameters<N, P, B>,
 {
-    let mut w = DMatrix::zeros(samples.len() * N, B);
+    let w = observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
     let mut y = DVector::zeros(samples.len() * N);
     for (s, o) in samples.iter().enumerate() {
-        let y_b = model.base_regressor(&o.q, &o.qd, &o.qdd);
-        w.view_mut((s * N, 0), (N, B)).copy_from(&y_b);
         y.rows_mut(s * N, N).copy_from(&o.tau);
     }
     (w, y)
+}
+
+/// W, the base regressor stacked over `states` (q, qd, qdd): row `s N + j`
+/// is joint j of state s.
+pub fn observation_matrix<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    states: impl ExactSizeIterator<Item = (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)>,
+) -> DMatrix<f64>
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let mut w = DMatrix::zeros(states.len() * N, B);
+    for (s, (q, qd, qdd)) in states.enumerate() {
+        w.view_mut((s * N, 0), (N, B))
+            .copy_from(&model.base_regressor(&q, &qd, &qdd));
+    }
+    w
 }
 
 /// W with unit columns: how independent the columns are, whatever their units.
@@ -230,9 +245,15 @@ fn check_rank(w: &DMatrix<f64>, names: &[&'static str]) -> Result<(), IdentifyEr
 }
 
 /// sigma_max / sigma_min of W.
-fn condition_number(w: &DMatrix<f64>) -> f64 {
+/// sigma_max / sigma_min of W; infinite where W loses rank or holds NaN.
+pub fn condition_number(w: &DMatrix<f64>) -> f64 {
     let sigma = w.clone().singular_values();
-    sigma.max() / sigma.min()
+    let condition = sigma.max() / sigma.min();
+    if condition.is_finite() {
+        condition
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The least-squares solution of `a x = b` (full column rank, checked).

@@ -126,24 +126,20 @@ fn identify_arguments(mut args: impl Iterator<Item = String>) -> Result<Identify
                 parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a folder")?
             }
             "--cutoff" => {
-                let value = args.next().ok_or("--cutoff needs a frequency in Hz")?;
-                parsed.preparation.cutoff = value
-                    .parse()
-                    .ok()
-                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
-                    .ok_or(format!(
-                        "--cutoff must be a positive number of Hz (got {value})"
-                    ))?;
+                parsed.preparation.cutoff = number(
+                    &arg,
+                    args.next(),
+                    |f: &f64| f.is_finite() && *f > 0.0,
+                    "a positive number of Hz",
+                )?
             }
             "--decimate" => {
-                let value = args.next().ok_or("--decimate needs a whole number")?;
-                parsed.preparation.decimate = value
-                    .parse()
-                    .ok()
-                    .filter(|k: &usize| *k >= 1)
-                    .ok_or(format!(
-                        "--decimate must be a whole number from 1 (got {value})"
-                    ))?;
+                parsed.preparation.decimate = number(
+                    &arg,
+                    args.next(),
+                    |k: &usize| *k >= 1,
+                    "a whole number from 1",
+                )?
             }
             flag if flag.starts_with('-') => {
                 return Err(format!("unknown option `{flag}`\n{USAGE}"))

@@ -1,6 +1,7 @@
 //! The simulator: constraint drift over 10 s, agreement of its contact force
-//! with the sensorless estimate, actuator saturation, the velocity filter,
-//! seeded noise, and singular or redundant constraint sets.
+//! with the sensorless estimate, actuator saturation, the velocity filter
+//! (started at rest or in motion), seeded encoder and torque measurement
+//! noise, and singular or redundant constraint sets.
 
 use nalgebra::Const;
 use nalgebra::{SVector, Vector1, Vector3};
@@ -196,6 +197,23 @@ fn velocity_filter_passes_ramps_rejects_constants_and_attenuates_high_frequencie
     assert!(VelocityFilter::new(-1.0, 0.7, dt, &Vector1::new(0.0)).is_err());
 }
 
+#[test]
+fn a_velocity_filter_started_in_motion_reads_the_motion_from_its_first_sample() {
+    let (dt, wn, v) = (1e-3, 150.0, 0.9);
+    let mut moving =
+        VelocityFilter::moving(wn, 0.707, dt, &Vector1::new(0.3), &Vector1::new(v)).unwrap();
+    let mut at_rest = VelocityFilter::new(wn, 0.707, dt, &Vector1::new(0.3)).unwrap();
+    let mut worst_at_rest = 0.0_f64;
+    for k in 1..=200 {
+        let q = Vector1::new(0.3 + v * k as f64 * dt);
+        let read = moving.update(&q)[0];
+        assert!((read - v).abs() < 1e-12, "sample {k}: {read}");
+        worst_at_rest = worst_at_rest.max((at_rest.update(&q)[0] - v).abs());
+    }
+    // The filter started at rest kicks: its first output is far from v.
+    assert!(worst_at_rest > 0.5 * v, "{worst_at_rest}");
+}
+
 fn noisy_run(seed: u64) -> Vec<f64> {
     let q0 = Vector3::new(0.0, FRAC_PI_3, -2.0 * FRAC_PI_3);
     let config = SimConfig {
@@ -353,4 +371,55 @@ fn a_pulling_contact_is_reported_as_separating() {
         "{}",
         lifting.plant.lambda
     );
+}
+
+/// The measured torque: the applied torque plus noise of the configured
+/// standard deviation per joint, which the joints do not receive (the
+/// motion is that of a run without it) and which leaves the encoder noise
+/// of the seed as it was.
+#[test]
+fn torque_noise_is_on_the_measurement_only_with_its_deviation_per_joint() {
+    let q0 = Vector3::new(0.1, -0.6, 0.7);
+    let run = |torque_noise: Vector3<f64>| {
+        let config = SimConfig {
+            encoder_noise: 1e-5,
+            torque_noise,
+            seed: 3,
+            ..SimConfig::default()
+        };
+        let mut sim = Simulator::<_, _, 3, 0>::new(
+            PhantomOmni,
+            projdyn::constraint::Unconstrained,
+            q0,
+            config,
+        )
+        .unwrap();
+        let mut rows = vec![];
+        for k in 0..20_000 {
+            let tau = Vector3::new(0.01, -0.02, 0.005) * (k as f64 * 1e-3).sin();
+            let report = sim.step(&tau).unwrap();
+            let m = sim.measurement();
+            rows.push((*sim.q(), m.q, m.tau - report.applied));
+        }
+        rows
+    };
+    let sigma = Vector3::new(1e-3, 2e-3, 5e-4);
+    let (quiet, noisy) = (run(Vector3::zeros()), run(sigma));
+    let mut square = Vector3::zeros();
+    for ((q, encoder, none), (q_noisy, encoder_noisy, error)) in quiet.iter().zip(&noisy) {
+        assert_eq!(q, q_noisy, "the joints receive the applied torque");
+        assert_eq!(encoder, encoder_noisy, "the encoder noise is the seed's");
+        assert_eq!(*none, Vector3::zeros());
+        square += error.component_mul(error);
+    }
+    let std = (square / noisy.len() as f64).map(f64::sqrt);
+    for j in 0..3 {
+        // 20,000 samples: the sample deviation within 3 % of sigma.
+        assert!(
+            (std[j] / sigma[j] - 1.0).abs() < 0.03,
+            "joint {}: {}",
+            j + 1,
+            std[j]
+        );
+    }
 }

@@ -44,6 +44,22 @@ impl<const N: usize> VelocityFilter<N> {
     /// # Errors
     /// [`Error::Invalid`] unless `wn`, `zeta` and `dt` are positive and finite.
     pub fn new(wn: f64, zeta: f64, dt: f64, initial: &SVector<f64, N>) -> Result<Self, Error> {
+        Self::moving(wn, zeta, dt, initial, &SVector::zeros())
+    }
+
+    /// A filter as [`VelocityFilter::new`], in its steady state on a ramp
+    /// through `position` at `velocity`: its first output is `velocity`
+    /// instead of a transient from zero (a run that starts in motion).
+    ///
+    /// # Errors
+    /// As [`VelocityFilter::new`].
+    pub fn moving(
+        wn: f64,
+        zeta: f64,
+        dt: f64,
+        position: &SVector<f64, N>,
+        velocity: &SVector<f64, N>,
+    ) -> Result<Self, Error> {
         if ![wn, zeta, dt].iter().all(|x| x.is_finite() && *x > 0.0) {
             return Err(Error::Invalid {
                 what: "filter wn, zeta and dt must be positive and finite",
@@ -55,10 +71,11 @@ impl<const N: usize> VelocityFilter<N> {
             b0: wn * wn * c / a0,
             a1: 2.0 * (wn * wn - c * c) / a0,
             a2: (c * c - 2.0 * zeta * wn * c + wn * wn) / a0,
-            x1: *initial,
-            x2: *initial,
-            y1: SVector::zeros(),
-            y2: SVector::zeros(),
+            // The ramp's last two samples and outputs: b0 (2 v dt) = (1 + a1 + a2) v.
+            x1: *position,
+            x2: position - velocity * dt,
+            y1: *velocity,
+            y2: *velocity,
         })
     }
 

@@ -59,6 +59,9 @@ const START_TOLERANCE: f64 = 1e-9;
 /// gives it (spec 7): the flattest response without overshoot.
 const FILTER_DAMPING: f64 = 0.707;
 
+/// Mixed into the seed for the torque noise's stream.
+const TORQUE_NOISE_STREAM: u64 = 0x7A0C_1E5E_ED00_0001;
+
 /// Settings of a [`Simulator`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig<const N: usize> {
@@ -76,6 +79,11 @@ pub struct SimConfig<const N: usize> {
     pub current_limit: Option<CurrentLimit<N>>,
     /// Standard deviation of the encoder noise added to measured q (rad or m). Default 0.
     pub encoder_noise: f64,
+    /// Standard deviation of the joint torque measurement's noise per joint
+    /// (N m or N): [`Measurement::tau`] is the applied torque plus Gaussian
+    /// noise, as a torque sensor or the motor currents report it; the
+    /// joints receive the applied torque itself. Default 0.
+    pub torque_noise: SVector<f64, N>,
     /// Natural frequency wn (rad/s) of the velocity filter; `None` measures the true qd.
     pub velocity_filter: Option<f64>,
     /// Seed of the noise stream.
@@ -101,6 +109,7 @@ impl<const N: usize> Default for SimConfig<N> {
             actuation: Actuation::full(),
             current_limit: None,
             encoder_noise: 0.0,
+            torque_noise: SVector::zeros(),
             velocity_filter: None,
             seed: 0,
             tolerance: Tolerance::default(),
@@ -120,6 +129,9 @@ pub struct Measurement<const N: usize> {
     /// Joint accelerations: filtered from `qd` if a filter is set, else the
     /// plant's acceleration over the last step's start.
     pub qdd: SVector<f64, N>,
+    /// The joint torques of the last step as measured: the applied torque
+    /// plus [`SimConfig::torque_noise`]'s noise (zero before the first step).
+    pub tau: SVector<f64, N>,
 }
 
 /// What happened in one control period.
@@ -253,6 +265,9 @@ pub struct Simulator<R, C, const N: usize, const K: usize> {
     measurement: Measurement<N>,
     filters: Option<(VelocityFilter<N>, VelocityFilter<N>)>,
     noise: Gaussian,
+    /// The torque measurement noise's own stream, so the encoder noise of a
+    /// seed is the same with torque noise on or off.
+    torque_noise: Gaussian,
     /// The plant's friction: the config's, else the model's.
     friction: [JointFriction; N],
 }
@@ -293,10 +308,14 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
             && config.baumgarte.is_finite()
             && config.baumgarte >= 0.0
             && config.encoder_noise.is_finite()
-            && config.encoder_noise >= 0.0;
+            && config.encoder_noise >= 0.0
+            && config
+                .torque_noise
+                .iter()
+                .all(|x| x.is_finite() && *x >= 0.0);
         if !valid {
             return Err(Error::Invalid {
-                what: "simulator needs dt > 0, substeps >= 1, baumgarte >= 0 and noise >= 0, all finite",
+                what: "simulator needs dt > 0, substeps >= 1, baumgarte >= 0 and noise (encoder, torque) >= 0, all finite",
             });
         }
         ensure_finite("q0", q0.iter().chain(qd0.iter()))?;
@@ -337,7 +356,9 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         }
         let filters = match config.velocity_filter {
             Some(wn) => Some((
-                VelocityFilter::new(wn, FILTER_DAMPING, config.dt, &q)?,
+                // A run that starts in motion starts its filter on that motion,
+                // not with a kick from a measured velocity of zero.
+                VelocityFilter::moving(wn, FILTER_DAMPING, config.dt, &q, &qd)?,
                 VelocityFilter::new(wn, FILTER_DAMPING, config.dt, &qd)?,
             )),
             None => None,
@@ -353,9 +374,11 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
                 q,
                 qd,
                 qdd: SVector::zeros(),
+                tau: SVector::zeros(),
             },
             filters,
             noise: Gaussian::new(config.seed),
+            torque_noise: Gaussian::new(config.seed ^ TORQUE_NOISE_STREAM),
             friction,
         })
     }
@@ -482,7 +505,7 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         self.q = q;
         self.qd = qd;
         self.t += self.config.dt;
-        self.measure(&plant.qdd);
+        self.measure(&plant.qdd, &applied);
         let limit = if self.config.limits {
             limit_exit(&self.model, &self.q, &self.qd)
         } else {
@@ -597,18 +620,25 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         ))
     }
 
-    fn measure(&mut self, plant_qdd: &SVector<f64, N>) {
+    fn measure(&mut self, plant_qdd: &SVector<f64, N>, applied: &SVector<f64, N>) {
         let q = self.q + self.noise.vector::<N>(self.config.encoder_noise);
+        let tau = if self.config.torque_noise.iter().all(|x| *x == 0.0) {
+            *applied
+        } else {
+            let unit = self.torque_noise.vector::<N>(1.0);
+            applied + unit.component_mul(&self.config.torque_noise)
+        };
         self.measurement = match &mut self.filters {
             Some((velocity, acceleration)) => {
                 let qd = velocity.update(&q);
                 let qdd = acceleration.update(&qd);
-                Measurement { q, qd, qdd }
+                Measurement { q, qd, qdd, tau }
             }
             None => Measurement {
                 q,
                 qd: self.qd,
                 qdd: *plant_qdd,
+                tau,
             },
         };
     }

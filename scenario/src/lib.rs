@@ -11,6 +11,7 @@
 //! | [`plot`] | the PNG figures |
 //! | [`identify`] | base parameters from measured torques, weighted least squares |
 //! | [`measured`] | the samples CSV; qd and qdd estimated by a zero-phase low-pass |
+//! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
 
 pub mod error;
 pub mod excite;
@@ -23,6 +24,7 @@ pub mod plot;
 pub mod record;
 pub mod report;
 pub mod run;
+pub mod trajectory;
 
 pub use error::{Error, ErrorKind};
 pub use format::{load, Scenario};

@@ -11,6 +11,7 @@
 use crate::error::{Error, ErrorKind};
 use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, Scenario, Signal};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
+use crate::trajectory::Trajectory;
 use nalgebra::Const;
 use nalgebra::{Matrix3, SVector, Vector3};
 use projdyn::constraint::{
@@ -171,6 +172,18 @@ fn joint_reference<
     }
 }
 
+/// The joint reference at `t` from a trajectory file.
+fn followed<const N: usize>(trajectory: &Trajectory, t: f64) -> Desired<N> {
+    let [q, qd, qdd] = trajectory
+        .at(t)
+        .map(|x| SVector::<f64, N>::from_column_slice(&x));
+    Desired {
+        joint: JointReference { q, qd, qdd },
+        x: vec![],
+        task_error: vec![],
+    }
+}
+
 /// Newton on joint `j` alone so that the one-row constraint holds at `q`.
 fn solve_joint<
     R: RobotModel<N>,
@@ -218,6 +231,9 @@ fn law<'a, R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, 
     let motion = JointMotion { gains, actuation };
     let mut guess = SVector::<f64, N>::from_column_slice(&s.q0);
     let mut reference = move |t: f64| {
+        if let Some(trajectory) = &s.joint_trajectory {
+            return followed(trajectory, t);
+        }
         let desired =
             joint_reference::<R, C, N, K>(model, constraint, &s.joint_reference, t, &guess);
         guess = desired.joint.q;
@@ -420,8 +436,11 @@ fn simulate<
             .map_err(|e| Error::invalid(&s.file, "saturation", e.to_string()))?;
         config.current_limit = Some(limit);
     }
-    if let Some((encoder, filter, seed)) = s.noise {
-        (config.encoder_noise, config.velocity_filter, config.seed) = (encoder, filter, seed);
+    if let Some(noise) = &s.noise {
+        config.encoder_noise = noise.encoder;
+        config.velocity_filter = noise.filter_wn;
+        config.torque_noise = SVector::from_column_slice(&noise.torque);
+        config.seed = noise.seed;
     }
     let stopped = |t: f64| {
         move |error: projdyn::Error| Error::at(&s.file, "", ErrorKind::Simulation { t, error })
@@ -473,7 +492,7 @@ fn simulate<
                 x: [tool.x, tool.y, tool.z],
                 x_d: desired.x,
                 task_error: desired.task_error,
-                tau: report.applied.as_slice().to_vec(),
+                tau: sim.measurement().tau.as_slice().to_vec(),
                 gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
                 gamma_c_hat: estimate.as_slice().to_vec(),
                 gamma_d: reachable.as_slice().to_vec(),

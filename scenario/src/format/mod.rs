@@ -29,14 +29,22 @@ pub fn load(path: &Path, display: &str) -> Result<Scenario, Error> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    parse(&text, display, &name)
+    let folder = path.parent().unwrap_or(Path::new(""));
+    parse_in(&text, display, &name, folder)
 }
 
-/// Parses and validates scenario text.
+/// Parses and validates scenario text; a trajectory file it names is read
+/// relative to `file`'s folder.
 ///
 /// # Errors
 /// As [`load`].
 pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
+    let folder = Path::new(file).parent().unwrap_or(Path::new(""));
+    parse_in(text, file, name, folder)
+}
+
+/// As [`parse`], trajectory files read relative to `folder`.
+fn parse_in(text: &str, file: &str, name: &str, folder: &Path) -> Result<Scenario, Error> {
     let raw: RawScenario = source::from_yaml(text).map_err(|(line_col, message)| Error {
         location: Location {
             file: file.to_string(),
@@ -46,5 +54,10 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
         kind: ErrorKind::Yaml(message),
     })?;
     let joints = validate::joint_names(&raw.robot);
-    Validator { file, joints }.scenario(raw, name)
+    Validator {
+        file,
+        folder,
+        joints,
+    }
+    .scenario(raw, name)
 }

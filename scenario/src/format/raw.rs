@@ -96,7 +96,8 @@ pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) passive: Vec<usize>,
     pub(super) controller: RawController,
-    pub(super) initial: RawInitial,
+    #[serde(default)]
+    pub(super) initial: Option<RawInitial>,
     #[serde(default)]
     pub(super) reference: RawReference,
     #[serde(default)]
@@ -223,6 +224,24 @@ pub(super) struct RawReference {
     pub(super) task: Option<Vec<RawSignal>>,
     #[serde(default)]
     pub(super) orientation: Option<RawOrientation>,
+    #[serde(default)]
+    pub(super) trajectory: Option<RawTrajectory>,
+}
+
+/// A trajectory file: `file.csv`, or `{file: file.csv, periodic: true}`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawTrajectory {
+    File(String),
+    Given(RawTrajectoryFile),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTrajectoryFile {
+    pub(super) file: String,
+    #[serde(default)]
+    pub(super) periodic: bool,
 }
 
 /// `start`, or `{rpy: [roll, pitch, yaw]}`, or `{quaternion: [w, x, y, z]}`.
@@ -297,7 +316,17 @@ pub(super) struct RawNoise {
     #[serde(default)]
     pub(super) filter_wn: Option<Scalar>,
     #[serde(default)]
+    pub(super) torque: Option<RawPerJoint>,
+    #[serde(default)]
     pub(super) seed: u64,
+}
+
+/// One number for every joint, or one per joint.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawPerJoint {
+    Each(Vec<Scalar>),
+    All(Scalar),
 }
 
 #[derive(Debug, Default, Deserialize)]

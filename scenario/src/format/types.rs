@@ -1,5 +1,7 @@
 //! A validated scenario: what the runner simulates.
 
+pub use crate::trajectory::Trajectory;
+
 /// A value given as a number, or `start` (taken from the initial state).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Anchor {
@@ -250,6 +252,19 @@ pub struct Comparison {
     pub why: String,
 }
 
+/// The simulator's noise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NoiseSpec {
+    /// Standard deviation of the encoder noise (rad or m).
+    pub encoder: f64,
+    /// The velocity filter's natural frequency (rad/s); `None`: exact qd.
+    pub filter_wn: Option<f64>,
+    /// Standard deviation of the torque noise per joint (N m or N).
+    pub torque: Vec<f64>,
+    /// Seed of the noise stream.
+    pub seed: u64,
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -286,8 +301,11 @@ pub struct Scenario {
     pub q0: Vec<f64>,
     /// Initial qd.
     pub qd0: Vec<f64>,
-    /// Joint reference (one per joint) for joint laws.
+    /// Joint reference (one per joint) for joint laws; empty when they
+    /// follow `joint_trajectory`.
     pub joint_reference: Vec<Signal>,
+    /// The joint laws' reference from a file, instead of `joint_reference`.
+    pub joint_trajectory: Option<Trajectory>,
     /// Task reference for task laws, one per linear task axis (angular axes hold `orientation`).
     pub task_reference: Vec<Signal>,
     /// The desired force, for force laws.
@@ -302,8 +320,8 @@ pub struct Scenario {
     pub output_dt: f64,
     /// `(torque constants, channel A, total A)`.
     pub saturation: Option<(Vec<f64>, f64, f64)>,
-    /// `(encoder noise std, filter wn, seed)`.
-    pub noise: Option<(f64, Option<f64>, u64)>,
+    /// Encoder and torque noise, the velocity filter.
+    pub noise: Option<NoiseSpec>,
     /// Bound on the steady error (max over the settle window, rad or m).
     pub expect_position: Option<f64>,
     /// Bound on the max error from the first sample on the reference (rad or m).

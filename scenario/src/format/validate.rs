@@ -5,11 +5,14 @@ use super::raw::*;
 use super::types::*;
 use crate::error::{Error, ErrorKind};
 use projdyn_codegen::parse::{expr, Scalar};
+use std::path::Path;
 
 /// Checks one file's fields, naming the file in every error, and each
 /// per-joint entry as "joint i (name)", 1-based, once the robot is known.
 pub(super) struct Validator<'a> {
     pub(super) file: &'a str,
+    /// The folder files the scenario names are read relative to.
+    pub(super) folder: &'a Path,
     /// The robot's joint names ([`joint_names`] of the file's robot).
     pub(super) joints: &'static [&'static str],
 }
@@ -191,11 +194,13 @@ impl Validator<'_> {
         let controller = self.controller(&raw.controller)?;
         let law = controller.law;
         let task_axes = self.task_axes(&raw.controller, law)?;
-        let q0 = self.joint_numbers("initial.q", &raw.initial.q, dof, &robot_has)?;
-        let qd0 = match &raw.initial.qd {
-            Some(qd) => self.joint_numbers("initial.qd", qd, dof, &robot_has)?,
-            None => vec![0.0; dof],
-        };
+        let joint_trajectory = self.trajectory(&raw.reference, law, dof)?;
+        let (q0, qd0) = self.initial(
+            raw.initial.as_ref(),
+            joint_trajectory.as_ref(),
+            dof,
+            &robot_has,
+        )?;
         let (joint_reference, task_reference) = self.references(
             &raw.reference,
             law,
@@ -238,6 +243,7 @@ impl Validator<'_> {
             q0,
             qd0,
             joint_reference,
+            joint_trajectory,
             task_reference,
             force,
             duration: timing.duration,
@@ -245,7 +251,7 @@ impl Validator<'_> {
             settle: timing.settle,
             output_dt: timing.output_dt,
             saturation: self.saturation(raw.saturation.as_ref(), dof, &robot_has)?,
-            noise: self.noise(raw.noise.as_ref())?,
+            noise: self.noise(raw.noise.as_ref(), dof, &robot_has)?,
             expect_position: self
                 .optional_positive("expect.steady_error", &raw.expect.steady_error)?,
             expect_max: self.optional_positive("expect.max_error", &raw.expect.max_error)?,
@@ -415,19 +421,115 @@ impl Validator<'_> {
         Ok(Some((kt, channel, total)))
     }
 
-    /// Encoder noise, the velocity filter's natural frequency and the seed.
-    fn noise(&self, raw: Option<&RawNoise>) -> Result<Option<(f64, Option<f64>, u64)>, Error> {
+    /// Encoder and torque noise, the velocity filter's natural frequency and the seed.
+    fn noise(
+        &self,
+        raw: Option<&RawNoise>,
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<Option<NoiseSpec>, Error> {
         let Some(n) = raw else { return Ok(None) };
-        Ok(Some((
-            n.encoder
+        let field = "noise.torque";
+        let torque = match &n.torque {
+            None => vec![0.0; dof],
+            Some(RawPerJoint::All(x)) => vec![self.non_negative(field, x)?; dof],
+            Some(RawPerJoint::Each(xs)) => {
+                let values = self.joint_numbers(field, xs, dof, robot_has)?;
+                for (i, x) in values.iter().enumerate() {
+                    if *x < 0.0 {
+                        let entry = self.entry(field, i, true);
+                        return Err(self.invalid(&entry, format!("must be >= 0 (got {x})")));
+                    }
+                }
+                values
+            }
+        };
+        Ok(Some(NoiseSpec {
+            encoder: n
+                .encoder
                 .as_ref()
                 .map_or(Ok(0.0), |x| self.non_negative("noise.encoder", x))?,
-            n.filter_wn
+            filter_wn: n
+                .filter_wn
                 .as_ref()
                 .map(|x| self.positive("noise.filter_wn", x))
                 .transpose()?,
-            n.seed,
-        )))
+            torque,
+            seed: n.seed,
+        }))
+    }
+
+    /// `reference.trajectory`'s file, read relative to the scenario's folder.
+    fn trajectory(
+        &self,
+        raw: &RawReference,
+        law: Law,
+        dof: usize,
+    ) -> Result<Option<Trajectory>, Error> {
+        let field = "reference.trajectory";
+        let Some(given) = &raw.trajectory else {
+            return Ok(None);
+        };
+        if law.is_task_space() {
+            return Err(self.invalid(field, "a task law follows reference.task"));
+        }
+        if raw.joints.is_some() {
+            return Err(self.invalid(
+                field,
+                "give reference.joints or reference.trajectory, not both",
+            ));
+        }
+        let (file, periodic) = match given {
+            RawTrajectory::File(file) => (file, false),
+            RawTrajectory::Given(t) => (&t.file, t.periodic),
+        };
+        let path = self.folder.join(file);
+        // Named as the user would reach it: beside the scenario as given.
+        let display = Path::new(self.file)
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(file)
+            .display()
+            .to_string();
+        match Trajectory::load(&path, &display, dof, periodic) {
+            Ok(trajectory) => Ok(Some(trajectory)),
+            // A file that cannot be read is the scenario's error; one that
+            // reads badly names its own line and column.
+            Err(Error {
+                kind: ErrorKind::Read(reason),
+                ..
+            }) => Err(Error::at(
+                self.file,
+                field,
+                ErrorKind::Read(format!("cannot read {display}: {reason}")),
+            )),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// `initial`'s q and qd; without it, the trajectory's first sample.
+    fn initial(
+        &self,
+        raw: Option<&RawInitial>,
+        trajectory: Option<&Trajectory>,
+        dof: usize,
+        robot_has: &str,
+    ) -> Result<(Vec<f64>, Vec<f64>), Error> {
+        let Some(initial) = raw else {
+            return match trajectory {
+                Some(t) => Ok((t.q[0].clone(), t.qd[0].clone())),
+                None => Err(self.invalid(
+                    "initial",
+                    "missing: initial.q, one value per joint (only reference.trajectory supplies its own start)",
+                )),
+            };
+        };
+        let q0 = self.joint_numbers("initial.q", &initial.q, dof, robot_has)?;
+        let qd0 = match &initial.qd {
+            Some(qd) => self.joint_numbers("initial.qd", qd, dof, robot_has)?,
+            None => vec![0.0; dof],
+        };
+        Ok((q0, qd0))
     }
 
     fn optional_positive(
@@ -807,10 +909,14 @@ impl Validator<'_> {
         }
         let joints = match &raw.joints {
             Some(j) => self.signals("reference.joints", j, dof, robot_has, true)?,
+            None if raw.trajectory.is_some() => return Ok((vec![], vec![])),
             None => {
                 return Err(self.invalid(
                     "reference.joints",
-                    format!("missing: `{}` follows one signal per joint", law.name()),
+                    format!(
+                    "missing: `{}` follows one signal per joint, or a reference.trajectory file",
+                    law.name()
+                ),
                 ))
             }
         };

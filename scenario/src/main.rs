@@ -11,6 +11,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
        projdyn identify <robot> <samples.csv> [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
+                        [--torque-lag <s>] [--validate <other samples.csv>]
        projdyn excite <robot> [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
@@ -20,7 +21,11 @@ const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <ou
 
   identify: fits a bundled robot's base parameters to measured torques (weighted
   least squares); the CSV has columns t, q1.., tau1.. and optionally qd1.., qdd1..
-  (else estimated: zero-phase low-pass at --cutoff, 10 Hz, and central differences).
+  (else estimated: zero-phase low-pass at --cutoff, 10 Hz, and central differences,
+  then every k = floor(0.4 fs / fc)-th sample kept unless --decimate says).
+  --torque-lag: the torques belong to the motion that long before (negative: after;
+  -T/2 for torques held over a control period T from their sample's time).
+  --validate: the fit's torque prediction error per joint on other samples.
   Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
   and prints the parameters with their relative standard deviations.
   Exit code: 0 fitted, 2 bad input or data that cannot be fitted.
@@ -43,6 +48,8 @@ struct IdentifyArguments {
     samples: PathBuf,
     output: PathBuf,
     preparation: projdyn_scenario::measured::Preparation,
+    /// Other samples to check the fit's torque prediction on.
+    validation: Option<PathBuf>,
 }
 
 /// `projdyn excite`'s arguments.
@@ -119,6 +126,7 @@ fn identify_arguments(mut args: impl Iterator<Item = String>) -> Result<Identify
         samples: PathBuf::new(),
         output: PathBuf::from("out/identify"),
         preparation: projdyn_scenario::measured::Preparation::default(),
+        validation: None,
     };
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -134,11 +142,26 @@ fn identify_arguments(mut args: impl Iterator<Item = String>) -> Result<Identify
                 )?
             }
             "--decimate" => {
-                parsed.preparation.decimate = number(
+                parsed.preparation.decimate = Some(number(
                     &arg,
                     args.next(),
                     |k: &usize| *k >= 1,
                     "a whole number from 1",
+                )?)
+            }
+            "--validate" => {
+                parsed.validation = Some(
+                    args.next()
+                        .map(PathBuf::from)
+                        .ok_or("--validate needs a samples file")?,
+                )
+            }
+            "--torque-lag" => {
+                parsed.preparation.torque_lag = number(
+                    &arg,
+                    args.next(),
+                    |s: &f64| s.is_finite(),
+                    "a number of seconds (negative: the torque leads)",
                 )?
             }
             flag if flag.starts_with('-') => {
@@ -260,6 +283,7 @@ fn identify_command(args: &IdentifyArguments) -> Result<ExitCode, ExitCode> {
     let identified = match projdyn_scenario::identify_command::run(
         &args.robot,
         &args.samples,
+        args.validation.as_deref(),
         &args.preparation,
     ) {
         Ok(identified) => identified,

@@ -4,11 +4,16 @@
 //!
 //! ```text
 //! header   t, q1..qn, tau1..taun [, qd1..qdn, qdd1..qddn]   (any order, more columns ignored)
-//! estimate q and tau low-passed without phase: a second-order Butterworth
+//! estimate q and tau low-passed without phase: a fourth-order Butterworth
 //!          filter run forward, then backward (cutoff --cutoff, 10 Hz by default)
 //!          qd, qdd by central differences of the filtered q; the first and
-//!          last fs / fc samples, where the filter settles, are dropped
-//! decimate every k-th sample kept, after the low-pass
+//!          last 3 fs / fc samples, where the filter settles, are dropped
+//! lag      tau compared with the motion --torque-lag s earlier: tau(t + lag),
+//!          linearly interpolated, against q(t) (samples it runs past are dropped)
+//! decimate every k-th sample kept, after the low-pass; by default, where the
+//!          low-pass ran, k = floor(0.4 fs / fc): the kept rate is 2.5 times the
+//!          cutoff, so the filtered noise is about white again and the standard
+//!          deviations, which assume it white, hold (Gautier's decimation)
 //! ```
 
 use crate::error::{Error, ErrorKind, Location};
@@ -36,17 +41,34 @@ pub struct Table {
 pub struct Preparation {
     /// Low-pass cutoff (Hz) for estimated qd and qdd.
     pub cutoff: f64,
-    /// Keep every `decimate`-th sample.
-    pub decimate: usize,
+    /// Keep every `decimate`-th sample; `None`: floor(0.4 fs / fc) where
+    /// qd and qdd are estimated, else every sample.
+    pub decimate: Option<usize>,
+    /// How long (s) the torque samples lag the motion they belong to;
+    /// negative when they lead it, as a torque held from its sample's time
+    /// over a control period T does (by T / 2).
+    pub torque_lag: f64,
 }
 
 impl Default for Preparation {
     fn default() -> Self {
         Preparation {
             cutoff: 10.0,
-            decimate: 1,
+            decimate: None,
+            torque_lag: 0.0,
         }
     }
+}
+
+/// The samples identification fits, as prepared.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prepared<const N: usize> {
+    /// Each kept sample's time (s).
+    pub t: Vec<f64>,
+    /// Each kept sample.
+    pub observations: Vec<Observation<N>>,
+    /// The decimation used.
+    pub decimate: usize,
 }
 
 fn at_line(file: &str, line: usize, column: usize, message: String) -> Error {
@@ -144,12 +166,12 @@ pub fn read_csv(path: &Path, display: &str) -> Result<Table, Error> {
 }
 
 impl Table {
-    fn column(&self, name: &str) -> Option<Vec<f64>> {
+    pub(crate) fn column(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.header.iter().position(|h| h == name)?;
         Some(self.rows.iter().map(|r| r[k]).collect())
     }
 
-    fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
+    pub(crate) fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
         self.column(name).ok_or_else(|| {
             Error::invalid(
                 &self.file,
@@ -191,7 +213,7 @@ impl Table {
 pub fn observations<const N: usize>(
     table: &Table,
     preparation: &Preparation,
-) -> Result<(Vec<f64>, Vec<Observation<N>>), Error> {
+) -> Result<Prepared<N>, Error> {
     let t = table.required("t")?;
     let q = table
         .joints::<N>("q", true)?
@@ -203,8 +225,8 @@ pub fn observations<const N: usize>(
         table.joints::<N>("qd", false)?,
         table.joints::<N>("qdd", false)?,
     );
-    let (q, qd, qdd, tau, range) = match given {
-        (Some(qd), Some(qdd)) => (q, qd, qdd, tau, 0..t.len()),
+    let (q, qd, qdd, tau, range, decimate) = match given {
+        (Some(qd), Some(qdd)) => (q, qd, qdd, tau, 0..t.len(), 1),
         _ => {
             let dt = uniform_step(table, &t)?;
             let (fs, fc) = (1.0 / dt, preparation.cutoff);
@@ -222,20 +244,29 @@ pub fn observations<const N: usize>(
             let qd = filtered.clone().map(|x| differentiate(&x, dt));
             let qdd = qd.clone().map(|x| differentiate(&x, dt));
             let tau = tau.map(|x| zero_phase_low_pass(&x, fc / fs));
-            let edge = (fs / fc).ceil() as usize;
+            // The Q = 1.31 section rings longest: e^-7 of a step is left after 3 / fc.
+            let edge = (3.0 * fs / fc).ceil() as usize;
+            let white = ((0.4 * fs / fc).floor() as usize).max(1);
             (
                 filtered,
                 qd,
                 qdd,
                 tau,
                 edge.min(t.len())..t.len().saturating_sub(edge),
+                white,
             )
         }
     };
-    let step = preparation.decimate.max(1);
+    let lag = preparation.torque_lag;
+    let tau = tau.map(|x| shifted(&t, &x, lag));
+    let step = preparation.decimate.unwrap_or(decimate).max(1);
     let vector =
         |columns: &[Vec<f64>; N], s: usize| SVector::<f64, N>::from_fn(|j, _| columns[j][s]);
-    let kept: Vec<usize> = range.step_by(step).collect();
+    let (first, last) = (t[0], t[t.len() - 1]);
+    let kept: Vec<usize> = range
+        .filter(|&s| (first..=last).contains(&(t[s] + lag)))
+        .step_by(step)
+        .collect();
     let observations = kept
         .iter()
         .map(|&s| Observation {
@@ -245,7 +276,29 @@ pub fn observations<const N: usize>(
             tau: vector(&tau, s),
         })
         .collect();
-    Ok((kept.iter().map(|&s| t[s]).collect(), observations))
+    Ok(Prepared {
+        t: kept.iter().map(|&s| t[s]).collect(),
+        observations,
+        decimate: step,
+    })
+}
+
+/// `x` at `t[s] + lag` for every sample s, linear between samples (held
+/// at the ends: those samples are dropped by the caller).
+fn shifted(t: &[f64], x: &[f64], lag: f64) -> Vec<f64> {
+    let n = t.len();
+    if lag == 0.0 || n < 2 {
+        return x.to_vec();
+    }
+    t.iter()
+        .map(|&ts| {
+            let at = ts + lag;
+            let k = t.partition_point(|&tk| tk <= at).clamp(1, n - 1);
+            let (t0, t1) = (t[k - 1], t[k]);
+            let w = ((at - t0) / (t1 - t0)).clamp(0.0, 1.0);
+            x[k - 1] + w * (x[k] - x[k - 1])
+        })
+        .collect()
 }
 
 /// The sampling step, which the filter needs uniform (within 1 %).
@@ -271,42 +324,54 @@ fn uniform_step(table: &Table, t: &[f64]) -> Result<f64, Error> {
     Ok(dt)
 }
 
-/// A second-order Butterworth low-pass at `cutoff` (a fraction of the
+/// A fourth-order Butterworth low-pass at `cutoff` (a fraction of the
 /// sampling rate) run forward and backward: no phase lag, the magnitude
-/// squared. The ends are padded with the signal's point reflection so the
-/// filter starts near its steady state.
+/// squared, 1 / (1 + (f / fc)^8). Fourth order because q is differentiated
+/// twice: white encoder noise in qdd grows as f^4, which a second-order
+/// filter run both ways (f^-4) would leave flat up to the Nyquist rate.
+/// The ends are padded with the signal's point reflection so the filter
+/// starts near its steady state.
 pub fn zero_phase_low_pass(x: &[f64], cutoff: f64) -> Vec<f64> {
-    let k = (std::f64::consts::PI * cutoff).tan();
-    let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
-    let b0 = k * k * norm;
-    let (b1, b2) = (2.0 * b0, b0);
-    let a1 = 2.0 * (k * k - 1.0) * norm;
-    let a2 = (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm;
-    let pass = |signal: &[f64]| -> Vec<f64> {
-        let (mut x1, mut x2, mut y1, mut y2) = (signal[0], signal[0], signal[0], signal[0]);
-        signal
-            .iter()
-            .map(|&x0| {
-                let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-                (x2, x1, y2, y1) = (x1, x0, y1, y0);
-                y0
-            })
-            .collect()
-    };
     let n = x.len();
     if n < 2 {
         return x.to_vec();
     }
     let pad = (3.0 / cutoff).ceil().min((n - 1) as f64) as usize;
-    let mut padded = Vec::with_capacity(n + 2 * pad);
-    padded.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
-    padded.extend_from_slice(x);
-    padded.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
-    let mut forward = pass(&padded);
-    forward.reverse();
-    let mut both = pass(&forward);
-    both.reverse();
-    both[pad..pad + n].to_vec()
+    let mut signal = Vec::with_capacity(n + 2 * pad);
+    signal.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
+    signal.extend_from_slice(x);
+    signal.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+    // The fourth-order Butterworth's two sections: Q = 1 / (2 cos(k pi / 8)), k = 1, 3.
+    let sections = [1.0, 3.0].map(|k: f64| 0.5 / (k * std::f64::consts::PI / 8.0).cos());
+    for _ in 0..2 {
+        for q in sections {
+            signal = biquad_low_pass(&signal, cutoff, q);
+        }
+        signal.reverse();
+    }
+    signal[pad..pad + n].to_vec()
+}
+
+/// One second-order low-pass section of quality `q` at `cutoff` (a
+/// fraction of the sampling rate), by the bilinear transform with the
+/// cutoff prewarped; started at rest on the signal's first value.
+fn biquad_low_pass(signal: &[f64], cutoff: f64, q: f64) -> Vec<f64> {
+    let k = (std::f64::consts::PI * cutoff).tan();
+    let norm = 1.0 / (1.0 + k / q + k * k);
+    let b0 = k * k * norm;
+    let (b1, b2) = (2.0 * b0, b0);
+    let a1 = 2.0 * (k * k - 1.0) * norm;
+    let a2 = (1.0 - k / q + k * k) * norm;
+    let start = signal.first().copied().unwrap_or(0.0);
+    let (mut x1, mut x2, mut y1, mut y2) = (start, start, start, start);
+    signal
+        .iter()
+        .map(|&x0| {
+            let y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            (x2, x1, y2, y1) = (x1, x0, y1, y0);
+            y0
+        })
+        .collect()
 }
 
 /// Central differences, one-sided at the ends.

@@ -31,6 +31,10 @@ where
     R: LinearInParameters<N, P, B>,
 {
     let chain = load(file);
+    assert!(
+        derive(&chain).base_parameters.by_rules,
+        "{file}: the grouping rules did not hold"
+    );
     let mut rng = Rng::new(0x9e9e);
     let theta = SVector::<f64, P>::from(model.standard_parameters());
     let theta_b = SVector::<f64, B>::from(model.base_parameters());
@@ -102,6 +106,10 @@ fn check_chain(chain: &Chain, seed: u64) {
     let out = &derivation.outputs;
     let theta = DVector::from_vec(regressor::standard_parameters(chain));
     let base = &derivation.base_parameters;
+    assert!(
+        base.by_rules,
+        "random chain seed {seed} ({n} joints): the grouping rules did not hold"
+    );
     let theta_b = DVector::from_vec(base.values.clone());
     let p = theta.len();
     let mut rng = Rng::new(seed ^ 0x7e57);

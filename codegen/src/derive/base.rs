@@ -1,19 +1,29 @@
 //! Base parameters: the combinations of standard parameters that the joint
-//! torques determine (Gautier 1990; Khalil and Dombre 14.5), found from the
-//! regressor itself, so for any axes and joint types.
+//! torques determine (Gautier 1990; Khalil and Dombre 14.5), for any axes
+//! and joint types.
 //!
 //! ```text
-//! W = [Y(x_1); ...; Y(x_S)]           the regressor at S random states
-//! scan W's columns in parameter order; keep a column unless it is a
-//!   combination of those kept (Gram-Schmidt residual under 1e-7 of its norm)
-//! W_dependent = W_kept beta           (least squares; the residual is rounding)
-//! theta_base = theta_kept + beta theta_dependent
+//! 1. the grouping rules (derive/grouping.rs) on the standard parameters as
+//!    symbols: Y theta = sum_k Y_k (G_k . theta), G_k = 0 for a parameter
+//!    grouped into others (on z: YYj, MZj, Mj; a prismatic body's inertia)
+//! 2. W = [Y(x_1); ...; Y(x_S)] at S seeded random states checks step 1:
+//!    W e_k = sum_l W e_l G_l[k] for every k, to rounding (else the rules
+//!    are left out and step 3 finds every grouping)
+//! 3. the rest, which the rules do not cover (the first joints' special
+//!    cases, parallel axes): scan the kept columns in parameter order and
+//!    keep one unless it is a combination of those kept (Gram-Schmidt
+//!    residual under 1e-7 of its norm); W_dependent = W_kept beta
+//! theta_base = G_kept theta + beta G_dependent theta
 //! ```
 //!
-//! Scanning in order keeps the earlier joint's parameter where two combine
-//! (ZZ1R = ZZ1 + YY2 + ...), the names of Khalil's grouping. The states are
-//! seeded, so generation is deterministic.
+//! The rules' coefficients are exact expressions of the geometry, evaluated
+//! in floating point (0.316, not 0.31600000000012); only the special cases'
+//! beta come from least squares. Scanning in order keeps the earlier
+//! joint's parameter where two combine (ZZ1R = ZZ1 + YY2 + ...), the names
+//! of Khalil's grouping.
 
+use super::grouping::{standard_combinations, Combination};
+use crate::chain::Chain;
 use crate::graph::{Graph, Id};
 use nalgebra::{DMatrix, DVector};
 
@@ -28,6 +38,9 @@ pub struct BaseParameters {
     pub combinations: Vec<Vec<(usize, f64)>>,
     /// Their values for the robot file's standard parameters.
     pub values: Vec<f64>,
+    /// Whether the grouping rules held on the regressor (step 2); always
+    /// on a chain the rules cover, which the tests check.
+    pub by_rules: bool,
 }
 
 /// A column whose norm is under this fraction of the largest is zero.
@@ -36,18 +49,39 @@ const NEGLIGIBLE: f64 = 1e-12;
 /// Relative Gram-Schmidt residual under which a column counts as dependent.
 const DEPENDENT: f64 = 1e-7;
 
-/// The base parameters of the regressor `columns` (one per standard
+/// A coefficient under this is the rounding of a zero (cos(pi/2) = 6e-17 times a length).
+const ROUNDING: f64 = 1e-13;
+
+/// The base parameters of `chain`'s regressor `columns` (one per standard
 /// parameter, each `n` entries, reading the first `3 n` symbols q, qd,
 /// qdd) for the standard values `standard`.
-pub fn base_parameters(graph: &Graph, columns: &[Vec<Id>], standard: &[f64]) -> BaseParameters {
+pub fn base_parameters(
+    graph: &Graph,
+    columns: &[Vec<Id>],
+    standard: &[f64],
+    chain: &Chain,
+) -> BaseParameters {
     let w = stacked_regressor(graph, columns);
     // A column this small is rounding: products that cancel but that the
     // graph does not fold (c2 (9.81 s2) - s2 (9.81 c2)).
     let negligible = NEGLIGIBLE * w.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let mut kept = independent_columns(&w, negligible);
+    let ruled = standard_combinations(chain);
+    let by_rules = rules_hold(&w, &ruled, negligible);
+    let grouped = if by_rules {
+        ruled
+    } else {
+        (0..w.ncols())
+            .map(|k| Combination::unit(k, w.ncols()))
+            .collect()
+    };
+    let candidates: Vec<usize> = (0..w.ncols())
+        .filter(|&k| grouped[k].0.iter().any(|&c| c != 0.0))
+        .collect();
+    let mut kept = independent_columns(&w, &candidates, negligible);
     loop {
-        match combinations(&w, &kept, negligible) {
-            Ok(combinations) => {
+        match dependencies(&w, &kept, &candidates, negligible) {
+            Ok(betas) => {
+                let combinations = combine(&kept, &betas, &grouped);
                 let values = combinations
                     .iter()
                     .map(|terms| terms.iter().map(|&(k, c)| c * standard[k]).sum())
@@ -56,6 +90,7 @@ pub fn base_parameters(graph: &Graph, columns: &[Vec<Id>], standard: &[f64]) -> 
                     columns: kept,
                     combinations,
                     values,
+                    by_rules,
                 };
             }
             // Not a combination after all (a residual near the threshold):
@@ -68,13 +103,60 @@ pub fn base_parameters(graph: &Graph, columns: &[Vec<Id>], standard: &[f64]) -> 
     }
 }
 
-/// Each kept column's combination, or the first dependent column that the
-/// kept ones do not reproduce to rounding.
-fn combinations(
+/// Step 2: every standard column is what the rules say, to rounding.
+fn rules_hold(w: &DMatrix<f64>, grouped: &[Combination], negligible: f64) -> bool {
+    (0..w.ncols()).all(|k| {
+        let mut sum = DVector::zeros(w.nrows());
+        let mut scale = w.column(k).norm();
+        for (l, g) in grouped.iter().enumerate() {
+            if g.0[k] != 0.0 {
+                sum += w.column(l) * g.0[k];
+                scale += (w.column(l) * g.0[k]).norm();
+            }
+        }
+        // Columns of rounding (`negligible`) are zero on either side.
+        (w.column(k) - sum).norm() <= 1e-9 * scale + negligible
+    })
+}
+
+/// Each base parameter's terms: its grouped combination plus beta times
+/// each dependent one's, own parameter first, rounding dropped.
+fn combine(
+    kept: &[usize],
+    betas: &[(usize, Vec<f64>)],
+    grouped: &[Combination],
+) -> Vec<Vec<(usize, f64)>> {
+    kept.iter()
+        .enumerate()
+        .map(|(i, &own)| {
+            let mut total = grouped[own].clone();
+            for (dependent, beta) in betas {
+                if beta[i] != 0.0 {
+                    total = total + grouped[*dependent].clone() * beta[i];
+                }
+            }
+            let mut terms = vec![(own, total.0[own])];
+            terms.extend(
+                total
+                    .0
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, c)| k != own && c.abs() > ROUNDING)
+                    .map(|(k, &c)| (k, c)),
+            );
+            terms
+        })
+        .collect()
+}
+
+/// Each dependent candidate with its beta over the kept columns, or the
+/// first dependent column that the kept ones do not reproduce to rounding.
+fn dependencies(
     w: &DMatrix<f64>,
     kept: &[usize],
+    candidates: &[usize],
     negligible: f64,
-) -> Result<Vec<Vec<(usize, f64)>>, usize> {
+) -> Result<Vec<(usize, Vec<f64>)>, usize> {
     let w_kept = DMatrix::from_fn(w.nrows(), kept.len(), |r, c| w[(r, kept[c])]);
     // Solved with unit columns: the columns' scales span orders of
     // magnitude (a wrist's inertia beside a base's mass), and equilibrating
@@ -82,8 +164,8 @@ fn combinations(
     let norms: Vec<f64> = w_kept.column_iter().map(|c| c.norm()).collect();
     let unit = DMatrix::from_fn(w_kept.nrows(), kept.len(), |r, c| w_kept[(r, c)] / norms[c]);
     let svd = unit.svd(true, true);
-    let mut combinations: Vec<Vec<(usize, f64)>> = kept.iter().map(|&k| vec![(k, 1.0)]).collect();
-    for column in (0..w.ncols()).filter(|c| !kept.contains(c)) {
+    let mut betas = vec![];
+    for &column in candidates.iter().filter(|c| !kept.contains(c)) {
         let target = w.column(column).into_owned();
         let scale = target.norm();
         if scale <= negligible {
@@ -95,13 +177,13 @@ fn combinations(
         if residual.is_nan() || residual > 1e-8 {
             return Err(column);
         }
-        for (i, &b) in beta.iter().enumerate() {
-            if b.abs() > 1e-11 {
-                combinations[i].push((column, b));
-            }
-        }
+        let beta = beta
+            .iter()
+            .map(|&b| if b.abs() > 1e-11 { b } else { 0.0 })
+            .collect();
+        betas.push((column, beta));
     }
-    Ok(combinations)
+    Ok(betas)
 }
 
 /// Y at seeded random states, stacked: row `s n + i`, column k.
@@ -134,11 +216,13 @@ fn stacked_regressor(graph: &Graph, columns: &[Vec<Id>]) -> DMatrix<f64> {
     w
 }
 
-/// The columns of `w` that are not combinations of earlier kept ones, in order.
-fn independent_columns(w: &DMatrix<f64>, negligible: f64) -> Vec<usize> {
+/// The columns of `w` among `candidates` that are not combinations of
+/// earlier kept ones, in order.
+fn independent_columns(w: &DMatrix<f64>, candidates: &[usize], negligible: f64) -> Vec<usize> {
     let mut basis: Vec<DVector<f64>> = Vec::new();
     let mut kept = Vec::new();
-    for (k, column) in w.column_iter().enumerate() {
+    for &k in candidates {
+        let column = w.column(k);
         let norm = column.norm();
         if norm <= negligible {
             continue;

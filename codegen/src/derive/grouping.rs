@@ -1,38 +1,97 @@
 //! Grouping of inertial parameters (Khalil and Dombre, "Modeling,
-//! Identification and Control of Robots", 14.5): the part of a body's mass
-//! distribution that its own joint cannot move is carried by the parent, so
-//! the recursions never see it. Done numerically, before the parameters
-//! enter the graph; every joint-space output is unchanged.
+//! Identification and Control of Robots", 14.5, generalised to any axis and
+//! to prismatic joints): the part of a body's mass distribution that its own
+//! joint cannot move is carried by the parent, so the recursions never see
+//! it. The same rules run on numbers, before the parameters enter the graph
+//! (every joint-space output is unchanged), and on linear combinations of
+//! the standard parameters, where they derive the base parameters' grouping
+//! ([`standard_combinations`]).
 //!
 //! ```text
 //! body j on revolute joint j, axis a (its frame), parameters (m, h, I_o):
-//!   invariant under rotation about a:  m,  (a . h) a,  lambda (1 - a a^T)
-//!     lambda = I_o's entry on the following axis (x -> I_yy, y -> I_zz, z -> I_yy)
-//!              when a is a coordinate axis, else 0
-//!   body j keeps:    m = 0,  h - (a . h) a,  I_o - lambda (1 - a a^T)
-//!   parent gains, through the placement (R, p) of joint j:
+//!   invariant under rotation about a:  m,  c a,  lambda (1 - a a^T)
+//!     d = the axis's largest component:   c = h_d / a_d   (zeroes h_d)
+//!     k = another axis, the smaller |a_k|: lambda = I_kk / (1 - a_k^2)   (zeroes I_kk)
+//!     (on z: MZ and YY, XXR = XX - YY: Khalil's rule)
+//!   body j keeps:    m = 0,  h - c a,  I_o - lambda (1 - a a^T)
+//! body j on prismatic joint j: its rotation is its parent's, so all of I_o
+//!   is invariant:  body j keeps m, h and I_o = 0
+//! the parent gains the invariant part (m, h_a, I_a) through the placement (R, p):
 //!     m' = m,  h' = m p + R h_a,
 //!     I' = R I_a R^T + m (|p|^2 1 - p p^T) + 2 (p . R h_a) 1 - p (R h_a)^T - (R h_a) p^T
 //!   the first body's invariant part rides on the fixed base: it is dropped.
 //! tip to base, so that what a body gains from its child is grouped again.
 //! ```
 //!
-//! Prismatic joints keep their parameters. The grouped body can have m = 0
-//! with h != 0: a set of parameters, not a physical body, which is all the
-//! recursions (linear in m, h, I_o) need.
+//! A grouped body can have m = 0 with h != 0: a set of parameters, not a
+//! physical body, which is all the recursions (linear in m, h, I_o) need.
 
 use crate::chain::{Chain, Inertia};
 use crate::parse::JointKind;
+use std::ops::{Add, Mul, Sub};
 
-/// Inertial parameters about a body's origin: m, h = m c, I_o (numbers).
+/// What the rules compute with: numbers, or linear combinations of the
+/// standard parameters.
+pub trait Value: Clone + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Output = Self> {
+    /// The zero of the kind of `self` (a combination's length).
+    fn zero_like(&self) -> Self;
+}
+
+impl Value for f64 {
+    fn zero_like(&self) -> Self {
+        0.0
+    }
+}
+
+/// A linear combination of the standard parameters: one coefficient each.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Combination(pub Vec<f64>);
+
+impl Combination {
+    /// Standard parameter `k` of `count`.
+    pub fn unit(k: usize, count: usize) -> Self {
+        let mut c = vec![0.0; count];
+        c[k] = 1.0;
+        Combination(c)
+    }
+}
+
+impl Add for Combination {
+    type Output = Self;
+    fn add(self, other: Self) -> Self {
+        Combination(self.0.iter().zip(&other.0).map(|(a, b)| a + b).collect())
+    }
+}
+
+impl Sub for Combination {
+    type Output = Self;
+    fn sub(self, other: Self) -> Self {
+        Combination(self.0.iter().zip(&other.0).map(|(a, b)| a - b).collect())
+    }
+}
+
+impl Mul<f64> for Combination {
+    type Output = Self;
+    fn mul(self, k: f64) -> Self {
+        Combination(self.0.iter().map(|a| a * k).collect())
+    }
+}
+
+impl Value for Combination {
+    fn zero_like(&self) -> Self {
+        Combination(vec![0.0; self.0.len()])
+    }
+}
+
+/// Inertial parameters about a body's origin: m, h = m c, I_o.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OriginParameters {
+pub struct OriginParameters<T = f64> {
     /// Mass.
-    pub mass: f64,
+    pub mass: T,
     /// First moment m c.
-    pub first_moment: [f64; 3],
+    pub first_moment: [T; 3],
     /// Rotational inertia about the body origin.
-    pub rotational: [[f64; 3]; 3],
+    pub rotational: [[T; 3]; 3],
 }
 
 impl OriginParameters {
@@ -57,17 +116,67 @@ impl OriginParameters {
 
 /// Every body's parameters about its origin, grouped.
 pub fn grouped_parameters(chain: &Chain) -> Vec<OriginParameters> {
-    let mut parameters: Vec<OriginParameters> = chain
+    let plain = chain
         .bodies
         .iter()
         .map(|b| OriginParameters::of(&b.inertia))
         .collect();
+    group(chain, plain)
+}
+
+/// The standard parameters' order within a joint's 14: XX XY XZ YY YZ ZZ,
+/// MX MY MZ, M (then Ia Fv Fc Fo, which no rule moves).
+const ROTATIONAL: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+
+/// Each standard parameter's column of the regressor times what, after the
+/// rules: `Y theta = sum_k Y_k (combination_k . theta)`, one combination
+/// per standard parameter (zero for one the rules group into others; its
+/// column is theirs). The base parameters start from these.
+pub fn standard_combinations(chain: &Chain) -> Vec<Combination> {
+    let count = 14 * chain.bodies.len();
+    let unit = |k: usize| Combination::unit(k, count);
+    let symbolic = (0..chain.bodies.len())
+        .map(|j| {
+            let at = |k: usize| unit(14 * j + k);
+            OriginParameters {
+                mass: at(9),
+                first_moment: [at(6), at(7), at(8)],
+                rotational: [
+                    [at(0), at(1), at(2)],
+                    [at(1), at(3), at(4)],
+                    [at(2), at(4), at(5)],
+                ],
+            }
+        })
+        .collect();
+    let grouped = group(chain, symbolic);
+    grouped
+        .into_iter()
+        .enumerate()
+        .flat_map(|(j, body)| {
+            let mut out: Vec<Combination> = ROTATIONAL
+                .iter()
+                .map(|&(r, c)| body.rotational[r][c].clone())
+                .collect();
+            out.extend(body.first_moment.iter().cloned());
+            out.push(body.mass);
+            out.extend((10..14).map(|k| unit(14 * j + k)));
+            out
+        })
+        .collect()
+}
+
+/// The rules, tip to base.
+pub fn group<T: Value>(
+    chain: &Chain,
+    mut parameters: Vec<OriginParameters<T>>,
+) -> Vec<OriginParameters<T>> {
     for j in (0..chain.bodies.len()).rev() {
         let body = &chain.bodies[j];
-        if body.kind != JointKind::Revolute {
-            continue;
-        }
-        let invariant = split_invariant(&mut parameters[j], body.axis);
+        let invariant = match body.kind {
+            JointKind::Revolute => split_rotation_invariant(&mut parameters[j], body.axis),
+            JointKind::Prismatic => split_rotational(&mut parameters[j]),
+        };
         if j > 0 {
             let moved = moved_to_parent(
                 &invariant,
@@ -80,74 +189,111 @@ pub fn grouped_parameters(chain: &Chain) -> Vec<OriginParameters> {
     parameters
 }
 
-/// Removes from `p` the part invariant under rotation about `axis` and returns it.
-fn split_invariant(p: &mut OriginParameters, axis: [f64; 3]) -> OriginParameters {
-    let along: f64 = (0..3).map(|i| axis[i] * p.first_moment[i]).sum();
-    let h_axis = axis.map(|a| along * a);
-    // On a coordinate axis, lambda is the diagonal entry the code zeroes:
-    // I_yy for x, I_zz for y, I_yy for z (any entry off the axis works).
-    let lambda = match axis {
-        [x, y, z] if x.abs() == 1.0 && y == 0.0 && z == 0.0 => p.rotational[1][1],
-        [x, y, z] if y.abs() == 1.0 && x == 0.0 && z == 0.0 => p.rotational[2][2],
-        [x, y, z] if z.abs() == 1.0 && x == 0.0 && y == 0.0 => p.rotational[1][1],
-        _ => 0.0,
+/// Which first-moment component and which diagonal inertia entry the
+/// revolute rule zeroes for `axis`: the largest component d, and of the
+/// others the one nearest perpendicular k (ties: the later axis, so z
+/// gives Khalil's MZ and YY).
+fn zeroed_components(axis: [f64; 3]) -> (usize, usize) {
+    // The last index of the largest key (`>=` lets a later tie win).
+    let last_largest = |among: &[usize], key: &dyn Fn(usize) -> f64| {
+        among
+            .iter()
+            .copied()
+            .reduce(|best, i| if key(i) >= key(best) { i } else { best })
+            .unwrap_or(2)
     };
-    let mut rotational = [[0.0; 3]; 3];
-    for (i, row) in rotational.iter_mut().enumerate() {
-        for (k, entry) in row.iter_mut().enumerate() {
-            let identity = if i == k { 1.0 } else { 0.0 };
-            *entry = lambda * (identity - axis[i] * axis[k]);
-            p.rotational[i][k] -= *entry;
+    let d = last_largest(&[0, 1, 2], &|i| axis[i].abs());
+    let others: Vec<usize> = (0..3).filter(|&i| i != d).collect();
+    let k = last_largest(&others, &|i| -axis[i].abs());
+    (d, k)
+}
+
+/// Removes from `p` the part invariant under rotation about `axis` and returns it.
+#[allow(clippy::needless_range_loop)] // index notation mirrors the formulas
+fn split_rotation_invariant<T: Value>(
+    p: &mut OriginParameters<T>,
+    axis: [f64; 3],
+) -> OriginParameters<T> {
+    let (d, k) = zeroed_components(axis);
+    let zero = p.mass.zero_like();
+    let c = p.first_moment[d].clone() * (1.0 / axis[d]);
+    let h_axis = axis.map(|a| c.clone() * a);
+    let lambda = p.rotational[k][k].clone() * (1.0 / (1.0 - axis[k] * axis[k]));
+    let rotational: [[T; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|l| {
+            let identity = if i == l { 1.0 } else { 0.0 };
+            lambda.clone() * (identity - axis[i] * axis[l])
+        })
+    });
+    for i in 0..3 {
+        for l in 0..3 {
+            p.rotational[i][l] = p.rotational[i][l].clone() - rotational[i][l].clone();
         }
+        p.first_moment[i] = p.first_moment[i].clone() - h_axis[i].clone();
     }
-    let invariant = OriginParameters {
-        mass: p.mass,
+    // Exactly zero, not the rounding of x - x (1 - a_k^2) / (1 - a_k^2).
+    p.rotational[k][k] = zero.clone();
+    p.first_moment[d] = zero.clone();
+    let mass = std::mem::replace(&mut p.mass, zero);
+    OriginParameters {
+        mass,
         first_moment: h_axis,
         rotational,
-    };
-    p.mass = 0.0;
-    for (h, a) in p.first_moment.iter_mut().zip(h_axis) {
-        *h -= a;
     }
-    invariant
+}
+
+/// Removes a prismatic body's rotational inertia, all of which its parent can carry.
+fn split_rotational<T: Value>(p: &mut OriginParameters<T>) -> OriginParameters<T> {
+    let zero = p.mass.zero_like();
+    let rotational = std::mem::replace(
+        &mut p.rotational,
+        std::array::from_fn(|_| std::array::from_fn(|_| zero.clone())),
+    );
+    OriginParameters {
+        mass: zero.clone(),
+        first_moment: std::array::from_fn(|_| zero.clone()),
+        rotational,
+    }
 }
 
 /// `q` expressed in the frame where its frame sits at `p` with orientation `r`.
-#[allow(clippy::needless_range_loop)] // index notation mirrors the formulas
-fn moved_to_parent(q: &OriginParameters, r: &[[f64; 3]; 3], p: &[f64; 3]) -> OriginParameters {
-    let m = q.mass;
-    let rh: [f64; 3] = [0, 1, 2].map(|i| (0..3).map(|k| r[i][k] * q.first_moment[k]).sum());
+fn moved_to_parent<T: Value>(
+    q: &OriginParameters<T>,
+    r: &[[f64; 3]; 3],
+    p: &[f64; 3],
+) -> OriginParameters<T> {
+    let zero = q.mass.zero_like();
+    let sum = |terms: &mut dyn Iterator<Item = T>| terms.fold(zero.clone(), |a, b| a + b);
+    let m = q.mass.clone();
+    let rh: [T; 3] =
+        std::array::from_fn(|i| sum(&mut (0..3).map(|k| q.first_moment[k].clone() * r[i][k])));
     let p2: f64 = p.iter().map(|x| x * x).sum();
-    let p_rh: f64 = (0..3).map(|i| p[i] * rh[i]).sum();
-    let mut rotational = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for k in 0..3 {
-            let rir: f64 = (0..3)
-                .map(|a| {
-                    (0..3)
-                        .map(|b| r[i][a] * q.rotational[a][b] * r[k][b])
-                        .sum::<f64>()
-                })
-                .sum();
+    let p_rh = sum(&mut (0..3).map(|i| rh[i].clone() * p[i]));
+    let rotational = std::array::from_fn(|i| {
+        std::array::from_fn(|k| {
             let identity = if i == k { 1.0 } else { 0.0 };
-            rotational[i][k] = rir + m * (p2 * identity - p[i] * p[k]) + 2.0 * p_rh * identity
-                - p[i] * rh[k]
-                - rh[i] * p[k];
-        }
-    }
+            let rir = sum(&mut (0..3)
+                .flat_map(|a| (0..3).map(move |b| (a, b)))
+                .map(|(a, b)| q.rotational[a][b].clone() * (r[i][a] * r[k][b])));
+            rir + m.clone() * (p2 * identity - p[i] * p[k]) + p_rh.clone() * (2.0 * identity)
+                - rh[k].clone() * p[i]
+                - rh[i].clone() * p[k]
+        })
+    });
     OriginParameters {
-        mass: m,
-        first_moment: [0, 1, 2].map(|i| m * p[i] + rh[i]),
+        mass: m.clone(),
+        first_moment: std::array::from_fn(|i| m.clone() * p[i] + rh[i].clone()),
         rotational,
     }
 }
 
-fn add(target: &mut OriginParameters, extra: &OriginParameters) {
-    target.mass += extra.mass;
+fn add<T: Value>(target: &mut OriginParameters<T>, extra: &OriginParameters<T>) {
+    target.mass = target.mass.clone() + extra.mass.clone();
     for i in 0..3 {
-        target.first_moment[i] += extra.first_moment[i];
+        target.first_moment[i] = target.first_moment[i].clone() + extra.first_moment[i].clone();
         for k in 0..3 {
-            target.rotational[i][k] += extra.rotational[i][k];
+            target.rotational[i][k] =
+                target.rotational[i][k].clone() + extra.rotational[i][k].clone();
         }
     }
 }
@@ -205,6 +351,71 @@ mod tests {
             bodies,
             tool: Placement::IDENTITY,
             gravity: [0.3, -1.0, -9.81],
+        }
+    }
+
+    /// On two revolute z joints placed by a modified DH row (a, alpha, d),
+    /// the rules on symbols give Khalil and Dombre's closed forms (14.5.1):
+    /// XXR2 = XX2 - YY2, and body 1 gains YY2, MZ2 and M2 through the row.
+    #[test]
+    fn on_symbols_the_rules_are_khalils_for_a_modified_dh_joint() {
+        let (a, alpha, d): (f64, f64, f64) = (0.3, 0.7, 0.2);
+        let (s, c) = alpha.sin_cos();
+        let mut chain = tilted_chain();
+        chain.bodies.truncate(2);
+        for body in &mut chain.bodies {
+            (body.kind, body.axis) = (JointKind::Revolute, [0.0, 0.0, 1.0]);
+        }
+        chain.bodies[1].placement = Placement {
+            rotation: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+            translation: [a, -d * s, d * c],
+        };
+        let grouped = standard_combinations(&chain);
+        let names = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"];
+        let at = |name: &str, joint: usize| {
+            14 * (joint - 1) + names.iter().position(|n| *n == name).unwrap_or(0)
+        };
+        let coefficient =
+            |of: (&str, usize), on: (&str, usize)| grouped[at(of.0, of.1)].0[at(on.0, on.1)];
+        let expected = [
+            (("XX", 2), ("XX", 2), 1.0),
+            (("XX", 2), ("YY", 2), -1.0),
+            (("XY", 1), ("MZ", 2), a * s),
+            (("XY", 1), ("M", 2), a * d * s),
+            (("XZ", 1), ("MZ", 2), -a * c),
+            (("XZ", 1), ("M", 2), -a * d * c),
+            (("YZ", 1), ("YY", 2), c * s),
+            (("YZ", 1), ("MZ", 2), 2.0 * d * c * s),
+            (("YZ", 1), ("M", 2), d * d * c * s),
+            (("ZZ", 1), ("YY", 2), s * s),
+            (("ZZ", 1), ("MZ", 2), 2.0 * d * s * s),
+            (("ZZ", 1), ("M", 2), d * d * s * s + a * a),
+            (("MX", 1), ("M", 2), a),
+            (("MY", 1), ("MZ", 2), -s),
+            (("MY", 1), ("M", 2), -d * s),
+        ];
+        for (of, on, value) in expected {
+            let got = coefficient(of, on);
+            assert!(
+                (got - value).abs() < 1e-15,
+                "{of:?} on {on:?}: {got} vs {value}"
+            );
+        }
+        for eliminated in [
+            ("YY", 2),
+            ("MZ", 2),
+            ("M", 2),
+            ("YY", 1),
+            ("MZ", 1),
+            ("M", 1),
+        ] {
+            assert!(
+                grouped[at(eliminated.0, eliminated.1)]
+                    .0
+                    .iter()
+                    .all(|&x| x == 0.0),
+                "{eliminated:?}"
+            );
         }
     }
 

@@ -211,7 +211,7 @@ pub fn derive(chain: &Chain) -> Derivation {
     let regressor = regressor::regressor(&mut g, chain, &links, &inputs);
     let payload_regressor = regressor::payload_regressor(&mut g, chain, &links, &inputs);
     let standard_parameters = regressor::standard_parameters(chain);
-    let base_parameters = base::base_parameters(&g, &regressor, &standard_parameters);
+    let base_parameters = base::base_parameters(&g, &regressor, &standard_parameters, chain);
     Derivation {
         graph: g,
         inputs,

@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::identify::{identify, Fit, Observation};
-use crate::measured::{observations, read_csv, Preparation, Table};
+use crate::measured::{observations, read_csv, Preparation, Table, MAX_CSV_BYTES};
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 use std::fmt::Write;
@@ -32,7 +32,7 @@ pub fn run(
     preparation: &Preparation,
 ) -> Result<Identified, Error> {
     ensure_bundled(robot)?;
-    let read = |path: &Path| read_csv(path, &path.display().to_string());
+    let read = |path: &Path| read_csv(path, &path.display().to_string(), MAX_CSV_BYTES);
     let table = read(csv)?;
     let validation = validation.map(read).transpose()?;
     macro_rules! dispatch {

@@ -88,18 +88,18 @@ fn at_line(file: &str, line: usize, column: usize, message: String) -> Error {
 /// The file cannot be read, is too large, has no header or no rows, or a
 /// row with a wrong field count or a field that is not a finite number
 /// (named by line and column).
-pub fn read_csv(path: &Path, display: &str) -> Result<Table, Error> {
+pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Error> {
     let file = std::fs::File::open(path)
         .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
     let mut text = String::new();
-    file.take(MAX_CSV_BYTES + 1)
+    file.take(max_bytes + 1)
         .read_to_string(&mut text)
         .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
-    if text.len() as u64 > MAX_CSV_BYTES {
+    if text.len() as u64 > max_bytes {
         return Err(Error::invalid(
             display,
             "",
-            format!("is larger than {MAX_CSV_BYTES} bytes"),
+            format!("is larger than {max_bytes} bytes"),
         ));
     }
     let mut lines = text

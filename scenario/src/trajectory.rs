@@ -15,21 +15,26 @@ use crate::error::Error;
 use crate::measured::{read_csv, Table};
 use std::path::Path;
 
-/// Samples of a joint trajectory, per sample one value per joint.
+/// The largest trajectory file read (bytes): about a million samples of a
+/// 7-joint arm, some 200 MB in memory.
+pub const MAX_TRAJECTORY_BYTES: u64 = 64 << 20;
+
+/// Samples of a joint trajectory, per sample one value per joint: at least
+/// two, at increasing times (what [`Trajectory::load`] checks).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
     /// The file as the scenario names it.
-    pub file: String,
+    file: String,
     /// Sample times (s), strictly increasing.
-    pub t: Vec<f64>,
-    /// q, qd and qdd at each sample.
-    pub q: Vec<Vec<f64>>,
+    t: Vec<f64>,
+    /// Joint positions at each sample.
+    q: Vec<Vec<f64>>,
     /// Joint velocities at each sample (given or estimated).
-    pub qd: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
     /// Joint accelerations at each sample (given or estimated).
-    pub qdd: Vec<Vec<f64>>,
+    qdd: Vec<Vec<f64>>,
     /// Start over after the last sample instead of holding it.
-    pub periodic: bool,
+    periodic: bool,
 }
 
 /// The quintic Hermite basis on s in [0, 1], coefficients of s^0..s^5, in
@@ -67,7 +72,7 @@ impl Trajectory {
     /// The file's own errors (line and column), a missing `t` or `q`
     /// column, fewer than two samples, or times that do not increase.
     pub fn load(path: &Path, display: &str, dof: usize, periodic: bool) -> Result<Self, Error> {
-        let table = read_csv(path, display)?;
+        let table = read_csv(path, display, MAX_TRAJECTORY_BYTES)?;
         let t = table.required("t")?;
         if t.len() < 2 {
             return Err(Error::invalid(
@@ -109,6 +114,21 @@ impl Trajectory {
             qdd,
             periodic,
         })
+    }
+
+    /// The file as the scenario names it.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// The sample times (s).
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// q, qd and qdd of sample `k`, as the file gives them or estimated.
+    pub fn sample(&self, k: usize) -> Option<[&[f64]; 3]> {
+        Some([self.q.get(k)?, self.qd.get(k)?, self.qdd.get(k)?])
     }
 
     /// q, qd and qdd at time `t`.

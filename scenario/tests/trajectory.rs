@@ -76,14 +76,13 @@ fn between_samples_the_interpolation_follows_the_motion_to_high_order() {
 fn at_its_samples_it_is_the_file_and_continuous_to_the_acceleration() {
     let trajectory = load(&file("samples.csv", 0.01, 1.0, true), false);
     for k in 1..100 {
-        let t = trajectory.t[k];
+        let t = trajectory.times()[k];
         let at = trajectory.at(t);
         let (before, after) = (trajectory.at(t - 1e-12), trajectory.at(t + 1e-12));
+        let sample = trajectory.sample(k).unwrap();
         for j in 0..2 {
-            assert_eq!(at[0][j], trajectory.q[k][j]);
-            assert_eq!(at[1][j], trajectory.qd[k][j]);
-            assert_eq!(at[2][j], trajectory.qdd[k][j]);
             for d in 0..3 {
+                assert_eq!(at[d][j], sample[d][j]);
                 assert!(
                     (before[d][j] - after[d][j]).abs() < 1e-8,
                     "sample {k}, derivative {d}"
@@ -97,11 +96,12 @@ fn at_its_samples_it_is_the_file_and_continuous_to_the_acceleration() {
 fn without_velocities_and_accelerations_they_are_estimated_from_q() {
     let trajectory = load(&file("positions.csv", 0.001, 2.0, false), false);
     for k in (10..1990).step_by(7) {
-        let t = trajectory.t[k];
+        let t = trajectory.times()[k];
         let [_, qd, qdd] = motion(t);
+        let [_, estimated_qd, estimated_qdd] = trajectory.sample(k).unwrap();
         for j in 0..2 {
-            assert!((trajectory.qd[k][j] - qd[j]).abs() < 1e-4, "qd at {t}");
-            assert!((trajectory.qdd[k][j] - qdd[j]).abs() < 1e-3, "qdd at {t}");
+            assert!((estimated_qd[j] - qd[j]).abs() < 1e-4, "qd at {t}");
+            assert!((estimated_qdd[j] - qdd[j]).abs() < 1e-3, "qdd at {t}");
         }
     }
 }
@@ -125,7 +125,8 @@ fn after_the_last_sample_a_periodic_trajectory_starts_over_and_another_holds_sti
         }
         let [q, qd, qdd] = held.at(span + t);
         for j in 0..2 {
-            assert_eq!(q[j], held.q[held.q.len() - 1][j]);
+            let last = held.sample(held.times().len() - 1).unwrap();
+            assert_eq!(q[j], last[0][j]);
             assert_eq!((qd[j], qdd[j]), (0.0, 0.0));
         }
     }

@@ -517,7 +517,10 @@ impl Validator<'_> {
     ) -> Result<(Vec<f64>, Vec<f64>), Error> {
         let Some(initial) = raw else {
             return match trajectory {
-                Some(t) => Ok((t.q[0].clone(), t.qd[0].clone())),
+                Some(t) => match t.sample(0) {
+                    Some([q, qd, _]) => Ok((q.to_vec(), qd.to_vec())),
+                    None => Err(self.invalid("initial", "the trajectory has no samples")),
+                },
                 None => Err(self.invalid(
                     "initial",
                     "missing: initial.q, one value per joint (only reference.trajectory supplies its own start)",

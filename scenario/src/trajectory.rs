@@ -70,7 +70,8 @@ impl Trajectory {
     ///
     /// # Errors
     /// The file's own errors (line and column), a missing `t` or `q`
-    /// column, fewer than two samples, or times that do not increase.
+    /// column, a `q` column past the robot's joints, fewer than two
+    /// samples, or times that do not increase.
     pub fn load(path: &Path, display: &str, dof: usize, periodic: bool) -> Result<Self, Error> {
         let table = read_csv(path, display, MAX_TRAJECTORY_BYTES)?;
         let t = table.required("t")?;
@@ -92,6 +93,14 @@ impl Trajectory {
                     k + 2,
                     t[k + 1]
                 ),
+            ));
+        }
+        let extra = format!("q{}", dof + 1);
+        if table.column(&extra).is_some() {
+            return Err(Error::invalid(
+                display,
+                "",
+                format!("has a column `{extra}`: the robot has {dof} joints (a trajectory for another robot?)"),
             ));
         }
         let q = per_sample(&table, "q", dof)?.ok_or_else(|| {

@@ -129,13 +129,20 @@ fn check_chain(chain: &Chain, seed: u64) {
         let y = DMatrix::from_fn(n, p, |i, k| values[out.regressor[k][i].index()]);
         let y_b = DMatrix::from_fn(n, base.columns.len(), |i, k| y[(i, base.columns[k])]);
         let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
+        let generated = DVector::from_fn(n, |i, _| values[out.inverse_dynamics[i].index()]);
         for (what, got) in [("Y theta", &y * &theta), ("Y_b theta_b", &y_b * &theta_b)] {
-            let (error, entry) = relative_error(got.as_slice(), tau.as_slice());
-            assert!(
-                error < 1e-10,
-                "random chain seed {seed} ({n} joints): {what}: state {state}: joint {} off by {error:.1e}",
-                entry + 1
-            );
+            // Against the generated inverse dynamics to 1e-12, and against
+            // the independent reference (its own rounding) to 1e-10.
+            for (against, tau, bound) in
+                [("generated", &generated, 1e-12), ("reference", &tau, 1e-10)]
+            {
+                let (error, entry) = relative_error(got.as_slice(), tau.as_slice());
+                assert!(
+                    error < bound,
+                    "random chain seed {seed} ({n} joints): {what} against the {against} tau: state {state}: joint {} off by {error:.1e}",
+                    entry + 1
+                );
+            }
         }
         stacked.view_mut((state * n, 0), (n, p)).copy_from(&y);
     }

@@ -165,6 +165,48 @@ proptest::proptest! {
     fn random_general_chains_have_as_many_base_parameters_as_their_regressor_has_rank(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
         check_chain(&random_chain(seed, n), seed);
     }
+
+    #[test]
+    fn random_right_angled_chains_have_as_many_base_parameters_as_their_regressor_has_rank(seed in proptest::prelude::any::<u64>(), n in 1usize..=7) {
+        check_chain(&right_angled(random_chain(seed, n), seed), seed);
+    }
+}
+
+/// `chain` with every axis a signed coordinate axis and every placement's
+/// rotation a signed permutation: axes parallel or perpendicular, the
+/// special geometries of real arms, where the armature and parallel-axis
+/// groupings apply.
+fn right_angled(mut chain: Chain, seed: u64) -> Chain {
+    let mut rng = Rng::new(seed ^ 0xa4a1);
+    let mut pick = |k: usize| ((rng.unit() * k as f64) as usize).min(k - 1);
+    let sign = |s: usize| if s == 0 { 1.0 } else { -1.0 };
+    for body in &mut chain.bodies {
+        let mut axis = [0.0; 3];
+        axis[pick(3)] = sign(pick(2));
+        body.axis = axis;
+        let permutation = [
+            [0, 1, 2],
+            [1, 2, 0],
+            [2, 0, 1],
+            [0, 2, 1],
+            [2, 1, 0],
+            [1, 0, 2],
+        ][pick(6)];
+        let signs = [sign(pick(2)), sign(pick(2))];
+        let mut rotation = [[0.0; 3]; 3];
+        for (row, &column) in permutation.iter().enumerate().take(2) {
+            rotation[row][column] = signs[row];
+        }
+        // The third row completes a proper rotation: the cross product of the first two.
+        let (r0, r1) = (rotation[0], rotation[1]);
+        rotation[2] = [
+            r0[1] * r1[2] - r0[2] * r1[1],
+            r0[2] * r1[0] - r0[0] * r1[2],
+            r0[0] * r1[1] - r0[1] * r1[0],
+        ];
+        body.placement.rotation = rotation;
+    }
+    chain
 }
 
 /// A chain whose base-parameter coefficients lost 1.5e-10 before the

@@ -5,14 +5,16 @@
 //! ```text
 //! 1. the grouping rules (derive/grouping.rs) on the standard parameters as
 //!    symbols: Y theta = sum_k Y_k (G_k . theta), G_k = 0 for a parameter
-//!    grouped into others (on z: YYj, MZj, Mj; a prismatic body's inertia)
+//!    grouped into others (on z: YYj, MZj, Mj; a prismatic body's inertia;
+//!    the first body's inertia but one; an armature)
 //! 2. W = [Y(x_1); ...; Y(x_S)] at S seeded random states checks step 1:
 //!    W e_k = sum_l W e_l G_l[k] for every k, to rounding (else the rules
 //!    are left out and step 3 finds every grouping)
-//! 3. the rest, which the rules do not cover (the first joints' special
-//!    cases, parallel axes): scan the kept columns in parameter order and
-//!    keep one unless it is a combination of those kept (Gram-Schmidt
-//!    residual under 1e-7 of its norm); W_dependent = W_kept beta
+//! 3. the rest, which the rules do not cover (parallel axes, an offset
+//!    friction against gravity along a prismatic axis): scan the kept
+//!    columns in parameter order, keep one unless it is a combination of
+//!    those kept (Gram-Schmidt residual under 1e-7 of its norm);
+//!    W_dependent = W_kept beta
 //! theta_base = G_kept theta + beta G_dependent theta
 //! ```
 //!

@@ -21,6 +21,13 @@
 //!     I' = R I_a R^T + m (|p|^2 1 - p p^T) + 2 (p . R h_a) 1 - p (R h_a)^T - (R h_a) p^T
 //!   the first body's invariant part rides on the fixed base: it is dropped.
 //! tip to base, so that what a body gains from its child is grouped again.
+//!
+//! on the symbols only (the armature is not a body parameter):
+//!   first body, revolute about a:  torque (a^T I a + Ia) qdd: every rotational
+//!     parameter and Ia group into the heaviest term of a^T I a (ZZ1 on z)
+//!   joint j on e_k whose earlier rotations are all perpendicular to it
+//!     (at most one revolute joint before it, at right angles through
+//!     prismatic ones): omega_j . e_k = qd_j, so Iaj groups into I_kk,j
 //! ```
 //!
 //! A grouped body can have m = 0 with h != 0: a set of parameters, not a
@@ -150,7 +157,7 @@ pub fn standard_combinations(chain: &Chain) -> Vec<Combination> {
         })
         .collect();
     let grouped = group(chain, symbolic);
-    grouped
+    let mut combinations: Vec<Combination> = grouped
         .into_iter()
         .enumerate()
         .flat_map(|(j, body)| {
@@ -163,7 +170,85 @@ pub fn standard_combinations(chain: &Chain) -> Vec<Combination> {
             out.extend((10..14).map(|k| unit(14 * j + k)));
             out
         })
-        .collect()
+        .collect();
+    first_body(chain, &mut combinations);
+    for j in 1..chain.bodies.len() {
+        armature(chain, j, &mut combinations);
+    }
+    combinations
+}
+
+/// Offset of the armature Ia within a joint's 14 standard parameters.
+const ARMATURE: usize = 10;
+
+/// Moves combination `from` into `into` times `factor`: parameter `from`'s
+/// column is `factor` times `into`'s.
+fn merge(combinations: &mut [Combination], from: usize, into: usize, factor: f64) {
+    let zero = combinations[from].zero_like();
+    let moved = std::mem::replace(&mut combinations[from], zero);
+    combinations[into] = combinations[into].clone() + moved * factor;
+}
+
+/// The first body on a revolute joint turns about a fixed axis a: its
+/// torque is (a^T I a + Ia) qdd, so each rotational parameter's column is
+/// its weight in a^T I a (a_r a_c, twice off the diagonal) times qdd e1,
+/// and the armature's is qdd e1. All group into the heaviest (ZZ1 on z:
+/// ZZ1R = ZZ1 + Ia1 + ...).
+fn first_body(chain: &Chain, combinations: &mut [Combination]) {
+    let Some(body) = chain.bodies.first() else {
+        return;
+    };
+    if body.kind != JointKind::Revolute {
+        return;
+    }
+    let a = body.axis;
+    let weights = ROTATIONAL.map(|(r, c)| if r == c { 1.0 } else { 2.0 } * a[r] * a[c]);
+    let heaviest = (0..6)
+        .reduce(|best, i| {
+            if weights[i].abs() >= weights[best].abs() {
+                i
+            } else {
+                best
+            }
+        })
+        .unwrap_or(5);
+    for i in (0..6).filter(|&i| i != heaviest) {
+        merge(combinations, i, heaviest, weights[i] / weights[heaviest]);
+    }
+    merge(combinations, ARMATURE, heaviest, 1.0 / weights[heaviest]);
+}
+
+/// A later joint j on a coordinate axis e_k whose angular velocity along
+/// e_k is qd_j alone (every earlier rotation perpendicular to it: at most
+/// one earlier revolute joint, at right angles through only prismatic
+/// joints): I_kk's column is then qd_j's inertia column qdd_j e_j, the
+/// armature's, and the armature groups into it (ZZ2R = ZZ2 + Ia2 + ...).
+fn armature(chain: &Chain, j: usize, combinations: &mut [Combination]) {
+    let body = &chain.bodies[j];
+    let Some(k) = (0..3).find(|&k| body.axis[k].abs() > 1.0 - 1e-12) else {
+        return;
+    };
+    if body.kind != JointKind::Revolute {
+        return;
+    }
+    // The axis in each earlier body's frame, back through fixed rotations.
+    let rotate = |r: &[[f64; 3]; 3], v: [f64; 3]| -> [f64; 3] {
+        std::array::from_fn(|i| (0..3).map(|l| r[i][l] * v[l]).sum())
+    };
+    let mut v = rotate(&body.placement.rotation, body.axis);
+    let mut rotations = 0;
+    for earlier in chain.bodies[..j].iter().rev() {
+        if earlier.kind == JointKind::Revolute {
+            let along: f64 = (0..3).map(|i| earlier.axis[i] * v[i]).sum();
+            rotations += 1;
+            if rotations > 1 || along.abs() > 1e-12 {
+                return;
+            }
+        }
+        v = rotate(&earlier.placement.rotation, v);
+    }
+    let diagonal = ROTATIONAL.iter().position(|&rc| rc == (k, k)).unwrap_or(0);
+    merge(combinations, 14 * j + ARMATURE, 14 * j + diagonal, 1.0);
 }
 
 /// The rules, tip to base.
@@ -354,19 +439,20 @@ mod tests {
         }
     }
 
-    /// On two revolute z joints placed by a modified DH row (a, alpha, d),
-    /// the rules on symbols give Khalil and Dombre's closed forms (14.5.1):
-    /// XXR2 = XX2 - YY2, and body 1 gains YY2, MZ2 and M2 through the row.
+    /// On revolute z joints 2 and 3, joint 3 placed by a modified DH row
+    /// (a, alpha, d), the rules on symbols give Khalil and Dombre's closed
+    /// forms (14.5.1): XXR3 = XX3 - YY3, and body 2 gains YY3, MZ3 and M3
+    /// through the row. (Body 1, the first, groups further.)
     #[test]
     fn on_symbols_the_rules_are_khalils_for_a_modified_dh_joint() {
         let (a, alpha, d): (f64, f64, f64) = (0.3, 0.7, 0.2);
         let (s, c) = alpha.sin_cos();
         let mut chain = tilted_chain();
-        chain.bodies.truncate(2);
+        chain.bodies.truncate(3);
         for body in &mut chain.bodies {
             (body.kind, body.axis) = (JointKind::Revolute, [0.0, 0.0, 1.0]);
         }
-        chain.bodies[1].placement = Placement {
+        chain.bodies[2].placement = Placement {
             rotation: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
             translation: [a, -d * s, d * c],
         };
@@ -378,21 +464,21 @@ mod tests {
         let coefficient =
             |of: (&str, usize), on: (&str, usize)| grouped[at(of.0, of.1)].0[at(on.0, on.1)];
         let expected = [
-            (("XX", 2), ("XX", 2), 1.0),
-            (("XX", 2), ("YY", 2), -1.0),
-            (("XY", 1), ("MZ", 2), a * s),
-            (("XY", 1), ("M", 2), a * d * s),
-            (("XZ", 1), ("MZ", 2), -a * c),
-            (("XZ", 1), ("M", 2), -a * d * c),
-            (("YZ", 1), ("YY", 2), c * s),
-            (("YZ", 1), ("MZ", 2), 2.0 * d * c * s),
-            (("YZ", 1), ("M", 2), d * d * c * s),
-            (("ZZ", 1), ("YY", 2), s * s),
-            (("ZZ", 1), ("MZ", 2), 2.0 * d * s * s),
-            (("ZZ", 1), ("M", 2), d * d * s * s + a * a),
-            (("MX", 1), ("M", 2), a),
-            (("MY", 1), ("MZ", 2), -s),
-            (("MY", 1), ("M", 2), -d * s),
+            (("XX", 3), ("XX", 3), 1.0),
+            (("XX", 3), ("YY", 3), -1.0),
+            (("XY", 2), ("MZ", 3), a * s),
+            (("XY", 2), ("M", 3), a * d * s),
+            (("XZ", 2), ("MZ", 3), -a * c),
+            (("XZ", 2), ("M", 3), -a * d * c),
+            (("YZ", 2), ("YY", 3), c * s),
+            (("YZ", 2), ("MZ", 3), 2.0 * d * c * s),
+            (("YZ", 2), ("M", 3), d * d * c * s),
+            (("ZZ", 2), ("YY", 3), s * s),
+            (("ZZ", 2), ("MZ", 3), 2.0 * d * s * s),
+            (("ZZ", 2), ("M", 3), d * d * s * s + a * a),
+            (("MX", 2), ("M", 3), a),
+            (("MY", 2), ("MZ", 3), -s),
+            (("MY", 2), ("M", 3), -d * s),
         ];
         for (of, on, value) in expected {
             let got = coefficient(of, on);
@@ -402,12 +488,12 @@ mod tests {
             );
         }
         for eliminated in [
+            ("YY", 3),
+            ("MZ", 3),
+            ("M", 3),
             ("YY", 2),
             ("MZ", 2),
             ("M", 2),
-            ("YY", 1),
-            ("MZ", 1),
-            ("M", 1),
         ] {
             assert!(
                 grouped[at(eliminated.0, eliminated.1)]

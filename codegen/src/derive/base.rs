@@ -10,8 +10,9 @@
 //! 2. W = [Y(x_1); ...; Y(x_S)] at S seeded random states checks step 1:
 //!    W e_k = sum_l W e_l G_l[k] for every k, to rounding (else the rules
 //!    are left out and step 3 finds every grouping)
-//! 3. the rest, which the rules do not cover (parallel axes, an offset
-//!    friction against gravity along a prismatic axis): scan the kept
+//! 3. the rest, which the rules do not cover (e.g. the SCARA's MX3 beside
+//!    parallel axes around a prismatic joint, an offset friction against
+//!    gravity along a prismatic axis): scan the kept
 //!    columns in parameter order, keep one unless it is a combination of
 //!    those kept (Gram-Schmidt residual under 1e-7 of its norm);
 //!    W_dependent = W_kept beta

@@ -184,23 +184,37 @@ impl Table {
         })
     }
 
-    /// Per joint, the columns `prefix1..prefixN`, or None if none is there.
-    fn joints<const N: usize>(
+    /// Per joint, the columns `prefix1..prefix{count}`, or None if none
+    /// is there and they are not `required`; some but not all is an error
+    /// naming the first missing one.
+    pub(crate) fn joint_columns(
         &self,
         prefix: &str,
+        count: usize,
         required: bool,
-    ) -> Result<Option<[Vec<f64>; N]>, Error> {
-        let present = (1..=N)
+    ) -> Result<Option<Vec<Vec<f64>>>, Error> {
+        let present = (1..=count)
             .filter(|j| self.column(&format!("{prefix}{j}")).is_some())
             .count();
         if present == 0 && !required {
             return Ok(None);
         }
-        let mut columns: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
-        for (j, column) in columns.iter_mut().enumerate() {
-            *column = self.required(&format!("{prefix}{}", j + 1))?;
-        }
-        Ok(Some(columns))
+        (1..=count)
+            .map(|j| self.required(&format!("{prefix}{j}")))
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
+    }
+
+    /// [`Table::joint_columns`] for an `N`-joint robot.
+    fn joints<const N: usize>(
+        &self,
+        prefix: &str,
+        required: bool,
+    ) -> Result<Option<[Vec<f64>; N]>, Error> {
+        Ok(self.joint_columns(prefix, N, required)?.map(|columns| {
+            let mut columns = columns.into_iter();
+            std::array::from_fn(|_| columns.next().unwrap_or_default())
+        }))
     }
 }
 
@@ -241,8 +255,8 @@ pub fn observations<const N: usize>(
                 ));
             }
             let filtered = q.map(|x| zero_phase_low_pass(&x, fc / fs));
-            let qd = filtered.clone().map(|x| differentiate(&x, dt));
-            let qdd = qd.clone().map(|x| differentiate(&x, dt));
+            let qd = filtered.clone().map(|x| differentiate(&t, &x));
+            let qdd = qd.clone().map(|x| differentiate(&t, &x));
             let tau = tau.map(|x| zero_phase_low_pass(&x, fc / fs));
             // The Q = 1.31 section rings longest: e^-7 of a step is left after 3 / fc.
             let edge = (3.0 * fs / fc).ceil() as usize;
@@ -374,15 +388,17 @@ fn biquad_low_pass(signal: &[f64], cutoff: f64, q: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Central differences, one-sided at the ends.
-pub fn differentiate(x: &[f64], dt: f64) -> Vec<f64> {
-    let n = x.len();
+/// Central differences of `x` over the sample times `t` (which need not
+/// be uniform), one-sided at the ends; zero for fewer than two samples.
+pub fn differentiate(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = x.len().min(t.len());
+    if n < 2 {
+        return vec![0.0; x.len()];
+    }
     (0..n)
-        .map(|i| match (i, n) {
-            (_, 0 | 1) => 0.0,
-            (0, _) => (x[1] - x[0]) / dt,
-            (i, n) if i == n - 1 => (x[n - 1] - x[n - 2]) / dt,
-            (i, _) => (x[i + 1] - x[i - 1]) / (2.0 * dt),
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            (x[b] - x[a]) / (t[b] - t[a])
         })
         .collect()
 }

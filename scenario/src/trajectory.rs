@@ -12,26 +12,26 @@
 //! ```
 
 use crate::error::Error;
-use crate::measured::{read_csv, Table};
+use crate::measured::{differentiate, read_csv};
 use std::path::Path;
 
 /// The largest trajectory file read (bytes): about a million samples of a
 /// 7-joint arm, some 200 MB in memory.
 pub const MAX_TRAJECTORY_BYTES: u64 = 64 << 20;
 
-/// Samples of a joint trajectory, per sample one value per joint: at least
-/// two, at increasing times (what [`Trajectory::load`] checks).
+/// Samples of a joint trajectory, one column of samples per joint: at
+/// least two samples, at increasing times (what [`Trajectory::load`] checks).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
     /// The file as the scenario names it.
     file: String,
     /// Sample times (s), strictly increasing.
     t: Vec<f64>,
-    /// Joint positions at each sample.
+    /// Joint positions, per joint per sample.
     q: Vec<Vec<f64>>,
-    /// Joint velocities at each sample (given or estimated).
+    /// Joint velocities, per joint per sample (given or estimated).
     qd: Vec<Vec<f64>>,
-    /// Joint accelerations at each sample (given or estimated).
+    /// Joint accelerations, per joint per sample (given or estimated).
     qdd: Vec<Vec<f64>>,
     /// Start over after the last sample instead of holding it.
     periodic: bool,
@@ -103,18 +103,14 @@ impl Trajectory {
                 format!("has a column `{extra}`: the robot has {dof} joints (a trajectory for another robot?)"),
             ));
         }
-        let q = per_sample(&table, "q", dof)?.ok_or_else(|| {
-            Error::invalid(
-                display,
-                "",
-                format!(
-                    "has no column `q1` (the header: {})",
-                    table.header.join(", ")
-                ),
-            )
-        })?;
-        let qd = per_sample(&table, "qd", dof)?.unwrap_or_else(|| differences(&t, &q));
-        let qdd = per_sample(&table, "qdd", dof)?.unwrap_or_else(|| differences(&t, &qd));
+        let derivative = |x: &Vec<Vec<f64>>| x.iter().map(|x| differentiate(&t, x)).collect();
+        let q = table.joint_columns("q", dof, true)?.unwrap_or_default();
+        let qd = table
+            .joint_columns("qd", dof, false)?
+            .unwrap_or_else(|| derivative(&q));
+        let qdd = table
+            .joint_columns("qdd", dof, false)?
+            .unwrap_or_else(|| derivative(&qd));
         Ok(Trajectory {
             file: display.to_string(),
             t,
@@ -136,8 +132,13 @@ impl Trajectory {
     }
 
     /// q, qd and qdd of sample `k`, as the file gives them or estimated.
-    pub fn sample(&self, k: usize) -> Option<[&[f64]; 3]> {
-        Some([self.q.get(k)?, self.qd.get(k)?, self.qdd.get(k)?])
+    pub fn sample(&self, k: usize) -> Option<[Vec<f64>; 3]> {
+        (k < self.t.len()).then(|| self.row(k))
+    }
+
+    /// Sample `k` (in range) across the joints.
+    fn row(&self, k: usize) -> [Vec<f64>; 3] {
+        [&self.q, &self.qd, &self.qdd].map(|x| x.iter().map(|joint| joint[k]).collect())
     }
 
     /// q, qd and qdd at time `t`.
@@ -151,12 +152,11 @@ impl Trajectory {
         // Samples at or before t.
         let after = self.t.partition_point(|&tk| tk <= t);
         if after > 0 && self.t[after - 1] == t {
-            let k = after - 1;
-            return [self.q[k].clone(), self.qd[k].clone(), self.qdd[k].clone()];
+            return self.row(after - 1);
         }
         if after == 0 || after == n {
             // Before the first sample or after the last: its q, at rest.
-            let q = self.q[after.min(n - 1)].clone();
+            let [q, _, _] = self.row(after.min(n - 1));
             let rest = vec![0.0; q.len()];
             return [q, rest.clone(), rest];
         }
@@ -165,13 +165,14 @@ impl Trajectory {
         let s = (t - self.t[k]) / h;
         let b = HERMITE.map(|c| basis(&c, s));
         let joint = |j: usize| {
+            let (q, qd, qdd) = (&self.q[j], &self.qd[j], &self.qdd[j]);
             let weights = [
-                self.q[k][j],
-                h * self.qd[k][j],
-                h * h * self.qdd[k][j],
-                self.q[k + 1][j],
-                h * self.qd[k + 1][j],
-                h * h * self.qdd[k + 1][j],
+                q[k],
+                h * qd[k],
+                h * h * qdd[k],
+                q[k + 1],
+                h * qd[k + 1],
+                h * h * qdd[k + 1],
             ];
             let mut out = [0.0; 3];
             for (w, bi) in weights.iter().zip(&b) {
@@ -181,39 +182,7 @@ impl Trajectory {
             }
             [out[0], out[1] / h, out[2] / (h * h)]
         };
-        let values: Vec<[f64; 3]> = (0..self.q[k].len()).map(joint).collect();
+        let values: Vec<[f64; 3]> = (0..self.q.len()).map(joint).collect();
         [0, 1, 2].map(|d| values.iter().map(|v| v[d]).collect())
     }
-}
-
-/// Columns `prefix1..prefixN` as one row per sample; `None` when none of
-/// them is there.
-fn per_sample(table: &Table, prefix: &str, dof: usize) -> Result<Option<Vec<Vec<f64>>>, Error> {
-    if table.column(&format!("{prefix}1")).is_none() {
-        return Ok(None);
-    }
-    let columns = (1..=dof)
-        .map(|j| table.required(&format!("{prefix}{j}")))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(Some(
-        (0..table.rows.len())
-            .map(|s| columns.iter().map(|c| c[s]).collect())
-            .collect(),
-    ))
-}
-
-/// Three-point derivative of per-sample rows over non-uniform `t`
-/// (one-sided at the ends).
-fn differences(t: &[f64], x: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let n = t.len();
-    (0..n)
-        .map(|k| {
-            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-            let dt = t[b] - t[a];
-            x[b].iter()
-                .zip(&x[a])
-                .map(|(xb, xa)| (xb - xa) / dt)
-                .collect()
-        })
-        .collect()
 }

@@ -518,7 +518,7 @@ impl Validator<'_> {
         let Some(initial) = raw else {
             return match trajectory {
                 Some(t) => match t.sample(0) {
-                    Some([q, qd, _]) => Ok((q.to_vec(), qd.to_vec())),
+                    Some([q, qd, _]) => Ok((q, qd)),
                     None => Err(self.invalid("initial", "the trajectory has no samples")),
                 },
                 None => Err(self.invalid(

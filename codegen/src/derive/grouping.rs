@@ -143,18 +143,7 @@ pub fn standard_combinations(chain: &Chain) -> Vec<Combination> {
     let count = 14 * chain.bodies.len();
     let unit = |k: usize| Combination::unit(k, count);
     let symbolic = (0..chain.bodies.len())
-        .map(|j| {
-            let at = |k: usize| unit(14 * j + k);
-            OriginParameters {
-                mass: at(9),
-                first_moment: [at(6), at(7), at(8)],
-                rotational: [
-                    [at(0), at(1), at(2)],
-                    [at(1), at(3), at(4)],
-                    [at(2), at(4), at(5)],
-                ],
-            }
-        })
+        .map(|j| symbolic_body(14 * j, count))
         .collect();
     let grouped = group(chain, symbolic);
     let mut combinations: Vec<Combination> = grouped
@@ -176,6 +165,21 @@ pub fn standard_combinations(chain: &Chain) -> Vec<Combination> {
         armature(chain, j, &mut combinations);
     }
     combinations
+}
+
+/// A body whose parameters are the symbols `offset..offset + 10` of
+/// `count`, in the standard order XX XY XZ YY YZ ZZ MX MY MZ M.
+pub(crate) fn symbolic_body(offset: usize, count: usize) -> OriginParameters<Combination> {
+    let at = |k: usize| Combination::unit(offset + k, count);
+    OriginParameters {
+        mass: at(9),
+        first_moment: [at(6), at(7), at(8)],
+        rotational: [
+            [at(0), at(1), at(2)],
+            [at(1), at(3), at(4)],
+            [at(2), at(4), at(5)],
+        ],
+    }
 }
 
 /// Offset of the armature Ia within a joint's 14 standard parameters.
@@ -342,7 +346,7 @@ fn split_rotational<T: Value>(p: &mut OriginParameters<T>) -> OriginParameters<T
 }
 
 /// `q` expressed in the frame where its frame sits at `p` with orientation `r`.
-fn moved_to_parent<T: Value>(
+pub(crate) fn moved_to_parent<T: Value>(
     q: &OriginParameters<T>,
     r: &[[f64; 3]; 3],
     p: &[f64; 3],

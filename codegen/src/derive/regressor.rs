@@ -18,6 +18,7 @@
 //! the link. The parameters are not grouped: that is what the base
 //! parameters (base.rs) do, for every robot, from Y itself.
 
+use super::grouping::{moved_to_parent, symbolic_body, Combination};
 use super::joints::LinkTransform;
 use super::rnea::{self, OriginInertia};
 use super::Inputs;
@@ -118,7 +119,7 @@ pub const PAYLOAD_NAMES: [&str; 10] = [
 /// payload fixed to the tool frame, per unit of each of its parameters.
 ///
 /// ```text
-/// in the last body's frame, with the tool at (R, p):
+/// in the last body's frame, with the tool at (R, p) (grouping's transfer):
 ///   m' = m,  h' = m p + R h,
 ///   I' = R I R^T + m (|p|^2 1 - p p^T) + 2 (p . R h) 1 - p (R h)^T - (R h) p^T
 /// tau_p = rnea with I', h', m' on the last body and nothing elsewhere
@@ -137,43 +138,20 @@ pub fn payload_regressor(
         .iter()
         .map(|name| g.symbol(name, SymbolSource::Parameter))
         .collect();
-    let r = g.const33(chain.tool.rotation);
-    let p = g.const3(chain.tool.translation);
-    let inertia_tool = [
-        [pi[0], pi[1], pi[2]],
-        [pi[1], pi[3], pi[4]],
-        [pi[2], pi[4], pi[5]],
-    ];
-    let (h_tool, mass) = ([pi[6], pi[7], pi[8]], pi[9]);
-    let h_rotated = g.mat_vec(&r, h_tool);
-    let m_p = g.scale3(mass, p);
-    let first_moment = g.add3(m_p, h_rotated);
-    let rotated = g.congruence(&r, &inertia_tool);
-    let p_squared = g.dot3(p, p);
-    let p_dot_h = g.dot3(p, h_rotated);
-    let rotational: [[Id; 3]; 3] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            // m (|p|^2 d_ij - p_i p_j) + 2 (p . R h) d_ij - p_i (R h)_j - (R h)_i p_j
-            let pp = g.mul(p[i], p[j]);
-            let parallel = if i == j {
-                g.sub(p_squared, pp)
-            } else {
-                g.neg(pp)
-            };
-            let shifted = g.mul(mass, parallel);
-            let twice = if i == j {
-                g.add(p_dot_h, p_dot_h)
-            } else {
-                g.zero()
-            };
-            let ph = g.mul(p[i], h_rotated[j]);
-            let hp = g.mul(h_rotated[i], p[j]);
-            let cross_terms = g.add(ph, hp);
-            let lever = g.sub(twice, cross_terms);
-            let sum = g.add(rotated[i][j], shifted);
-            g.add(sum, lever)
-        })
-    });
+    // The payload as the last body sees it: the grouping's transfer through
+    // the tool frame, on the payload's parameters as symbols.
+    let payload = symbolic_body(0, PAYLOAD_NAMES.len());
+    let moved = moved_to_parent(&payload, &chain.tool.rotation, &chain.tool.translation);
+    let mut linear = |c: &Combination| {
+        let coefficients: Vec<Id> = c.0.iter().map(|&k| g.constant(k)).collect();
+        g.dot(&coefficients, &pi)
+    };
+    let mass = linear(&moved.mass);
+    let first_moment = moved.first_moment.each_ref().map(&mut linear);
+    let rotational = moved
+        .rotational
+        .each_ref()
+        .map(|row| row.each_ref().map(&mut linear));
     let zero = g.zero();
     let nothing = OriginInertia {
         mass: zero,

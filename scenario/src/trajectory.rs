@@ -136,6 +136,11 @@ impl Trajectory {
         (k < self.t.len()).then(|| self.row(k))
     }
 
+    /// q, qd and qdd of the first sample (there are always two or more).
+    pub fn first(&self) -> [Vec<f64>; 3] {
+        self.row(0)
+    }
+
     /// Sample `k` (in range) across the joints.
     fn row(&self, k: usize) -> [Vec<f64>; 3] {
         [&self.q, &self.qd, &self.qdd].map(|x| x.iter().map(|joint| joint[k]).collect())

@@ -113,8 +113,9 @@ fn rules_hold(w: &DMatrix<f64>, grouped: &[Combination], negligible: f64) -> boo
         let mut scale = w.column(k).norm();
         for (l, g) in grouped.iter().enumerate() {
             if g.0[k] != 0.0 {
-                sum += w.column(l) * g.0[k];
-                scale += (w.column(l) * g.0[k]).norm();
+                let term = w.column(l) * g.0[k];
+                scale += term.norm();
+                sum += term;
             }
         }
         // Columns of rounding (`negligible`) are zero on either side.

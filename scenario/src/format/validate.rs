@@ -517,10 +517,10 @@ impl Validator<'_> {
     ) -> Result<(Vec<f64>, Vec<f64>), Error> {
         let Some(initial) = raw else {
             return match trajectory {
-                Some(t) => match t.sample(0) {
-                    Some([q, qd, _]) => Ok((q, qd)),
-                    None => Err(self.invalid("initial", "the trajectory has no samples")),
-                },
+                Some(t) => {
+                    let [q, qd, _] = t.first();
+                    Ok((q, qd))
+                }
                 None => Err(self.invalid(
                     "initial",
                     "missing: initial.q, one value per joint (only reference.trajectory supplies its own start)",

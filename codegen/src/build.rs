@@ -23,7 +23,7 @@
 //! reports every bad file, not only the first, as `cargo::error=` with its
 //! one-line message.
 
-use crate::{generate_file, output::write_atomically, Generated, Options};
+use crate::{generate_file, write_atomically, Generated, Options};
 use std::path::{Path, PathBuf};
 
 /// One generated robot module.

@@ -52,7 +52,6 @@ pub mod derive;
 #[cfg(feature = "emit")]
 pub mod emit;
 pub mod graph;
-pub mod output;
 pub mod parse;
 pub mod reference;
 
@@ -143,4 +142,4 @@ pub fn generate_file(path: &Path, display: &str, options: &Options) -> Result<Ge
     Ok(generated)
 }
 
-pub use output::{write_atomically, AtomicFile};
+pub use projdyn_input::{write_atomically, AtomicFile};

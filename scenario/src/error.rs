@@ -1,11 +1,11 @@
 //! Errors about a scenario file, in the robot files' form: the file, the
 //! line and column where known, the field, what is wrong and what is valid.
 
-pub use projdyn_codegen::parse::Location;
+pub use projdyn_input::Location;
 
 /// A scenario that cannot be loaded or run.
 #[derive(Debug, thiserror::Error)]
-#[error("{}", projdyn_codegen::parse::one_line(&format!("{location}: {kind}")))]
+#[error("{}", projdyn_input::one_line(&format!("{location}: {kind}")))]
 pub struct Error {
     /// Where: file, line and column, field.
     pub location: Location,
@@ -27,10 +27,7 @@ pub enum ErrorKind {
     #[error("{0}")]
     Yaml(String),
     /// A number expression that does not parse or names something unknown.
-    #[error(
-        "malformed expression `{}`: {reason}",
-        projdyn_codegen::parse::shortened(text)
-    )]
+    #[error("malformed expression `{}`: {reason}", projdyn_input::shortened(text))]
     Expression {
         /// The expression as written.
         text: String,
@@ -86,5 +83,26 @@ impl Error {
                 | ErrorKind::Expression { .. }
                 | ErrorKind::Invalid { .. }
         )
+    }
+}
+
+impl From<projdyn_input::Error> for Error {
+    fn from(e: projdyn_input::Error) -> Self {
+        use projdyn_input::ErrorKind as Input;
+        let kind = match e.kind {
+            Input::Read(m) => ErrorKind::Read(m),
+            Input::Write(m) => ErrorKind::Write(m),
+            Input::Yaml(m) => ErrorKind::Yaml(m),
+            Input::Expression { text, reason } => ErrorKind::Expression { text, reason },
+            Input::Invalid { message } => ErrorKind::Invalid { message },
+            // A kind added later is still a problem with the input file.
+            other => ErrorKind::Invalid {
+                message: other.to_string(),
+            },
+        };
+        Error {
+            location: e.location,
+            kind,
+        }
     }
 }

@@ -1,29 +1,31 @@
 //! projdyn-scenario: replays constrained-control scenarios on the generated
 //! robots and shows them: a CSV of the time series, PNG plots in the style
-//! of the thesis's figures, and a results table.
+//! of the thesis's figures, and a results table. The `projdyn` command line
+//! (projdyn-cli) runs it as `projdyn simulate`.
 //!
 //! | module | what |
 //! |---|---|
 //! | [`format`](mod@format) | the scenario YAML and its validation |
-//! | [`run`] | robot, constraint and law dispatch; the simulation loop |
-//! | [`record`] | the samples and their CSV |
-//! | [`report`] | errors, peak torque, bounds, the results table |
-//! | [`plot`] | the PNG figures |
-//! | [`identify`] | base parameters from measured torques, weighted least squares |
-//! | [`measured`] | the samples CSV; qd and qdd estimated by a zero-phase low-pass |
 //! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
+//! | [`run`] | robot, constraint and law dispatch; the simulation loop |
+//! | [`sample`] | one control sample |
+//! | [`record`] | the samples kept and their CSV |
+//! | [`figures`] | per-axis errors and torque peaks, step by step |
+//! | [`report`] | bounds, the thesis's numbers beside ours, the results table |
+//! | [`plot`] | the PNG figures |
+//!
+//! ```text
+//! format -> run -> sample -> record, figures -> report, plot
+//! ```
 
 pub mod error;
-pub mod excite;
-pub mod excite_command;
+pub mod figures;
 pub mod format;
-pub mod identify;
-pub mod identify_command;
-pub mod measured;
 pub mod plot;
 pub mod record;
 pub mod report;
 pub mod run;
+pub mod sample;
 pub mod trajectory;
 
 pub use error::{Error, ErrorKind};

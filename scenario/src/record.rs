@@ -4,8 +4,9 @@
 //! `series.csv`); only the samples the plots show (at most [`MAX_ROWS`]) are
 //! kept, so a run's memory is bounded whatever its length.
 
+use crate::figures::Figures;
 use crate::format::{Scenario, AXIS_NAMES};
-use crate::report::Figures;
+pub use crate::sample::Sample;
 use std::fmt::Write;
 
 /// The most control steps one run may take (duration / dt): 10^7 is 2.8 hours
@@ -20,43 +21,6 @@ pub const MAX_ROWS: usize = 20_000;
 /// Takes each output sample of a run as it is made, with the recording so
 /// far (whose [`Recording::csv_header`] names the columns).
 pub type RowSink<'a> = dyn FnMut(&Recording, &Sample) + 'a;
-
-/// One control sample: the state at `t`, what was wanted, what was applied
-/// over `[t, t + dt)` and the contact force it produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sample {
-    /// Time (s).
-    pub t: f64,
-    /// True joint positions.
-    pub q: Vec<f64>,
-    /// True joint velocities.
-    pub qd: Vec<f64>,
-    /// Desired joint positions (the state itself for task laws).
-    pub q_d: Vec<f64>,
-    /// Desired joint velocities.
-    pub qd_d: Vec<f64>,
-    /// Tool position (m, base frame).
-    pub x: [f64; 3],
-    /// Desired coordinates of the linear task axes (task laws).
-    pub x_d: Vec<f64>,
-    /// The task error e, one per task axis (m on linear, rad on angular axes).
-    pub task_error: Vec<f64>,
-    /// Applied torque (after saturation; passive joints 0).
-    pub tau: Vec<f64>,
-    /// Constraint force of the plant, Gamma_c = Jc^T lambda.
-    pub gamma_c: Vec<f64>,
-    /// Sensorless estimate of Gamma_c from the applied torque (spec 6).
-    pub gamma_c_hat: Vec<f64>,
-    /// The reachable desired force (I - P) Gamma_d (zero without a force law).
-    pub gamma_d: Vec<f64>,
-    /// The plant's multiplier lambda (k): the contact force in constraint
-    /// coordinates (N for tool constraints; negative pushes on a floor).
-    pub lambda: Vec<f64>,
-    /// The desired multiplier, pinv(Jc^T) of the reachable desired force (k).
-    pub lambda_d: Vec<f64>,
-    /// The tool's force on the environment, pinv(J_lin^T) Gamma_c (N, base frame).
-    pub tool_force: [f64; 3],
-}
 
 /// A run of a scenario.
 #[derive(Clone, Debug, PartialEq)]

@@ -12,7 +12,8 @@
 //! ```
 
 use crate::error::Error;
-use crate::measured::{differentiate, read_csv};
+use projdyn_input::signal::differentiate;
+use projdyn_input::table::read_csv;
 use std::path::Path;
 
 /// The largest trajectory file read (bytes): about a million samples of a

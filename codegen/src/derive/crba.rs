@@ -16,8 +16,8 @@ use super::joints::LinkTransform;
 use super::rnea::OriginInertia;
 use super::spatial::{Mat3, Vec3};
 use crate::chain::Chain;
+use crate::chain::JointKind;
 use crate::graph::{Graph, Id};
-use crate::parse::JointKind;
 
 /// `[v]x` as a matrix of nodes.
 fn skew(g: &mut Graph, v: Vec3) -> Mat3 {

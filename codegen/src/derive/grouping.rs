@@ -33,8 +33,8 @@
 //! A grouped body can have m = 0 with h != 0: a set of parameters, not a
 //! physical body, which is all the recursions (linear in m, h, I_o) need.
 
+use crate::chain::JointKind;
 use crate::chain::{Chain, Inertia};
-use crate::parse::JointKind;
 use std::ops::{Add, Mul, Sub};
 
 /// What the rules compute with: numbers, or linear combinations of the

@@ -3,9 +3,9 @@
 
 use super::spatial::{Mat3, Vec3};
 use super::Inputs;
+use crate::chain::JointKind;
 use crate::chain::{Body, Chain};
 use crate::graph::{Graph, Id};
-use crate::parse::JointKind;
 
 /// The transform from body i's parent frame to body i, as graph nodes.
 #[derive(Clone, Copy, Debug)]

@@ -15,8 +15,8 @@ use super::rnea::forward_pass;
 use super::spatial::{Mat3, Vec3};
 use super::Inputs;
 use crate::chain::Chain;
+use crate::chain::JointKind;
 use crate::graph::{Graph, Id};
-use crate::parse::JointKind;
 
 /// A frame's pose in the base frame.
 #[derive(Clone, Copy, Debug)]

@@ -31,8 +31,8 @@ use super::grouping::OriginParameters;
 use super::joints::LinkTransform;
 use super::spatial::{Mat3, Vec3};
 use crate::chain::Chain;
+use crate::chain::JointKind;
 use crate::graph::{Graph, Id};
-use crate::parse::JointKind;
 
 /// Velocity and acceleration of one body, in its frame.
 #[derive(Clone, Copy, Debug)]

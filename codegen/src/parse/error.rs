@@ -1,61 +1,11 @@
 //! Errors and warnings about a robot description, each naming the file, the
 //! joint and the field, what is wrong and what would be valid.
 
-use std::fmt;
+pub use projdyn_input::{one_line, shortened, Location};
 
 /// A value rounded to 10 significant digits, so messages show `-0.04`, not `-0.04000000000000001`.
 fn rounded(value: f64) -> f64 {
     format!("{value:.9e}").parse().unwrap_or(value)
-}
-
-/// An expression as a message quotes it: whole up to 60 characters, else its
-/// start and its length.
-pub fn shortened(text: &str) -> String {
-    let length = text.chars().count();
-    if length <= 60 {
-        text.to_string()
-    } else {
-        let start: String = text.chars().take(40).collect();
-        format!("{start}... ({length} characters)")
-    }
-}
-
-/// Where in a robot file a problem sits.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Location {
-    /// The file as the user named it (never made absolute).
-    pub file: String,
-    /// 1-based line and column, where the YAML parser knows them.
-    pub line_col: Option<(usize, usize)>,
-    /// 1-based joint index and joint name.
-    pub joint: Option<(usize, String)>,
-    /// An element of a URDF file: ``joint `elbow` `` or ``link `forearm` ``.
-    pub element: Option<String>,
-    /// The field, dotted from the joint (`link.inertia`) or the document root.
-    pub field: Option<String>,
-}
-
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file)?;
-        if let Some((line, col)) = self.line_col {
-            write!(f, ":{line}:{col}")?;
-        }
-        if let Some((index, name)) = &self.joint {
-            if name.is_empty() {
-                write!(f, ": joint {index}")?;
-            } else {
-                write!(f, ": joint {index} ({name})")?;
-            }
-        }
-        if let Some(element) = &self.element {
-            write!(f, ": {element}")?;
-        }
-        if let Some(field) = &self.field {
-            write!(f, ": {field}")?;
-        }
-        Ok(())
-    }
 }
 
 /// What is wrong with a robot description.
@@ -352,17 +302,6 @@ pub enum ErrorKind {
         /// Its unit.
         unit: &'static str,
     },
-}
-
-/// `text` on one line: control characters (a line break quoted from the
-/// file, a tab in a name) shown escaped, as `\n`.
-pub fn one_line(text: &str) -> String {
-    text.chars()
-        .map(|c| match c {
-            c if c.is_control() => c.escape_default().to_string(),
-            c => c.to_string(),
-        })
-        .collect()
 }
 
 /// A problem with a robot description, with where it is.

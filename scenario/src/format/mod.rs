@@ -13,7 +13,7 @@ mod validate;
 pub use types::*;
 
 use crate::error::{Error, ErrorKind, Location};
-use projdyn_codegen::parse::source;
+use projdyn_input::source;
 use raw::RawScenario;
 use std::path::Path;
 use validate::Validator;

@@ -1,7 +1,7 @@
 //! The scenario YAML as serde reads it: every field optional where the
 //! format allows, unknown fields refused, numbers as written ([`Scalar`]).
 
-use projdyn_codegen::parse::Scalar;
+use projdyn_input::Scalar;
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::fmt;

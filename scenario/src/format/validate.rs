@@ -4,7 +4,7 @@
 use super::raw::*;
 use super::types::*;
 use crate::error::{Error, ErrorKind};
-use projdyn_codegen::parse::{expr, Scalar};
+use projdyn_input::{expr, Scalar};
 use std::path::Path;
 
 /// Checks one file's fields, naming the file in every error, and each

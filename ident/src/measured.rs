@@ -16,25 +16,13 @@
 //!          deviations, which assume it white, hold (Gautier's decimation)
 //! ```
 
-use crate::error::{Error, ErrorKind, Location};
 use crate::identify::Observation;
 use nalgebra::SVector;
-use std::io::Read;
-use std::path::Path;
+use projdyn_input::signal::differentiate;
+use projdyn_input::{Error, Table};
 
 /// The largest samples file read (bytes).
 pub const MAX_CSV_BYTES: u64 = 512 << 20;
-
-/// A samples file: its header and numeric rows.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Table {
-    /// The file as the user named it.
-    pub file: String,
-    /// Column names.
-    pub header: Vec<String>,
-    /// Rows, each as long as the header.
-    pub rows: Vec<Vec<f64>>,
-}
 
 /// How velocities and accelerations are estimated and samples thinned.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,141 +59,17 @@ pub struct Prepared<const N: usize> {
     pub decimate: usize,
 }
 
-fn at_line(file: &str, line: usize, column: usize, message: String) -> Error {
-    Error {
-        location: Location {
-            file: file.to_string(),
-            line_col: Some((line, column)),
-            ..Location::default()
-        },
-        kind: ErrorKind::Invalid { message },
-    }
-}
-
-/// Reads a samples file (bounded in size).
-///
-/// # Errors
-/// The file cannot be read, is too large, has no header or no rows, or a
-/// row with a wrong field count or a field that is not a finite number
-/// (named by line and column).
-pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Error> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
-    let mut text = String::new();
-    file.take(max_bytes + 1)
-        .read_to_string(&mut text)
-        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
-    if text.len() as u64 > max_bytes {
-        return Err(Error::invalid(
-            display,
-            "",
-            format!("is larger than {max_bytes} bytes"),
-        ));
-    }
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((_, header_line)) = lines.next() else {
-        return Err(Error::invalid(
-            display,
-            "",
-            "is empty; the first line names the columns (t, q1.., tau1..)",
-        ));
-    };
-    let header: Vec<String> = header_line
-        .split(',')
-        .map(|h| h.trim().to_string())
-        .collect();
-    let mut rows = Vec::new();
-    for (index, line) in lines {
-        let mut row = Vec::with_capacity(header.len());
-        let mut column = 1;
-        for field in line.split(',') {
-            let value: f64 = field.trim().parse().map_err(|_| {
-                at_line(
-                    display,
-                    index + 1,
-                    column,
-                    format!("`{}` is not a number", field.trim()),
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(at_line(
-                    display,
-                    index + 1,
-                    column,
-                    format!("`{}` is not finite", field.trim()),
-                ));
-            }
-            row.push(value);
-            column += field.chars().count() + 1;
-        }
-        if row.len() != header.len() {
-            return Err(at_line(
-                display,
-                index + 1,
-                1,
-                format!(
-                    "has {} fields; the header names {}",
-                    row.len(),
-                    header.len()
-                ),
-            ));
-        }
-        rows.push(row);
-    }
-    if rows.is_empty() {
-        return Err(Error::invalid(display, "", "has a header but no samples"));
-    }
-    Ok(Table {
-        file: display.to_string(),
-        header,
-        rows,
-    })
-}
-
-impl Table {
-    pub(crate) fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let k = self.header.iter().position(|h| h == name)?;
-        Some(self.rows.iter().map(|r| r[k]).collect())
-    }
-
-    pub(crate) fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
-        self.column(name).ok_or_else(|| {
-            Error::invalid(
-                &self.file,
-                "",
-                format!(
-                    "has no column `{name}` (the header: {})",
-                    self.header.join(", ")
-                ),
-            )
-        })
-    }
-
-    /// Per joint, the columns `prefix1..prefix{count}`, or None if none
-    /// is there and they are not `required`; some but not all is an error
-    /// naming the first missing one.
-    pub(crate) fn joint_columns(
+/// Per-joint columns of a table, for an `N`-joint robot.
+trait JointColumns {
+    /// [`Table::joint_columns`] for an `N`-joint robot.
+    fn joints<const N: usize>(
         &self,
         prefix: &str,
-        count: usize,
         required: bool,
-    ) -> Result<Option<Vec<Vec<f64>>>, Error> {
-        let present = (1..=count)
-            .filter(|j| self.column(&format!("{prefix}{j}")).is_some())
-            .count();
-        if present == 0 && !required {
-            return Ok(None);
-        }
-        (1..=count)
-            .map(|j| self.required(&format!("{prefix}{j}")))
-            .collect::<Result<Vec<_>, _>>()
-            .map(Some)
-    }
+    ) -> Result<Option<[Vec<f64>; N]>, Error>;
+}
 
-    /// [`Table::joint_columns`] for an `N`-joint robot.
+impl JointColumns for Table {
     fn joints<const N: usize>(
         &self,
         prefix: &str,
@@ -388,17 +252,49 @@ fn biquad_low_pass(signal: &[f64], cutoff: f64, q: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Central differences of `x` over the sample times `t` (which need not
-/// be uniform), one-sided at the ends; zero for fewer than two samples.
-pub fn differentiate(t: &[f64], x: &[f64]) -> Vec<f64> {
-    let n = x.len().min(t.len());
-    if n < 2 {
-        return vec![0.0; x.len()];
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The amplitude of `filtered` against a unit sine of `f` (a fraction
+    /// of the sampling rate), over the middle half where the ends have settled,
+    /// and the largest gap between the filtered and the scaled input (phase).
+    fn response(f: f64, cutoff: f64) -> (f64, f64) {
+        let n = 4000;
+        let x: Vec<f64> = (0..n)
+            .map(|s| (2.0 * std::f64::consts::PI * f * s as f64).sin())
+            .collect();
+        let y = zero_phase_low_pass(&x, cutoff);
+        let middle = n / 4..3 * n / 4;
+        let gain = y[middle.clone()]
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        let phase = middle
+            .map(|s| (y[s] - gain * x[s]).abs())
+            .fold(0.0, f64::max);
+        (gain, phase)
     }
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            (x[b] - x[a]) / (t[b] - t[a])
-        })
-        .collect()
+
+    #[test]
+    fn the_zero_phase_butterworth_passes_halves_and_stops_as_its_squared_magnitude_says() {
+        // |H|^2 = 1 / (1 + (f / fc)^8), run forward and backward.
+        let cutoff = 0.02;
+        for (f, expected) in [(0.002, 1.0), (0.02, 0.5), (0.04, 1.0 / 257.0)] {
+            let (gain, phase) = response(f, cutoff);
+            assert!(
+                (gain - expected).abs() < 0.01,
+                "f = {f}: gain {gain}, expected {expected}"
+            );
+            assert!(
+                phase < 0.01,
+                "f = {f}: the output lags or leads the input by {phase}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_constant_passes_the_low_pass_unchanged_to_its_ends() {
+        let y = zero_phase_low_pass(&[2.5; 500], 0.05);
+        assert!(y.iter().all(|v| (v - 2.5).abs() < 1e-9), "{:?}", &y[..5]);
+    }
 }

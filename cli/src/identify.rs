@@ -2,22 +2,135 @@
 //! robot fitted to measured torques, written as YAML with a torque
 //! prediction figure, and printed as a table.
 
-use crate::error::Error;
-use crate::identify::{identify, Fit, Observation};
-use crate::measured::{observations, read_csv, Preparation, Table, MAX_CSV_BYTES};
+use crate::{number, prepare_output, print_out, USAGE};
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
+use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
+use projdyn_ident::{identify, Fit, Observation};
+use projdyn_input::table::read_csv;
+use projdyn_input::{write_atomically, Error, ErrorKind, Table};
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// `projdyn identify`'s arguments.
+pub(crate) struct Arguments {
+    robot: String,
+    samples: PathBuf,
+    output: PathBuf,
+    preparation: Preparation,
+    /// Other samples to check the fit's torque prediction on.
+    validation: Option<PathBuf>,
+}
+
+/// Parses the arguments after `identify`.
+pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Arguments, String> {
+    let mut positional = vec![];
+    let mut parsed = Arguments {
+        robot: String::new(),
+        samples: PathBuf::new(),
+        output: PathBuf::from("out/identify"),
+        preparation: Preparation::default(),
+        validation: None,
+    };
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "-o" | "--output" => {
+                parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a folder")?
+            }
+            "--cutoff" => {
+                parsed.preparation.cutoff = number(
+                    &arg,
+                    args.next(),
+                    |f: &f64| f.is_finite() && *f > 0.0,
+                    "a positive number of Hz",
+                )?
+            }
+            "--decimate" => {
+                parsed.preparation.decimate = Some(number(
+                    &arg,
+                    args.next(),
+                    |k: &usize| *k >= 1,
+                    "a whole number from 1",
+                )?)
+            }
+            "--validate" => {
+                parsed.validation = Some(
+                    args.next()
+                        .map(PathBuf::from)
+                        .ok_or("--validate needs a samples file")?,
+                )
+            }
+            "--torque-lag" => {
+                parsed.preparation.torque_lag = number(
+                    &arg,
+                    args.next(),
+                    |s: &f64| s.is_finite(),
+                    "a number of seconds (negative: the torque leads)",
+                )?
+            }
+            flag if flag.starts_with('-') => {
+                return Err(format!("unknown option `{flag}`\n{USAGE}"))
+            }
+            value => positional.push(value.to_string()),
+        }
+    }
+    match positional.as_slice() {
+        [robot, samples] => {
+            parsed.robot = robot.clone();
+            parsed.samples = PathBuf::from(samples);
+            Ok(parsed)
+        }
+        _ => Err(format!(
+            "identify needs a robot and a samples file\n{USAGE}"
+        )),
+    }
+}
+
+/// Runs `projdyn identify`: exit code 0, or 2 with one line.
+pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
+    if let Err(message) = prepare_output(&args.output) {
+        eprintln!("error: {message}");
+        return Ok(ExitCode::from(2));
+    }
+    let identified = match run(
+        &args.robot,
+        &args.samples,
+        args.validation.as_deref(),
+        &args.preparation,
+    ) {
+        Ok(identified) => identified,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(if e.is_bad_input() { 2 } else { 1 }));
+        }
+    };
+    for (name, contents) in [
+        ("identified.yaml", identified.yaml.into_bytes()),
+        ("prediction.png", identified.figure),
+    ] {
+        let path = args.output.join(name);
+        if let Err(e) = write_atomically(&path, contents) {
+            eprintln!("error: {}: {e}", path.display());
+            return Ok(ExitCode::FAILURE);
+        }
+    }
+    print_out(&identified.table)?;
+    print_out(&format!(
+        "\nwritten: {}\n",
+        args.output.join("identified.yaml").display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
 
 /// What `identify` writes and prints.
-pub struct Identified {
+struct Identified {
     /// The printed table.
-    pub table: String,
+    table: String,
     /// `identified.yaml`.
-    pub yaml: String,
+    yaml: String,
     /// `prediction.png`.
-    pub figure: Vec<u8>,
+    figure: Vec<u8>,
 }
 
 /// Fits bundled robot `robot` to the samples of `csv`.
@@ -25,13 +138,13 @@ pub struct Identified {
 /// # Errors
 /// An unknown robot, a bad samples file, or samples that cannot be fitted
 /// (all bad input).
-pub fn run(
+fn run(
     robot: &str,
     csv: &Path,
     validation: Option<&Path>,
     preparation: &Preparation,
 ) -> Result<Identified, Error> {
-    ensure_bundled(robot)?;
+    crate::robots::ensure_bundled(robot)?;
     let read = |path: &Path| read_csv(path, &path.display().to_string(), MAX_CSV_BYTES);
     let table = read(csv)?;
     let validation = validation.map(read).transpose()?;
@@ -54,31 +167,6 @@ pub fn run(
     }
     projdyn_robots::for_each_robot!(dispatch);
     unreachable!("robot `{robot}` is bundled but not dispatched")
-}
-
-/// The bundled robots' names.
-pub fn bundled_robots() -> Vec<&'static str> {
-    let mut known = Vec::new();
-    macro_rules! name {
-        ($module:ident, $type:ident, $file:literal) => {
-            known.push(stringify!($module));
-        };
-    }
-    projdyn_robots::for_each_robot!(name);
-    known
-}
-
-/// Ok for a bundled robot's name, else the error that lists them.
-///
-/// # Errors
-/// An unknown robot (bad input).
-pub fn ensure_bundled(robot: &str) -> Result<(), Error> {
-    let known = bundled_robots();
-    if known.contains(&robot) {
-        return Ok(());
-    }
-    let message = format!("unknown robot; bundled robots: {}", known.join(", "));
-    Err(Error::invalid(robot, "", message))
 }
 
 fn fit_robot<R, const N: usize, const P: usize, const B: usize>(
@@ -120,8 +208,8 @@ where
         R::NAME,
         samples.len()
     );
-    let figure = crate::plot::torque_prediction(&title, t, &measured, &predicted)
-        .map_err(|e| Error::at(&table.file, "", crate::error::ErrorKind::Write(e)))?;
+    let figure = projdyn_scenario::plot::torque_prediction(&title, t, &measured, &predicted)
+        .map_err(|e| Error::at(&table.file, "", ErrorKind::Write(e)))?;
     let mut yaml = yaml(
         R::NAME,
         &table.file,

@@ -7,9 +7,9 @@
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 use projdyn::RobotModel;
+use projdyn_ident::identify::{identify, IdentifyError, Observation};
 use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
-use projdyn_scenario::identify::{identify, IdentifyError, Observation};
 
 mod common;
 

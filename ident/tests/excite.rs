@@ -7,9 +7,9 @@
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 use projdyn::RobotModel;
+use projdyn_ident::excite::{excite, Excitation, ExciteOptions};
+use projdyn_ident::identify::{identify, Observation};
 use projdyn_robots::panda::Panda;
-use projdyn_scenario::excite::{excite, Excitation, ExciteOptions};
-use projdyn_scenario::identify::{identify, Observation};
 
 mod common;
 

@@ -1,0 +1,167 @@
+//! `projdyn excite ROBOT`: an optimised excitation trajectory of a bundled
+//! robot, as a CSV of t, q, qd and qdd at 100 Hz over one period.
+
+use crate::{number, prepare_output, print_out, USAGE};
+use projdyn::parameters::LinearInParameters;
+use projdyn_ident::excite::{excite, Excitation, ExciteOptions};
+use projdyn_input::{write_atomically, Error};
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// `projdyn excite`'s arguments.
+pub(crate) struct Arguments {
+    robot: String,
+    output: PathBuf,
+    options: ExciteOptions,
+}
+
+/// Parses the arguments after `excite`.
+pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Arguments, String> {
+    let mut robot = None;
+    let mut parsed = Arguments {
+        robot: String::new(),
+        output: PathBuf::from("out/excitation.csv"),
+        options: ExciteOptions::default(),
+    };
+    while let Some(arg) = args.next() {
+        let o = &mut parsed.options;
+        match arg.as_str() {
+            "-o" | "--output" => {
+                parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a file")?
+            }
+            "--harmonics" => {
+                o.harmonics = number(
+                    &arg,
+                    args.next(),
+                    |h: &usize| (1..=20).contains(h),
+                    "a whole number from 1 to 20",
+                )?
+            }
+            "--frequency" => {
+                o.frequency = number(
+                    &arg,
+                    args.next(),
+                    |f: &f64| f.is_finite() && *f > 0.0,
+                    "a positive number of Hz",
+                )?
+            }
+            "--iterations" => {
+                o.iterations = number(
+                    &arg,
+                    args.next(),
+                    |n: &usize| *n <= 100_000,
+                    "a whole number up to 100000",
+                )?
+            }
+            "--seed" => o.seed = number(&arg, args.next(), |_: &u64| true, "a whole number")?,
+            flag if flag.starts_with('-') => {
+                return Err(format!("unknown option `{flag}`\n{USAGE}"))
+            }
+            value if robot.is_none() => robot = Some(value.to_string()),
+            value => {
+                return Err(format!(
+                    "excite takes one robot (got `{value}` too)\n{USAGE}"
+                ))
+            }
+        }
+    }
+    parsed.robot = robot.ok_or(format!("excite needs a robot\n{USAGE}"))?;
+    Ok(parsed)
+}
+
+/// Runs `projdyn excite`: exit code 0, or 2 with one line.
+pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
+    let excited = match run(&args.robot, &args.options) {
+        Ok(excited) => excited,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(2));
+        }
+    };
+    if let Some(folder) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if let Err(message) = prepare_output(folder) {
+            eprintln!("error: {message}");
+            return Ok(ExitCode::from(2));
+        }
+    }
+    if let Err(e) = write_atomically(&args.output, &excited.csv) {
+        eprintln!("error: {}: {e}", args.output.display());
+        return Ok(ExitCode::FAILURE);
+    }
+    print_out(&excited.summary)?;
+    print_out(&format!("written: {}\n", args.output.display()))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The CSV and the printed summary.
+struct Excited {
+    /// `t,q1..,qd1..,qdd1..` rows.
+    csv: String,
+    /// What the command prints.
+    summary: String,
+}
+
+/// Rows per second of the written trajectory.
+const RATE: f64 = 100.0;
+
+/// Optimises an excitation of bundled robot `robot`.
+///
+/// # Errors
+/// An unknown robot, or options or limits that allow no trajectory (bad input).
+fn run(robot: &str, options: &ExciteOptions) -> Result<Excited, Error> {
+    crate::robots::ensure_bundled(robot)?;
+    macro_rules! dispatch {
+        ($module:ident, $type:ident, $file:literal) => {
+            if robot == stringify!($module) {
+                return excite_robot::<
+                    _,
+                    { projdyn_robots::$module::DOF },
+                    { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
+                    { projdyn_robots::$module::BASE_PARAMETER_COUNT },
+                >(&projdyn_robots::$module::$type, robot, options);
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(dispatch);
+    unreachable!("robot `{robot}` is bundled but not dispatched")
+}
+
+fn excite_robot<R, const N: usize, const P: usize, const B: usize>(
+    model: &R,
+    robot: &str,
+    options: &ExciteOptions,
+) -> Result<Excited, Error>
+where
+    R: LinearInParameters<N, P, B>,
+{
+    let e = excite(model, options).map_err(|e| Error::invalid(robot, "", e.to_string()))?;
+    Ok(Excited {
+        csv: csv(&e),
+        summary: format!(
+            "{}: {} harmonics at {} Hz, one period of {} s; condition number of the base observation matrix {:.1} ({} samples a period)\n",
+            R::NAME,
+            options.harmonics,
+            options.frequency,
+            e.period(),
+            e.condition,
+            options.samples
+        ),
+    })
+}
+
+fn csv<const N: usize>(e: &Excitation<N>) -> String {
+    let names = |prefix: &str| (1..=N).map(|j| format!(",{prefix}{j}")).collect::<String>();
+    let mut out = format!("t{}{}{}\n", names("q"), names("qd"), names("qdd"));
+    let rows = (e.period() * RATE).round() as usize;
+    for s in 0..=rows {
+        let t = s as f64 / RATE;
+        let (q, qd, qdd) = e.at(t);
+        let _ = write!(out, "{t}");
+        for x in q.iter().chain(qd.iter()).chain(qdd.iter()) {
+            let _ = write!(out, ",{x}");
+        }
+        out.push('\n');
+    }
+    out
+}

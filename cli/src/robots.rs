@@ -1,0 +1,28 @@
+//! The robots the CLI knows: the bundled ones, compiled in.
+
+use projdyn_input::Error;
+
+/// The bundled robots' names.
+pub(crate) fn bundled_robots() -> Vec<&'static str> {
+    let mut known = Vec::new();
+    macro_rules! name {
+        ($module:ident, $type:ident, $file:literal) => {
+            known.push(stringify!($module));
+        };
+    }
+    projdyn_robots::for_each_robot!(name);
+    known
+}
+
+/// Ok for a bundled robot's name, else the error that lists them.
+///
+/// # Errors
+/// An unknown robot (bad input).
+pub(crate) fn ensure_bundled(robot: &str) -> Result<(), Error> {
+    let known = bundled_robots();
+    if known.contains(&robot) {
+        return Ok(());
+    }
+    let message = format!("unknown robot; bundled robots: {}", known.join(", "));
+    Err(Error::invalid(robot, "", message))
+}

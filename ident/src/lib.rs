@@ -1,0 +1,16 @@
+//! projdyn-ident: a robot's parameters from measured motion and torques,
+//! for any model that is linear in its parameters
+//! ([`projdyn::parameters::LinearInParameters`]: a generated robot, or one
+//! loaded at run time).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`excite`] | excitation trajectories optimised for the condition number |
+//! | [`measured`] | the samples CSV as observations; qd and qdd estimated by a zero-phase low-pass |
+//! | [`identify`] | base parameters by weighted least squares (Gautier), with deviations |
+
+pub mod excite;
+pub mod identify;
+pub mod measured;
+
+pub use identify::{identify, Fit, IdentifyError, Observation};

@@ -1,0 +1,194 @@
+//! CSV tables of samples: a header naming the columns, then rows of finite
+//! numbers. Blank lines and lines starting with `#` are skipped; every
+//! problem names the file, the line and the column.
+
+use crate::error::{Error, ErrorKind};
+use std::io::Read;
+use std::path::Path;
+
+/// A samples file: its header and numeric rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// The file as the user named it.
+    pub file: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows, each as long as the header.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Reads a samples file (bounded in size).
+///
+/// # Errors
+/// The file cannot be read, is too large, has no header or no rows, or a
+/// row with a wrong field count or a field that is not a finite number
+/// (named by line and column).
+pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Error> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
+    let mut text = String::new();
+    file.take(max_bytes + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
+    if text.len() as u64 > max_bytes {
+        return Err(Error::invalid(
+            display,
+            "",
+            format!("is larger than {max_bytes} bytes"),
+        ));
+    }
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((_, header_line)) = lines.next() else {
+        return Err(Error::invalid(
+            display,
+            "",
+            "is empty; the first line names the columns (t, q1.., tau1..)",
+        ));
+    };
+    let header: Vec<String> = header_line
+        .split(',')
+        .map(|h| h.trim().to_string())
+        .collect();
+    let mut rows = Vec::new();
+    for (index, line) in lines {
+        let mut row = Vec::with_capacity(header.len());
+        let mut column = 1;
+        for field in line.split(',') {
+            let value: f64 = field.trim().parse().map_err(|_| {
+                Error::at_line(
+                    display,
+                    index + 1,
+                    column,
+                    format!("`{}` is not a number", field.trim()),
+                )
+            })?;
+            if !value.is_finite() {
+                return Err(Error::at_line(
+                    display,
+                    index + 1,
+                    column,
+                    format!("`{}` is not finite", field.trim()),
+                ));
+            }
+            row.push(value);
+            column += field.chars().count() + 1;
+        }
+        if row.len() != header.len() {
+            return Err(Error::at_line(
+                display,
+                index + 1,
+                1,
+                format!(
+                    "has {} fields; the header names {}",
+                    row.len(),
+                    header.len()
+                ),
+            ));
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(Error::invalid(display, "", "has a header but no samples"));
+    }
+    Ok(Table {
+        file: display.to_string(),
+        header,
+        rows,
+    })
+}
+
+impl Table {
+    /// The column named `name`, if the header has it.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+
+    /// The column named `name`.
+    ///
+    /// # Errors
+    /// The header does not name it; the message lists the header.
+    pub fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
+        self.column(name).ok_or_else(|| {
+            Error::invalid(
+                &self.file,
+                "",
+                format!(
+                    "has no column `{name}` (the header: {})",
+                    self.header.join(", ")
+                ),
+            )
+        })
+    }
+
+    /// Per joint, the columns `prefix1..prefix{count}`, or None if none
+    /// is there and they are not `required`; some but not all is an error
+    /// naming the first missing one.
+    ///
+    /// # Errors
+    /// Some joints' columns but not all, or none where they are required.
+    pub fn joint_columns(
+        &self,
+        prefix: &str,
+        count: usize,
+        required: bool,
+    ) -> Result<Option<Vec<Vec<f64>>>, Error> {
+        let present = (1..=count)
+            .filter(|j| self.column(&format!("{prefix}{j}")).is_some())
+            .count();
+        if present == 0 && !required {
+            return Ok(None);
+        }
+        (1..=count)
+            .map(|j| self.required(&format!("{prefix}{j}")))
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn written(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("projdyn-table-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let path = dir.join(name);
+        let _ = std::fs::write(&path, text);
+        path
+    }
+
+    #[test]
+    fn a_table_reads_its_columns_by_name_and_skips_comments() {
+        let path = written(
+            "ok.csv",
+            "# made by hand\nt, q1, q2\n0, 1, 2\n\n0.5, 3, 4\n",
+        );
+        let table = read_csv(&path, "ok.csv", 1 << 20).unwrap();
+        assert_eq!(table.column("q2"), Some(vec![2.0, 4.0]));
+        let q = table.joint_columns("q", 2, true).unwrap().unwrap();
+        assert_eq!(q, vec![vec![1.0, 3.0], vec![2.0, 4.0]]);
+        assert_eq!(table.joint_columns("qd", 2, false).unwrap(), None);
+    }
+
+    #[test]
+    fn a_bad_field_is_named_by_line_and_column() {
+        let path = written("bad.csv", "t,q1\n0,1\n0.1,x\n");
+        let error = read_csv(&path, "bad.csv", 1 << 20).unwrap_err();
+        assert_eq!(error.to_string(), "bad.csv:3:5: `x` is not a number");
+        let error = table_missing_column();
+        assert!(
+            error.contains("has no column `q2` (the header: t, q1)"),
+            "{error}"
+        );
+    }
+
+    fn table_missing_column() -> String {
+        let path = written("one.csv", "t,q1\n0,1\n");
+        let table = read_csv(&path, "one.csv", 1 << 20).unwrap();
+        table.joint_columns("q", 2, true).unwrap_err().to_string()
+    }
+}

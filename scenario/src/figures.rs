@@ -1,0 +1,198 @@
+//! A run's figures, gathered step by step: per axis (each joint of a joint
+//! law, each task axis of a task law, each force component) the error from
+//! the first sample on the reference on, the steady error's max and mean
+//! over the settle window and its final value; and the torque peaks.
+
+use crate::format::{ForceSpec, Law, Metric, Scenario, AXIS_NAMES};
+use crate::sample::Sample;
+
+/// An error counts as on its reference once it has crossed zero, or come
+/// within this fraction of its first value (or of 1e-6 absolutely).
+const ON_REFERENCE: f64 = 0.01;
+
+/// One axis's figures, gathered step by step (every step counts, not only
+/// the samples a recording keeps).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AxisFigures {
+    /// `e1`..., `x`, `rx`..., `f1`... or `lambda1`...
+    pub label: String,
+    /// rad, m, N m or N.
+    pub unit: &'static str,
+    /// Whether it is a rotation axis of a task.
+    pub rotation: bool,
+    /// The first error, once seen.
+    first: Option<f64>,
+    /// Whether the error has been on its reference yet.
+    on_reference: bool,
+    /// max |e| from the first sample on the reference on (None before it).
+    pub max_on_reference: Option<f64>,
+    /// max |e| over the settle window.
+    pub steady_max: f64,
+    steady_sum: f64,
+    steady_count: usize,
+    /// |e| at the last step.
+    pub last: f64,
+}
+
+impl AxisFigures {
+    fn new(label: String, unit: &'static str) -> Self {
+        AxisFigures {
+            label,
+            unit,
+            ..AxisFigures::default()
+        }
+    }
+
+    fn add(&mut self, error: f64, steady: bool) {
+        let first = *self.first.get_or_insert(error);
+        let crossed = error == 0.0 || error.signum() != first.signum();
+        if !self.on_reference && (crossed || error.abs() <= 1e-6 + ON_REFERENCE * first.abs()) {
+            self.on_reference = true;
+        }
+        if self.on_reference {
+            let max = self.max_on_reference.unwrap_or(0.0).max(error.abs());
+            self.max_on_reference = Some(max);
+        }
+        if steady {
+            self.steady_max = self.steady_max.max(error.abs());
+            self.steady_sum += error.abs();
+            self.steady_count += 1;
+        }
+        self.last = error.abs();
+    }
+
+    /// mean |e| over the settle window.
+    pub fn steady_mean(&self) -> f64 {
+        if self.steady_count == 0 {
+            0.0
+        } else {
+            self.steady_sum / self.steady_count as f64
+        }
+    }
+
+    /// The value of `metric` on this axis (max_error is 0 before the axis
+    /// first reaches its reference).
+    pub fn value(&self, metric: Metric) -> f64 {
+        match metric {
+            Metric::MaxError => self.max_on_reference.unwrap_or(0.0),
+            Metric::SteadyError | Metric::SteadyForceError => self.steady_max,
+            Metric::SteadyMeanError => self.steady_mean(),
+            Metric::FinalError => self.last,
+        }
+    }
+}
+
+/// A run's figures: per motion axis, per force component, and the torque peaks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Figures {
+    /// One per joint (joint laws) or task axis (task laws).
+    pub axes: Vec<AxisFigures>,
+    /// One per joint (`f1`...) or constraint row (`lambda1`..., task_hybrid), force laws only.
+    pub forces: Vec<AxisFigures>,
+    /// Largest |tau_i| over the run.
+    pub peak_torque: f64,
+    /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
+    pub peak_passive_torque: f64,
+}
+
+/// Whether the force error of `s` is in constraint coordinates (lambda).
+fn force_in_lambda(s: &Scenario) -> bool {
+    s.law == Law::TaskHybrid && matches!(s.force, Some(ForceSpec::Lambda(_)))
+}
+
+impl Figures {
+    /// The figures of a run of `s` on a robot of `dof` joints under `rows` constraint rows.
+    pub fn new(s: &Scenario, dof: usize, rows: usize) -> Self {
+        let axes = if s.law.is_task_space() {
+            s.task_axes
+                .iter()
+                .map(|a| AxisFigures {
+                    rotation: *a >= 3,
+                    ..AxisFigures::new(AXIS_NAMES[*a].to_string(), if *a < 3 { "m" } else { "rad" })
+                })
+                .collect()
+        } else {
+            (1..=dof)
+                .map(|i| AxisFigures::new(format!("e{i}"), "rad"))
+                .collect()
+        };
+        let forces = match (s.law.controls_force(), force_in_lambda(s)) {
+            (false, _) => vec![],
+            (true, true) => (1..=rows)
+                .map(|i| AxisFigures::new(format!("lambda{i}"), "N"))
+                .collect(),
+            (true, false) => (1..=dof)
+                .map(|i| AxisFigures::new(format!("f{i}"), "N m"))
+                .collect(),
+        };
+        Figures {
+            axes,
+            forces,
+            ..Figures::default()
+        }
+    }
+
+    /// Takes one step's sample into the figures.
+    pub fn add(&mut self, s: &Scenario, sample: &Sample) {
+        let steady = sample.t >= s.settle;
+        let errors: Vec<f64> = if s.law.is_task_space() {
+            sample.task_error.clone()
+        } else {
+            sample
+                .q_d
+                .iter()
+                .zip(&sample.q)
+                .map(|(d, q)| d - q)
+                .collect()
+        };
+        for (axis, e) in self.axes.iter_mut().zip(errors) {
+            axis.add(e, steady);
+        }
+        let forces: Vec<f64> = if force_in_lambda(s) {
+            let lambda_d = match &s.force {
+                Some(ForceSpec::Lambda(l)) => l.as_slice(),
+                _ => &[],
+            };
+            sample
+                .lambda
+                .iter()
+                .zip(lambda_d)
+                .map(|(a, b)| a - b)
+                .collect()
+        } else {
+            sample
+                .gamma_c
+                .iter()
+                .zip(&sample.gamma_d)
+                .map(|(a, b)| a - b)
+                .collect()
+        };
+        for (axis, e) in self.forces.iter_mut().zip(forces) {
+            axis.add(e, steady);
+        }
+        let peak = sample.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs()));
+        self.peak_torque = self.peak_torque.max(peak);
+        for &joint in &s.passive {
+            let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
+            self.peak_passive_torque = self.peak_passive_torque.max(passive);
+        }
+    }
+
+    /// The largest `metric` over the position axes (joints, or linear task
+    /// axes: `rotations` false) or over the rotation axes.
+    pub(crate) fn worst(&self, metric: Metric, rotations: bool) -> Option<f64> {
+        self.axes
+            .iter()
+            .filter(|a| a.rotation == rotations)
+            .map(|a| a.value(metric))
+            .reduce(f64::max)
+    }
+
+    /// The axis `label`'s figures, motion or force.
+    pub fn axis(&self, label: &str) -> Option<&AxisFigures> {
+        self.axes
+            .iter()
+            .chain(&self.forces)
+            .find(|a| a.label == label)
+    }
+}

@@ -11,7 +11,7 @@ use projdyn::friction::JointFriction;
 use projdyn::sim::{LimitKind, SimConfig, Simulator};
 use projdyn::RobotModel;
 use projdyn_robots::panda::Panda;
-use projdyn_robots::panda_urdf::{self, PandaUrdf};
+use projdyn_tests::fixtures::panda_urdf::{self, PandaUrdf};
 use projdyn_tests::Rng;
 
 const Q0: [f64; 7] = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];

@@ -118,8 +118,8 @@ fn a_payload_at_run_time_is_the_payload_merged_into_the_last_link() {
         "robots/phantom_omni.yaml",
     );
     check(
-        projdyn_robots::panda_urdf::PandaUrdf,
-        "robots/panda_urdf.yaml",
+        projdyn_tests::fixtures::panda_urdf::PandaUrdf,
+        "tests/fixtures/panda_urdf.yaml",
     );
     check(projdyn_robots::scara::Scara, "robots/scara.yaml");
 }

@@ -1,10 +1,17 @@
-//! One insta snapshot of each robot's generated source: a change to a model
-//! or to the generator shows in `cargo insta review` as a diff of the code.
-//! Before insta's diff, a failing snapshot prints one summary line: the
-//! robot, the items that changed and how many lines.
+//! One insta snapshot per robot: a change to a model or to the generator
+//! shows in `cargo insta review` as a diff a reviewer can read. The small
+//! robots ([`FULL`]) keep their whole generated source; the others a summary
+//! of it ([`summary_of`]): every constant (limits, friction, parameters, the
+//! base parameters' combinations) and every function's signature with its
+//! operation count, so a model change still shows, line by line, without
+//! megabytes of bodies. Before insta's diff, a failing snapshot prints one
+//! line: the robot, the items that changed and how many lines.
 
 use projdyn_codegen::{generate_file, Options};
 use projdyn_tests::workspace;
+
+/// The robots whose whole source is the snapshot.
+const FULL: [&str; 2] = ["planar_2r", "phantom_omni"];
 
 fn generated_source(file: &str) -> String {
     match generate_file(&workspace().join(file), file, &Options::default()) {
@@ -51,6 +58,60 @@ fn items(source: &str) -> Vec<(String, String)> {
     out
 }
 
+/// The reviewable summary of a generated module: its constants whole, except
+/// the combinations' data (their doc, which writes each out, stays); each
+/// public function's operation count and signature on one line each; the
+/// unit struct and the traits it implements. Bodies are left out.
+fn summary_of(source: &str) -> String {
+    let mut out = String::from(
+        "// Summary of the generated module: constants, signatures, operation counts.\n",
+    );
+    for (name, text) in items(source) {
+        let first = text
+            .lines()
+            .position(|l| !l.starts_with("///") && !l.starts_with("#["));
+        let Some(first) = first else { continue };
+        let head = text.lines().nth(first).unwrap_or_default();
+        let docs = text.lines().take(first).filter(|l| l.starts_with("///"));
+        if head.starts_with("pub const ") && name != "BASE_PARAMETER_COMBINATIONS" {
+            if name == "BASE_PARAMETER_NAMES" {
+                docs.for_each(|l| out.push_str(&format!("{l}\n")));
+            }
+            let body: String = text.lines().skip(first).collect::<Vec<_>>().join("\n");
+            out.push_str(&format!("{body}\n"));
+        } else if head.starts_with("pub fn ") {
+            let operations = docs
+                .filter(|l| l.contains("Operations:"))
+                .collect::<String>();
+            let signature = opening(&text, first);
+            out.push_str(&format!("{operations}\n{signature}\n"));
+        } else if head.starts_with("pub struct ")
+            || head.starts_with("impl ") && !head.contains("Body")
+        {
+            out.push_str(&format!("{}\n", opening(&text, first)));
+        }
+    }
+    out
+}
+
+/// An item's opening from line `first` to the `{` (or `;`) that ends it, on one line.
+fn opening(text: &str, first: usize) -> String {
+    let mut opening = String::new();
+    for line in text.lines().skip(first) {
+        opening.push_str(line.trim());
+        opening.push(' ');
+        if line.ends_with('{') || line.ends_with(';') {
+            break;
+        }
+    }
+    let opening = opening
+        .replace("( ", "(")
+        .replace(", )", ")")
+        .replace("< ", "<")
+        .replace(", >", ">");
+    opening.trim_end().trim_end_matches(" {").to_string()
+}
+
 /// Lines one text has more often than the other, the larger side: the size
 /// of a diff without aligning it.
 fn lines_changed(old: &str, new: &str) -> usize {
@@ -93,11 +154,21 @@ fn summary(robot: &str, source: &str) -> Option<String> {
     ))
 }
 
+/// What robot `robot`'s snapshot holds: its source, or its summary.
+fn snapshot_of(robot: &str, file: &str) -> String {
+    let source = generated_source(file);
+    if FULL.contains(&robot) {
+        source
+    } else {
+        summary_of(&source)
+    }
+}
+
 macro_rules! snapshot_tests {
     ($robot:ident, $ty:ident, $file:literal) => {
         #[test]
         fn $robot() {
-            let source = generated_source($file);
+            let source = snapshot_of(stringify!($robot), $file);
             if let Some(line) = summary(stringify!($robot), &source) {
                 eprintln!("{line}");
             }
@@ -107,6 +178,8 @@ macro_rules! snapshot_tests {
 }
 
 projdyn_robots::for_each_robot!(snapshot_tests);
+// The URDF front end's output, through the test fixture.
+snapshot_tests!(panda_urdf, PandaUrdf, "tests/fixtures/panda_urdf.yaml");
 
 #[test]
 fn a_changed_snapshot_is_summarised_by_item() {
@@ -119,4 +192,42 @@ fn a_changed_snapshot_is_summarised_by_item() {
     assert!(summary("no_such_robot", &source)
         .unwrap()
         .contains("new robot"));
+}
+
+#[test]
+fn a_summary_keeps_constants_signatures_and_counts_and_drops_bodies() {
+    let source = generated_source("robots/puma560.yaml");
+    let summary = summary_of(&source);
+    assert!(
+        summary.lines().count() * 10 < source.lines().count(),
+        "{summary}"
+    );
+    assert!(summary.contains("pub const DOF: usize = 6;"), "{summary}");
+    assert!(summary.contains("pub const EFFORT_LIMITS"), "{summary}");
+    assert!(summary.contains("ZZ1R = ZZ1 + Ia1"), "{summary}");
+    let inverse = summary
+        .lines()
+        .position(|l| l.starts_with("pub fn inverse_dynamics("))
+        .unwrap();
+    assert!(
+        summary
+            .lines()
+            .nth(inverse - 1)
+            .unwrap()
+            .contains("Operations: "),
+        "{summary}"
+    );
+    assert!(
+        summary
+            .lines()
+            .nth(inverse)
+            .unwrap()
+            .ends_with("-> SVector<f64, DOF>"),
+        "{summary}"
+    );
+    assert!(!summary.contains("let "), "a body leaked into the summary");
+    assert!(
+        summary.contains("impl projdyn::generated::RobotModel<DOF> for Puma560"),
+        "{summary}"
+    );
 }

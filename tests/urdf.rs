@@ -13,13 +13,14 @@ use projdyn::RobotModel;
 use projdyn_codegen::chain::Chain;
 use projdyn_codegen::parse::load_chain;
 use projdyn_codegen::{generate_file, reference, Options};
-use projdyn_robots::{panda, panda_urdf};
+use projdyn_robots::panda;
+use projdyn_tests::fixtures::panda_urdf;
 use projdyn_tests::{load, mutate, workspace, Rng};
 use std::collections::HashMap;
 
 #[test]
 fn the_panda_as_urdf_and_as_a_dh_table_agree_to_1e_12() {
-    let urdf = load("robots/panda_urdf.yaml");
+    let urdf = load("tests/fixtures/panda_urdf.yaml");
     let armature = SVector::<f64, 7>::from_fn(|i, _| urdf.bodies[i].actuator.armature);
     assert!(
         armature.iter().all(|&a| a > 0.0),

@@ -16,9 +16,12 @@ fn scratch(tag: &str) -> PathBuf {
 }
 
 fn robot(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../robots")
-        .join(name)
+    let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    match name {
+        // The URDF form's example lives with the test fixtures.
+        "panda_urdf.yaml" => workspace.join("tests/fixtures").join(name),
+        _ => workspace.join("robots").join(name),
+    }
 }
 
 #[test]

@@ -50,6 +50,7 @@
 //! | [`sim`] | 3, 7 | constrained plant, RK4, actuators, filter, noise |
 //! | [`parameters`] | | tau = Y theta: standard and base parameters, the regressors |
 //! | [`payload`] | | a tool-frame payload set at run time ([`payload::WithPayload`]) |
+//! | [`generated`] | | the runtime contract: every item generated code names, and its version |
 //! | [`trig`], [`fma`], [`friction`], [`derivatives`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign; the products of forward dynamics' derivatives |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
@@ -65,6 +66,7 @@ mod error;
 pub mod estimation;
 pub mod fma;
 pub mod friction;
+pub mod generated;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;

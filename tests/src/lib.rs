@@ -3,6 +3,11 @@
 //! reference's dynamic types.
 
 use nalgebra::{DMatrix, DVector, SVector};
+
+/// Robots generated for the tests alone (`tests/fixtures/`), not bundled.
+pub mod fixtures {
+    include!(concat!(env!("OUT_DIR"), "/fixtures.rs"));
+}
 use projdyn_codegen::chain::{Chain, JointKind};
 use projdyn_codegen::parse::Robot;
 use std::path::PathBuf;

@@ -12,6 +12,7 @@
 //! node may differ in its last bits when one of them uses the product
 //! elsewhere too.
 
+use super::contract;
 use crate::graph::{Graph, Id, Node, SymbolSource};
 use std::cell::{Cell, RefCell};
 use std::collections::{HashMap, HashSet};
@@ -191,7 +192,10 @@ pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body 
     let statements = in_blocks(&emitter.statements, &result_reads);
     let fused = emitter.fused.get();
     let source = if fused {
-        format!("let mul_add = projdyn::fma::mul_add::<F>;\n{statements}{result}")
+        format!(
+            "let mul_add = {}::<F>;\n{statements}{result}",
+            contract::path("mul_add")
+        )
     } else {
         format!("{statements}{result}")
     };
@@ -391,9 +395,10 @@ impl Emitter<'_> {
         let cosines = names(angles.iter().map(|e| e.cos).collect());
         self.trig = true;
         let text = format!(
-            "let ([{}], [{}]) = projdyn::trig::sin_cos::<F, _>([{}]);\n",
+            "let ([{}], [{}]) = {}::<F, _>([{}]);\n",
             sines.join(", "),
             cosines.join(", "),
+            contract::path("sin_cos"),
             arguments.join(", ")
         );
         let binds = sines
@@ -480,7 +485,7 @@ impl Emitter<'_> {
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),
             Node::Sign(a) => (
-                format!("projdyn::friction::sign({})", self.render(a, 0)),
+                format!("{}({})", contract::path("sign"), self.render(a, 0)),
                 ATOM,
             ),
         };
@@ -559,9 +564,13 @@ mod tests {
         let c2 = g.cos(q2);
         let sum = g.add(s1, c1);
         let text = source_of(&g, &[sum, c2]);
-        assert_eq!(text.matches("projdyn::trig::sin_cos").count(), 1, "{text}");
+        assert_eq!(
+            text.matches("projdyn::generated::sin_cos").count(),
+            1,
+            "{text}"
+        );
         assert!(
-            text.contains("= projdyn::trig::sin_cos::<F, _>([q1, q2]);"),
+            text.contains("= projdyn::generated::sin_cos::<F, _>([q1, q2]);"),
             "{text}"
         );
         assert!(text.contains("], [") && text.contains(", _]"), "{text}");
@@ -582,7 +591,7 @@ mod tests {
         assert!(
             with_mul_add
                 .source
-                .starts_with("let mul_add = projdyn::fma::mul_add::<F>;\n"),
+                .starts_with("let mul_add = projdyn::generated::mul_add::<F>;\n"),
             "{}",
             with_mul_add.source
         );

@@ -8,19 +8,22 @@
 //! `dynamics` and `kinematics`), and a unit struct implementing
 //! `projdyn::RobotModel` with one method per spec calling its function, so
 //! adding a function is adding a spec. `mod arm { include!("arm.rs"); }`
-//! compiles in any crate that depends on `projdyn` (the nalgebra types come
-//! through `projdyn::nalgebra`, whatever nalgebra version the crate uses).
+//! compiles in any crate that depends on `projdyn`: every runtime item the
+//! module names is `projdyn::generated::<item>` (the nalgebra types too,
+//! whatever nalgebra version the crate uses), and its first item checks the
+//! runtime's contract version at compile time ([`contract`]).
 //!
 //! A function whose body has multiply-adds or sines is two items: the body,
 //! `name_body<const F: bool>`, always inlined, and the public `name`, one
-//! call of `projdyn::fma::dispatch`, which runs the body on the CPU path of
+//! call of `dispatch` (`projdyn::fma`), which runs the body on the CPU path of
 //! this process (compiled for AVX2 and FMA where the CPU has them). A body
 //! of thousands of operations (the derivatives of the dynamics) is instead a
-//! `projdyn::fma::Body` type run by `projdyn::fma::run`, whose static call
+//! `Body` type run by `run` (both `projdyn::fma`), whose static call
 //! LLVM inlines into the AVX2 and FMA copy however long it is. The
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it.
 
+pub mod contract;
 pub mod function;
 pub mod names;
 
@@ -162,7 +165,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             summary: "M(q), b(q, qd), g(q) and friction(qd) in one pass, sharing every common subexpression: what a controller needs each sample.",
             algorithm: "the composite-rigid-body algorithm and recursive Newton-Euler on one expression graph",
             arguments: &["q", "qd"],
-            returns: quote!(projdyn::model::Dynamics<DOF>),
+            returns: quote!(projdyn::generated::Dynamics<DOF>),
             outputs: [
                 out.mass_matrix.iter().flatten().copied().collect::<Vec<_>>(),
                 out.coriolis.clone(),
@@ -171,7 +174,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             ]
             .concat(),
             shape: Shape::Struct {
-                path: "projdyn::model::Dynamics",
+                path: "projdyn::generated::Dynamics",
                 fields: vec![
                     ("mass_matrix", Shape::Columns { rows: n }, n * n),
                     ("coriolis", Shape::Vector, n),
@@ -188,7 +191,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             summary: "The tool pose, J(q) and J-dot qd in one pass, sharing every common subexpression.",
             algorithm: "the forward recursion of body poses and the Newton-Euler forward pass on one expression graph",
             arguments: &["q", "qd"],
-            returns: quote!(projdyn::model::Kinematics<DOF>),
+            returns: quote!(projdyn::generated::Kinematics<DOF>),
             outputs: [
                 out.forward_kinematics.iter().flatten().copied().collect::<Vec<_>>(),
                 out.jacobian.iter().flatten().copied().collect(),
@@ -196,7 +199,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             ]
             .concat(),
             shape: Shape::Struct {
-                path: "projdyn::model::Kinematics",
+                path: "projdyn::generated::Kinematics",
                 fields: vec![
                     ("pose", Shape::Matrix4, 16),
                     ("jacobian", Shape::Columns { rows: 6 }, 6 * n),
@@ -287,7 +290,7 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             ]
             .concat(),
             shape: Shape::Call {
-                function: "projdyn::derivatives::forward_from_inverse::<F, DOF>",
+                function: "projdyn::generated::forward_from_inverse::<F, DOF>",
                 argument: Box::new(Shape::Tuple(vec![
                     (Shape::Columns { rows: n }, n * n),
                     (Shape::Columns { rows: n }, n * n),
@@ -429,13 +432,13 @@ fn long_function(docs: &TokenStream, signature: &Signature, block: &syn::Block) 
         #docs
         #[must_use]
         pub fn #name(#(#parameters),*) -> #returns {
-            projdyn::fma::run::<#body_type, _>((#(#arguments,)*))
+            projdyn::generated::run::<#body_type, _>((#(#arguments,)*))
         }
 
         #[doc = #body_doc]
         struct #body_type;
 
-        impl<'a> projdyn::fma::Body<(#(#argument_types,)*)> for #body_type {
+        impl<'a> projdyn::generated::Body<(#(#argument_types,)*)> for #body_type {
             type Output = #returns;
 
             #allow
@@ -522,7 +525,7 @@ fn dispatched_function(
         #docs
         #[must_use]
         pub fn #name(#(#parameters),*) -> #returns {
-            projdyn::fma::dispatch(
+            projdyn::generated::dispatch(
                 || #body_name::<false>(#(#arguments),*),
                 || #body_name::<true>(#(#arguments),*),
             )
@@ -548,14 +551,14 @@ fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct #ty;
 
-        impl projdyn::RobotModel<DOF> for #ty {
+        impl projdyn::generated::RobotModel<DOF> for #ty {
             const NAME: &'static str = #name;
             fn joint_names(&self) -> [&'static str; DOF] { JOINT_NAMES }
             #(#methods)*
             fn position_limits(&self) -> [(f64, f64); DOF] { POSITION_LIMITS }
             fn velocity_limits(&self) -> [f64; DOF] { VELOCITY_LIMITS }
             fn effort_limits(&self) -> [f64; DOF] { EFFORT_LIMITS }
-            fn friction_parameters(&self) -> [projdyn::friction::JointFriction; DOF] { FRICTION }
+            fn friction_parameters(&self) -> [projdyn::generated::JointFriction; DOF] { FRICTION }
         }
     }
 }
@@ -581,7 +584,7 @@ fn parameters_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
     let ty = format_ident!("{}", names::type_name(&chain.name));
     let methods = trait_methods(specs, Trait::Parameters);
     quote! {
-        impl projdyn::parameters::LinearInParameters<DOF, STANDARD_PARAMETER_COUNT, BASE_PARAMETER_COUNT> for #ty {
+        impl projdyn::generated::LinearInParameters<DOF, STANDARD_PARAMETER_COUNT, BASE_PARAMETER_COUNT> for #ty {
             fn standard_parameter_names(&self) -> [&'static str; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETER_NAMES }
             fn standard_parameters(&self) -> [f64; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETERS }
             fn base_parameter_names(&self) -> [&'static str; BASE_PARAMETER_COUNT] { BASE_PARAMETER_NAMES }
@@ -611,9 +614,9 @@ fn payload_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
         #allow
         pub const GRAVITY: [f64; 3] = [#(#gravity),*];
 
-        impl projdyn::payload::CarriesPayload<DOF> for #ty {
+        impl projdyn::generated::CarriesPayload<DOF> for #ty {
             #(#methods)*
-            fn gravity_acceleration(&self) -> projdyn::nalgebra::Vector3<f64> { projdyn::nalgebra::Vector3::from(GRAVITY) }
+            fn gravity_acceleration(&self) -> projdyn::generated::Vector3<f64> { projdyn::generated::Vector3::from(GRAVITY) }
         }
     }
 }
@@ -788,7 +791,7 @@ fn friction_constant(chain: &Chain) -> TokenStream {
         let f = &b.actuator.friction;
         let (viscous, coulomb, offset) =
             (literal(f.viscous), literal(f.coulomb), literal(f.offset));
-        quote!(projdyn::friction::JointFriction::new(#viscous, #coulomb, #offset))
+        quote!(projdyn::generated::JointFriction::new(#viscous, #coulomb, #offset))
     });
     let doc = format!(
         " Friction parameters of `{}` per joint, `JointFriction::new(viscous, coulomb, offset)`: `friction(qd)` in numbers, for a simulator's stiction model.",
@@ -798,7 +801,7 @@ fn friction_constant(chain: &Chain) -> TokenStream {
     quote! {
         #[doc = #doc]
         #allow
-        pub const FRICTION: [projdyn::friction::JointFriction; DOF] = [#(#joints),*];
+        pub const FRICTION: [projdyn::generated::JointFriction; DOF] = [#(#joints),*];
     }
 }
 
@@ -814,8 +817,9 @@ pub fn module_source(
     let joint_names = chain.bodies.iter().map(|b| b.name.as_str());
     let dof_doc = format!(" Degrees of freedom of `{}`.", chain.name);
     let names_doc = format!(" Joint names of `{}`, base to tip.", chain.name);
+    let check = contract::check();
     let mut items = vec![quote! {
-        use projdyn::nalgebra::{Matrix4, SMatrix, SVector, Vector6};
+        #check
 
         #[doc = #dof_doc]
         pub const DOF: usize = #dof_literal;

@@ -1,0 +1,31 @@
+//! The runtime contract of generated code: every item a generated robot
+//! module names, here and nowhere else. projdyn-codegen writes its paths as
+//! `projdyn::generated::<item>` and opens each module with a compile-time
+//! check of [`CONTRACT`], so a module generated for another runtime fails to
+//! compile with a message that says so, not with a missing item deep in a body.
+//!
+//! | item | what generated code does with it |
+//! |---|---|
+//! | [`Matrix4`], [`SMatrix`], [`SVector`], [`Vector3`], [`Vector6`] | argument and result types (nalgebra 0.33, whatever the user's crate uses) |
+//! | [`RobotModel`], [`LinearInParameters`], [`CarriesPayload`] | the traits the robot's unit struct implements |
+//! | [`Dynamics`], [`Kinematics`] | the results of `dynamics` and `kinematics` |
+//! | [`JointFriction`], [`sign`] | the friction constants, and sgn with sgn(0) = 0 |
+//! | [`dispatch`], [`run`], [`Body`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
+//! | [`sin_cos`] | every sine and cosine of a body in one call |
+//! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
+//!
+//! Changing what an item means, or removing one, raises [`CONTRACT`];
+//! adding one does not (older modules do not name it).
+
+/// The contract's version. A generated module asserts at compile time that
+/// it equals the version it was generated for.
+pub const CONTRACT: u32 = 1;
+
+pub use crate::derivatives::forward_from_inverse;
+pub use crate::fma::{dispatch, mul_add, run, Body};
+pub use crate::friction::{sign, JointFriction};
+pub use crate::model::{Dynamics, Kinematics, RobotModel};
+pub use crate::parameters::LinearInParameters;
+pub use crate::payload::CarriesPayload;
+pub use crate::trig::sin_cos;
+pub use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};

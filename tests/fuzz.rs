@@ -26,6 +26,7 @@ proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 400, failure_persistence: None, ..Default::default() })]
 
     /// A mutated DH robot file parses, validates and generates, or is one line naming it.
+    #[ignore = "slow tier: cargo test --workspace -- --ignored"]
     #[test]
     fn mutated_robot_files_never_panic(seed in proptest::prelude::any::<u64>(), which in 0usize..6) {
         let robots = texts("robots");
@@ -59,6 +60,7 @@ proptest::proptest! {
 
 /// The CLI on mutated robot files: exit 0 with the module written, or exit 2
 /// with one line on stderr and nothing written.
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn the_generator_cli_on_mutated_files_exits_0_or_2_and_writes_only_on_success() {
     let dir = workspace().join("target/fuzz-cli");

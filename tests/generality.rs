@@ -221,6 +221,7 @@ proptest::proptest! {
 }
 
 /// The longer chains, 8 to 12 joints, beyond the property tests' 7.
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn chains_of_eight_to_twelve_joints_agree_with_the_reference() {
     for n in 8..=12 {

@@ -16,6 +16,7 @@ fn state(i: usize) -> (f64, f64, f64) {
     ((0.37 * x).sin(), (0.21 * x).cos(), (0.13 * x + 1.0).sin())
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn a_chain_of_the_most_joints_compiles_and_agrees_with_the_reference() {
     let chain = random_chain(0x3a7, MAX_JOINTS);

@@ -66,6 +66,7 @@ fn the_combined_functions_share_their_subexpressions() {
 /// and, at run time, the 4 n^3 operations of -M^-1 d tau.
 /// `cargo test -p projdyn-tests --test main growth -- --nocapture` prints
 /// the table in BENCHMARKS.md.
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn derivative_operations_grow_no_faster_than_their_algorithms() {
     use projdyn_codegen::{derive::derive, emit::module_source};

@@ -75,11 +75,13 @@ fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
     );
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn every_thesis_scenario_runs_and_meets_its_bounds() {
     every_scenario_runs_and_meets_its_bounds("scenarios/thesis", 18);
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn every_redundant_arm_scenario_runs_and_meets_its_bounds() {
     every_scenario_runs_and_meets_its_bounds("scenarios/arms", 4);

@@ -7,17 +7,13 @@
 //! megabytes of bodies. Before insta's diff, a failing snapshot prints one
 //! line: the robot, the items that changed and how many lines.
 
-use projdyn_codegen::{generate_file, Options};
-use projdyn_tests::workspace;
+use projdyn_tests::{generated, workspace};
 
 /// The robots whose whole source is the snapshot.
 const FULL: [&str; 2] = ["planar_2r", "phantom_omni"];
 
 fn generated_source(file: &str) -> String {
-    match generate_file(&workspace().join(file), file, &Options::default()) {
-        Ok(generated) => generated.source,
-        Err(e) => unreachable!("bundled robot does not generate: {e}"),
-    }
+    generated(file).source.clone()
 }
 
 /// The stored snapshot's body (after insta's header), if there is one.
@@ -229,5 +225,19 @@ fn a_summary_keeps_constants_signatures_and_counts_and_drops_bodies() {
     assert!(
         summary.contains("impl projdyn::generated::RobotModel<DOF> for Puma560"),
         "{summary}"
+    );
+}
+
+#[test]
+fn the_emitter_writes_for_the_runtime_s_contract() {
+    assert_eq!(
+        projdyn_codegen::emit::contract::VERSION,
+        projdyn::generated::CONTRACT
+    );
+    let source = generated_source("robots/planar_2r.yaml");
+    assert!(
+        source.contains("const _: () = assert!(\n    projdyn::generated::CONTRACT == 1,"),
+        "{}",
+        &source[..600]
     );
 }

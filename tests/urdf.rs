@@ -356,6 +356,7 @@ fn a_tip_that_is_not_a_link_lists_the_leaf_links() {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 300, failure_persistence: None, ..Default::default() })]
     /// Mutated URDFs are accepted or rejected with one line naming the file; nothing panics.
+    #[ignore = "slow tier: cargo test --workspace -- --ignored"]
     #[test]
     fn mutated_urdfs_never_panic(seed in proptest::prelude::any::<u64>(), which in 0usize..2) {
         let (file, tip) = [("robots/panda.urdf", "panda_link8"), ("tests/urdf/tree.urdf", "tool")][which];

@@ -140,6 +140,7 @@ fn report(robot: &str, outcome: &Outcome) {
     }
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn the_panda_is_identified_from_its_simulated_run_along_an_excitation() {
     let outcome = round_trip("panda", &Panda.base_parameters());
@@ -148,6 +149,7 @@ fn the_panda_is_identified_from_its_simulated_run_along_an_excitation() {
     assert!(outcome.within_1 * 10 >= outcome.determined * 9);
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn the_phantom_is_identified_from_its_simulated_run_along_an_excitation() {
     let outcome = round_trip("phantom_omni", &PhantomOmni.base_parameters());

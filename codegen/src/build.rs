@@ -9,7 +9,7 @@
 //! }
 //! ```
 //!
-//! ```ignore
+//! ```text
 //! // src/lib.rs: one module per robot file, named after its `name`
 //! mod arm {
 //!     include!(concat!(env!("OUT_DIR"), "/arm.rs"));

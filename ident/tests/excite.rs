@@ -37,6 +37,7 @@ fn samples<const N: usize, R: RobotModel<N>>(
         .collect()
 }
 
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn the_pandas_excitation_is_within_its_limits_and_identifies_more() {
     let options = ExciteOptions::default();

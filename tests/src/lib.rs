@@ -31,6 +31,34 @@ pub fn load(relative: &str) -> Chain {
     }
 }
 
+/// A bundled robot (or fixture) generated from its workspace-relative path,
+/// once per test binary: the tests that read its source or its operation
+/// counts share one generation.
+///
+/// # Panics
+/// If the file does not generate; the bundled robots always do.
+pub fn generated(relative: &str) -> &'static projdyn_codegen::Generated {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<HashMap<String, &'static projdyn_codegen::Generated>>> =
+        OnceLock::new();
+    let cache = CACHE.get_or_init(Mutex::default);
+    let mut cache = cache
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(generated) = cache.get(relative) {
+        return generated;
+    }
+    let options = projdyn_codegen::Options::default();
+    let generated =
+        match projdyn_codegen::generate_file(&workspace().join(relative), relative, &options) {
+            Ok(generated) => Box::leak(Box::new(generated)),
+            Err(e) => unreachable!("bundled robot does not generate: {e}"),
+        };
+    cache.insert(relative.to_string(), generated);
+    generated
+}
+
 /// Parses a bundled DH-form robot's table (`robots/arm.yaml`), for tests of
 /// the DH front end and of printed equations that name DH parameters.
 ///

@@ -19,6 +19,16 @@ fn check(chain: &Chain, seed: u64) {
     let n = chain.dof();
     let derivation = derive(chain);
     let out = &derivation.outputs;
+    let (kin, dyn_, fwd) = (
+        out.kinematics.as_ref().unwrap(),
+        out.dynamics.as_ref().unwrap(),
+        out.forward.as_ref().unwrap(),
+    );
+    let (inv, at_fd) = (
+        out.inverse_derivatives.as_ref().unwrap(),
+        out.forward_derivatives.as_ref().unwrap(),
+    );
+    let jd = out.jacobian_derivative.as_ref().unwrap();
     let mut rng = Rng::new(seed ^ 0xabcdef);
     for state in 0..20 {
         let q = DVector::from_fn(n, |_, _| rng.uniform(-3.0, 3.0));
@@ -45,44 +55,44 @@ fn check(chain: &Chain, seed: u64) {
         let cases: [(&str, Vec<f64>, Vec<f64>); 8] = [
             (
                 "forward_kinematics",
-                at(&out.forward_kinematics.concat()),
+                at(&kin.forward_kinematics.concat()),
                 fk.transpose().as_slice().to_vec(),
             ),
             (
                 "jacobian",
-                at(&out.jacobian.concat()),
+                at(&kin.jacobian.concat()),
                 reference::jacobian(chain, &q).as_slice().to_vec(),
             ),
             (
                 "jacobian_dot_qd",
-                at(&out.jacobian_dot_qd),
+                at(&kin.jacobian_dot_qd),
                 reference::jacobian_dot_qd(chain, &q, &qd)
                     .as_slice()
                     .to_vec(),
             ),
             (
                 "mass_matrix",
-                at(&out.mass_matrix.concat()),
+                at(&dyn_.mass_matrix.concat()),
                 row_major(&reference::mass_matrix(chain, &q)),
             ),
             (
                 "coriolis",
-                at(&out.coriolis),
+                at(&dyn_.coriolis),
                 reference::coriolis(chain, &q, &qd).as_slice().to_vec(),
             ),
             (
                 "gravity",
-                at(&out.gravity),
+                at(&dyn_.gravity),
                 reference::gravity(chain, &q).as_slice().to_vec(),
             ),
             (
                 "friction",
-                at(&out.friction),
+                at(&dyn_.friction),
                 reference::friction(chain, &qd).as_slice().to_vec(),
             ),
             (
                 "inverse_dynamics",
-                at(&out.inverse_dynamics),
+                at(&dyn_.inverse_dynamics),
                 tau.as_slice().to_vec(),
             ),
         ];
@@ -92,12 +102,12 @@ fn check(chain: &Chain, seed: u64) {
         let solves: [(&str, Vec<f64>, Vec<f64>); 2] = [
             (
                 "forward_dynamics",
-                at(&out.forward_dynamics),
+                at(&fwd.forward_dynamics),
                 qdd.as_slice().to_vec(),
             ),
             (
                 "mass_matrix_inverse",
-                at(&out.mass_matrix_inverse.concat()),
+                at(&fwd.mass_matrix_inverse.concat()),
                 row_major(&m_inverse),
             ),
         ];
@@ -106,8 +116,7 @@ fn check(chain: &Chain, seed: u64) {
         let along = (reference::jacobian(chain, &(&q + &qd * h))
             - reference::jacobian(chain, &(&q - &qd * h)))
             / (2.0 * h);
-        let (error, entry) =
-            relative_error(&at(&out.jacobian_derivative.concat()), along.as_slice());
+        let (error, entry) = relative_error(&at(&jd.concat()), along.as_slice());
         assert!(
             error < 1e-6,
             "random chain seed {seed} ({n} joints): J-dot: state {state}: entry {entry} off by {error:.2e}"
@@ -121,8 +130,8 @@ fn check(chain: &Chain, seed: u64) {
                 - reference::inverse_dynamics(chain, &q, &(&qd - &unit), &qdd))
                 / (2.0 * h);
             for (what, ids, want) in [
-                ("d tau / d q", &out.inverse_dynamics_dq[j], by_q),
-                ("d tau / d qd", &out.inverse_dynamics_dqd[j], by_qd),
+                ("d tau / d q", &inv.dq[j], by_q),
+                ("d tau / d qd", &inv.dqd[j], by_qd),
             ] {
                 let (error, entry) = relative_error(&at(ids), want.as_slice());
                 assert!(
@@ -147,18 +156,8 @@ fn check(chain: &Chain, seed: u64) {
             let by_q = (forward(&(&q + &unit), &qd) - forward(&(&q - &unit), &qd)) / (2.0 * h);
             let by_qd = (forward(&q, &(&qd + &unit)) - forward(&q, &(&qd - &unit))) / (2.0 * h);
             for (what, ids, dtau, want) in [
-                (
-                    "d qdd / d q",
-                    &out.dtau_dq_at_forward_dynamics[j],
-                    &out.inverse_dynamics_dq[j],
-                    by_q,
-                ),
-                (
-                    "d qdd / d qd",
-                    &out.dtau_dqd_at_forward_dynamics[j],
-                    &out.inverse_dynamics_dqd[j],
-                    by_qd,
-                ),
+                ("d qdd / d q", &at_fd.dtau_dq[j], &inv.dq[j], by_q),
+                ("d qdd / d qd", &at_fd.dtau_dqd[j], &inv.dqd[j], by_qd),
             ] {
                 let at_forward_dynamics = DVector::from_vec(at(ids));
                 let d_qdd = -(&m_inverse * &at_forward_dynamics);

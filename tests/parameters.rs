@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn::parameters::LinearInParameters;
 use projdyn_codegen::chain::Chain;
-use projdyn_codegen::derive::{derive, regressor};
+use projdyn_codegen::derive::{derive, derive_only, regressor, Stages};
 use projdyn_codegen::reference;
 use projdyn_tests::chains::{random_chain, random_dh_chain};
 use projdyn_tests::{load, relative_error, Rng};
@@ -32,7 +32,7 @@ where
 {
     let chain = load(file);
     assert!(
-        derive(&chain).base_parameters.by_rules,
+        derive(&chain).base_parameters().unwrap().by_rules,
         "{file}: the grouping rules did not hold"
     );
     let mut rng = Rng::new(0x9e9e);
@@ -102,10 +102,19 @@ projdyn_robots::for_each_robot!(parameter_tests);
 /// numeric reference's inverse dynamics, and the rank of Y.
 fn check_chain(chain: &Chain, seed: u64) {
     let n = chain.dof();
-    let derivation = derive(chain);
-    let out = &derivation.outputs;
+    // The regressor and inverse dynamics: the test stops at those stages.
+    let stages = Stages {
+        dynamics: true,
+        parameters: true,
+        ..Stages::NONE
+    };
+    let derivation = derive_only(chain, stages);
+    let (parameters, dynamics) = (
+        derivation.outputs.parameters.as_ref().unwrap(),
+        derivation.outputs.dynamics.as_ref().unwrap(),
+    );
     let theta = DVector::from_vec(regressor::standard_parameters(chain));
-    let base = &derivation.base_parameters;
+    let base = &parameters.base;
     assert!(
         base.by_rules,
         "random chain seed {seed} ({n} joints): the grouping rules did not hold"
@@ -126,10 +135,10 @@ fn check_chain(chain: &Chain, seed: u64) {
             .copied()
             .collect();
         let values = derivation.graph.evaluate(&symbols);
-        let y = DMatrix::from_fn(n, p, |i, k| values[out.regressor[k][i].index()]);
+        let y = DMatrix::from_fn(n, p, |i, k| values[parameters.regressor[k][i].index()]);
         let y_b = DMatrix::from_fn(n, base.columns.len(), |i, k| y[(i, base.columns[k])]);
         let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
-        let generated = DVector::from_fn(n, |i, _| values[out.inverse_dynamics[i].index()]);
+        let generated = DVector::from_fn(n, |i, _| values[dynamics.inverse_dynamics[i].index()]);
         for (what, got) in [("Y theta", &y * &theta), ("Y_b theta_b", &y_b * &theta_b)] {
             // Against the generated inverse dynamics to 1e-12, and against
             // the independent reference (its own rounding) to 1e-10.

@@ -51,6 +51,7 @@ pub mod chain;
 pub mod derive;
 #[cfg(feature = "emit")]
 pub mod emit;
+pub mod functions;
 pub mod graph;
 pub mod parse;
 pub mod reference;

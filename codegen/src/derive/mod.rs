@@ -93,15 +93,87 @@ impl Inputs {
     }
 }
 
-/// The outputs of every generated function, as graph nodes.
+/// Which parts of the derivation to build. Each function needs some
+/// ([`crate::functions::Function::stages`]); a stage brings the stages it
+/// builds on ([`Stages::with_prerequisites`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stages {
+    /// The tool pose, J and J-dot qd.
+    pub kinematics: bool,
+    /// M, b, g, friction and inverse dynamics.
+    pub dynamics: bool,
+    /// M^-1 and forward dynamics (needs dynamics).
+    pub forward: bool,
+    /// d tau / d q and d tau / d qd (needs dynamics).
+    pub inverse_derivatives: bool,
+    /// d tau at qdd = forward dynamics (needs forward and inverse derivatives).
+    pub forward_derivatives: bool,
+    /// J-dot (needs kinematics).
+    pub jacobian_derivative: bool,
+    /// The regressors and the standard and base parameters.
+    pub parameters: bool,
+}
+
+impl Stages {
+    /// Nothing but the joint transforms.
+    pub const NONE: Stages = Stages {
+        kinematics: false,
+        dynamics: false,
+        forward: false,
+        inverse_derivatives: false,
+        forward_derivatives: false,
+        jacobian_derivative: false,
+        parameters: false,
+    };
+
+    /// Every stage: what a generated module holds.
+    pub const ALL: Stages = Stages {
+        kinematics: true,
+        dynamics: true,
+        forward: true,
+        inverse_derivatives: true,
+        forward_derivatives: true,
+        jacobian_derivative: true,
+        parameters: true,
+    };
+
+    /// These stages and every stage they build on.
+    pub fn with_prerequisites(mut self) -> Stages {
+        self.inverse_derivatives |= self.forward_derivatives;
+        self.forward |= self.forward_derivatives;
+        self.dynamics |= self.forward || self.inverse_derivatives;
+        self.kinematics |= self.jacobian_derivative;
+        self
+    }
+
+    /// The stages of either.
+    pub fn union(self, other: Stages) -> Stages {
+        Stages {
+            kinematics: self.kinematics || other.kinematics,
+            dynamics: self.dynamics || other.dynamics,
+            forward: self.forward || other.forward,
+            inverse_derivatives: self.inverse_derivatives || other.inverse_derivatives,
+            forward_derivatives: self.forward_derivatives || other.forward_derivatives,
+            jacobian_derivative: self.jacobian_derivative || other.jacobian_derivative,
+            parameters: self.parameters || other.parameters,
+        }
+    }
+}
+
+/// The kinematics stage's outputs.
 #[derive(Clone, Debug)]
-pub struct Outputs {
+pub struct KinematicsOutputs {
     /// Tool pose, row-major 4x4.
     pub forward_kinematics: [[Id; 4]; 4],
     /// 6 x n geometric Jacobian, one column (6 entries) per joint.
     pub jacobian: Vec<[Id; 6]>,
     /// J-dot * qd (6).
     pub jacobian_dot_qd: [Id; 6],
+}
+
+/// The dynamics stage's outputs.
+#[derive(Clone, Debug)]
+pub struct DynamicsOutputs {
     /// Mass matrix, row-major n x n, symmetric by construction.
     pub mass_matrix: Vec<Vec<Id>>,
     /// Coriolis and centrifugal torques b (n).
@@ -112,28 +184,69 @@ pub struct Outputs {
     pub friction: Vec<Id>,
     /// Inverse dynamics tau (n), friction included.
     pub inverse_dynamics: Vec<Id>,
+}
+
+/// The forward stage's outputs.
+#[derive(Clone, Debug)]
+pub struct ForwardOutputs {
     /// M^-1, row-major n x n, symmetric by construction.
     pub mass_matrix_inverse: Vec<Vec<Id>>,
     /// Forward dynamics qdd(q, qd, tau) (n).
     pub forward_dynamics: Vec<Id>,
+}
+
+/// The derivatives of inverse dynamics.
+#[derive(Clone, Debug)]
+pub struct InverseDerivatives {
     /// d tau / d q, one column (n entries) per joint.
-    pub inverse_dynamics_dq: Vec<Vec<Id>>,
+    pub dq: Vec<Vec<Id>>,
     /// d tau / d qd, one column per joint.
-    pub inverse_dynamics_dqd: Vec<Vec<Id>>,
+    pub dqd: Vec<Vec<Id>>,
+}
+
+/// The derivatives of inverse dynamics at qdd = forward dynamics.
+#[derive(Clone, Debug)]
+pub struct ForwardDerivatives {
     /// d tau / d q at qdd = forward_dynamics, one column per joint
     /// (d qdd / d q is -M^-1 times it).
-    pub dtau_dq_at_forward_dynamics: Vec<Vec<Id>>,
+    pub dtau_dq: Vec<Vec<Id>>,
     /// d tau / d qd at qdd = forward_dynamics, one column per joint.
-    pub dtau_dqd_at_forward_dynamics: Vec<Vec<Id>>,
-    /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
-    pub jacobian_derivative: Vec<[Id; 6]>,
+    pub dtau_dqd: Vec<Vec<Id>>,
+}
+
+/// The parameters stage's outputs.
+#[derive(Clone, Debug)]
+pub struct ParameterOutputs {
     /// The regressor Y(q, qd, qdd), one column (n entries) per standard parameter.
     pub regressor: Vec<Vec<Id>>,
     /// The payload's regressor Y_p(q, qd, qdd), one column per payload parameter.
     pub payload_regressor: Vec<Vec<Id>>,
+    /// The standard parameters (the robot file's values, [`regressor::NAMES`] order).
+    pub standard: Vec<f64>,
+    /// The base parameters, from the regressor.
+    pub base: base::BaseParameters,
 }
 
-/// A robot's graph with the outputs of every function.
+/// The outputs of each stage built, as graph nodes.
+#[derive(Clone, Debug)]
+pub struct Outputs {
+    /// The kinematics stage.
+    pub kinematics: Option<KinematicsOutputs>,
+    /// The dynamics stage.
+    pub dynamics: Option<DynamicsOutputs>,
+    /// The forward stage.
+    pub forward: Option<ForwardOutputs>,
+    /// The inverse derivatives stage.
+    pub inverse_derivatives: Option<InverseDerivatives>,
+    /// The forward derivatives stage.
+    pub forward_derivatives: Option<ForwardDerivatives>,
+    /// J-dot = sum_j dJ/dq_j qd_j, one column (6 entries) per joint.
+    pub jacobian_derivative: Option<Vec<[Id; 6]>>,
+    /// The parameters stage.
+    pub parameters: Option<ParameterOutputs>,
+}
+
+/// A robot's graph with the outputs of the stages built.
 #[derive(Clone, Debug)]
 pub struct Derivation {
     /// The shared expression graph.
@@ -142,99 +255,152 @@ pub struct Derivation {
     pub inputs: Inputs,
     /// The outputs.
     pub outputs: Outputs,
-    /// The standard parameters (the robot file's values, [`regressor::NAMES`] order).
-    pub standard_parameters: Vec<f64>,
-    /// The base parameters, from the regressor.
-    pub base_parameters: base::BaseParameters,
+    /// The stages built.
+    pub stages: Stages,
+}
+
+impl Derivation {
+    /// The base parameters, if the parameters stage was built.
+    pub fn base_parameters(&self) -> Option<&base::BaseParameters> {
+        self.outputs.parameters.as_ref().map(|p| &p.base)
+    }
 }
 
 /// Derives every function of a chain.
 pub fn derive(chain: &Chain) -> Derivation {
+    derive_only(chain, Stages::ALL)
+}
+
+/// Derives the stages `wanted` asks for (and those they build on). The
+/// nodes are made in one fixed order, so a stage's nodes are numbered the
+/// same whatever else is built before it, and [`derive`] makes the graph it
+/// always made.
+pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
+    let stages = wanted.with_prerequisites();
     let mut g = Graph::new();
     let n = chain.bodies.len();
     let mut inputs = Inputs::new(&mut g, n);
     let links = joints::link_transforms(&mut g, chain, &inputs);
-    let poses = kinematics::body_poses(&mut g, &links);
-    let tool = kinematics::tool_pose(&mut g, chain, &poses);
-    let jacobian = kinematics::jacobian(&mut g, chain, &poses, &tool);
-    let forward_kinematics = tool.homogeneous(&mut g);
-    let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut g, chain, &links, &poses, &inputs);
-    let inertias: Vec<rnea::OriginInertia> = grouping::grouped_parameters(chain)
-        .iter()
-        .map(|parameters| rnea::origin_inertia(&mut g, parameters))
-        .collect();
-    let mass_matrix = crba::mass_matrix(&mut g, chain, &links, &inertias);
-    let zeros = vec![g.zero(); n];
-    let (qd, qdd) = (&inputs.qd, &inputs.qdd);
-    let gravity = rnea::rnea(&mut g, chain, &links, &inertias, &zeros, &zeros, true);
-    let coriolis = rnea::rnea(&mut g, chain, &links, &inertias, qd, &zeros, false);
-    let rigid_body = rnea::rnea(&mut g, chain, &links, &inertias, qd, qdd, true);
-    let friction = actuator::friction(&mut g, chain, qd);
-    let inverse_dynamics = actuator::motor_torques(&mut g, chain, &rigid_body, qdd, &friction);
-    for (i, &id) in friction.iter().enumerate() {
-        g.name(id, format!("friction{}", i + 1));
-    }
-    for (i, &id) in gravity.iter().enumerate() {
-        g.name(id, format!("g{}", i + 1));
-    }
-    for (i, &id) in coriolis.iter().enumerate() {
-        g.name(id, format!("b{}", i + 1));
-    }
-    for (i, &id) in inverse_dynamics.iter().enumerate() {
-        g.name(id, format!("tau{}", i + 1));
-    }
-    // Forward dynamics last: its nodes come after everything above.
-    inputs.add_torques(&mut g);
-    let factors = ldl::factorise(&mut g, &mass_matrix);
-    let mass_matrix_inverse = factors.inverse(&mut g);
-    // h = b + g + friction from one Newton-Euler pass with qdd = 0: fewer
-    // operations than the separate passes of b and g (Panda 1261 against 1365).
-    let rigid_body_h = rnea::rnea(&mut g, chain, &links, &inertias, &inputs.qd, &zeros, true);
-    let free: Vec<Id> = (0..n)
-        .map(|i| {
-            let h = g.add(rigid_body_h[i], friction[i]);
-            g.sub(inputs.tau[i], h)
-        })
-        .collect();
-    let forward_dynamics = factors.solve(&mut g, &free);
-    let (inverse_dynamics_dq, inverse_dynamics_dqd) =
-        derivatives::inverse_dynamics(&mut g, &inverse_dynamics, &inputs);
-    let (dtau_dq_at_forward_dynamics, dtau_dqd_at_forward_dynamics) =
-        derivatives::at_forward_dynamics(
-            &mut g,
-            (&inverse_dynamics_dq, &inverse_dynamics_dqd),
-            &inputs,
-            &forward_dynamics,
-        );
-    let jacobian_derivative = derivatives::jacobian(&mut g, &jacobian, &inputs);
-    // The regressor last: its parameter symbols come after every input.
-    let regressor = regressor::regressor(&mut g, chain, &links, &inputs);
-    let payload_regressor = regressor::payload_regressor(&mut g, chain, &links, &inputs);
-    let standard_parameters = regressor::standard_parameters(chain);
-    let base_parameters = base::base_parameters(&g, &regressor, &standard_parameters, chain);
-    Derivation {
-        graph: g,
-        inputs,
-        standard_parameters,
-        base_parameters,
-        outputs: Outputs {
+    let kinematics = stages.kinematics.then(|| {
+        let poses = kinematics::body_poses(&mut g, &links);
+        let tool = kinematics::tool_pose(&mut g, chain, &poses);
+        let jacobian = kinematics::jacobian(&mut g, chain, &poses, &tool);
+        let forward_kinematics = tool.homogeneous(&mut g);
+        let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut g, chain, &links, &poses, &inputs);
+        KinematicsOutputs {
             forward_kinematics,
             jacobian,
             jacobian_dot_qd,
+        }
+    });
+    let inertias: Vec<rnea::OriginInertia> = if stages.dynamics {
+        grouping::grouped_parameters(chain)
+            .iter()
+            .map(|parameters| rnea::origin_inertia(&mut g, parameters))
+            .collect()
+    } else {
+        vec![]
+    };
+    let zeros = vec![g.zero(); n];
+    let dynamics = stages.dynamics.then(|| {
+        let mass_matrix = crba::mass_matrix(&mut g, chain, &links, &inertias);
+        let (qd, qdd) = (&inputs.qd, &inputs.qdd);
+        let gravity = rnea::rnea(&mut g, chain, &links, &inertias, &zeros, &zeros, true);
+        let coriolis = rnea::rnea(&mut g, chain, &links, &inertias, qd, &zeros, false);
+        let rigid_body = rnea::rnea(&mut g, chain, &links, &inertias, qd, qdd, true);
+        let friction = actuator::friction(&mut g, chain, qd);
+        let inverse_dynamics = actuator::motor_torques(&mut g, chain, &rigid_body, qdd, &friction);
+        for (prefix, ids) in [
+            ("friction", &friction),
+            ("g", &gravity),
+            ("b", &coriolis),
+            ("tau", &inverse_dynamics),
+        ] {
+            for (i, &id) in ids.iter().enumerate() {
+                g.name(id, format!("{prefix}{}", i + 1));
+            }
+        }
+        DynamicsOutputs {
             mass_matrix,
             coriolis,
             gravity,
             friction,
             inverse_dynamics,
-            mass_matrix_inverse,
-            forward_dynamics,
-            inverse_dynamics_dq,
-            inverse_dynamics_dqd,
-            dtau_dq_at_forward_dynamics,
-            dtau_dqd_at_forward_dynamics,
-            jacobian_derivative,
+        }
+    });
+    // Forward dynamics after the rest of the dynamics: tau's symbols, and
+    // every node from them on, come after everything above.
+    let forward = match (&dynamics, stages.forward) {
+        (Some(d), true) => {
+            inputs.add_torques(&mut g);
+            let factors = ldl::factorise(&mut g, &d.mass_matrix);
+            let mass_matrix_inverse = factors.inverse(&mut g);
+            // h = b + g + friction from one Newton-Euler pass with qdd = 0: fewer
+            // operations than the separate passes of b and g (Panda 1261 against 1365).
+            let rigid_body_h =
+                rnea::rnea(&mut g, chain, &links, &inertias, &inputs.qd, &zeros, true);
+            let free: Vec<Id> = (0..n)
+                .map(|i| {
+                    let h = g.add(rigid_body_h[i], d.friction[i]);
+                    g.sub(inputs.tau[i], h)
+                })
+                .collect();
+            let forward_dynamics = factors.solve(&mut g, &free);
+            Some(ForwardOutputs {
+                mass_matrix_inverse,
+                forward_dynamics,
+            })
+        }
+        _ => None,
+    };
+    let inverse_derivatives = match (&dynamics, stages.inverse_derivatives) {
+        (Some(d), true) => {
+            let (dq, dqd) = derivatives::inverse_dynamics(&mut g, &d.inverse_dynamics, &inputs);
+            Some(InverseDerivatives { dq, dqd })
+        }
+        _ => None,
+    };
+    let forward_derivatives = match (&inverse_derivatives, &forward, stages.forward_derivatives) {
+        (Some(d), Some(f), true) => {
+            let (dtau_dq, dtau_dqd) = derivatives::at_forward_dynamics(
+                &mut g,
+                (&d.dq, &d.dqd),
+                &inputs,
+                &f.forward_dynamics,
+            );
+            Some(ForwardDerivatives { dtau_dq, dtau_dqd })
+        }
+        _ => None,
+    };
+    let jacobian_derivative = match (&kinematics, stages.jacobian_derivative) {
+        (Some(k), true) => Some(derivatives::jacobian(&mut g, &k.jacobian, &inputs)),
+        _ => None,
+    };
+    // The regressor last: its parameter symbols come after every input.
+    let parameters = stages.parameters.then(|| {
+        let regressor = regressor::regressor(&mut g, chain, &links, &inputs);
+        let payload_regressor = regressor::payload_regressor(&mut g, chain, &links, &inputs);
+        let standard = regressor::standard_parameters(chain);
+        let base = base::base_parameters(&g, &regressor, &standard, chain);
+        ParameterOutputs {
             regressor,
             payload_regressor,
+            standard,
+            base,
+        }
+    });
+    Derivation {
+        graph: g,
+        inputs,
+        stages,
+        outputs: Outputs {
+            kinematics,
+            dynamics,
+            forward,
+            inverse_derivatives,
+            forward_derivatives,
+            jacobian_derivative,
+            parameters,
         },
     }
 }

@@ -28,7 +28,8 @@ pub mod function;
 pub mod names;
 
 use crate::chain::Chain;
-use crate::derive::Derivation;
+use crate::derive::{Derivation, ParameterOutputs, Stages};
+use crate::functions::{Function, Trait};
 use crate::graph::count::OpCounts;
 use crate::graph::Id;
 use function::Shape;
@@ -36,169 +37,96 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 use std::collections::HashSet;
 
-/// One generated function, before it becomes tokens.
+/// One generated function, before it becomes tokens: its entry of the
+/// function table, its result's Rust form and nodes, and how to schedule
+/// and wrap its body ([`FunctionSpec::new`] sets the defaults).
 struct FunctionSpec {
+    function: Function,
     name: &'static str,
-    summary: &'static str,
-    algorithm: &'static str,
     arguments: &'static [&'static str],
     returns: TokenStream,
     outputs: Vec<Id>,
     shape: Shape,
-    /// The trait whose method of the same name calls it.
-    method_of: Trait,
     /// Nodes to compute before the rest (with what they need), so that a
     /// latency-bound chain starts early; the rest follow in graph order.
     first: Vec<Id>,
     /// Whether the body is long enough (thousands of operations) to be
-    /// emitted as a `projdyn::fma::Body` type rather than in a closure:
+    /// emitted as a `Body` type (`projdyn::fma`) rather than in a closure:
     /// LLVM leaves a closure that long out of line, compiled without FMA,
     /// where every fused step becomes a software routine (the Panda's
     /// derivatives ran 3x slower fused than plain that way).
     long: bool,
 }
 
-/// The trait a generated function is a method of.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Trait {
-    /// `projdyn::RobotModel`.
-    Robot,
-    /// `projdyn::parameters::LinearInParameters`.
-    Parameters,
-    /// `projdyn::payload::CarriesPayload`.
-    Payload,
+impl FunctionSpec {
+    /// `function`'s spec with the defaults: graph order, a short body.
+    fn new(function: Function, outputs: Vec<Id>, returns: TokenStream, shape: Shape) -> Self {
+        FunctionSpec {
+            function,
+            name: function.name(),
+            arguments: function.arguments(),
+            returns,
+            outputs,
+            shape,
+            first: vec![],
+            long: false,
+        }
+    }
+
+    /// Computes `nodes` (with what they need) before the rest.
+    fn first(mut self, nodes: Vec<Id>) -> Self {
+        self.first = nodes;
+        self
+    }
+
+    /// Emits the body as a `Body` type for its length.
+    fn long(mut self) -> Self {
+        self.long = true;
+        self
+    }
+
+    /// The trait whose method of the same name calls it.
+    fn method_of(&self) -> Trait {
+        self.function.method_of()
+    }
 }
 
 /// The operation count of each generated function, in emission order.
 pub type FunctionCounts = Vec<(&'static str, OpCounts)>;
 
-fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
-    let out = &derivation.outputs;
-    let n = out.coriolis.len();
-    vec![
-        FunctionSpec {
-            name: "forward_kinematics",
-            summary: "Tool frame in the base frame, a 4x4 homogeneous transform (m).",
-            algorithm: "forward recursion of body poses",
-            arguments: &["q"],
-            returns: quote!(Matrix4<f64>),
-            outputs: out.forward_kinematics.iter().flatten().copied().collect(),
-            shape: Shape::Matrix4,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "jacobian",
-            summary: "Geometric Jacobian J(q) (6 x DOF): rows 0-2 the linear velocity of the tool origin, rows 3-5 the angular velocity, base frame.",
-            algorithm: "base-frame joint axes, z_i x (p_tool - p_i) for revolute joints",
-            arguments: &["q"],
-            returns: quote!(SMatrix<f64, 6, DOF>),
-            outputs: out.jacobian.iter().flatten().copied().collect(),
-            shape: Shape::Columns { rows: 6 },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "jacobian_dot_qd",
-            summary: "J-dot(q, qd) * qd (6): the tool's linear and angular acceleration at qdd = 0, base frame.",
-            algorithm: "Newton-Euler forward pass with qdd = 0 and no gravity",
-            arguments: &["q", "qd"],
-            returns: quote!(Vector6<f64>),
-            outputs: out.jacobian_dot_qd.to_vec(),
-            shape: Shape::Vector6,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "mass_matrix",
-            summary: "Joint-space inertia matrix M(q) (DOF x DOF), symmetric positive definite, each joint's armature on its diagonal.",
-            algorithm: "composite-rigid-body algorithm",
-            arguments: &["q"],
-            returns: quote!(SMatrix<f64, DOF, DOF>),
-            outputs: out.mass_matrix.iter().flatten().copied().collect(),
-            shape: Shape::Columns { rows: n },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "coriolis",
-            summary: "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (DOF), without gravity.",
-            algorithm: "recursive Newton-Euler with qdd = 0 and no gravity",
-            arguments: &["q", "qd"],
-            returns: quote!(SVector<f64, DOF>),
-            outputs: out.coriolis.clone(),
-            shape: Shape::Vector,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "gravity",
-            summary: "Gravity torques g(q) (DOF).",
-            algorithm: "recursive Newton-Euler with qd = qdd = 0",
-            arguments: &["q"],
-            returns: quote!(SVector<f64, DOF>),
-            outputs: out.gravity.clone(),
-            shape: Shape::Vector,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "friction",
-            summary: "Joint friction viscous qd + coulomb sgn(qd) + offset (DOF), sgn(0) = 0: N m (N for prismatic joints).",
-            algorithm: "each joint's friction coefficients",
-            arguments: &["qd"],
-            returns: quote!(SVector<f64, DOF>),
-            outputs: out.friction.clone(),
-            shape: Shape::Vector,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "dynamics",
-            summary: "M(q), b(q, qd), g(q) and friction(qd) in one pass, sharing every common subexpression: what a controller needs each sample.",
-            algorithm: "the composite-rigid-body algorithm and recursive Newton-Euler on one expression graph",
-            arguments: &["q", "qd"],
-            returns: quote!(projdyn::generated::Dynamics<DOF>),
-            outputs: [
-                out.mass_matrix.iter().flatten().copied().collect::<Vec<_>>(),
-                out.coriolis.clone(),
-                out.gravity.clone(),
-                out.friction.clone(),
-            ]
-            .concat(),
-            shape: Shape::Struct {
+/// How a function's result is written in Rust: its return type and the
+/// shape its outputs are built into.
+fn rust_form(function: Function, n: usize) -> (TokenStream, Shape) {
+    let square = || Shape::Columns { rows: n };
+    match function {
+        Function::ForwardKinematics => (quote!(Matrix4<f64>), Shape::Matrix4),
+        Function::Jacobian | Function::JacobianDerivative => {
+            (quote!(SMatrix<f64, 6, DOF>), Shape::Columns { rows: 6 })
+        }
+        Function::JacobianDotQd => (quote!(Vector6<f64>), Shape::Vector6),
+        Function::MassMatrix | Function::MassMatrixInverse => {
+            (quote!(SMatrix<f64, DOF, DOF>), square())
+        }
+        Function::Coriolis
+        | Function::Gravity
+        | Function::Friction
+        | Function::InverseDynamics
+        | Function::ForwardDynamics => (quote!(SVector<f64, DOF>), Shape::Vector),
+        Function::Dynamics => (
+            quote!(projdyn::generated::Dynamics<DOF>),
+            Shape::Struct {
                 path: "projdyn::generated::Dynamics",
                 fields: vec![
-                    ("mass_matrix", Shape::Columns { rows: n }, n * n),
+                    ("mass_matrix", square(), n * n),
                     ("coriolis", Shape::Vector, n),
                     ("gravity", Shape::Vector, n),
                     ("friction", Shape::Vector, n),
                 ],
             },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "kinematics",
-            summary: "The tool pose, J(q) and J-dot qd in one pass, sharing every common subexpression.",
-            algorithm: "the forward recursion of body poses and the Newton-Euler forward pass on one expression graph",
-            arguments: &["q", "qd"],
-            returns: quote!(projdyn::generated::Kinematics<DOF>),
-            outputs: [
-                out.forward_kinematics.iter().flatten().copied().collect::<Vec<_>>(),
-                out.jacobian.iter().flatten().copied().collect(),
-                out.jacobian_dot_qd.to_vec(),
-            ]
-            .concat(),
-            shape: Shape::Struct {
+        ),
+        Function::Kinematics => (
+            quote!(projdyn::generated::Kinematics<DOF>),
+            Shape::Struct {
                 path: "projdyn::generated::Kinematics",
                 fields: vec![
                     ("pose", Shape::Matrix4, 16),
@@ -206,146 +134,57 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     ("jacobian_dot_qd", Shape::Vector6, 6),
                 ],
             },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "inverse_dynamics",
-            summary: "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd) (DOF): the joint torques (N m) or forces (N) the motors deliver.",
-            algorithm: "recursive Newton-Euler",
-            arguments: &["q", "qd", "qdd"],
-            returns: quote!(SVector<f64, DOF>),
-            outputs: out.inverse_dynamics.clone(),
-            shape: Shape::Vector,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "mass_matrix_inverse",
-            summary: "The inverse of the joint-space inertia matrix, M(q)^-1 (DOF x DOF), symmetric positive definite.",
-            algorithm: "the composite-rigid-body algorithm and a symbolic LDL^T of M, inverted through its factors",
-            arguments: &["q"],
-            returns: quote!(SMatrix<f64, DOF, DOF>),
-            outputs: out.mass_matrix_inverse.iter().flatten().copied().collect(),
-            shape: Shape::Columns { rows: n },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "forward_dynamics",
-            summary: "Forward dynamics qdd(q, qd, tau) (DOF): the joint accelerations with M(q) qdd + b(q, qd) + g(q) + friction(qd) = tau.",
-            algorithm: "the composite-rigid-body algorithm, recursive Newton-Euler and a symbolic LDL^T solve of M",
-            arguments: &["q", "qd", "tau"],
-            returns: quote!(SVector<f64, DOF>),
-            outputs: out.forward_dynamics.clone(),
-            shape: Shape::Vector,
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "jacobian_derivative",
-            summary: "J-dot(q, qd) (6 x DOF), the time derivative of the geometric Jacobian: rows as in `jacobian`, base frame; J-dot qd is `jacobian_dot_qd`.",
-            algorithm: "forward-mode differentiation of the Jacobian along qd",
-            arguments: &["q", "qd"],
-            returns: quote!(SMatrix<f64, 6, DOF>),
-            outputs: out.jacobian_derivative.iter().flatten().copied().collect(),
-            shape: Shape::Columns { rows: 6 },
-            method_of: Trait::Robot,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "inverse_dynamics_derivatives",
-            summary: "The derivatives of inverse dynamics (d tau / d q, d tau / d qd), each DOF x DOF, column j the derivative by joint j: friction's viscous part included, its Coulomb part's derivative zero (it is away from qd = 0, where sgn jumps). d tau / d qdd is M(q).",
-            algorithm: "forward-mode differentiation of the recursive Newton-Euler expression graph",
-            arguments: &["q", "qd", "qdd"],
-            returns: quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
-            outputs: [
-                out.inverse_dynamics_dq.concat(),
-                out.inverse_dynamics_dqd.concat(),
-            ]
-            .concat(),
-            shape: Shape::Tuple(vec![
-                (Shape::Columns { rows: n }, n * n),
-                (Shape::Columns { rows: n }, n * n),
-            ]),
-            method_of: Trait::Robot,
-            first: vec![],
-            long: true,
-        },
-        FunctionSpec {
-            name: "forward_dynamics_derivatives",
-            summary: "The derivatives of forward dynamics (d qdd / d q, d qdd / d qd, d qdd / d tau = M(q)^-1), each DOF x DOF, column j the derivative by joint j (by tau_j for the last), at qdd = forward_dynamics(q, qd, tau); friction as in `inverse_dynamics_derivatives`.",
-            algorithm: "the forward-mode derivatives of recursive Newton-Euler at qdd = forward_dynamics and M^-1 by a symbolic LDL^T of M, in closed form, then the products -M^-1 d tau by `projdyn::derivatives::forward_from_inverse` (2 DOF^3 multiply-adds, not in the count below)",
-            arguments: &["q", "qd", "tau"],
-            returns: quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
-            outputs: [
-                out.dtau_dq_at_forward_dynamics.concat(),
-                out.dtau_dqd_at_forward_dynamics.concat(),
-                out.mass_matrix_inverse.concat(),
-            ]
-            .concat(),
-            shape: Shape::Call {
+        ),
+        Function::InverseDynamicsDerivatives => (
+            quote!((SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>)),
+            Shape::Tuple(vec![(square(), n * n), (square(), n * n)]),
+        ),
+        Function::ForwardDynamicsDerivatives => (
+            quote!((
+                SMatrix<f64, DOF, DOF>,
+                SMatrix<f64, DOF, DOF>,
+                SMatrix<f64, DOF, DOF>
+            )),
+            Shape::Call {
                 function: "projdyn::generated::forward_from_inverse::<F, DOF>",
                 argument: Box::new(Shape::Tuple(vec![
-                    (Shape::Columns { rows: n }, n * n),
-                    (Shape::Columns { rows: n }, n * n),
-                    (Shape::Columns { rows: n }, n * n),
+                    (square(), n * n),
+                    (square(), n * n),
+                    (square(), n * n),
                 ])),
             },
-            // The factorisation is a chain of dependent divisions: started
-            // first, the derivatives' independent arithmetic overlaps it
-            // (0.77 us against 1.19 us in graph order, on the Panda).
-            method_of: Trait::Robot,
-            first: out.mass_matrix_inverse.concat(),
-            long: true,
-        },
-        FunctionSpec {
-            name: "regressor",
-            summary: "The regressor Y(q, qd, qdd) (DOF x STANDARD_PARAMETER_COUNT): `regressor * STANDARD_PARAMETERS` is `inverse_dynamics`, column k the torques per unit of standard parameter k (`STANDARD_PARAMETER_NAMES`).",
-            algorithm: "forward-mode differentiation of recursive Newton-Euler by its inertial, armature and friction parameters as symbols",
-            arguments: &["q", "qd", "qdd"],
-            returns: quote!(SMatrix<f64, DOF, STANDARD_PARAMETER_COUNT>),
-            outputs: out.regressor.concat(),
-            shape: Shape::Columns { rows: n },
-            method_of: Trait::Parameters,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "base_regressor",
-            summary: "The base regressor (DOF x BASE_PARAMETER_COUNT), the columns of `regressor` for the base parameters: `base_regressor * BASE_PARAMETERS` is `inverse_dynamics`, and stacked over exciting states it has full column rank.",
-            algorithm: "the regressor's columns of the base parameters",
-            arguments: &["q", "qd", "qdd"],
-            returns: quote!(SMatrix<f64, DOF, BASE_PARAMETER_COUNT>),
-            outputs: derivation
-                .base_parameters
-                .columns
-                .iter()
-                .flat_map(|&k| out.regressor[k].iter().copied())
-                .collect(),
-            shape: Shape::Columns { rows: n },
-            method_of: Trait::Parameters,
-            first: vec![],
-            long: false,
-        },
-        FunctionSpec {
-            name: "payload_regressor",
-            summary: "The payload's regressor Y_p(q, qd, qdd) (DOF x 10): the joint torques of a rigid body fixed to the tool frame, per unit of each of its parameters XXp, XYp, XZp, YYp, YZp, ZZp (inertia about the tool origin, tool axes), MXp, MYp, MZp (first moment m c, tool frame), Mp (mass); `projdyn::payload::WithPayload` adds Y_p pi to inverse dynamics.",
-            algorithm: "recursive Newton-Euler with the payload's parameters as symbols on the last body, differentiated by them",
-            arguments: &["q", "qd", "qdd"],
-            returns: quote!(SMatrix<f64, DOF, 10>),
-            outputs: out.payload_regressor.concat(),
-            shape: Shape::Columns { rows: n },
-            method_of: Trait::Payload,
-            first: vec![],
-            long: false,
-        },
-    ]
+        ),
+        Function::Regressor => (
+            quote!(SMatrix<f64, DOF, STANDARD_PARAMETER_COUNT>),
+            square(),
+        ),
+        Function::BaseRegressor => (quote!(SMatrix<f64, DOF, BASE_PARAMETER_COUNT>), square()),
+        Function::PayloadRegressor => (quote!(SMatrix<f64, DOF, 10>), square()),
+    }
+}
+
+/// The specs of every function the derivation built, in emission order.
+fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
+    let n = derivation.inputs.q.len();
+    Function::ALL
+        .into_iter()
+        .filter_map(|function| {
+            let outputs = function.outputs(derivation)?;
+            let (returns, shape) = rust_form(function, n);
+            let spec = FunctionSpec::new(function, outputs, returns, shape);
+            Some(match function {
+                Function::InverseDynamicsDerivatives => spec.long(),
+                // The factorisation is a chain of dependent divisions: started
+                // first, the derivatives' independent arithmetic overlaps it
+                // (0.77 us against 1.19 us in graph order, on the Panda).
+                Function::ForwardDynamicsDerivatives => {
+                    let inverse = Function::MassMatrixInverse.outputs(derivation)?;
+                    spec.long().first(inverse)
+                }
+                _ => spec,
+            })
+        })
+        .collect()
 }
 
 /// The first function whose outputs reach a constant that is not finite
@@ -382,11 +221,13 @@ fn function_tokens(
     let body = function::body(&derivation.graph, &spec.outputs, &spec.first, &spec.shape);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
     let docs = doc_lines(&[
-        spec.summary.to_string(),
+        spec.function.summary().to_string(),
         String::new(),
         format!(
             "Robot `{}` from `{}`, by {}.",
-            chain.name, chain.source, spec.algorithm
+            chain.name,
+            chain.source,
+            spec.function.algorithm()
         ),
         format!("Operations: {counts}."),
         String::new(),
@@ -567,7 +408,7 @@ fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
 fn trait_methods(specs: &[FunctionSpec], which: Trait) -> Vec<TokenStream> {
     specs
         .iter()
-        .filter(|spec| spec.method_of == which)
+        .filter(|spec| spec.method_of() == which)
         .map(|spec| {
             let name = format_ident!("{}", spec.name);
             let returns = &spec.returns;
@@ -646,9 +487,9 @@ fn combination_text(name: &str, terms: &[(usize, f64)], standard: &[String]) -> 
 
 /// The standard and base parameters as constants: names, values, and each
 /// base parameter's combination, as data and in the docs.
-fn parameter_constants(chain: &Chain, derivation: &Derivation) -> TokenStream {
+fn parameter_constants(chain: &Chain, parameters: &ParameterOutputs) -> TokenStream {
     let standard = crate::derive::regressor::standard_parameter_names(chain.dof());
-    let base = &derivation.base_parameters;
+    let base = &parameters.base;
     let base_names: Vec<String> = base
         .combinations
         .iter()
@@ -670,7 +511,7 @@ fn parameter_constants(chain: &Chain, derivation: &Derivation) -> TokenStream {
         proc_macro2::Literal::usize_unsuffixed(standard.len()),
         proc_macro2::Literal::usize_unsuffixed(base_names.len()),
     );
-    let standard_values = derivation.standard_parameters.iter().map(|&v| literal(v));
+    let standard_values = parameters.standard.iter().map(|&v| literal(v));
     let base_values = base.values.iter().map(|&v| literal(v));
     let combinations = base.combinations.iter().map(|terms| {
         let terms = terms.iter().map(|&(k, c)| {
@@ -829,7 +670,10 @@ pub fn module_source(
     }];
     items.push(limit_constants(chain));
     items.push(friction_constant(chain));
-    items.push(parameter_constants(chain, derivation));
+    let parameters = derivation.outputs.parameters.as_ref();
+    if let Some(parameters) = parameters {
+        items.push(parameter_constants(chain, parameters));
+    }
     let mut counts = Vec::new();
     let specs = function_specs(derivation);
     for spec in &specs {
@@ -837,9 +681,15 @@ pub fn module_source(
         items.push(tokens);
         counts.push((spec.name, count));
     }
-    items.push(model_impl(chain, &specs));
-    items.push(parameters_impl(chain, &specs));
-    items.push(payload_impl(chain, &specs));
+    // A trait is implemented only where every one of its functions was
+    // derived (a partial derivation emits its functions alone).
+    if derivation.stages == Stages::ALL {
+        items.push(model_impl(chain, &specs));
+    }
+    if parameters.is_some() {
+        items.push(parameters_impl(chain, &specs));
+        items.push(payload_impl(chain, &specs));
+    }
     let file: syn::File = syn::parse2(quote!(#(#items)*))?;
     let header = format!(
         "// Closed-form dynamics of `{}`, generated by projdyn-codegen from `{}`.\n// Do not edit: change the YAML file and rebuild.\n\n",

@@ -1,0 +1,325 @@
+//! The functions the generator makes, as data: each one's name, arguments,
+//! meaning, the derivation stages it needs and the graph nodes of its
+//! result. The emitter (Rust source) and any other back end read this one
+//! table, so a function is added in one place.
+//!
+//! | function | arguments | result | stages |
+//! |---|---|---|---|
+//! | forward_kinematics | q | 4 x 4 tool pose | kinematics |
+//! | jacobian | q | 6 x n | kinematics |
+//! | jacobian_dot_qd | q, qd | 6 | kinematics |
+//! | mass_matrix | q | n x n | dynamics |
+//! | coriolis, gravity, friction | q, qd / q / qd | n | dynamics |
+//! | dynamics | q, qd | M, b, g, friction | dynamics |
+//! | kinematics | q, qd | pose, J, J-dot qd | kinematics |
+//! | inverse_dynamics | q, qd, qdd | n | dynamics |
+//! | mass_matrix_inverse | q | n x n | forward |
+//! | forward_dynamics | q, qd, tau | n | forward |
+//! | jacobian_derivative | q, qd | 6 x n | jacobian_derivative |
+//! | inverse_dynamics_derivatives | q, qd, qdd | 2 of n x n | inverse_derivatives |
+//! | forward_dynamics_derivatives | q, qd, tau | 3 of n x n | forward_derivatives |
+//! | regressor, base_regressor, payload_regressor | q, qd, qdd | n x P, n x B, n x 10 | parameters |
+
+use crate::derive::{Derivation, Stages};
+use crate::graph::Id;
+
+/// One generated function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum Function {
+    /// The tool pose.
+    ForwardKinematics,
+    /// The geometric Jacobian.
+    Jacobian,
+    /// J-dot qd.
+    JacobianDotQd,
+    /// M(q).
+    MassMatrix,
+    /// b(q, qd).
+    Coriolis,
+    /// g(q).
+    Gravity,
+    /// Joint friction.
+    Friction,
+    /// M, b, g and friction in one pass.
+    Dynamics,
+    /// Pose, J and J-dot qd in one pass.
+    Kinematics,
+    /// tau(q, qd, qdd).
+    InverseDynamics,
+    /// M(q)^-1.
+    MassMatrixInverse,
+    /// qdd(q, qd, tau).
+    ForwardDynamics,
+    /// J-dot.
+    JacobianDerivative,
+    /// d tau / d q, d tau / d qd.
+    InverseDynamicsDerivatives,
+    /// d qdd / d q, d qdd / d qd, d qdd / d tau.
+    ForwardDynamicsDerivatives,
+    /// Y(q, qd, qdd).
+    Regressor,
+    /// Y_b(q, qd, qdd).
+    BaseRegressor,
+    /// Y_p(q, qd, qdd).
+    PayloadRegressor,
+}
+
+/// The trait a generated function is a method of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Trait {
+    /// `projdyn::RobotModel`.
+    Robot,
+    /// `projdyn::parameters::LinearInParameters`.
+    Parameters,
+    /// `projdyn::payload::CarriesPayload`.
+    Payload,
+}
+
+impl Function {
+    /// Every function, in emission order.
+    pub const ALL: [Function; 18] = [
+        Function::ForwardKinematics,
+        Function::Jacobian,
+        Function::JacobianDotQd,
+        Function::MassMatrix,
+        Function::Coriolis,
+        Function::Gravity,
+        Function::Friction,
+        Function::Dynamics,
+        Function::Kinematics,
+        Function::InverseDynamics,
+        Function::MassMatrixInverse,
+        Function::ForwardDynamics,
+        Function::JacobianDerivative,
+        Function::InverseDynamicsDerivatives,
+        Function::ForwardDynamicsDerivatives,
+        Function::Regressor,
+        Function::BaseRegressor,
+        Function::PayloadRegressor,
+    ];
+
+    /// Its name, as generated code and the runtime's traits spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::ForwardKinematics => "forward_kinematics",
+            Function::Jacobian => "jacobian",
+            Function::JacobianDotQd => "jacobian_dot_qd",
+            Function::MassMatrix => "mass_matrix",
+            Function::Coriolis => "coriolis",
+            Function::Gravity => "gravity",
+            Function::Friction => "friction",
+            Function::Dynamics => "dynamics",
+            Function::Kinematics => "kinematics",
+            Function::InverseDynamics => "inverse_dynamics",
+            Function::MassMatrixInverse => "mass_matrix_inverse",
+            Function::ForwardDynamics => "forward_dynamics",
+            Function::JacobianDerivative => "jacobian_derivative",
+            Function::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
+            Function::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
+            Function::Regressor => "regressor",
+            Function::BaseRegressor => "base_regressor",
+            Function::PayloadRegressor => "payload_regressor",
+        }
+    }
+
+    /// The function named `name`.
+    pub fn from_name(name: &str) -> Option<Function> {
+        Function::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Its argument vectors, in order: `q`, `qd`, `qdd`, `tau`.
+    pub fn arguments(self) -> &'static [&'static str] {
+        match self {
+            Function::ForwardKinematics
+            | Function::Jacobian
+            | Function::MassMatrix
+            | Function::Gravity
+            | Function::MassMatrixInverse => &["q"],
+            Function::Friction => &["qd"],
+            Function::JacobianDotQd
+            | Function::Coriolis
+            | Function::Dynamics
+            | Function::Kinematics
+            | Function::JacobianDerivative => &["q", "qd"],
+            Function::ForwardDynamics | Function::ForwardDynamicsDerivatives => &["q", "qd", "tau"],
+            Function::InverseDynamics
+            | Function::InverseDynamicsDerivatives
+            | Function::Regressor
+            | Function::BaseRegressor
+            | Function::PayloadRegressor => &["q", "qd", "qdd"],
+        }
+    }
+
+    /// What it computes, with sizes, frames and units: the first line of its doc.
+    pub fn summary(self) -> &'static str {
+        match self {
+            Function::ForwardKinematics => "Tool frame in the base frame, a 4x4 homogeneous transform (m).",
+            Function::Jacobian => "Geometric Jacobian J(q) (6 x DOF): rows 0-2 the linear velocity of the tool origin, rows 3-5 the angular velocity, base frame.",
+            Function::JacobianDotQd => "J-dot(q, qd) * qd (6): the tool's linear and angular acceleration at qdd = 0, base frame.",
+            Function::MassMatrix => "Joint-space inertia matrix M(q) (DOF x DOF), symmetric positive definite, each joint's armature on its diagonal.",
+            Function::Coriolis => "Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (DOF), without gravity.",
+            Function::Gravity => "Gravity torques g(q) (DOF).",
+            Function::Friction => "Joint friction viscous qd + coulomb sgn(qd) + offset (DOF), sgn(0) = 0: N m (N for prismatic joints).",
+            Function::Dynamics => "M(q), b(q, qd), g(q) and friction(qd) in one pass, sharing every common subexpression: what a controller needs each sample.",
+            Function::Kinematics => "The tool pose, J(q) and J-dot qd in one pass, sharing every common subexpression.",
+            Function::InverseDynamics => "Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd) (DOF): the joint torques (N m) or forces (N) the motors deliver.",
+            Function::MassMatrixInverse => "The inverse of the joint-space inertia matrix, M(q)^-1 (DOF x DOF), symmetric positive definite.",
+            Function::ForwardDynamics => "Forward dynamics qdd(q, qd, tau) (DOF): the joint accelerations with M(q) qdd + b(q, qd) + g(q) + friction(qd) = tau.",
+            Function::JacobianDerivative => "J-dot(q, qd) (6 x DOF), the time derivative of the geometric Jacobian: rows as in `jacobian`, base frame; J-dot qd is `jacobian_dot_qd`.",
+            Function::InverseDynamicsDerivatives => "The derivatives of inverse dynamics (d tau / d q, d tau / d qd), each DOF x DOF, column j the derivative by joint j: friction's viscous part included, its Coulomb part's derivative zero (it is away from qd = 0, where sgn jumps). d tau / d qdd is M(q).",
+            Function::ForwardDynamicsDerivatives => "The derivatives of forward dynamics (d qdd / d q, d qdd / d qd, d qdd / d tau = M(q)^-1), each DOF x DOF, column j the derivative by joint j (by tau_j for the last), at qdd = forward_dynamics(q, qd, tau); friction as in `inverse_dynamics_derivatives`.",
+            Function::Regressor => "The regressor Y(q, qd, qdd) (DOF x STANDARD_PARAMETER_COUNT): `regressor * STANDARD_PARAMETERS` is `inverse_dynamics`, column k the torques per unit of standard parameter k (`STANDARD_PARAMETER_NAMES`).",
+            Function::BaseRegressor => "The base regressor (DOF x BASE_PARAMETER_COUNT), the columns of `regressor` for the base parameters: `base_regressor * BASE_PARAMETERS` is `inverse_dynamics`, and stacked over exciting states it has full column rank.",
+            Function::PayloadRegressor => "The payload's regressor Y_p(q, qd, qdd) (DOF x 10): the joint torques of a rigid body fixed to the tool frame, per unit of each of its parameters XXp, XYp, XZp, YYp, YZp, ZZp (inertia about the tool origin, tool axes), MXp, MYp, MZp (first moment m c, tool frame), Mp (mass); `projdyn::payload::WithPayload` adds Y_p pi to inverse dynamics.",
+        }
+    }
+
+    /// How it is derived, for its doc: "by <algorithm>".
+    pub fn algorithm(self) -> &'static str {
+        match self {
+            Function::ForwardKinematics => "forward recursion of body poses",
+            Function::Jacobian => "base-frame joint axes, z_i x (p_tool - p_i) for revolute joints",
+            Function::JacobianDotQd => "Newton-Euler forward pass with qdd = 0 and no gravity",
+            Function::MassMatrix => "composite-rigid-body algorithm",
+            Function::Coriolis => "recursive Newton-Euler with qdd = 0 and no gravity",
+            Function::Gravity => "recursive Newton-Euler with qd = qdd = 0",
+            Function::Friction => "each joint's friction coefficients",
+            Function::Dynamics => "the composite-rigid-body algorithm and recursive Newton-Euler on one expression graph",
+            Function::Kinematics => "the forward recursion of body poses and the Newton-Euler forward pass on one expression graph",
+            Function::InverseDynamics => "recursive Newton-Euler",
+            Function::MassMatrixInverse => "the composite-rigid-body algorithm and a symbolic LDL^T of M, inverted through its factors",
+            Function::ForwardDynamics => "the composite-rigid-body algorithm, recursive Newton-Euler and a symbolic LDL^T solve of M",
+            Function::JacobianDerivative => "forward-mode differentiation of the Jacobian along qd",
+            Function::InverseDynamicsDerivatives => "forward-mode differentiation of the recursive Newton-Euler expression graph",
+            Function::ForwardDynamicsDerivatives => "the forward-mode derivatives of recursive Newton-Euler at qdd = forward_dynamics and M^-1 by a symbolic LDL^T of M, in closed form, then the products -M^-1 d tau by `projdyn::derivatives::forward_from_inverse` (2 DOF^3 multiply-adds, not in the count below)",
+            Function::Regressor => "forward-mode differentiation of recursive Newton-Euler by its inertial, armature and friction parameters as symbols",
+            Function::BaseRegressor => "the regressor's columns of the base parameters",
+            Function::PayloadRegressor => "recursive Newton-Euler with the payload's parameters as symbols on the last body, differentiated by them",
+        }
+    }
+
+    /// The trait whose method of the same name calls it.
+    pub fn method_of(self) -> Trait {
+        match self {
+            Function::Regressor | Function::BaseRegressor => Trait::Parameters,
+            Function::PayloadRegressor => Trait::Payload,
+            _ => Trait::Robot,
+        }
+    }
+
+    /// The derivation stages its result needs.
+    pub fn stages(self) -> Stages {
+        let mut stages = Stages::NONE;
+        match self {
+            Function::ForwardKinematics
+            | Function::Jacobian
+            | Function::JacobianDotQd
+            | Function::Kinematics => stages.kinematics = true,
+            Function::MassMatrix
+            | Function::Coriolis
+            | Function::Gravity
+            | Function::Friction
+            | Function::Dynamics
+            | Function::InverseDynamics => stages.dynamics = true,
+            Function::MassMatrixInverse | Function::ForwardDynamics => stages.forward = true,
+            Function::JacobianDerivative => stages.jacobian_derivative = true,
+            Function::InverseDynamicsDerivatives => stages.inverse_derivatives = true,
+            Function::ForwardDynamicsDerivatives => stages.forward_derivatives = true,
+            Function::Regressor | Function::BaseRegressor | Function::PayloadRegressor => {
+                stages.parameters = true
+            }
+        }
+        stages.with_prerequisites()
+    }
+
+    /// The graph nodes of its result, in the order the result lays them
+    /// out: the tool pose row by row, every other matrix column by column,
+    /// the parts of a combined result one after the other. None when the
+    /// derivation did not build its stages.
+    pub fn outputs(self, derivation: &Derivation) -> Option<Vec<Id>> {
+        let out = &derivation.outputs;
+        let columns = |m: &[Vec<Id>]| m.concat();
+        Some(match self {
+            Function::ForwardKinematics => out.kinematics.as_ref()?.forward_kinematics.concat(),
+            Function::Jacobian => out.kinematics.as_ref()?.jacobian.concat(),
+            Function::JacobianDotQd => out.kinematics.as_ref()?.jacobian_dot_qd.to_vec(),
+            // M and M^-1 are symmetric: row by row is column by column.
+            Function::MassMatrix => columns(&out.dynamics.as_ref()?.mass_matrix),
+            Function::Coriolis => out.dynamics.as_ref()?.coriolis.clone(),
+            Function::Gravity => out.dynamics.as_ref()?.gravity.clone(),
+            Function::Friction => out.dynamics.as_ref()?.friction.clone(),
+            Function::Dynamics => {
+                let d = out.dynamics.as_ref()?;
+                [
+                    columns(&d.mass_matrix),
+                    d.coriolis.clone(),
+                    d.gravity.clone(),
+                    d.friction.clone(),
+                ]
+                .concat()
+            }
+            Function::Kinematics => {
+                let k = out.kinematics.as_ref()?;
+                [
+                    k.forward_kinematics.concat(),
+                    k.jacobian.concat(),
+                    k.jacobian_dot_qd.to_vec(),
+                ]
+                .concat()
+            }
+            Function::InverseDynamics => out.dynamics.as_ref()?.inverse_dynamics.clone(),
+            Function::MassMatrixInverse => columns(&out.forward.as_ref()?.mass_matrix_inverse),
+            Function::ForwardDynamics => out.forward.as_ref()?.forward_dynamics.clone(),
+            Function::JacobianDerivative => out.jacobian_derivative.as_ref()?.concat(),
+            Function::InverseDynamicsDerivatives => {
+                let d = out.inverse_derivatives.as_ref()?;
+                [d.dq.concat(), d.dqd.concat()].concat()
+            }
+            Function::ForwardDynamicsDerivatives => {
+                let d = out.forward_derivatives.as_ref()?;
+                let inverse = columns(&out.forward.as_ref()?.mass_matrix_inverse);
+                [d.dtau_dq.concat(), d.dtau_dqd.concat(), inverse].concat()
+            }
+            Function::Regressor => out.parameters.as_ref()?.regressor.concat(),
+            Function::BaseRegressor => {
+                let p = out.parameters.as_ref()?;
+                p.base
+                    .columns
+                    .iter()
+                    .flat_map(|&k| p.regressor[k].iter().copied())
+                    .collect()
+            }
+            Function::PayloadRegressor => out.parameters.as_ref()?.payload_regressor.concat(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_function_is_found_by_its_name() {
+        for f in Function::ALL {
+            assert_eq!(Function::from_name(f.name()), Some(f));
+        }
+        assert_eq!(Function::from_name("rnea"), None);
+    }
+
+    #[test]
+    fn a_partial_derivation_has_what_it_was_asked_for_and_nothing_later() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/planar_2r.yaml");
+        let chain = crate::parse::load_chain(std::path::Path::new(path), "planar_2r.yaml", None)
+            .map(|loaded| loaded.chain)
+            .unwrap();
+        let derivation = crate::derive::derive_only(&chain, Function::ForwardDynamics.stages());
+        assert!(Function::ForwardDynamics.outputs(&derivation).is_some());
+        assert!(Function::MassMatrix.outputs(&derivation).is_some());
+        assert!(Function::Jacobian.outputs(&derivation).is_none());
+        assert!(Function::Regressor.outputs(&derivation).is_none());
+        assert!(Function::InverseDynamicsDerivatives
+            .outputs(&derivation)
+            .is_none());
+    }
+}

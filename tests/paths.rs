@@ -7,6 +7,13 @@
 //!   function also uses elsewhere is not fused there;
 //! - the fused path agrees with the plain one to rounding.
 //!
+//! - the plain path agrees with the numeric reference, so the scalar code is
+//!   checked directly on every CPU (the agreement tests see the default
+//!   path, which is the fused one where the CPU has AVX2 and FMA).
+//!
+//! On a CPU without AVX2 and FMA both paths are the plain one and the
+//! comparisons between them are equalities; the test says so on stderr.
+//!
 //! Its own test binary, and one test: the path is process-wide.
 
 // A failed set-up is a failed test.
@@ -15,7 +22,8 @@
 use nalgebra::{SMatrix, SVector};
 use projdyn::fma;
 use projdyn::RobotModel;
-use projdyn_tests::{load, Rng};
+use projdyn_codegen::reference;
+use projdyn_tests::{dynamic, load, Rng};
 
 /// Every output of the seven separate functions and the two combined ones.
 struct Outputs {
@@ -79,6 +87,14 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
         let forward = model.forward_dynamics_derivatives(&q, &qd, &tau);
         fma::force_plain(true);
         let plain = outputs(&model, &q, &qd);
+        let plain_tau = model.inverse_dynamics(&q, &qd, &qdd);
+        let reference_tau =
+            reference::inverse_dynamics(&robot, &dynamic(&q), &dynamic(&qd), &dynamic(&qdd));
+        assert!(
+            relative(plain_tau.as_slice(), reference_tau.as_slice()) <= 1e-10,
+            "{}: state {state}: the plain path's inverse dynamics disagrees with the reference",
+            R::NAME
+        );
         let plain_derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
         let plain_forward = model.forward_dynamics_derivatives(&q, &qd, &tau);
         // Through M^-1 the rounding differences grow with cond(M).
@@ -129,6 +145,9 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
 
 #[test]
 fn both_paths_on_every_robot() {
+    if !fma::detected() {
+        eprintln!("note: this CPU lacks AVX2 + FMA: both paths are the plain one; only the plain path against the reference is a check here");
+    }
     macro_rules! check_each {
         ($module:ident, $type:ident, $file:literal) => {
             check(projdyn_robots::$module::$type, $file);

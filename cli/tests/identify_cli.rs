@@ -13,9 +13,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-mod common;
-
-use common::{multisine, Noise};
+use projdyn_tests::{multisine, Rng};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -38,7 +36,7 @@ fn identify(args: &[&str]) -> Output {
 /// posture; torques with 0.02 N m of Gaussian noise; columns t, q, tau.
 fn samples_csv() -> String {
     let q0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
-    let mut rng = Noise(11);
+    let mut rng = Rng::new(11);
     let states = multisine(q0, 1.2, &mut rng, 12_000, 200.0);
     let mut csv = String::from("t,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7\n");
     for (s, (q, qd, qdd)) in states.iter().enumerate() {

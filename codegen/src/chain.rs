@@ -147,13 +147,6 @@ pub struct Friction {
     pub offset: f64,
 }
 
-impl Friction {
-    /// Whether every coefficient is zero.
-    pub fn is_zero(&self) -> bool {
-        self.viscous == 0.0 && self.coulomb == 0.0 && self.offset == 0.0
-    }
-}
-
 /// What the joint's motor adds to the rigid body: the rotor inertia seen at
 /// the joint (kg m^2, kg for prismatic) on M's diagonal, and friction.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

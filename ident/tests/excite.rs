@@ -11,9 +11,7 @@ use projdyn_ident::excite::{excite, Excitation, ExciteOptions};
 use projdyn_ident::identify::{identify, Observation};
 use projdyn_robots::panda::Panda;
 
-mod common;
-
-use common::Noise;
+use projdyn_tests::Rng;
 
 /// Samples of `e` over `periods` periods at 100 Hz, torques with 0.02 N m noise.
 fn samples<const N: usize, R: RobotModel<N>>(
@@ -21,7 +19,7 @@ fn samples<const N: usize, R: RobotModel<N>>(
     e: &Excitation<N>,
     periods: usize,
 ) -> Vec<Observation<N>> {
-    let mut rng = Noise(5);
+    let mut rng = Rng::new(5);
     let count = (e.period() * 100.0) as usize * periods;
     (0..count)
         .map(|s| {

@@ -11,9 +11,7 @@ use projdyn_ident::identify::{identify, IdentifyError, Observation};
 use projdyn_robots::panda::Panda;
 use projdyn_robots::phantom_omni::PhantomOmni;
 
-mod common;
-
-use common::{multisine, Noise, State};
+use projdyn_tests::{multisine, Rng, State};
 
 /// The multi-sine of `seed` at 100 Hz.
 fn trajectory<const N: usize>(
@@ -22,7 +20,7 @@ fn trajectory<const N: usize>(
     seed: u64,
     samples: usize,
 ) -> Vec<State<N>> {
-    multisine(q0, amplitude, &mut Noise(seed), samples, 100.0)
+    multisine(q0, amplitude, &mut Rng::new(seed), samples, 100.0)
 }
 
 fn observations<R: RobotModel<N>, const N: usize>(
@@ -31,7 +29,7 @@ fn observations<R: RobotModel<N>, const N: usize>(
     sigma: f64,
     seed: u64,
 ) -> Vec<Observation<N>> {
-    let mut noise = Noise(seed);
+    let mut noise = Rng::new(seed);
     states
         .iter()
         .map(|&(q, qd, qdd)| Observation {
@@ -123,7 +121,12 @@ fn the_panda_gives_back_its_base_parameters() {
         well >= 5,
         "Panda: only {well} of 69 base parameters determined to a third of a percent"
     );
-    assert!(rms > 0.0);
+    // Fresh samples carry fresh noise: a prediction closer than the noise
+    // would mean the check reused the fitted data.
+    assert!(
+        rms > 0.9 * 0.02,
+        "prediction RMS {rms:.4} is below the noise"
+    );
 }
 
 #[test]

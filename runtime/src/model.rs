@@ -132,7 +132,12 @@ pub trait RobotModel<const N: usize> {
 
     /// M(q)^-1 (N x N). The default inverts [`Self::mass_matrix`] by
     /// Cholesky; generated robots override it with a closed form (a symbolic
-    /// LDL^T). NaN entries if M is not positive definite.
+    /// LDL^T).
+    ///
+    /// Where M is not positive definite (a model whose joint moves no mass
+    /// and has no armature) there is no inverse: every entry is NaN, never a
+    /// partial result, so the finiteness checks of the controllers and the
+    /// simulator ([`crate::Error::NonFinite`]) catch it at the first use.
     fn mass_matrix_inverse(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         self.mass_matrix(q)
             .cholesky()
@@ -140,7 +145,8 @@ pub trait RobotModel<const N: usize> {
     }
     /// Forward dynamics: qdd with M(q) qdd + b + g + friction(qd) = tau. The
     /// default solves with [`Self::dynamics`] by Cholesky; generated robots
-    /// override it with a closed form. NaN if M is not positive definite.
+    /// override it with a closed form. Every entry NaN where M is not
+    /// positive definite, as [`Self::mass_matrix_inverse`].
     fn forward_dynamics(
         &self,
         q: &SVector<f64, N>,
@@ -235,5 +241,60 @@ pub trait RobotModel<const N: usize> {
     /// ([`Dynamics::nonlinear_effects`]).
     fn nonlinear_effects(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         self.dynamics(q, qd).nonlinear_effects()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A joint that moves nothing: M = 0.
+    struct Massless;
+
+    impl RobotModel<2> for Massless {
+        const NAME: &'static str = "massless";
+        fn joint_names(&self) -> [&'static str; 2] {
+            ["a", "b"]
+        }
+        fn forward_kinematics(&self, _q: &SVector<f64, 2>) -> Matrix4<f64> {
+            Matrix4::identity()
+        }
+        fn jacobian(&self, _q: &SVector<f64, 2>) -> SMatrix<f64, 6, 2> {
+            SMatrix::zeros()
+        }
+        fn jacobian_dot_qd(&self, _q: &SVector<f64, 2>, _qd: &SVector<f64, 2>) -> Vector6<f64> {
+            Vector6::zeros()
+        }
+        fn mass_matrix(&self, _q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+            SMatrix::from([[1.0, 0.0], [0.0, 0.0]])
+        }
+        fn coriolis(&self, _q: &SVector<f64, 2>, _qd: &SVector<f64, 2>) -> SVector<f64, 2> {
+            SVector::zeros()
+        }
+        fn gravity(&self, _q: &SVector<f64, 2>) -> SVector<f64, 2> {
+            SVector::zeros()
+        }
+        fn inverse_dynamics(
+            &self,
+            q: &SVector<f64, 2>,
+            _qd: &SVector<f64, 2>,
+            qdd: &SVector<f64, 2>,
+        ) -> SVector<f64, 2> {
+            self.mass_matrix(q) * qdd
+        }
+    }
+
+    #[test]
+    fn a_singular_mass_matrix_gives_nan_everywhere_not_a_partial_inverse() {
+        let z = SVector::zeros();
+        assert!(Massless.mass_matrix_inverse(&z).iter().all(|x| x.is_nan()));
+        let qdd = Massless.forward_dynamics(&z, &z, &SVector::from([1.0, 1.0]));
+        assert!(qdd.iter().all(|x| x.is_nan()));
+        let (dq, dqd, dtau) = Massless.forward_dynamics_derivatives(&z, &z, &z);
+        assert!(dq
+            .iter()
+            .chain(dqd.iter())
+            .chain(dtau.iter())
+            .all(|x| x.is_nan()));
     }
 }

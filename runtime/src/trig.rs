@@ -177,20 +177,11 @@ mod tests {
         an_angle_gets_the_same_bits_in_any_batch => same_bits_in_any_batch;
     }
 
-    /// xorshift64*, uniform in [lo, hi).
-    fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
-        *state ^= *state >> 12;
-        *state ^= *state << 25;
-        *state ^= *state >> 27;
-        let bits = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
-
     fn worst_error<const F: bool>(lo: f64, hi: f64, samples: usize) -> f64 {
-        let mut state = 0x9e37_79b9_7f4a_7c15;
+        let mut rng = crate::sim::SplitMix64(0x9e37_79b9_7f4a_7c15);
         let mut worst: f64 = 0.0;
         for _ in 0..samples {
-            let x = [uniform(&mut state, lo, hi)];
+            let x = [rng.uniform(lo, hi)];
             let (s, c) = sin_cos::<F, 1>(x);
             let (s_libm, c_libm) = ComplexField::sin_cos(x[0]);
             worst = worst.max((s[0] - s_libm).abs()).max((c[0] - c_libm).abs());

@@ -71,29 +71,30 @@ pub fn load_dh(relative: &str) -> Robot {
     }
 }
 
-/// A small seeded generator (SplitMix64): reproducible states without a dependency.
+/// The tests' seeded generator: the runtime's one generator
+/// ([`projdyn::sim::SplitMix64`]) with the joint-space draws the tests need.
 #[derive(Clone, Debug)]
-pub struct Rng(u64);
+pub struct Rng(projdyn::sim::SplitMix64);
 
 impl Rng {
     /// A generator from a seed.
     pub fn new(seed: u64) -> Self {
-        Rng(seed)
+        Rng(projdyn::sim::SplitMix64(seed))
     }
 
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
+        self.0.unit()
+    }
+
+    /// A standard normal sample.
+    pub fn gaussian(&mut self) -> f64 {
+        self.0.gaussian()
     }
 
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
+        self.0.uniform(lo, hi)
     }
 
     /// A joint-space vector: revolute in [-pi, pi], prismatic in [-0.3, 0.3] m, scaled.
@@ -522,4 +523,47 @@ pub mod chains {
     pub fn random_dh_chain(seed: u64, n: usize) -> Chain {
         chain_from_dh(&random_robot(seed, n), "random")
     }
+}
+
+/// q, qd and qdd at one sample.
+pub type State<const N: usize> = (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>);
+
+/// A plain multi-sine per joint: five harmonics of 0.25 Hz about `q0`,
+/// amplitudes (up to `amplitude` / 2) and phases drawn from `rng`, sampled
+/// at `rate` Hz.
+pub fn multisine<const N: usize>(
+    q0: [f64; N],
+    amplitude: f64,
+    rng: &mut Rng,
+    samples: usize,
+    rate: f64,
+) -> Vec<State<N>> {
+    let w = std::f64::consts::TAU * 0.25;
+    let coefficients: Vec<[(f64, f64); 5]> = (0..N)
+        .map(|_| {
+            std::array::from_fn(|_| {
+                (
+                    amplitude * (rng.unit() - 0.5),
+                    std::f64::consts::TAU * rng.unit(),
+                )
+            })
+        })
+        .collect();
+    (0..samples)
+        .map(|s| {
+            let t = s as f64 / rate;
+            let mut q = SVector::<f64, N>::from(q0);
+            let (mut qd, mut qdd) = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros());
+            for j in 0..N {
+                for (k, &(a, phase)) in coefficients[j].iter().enumerate() {
+                    let wk = w * (k + 1) as f64;
+                    let x = wk * t + phase;
+                    q[j] += a / (k + 1) as f64 * x.sin();
+                    qd[j] += a * w * x.cos();
+                    qdd[j] -= a * w * wk * x.sin();
+                }
+            }
+            (q, qd, qdd)
+        })
+        .collect()
 }

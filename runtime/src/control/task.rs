@@ -437,17 +437,6 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
 
     /// Q = (I + mu) P N, the map from a posture torque Gamma_0 to the torque
     /// that moves neither the task nor the contact force (module docs).
-    ///
-    /// # Errors
-    /// [`Error::Unsolvable`] if the task inertia does not exist.
-    pub fn posture_projector<const K: usize>(
-        &self,
-        d: &ConstrainedDynamics<N, K>,
-    ) -> Result<SMatrix<f64, N, N>, Error> {
-        let force = self.task_force(d, &SVector::zeros())?;
-        Ok(Self::posture_map(d, &force.J, &force.Lambda_c))
-    }
-
     fn posture_map<const K: usize>(
         d: &ConstrainedDynamics<N, K>,
         J: &SMatrix<f64, M, N>,

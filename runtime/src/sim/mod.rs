@@ -30,12 +30,12 @@
 
 mod actuator;
 mod filter;
-mod noise;
+pub mod noise;
 pub mod plant;
 
 pub use actuator::CurrentLimit;
 pub use filter::VelocityFilter;
-pub use noise::Gaussian;
+pub use noise::{Gaussian, SplitMix64};
 
 use crate::constraint::Constraint;
 use crate::control::Actuation;

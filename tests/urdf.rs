@@ -344,6 +344,51 @@ fn every_bad_urdf_is_rejected_with_its_message() {
     insta::assert_snapshot!("bad_urdf_messages", messages.join("\n"));
 }
 
+/// CAD placeholders (the TIAGo's antenna inertia) load, with a warning each,
+/// where they are negligible: fixed to the base, or merged into a moving
+/// body that stays positive semi-definite to rounding. On a body they would
+/// spoil, the same inertia is refused (`bad_urdf/indefinite_on_a_light_body.urdf`).
+#[test]
+fn indefinite_placeholder_inertias_load_where_they_are_negligible() {
+    let file = "tests/urdf/cad_rounding.urdf";
+    let loaded = load_chain(&workspace().join(file), file, Some("forearm")).unwrap();
+    let warnings: Vec<String> = loaded.warnings.iter().map(ToString::to_string).collect();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(
+        warnings[0].starts_with("tests/urdf/cad_rounding.urdf:18:7: link `base_antenna_left_link`: inertial.inertia: is not positive semi-definite (eigenvalue -0.0000000353"),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings[0].ends_with("accepted: it is fixed to the base and moves with no joint"),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings[1].contains("link `forearm_antenna_link`")
+            && warnings[1].ends_with("accepted: merged into the body of joint `elbow`, whose inertia is positive semi-definite to rounding"),
+        "{warnings:?}"
+    );
+    // The antenna rides on the forearm: its milligram is in the body.
+    let forearm = &loaded.chain.bodies[1];
+    assert!(
+        (forearm.inertia.mass - 1.000001).abs() < 1e-12,
+        "{}",
+        forearm.inertia.mass
+    );
+    let strict = Options {
+        strict: true,
+        tip: Some("forearm".into()),
+    };
+    assert!(
+        generate_file(&workspace().join(file), file, &strict).is_err(),
+        "strict refuses warnings"
+    );
+    let lenient = Options {
+        tip: Some("forearm".into()),
+        ..Options::default()
+    };
+    assert!(generate_file(&workspace().join(file), file, &lenient).is_ok());
+}
+
 #[test]
 fn a_tip_that_is_not_a_link_lists_the_leaf_links() {
     let m = message("tests/urdf/tree.urdf", Some("hand"));

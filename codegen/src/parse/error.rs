@@ -108,6 +108,16 @@ pub enum ErrorKind {
         /// The most negative eigenvalue.
         eigenvalue: f64,
     },
+    /// A link's inertia with a negative eigenvalue that is negligible where
+    /// it ends up (a warning): merged into a moving body whose inertia is
+    /// positive semi-definite to rounding, or fixed to the base.
+    #[error("is not positive semi-definite (eigenvalue {}); accepted: {carrier}", rounded(*eigenvalue))]
+    NegligibleIndefiniteInertia {
+        /// The most negative eigenvalue of the link's own inertia.
+        eigenvalue: f64,
+        /// Where it went and why that is harmless.
+        carrier: String,
+    },
     /// Principal moments that break the triangle inequality (an error only when strict).
     #[error("breaks the triangle inequality: principal moments [{}, {}, {}], {} > {} (the sum of the other two)", rounded(moments[0]), rounded(moments[1]), rounded(moments[2]), rounded(*larger), rounded(*sum_of_others))]
     TriangleInequality {

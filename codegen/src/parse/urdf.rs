@@ -19,7 +19,8 @@
 //! and any other) are never read.
 
 use super::validate::{
-    in_range, inertia_error, triangle_violation, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
+    in_range, indefinite_beyond_rounding, inertia_error, triangle_violation, MAX_INERTIA,
+    MAX_LENGTH, MAX_MASS,
 };
 use super::{Error, ErrorKind, Location, Warning};
 use crate::chain::{
@@ -44,6 +45,10 @@ enum JointType {
 struct Link {
     name: String,
     inertia: Inertia,
+    /// The error its inertia raises on its own, if it is not positive
+    /// semi-definite: an error only if the body it is merged into is not
+    /// either ([`Reader::check_merged`]).
+    indefinite: Option<Error>,
 }
 
 /// One `<joint>`, with link indices.
@@ -147,7 +152,8 @@ impl<'a> Reader<'a> {
         let tree = Tree::new(self, robot, &links, &joints)?;
         let tip_index = tree.tip(self, robot, &links, tip)?;
         let path = tree.path_to(&joints, tip_index);
-        let chain = self.assemble(robot, &links, &joints, &tree, &path, tip_index)?;
+        let (chain, carriers) = self.assemble(robot, &links, &joints, &tree, &path, tip_index)?;
+        self.check_merged(&links, &chain, &carriers, &mut warnings)?;
         Ok(UrdfChain { chain, warnings })
     }
 
@@ -172,23 +178,28 @@ impl<'a> Reader<'a> {
                 };
                 return Err(self.error(node, element, "name", kind));
             }
-            let inertia = match child(node, "inertial") {
-                None => Inertia::ZERO,
+            let (inertia, indefinite) = match child(node, "inertial") {
+                None => (Inertia::ZERO, None),
                 Some(inertial) => self.inertial(inertial, &element, warnings)?,
             };
-            links.push(Link { name, inertia });
+            links.push(Link {
+                name,
+                inertia,
+                indefinite,
+            });
         }
         Ok(links)
     }
 
     /// `<inertial>`: mass, and the inertia about the centre of mass in the
-    /// inertial frame, expressed in the link frame.
+    /// inertial frame, expressed in the link frame; and the error of an
+    /// inertia that is not positive semi-definite, for [`Reader::check_merged`].
     fn inertial(
         &self,
         node: Node,
         element: &Option<String>,
         warnings: &mut Vec<Warning>,
-    ) -> Result<Inertia, Error> {
+    ) -> Result<(Inertia, Option<Error>), Error> {
         let origin = self.origin(node, element, "inertial.origin")?;
         let mass_node = self.required_child(node, "mass", element, "inertial")?;
         let mass = self.number(mass_node, "value", element, "inertial.mass.value")?;
@@ -212,10 +223,16 @@ impl<'a> Reader<'a> {
         let [ixx, iyy, izz, ixy, ixz, iyz] = entries;
         let about_com = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
         let field = "inertial.inertia";
-        if let Some(kind) = inertia_error(&about_com) {
-            return Err(self.error(inertia_node, element.clone(), field, kind));
+        let mut indefinite = None;
+        match inertia_error(&about_com) {
+            Some(kind @ ErrorKind::NotPositiveSemiDefinite { .. }) => {
+                indefinite = Some(self.error(inertia_node, element.clone(), field, kind));
+            }
+            Some(kind) => return Err(self.error(inertia_node, element.clone(), field, kind)),
+            None => {}
         }
-        if let Some(kind) = triangle_violation(&about_com) {
+        // An indefinite inertia breaks the triangle inequality too; one warning says it.
+        if let Some(kind) = triangle_violation(&about_com).filter(|_| indefinite.is_none()) {
             let error = self.error(inertia_node, element.clone(), field, kind);
             warnings.push(Warning {
                 location: error.location,
@@ -227,7 +244,7 @@ impl<'a> Reader<'a> {
             com: [0.0; 3],
             about_com,
         };
-        Ok(in_inertial_frame.moved(&origin))
+        Ok((in_inertial_frame.moved(&origin), indefinite))
     }
 
     fn required_child(
@@ -516,8 +533,54 @@ impl<'a> Reader<'a> {
         })
     }
 
+    /// A link whose own inertia is not positive semi-definite is refused
+    /// only if it matters: merged into a moving body, that body's inertia
+    /// must be positive semi-definite to rounding (its smallest principal
+    /// moment no more than `INDEFINITE_ROUNDING` of its largest below zero);
+    /// fixed to the base, it moves with no joint. Either way it is named in
+    /// a warning. (CAD exports give placeholder links such inertias: the
+    /// TIAGo's antennas, 1 mg with eigenvalue -3.5e-8 kg m^2.)
+    fn check_merged(
+        &self,
+        links: &[Link],
+        chain: &Chain,
+        carriers: &[Option<usize>],
+        warnings: &mut Vec<Warning>,
+    ) -> Result<(), Error> {
+        for (link, carrier) in links.iter().zip(carriers) {
+            let Some(error) = &link.indefinite else {
+                continue;
+            };
+            let ErrorKind::NotPositiveSemiDefinite { eigenvalue } = error.kind else {
+                continue;
+            };
+            let carrier = match carrier {
+                None => "it is fixed to the base and moves with no joint".to_string(),
+                Some(body) => {
+                    let body = &chain.bodies[*body];
+                    if indefinite_beyond_rounding(&body.inertia.about_com).is_some() {
+                        return Err(error.clone());
+                    }
+                    format!(
+                        "merged into the body of joint `{}`, whose inertia is positive semi-definite to rounding",
+                        body.name
+                    )
+                }
+            };
+            warnings.push(Warning {
+                location: error.location.clone(),
+                kind: ErrorKind::NegligibleIndefiniteInertia {
+                    eigenvalue,
+                    carrier,
+                },
+            });
+        }
+        Ok(())
+    }
+
     /// The chain along `path` (joint indices, root to tip): bodies, their
-    /// inertia with everything rigidly attached, the tool.
+    /// inertia with everything rigidly attached, the tool; and each link's
+    /// carrier, the body it was merged into (None: the fixed base).
     fn assemble(
         &self,
         robot: Node,
@@ -526,7 +589,7 @@ impl<'a> Reader<'a> {
         tree: &Tree,
         path: &[usize],
         tip: usize,
-    ) -> Result<Chain, Error> {
+    ) -> Result<(Chain, Vec<Option<usize>>), Error> {
         let on_path: Vec<bool> = (0..joints.len()).map(|j| path.contains(&j)).collect();
         let mut bodies: Vec<Body> = Vec::new();
         let mut pending = Placement::IDENTITY;
@@ -570,13 +633,15 @@ impl<'a> Reader<'a> {
             };
             return Err(self.error(robot, element, "", kind));
         }
+        let mut carriers = vec![None; links.len()];
         for (link, body, frame) in tree.carriers(joints, &on_path) {
+            carriers[link] = body;
             if let Some(body) = body {
                 let inertia = &mut bodies[body].inertia;
                 *inertia = inertia.combined(&links[link].inertia.moved(&frame));
             }
         }
-        Ok(Chain {
+        let chain = Chain {
             name: identifier(robot_name),
             description: format!(
                 "URDF robot `{robot_name}`, from link `{}` to link `{}`",
@@ -590,7 +655,8 @@ impl<'a> Reader<'a> {
             bodies,
             tool: pending,
             gravity: [0.0, 0.0, -9.81],
-        })
+        };
+        Ok((chain, carriers))
     }
 }
 

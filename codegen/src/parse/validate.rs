@@ -313,6 +313,18 @@ pub(super) fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
     })
 }
 
+/// How far below zero a body's smallest principal moment may lie, as a
+/// fraction of its largest: the rounding of inertias printed to about six
+/// significant digits, which CAD exports are.
+pub(super) const INDEFINITE_ROUNDING: f64 = 1e-6;
+
+/// The smallest principal moment of a body's inertia (about its centre of
+/// mass), if it lies below zero by more than [`INDEFINITE_ROUNDING`] of the largest.
+pub(super) fn indefinite_beyond_rounding(inertia: &[[f64; 3]; 3]) -> Option<f64> {
+    let [smallest, _, largest] = principal_moments(inertia);
+    (smallest < -INDEFINITE_ROUNDING * largest.max(0.0)).then_some(smallest)
+}
+
 pub(super) fn triangle_violation(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
     let moments = principal_moments(inertia);
     let [a, b, c] = moments;

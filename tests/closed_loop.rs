@@ -1,4 +1,4 @@
-//! Closed loop on the PHANTOM Omni (spec 7.3's simulation cases): each
+//! Closed loop on the PHANTOM Omni (the simulation cases of docs/thesis.md): each
 //! controller family drives the constrained plant of `projdyn::sim` and
 //! must settle within the stated bounds, fully actuated and with joint 2
 //! or joint 3 passive.
@@ -15,7 +15,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, FRAC_PI_6};
 const L1: f64 = 0.132;
 const L2: f64 = 0.132;
 
-/// Tool height of the PHANTOM (spec 7.1: z = -(l1 s2 + l2 s23)).
+/// Tool height of the PHANTOM (docs/phantom.md, "Kinematics": z = -(l1 s2 + l2 s23)).
 fn height(q2: f64, q3: f64) -> f64 {
     -(L1 * q2.sin() + L2 * (q2 + q3).sin())
 }
@@ -278,7 +278,7 @@ fn task_hybrid_holds_position_and_contact_force() {
 }
 
 /// Case 5.3d: with joint 2 passive the hybrid law keeps the motion but
-/// cannot set the force (Pi = 0, spec 4.5), as the thesis found.
+/// cannot set the force (Pi = 0, control.md §4.5), as the thesis found.
 #[test]
 fn task_hybrid_with_joint_2_passive_moves_but_loses_the_force() {
     let q0 = Vector3::new(0.0, FRAC_PI_3, -2.0 * FRAC_PI_3);

@@ -221,7 +221,7 @@ fn underactuated_joint_space<R: RobotModel<N>, const N: usize>(model: &R, file: 
         let u_p = law.acceleration_command(&c.d, &c.reference);
         let gamma_par = JointMotion::motion_torque(&c.d, &u_p);
         // One plane: X = (I - B)(I - P) vanishes iff the passive joint does not move the tool
-        // across the plane, (Jc)_i = 0 (spec 4.4); e.g. a wrist joint whose axis holds the tool.
+        // across the plane, (Jc)_i = 0 (control.md §4.4); e.g. a wrist joint whose axis holds the tool.
         let jc = c.d.constraint.Jc;
         let result = law.compute(&c.d, &c.reference);
         let reach = jc[passive].abs() / jc.amax();
@@ -336,7 +336,7 @@ fn operational_space<R: RobotModel<N>, const N: usize, const M: usize>(
             posture: Some(posture),
             ..law
         };
-        // The posture neither moves the task nor loads the contact (spec 5.4).
+        // The posture neither moves the task nor loads the contact (control.md §5.4).
         let unmoved = |label: &str, without: &SVector<f64, N>, with: &SVector<f64, N>| {
             let (a, b) = (c.plant(without), c.plant(with));
             let size = without.amax().max(with.amax()).max(1.0);

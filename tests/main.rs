@@ -1,5 +1,5 @@
 //! Workspace tests: generated code against the numeric reference and the
-//! spec's identities, snapshots of the generated source, bad input, the
+//! identities of docs/control.md, snapshots of the generated source, bad input, the
 //! thesis's printed equations and textbook closed forms.
 
 // Test helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.

@@ -53,7 +53,7 @@ pub fn admissible_state<
     ConstrainedDynamics::evaluate(model, constraint, &q, &(raw.P * qd_raw), &options).unwrap()
 }
 
-/// Checks every spec 2-3 identity for the constraint `make(tool at q)`.
+/// Checks every control.md §2-3 identity for the constraint `make(tool at q)`.
 fn check<R, C, const N: usize, const K: usize>(
     model: &R,
     file: &str,

@@ -29,7 +29,7 @@ fn load(path: &std::path::Path) -> format::Scenario {
 }
 
 /// Runs every scenario of `folder` to its end within its bounds, and checks
-/// README.md shows the table the runner prints for them.
+/// docs/thesis.md shows the table the runner prints for them.
 fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
     let files = yaml_files(folder);
     assert!(files.len() >= at_least, "{folder}: {files:?}");
@@ -61,17 +61,17 @@ fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
             assert!(c.holds, "{}: {c:?}", summary.name);
         }
     }
-    // README.md shows these very tables; a change to a scenario or a law must update them.
-    let readme = std::fs::read_to_string(workspace().join("README.md")).unwrap();
+    // docs/thesis.md shows these very tables; a change to a scenario or a law must update them.
+    let readme = std::fs::read_to_string(workspace().join("docs/thesis.md")).unwrap();
     let table = projdyn_scenario::report::table(&summaries);
     assert!(
         readme.contains(&table),
-        "README.md's results table for {folder} is stale; the runner now prints:\n{table}"
+        "docs/thesis.md's results table for {folder} is stale; the runner now prints:\n{table}"
     );
     let compared = projdyn_scenario::report::comparison_table(&summaries);
     assert!(
         readme.contains(&compared),
-        "README.md's comparison with the thesis for {folder} is stale; the runner now prints:\n{compared}"
+        "docs/thesis.md's comparison with the thesis for {folder} is stale; the runner now prints:\n{compared}"
     );
 }
 

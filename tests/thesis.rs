@@ -1,5 +1,5 @@
 //! The generated PHANTOM Omni against the thesis's printed closed forms
-//! (equations 3.21-3.30) and the spec's corrected ones (section 7.2), on the
+//! (equations 3.21-3.30) and the corrected ones (docs/phantom.md, "Dynamics, corrected"), on the
 //! parameters of `robots/phantom_omni.yaml`. Each misprint is named by its
 //! equation; each correctly printed equation is confirmed.
 
@@ -171,7 +171,7 @@ fn spec_section_7_2_corrected_model_matches_the_generated_phantom() {
             for (i, (a, e)) in got.iter().zip(want).enumerate() {
                 assert!(
                     close(*a, *e),
-                    "{name}[{i}] at state {k}: generated {a}, spec 7.2 {e}"
+                    "{name}[{i}] at state {k}: generated {a}, docs/phantom.md {e}"
                 );
             }
         }

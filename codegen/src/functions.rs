@@ -175,7 +175,7 @@ impl Function {
         }
     }
 
-    /// How it is derived, for its doc: "by <algorithm>".
+    /// How it is derived, for its doc: "by `algorithm`".
     pub fn algorithm(self) -> &'static str {
         match self {
             Function::ForwardKinematics => "forward recursion of body poses",

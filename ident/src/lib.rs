@@ -7,7 +7,7 @@
 //! |---|---|
 //! | [`excite`] | excitation trajectories optimised for the condition number |
 //! | [`measured`] | the samples CSV as observations; qd and qdd estimated by a zero-phase low-pass |
-//! | [`identify`] | base parameters by weighted least squares (Gautier), with deviations |
+//! | [`identify`](mod@identify) | base parameters by weighted least squares (Gautier), with deviations |
 
 pub mod excite;
 pub mod identify;

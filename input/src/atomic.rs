@@ -26,8 +26,8 @@ pub fn write_atomically(path: &Path, contents: impl AsRef<[u8]>) -> std::io::Res
 }
 
 /// A file written in pieces that appears at its path whole, or not at all:
-/// written into the temporary, renamed over the target by [`commit`]
-/// (AtomicFile::commit); dropped uncommitted, it leaves the target as it was.
+/// written into the temporary, renamed over the target by [`commit`](AtomicFile::commit);
+/// dropped uncommitted, it leaves the target as it was.
 #[derive(Debug)]
 pub struct AtomicFile {
     temporary: PathBuf,

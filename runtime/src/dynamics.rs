@@ -1,4 +1,4 @@
-//! Constrained direct dynamics and the constraint force (spec 3, thesis
+//! Constrained direct dynamics and the constraint force (control.md §3, thesis
 //! 2.10-2.16), evaluated once per state and shared by every law.
 //!
 //! ```text
@@ -23,7 +23,7 @@ use crate::{Error, Projection, RobotModel};
 use nalgebra::Const;
 use nalgebra::{SMatrix, SVector};
 
-/// Which constraint inertia matrix Mp (spec 3) the dynamics use.
+/// Which constraint inertia matrix Mp (control.md §3) the dynamics use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ConstraintInertia {
     /// (a) `Mp = P M + gamma (I - P)`, `Dp = gamma D`, any gamma != 0
@@ -52,7 +52,7 @@ pub struct Options {
     pub inertia: ConstraintInertia,
 }
 
-/// Everything spec 2 and 3 define, at one state `(q, qd)` of one robot
+/// Everything control.md §2 and 3 define, at one state `(q, qd)` of one robot
 /// under one constraint with `K` rows (Pinocchio's "data": computed once,
 /// read by the controllers and the estimator).
 ///
@@ -214,7 +214,7 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
     }
 
     /// The force at the tool origin (base frame, N) that produces the joint
-    /// torques `Gamma_c`: the min-norm pinv(J_lin^T) Gamma_c (spec 6).
+    /// torques `Gamma_c`: the min-norm pinv(J_lin^T) Gamma_c (control.md §6).
     pub fn tool_force(&self, Gamma_c: &SVector<f64, N>) -> nalgebra::Vector3<f64> {
         let J_lin_T = self.tool.linear_jacobian().transpose();
         crate::linalg::Svd::new(&J_lin_T, &self.tolerance).pseudo_inverse() * Gamma_c

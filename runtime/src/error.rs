@@ -34,8 +34,8 @@ pub enum Error {
         what: &'static str,
     },
     /// The law has no solution at this state, e.g. a passive joint that no
-    /// active joint can compensate (spec 4.4), or a task the constrained robot
-    /// cannot move in (spec 5.1).
+    /// active joint can compensate (control.md §4.4), or a task the constrained robot
+    /// cannot move in (control.md §5.1).
     Unsolvable {
         /// Which law or matrix failed: `"passive torque"`, `"task inertia"`, ...
         what: &'static str,

@@ -1,4 +1,4 @@
-//! Sensorless constraint-force estimation from the input torques (spec 6).
+//! Sensorless constraint-force estimation from the input torques (control.md §6).
 //!
 //! ```text
 //!   with acceleration (2.14):  Gamma_c_hat = (I - P)(Gamma - h - M qdd_f)
@@ -8,7 +8,7 @@
 //!
 //! Feed the torque actually applied (after saturation) and, for the 2.15
 //! form, the state it was applied at: an estimate from the same model and
-//! sample as the command only returns the command (spec 6), so a force loop
+//! sample as the command only returns the command (control.md §6), so a force loop
 //! uses the previous sample's estimate.
 
 use crate::ConstrainedDynamics;
@@ -37,7 +37,7 @@ impl<const N: usize, const K: usize> ForceEstimate<N, K> {
     ///
     /// let q = Vector3::new(0.0, -std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2);
     /// let d = ConstrainedDynamics::<3, 1>::evaluate(&PhantomOmni, &ToolPlane::z(0.0), &q, &Vector3::zeros(), &Options::default())?;
-    /// // Unpowered on the floor: the robot rests on it with its weight (lambda < 0, spec 3).
+    /// // Unpowered on the floor: the robot rests on it with its weight (lambda < 0, control.md §3).
     /// let at_rest = ForceEstimate::from_torque(&d, &Vector3::zeros());
     /// assert!(at_rest.lambda[0] < 0.0 && at_rest.tool_force.z < 0.0);
     /// # Ok::<(), projdyn::Error>(())

@@ -39,7 +39,7 @@
 //! # Ok::<(), projdyn::Error>(())
 //! ```
 //!
-//! | module | spec | what |
+//! | module | control.md | what |
 //! |---|---|---|
 //! | [`model`] | 1 | the robot interface |
 //! | [`constraint`] | 1 | phi(q) = 0: plane, point, fixed joint, stacks |
@@ -80,6 +80,11 @@ pub mod trig;
 #[cfg(doctest)]
 #[doc = include_str!("../../README.md")]
 pub struct ReadmeExamples;
+
+/// The controllers page's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../docs/controllers.md")]
+pub struct ControllerExamples;
 
 /// The nalgebra this crate is built on (0.33), whose static types every
 /// generated function takes and returns. Generated code names it through

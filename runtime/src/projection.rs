@@ -1,4 +1,4 @@
-//! Projection operators of spec 2 (thesis 2.2-2.9).
+//! Projection operators of control.md §2 (thesis 2.2-2.9).
 //!
 //! ```text
 //!   Jc^T = W V^T (one-sided Jacobi SVD, linalg::Svd), V1 = kept columns
@@ -9,7 +9,7 @@
 //!
 //! P is formed from V1 rather than as I - pinv(Jc) Jc: both are equal in
 //! exact arithmetic, but only the first stays idempotent to rounding near a
-//! singular Jc (spec 2).
+//! singular Jc (control.md §2).
 //!
 //! | name | symbol | size |
 //! |---|---|---|
@@ -20,7 +20,7 @@
 use crate::linalg::{Svd, Tolerance};
 use nalgebra::{SMatrix, SVector};
 
-/// The projector P onto null(Jc) and the pseudo-inverse of Jc (spec 2).
+/// The projector P onto null(Jc) and the pseudo-inverse of Jc (control.md §2).
 ///
 /// ```
 /// use nalgebra::{Matrix3, RowVector3, SMatrix};
@@ -64,7 +64,7 @@ impl<const N: usize, const K: usize> Projection<N, K> {
         -(self.Jc_pinv * Jcd_qd)
     }
 
-    /// The min-norm multiplier lambda = pinv(Jc^T) Gamma_c (spec 2, 6).
+    /// The min-norm multiplier lambda = pinv(Jc^T) Gamma_c (control.md §2, 6).
     pub fn multiplier(&self, Gamma_c: &SVector<f64, N>) -> SVector<f64, K> {
         self.Jc_pinv.transpose() * Gamma_c
     }

@@ -5,7 +5,7 @@
 //!   each sample t:  d = evaluate(measured state)        projected dynamics
 //!                   tau = law(d, reference(t), Gamma_c_hat[t - dt])
 //!                   sim.step(tau)                        plant, RK4, projection
-//!                   Gamma_c_hat[t] = estimate(d, applied torque)    (spec 6, 2.15)
+//!                   Gamma_c_hat[t] = estimate(d, applied torque)    (control.md §6, 2.15)
 //! ```
 
 use crate::error::{Error, ErrorKind};
@@ -476,7 +476,7 @@ fn simulate<
         let report = sim.step(&tau).map_err(stopped(t))?;
         let failure = failure(&model, s, &report);
         estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
-        // Per-joint values outside range(I - P) cannot be reached (spec 4.2).
+        // Per-joint values outside range(I - P) cannot be reached (control.md §4.2).
         let reachable = match &s.force {
             Some(ForceSpec::Joint(_)) => d.I_minus_P * desired_force(s, &d),
             _ => desired_force(s, &d),

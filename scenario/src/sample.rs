@@ -25,7 +25,7 @@ pub struct Sample {
     pub tau: Vec<f64>,
     /// Constraint force of the plant, Gamma_c = Jc^T lambda.
     pub gamma_c: Vec<f64>,
-    /// Sensorless estimate of Gamma_c from the applied torque (spec 6).
+    /// Sensorless estimate of Gamma_c from the applied torque (control.md §6).
     pub gamma_c_hat: Vec<f64>,
     /// The reachable desired force (I - P) Gamma_d (zero without a force law).
     pub gamma_d: Vec<f64>,

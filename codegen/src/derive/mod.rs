@@ -273,7 +273,7 @@ pub fn derive(chain: &Chain) -> Derivation {
 
 /// Derives the stages `wanted` asks for (and those they build on). The
 /// nodes are made in one fixed order, so a stage's nodes are numbered the
-/// same whatever else is built before it, and [`derive`] makes the graph it
+/// same whatever else is built before it, and [`derive()`] makes the graph it
 /// always made.
 pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
     let stages = wanted.with_prerequisites();

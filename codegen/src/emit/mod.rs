@@ -1,17 +1,25 @@
 //! Rust source for a robot: one self-contained module body (no `mod`, no inner
 //! attributes), deterministic, formatted by prettyplease.
 //!
-//! The file holds `DOF`, `JOINT_NAMES`, the limits (`POSITION_LIMITS`,
-//! `VELOCITY_LIMITS`, `EFFORT_LIMITS`), the friction parameters
-//! (`FRICTION`), one function per `FunctionSpec` (the kinematics, the
-//! dynamics, forward dynamics and M^-1, the derivatives, the combined
-//! `dynamics` and `kinematics`), and a unit struct implementing
-//! `projdyn::RobotModel` with one method per spec calling its function, so
-//! adding a function is adding a spec. `mod arm { include!("arm.rs"); }`
-//! compiles in any crate that depends on `projdyn`: every runtime item the
-//! module names is `projdyn::generated::<item>` (the nalgebra types too,
-//! whatever nalgebra version the crate uses), and its first item checks the
-//! runtime's contract version at compile time ([`contract`]).
+//! ```text
+//! Derivation --function table (crate::functions)--> FunctionSpec per function
+//!            --function::body--> statements --quote--> items --prettyplease--> source
+//! ```
+//!
+//! The file holds the runtime contract check ([`contract`]), `DOF`,
+//! `JOINT_NAMES`, the limits (`POSITION_LIMITS`, `VELOCITY_LIMITS`,
+//! `EFFORT_LIMITS`), `FRICTION`, `GRAVITY`, the standard and base parameters
+//! with their combinations, one function per entry of the function table
+//! that the derivation built (kinematics, dynamics, forward dynamics and
+//! M^-1, the derivatives, the regressors, the one-pass `dynamics` and
+//! `kinematics`), and a unit struct implementing `projdyn::RobotModel`,
+//! `LinearInParameters` and `CarriesPayload`, one method per function of
+//! each trait (`trait_methods` writes them all). Adding a function is
+//! adding an entry to the table and its Rust form here (`rust_form`).
+//! `mod arm { include!("arm.rs"); }` compiles in any crate that depends on
+//! `projdyn`: every runtime item the module names is
+//! `projdyn::generated::<item>` (the nalgebra types too, whatever nalgebra
+//! version the crate uses).
 //!
 //! A function whose body has multiply-adds or sines is two items: the body,
 //! `name_body<const F: bool>`, always inlined, and the public `name`, one

@@ -1,4 +1,4 @@
-//! Holonomic constraints phi(q) = 0 (spec 1) and their stacking.
+//! Holonomic constraints phi(q) = 0 (control.md §1) and their stacking.
 //!
 //! A constraint is a list of scalar rows; row i gives
 //!
@@ -10,7 +10,7 @@
 //!
 //! Stacking is a tuple: `(ToolPlane::z(0.0), FixedJoint::new(0, 0.0)?)` is
 //! a 2-row constraint. Rows may be linearly dependent or vanish at singular
-//! configurations; the projection (spec 2) is built for exactly that.
+//! configurations; the projection (control.md §2) is built for exactly that.
 //!
 //! The row count k is part of the constraint's type ([`Constraint::Rows`],
 //! `Const<k>`; a tuple's is the sum of its members'). Every constrained
@@ -103,7 +103,7 @@ impl<C: Constraint<N>, const N: usize> Rows<C, N> {
 }
 
 /// No constraint (k = 0): P = I, the free robot; the operational-space laws
-/// then reduce to Khatib's (spec 5).
+/// then reduce to Khatib's (control.md §5).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Unconstrained;
 

@@ -1,4 +1,4 @@
-//! Actuated and passive joints (spec 4.4), and the passive-joint
+//! Actuated and passive joints (control.md §4.4), and the passive-joint
 //! compensation every underactuated law ends with.
 //!
 //! ```text
@@ -105,7 +105,7 @@ impl<const N: usize> Actuation<N> {
     }
 
     /// Gamma = (I + H) Gamma_in: the passive joints compensated through the
-    /// constraint force (spec 4.4, 4.5).
+    /// constraint force (control.md §4.4, 4.5).
     ///
     /// # Errors
     /// [`Error::Unsolvable`] with the passive-torque residual when no

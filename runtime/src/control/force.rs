@@ -1,4 +1,4 @@
-//! Joint-space force control (spec 4.2, thesis 4.9-4.10).
+//! Joint-space force control (control.md §4.2, thesis 4.9-4.10).
 //!
 //! ```text
 //!   u_F        = (I - P)(Gamma_d + G_f (Gamma_d - Gamma_c_hat))

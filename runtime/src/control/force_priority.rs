@@ -1,4 +1,4 @@
-//! Force-priority control with passive joints (spec 4.6; derived, not in
+//! Force-priority control with passive joints (control.md §4.6; derived, not in
 //! the thesis; used for its force-only experiments E4 and E5).
 //!
 //! ```text
@@ -104,7 +104,7 @@ impl<const N: usize> ForcePriority<N> {
         }
         weakest(&(W * self.actuation.B())) / full
     }
-    /// W = I - P - mu P, the map from torque to constraint force (spec 4.6).
+    /// W = I - P - mu P, the map from torque to constraint force (control.md §4.6).
     pub fn W<const K: usize>(dynamics: &ConstrainedDynamics<N, K>) -> SMatrix<f64, N, N> {
         dynamics.I_minus_P - dynamics.mu * dynamics.P
     }

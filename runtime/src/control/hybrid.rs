@@ -1,4 +1,4 @@
-//! Joint-space hybrid motion/force control (spec 4.3 and 4.5, thesis 4.11-4.12, 4.21).
+//! Joint-space hybrid motion/force control (control.md §4.3 and 4.5, thesis 4.11-4.12, 4.21).
 //!
 //! ```text
 //!   Gamma_hyb = Gamma_par + Gamma_perp
@@ -7,7 +7,7 @@
 //! ```
 //!
 //! With passive joints only the force component in range(I - P) and
-//! range(B), Pi u_F with Pi = (I + H)(I - P), is kept (spec 4.5); on the
+//! range(B), Pi u_F with Pi = (I + H)(I - P), is kept (control.md §4.5); on the
 //! PHANTOM with one plane and one passive joint Pi = 0: motion only.
 
 use super::force::{constraint_torque, force_command};

@@ -1,8 +1,8 @@
-//! The projected inverse-dynamics laws (spec 4 and 5): each law is a type
+//! The projected inverse-dynamics laws (control.md §4 and 5): each law is a type
 //! whose `compute` turns one [`ConstrainedDynamics`] evaluation and a
 //! reference into the joint torque Gamma.
 //!
-//! | type | spec | thesis |
+//! | type | control.md | thesis |
 //! |---|---|---|
 //! | [`JointMotion`] | 4.1, 4.4 | 4.6-4.7, 4.19 |
 //! | [`JointForce`] | 4.2 | 4.9-4.10 |

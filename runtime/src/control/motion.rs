@@ -1,4 +1,4 @@
-//! Joint-space motion (spec 4.1, thesis 4.6-4.7) with passive joints (spec 4.4, thesis 4.19).
+//! Joint-space motion (control.md §4.1, thesis 4.6-4.7) with passive joints (control.md §4.4, thesis 4.19).
 //!
 //! ```text
 //!   u_p       = P (qdd_d + G_D (qd_d - qd) + G_P (q_d - q)) + D qd

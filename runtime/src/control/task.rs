@@ -1,4 +1,4 @@
-//! Operational-space control of the tool (spec 5, thesis 4.22-4.39): any
+//! Operational-space control of the tool (control.md §5, thesis 4.22-4.39): any
 //! subset of its six motion axes, with an optional joint posture in the
 //! null space of the task.
 //!
@@ -26,7 +26,7 @@
 //! J inv(Mp) N_P = 0, so it accelerates only along the constraint and
 //! never along the task; the (I + mu) part adds the constraint-space torque
 //! that cancels the contact force N_P Gamma_0 would cause (mu N_P, the same
-//! compensation as spec 4.2's Gamma_perp). With passive joints it is cut to
+//! compensation as control.md §4.2's Gamma_perp). With passive joints it is cut to
 //! the part of range(Q) that needs no passive torque (I - pinv(X) X).
 
 use super::force::constraint_torque;
@@ -273,7 +273,7 @@ impl<const M: usize> TaskReference<M> {
     }
 }
 
-/// A joint posture for the null space of a task (spec 5.4): Gamma_0 =
+/// A joint posture for the null space of a task (control.md §5.4): Gamma_0 =
 /// M (Kq (q_post - q) - Dq qd) + h + Gamma_user, applied through Q so it
 /// never changes the task acceleration or the contact force.
 ///
@@ -413,7 +413,7 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
     }
 
     /// The dynamically consistent null-space projector `N = I - J^T JT#`,
-    /// `JT# = Lambda_c J inv(Mp) P` (spec 5.2): torques `N Gamma_0` never
+    /// `JT# = Lambda_c J inv(Mp) P` (control.md §5.2): torques `N Gamma_0` never
     /// change the task acceleration.
     ///
     /// # Errors

@@ -8,13 +8,13 @@
 //!
 //! Chosen over bidiagonalisation because it is short, needs no trait bounds
 //! beyond the static sizes, and computes small singular values to high
-//! relative accuracy, which is what the rank decision of spec 2 rests on.
+//! relative accuracy, which is what the rank decision of control.md §2 rests on.
 //! Reference: J. Demmel, K. Veselic, "Jacobi's method is more accurate than
 //! QR", SIAM J. Matrix Anal. Appl. 13(4), 1992.
 
 use nalgebra::{ComplexField, SMatrix, SVector};
 
-/// The rank tolerance of spec 2: a singular value counts when it exceeds
+/// The rank tolerance of control.md §2: a singular value counts when it exceeds
 /// `max(atol, rtol * sigma_max)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {

@@ -1,4 +1,4 @@
-//! The PHANTOM's "smart" current saturation (spec 7, thesis 6.1b).
+//! The PHANTOM's "smart" current saturation (control.md §7, thesis 6.1b).
 //!
 //! ```text
 //!   i_j = Gamma_j / kt_j

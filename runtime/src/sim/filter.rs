@@ -1,4 +1,4 @@
-//! Velocity from encoder positions: the second-order filter of spec 7.
+//! Velocity from encoder positions: the second-order filter of control.md §7.
 //!
 //! ```text
 //!   v(s) = wn^2 s / (s^2 + 2 zeta wn s + wn^2) q(s)

@@ -1,9 +1,9 @@
-//! Constrained simulation of a generated robot: the KKT plant of spec 3,
+//! Constrained simulation of a generated robot: the KKT plant of control.md §3,
 //! RK4 with the torque held over each control period, drift held by
 //! Baumgarte stabilisation and projection back onto the constraint,
 //! passive joints at exactly zero torque, the robot's effort limits, joint
 //! friction with stiction, and optional actuator saturation, encoder noise
-//! and the velocity filter of spec 7.
+//! and the velocity filter of control.md §7.
 //!
 //! ```text
 //!   per control period dt:
@@ -56,7 +56,7 @@ const START_ITERATIONS: usize = 100;
 /// |phi| the start must reach (m or rad).
 const START_TOLERANCE: f64 = 1e-9;
 /// Damping ratio of the velocity filter, 1/sqrt(2) rounded as the thesis
-/// gives it (spec 7): the flattest response without overshoot.
+/// gives it (control.md §7): the flattest response without overshoot.
 const FILTER_DAMPING: f64 = 0.707;
 
 /// Mixed into the seed for the torque noise's stream.
@@ -69,7 +69,7 @@ pub struct SimConfig<const N: usize> {
     pub dt: f64,
     /// RK4 steps per control period. Default 1.
     pub substeps: usize,
-    /// Baumgarte rate alpha (1/s), spec 3. Default 20.
+    /// Baumgarte rate alpha (1/s), control.md §3. Default 20.
     pub baumgarte: f64,
     /// Project (q, qd) back onto the constraint after every RK4 step. Default on.
     pub project: bool,
@@ -209,7 +209,7 @@ impl<const N: usize, const K: usize> StepReport<N, K> {
     /// simulator holds every constraint bilaterally, but a floor or a wall
     /// can only push. With phi >= 0 on the free side (a [`ToolPlane`]
     /// whose normal points away from the surface), the surface pushes while
-    /// every lambda <= 0 (spec 3); a positive one means the robot pulls on
+    /// every lambda <= 0 (control.md §3); a positive one means the robot pulls on
     /// it, and a real contact would separate.
     ///
     /// [`ToolPlane`]: crate::constraint::ToolPlane

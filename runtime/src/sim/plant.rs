@@ -1,5 +1,5 @@
 //! The simulation plant: constrained forward dynamics by Lagrange
-//! multipliers (the KKT system of spec 3), independent of the projection
+//! multipliers (the KKT system of control.md §3), independent of the projection
 //! machinery the controllers use, with Baumgarte stabilisation and joint
 //! friction that can hold a joint at rest.
 //!

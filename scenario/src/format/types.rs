@@ -111,15 +111,15 @@ impl Scenario {
 /// The control law families of `projdyn::control`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Law {
-    /// `JointMotion` (spec 4.1, 4.4).
+    /// `JointMotion` (control.md §4.1, 4.4).
     JointMotion,
-    /// `JointHybrid` (spec 4.3, 4.5).
+    /// `JointHybrid` (control.md §4.3, 4.5).
     JointHybrid,
-    /// `ForcePriority` (spec 4.6).
+    /// `ForcePriority` (control.md §4.6).
     ForcePriority,
-    /// `TaskMotion` (spec 5.1, 5.2).
+    /// `TaskMotion` (control.md §5.1, 5.2).
     TaskMotion,
-    /// `TaskHybrid` (spec 5.3).
+    /// `TaskHybrid` (control.md §5.3).
     TaskHybrid,
 }
 
@@ -295,7 +295,7 @@ pub struct Scenario {
     pub posture: Option<PostureSpec>,
     /// R_d, the tool orientation angular axes hold, row-major; `None` for the initial one.
     pub orientation: Option<[[f64; 3]; 3]>,
-    /// Use Aghili's Mp (spec 3 (b)) instead of the default (a).
+    /// Use Aghili's Mp (control.md §3 (b)) instead of the default (a).
     pub aghili: bool,
     /// Initial q.
     pub q0: Vec<f64>,

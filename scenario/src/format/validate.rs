@@ -327,7 +327,7 @@ impl Validator<'_> {
             .as_ref()
             .map_or(Ok(0.0), |s| self.number("controller.force_gain", s))?;
         if force_gain.abs() >= 1.0 {
-            return Err(self.invalid("controller.force_gain", format!("must lie in (-1, 1) for the sampled force loop to converge (got {force_gain}), spec 4.2")));
+            return Err(self.invalid("controller.force_gain", format!("must lie in (-1, 1) for the sampled force loop to converge (got {force_gain}), docs/control.md §4.2")));
         }
         let aghili = match c.inertia.as_deref() {
             None | Some("mistry_righetti") => false,

@@ -19,7 +19,7 @@ fn check_agreement<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
         let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
         let qdd: SVector<f64, N> = rng.joint_vector(&robot, 1.5);
         let (dq, dqd, dqdd) = (dynamic(&q), dynamic(&qd), dynamic(&qdd));
-        let name = R::NAME;
+        let name = model.name();
         let fk = reference::forward_kinematics(&robot, &dq);
         assert_close!(
             name,

@@ -111,10 +111,14 @@ fn converges_in_task_and_posture<R, const N: usize, const M: usize>(
     assert!(
         position < 1e-6 && rotation < 1e-6,
         "{}: task error {position:e} m, {rotation:e} rad",
-        R::NAME
+        model.name()
     );
     let posture = (sim.q() - q_star).amax();
-    assert!(posture < 1e-5, "{}: posture error {posture:e} rad", R::NAME);
+    assert!(
+        posture < 1e-5,
+        "{}: posture error {posture:e} rad",
+        model.name()
+    );
 }
 
 #[test]

@@ -97,7 +97,7 @@ fn cases<R: RobotModel<N>, const N: usize>(
             qd: rng.joint_vector(&robot, 0.5),
             qdd: rng.joint_vector(&robot, 1.0),
         };
-        let label = format!("{}: state {state}", R::NAME);
+        let label = format!("{}: state {state}", model.name());
         each(
             &Case {
                 model,

@@ -121,8 +121,10 @@ fn a_sliding_arm_comes_to_rest_and_stays_at_rest() {
 struct Weightless;
 
 impl RobotModel<7> for Weightless {
-    const NAME: &'static str = "weightless_panda";
-    fn joint_names(&self) -> [&'static str; 7] {
+    fn name(&self) -> &str {
+        "weightless_panda"
+    }
+    fn joint_names(&self) -> [&str; 7] {
         Panda.joint_names()
     }
     fn forward_kinematics(&self, q: &SVector<f64, 7>) -> Matrix4<f64> {

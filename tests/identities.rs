@@ -15,7 +15,7 @@ const FD_TOLERANCE: f64 = 1e-6;
 
 fn check_identities<const N: usize, R: RobotModel<N>>(model: R, file: &str) {
     let robot = load(file);
-    let name = R::NAME;
+    let name = model.name();
     let mut rng = Rng::new(0x1de5);
     for state in 0..STATES {
         let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);

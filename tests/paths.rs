@@ -93,7 +93,7 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
         assert!(
             relative(plain_tau.as_slice(), reference_tau.as_slice()) <= 1e-10,
             "{}: state {state}: the plain path's inverse dynamics disagrees with the reference",
-            R::NAME
+            model.name()
         );
         let plain_derivatives = model.inverse_dynamics_derivatives(&q, &qd, &qdd);
         let plain_forward = model.forward_dynamics_derivatives(&q, &qd, &tau);
@@ -106,7 +106,7 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
             assert!(
                 relative(&entries(&default), &entries(&plain)) <= 1e-10,
                 "{}: state {state}: forward dynamics' derivatives' paths differ beyond rounding",
-                R::NAME
+                model.name()
             );
         }
         // The long body of the derivatives runs through `fma::run`: its
@@ -118,11 +118,11 @@ fn check<R: RobotModel<N>, const N: usize>(model: R, file: &str) {
             assert!(
                 relative(&entries(&default), &entries(&plain)) <= 1e-12,
                 "{}: state {state}: the derivatives' paths differ beyond rounding",
-                R::NAME
+                model.name()
             );
         }
         for (i, name) in NAMES.iter().enumerate() {
-            let at = || format!("{}: state {state}: {name}", R::NAME);
+            let at = || format!("{}: state {state}: {name}", model.name());
             // A build that targets FMA has only the fused path: `plain` is
             // `on_default` there, and the checks of `on_default` cover it.
             if !fma::FUSED {

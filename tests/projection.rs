@@ -72,7 +72,7 @@ fn check<R, C, const N: usize, const K: usize>(
         let gamma: SVector<f64, N> = rng.joint_vector(&robot, 3.0);
         let constraint = make(&ToolKinematics::evaluate(model, &q, &qd_raw), &mut rng);
         let d = admissible_state::<R, C, N, K>(model, &constraint, q, qd_raw);
-        let at = |what: &str| format!("{} / {label}: state {state}: {what}", R::NAME);
+        let at = |what: &str| format!("{} / {label}: state {state}: {what}", model.name());
         let (p, jc) = (d.P, d.constraint.Jc);
 
         // Spec 2: P = P^T, P P = P, Jc P = 0, rank P = n - r, the split.

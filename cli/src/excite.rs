@@ -140,7 +140,7 @@ where
         csv: csv(&e),
         summary: format!(
             "{}: {} harmonics at {} Hz, one period of {} s; condition number of the base observation matrix {:.1} ({} samples a period)\n",
-            R::NAME,
+            model.name(),
             options.harmonics,
             options.frequency,
             e.period(),

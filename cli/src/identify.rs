@@ -205,20 +205,20 @@ where
     };
     let title = format!(
         "{}: measured and predicted torque ({} samples)",
-        R::NAME,
+        model.name(),
         samples.len()
     );
     let figure = projdyn_scenario::plot::torque_prediction(&title, t, &measured, &predicted)
         .map_err(|e| Error::at(&table.file, "", ErrorKind::Write(e)))?;
     let mut yaml = yaml(
-        R::NAME,
+        model.name(),
         &table.file,
         samples.len(),
         preparation,
         prepared.decimate,
         &fit,
     );
-    let mut table = printed(R::NAME, samples.len(), &fit);
+    let mut table = printed(model.name(), samples.len(), &fit);
     if let Some(v) = &validated {
         v.write(&mut table, &mut yaml);
     }

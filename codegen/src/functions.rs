@@ -65,6 +65,42 @@ pub enum Function {
     PayloadRegressor,
 }
 
+/// One part of a function's result: a matrix (a vector is one column) and
+/// how its entries lie in [`Function::outputs`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// Its name (`pose`, `mass_matrix`, `dq` ...).
+    pub name: &'static str,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Whether its entries come row by row (the tool pose) rather than
+    /// column by column (everything else).
+    pub row_major: bool,
+}
+
+impl Part {
+    const fn columns(name: &'static str, rows: usize, cols: usize) -> Part {
+        Part {
+            name,
+            rows,
+            cols,
+            row_major: false,
+        }
+    }
+
+    /// Entries.
+    pub fn len(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    /// Whether it has no entries.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// The trait a generated function is a method of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Trait {
@@ -233,6 +269,53 @@ impl Function {
         stages.with_prerequisites()
     }
 
+    /// The parts of its result, in output order, for a robot of `dof`
+    /// joints with `standard` standard and `base` base parameters. Every
+    /// function's outputs are these parts' entries one after the other,
+    /// except `forward_dynamics_derivatives`, whose outputs are d tau / d q
+    /// and d tau / d qd at qdd = forward dynamics and M^-1, from which a back
+    /// end forms its three parts (d qdd = -M^-1 d tau).
+    pub fn parts(self, dof: usize, standard: usize, base: usize) -> Vec<Part> {
+        let n = dof;
+        let pose = Part {
+            row_major: true,
+            ..Part::columns("pose", 4, 4)
+        };
+        let vector = |name| Part::columns(name, n, 1);
+        let square = |name| Part::columns(name, n, n);
+        match self {
+            Function::ForwardKinematics => vec![pose],
+            Function::Jacobian => vec![Part::columns("jacobian", 6, n)],
+            Function::JacobianDotQd => vec![Part::columns("jacobian_dot_qd", 6, 1)],
+            Function::JacobianDerivative => vec![Part::columns("jacobian_derivative", 6, n)],
+            Function::MassMatrix => vec![square("mass_matrix")],
+            Function::MassMatrixInverse => vec![square("mass_matrix_inverse")],
+            Function::Coriolis => vec![vector("coriolis")],
+            Function::Gravity => vec![vector("gravity")],
+            Function::Friction => vec![vector("friction")],
+            Function::InverseDynamics => vec![vector("tau")],
+            Function::ForwardDynamics => vec![vector("qdd")],
+            Function::Dynamics => vec![
+                square("mass_matrix"),
+                vector("coriolis"),
+                vector("gravity"),
+                vector("friction"),
+            ],
+            Function::Kinematics => vec![
+                pose,
+                Part::columns("jacobian", 6, n),
+                Part::columns("jacobian_dot_qd", 6, 1),
+            ],
+            Function::InverseDynamicsDerivatives => vec![square("dtau_dq"), square("dtau_dqd")],
+            Function::ForwardDynamicsDerivatives => {
+                vec![square("dqdd_dq"), square("dqdd_dqd"), square("dqdd_dtau")]
+            }
+            Function::Regressor => vec![Part::columns("regressor", n, standard)],
+            Function::BaseRegressor => vec![Part::columns("base_regressor", n, base)],
+            Function::PayloadRegressor => vec![Part::columns("payload_regressor", n, 10)],
+        }
+    }
+
     /// The graph nodes of its result, in the order the result lays them
     /// out: the tool pose row by row, every other matrix column by column,
     /// the parts of a combined result one after the other. None when the
@@ -305,6 +388,25 @@ mod tests {
             assert_eq!(Function::from_name(f.name()), Some(f));
         }
         assert_eq!(Function::from_name("rnea"), None);
+    }
+
+    #[test]
+    fn every_function_has_as_many_outputs_as_its_parts_have_entries() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/planar_2r.yaml");
+        let chain = crate::parse::load_chain(std::path::Path::new(path), "planar_2r.yaml", None)
+            .map(|loaded| loaded.chain)
+            .unwrap();
+        let derivation = crate::derive::derive(&chain);
+        let base = derivation.base_parameters().map_or(0, |b| b.columns.len());
+        for f in Function::ALL {
+            let entries: usize = f.parts(2, 28, base).iter().map(Part::len).sum();
+            assert_eq!(
+                f.outputs(&derivation).map(|o| o.len()),
+                Some(entries),
+                "{}",
+                f.name()
+            );
+        }
     }
 
     #[test]

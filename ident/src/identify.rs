@@ -35,7 +35,7 @@ pub struct Observation<const N: usize> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fit {
     /// The base parameters' names, as the model gives them.
-    pub names: Vec<&'static str>,
+    pub names: Vec<String>,
     /// Their identified values.
     pub values: Vec<f64>,
     /// Each value's relative standard deviation (%).
@@ -108,7 +108,11 @@ where
     }
     check_finite(samples)?;
     let (w, y) = observations(model, samples);
-    let names = model.base_parameter_names().to_vec();
+    let names: Vec<String> = model
+        .base_parameter_names()
+        .iter()
+        .map(|n| n.to_string())
+        .collect();
     check_rank(&w, &names)?;
     let condition = condition_number(&w);
     // Unweighted fit, then each joint's noise from its residuals.
@@ -219,7 +223,7 @@ fn scaled(w: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// Refuses data whose scaled W loses rank, naming the base parameters of
 /// the unexcited directions (those a null vector weighs at 10 % or more).
-fn check_rank(w: &DMatrix<f64>, names: &[&'static str]) -> Result<(), IdentifyError> {
+fn check_rank(w: &DMatrix<f64>, names: &[String]) -> Result<(), IdentifyError> {
     let svd = scaled(w).svd(false, true);
     let largest = svd.singular_values.max();
     let v_t = svd.v_t.unwrap_or_else(|| DMatrix::zeros(0, 0));
@@ -232,7 +236,7 @@ fn check_rank(w: &DMatrix<f64>, names: &[&'static str]) -> Result<(), IdentifyEr
     let mut unexcited: Vec<&str> = Vec::new();
     for &i in &weak {
         for (k, name) in names.iter().enumerate() {
-            if i < v_t.nrows() && v_t[(i, k)].abs() >= 0.1 && !unexcited.contains(name) {
+            if i < v_t.nrows() && v_t[(i, k)].abs() >= 0.1 && !unexcited.contains(&name.as_str()) {
                 unexcited.push(name);
             }
         }

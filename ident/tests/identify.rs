@@ -68,7 +68,7 @@ fn round_trip<R: LinearInParameters<N, P, B>, const N: usize, const P: usize, co
         assert!(
             off <= 3.5 * standard_deviation + 1e-9,
             "{}: {} = {} against {} (deviation {deviation:.3} %)",
-            R::NAME,
+            model.name(),
             fit.names[i],
             fit.values[i],
             truth
@@ -79,7 +79,7 @@ fn round_trip<R: LinearInParameters<N, P, B>, const N: usize, const P: usize, co
             assert!(
                 error < 1.0,
                 "{}: {} {error:.3} % off",
-                R::NAME,
+                model.name(),
                 fit.names[i]
             );
         }
@@ -95,13 +95,13 @@ fn round_trip<R: LinearInParameters<N, P, B>, const N: usize, const P: usize, co
     assert!(
         rms < 1.1 * sigma,
         "{}: prediction RMS {rms:.4} against noise {sigma}",
-        R::NAME
+        model.name()
     );
     for (j, s) in fit.joint_sigma.iter().enumerate() {
         assert!(
             (s - sigma).abs() < 0.1 * sigma,
             "{}: joint {} noise estimate {s:.4} against {sigma}",
-            R::NAME,
+            model.name(),
             j + 1
         );
     }

@@ -19,7 +19,7 @@
 
 /// The contract's version. A generated module asserts at compile time that
 /// it equals the version it was generated for.
-pub const CONTRACT: u32 = 1;
+pub const CONTRACT: u32 = 2;
 
 pub use crate::derivatives::forward_from_inverse;
 pub use crate::fma::{dispatch, mul_add, run, Body};

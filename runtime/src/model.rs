@@ -48,8 +48,8 @@ pub struct Kinematics<const N: usize> {
 /// /// A point mass of 2 kg on a prismatic joint along z, gravity along -z.
 /// struct Slider;
 /// impl RobotModel<1> for Slider {
-///     const NAME: &'static str = "slider";
-///     fn joint_names(&self) -> [&'static str; 1] { ["z"] }
+///     fn name(&self) -> &str { "slider" }
+///     fn joint_names(&self) -> [&str; 1] { ["z"] }
 ///     fn forward_kinematics(&self, q: &SVector<f64, 1>) -> Matrix4<f64> {
 ///         Matrix4::new_translation(&nalgebra::Vector3::new(0.0, 0.0, q[0]))
 ///     }
@@ -69,11 +69,12 @@ pub struct Kinematics<const N: usize> {
 /// assert_eq!(Slider.nonlinear_effects(&q, &SVector::zeros())[0], 19.62);
 /// ```
 pub trait RobotModel<const N: usize> {
-    /// The robot's name (its YAML `name`).
-    const NAME: &'static str;
+    /// The robot's name (its robot file's `name`): a method, not a
+    /// constant, so a robot loaded at run time has one too.
+    fn name(&self) -> &str;
 
     /// Joint names, base to tip.
-    fn joint_names(&self) -> [&'static str; N];
+    fn joint_names(&self) -> [&str; N];
 
     /// Tool frame in the base frame, a homogeneous transform.
     fn forward_kinematics(&self, q: &SVector<f64, N>) -> Matrix4<f64>;
@@ -252,8 +253,10 @@ mod tests {
     struct Massless;
 
     impl RobotModel<2> for Massless {
-        const NAME: &'static str = "massless";
-        fn joint_names(&self) -> [&'static str; 2] {
+        fn name(&self) -> &str {
+            "massless"
+        }
+        fn joint_names(&self) -> [&str; 2] {
             ["a", "b"]
         }
         fn forward_kinematics(&self, _q: &SVector<f64, 2>) -> Matrix4<f64> {

@@ -28,7 +28,7 @@ pub trait LinearInParameters<const N: usize, const P: usize, const B: usize>:
     RobotModel<N>
 {
     /// `XX1`, `XY1`, ..., `Fo{N}`, in the order of the table above.
-    fn standard_parameter_names(&self) -> [&'static str; P];
+    fn standard_parameter_names(&self) -> [&str; P];
 
     /// The robot file's standard parameters.
     fn standard_parameters(&self) -> [f64; P];
@@ -44,10 +44,10 @@ pub trait LinearInParameters<const N: usize, const P: usize, const B: usize>:
 
     /// The base parameters' names: a standard parameter's, with `R` when
     /// others are regrouped into it (`ZZ1R`).
-    fn base_parameter_names(&self) -> [&'static str; B];
+    fn base_parameter_names(&self) -> [&str; B];
 
     /// Each base parameter as `(standard index, coefficient)` terms.
-    fn base_parameter_combinations(&self) -> [&'static [(usize, f64)]; B];
+    fn base_parameter_combinations(&self) -> [&[(usize, f64)]; B];
 
     /// The base parameters of the robot file's standard parameters.
     fn base_parameters(&self) -> [f64; B];

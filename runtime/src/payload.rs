@@ -150,9 +150,11 @@ impl<R> WithPayload<R> {
 }
 
 impl<const N: usize, R: CarriesPayload<N>> RobotModel<N> for WithPayload<R> {
-    const NAME: &'static str = R::NAME;
+    fn name(&self) -> &str {
+        self.robot.name()
+    }
 
-    fn joint_names(&self) -> [&'static str; N] {
+    fn joint_names(&self) -> [&str; N] {
         self.robot.joint_names()
     }
     fn forward_kinematics(&self, q: &SVector<f64, N>) -> Matrix4<f64> {

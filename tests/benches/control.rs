@@ -35,7 +35,7 @@ fn bench_robot<R: RobotModel<N> + Copy, const N: usize>(
     let d = evaluate(&q);
     let x_d = Vector2::new(d.tool.position().x + 0.01, d.tool.position().y);
     let laws = Laws::new(&d, passive, q + SVector::repeat(0.05), x_d).unwrap();
-    let mut group = c.benchmark_group(format!("control_{}", R::NAME));
+    let mut group = c.benchmark_group(format!("control_{}", model.name()));
     group.bench_function("evaluate", |b| b.iter(|| evaluate(black_box(&q))));
     for (which, name) in NAMES.iter().enumerate() {
         if !Laws::<N, 1>::applies(which) {

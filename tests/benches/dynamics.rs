@@ -25,7 +25,7 @@ fn bench_robot<const N: usize, const P: usize, const B: usize, R>(
     let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
     let qdd: SVector<f64, N> = rng.joint_vector(&robot, 1.5);
     let (dq, dqd, dqdd) = (dynamic(&q), dynamic(&qd), dynamic(&qdd));
-    let name = R::NAME;
+    let name = model.name();
     let mut group = c.benchmark_group(name);
     group.bench_function("generated/mass_matrix", |b| {
         b.iter(|| model.mass_matrix(black_box(&q)))

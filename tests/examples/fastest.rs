@@ -44,7 +44,7 @@ fn run<R: LinearInParameters<N, P, B>, const N: usize, const P: usize, const B: 
     let yb = min_ns(|| m.base_regressor(black_box(&q), black_box(&qd), black_box(&qdd)));
     println!(
         "{}: inverse_dynamics_derivatives {idd:.0} ns, forward_dynamics_derivatives {fdd:.0} ns, forward_dynamics {fd:.0} ns, mass_matrix_inverse {mi:.0} ns, inverse_dynamics {id:.0} ns, dynamics {dy:.0} ns, jacobian_derivative {jd:.0} ns, regressor {y:.0} ns, base_regressor {yb:.0} ns",
-        R::NAME
+        m.name()
     );
 }
 

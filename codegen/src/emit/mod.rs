@@ -401,8 +401,8 @@ fn model_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
         pub struct #ty;
 
         impl projdyn::generated::RobotModel<DOF> for #ty {
-            const NAME: &'static str = #name;
-            fn joint_names(&self) -> [&'static str; DOF] { JOINT_NAMES }
+            fn name(&self) -> &str { #name }
+            fn joint_names(&self) -> [&str; DOF] { JOINT_NAMES }
             #(#methods)*
             fn position_limits(&self) -> [(f64, f64); DOF] { POSITION_LIMITS }
             fn velocity_limits(&self) -> [f64; DOF] { VELOCITY_LIMITS }
@@ -434,10 +434,10 @@ fn parameters_impl(chain: &Chain, specs: &[FunctionSpec]) -> TokenStream {
     let methods = trait_methods(specs, Trait::Parameters);
     quote! {
         impl projdyn::generated::LinearInParameters<DOF, STANDARD_PARAMETER_COUNT, BASE_PARAMETER_COUNT> for #ty {
-            fn standard_parameter_names(&self) -> [&'static str; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETER_NAMES }
+            fn standard_parameter_names(&self) -> [&str; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETER_NAMES }
             fn standard_parameters(&self) -> [f64; STANDARD_PARAMETER_COUNT] { STANDARD_PARAMETERS }
-            fn base_parameter_names(&self) -> [&'static str; BASE_PARAMETER_COUNT] { BASE_PARAMETER_NAMES }
-            fn base_parameter_combinations(&self) -> [&'static [(usize, f64)]; BASE_PARAMETER_COUNT] { BASE_PARAMETER_COMBINATIONS }
+            fn base_parameter_names(&self) -> [&str; BASE_PARAMETER_COUNT] { BASE_PARAMETER_NAMES }
+            fn base_parameter_combinations(&self) -> [&[(usize, f64)]; BASE_PARAMETER_COUNT] { BASE_PARAMETER_COMBINATIONS }
             fn base_parameters(&self) -> [f64; BASE_PARAMETER_COUNT] { BASE_PARAMETERS }
             #(#methods)*
         }

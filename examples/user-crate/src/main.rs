@@ -44,7 +44,7 @@ fn main() -> Result<(), projdyn::Error> {
     let tool = ur5::Ur5.forward_kinematics(&home);
     println!(
         "{} ({} joints): tool at home {:.4?}",
-        ur5::Ur5::NAME,
+        ur5::Ur5.name(),
         ur5::DOF,
         tool.fixed_view::<3, 1>(0, 3).as_slice()
     );

@@ -1,0 +1,147 @@
+//! The compiler around the lowering: the host's instruction set, one
+//! Cranelift function per generated function, finalized in one module.
+
+use crate::code::{sin_cos, Code, Compiled};
+use crate::error::Error;
+use crate::lower::{lower, signature, sin_cos_signature, Lowered, Lowering};
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{default_libcall_names, Linkage, Module};
+use projdyn_codegen::chain::Chain;
+use projdyn_codegen::derive::Derivation;
+use projdyn_codegen::functions::Function;
+use std::time::{Duration, Instant};
+
+/// The name compiled code calls the batched sine and cosine by.
+const SIN_COS: &str = "projdyn_jit_sin_cos";
+
+/// What compiling a robot took.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Compilation {
+    /// Each function: its lowering's counts and its machine code's size in bytes.
+    pub functions: Vec<(Function, Lowered, usize)>,
+    /// Cranelift's time, all functions.
+    pub time: Duration,
+    /// Whether multiply-adds were fused (the host has FMA).
+    pub fused: bool,
+}
+
+/// Whether this host's CPU has fused multiply-add.
+fn host_has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(target_arch = "aarch64")]
+    {
+        true
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+    {
+        false
+    }
+}
+
+fn module() -> Result<JITModule, Error> {
+    let fail = |e: &dyn std::fmt::Display| Error::Compile {
+        function: "(module)",
+        message: e.to_string(),
+    };
+    let mut flags = settings::builder();
+    flags.set("opt_level", "speed").map_err(|e| fail(&e))?;
+    flags
+        .set("use_colocated_libcalls", "false")
+        .map_err(|e| fail(&e))?;
+    flags.set("is_pic", "false").map_err(|e| fail(&e))?;
+    let isa = cranelift_native::builder()
+        .map_err(|e| fail(&e))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| fail(&e))?;
+    let mut builder = JITBuilder::with_isa(isa, default_libcall_names());
+    builder.symbol(SIN_COS, sin_cos as *const u8);
+    Ok(JITModule::new(builder))
+}
+
+/// A robot's compiled functions: the code, each function's entry, the report.
+pub type CompiledRobot = (Code, Vec<(Function, Compiled)>, Compilation);
+
+/// Compiles `functions` of `derivation` (those its stages built).
+///
+/// # Errors
+/// A constant of a function that is not finite (the chain's numbers
+/// overflow), or a failure of Cranelift.
+pub fn compile(
+    chain: &Chain,
+    derivation: &Derivation,
+    functions: &[Function],
+) -> Result<CompiledRobot, Error> {
+    let started = Instant::now();
+    let mut module = module()?;
+    let call_conv = module.isa().default_call_conv();
+    let fuse = host_has_fma();
+    let sin_cos_id = module
+        .declare_function(SIN_COS, Linkage::Import, &sin_cos_signature(call_conv))
+        .map_err(|e| Error::Compile {
+            function: "(module)",
+            message: e.to_string(),
+        })?;
+    let mut context = module.make_context();
+    let mut builder_context = FunctionBuilderContext::new();
+    let mut declared = Vec::new();
+    let mut report = Compilation {
+        fused: fuse,
+        ..Compilation::default()
+    };
+    let n = chain.dof();
+    for &function in functions {
+        let Some(outputs) = function.outputs(derivation) else {
+            continue;
+        };
+        let fail = |e: &dyn std::fmt::Display| Error::Compile {
+            function: function.name(),
+            message: e.to_string(),
+        };
+        let id = module
+            .declare_function(function.name(), Linkage::Local, &signature(call_conv))
+            .map_err(|e| fail(&e))?;
+        context.func.signature = signature(call_conv);
+        let lowering = Lowering {
+            graph: &derivation.graph,
+            outputs: &outputs,
+            arguments: function.arguments(),
+            dof: n,
+            fuse,
+        };
+        let frontend = module.isa().frontend_config();
+        let (constants, lowered) = {
+            let mut builder = FunctionBuilder::new(&mut context.func, &mut builder_context);
+            let sin_cos_ref = module.declare_func_in_func(sin_cos_id, builder.func);
+            let lowered = lower(&lowering, &mut builder, sin_cos_ref);
+            builder.finalize(frontend);
+            lowered
+        };
+        if let Some(bad) = constants.iter().find(|c| !c.is_finite()) {
+            return Err(Error::Overflow {
+                function: function.name(),
+                value: *bad,
+            });
+        }
+        module
+            .define_function(id, &mut context)
+            .map_err(|e| fail(&e))?;
+        let size = context
+            .compiled_code()
+            .map_or(0, |code| code.code_buffer().len());
+        module.clear_context(&mut context);
+        report.functions.push((function, lowered, size));
+        let inputs = function.arguments().len() * n;
+        declared.push((function, id, constants, inputs, outputs.len()));
+    }
+    let (code, compiled) = crate::code::finalize(module, declared).map_err(|e| Error::Compile {
+        function: "(module)",
+        message: e.to_string(),
+    })?;
+    report.time = started.elapsed();
+    Ok((code, compiled, report))
+}

@@ -1,0 +1,332 @@
+//! One function of the expression graph as Cranelift IR: the graph after
+//! hash-consing is straight-line SSA, so each node it reaches becomes one
+//! instruction, in graph order (children before parents), the order the
+//! Rust emitter writes its statements in.
+//!
+//! ```text
+//! fn(inputs: *const f64, outputs: *mut f64, constants: *const f64)
+//!   inputs     the argument vectors one after the other (q, then qd, then qdd or tau)
+//!   constants  every literal of the function, loaded where it is used, so
+//!              the load folds into the instruction that reads it
+//!   sines      every angle's sine and cosine from one call of the runtime's
+//!              batched sin_cos (`code::sin_cos`), before the rest
+//!   x y + c    one fused multiply-add where the host has FMA and the product
+//!              feeds only that sum, the emitter's own rule
+//!   outputs    each result entry stored in the order `Function::outputs` gives
+//! ```
+
+use cranelift_codegen::ir::{
+    types, AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlotData, StackSlotKind,
+    Value,
+};
+use cranelift_frontend::FunctionBuilder;
+use projdyn_codegen::graph::{Graph, Id, Node, SymbolSource};
+use std::collections::HashMap;
+
+/// What the lowering of one function needs to know besides the graph.
+pub struct Lowering<'a> {
+    /// The shared graph.
+    pub graph: &'a Graph,
+    /// The function's result nodes, in output order.
+    pub outputs: &'a [Id],
+    /// Its argument vectors, in order (`q`, `qd`, ...).
+    pub arguments: &'a [&'static str],
+    /// Joints: the length of each argument vector.
+    pub dof: usize,
+    /// Whether to fuse `x y + c` (the host has FMA).
+    pub fuse: bool,
+}
+
+/// The signature every lowered function has, in the host's calling convention.
+pub fn signature(call_conv: cranelift_codegen::isa::CallConv) -> Signature {
+    let mut signature = Signature::new(call_conv);
+    for _ in 0..3 {
+        signature.params.push(AbiParam::new(types::I64));
+    }
+    signature
+}
+
+/// The signature of the runtime's batched `sin_cos` helper:
+/// `(angles, count, sines, cosines)`.
+pub fn sin_cos_signature(call_conv: cranelift_codegen::isa::CallConv) -> Signature {
+    let mut signature = Signature::new(call_conv);
+    for _ in 0..4 {
+        signature.params.push(AbiParam::new(types::I64));
+    }
+    signature
+}
+
+/// Counts of what a lowered function holds, for reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Lowered {
+    /// Arithmetic instructions emitted (fused multiply-adds count once).
+    pub instructions: usize,
+    /// Fused multiply-adds among them.
+    pub fused: usize,
+    /// Distinct angles whose sine and cosine the function takes.
+    pub angles: usize,
+}
+
+/// How each reached node's value is had.
+struct State<'a, 'b> {
+    lowering: &'a Lowering<'a>,
+    builder: &'a mut FunctionBuilder<'b>,
+    inputs: Value,
+    constants: Value,
+    /// Each literal's slot in the constant table.
+    constant_slots: &'a mut Vec<f64>,
+    constant_index: HashMap<u64, usize>,
+    values: Vec<Option<Value>>,
+    uses: Vec<usize>,
+    lowered: Lowered,
+}
+
+/// Lowers the function into `builder`, whose entry block it creates. Returns
+/// the constant table the function reads (its third argument) and counts.
+pub fn lower(
+    lowering: &Lowering,
+    builder: &mut FunctionBuilder,
+    sin_cos: FuncRef,
+) -> (Vec<f64>, Lowered) {
+    let graph = lowering.graph;
+    let block = builder.create_block();
+    builder.append_block_params_for_function_params(block);
+    builder.switch_to_block(block);
+    builder.seal_block(block);
+    let params = builder.block_params(block).to_vec();
+    let (inputs, outputs, constants) = (params[0], params[1], params[2]);
+    let reachable = graph.reachable(lowering.outputs);
+    let mut uses = vec![0usize; graph.nodes().len()];
+    for (index, node) in graph.nodes().iter().enumerate() {
+        if reachable[index] {
+            for child in node.children() {
+                uses[child.index()] += 1;
+            }
+        }
+    }
+    for output in lowering.outputs {
+        uses[output.index()] += 1;
+    }
+    let mut constant_slots = Vec::new();
+    let mut state = State {
+        lowering,
+        builder,
+        inputs,
+        constants,
+        constant_slots: &mut constant_slots,
+        constant_index: HashMap::new(),
+        values: vec![None; graph.nodes().len()],
+        uses,
+        lowered: Lowered::default(),
+    };
+    state.trig(&reachable, sin_cos);
+    for (index, _) in reachable.iter().enumerate().filter(|(_, &r)| r) {
+        let id = Id(index as u32);
+        if !state.deferred(id) {
+            state.value(id);
+        }
+    }
+    for (k, &id) in lowering.outputs.iter().enumerate() {
+        let value = state.value(id);
+        let offset = (8 * k) as i32;
+        state
+            .builder
+            .ins()
+            .store(MemFlagsData::trusted(), value, outputs, offset);
+    }
+    let lowered = state.lowered;
+    builder.ins().return_(&[]);
+    (constant_slots, lowered)
+}
+
+impl State<'_, '_> {
+    /// A product used only by the sum it fuses into: computed there, as a
+    /// fused multiply-add.
+    fn deferred(&self, id: Id) -> bool {
+        self.lowering.fuse
+            && self.uses[id.index()] == 1
+            && matches!(self.lowering.graph.node(id), Node::Mul(..))
+    }
+
+    /// The factors of `id` if it is a product that fuses into its user.
+    fn product(&self, id: Id) -> Option<(Id, Id)> {
+        match self.lowering.graph.node(id) {
+            Node::Mul(x, y) if self.deferred(id) && self.values[id.index()].is_none() => {
+                Some((x, y))
+            }
+            _ => None,
+        }
+    }
+
+    /// Every angle's sine and cosine in one call: the angles gathered into a
+    /// stack slot, the results read back from two more.
+    fn trig(&mut self, reachable: &[bool], sin_cos: FuncRef) {
+        let graph = self.lowering.graph;
+        let mut angles: Vec<Id> = Vec::new();
+        for (index, node) in graph.nodes().iter().enumerate() {
+            if let (true, Node::Sin(a) | Node::Cos(a)) = (reachable[index], node) {
+                if !angles.contains(a) {
+                    angles.push(*a);
+                }
+            }
+        }
+        if angles.is_empty() {
+            return;
+        }
+        self.lowered.angles = angles.len();
+        let bytes = (8 * angles.len()) as u32;
+        let slot = |b: &mut FunctionBuilder| {
+            b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 3))
+        };
+        let (x_slot, sin_slot, cos_slot) =
+            (slot(self.builder), slot(self.builder), slot(self.builder));
+        for (k, &angle) in angles.iter().enumerate() {
+            let value = self.value(angle);
+            self.builder
+                .ins()
+                .stack_store(types::I64, value, x_slot, (8 * k) as i32);
+        }
+        let address = |b: &mut FunctionBuilder, slot| b.ins().stack_addr(types::I64, slot, 0);
+        let x = address(self.builder, x_slot);
+        let s = address(self.builder, sin_slot);
+        let c = address(self.builder, cos_slot);
+        let count = self.builder.ins().iconst(types::I64, angles.len() as i64);
+        self.builder.ins().call(sin_cos, &[x, count, s, c]);
+        for (index, node) in graph.nodes().iter().enumerate() {
+            let (angle, slot) = match node {
+                Node::Sin(a) if reachable[index] => (*a, sin_slot),
+                Node::Cos(a) if reachable[index] => (*a, cos_slot),
+                _ => continue,
+            };
+            let k = angles.iter().position(|&a| a == angle).unwrap_or(0);
+            let value = self
+                .builder
+                .ins()
+                .stack_load(types::I64, types::F64, slot, (8 * k) as i32);
+            self.values[index] = Some(value);
+        }
+    }
+
+    /// The value of `id`, emitting it (and what it needs) on first use.
+    /// Literals are loaded at each use, so each load can fold into its user.
+    fn value(&mut self, id: Id) -> Value {
+        if let Node::Const(bits) = self.lowering.graph.node(id) {
+            return self.constant(bits);
+        }
+        if let Some(value) = self.values[id.index()] {
+            return value;
+        }
+        let value = self.emit(id);
+        self.values[id.index()] = Some(value);
+        value
+    }
+
+    fn constant(&mut self, bits: u64) -> Value {
+        let slots = &mut *self.constant_slots;
+        let index = *self.constant_index.entry(bits).or_insert_with(|| {
+            slots.push(f64::from_bits(bits));
+            slots.len() - 1
+        });
+        let flags = MemFlagsData::trusted().with_readonly();
+        self.builder
+            .ins()
+            .load(types::F64, flags, self.constants, (8 * index) as i32)
+    }
+
+    fn emit(&mut self, id: Id) -> Value {
+        let graph = self.lowering.graph;
+        let node = graph.node(id);
+        if !matches!(node, Node::Symbol(_)) {
+            self.lowered.instructions += 1;
+        }
+        match node {
+            Node::Const(bits) => self.constant(bits),
+            Node::Symbol(s) => self.symbol(s as usize),
+            Node::Add(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => self.fma(x, y, false, a, false),
+                (None, Some((x, y))) => self.fma(x, y, false, b, false),
+                (None, None) => {
+                    let (a, b) = (self.value(a), self.value(b));
+                    self.builder.ins().fadd(a, b)
+                }
+            },
+            Node::Sub(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => self.fma(x, y, true, a, false),
+                (None, Some((x, y))) => self.fma(x, y, false, b, true),
+                (None, None) => {
+                    let (a, b) = (self.value(a), self.value(b));
+                    self.builder.ins().fsub(a, b)
+                }
+            },
+            Node::Mul(a, b) => {
+                let (a, b) = (self.value(a), self.value(b));
+                self.builder.ins().fmul(a, b)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (self.value(a), self.value(b));
+                self.builder.ins().fdiv(a, b)
+            }
+            Node::Neg(a) => {
+                let a = self.value(a);
+                self.builder.ins().fneg(a)
+            }
+            // `trig` gave every reached sine and cosine its value first.
+            Node::Sin(_) | Node::Cos(_) => self.builder.ins().f64const(f64::NAN),
+            Node::Sign(a) => self.sign(a),
+        }
+    }
+
+    /// sgn(x) with sgn(0) = 0 and NaN kept: 1 above zero, -1 below, else x * 0.
+    fn sign(&mut self, a: Id) -> Value {
+        use cranelift_codegen::ir::condcodes::FloatCC;
+        let x = self.value(a);
+        let zero = self.builder.ins().f64const(0.0);
+        let one = self.builder.ins().f64const(1.0);
+        let minus_one = self.builder.ins().f64const(-1.0);
+        let at_zero = self.builder.ins().fmul(x, zero);
+        let below = self.builder.ins().fcmp(FloatCC::LessThan, x, zero);
+        let low = self.builder.ins().select(below, minus_one, at_zero);
+        let above = self.builder.ins().fcmp(FloatCC::GreaterThan, x, zero);
+        self.builder.ins().select(above, one, low)
+    }
+
+    /// `±x y ± c` as one fused multiply-add (negation is exact).
+    fn fma(&mut self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> Value {
+        self.lowered.fused += 1;
+        let mut x = self.value(x);
+        let y = self.value(y);
+        let mut c = self.value(c);
+        if negate_x {
+            x = self.builder.ins().fneg(x);
+        }
+        if negate_c {
+            c = self.builder.ins().fneg(c);
+        }
+        self.builder.ins().fma(x, y, c)
+    }
+
+    fn symbol(&mut self, s: usize) -> Value {
+        let graph = self.lowering.graph;
+        let offset = match graph.symbols()[s].source {
+            SymbolSource::Input { vector, index } => self
+                .lowering
+                .arguments
+                .iter()
+                .position(|&a| a == vector)
+                .map(|v| v * self.lowering.dof + index),
+            SymbolSource::Parameter => None,
+        };
+        match offset {
+            Some(offset) => {
+                let flags = MemFlagsData::trusted().with_readonly();
+                self.builder
+                    .ins()
+                    .load(types::F64, flags, self.inputs, (8 * offset) as i32)
+            }
+            // A symbol the function does not take (a parameter symbol the
+            // regressor differentiated away) has no value: NaN, which no
+            // output of a well-formed function reaches.
+            None => self.builder.ins().f64const(f64::NAN),
+        }
+    }
+}

@@ -1,0 +1,362 @@
+//! A robot loaded at run time: its file parsed, its functions derived from
+//! the same expression graph as the generated modules, and compiled to
+//! machine code in memory, all at load.
+
+use crate::code::{Code, Compiled};
+use crate::compile::{compile, Compilation};
+use crate::error::Error;
+use nalgebra::DMatrix;
+use projdyn::friction::JointFriction;
+use projdyn_codegen::chain::Chain;
+use projdyn_codegen::derive::{derive_only, Stages};
+use projdyn_codegen::functions::{Function, Part};
+use projdyn_codegen::parse::{load_chain, Warning};
+use std::path::Path;
+
+/// The most joints a loaded robot may have: the generator's own bound.
+pub const MAX_DOF: usize = projdyn_codegen::chain::MAX_JOINTS;
+
+/// How to load a robot file.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// The tip link of a `.urdf` file given directly (robot YAML names its own).
+    pub tip: Option<String>,
+    /// Refuse the file if it raises a warning (an inertia breaking the
+    /// triangle inequality, a CAD placeholder inertia).
+    pub strict: bool,
+    /// The functions to compile; empty: every function.
+    pub functions: Vec<Function>,
+}
+
+/// A robot loaded from its file at run time, with every function the
+/// generator emits compiled in memory.
+///
+/// ```
+/// use projdyn_codegen::functions::Function;
+/// use projdyn_jit::{LoadOptions, Robot};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/planar_2r.yaml");
+/// let robot = Robot::load(path.as_ref(), "planar_2r.yaml", &LoadOptions::default())?;
+/// let q = [0.3, -0.2];
+/// let mut tau = [0.0; 2];
+/// robot.evaluate(Function::InverseDynamics, &[&q, &[0.0; 2], &[0.0; 2]], &mut tau)?;
+/// let g = robot.matrices(Function::Gravity, &[&q])?;
+/// assert!((tau[0] - g[0][0]).abs() < 1e-12);
+/// # Ok::<(), projdyn_jit::Error>(())
+/// ```
+#[derive(Debug)]
+pub struct Robot {
+    chain: Chain,
+    joint_names: Vec<String>,
+    friction: Vec<JointFriction>,
+    standard_parameter_names: Vec<String>,
+    standard_parameters: Vec<f64>,
+    base_parameter_names: Vec<String>,
+    base_parameters: Vec<f64>,
+    base_parameter_combinations: Vec<Vec<(usize, f64)>>,
+    warnings: Vec<Warning>,
+    /// Declared before `code`: fields drop in order, so every function
+    /// pointer is gone before the memory it points into is freed.
+    functions: Vec<(Function, Compiled)>,
+    report: Compilation,
+    /// Held for its `Drop`, which frees the compiled code.
+    _code: Code,
+}
+
+impl Robot {
+    /// Loads a robot file (robot YAML of either form, or a `.urdf` with
+    /// `options.tip`) and compiles its functions. `display` names the file
+    /// in messages.
+    ///
+    /// # Errors
+    /// Any problem with the file, as the generator reports it (file,
+    /// line:col, joint, field); with `strict`, its first warning; a chain
+    /// whose numbers overflow f64; a failure of the compiler.
+    pub fn load(path: &Path, display: &str, options: &LoadOptions) -> Result<Robot, Error> {
+        let loaded = load_chain(path, display, options.tip.as_deref())?;
+        if options.strict {
+            if let Some(warning) = loaded.warnings.first() {
+                return Err(Error::Robot(warning.clone().into()));
+            }
+        }
+        let mut robot = Robot::from_chain(loaded.chain, options)?;
+        robot.warnings = loaded.warnings;
+        Ok(robot)
+    }
+
+    /// Compiles the functions of a chain (built by a front end, or in code).
+    ///
+    /// # Errors
+    /// A chain whose numbers overflow f64, or a failure of the compiler.
+    pub fn from_chain(chain: Chain, options: &LoadOptions) -> Result<Robot, Error> {
+        let wanted: Vec<Function> = if options.functions.is_empty() {
+            Function::ALL.to_vec()
+        } else {
+            options.functions.clone()
+        };
+        // The parameter constants come from the parameters stage, which is
+        // built even when no regressor is asked for.
+        let stages = wanted.iter().fold(
+            Stages {
+                parameters: true,
+                ..Stages::NONE
+            },
+            |s, f| s.union(f.stages()),
+        );
+        let derivation = derive_only(&chain, stages);
+        let parameters = derivation.outputs.parameters.as_ref();
+        let standard_parameters = parameters.map(|p| p.standard.clone()).unwrap_or_default();
+        let standard_parameter_names =
+            projdyn_codegen::derive::regressor::standard_parameter_names(chain.dof());
+        let base = parameters.map(|p| p.base.clone());
+        let (base_parameter_names, base_parameters, base_parameter_combinations) = match base {
+            Some(base) => (
+                base.combinations
+                    .iter()
+                    .map(|terms| {
+                        let own = &standard_parameter_names[terms[0].0];
+                        if terms.len() > 1 {
+                            format!("{own}R")
+                        } else {
+                            own.clone()
+                        }
+                    })
+                    .collect(),
+                base.values,
+                base.combinations,
+            ),
+            None => (vec![], vec![], vec![]),
+        };
+        let (code, functions, report) = compile(&chain, &derivation, &wanted)?;
+        Ok(Robot {
+            joint_names: chain.bodies.iter().map(|b| b.name.clone()).collect(),
+            friction: chain
+                .bodies
+                .iter()
+                .map(|b| {
+                    let f = &b.actuator.friction;
+                    JointFriction::new(f.viscous, f.coulomb, f.offset)
+                })
+                .collect(),
+            chain,
+            standard_parameter_names,
+            standard_parameters,
+            base_parameter_names,
+            base_parameters,
+            base_parameter_combinations,
+            warnings: Vec::new(),
+            functions,
+            report,
+            _code: code,
+        })
+    }
+
+    /// The robot's name (its file's `name`, or the URDF's robot name).
+    pub fn name(&self) -> &str {
+        &self.chain.name
+    }
+
+    /// Degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// The chain it was compiled from.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// Joint names, base to tip.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Position limits (lower, upper) per joint, rad or m; infinite where none is given.
+    pub fn position_limits(&self) -> Vec<(f64, f64)> {
+        self.chain
+            .bodies
+            .iter()
+            .map(|b| {
+                let l = &b.limits;
+                (
+                    l.lower.unwrap_or(f64::NEG_INFINITY),
+                    l.upper.unwrap_or(f64::INFINITY),
+                )
+            })
+            .collect()
+    }
+
+    /// Speed limits per joint (rad/s or m/s); infinite where none is given.
+    pub fn velocity_limits(&self) -> Vec<f64> {
+        let limit = |b: &projdyn_codegen::chain::Body| b.limits.velocity.unwrap_or(f64::INFINITY);
+        self.chain.bodies.iter().map(limit).collect()
+    }
+
+    /// Torque or force limits per joint (N m or N); infinite where none is given.
+    pub fn effort_limits(&self) -> Vec<f64> {
+        let limit = |b: &projdyn_codegen::chain::Body| b.limits.effort.unwrap_or(f64::INFINITY);
+        self.chain.bodies.iter().map(limit).collect()
+    }
+
+    /// Each joint's friction parameters.
+    pub fn friction_parameters(&self) -> &[JointFriction] {
+        &self.friction
+    }
+
+    /// Gravity in the base frame (m/s^2).
+    pub fn gravity_acceleration(&self) -> [f64; 3] {
+        self.chain.gravity
+    }
+
+    /// Names of the standard parameters, 14 per joint (`projdyn::parameters`).
+    pub fn standard_parameter_names(&self) -> &[String] {
+        &self.standard_parameter_names
+    }
+
+    /// The standard parameters of the robot file.
+    pub fn standard_parameters(&self) -> &[f64] {
+        &self.standard_parameters
+    }
+
+    /// Names of the base parameters (`R`: others regrouped into it).
+    pub fn base_parameter_names(&self) -> &[String] {
+        &self.base_parameter_names
+    }
+
+    /// The base parameters of the robot file.
+    pub fn base_parameters(&self) -> &[f64] {
+        &self.base_parameters
+    }
+
+    /// Each base parameter as (standard index, coefficient) terms, its own first.
+    pub fn base_parameter_combinations(&self) -> &[Vec<(usize, f64)>] {
+        &self.base_parameter_combinations
+    }
+
+    /// What the file raised that was allowed.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// How long compiling took and how large each function came out.
+    pub fn compilation(&self) -> &Compilation {
+        &self.report
+    }
+
+    /// Whether `function` was compiled.
+    pub fn has(&self, function: Function) -> bool {
+        self.compiled(function).is_some()
+    }
+
+    /// The parts of `function`'s result for this robot.
+    pub fn parts(&self, function: Function) -> Vec<Part> {
+        function.parts(
+            self.dof(),
+            self.standard_parameters.len(),
+            self.base_parameters.len(),
+        )
+    }
+
+    /// Entries of `function`'s result: the sum of its parts'.
+    pub fn output_len(&self, function: Function) -> usize {
+        self.parts(function).iter().map(Part::len).sum()
+    }
+
+    fn compiled(&self, function: Function) -> Option<&Compiled> {
+        self.functions
+            .iter()
+            .find(|(f, _)| *f == function)
+            .map(|(_, c)| c)
+    }
+
+    /// Evaluates `function` at `arguments` (one slice of `dof` entries per
+    /// argument, in `function.arguments()` order), writing its result's
+    /// parts one after the other into `out`, each column by column (the
+    /// tool pose row by row), as [`Function::parts`] lays them out.
+    ///
+    /// # Errors
+    /// A function not compiled; a wrong argument count or length, or a
+    /// wrong `out` length (each named with the length expected).
+    pub fn evaluate(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        let compiled = self.compiled(function).ok_or(Error::NotCompiled {
+            function: function.name(),
+        })?;
+        let names = function.arguments();
+        let n = self.dof();
+        if arguments.len() != names.len() {
+            return Err(Error::Arguments {
+                function: function.name(),
+                expected: names.len(),
+                got: arguments.len(),
+            });
+        }
+        let mut inputs = [0.0; 4 * MAX_DOF];
+        for (k, (argument, name)) in arguments.iter().zip(names).enumerate() {
+            if argument.len() != n {
+                return Err(Error::Length {
+                    what: name,
+                    expected: n,
+                    got: argument.len(),
+                });
+            }
+            inputs[k * n..(k + 1) * n].copy_from_slice(argument);
+        }
+        let expected = self.output_len(function);
+        if out.len() != expected {
+            return Err(Error::Length {
+                what: "out",
+                expected,
+                got: out.len(),
+            });
+        }
+        let inputs = &inputs[..names.len() * n];
+        if function == Function::ForwardDynamicsDerivatives {
+            // The outputs are d tau at qdd = forward dynamics and M^-1: the
+            // products -M^-1 d tau follow here, in place, column by column.
+            compiled.call(inputs, out).ok_or(Error::Internal)?;
+            let (dtau, inverse) = out.split_at_mut(2 * n * n);
+            let mut column = [0.0; MAX_DOF];
+            for j in 0..2 * n {
+                let tau_j = &mut dtau[j * n..(j + 1) * n];
+                for (i, c) in column.iter_mut().enumerate().take(n) {
+                    *c = -(0..n).map(|k| inverse[k * n + i] * tau_j[k]).sum::<f64>();
+                }
+                tau_j.copy_from_slice(&column[..n]);
+            }
+            return Ok(());
+        }
+        compiled.call(inputs, out).ok_or(Error::Internal)
+    }
+
+    /// [`Robot::evaluate`] into nalgebra matrices, one per part (vectors as
+    /// one column).
+    ///
+    /// # Errors
+    /// As [`Robot::evaluate`].
+    pub fn matrices(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+    ) -> Result<Vec<DMatrix<f64>>, Error> {
+        let mut out = vec![0.0; self.output_len(function)];
+        self.evaluate(function, arguments, &mut out)?;
+        let mut rest = out.as_slice();
+        Ok(self
+            .parts(function)
+            .iter()
+            .map(|part| {
+                let (mine, others) = rest.split_at(part.len());
+                rest = others;
+                if part.row_major {
+                    DMatrix::from_row_slice(part.rows, part.cols, mine)
+                } else {
+                    DMatrix::from_column_slice(part.rows, part.cols, mine)
+                }
+            })
+            .collect())
+    }
+}

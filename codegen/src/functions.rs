@@ -159,6 +159,11 @@ impl Function {
         }
     }
 
+    /// Its position in [`Function::ALL`], for tables indexed by function.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     /// The function named `name`.
     pub fn from_name(name: &str) -> Option<Function> {
         Function::ALL.into_iter().find(|f| f.name() == name)

@@ -4,10 +4,12 @@
 //! Why calling it is sound:
 //!
 //! - every function compiled by [`crate::lower`] has the signature
-//!   `extern "C" fn(inputs: *const f64, outputs: *mut f64, constants: *const f64)`
-//!   and reads exactly `inputs` entries, its constant table, and writes
-//!   exactly `outputs` entries; [`Compiled::call`] checks both slice lengths
-//!   against the counts recorded when it was lowered, before the call;
+//!   `extern "C" fn(a0, a1, a2: *const f64, parts: *const *mut f64, constants: *const f64)`,
+//!   reads `dof` entries at each of its argument pointers, its constant
+//!   table, and writes each part's entries at that part's pointer;
+//!   [`Compiled::call`] checks the argument count, every argument's length
+//!   and every part's length against what it was lowered with, before the
+//!   call;
 //! - the code is pure arithmetic on those pointers and the stack, plus one
 //!   call of [`sin_cos`]: it does not unwind, allocate or keep a pointer;
 //! - the memory it lives in is freed only when [`Code`] is dropped, which
@@ -20,22 +22,38 @@ use cranelift_module::FuncId;
 use projdyn_codegen::functions::Function;
 
 /// The signature of every compiled function.
-type Entry = unsafe extern "C" fn(*const f64, *mut f64, *const f64);
+type Entry = unsafe extern "C" fn(*const f64, *const f64, *const f64, *const *mut f64, *const f64);
 
-/// One compiled function: its entry point, its constant table, the lengths
-/// it reads and writes.
+/// The most parts a result has (`dynamics`: M, b, g, friction).
+pub const MAX_PARTS: usize = 4;
+
+/// One compiled function: its entry point, its constant table, the
+/// lengths it reads and writes.
 #[derive(Debug)]
 pub struct Compiled {
     entry: Entry,
     constants: Vec<f64>,
-    inputs: usize,
-    outputs: usize,
+    arguments: usize,
+    dof: usize,
+    part_lengths: Vec<usize>,
 }
 
-/// One function declared in a module and defined from [`crate::lower::lower`]:
-/// its name in the table, its id, its constant table, the entries it reads
-/// and writes.
-pub type Declared = (Function, FuncId, Vec<f64>, usize, usize);
+/// One function declared in a module and defined by [`crate::lower::lower`].
+#[derive(Debug)]
+pub struct Declared {
+    /// Which function.
+    pub function: Function,
+    /// Its id in the module.
+    pub id: FuncId,
+    /// Its constant table.
+    pub constants: Vec<f64>,
+    /// Its argument vectors' count.
+    pub arguments: usize,
+    /// Each argument vector's length.
+    pub dof: usize,
+    /// Entries of each part of its result.
+    pub part_lengths: Vec<usize>,
+}
 
 /// Finalizes `module`'s definitions and wraps each declared function.
 ///
@@ -48,47 +66,63 @@ pub fn finalize(
     module.finalize_definitions()?;
     let compiled = declared
         .into_iter()
-        .map(|(function, id, constants, inputs, outputs)| {
-            let address = module.get_finalized_function(id);
+        .map(|declared| {
+            let address = module.get_finalized_function(declared.id);
             // SAFETY: every declared function was defined by `lower`, whose
             // signature is `Entry`, and is now finalized; the module moves
             // into the `Code` its owner keeps beside these pointers.
             let entry = unsafe { std::mem::transmute::<*const u8, Entry>(address) };
             let compiled = Compiled {
                 entry,
-                constants,
-                inputs,
-                outputs,
+                constants: declared.constants,
+                arguments: declared.arguments,
+                dof: declared.dof,
+                part_lengths: declared.part_lengths,
             };
-            (function, compiled)
+            (declared.function, compiled)
         })
         .collect();
     Ok((Code::new(module), compiled))
 }
 
 impl Compiled {
-    /// Entries it reads.
-    pub fn inputs(&self) -> usize {
-        self.inputs
+    /// Entries of each part of its result.
+    pub fn part_lengths(&self) -> &[usize] {
+        &self.part_lengths
     }
 
-    /// Entries it writes.
-    pub fn outputs(&self) -> usize {
-        self.outputs
-    }
-
-    /// Runs it on `inputs`, writing `outputs`. `None` (and nothing called)
-    /// if either slice has another length than the function's.
-    pub fn call(&self, inputs: &[f64], outputs: &mut [f64]) -> Option<()> {
-        if inputs.len() != self.inputs || outputs.len() != self.outputs {
+    /// Runs it on `arguments`, writing each part of its result into the
+    /// slice of `parts` of the same position. `None` (and nothing called)
+    /// if the argument count, an argument's length, the part count or a
+    /// part's length is not the function's.
+    pub fn call(&self, arguments: &[&[f64]], parts: &mut [&mut [f64]]) -> Option<()> {
+        if arguments.len() != self.arguments
+            || arguments.iter().any(|a| a.len() != self.dof)
+            || parts.len() != self.part_lengths.len()
+            || parts.len() > MAX_PARTS
+            || parts
+                .iter()
+                .zip(&self.part_lengths)
+                .any(|(p, &l)| p.len() != l)
+        {
             return None;
         }
-        // SAFETY: the lengths match what the function reads and writes
-        // (module docs); the constant table is the one it was lowered with.
+        // Unused argument pointers point at the first argument (never read).
+        let first = arguments.first().map_or(std::ptr::null(), |a| a.as_ptr());
+        let pointer = |k: usize| arguments.get(k).map_or(first, |a| a.as_ptr());
+        let mut outputs = [std::ptr::null_mut(); MAX_PARTS];
+        for (slot, part) in outputs.iter_mut().zip(parts.iter_mut()) {
+            *slot = part.as_mut_ptr();
+        }
+        // SAFETY: every length the code reads or writes was checked above
+        // against what it was lowered with (module docs); the constant
+        // table is the one it was lowered with.
         unsafe {
             (self.entry)(
-                inputs.as_ptr(),
-                outputs.as_mut_ptr(),
+                pointer(0),
+                pointer(1),
+                pointer(2),
+                outputs.as_ptr(),
                 self.constants.as_ptr(),
             )
         };
@@ -141,8 +175,9 @@ impl std::fmt::Debug for Code {
 
 /// The sines and cosines of `count` angles at `angles`, written to `sines`
 /// and `cosines`: the runtime's batched `sin_cos` (the one the generated
-/// code calls), four lanes at a time. Compiled code calls it once per
-/// function, with three stack arrays of `count` entries.
+/// code calls), four lanes at a time, on the runtime's CPU path (AVX2 and
+/// FMA where the CPU has them). Compiled code calls it once per function,
+/// with three stack arrays of `count` entries.
 ///
 /// # Safety
 /// Each pointer addresses `count` valid `f64`s (compiled code passes its own
@@ -161,14 +196,34 @@ pub unsafe extern "C" fn sin_cos(
             std::slice::from_raw_parts_mut(cosines, count),
         )
     };
-    // The plain path: this function is not compiled for FMA, where the
-    // fused one would run its multiply-adds in software. Both paths agree
-    // with libm to an ulp.
-    for start in (0..count).step_by(4) {
-        let chunk: [f64; 4] = std::array::from_fn(|lane| x[(start + lane).min(count - 1)]);
-        let (sin4, cos4) = projdyn::trig::sin_cos::<false, 4>(chunk);
-        let width = 4.min(count - start);
-        s[start..start + width].copy_from_slice(&sin4[..width]);
-        c[start..start + width].copy_from_slice(&cos4[..width]);
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+    if projdyn::fma::fused() {
+        // SAFETY: `fused()` found AVX2 and FMA on this CPU, which is what
+        // `sin_cos_fused` is compiled for.
+        return unsafe { sin_cos_fused(x, s, c) };
+    }
+    sin_cos_lanes::<{ projdyn::fma::FUSED }>(x, s, c);
+}
+
+/// The fused path, compiled for AVX2 and FMA so that the runtime's
+/// `sin_cos::<true, _>` (always inlined) runs its multiply-adds in hardware.
+#[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sin_cos_fused(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    sin_cos_lanes::<true>(x, s, c);
+}
+
+#[inline(always)]
+fn sin_cos_lanes<const F: bool>(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    // Eight angles at a time, in one fixed-size call the compiler unrolls
+    // and vectorises (a robot has at most eight revolute joints in most
+    // cases: one call); the last block repeats its last angle.
+    let count = x.len().min(s.len()).min(c.len());
+    for start in (0..count).step_by(8) {
+        let block: [f64; 8] = std::array::from_fn(|lane| x[(start + lane).min(count - 1)]);
+        let (sin8, cos8) = projdyn::trig::sin_cos::<F, 8>(block);
+        let width = 8.min(count - start);
+        s[start..start + width].copy_from_slice(&sin8[..width]);
+        c[start..start + width].copy_from_slice(&cos8[..width]);
     }
 }

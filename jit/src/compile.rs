@@ -1,7 +1,7 @@
 //! The compiler around the lowering: the host's instruction set, one
 //! Cranelift function per generated function, finalized in one module.
 
-use crate::code::{sin_cos, Code, Compiled};
+use crate::code::{sin_cos, Code, Compiled, Declared};
 use crate::error::Error;
 use crate::lower::{lower, signature, sin_cos_signature, Lowered, Lowering};
 use cranelift_codegen::settings::{self, Configurable};
@@ -49,7 +49,8 @@ fn module() -> Result<JITModule, Error> {
         message: e.to_string(),
     };
     let mut flags = settings::builder();
-    flags.set("opt_level", "speed").map_err(|e| fail(&e))?;
+    let level = std::env::var("PROJDYN_JIT_OPT").unwrap_or_else(|_| "none".into());
+    flags.set("opt_level", &level).map_err(|e| fail(&e))?;
     flags
         .set("use_colocated_libcalls", "false")
         .map_err(|e| fail(&e))?;
@@ -79,7 +80,7 @@ pub fn compile(
     let started = Instant::now();
     let mut module = module()?;
     let call_conv = module.isa().default_call_conv();
-    let fuse = host_has_fma();
+    let fuse = host_has_fma() && std::env::var_os("PROJDYN_JIT_NO_FMA").is_none();
     let sin_cos_id = module
         .declare_function(SIN_COS, Linkage::Import, &sin_cos_signature(call_conv))
         .map_err(|e| Error::Compile {
@@ -94,6 +95,11 @@ pub fn compile(
         ..Compilation::default()
     };
     let n = chain.dof();
+    let parameters = derivation
+        .outputs
+        .parameters
+        .as_ref()
+        .map_or((0, 0), |p| (p.standard.len(), p.base.columns.len()));
     for &function in functions {
         let Some(outputs) = function.outputs(derivation) else {
             continue;
@@ -106,11 +112,16 @@ pub fn compile(
             .declare_function(function.name(), Linkage::Local, &signature(call_conv))
             .map_err(|e| fail(&e))?;
         context.func.signature = signature(call_conv);
+        let part_lengths: Vec<usize> = function
+            .parts(n, parameters.0, parameters.1)
+            .iter()
+            .map(|p| p.len())
+            .collect();
         let lowering = Lowering {
             graph: &derivation.graph,
             outputs: &outputs,
             arguments: function.arguments(),
-            dof: n,
+            part_lengths: &part_lengths,
             fuse,
         };
         let frontend = module.isa().frontend_config();
@@ -127,16 +138,29 @@ pub fn compile(
                 value: *bad,
             });
         }
+        // PROJDYN_JIT_DISASM=<function> prints that function's machine code
+        // (Cranelift's disassembly) to stderr: where the time goes.
+        let disasm = std::env::var("PROJDYN_JIT_DISASM").is_ok_and(|f| f == function.name());
+        context.set_disasm(disasm);
         module
             .define_function(id, &mut context)
             .map_err(|e| fail(&e))?;
+        if let (true, Some(code)) = (disasm, context.compiled_code()) {
+            eprintln!("{}", code.vcode.as_deref().unwrap_or_default());
+        }
         let size = context
             .compiled_code()
             .map_or(0, |code| code.code_buffer().len());
         module.clear_context(&mut context);
         report.functions.push((function, lowered, size));
-        let inputs = function.arguments().len() * n;
-        declared.push((function, id, constants, inputs, outputs.len()));
+        declared.push(Declared {
+            function,
+            id,
+            constants,
+            arguments: function.arguments().len(),
+            dof: n,
+            part_lengths,
+        });
     }
     let (code, compiled) = crate::code::finalize(module, declared).map_err(|e| Error::Compile {
         function: "(module)",

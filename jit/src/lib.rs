@@ -38,3 +38,8 @@ pub use error::Error;
 pub use projdyn_codegen::functions::{Function, Part};
 pub use robot::{LoadOptions, Robot, MAX_DOF};
 pub use typed::Typed;
+
+/// The two-ways-in page's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../../docs/two-ways-in.md")]
+pub struct TwoWaysIn;

@@ -4,8 +4,9 @@
 //! Rust emitter writes its statements in.
 //!
 //! ```text
-//! fn(inputs: *const f64, outputs: *mut f64, constants: *const f64)
-//!   inputs     the argument vectors one after the other (q, then qd, then qdd or tau)
+//! fn(a0: *const f64, a1: *const f64, a2: *const f64, parts: *const *mut f64, constants: *const f64)
+//!   a0..a2     the argument vectors (q, qd, then qdd or tau), read in place
+//!   parts      where each part of the result goes (`Function::parts`), written in place
 //!   constants  every literal of the function, loaded where it is used, so
 //!              the load folds into the instruction that reads it
 //!   sines      every angle's sine and cosine from one call of the runtime's
@@ -31,8 +32,8 @@ pub struct Lowering<'a> {
     pub outputs: &'a [Id],
     /// Its argument vectors, in order (`q`, `qd`, ...).
     pub arguments: &'a [&'static str],
-    /// Joints: the length of each argument vector.
-    pub dof: usize,
+    /// Entries of each part of the result, in output order.
+    pub part_lengths: &'a [usize],
     /// Whether to fuse `x y + c` (the host has FMA).
     pub fuse: bool,
 }
@@ -40,7 +41,7 @@ pub struct Lowering<'a> {
 /// The signature every lowered function has, in the host's calling convention.
 pub fn signature(call_conv: cranelift_codegen::isa::CallConv) -> Signature {
     let mut signature = Signature::new(call_conv);
-    for _ in 0..3 {
+    for _ in 0..5 {
         signature.params.push(AbiParam::new(types::I64));
     }
     signature
@@ -71,12 +72,14 @@ pub struct Lowered {
 struct State<'a, 'b> {
     lowering: &'a Lowering<'a>,
     builder: &'a mut FunctionBuilder<'b>,
-    inputs: Value,
+    arguments: [Value; 3],
     constants: Value,
     /// Each literal's slot in the constant table.
     constant_slots: &'a mut Vec<f64>,
     constant_index: HashMap<u64, usize>,
     values: Vec<Option<Value>>,
+    /// Where each sine and cosine lies after the batched call: its slot and offset.
+    trig_slots: HashMap<Id, (cranelift_codegen::ir::StackSlot, i32)>,
     uses: Vec<usize>,
     lowered: Lowered,
 }
@@ -94,7 +97,7 @@ pub fn lower(
     builder.switch_to_block(block);
     builder.seal_block(block);
     let params = builder.block_params(block).to_vec();
-    let (inputs, outputs, constants) = (params[0], params[1], params[2]);
+    let (arguments, parts, constants) = ([params[0], params[1], params[2]], params[3], params[4]);
     let reachable = graph.reachable(lowering.outputs);
     let mut uses = vec![0usize; graph.nodes().len()];
     for (index, node) in graph.nodes().iter().enumerate() {
@@ -111,11 +114,12 @@ pub fn lower(
     let mut state = State {
         lowering,
         builder,
-        inputs,
+        arguments,
         constants,
         constant_slots: &mut constant_slots,
         constant_index: HashMap::new(),
         values: vec![None; graph.nodes().len()],
+        trig_slots: HashMap::new(),
         uses,
         lowered: Lowered::default(),
     };
@@ -126,13 +130,23 @@ pub fn lower(
             state.value(id);
         }
     }
-    for (k, &id) in lowering.outputs.iter().enumerate() {
-        let value = state.value(id);
-        let offset = (8 * k) as i32;
-        state
+    let mut remaining = lowering.outputs;
+    for (p, &length) in lowering.part_lengths.iter().enumerate() {
+        let flags = MemFlagsData::trusted().with_readonly();
+        let part = state
             .builder
             .ins()
-            .store(MemFlagsData::trusted(), value, outputs, offset);
+            .load(types::I64, flags, parts, (8 * p) as i32);
+        let (mine, rest) = remaining.split_at(length.min(remaining.len()));
+        remaining = rest;
+        for (k, &id) in mine.iter().enumerate() {
+            let value = state.value(id);
+            let offset = (8 * k) as i32;
+            state
+                .builder
+                .ins()
+                .store(MemFlagsData::trusted(), value, part, offset);
+        }
     }
     let lowered = state.lowered;
     builder.ins().return_(&[]);
@@ -199,19 +213,28 @@ impl State<'_, '_> {
                 _ => continue,
             };
             let k = angles.iter().position(|&a| a == angle).unwrap_or(0);
-            let value = self
-                .builder
-                .ins()
-                .stack_load(types::I64, types::F64, slot, (8 * k) as i32);
-            self.values[index] = Some(value);
+            self.trig_slots
+                .insert(Id(index as u32), (slot, (8 * k) as i32));
         }
     }
 
     /// The value of `id`, emitting it (and what it needs) on first use.
-    /// Literals are loaded at each use, so each load can fold into its user.
+    /// Leaves (literals, arguments, sines and cosines) are loaded again at
+    /// each use instead: a load folds into the instruction that reads it,
+    /// and a value held from the top of a long body would be spilled.
     fn value(&mut self, id: Id) -> Value {
-        if let Node::Const(bits) = self.lowering.graph.node(id) {
-            return self.constant(bits);
+        match self.lowering.graph.node(id) {
+            Node::Const(bits) => return self.constant(bits),
+            Node::Symbol(s) => return self.symbol(s as usize),
+            Node::Sin(_) | Node::Cos(_) => {
+                if let Some(&(slot, offset)) = self.trig_slots.get(&id) {
+                    return self
+                        .builder
+                        .ins()
+                        .stack_load(types::I64, types::F64, slot, offset);
+                }
+            }
+            _ => {}
         }
         if let Some(value) = self.values[id.index()] {
             return value;
@@ -307,21 +330,22 @@ impl State<'_, '_> {
 
     fn symbol(&mut self, s: usize) -> Value {
         let graph = self.lowering.graph;
-        let offset = match graph.symbols()[s].source {
+        let place = match graph.symbols()[s].source {
             SymbolSource::Input { vector, index } => self
                 .lowering
                 .arguments
                 .iter()
                 .position(|&a| a == vector)
-                .map(|v| v * self.lowering.dof + index),
+                .map(|v| (v, index)),
             SymbolSource::Parameter => None,
         };
-        match offset {
-            Some(offset) => {
+        match place {
+            Some((vector, index)) => {
                 let flags = MemFlagsData::trusted().with_readonly();
+                let pointer = self.arguments[vector.min(2)];
                 self.builder
                     .ins()
-                    .load(types::F64, flags, self.inputs, (8 * offset) as i32)
+                    .load(types::F64, flags, pointer, (8 * index) as i32)
             }
             // A symbol the function does not take (a parameter symbol the
             // regressor differentiated away) has no value: NaN, which no

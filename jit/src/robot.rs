@@ -13,6 +13,9 @@ use projdyn_codegen::functions::{Function, Part};
 use projdyn_codegen::parse::{load_chain, Warning};
 use std::path::Path;
 
+/// How a part is named in a length error.
+const PART_NAMES: [&str; 4] = ["part 1", "part 2", "part 3", "part 4"];
+
 /// The most joints a loaded robot may have: the generator's own bound.
 pub const MAX_DOF: usize = projdyn_codegen::chain::MAX_JOINTS;
 
@@ -54,9 +57,10 @@ pub struct Robot {
     base_parameters: Vec<f64>,
     base_parameter_combinations: Vec<Vec<(usize, f64)>>,
     warnings: Vec<Warning>,
-    /// Declared before `code`: fields drop in order, so every function
-    /// pointer is gone before the memory it points into is freed.
-    functions: Vec<(Function, Compiled)>,
+    /// Each function's code by [`Function::index`]. Declared before the
+    /// code: fields drop in order, so every function pointer is gone
+    /// before the memory it points into is freed.
+    functions: Vec<Option<Compiled>>,
     report: Compilation,
     /// Held for its `Drop`, which frees the compiled code.
     _code: Code,
@@ -126,7 +130,11 @@ impl Robot {
             ),
             None => (vec![], vec![], vec![]),
         };
-        let (code, functions, report) = compile(&chain, &derivation, &wanted)?;
+        let (code, compiled, report) = compile(&chain, &derivation, &wanted)?;
+        let mut functions: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
+        for (function, code) in compiled {
+            functions[function.index()] = Some(code);
+        }
         Ok(Robot {
             joint_names: chain.bodies.iter().map(|b| b.name.clone()).collect(),
             friction: chain
@@ -262,10 +270,7 @@ impl Robot {
     }
 
     fn compiled(&self, function: Function) -> Option<&Compiled> {
-        self.functions
-            .iter()
-            .find(|(f, _)| *f == function)
-            .map(|(_, c)| c)
+        self.functions.get(function.index())?.as_ref()
     }
 
     /// Evaluates `function` at `arguments` (one slice of `dof` entries per
@@ -282,30 +287,8 @@ impl Robot {
         arguments: &[&[f64]],
         out: &mut [f64],
     ) -> Result<(), Error> {
-        let compiled = self.compiled(function).ok_or(Error::NotCompiled {
-            function: function.name(),
-        })?;
-        let names = function.arguments();
-        let n = self.dof();
-        if arguments.len() != names.len() {
-            return Err(Error::Arguments {
-                function: function.name(),
-                expected: names.len(),
-                got: arguments.len(),
-            });
-        }
-        let mut inputs = [0.0; 4 * MAX_DOF];
-        for (k, (argument, name)) in arguments.iter().zip(names).enumerate() {
-            if argument.len() != n {
-                return Err(Error::Length {
-                    what: name,
-                    expected: n,
-                    got: argument.len(),
-                });
-            }
-            inputs[k * n..(k + 1) * n].copy_from_slice(argument);
-        }
-        let expected = self.output_len(function);
+        let compiled = self.check(function, arguments)?;
+        let expected: usize = compiled.part_lengths().iter().sum();
         if out.len() != expected {
             return Err(Error::Length {
                 what: "out",
@@ -313,23 +296,101 @@ impl Robot {
                 got: out.len(),
             });
         }
-        let inputs = &inputs[..names.len() * n];
-        if function == Function::ForwardDynamicsDerivatives {
-            // The outputs are d tau at qdd = forward dynamics and M^-1: the
-            // products -M^-1 d tau follow here, in place, column by column.
-            compiled.call(inputs, out).ok_or(Error::Internal)?;
-            let (dtau, inverse) = out.split_at_mut(2 * n * n);
-            let mut column = [0.0; MAX_DOF];
-            for j in 0..2 * n {
-                let tau_j = &mut dtau[j * n..(j + 1) * n];
-                for (i, c) in column.iter_mut().enumerate().take(n) {
-                    *c = -(0..n).map(|k| inverse[k * n + i] * tau_j[k]).sum::<f64>();
-                }
-                tau_j.copy_from_slice(&column[..n]);
-            }
-            return Ok(());
+        let mut parts: [&mut [f64]; crate::code::MAX_PARTS] = Default::default();
+        let mut rest = out;
+        let count = compiled.part_lengths().len();
+        for (slot, &length) in parts.iter_mut().zip(compiled.part_lengths()) {
+            let (mine, others) = std::mem::take(&mut rest).split_at_mut(length);
+            *slot = mine;
+            rest = others;
         }
-        compiled.call(inputs, out).ok_or(Error::Internal)
+        self.call_parts(function, compiled, arguments, &mut parts[..count])
+    }
+
+    /// [`Robot::evaluate`] with each part of the result in a slice of its
+    /// own (`parts[k]` of `Function::parts(..)[k].len()` entries): what a
+    /// caller with its own matrices passes, so nothing is copied.
+    ///
+    /// # Errors
+    /// As [`Robot::evaluate`], with a part's length in place of `out`'s.
+    pub fn evaluate_parts(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        parts: &mut [&mut [f64]],
+    ) -> Result<(), Error> {
+        let compiled = self.check(function, arguments)?;
+        for (k, (part, &length)) in parts.iter().zip(compiled.part_lengths()).enumerate() {
+            if part.len() != length {
+                return Err(Error::Length {
+                    what: PART_NAMES[k.min(PART_NAMES.len() - 1)],
+                    expected: length,
+                    got: part.len(),
+                });
+            }
+        }
+        if parts.len() != compiled.part_lengths().len() {
+            return Err(Error::Arguments {
+                function: function.name(),
+                expected: compiled.part_lengths().len(),
+                got: parts.len(),
+            });
+        }
+        self.call_parts(function, compiled, arguments, parts)
+    }
+
+    /// The compiled function, its arguments checked.
+    fn check(&self, function: Function, arguments: &[&[f64]]) -> Result<&Compiled, Error> {
+        let compiled = self.compiled(function).ok_or(Error::NotCompiled {
+            function: function.name(),
+        })?;
+        let names = function.arguments();
+        if arguments.len() != names.len() {
+            return Err(Error::Arguments {
+                function: function.name(),
+                expected: names.len(),
+                got: arguments.len(),
+            });
+        }
+        let n = self.dof();
+        for (argument, name) in arguments.iter().zip(names) {
+            if argument.len() != n {
+                return Err(Error::Length {
+                    what: name,
+                    expected: n,
+                    got: argument.len(),
+                });
+            }
+        }
+        Ok(compiled)
+    }
+
+    fn call_parts(
+        &self,
+        function: Function,
+        compiled: &Compiled,
+        arguments: &[&[f64]],
+        parts: &mut [&mut [f64]],
+    ) -> Result<(), Error> {
+        compiled.call(arguments, parts).ok_or(Error::Internal)?;
+        if function == Function::ForwardDynamicsDerivatives {
+            // The parts are d tau at qdd = forward dynamics and M^-1: the
+            // products -M^-1 d tau follow here, in place, column by column.
+            let n = self.dof();
+            let (dtau, inverse) = parts.split_at_mut(2);
+            let inverse = &*inverse[0];
+            let mut column = [0.0; MAX_DOF];
+            for part in dtau.iter_mut() {
+                for j in 0..n {
+                    let tau_j = &mut part[j * n..(j + 1) * n];
+                    for (i, c) in column.iter_mut().enumerate().take(n) {
+                        *c = -(0..n).map(|k| inverse[k * n + i] * tau_j[k]).sum::<f64>();
+                    }
+                    tau_j.copy_from_slice(&column[..n]);
+                }
+            }
+        }
+        Ok(())
     }
 
     /// [`Robot::evaluate`] into nalgebra matrices, one per part (vectors as

@@ -91,29 +91,34 @@ impl<const N: usize, const P: usize, const B: usize> Typed<N, P, B> {
         &self.robot
     }
 
-    /// `function` at `arguments` into `out` (the layout of
-    /// [`Function::parts`]); NaN everywhere if it cannot be evaluated.
-    fn fill(&self, function: Function, arguments: &[&SVector<f64, N>], out: &mut [f64]) {
-        let mut slices: [&[f64]; 4] = [&[]; 4];
+    /// `function` at `arguments`, each part of its result written into
+    /// the slice of `parts` at its position; NaN everywhere if it cannot be
+    /// evaluated.
+    fn fill(&self, function: Function, arguments: &[&SVector<f64, N>], parts: &mut [&mut [f64]]) {
+        let mut slices: [&[f64]; 3] = [&[]; 3];
         for (slice, argument) in slices.iter_mut().zip(arguments) {
             *slice = argument.as_slice();
         }
+        let arguments = &slices[..arguments.len().min(3)];
         if self
             .robot
-            .evaluate(function, &slices[..arguments.len()], out)
+            .evaluate_parts(function, arguments, parts)
             .is_err()
         {
-            out.fill(f64::NAN);
+            for part in parts.iter_mut() {
+                part.fill(f64::NAN);
+            }
         }
     }
 
+    /// A result of one part, an R x C matrix.
     fn matrix<const R: usize, const C: usize>(
         &self,
         function: Function,
         arguments: &[&SVector<f64, N>],
     ) -> SMatrix<f64, R, C> {
         let mut m = SMatrix::<f64, R, C>::zeros();
-        self.fill(function, arguments, m.as_mut_slice());
+        self.fill(function, arguments, &mut [m.as_mut_slice()]);
         m
     }
 
@@ -123,14 +128,20 @@ impl<const N: usize, const P: usize, const B: usize> Typed<N, P, B> {
         function: Function,
         arguments: &[&SVector<f64, N>],
     ) -> [SMatrix<f64, N, N>; K] {
-        let mut out = [0.0; 3 * crate::MAX_DOF * crate::MAX_DOF];
-        let len = K * N * N;
-        self.fill(function, arguments, &mut out[..len]);
-        std::array::from_fn(|k| SMatrix::from_column_slice(&out[k * N * N..(k + 1) * N * N]))
+        let mut out = [SMatrix::<f64, N, N>::zeros(); K];
+        {
+            let mut parts: [&mut [f64]; K] = [(); K].map(|_| &mut [][..]);
+            for (part, m) in parts.iter_mut().zip(out.iter_mut()) {
+                *part = m.as_mut_slice();
+            }
+            self.fill(function, arguments, &mut parts);
+        }
+        out
     }
 
-    fn pose(&self, out: &[f64]) -> Matrix4<f64> {
-        Matrix4::from_row_slice(out)
+    /// The tool pose: its 16 entries come row by row.
+    fn pose(entries: &[f64; 16]) -> Matrix4<f64> {
+        Matrix4::from_row_slice(entries)
     }
 }
 
@@ -145,8 +156,8 @@ impl<const N: usize, const P: usize, const B: usize> RobotModel<N> for Typed<N, 
 
     fn forward_kinematics(&self, q: &SVector<f64, N>) -> Matrix4<f64> {
         let mut out = [0.0; 16];
-        self.fill(Function::ForwardKinematics, &[q], &mut out);
-        self.pose(&out)
+        self.fill(Function::ForwardKinematics, &[q], &mut [&mut out]);
+        Self::pose(&out)
     }
 
     fn jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N> {
@@ -245,27 +256,30 @@ impl<const N: usize, const P: usize, const B: usize> RobotModel<N> for Typed<N, 
             gravity: SVector::<f64, N>::zeros(),
             friction: SVector::<f64, N>::zeros(),
         };
-        let mut out = [0.0; crate::MAX_DOF * (crate::MAX_DOF + 3)];
-        let len = N * (N + 3);
-        self.fill(Function::Dynamics, &[q, qd], &mut out[..len]);
-        let (m, rest) = out[..len].split_at(N * N);
-        d.mass_matrix.copy_from_slice(m);
-        d.coriolis.copy_from_slice(&rest[..N]);
-        d.gravity.copy_from_slice(&rest[N..2 * N]);
-        d.friction.copy_from_slice(&rest[2 * N..3 * N]);
+        let mut parts = [
+            d.mass_matrix.as_mut_slice(),
+            d.coriolis.as_mut_slice(),
+            d.gravity.as_mut_slice(),
+            d.friction.as_mut_slice(),
+        ];
+        self.fill(Function::Dynamics, &[q, qd], &mut parts);
         d
     }
 
     fn kinematics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Kinematics<N> {
-        let mut out = [0.0; 16 + 6 * crate::MAX_DOF + 6];
-        let len = 16 + 6 * N + 6;
-        self.fill(Function::Kinematics, &[q, qd], &mut out[..len]);
+        let mut pose = [0.0; 16];
         let mut jacobian = SMatrix::<f64, 6, N>::zeros();
-        jacobian.copy_from_slice(&out[16..16 + 6 * N]);
+        let mut jacobian_dot_qd = Vector6::zeros();
+        let mut parts = [
+            &mut pose[..],
+            jacobian.as_mut_slice(),
+            jacobian_dot_qd.as_mut_slice(),
+        ];
+        self.fill(Function::Kinematics, &[q, qd], &mut parts);
         Kinematics {
-            pose: self.pose(&out[..16]),
+            pose: Self::pose(&pose),
             jacobian,
-            jacobian_dot_qd: Vector6::from_column_slice(&out[16 + 6 * N..len]),
+            jacobian_dot_qd,
         }
     }
 }

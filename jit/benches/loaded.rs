@@ -1,0 +1,209 @@
+//! The loaded (compiled in memory) robot against the generated module, as
+//! users call them: each function over a table of 1,024 distinct random
+//! states, called through a function pointer, the two alternating batch
+//! by batch in one run (the fastest of 30 batches each); then a load's
+//! wall time and peak memory, each in a child process of its own.
+//!
+//! `cargo bench -p projdyn-jit --bench loaded` prints the tables of
+//! BENCHMARKS.md.
+
+// A failed set-up is a failed benchmark.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+use nalgebra::SVector;
+use projdyn::parameters::LinearInParameters;
+use projdyn::payload::CarriesPayload;
+use projdyn_jit::{Function, LoadOptions, Robot, Typed};
+use projdyn_tests::{workspace, Rng};
+use std::hint::black_box;
+use std::process::Command;
+use std::time::Instant;
+
+const STATES: usize = 1024;
+const BATCHES: usize = 30;
+
+/// One state of the table.
+struct State<const N: usize> {
+    q: SVector<f64, N>,
+    qd: SVector<f64, N>,
+    qdd: SVector<f64, N>,
+    tau: SVector<f64, N>,
+}
+
+/// A function of a model at a state, reduced to one number so nothing is optimised away.
+type Call<M, const N: usize> = fn(&M, &State<N>) -> f64;
+
+fn calls<M, const N: usize, const P: usize, const B: usize>() -> Vec<(Function, Call<M, N>)>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    vec![
+        (Function::ForwardKinematics, |m, s| {
+            m.forward_kinematics(&s.q)[(0, 3)]
+        }),
+        (Function::Jacobian, |m, s| m.jacobian(&s.q)[(0, 0)]),
+        (Function::MassMatrix, |m, s| m.mass_matrix(&s.q)[(0, 0)]),
+        (Function::Gravity, |m, s| m.gravity(&s.q)[0]),
+        (Function::Friction, |m, s| m.friction(&s.qd)[0]),
+        (Function::Dynamics, |m, s| {
+            m.dynamics(&s.q, &s.qd).coriolis[0]
+        }),
+        (Function::Kinematics, |m, s| {
+            m.kinematics(&s.q, &s.qd).jacobian_dot_qd[0]
+        }),
+        (Function::InverseDynamics, |m, s| {
+            m.inverse_dynamics(&s.q, &s.qd, &s.qdd)[0]
+        }),
+        (Function::ForwardDynamics, |m, s| {
+            m.forward_dynamics(&s.q, &s.qd, &s.tau)[0]
+        }),
+        (Function::MassMatrixInverse, |m, s| {
+            m.mass_matrix_inverse(&s.q)[(0, 0)]
+        }),
+        (Function::JacobianDerivative, |m, s| {
+            m.jacobian_derivative(&s.q, &s.qd)[(0, 0)]
+        }),
+        (Function::InverseDynamicsDerivatives, |m, s| {
+            m.inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd).0[(0, 0)]
+        }),
+        (Function::ForwardDynamicsDerivatives, |m, s| {
+            m.forward_dynamics_derivatives(&s.q, &s.qd, &s.tau).0[(0, 0)]
+        }),
+        (Function::Regressor, |m, s| {
+            m.regressor(&s.q, &s.qd, &s.qdd)[(0, 0)]
+        }),
+        (Function::BaseRegressor, |m, s| {
+            m.base_regressor(&s.q, &s.qd, &s.qdd)[(0, 0)]
+        }),
+        (Function::PayloadRegressor, |m, s| {
+            m.payload_regressor(&s.q, &s.qd, &s.qdd)[(0, 0)]
+        }),
+    ]
+}
+
+/// The fastest batch's time per call (ns) of `call` over every state.
+fn batch<M, const N: usize>(model: &M, states: &[State<N>], call: Call<M, N>) -> f64 {
+    let call = black_box(call);
+    let start = Instant::now();
+    let mut sum = 0.0;
+    for state in states {
+        sum += call(black_box(model), black_box(state));
+    }
+    black_box(sum);
+    start.elapsed().as_nanos() as f64 / states.len() as f64
+}
+
+fn compare<M, const N: usize, const P: usize, const B: usize>(generated: M, file: &str)
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
+    let chain = robot.chain().clone();
+    let loaded: Typed<N, P, B> = robot.into_typed_parameters().unwrap();
+    let mut rng = Rng::new(0xbe_7c);
+    let states: Vec<State<N>> = (0..STATES)
+        .map(|_| {
+            let q = rng.joint_vector(&chain, 1.0);
+            let qd = rng.joint_vector(&chain, 0.7);
+            let qdd = rng.joint_vector(&chain, 1.5);
+            let tau = generated.inverse_dynamics(&q, &qd, &qdd);
+            State { q, qd, qdd, tau }
+        })
+        .collect();
+    println!(
+        "\n{}: {STATES} states through a function pointer, fastest of {BATCHES} batches\n",
+        generated.name()
+    );
+    println!("| function | generated | loaded | loaded / generated |");
+    println!("|---|---|---|---|");
+    let generated_calls = calls::<M, N, P, B>();
+    let loaded_calls = calls::<Typed<N, P, B>, N, P, B>();
+    for ((function, g), (_, l)) in generated_calls.into_iter().zip(loaded_calls) {
+        let (mut best_g, mut best_l) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..BATCHES {
+            best_g = best_g.min(batch(&generated, &states, g));
+            best_l = best_l.min(batch(&loaded, &states, l));
+        }
+        println!(
+            "| {} | {best_g:.1} ns | {best_l:.1} ns | {:.2} |",
+            function.name(),
+            best_l / best_g
+        );
+    }
+}
+
+/// In a child: load `file` with `functions` (all if empty), print the wall
+/// time of the load and of the first call, and the process's peak memory.
+fn child(file: &str, functions: &str) {
+    let functions: Vec<Function> = functions
+        .split(',')
+        .filter(|f| !f.is_empty())
+        .map(|f| Function::from_name(f).unwrap())
+        .collect();
+    let options = LoadOptions {
+        functions,
+        ..LoadOptions::default()
+    };
+    let start = Instant::now();
+    let robot = Robot::load(&workspace().join(file), file, &options).unwrap();
+    let n = robot.dof();
+    let mut out = vec![0.0; robot.output_len(Function::ForwardKinematics)];
+    robot
+        .evaluate(Function::ForwardKinematics, &[&vec![0.1; n]], &mut out)
+        .unwrap();
+    let wall = start.elapsed().as_secs_f64() * 1e3;
+    let compile = robot.compilation().time.as_secs_f64() * 1e3;
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let peak = status
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|kb| kb.parse::<f64>().ok())
+        .unwrap_or(0.0)
+        / 1024.0;
+    let bytes: usize = robot
+        .compilation()
+        .functions
+        .iter()
+        .map(|(_, _, size)| size)
+        .sum();
+    println!(
+        "{wall:.0} ms|{compile:.0} ms|{peak:.0} MB|{:.0} KiB",
+        bytes as f64 / 1024.0
+    );
+}
+
+fn load_times() {
+    let me = std::env::current_exe().unwrap();
+    let first = "forward_kinematics,jacobian,jacobian_dot_qd,kinematics,dynamics,inverse_dynamics,forward_dynamics,mass_matrix_inverse";
+    println!("\n| robot | functions | load to first result | of it Cranelift | peak memory | machine code |");
+    println!("|---|---|---|---|---|---|");
+    for file in [
+        "robots/panda.yaml",
+        "robots/puma560.yaml",
+        "jit/benches/chain_12.yaml",
+    ] {
+        for (label, functions) in [
+            ("kinematics, dynamics, forward dynamics, M^-1", first),
+            ("all", ""),
+        ] {
+            let out = Command::new(&me)
+                .args(["--child", file, functions])
+                .output()
+                .unwrap();
+            let line = String::from_utf8_lossy(&out.stdout);
+            let cells: Vec<&str> = line.trim().split('|').collect();
+            println!("| {file} | {label} | {} |", cells.join(" | "));
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--child") {
+        return child(&args[i + 1], args.get(i + 2).map_or("", String::as_str));
+    }
+    compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
+    compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
+    load_times();
+}

@@ -1,0 +1,15 @@
+//! Prints a loaded robot's function's machine code:
+//! `PROJDYN_JIT_DISASM=gravity cargo run --release -p projdyn-jit --example disasm -- robots/panda.yaml`.
+
+// A failed set-up is a failed run.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+fn main() {
+    let file = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "robots/panda.yaml".into());
+    let robot = projdyn_jit::Robot::load(file.as_ref(), &file, &Default::default()).unwrap();
+    for (function, lowered, size) in &robot.compilation().functions {
+        println!("{}: {lowered:?}, {size} bytes", function.name());
+    }
+}

@@ -5,9 +5,11 @@
 //! | `simulate` | [`simulate`] | runs scenario files: CSV, PNG figures, the results table |
 //! | `identify` | [`identify`] | a robot's base parameters fitted to measured torques |
 //! | `excite` | [`excite`] | an excitation trajectory for identification |
+//! | `eval` | [`eval`] | any function's values at the states of a CSV |
 //!
 //! Bad input ends with one line on stderr and exit code 2.
 
+mod eval;
 mod excite;
 mod identify;
 mod robots;
@@ -21,6 +23,7 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
        projdyn identify <robot> <samples.csv> [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
                         [--torque-lag <s>] [--validate <other samples.csv>]
        projdyn excite <robot> [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
+       projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
   figures, <output>/results.md, and prints the results table. Output defaults to `out`.
@@ -41,11 +44,23 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   excite: a finite Fourier series per joint (5 harmonics of 0.1 Hz by default)
   optimised for the condition number of the base observation matrix, within the
   robot's position, speed and effort limits; writes t, q, qd, qdd at 100 Hz over
-  one period (default out/excitation.csv) and prints its condition number.";
+  one period (default out/excitation.csv) and prints its condition number.
+
+  eval: a function's values at each state of a CSV read from standard input,
+  whose header names q1..qN, qd1..qN, qdd1..qN or tau1..tauN as the function
+  needs; writes a CSV with the header out1..outK, one row per state, the result
+  flattened row by row (a result's parts one after the other). The robot is a
+  bundled robot's name, or a robot file (YAML, or a URDF with --tip) compiled at
+  run time, no rebuild. Functions: forward_kinematics, jacobian, jacobian_dot_qd,
+  mass_matrix, coriolis, gravity, friction, dynamics, kinematics, inverse_dynamics,
+  mass_matrix_inverse, forward_dynamics, jacobian_derivative,
+  inverse_dynamics_derivatives, forward_dynamics_derivatives, regressor,
+  base_regressor, payload_regressor.";
 
 /// What the command line asks for.
 enum Request {
     Excite(excite::Arguments),
+    Eval(eval::Arguments),
     Simulate(simulate::Arguments),
     Identify(identify::Arguments),
     /// `--help` or `--version`: print this and exit 0.
@@ -65,6 +80,7 @@ fn arguments() -> Result<Request, String> {
         Some("simulate") => simulate::arguments(args).map(Request::Simulate),
         Some("identify") => identify::arguments(args).map(Request::Identify),
         Some("excite") => excite::arguments(args).map(Request::Excite),
+        Some("eval") => eval::arguments(args).map(Request::Eval),
         Some("-h" | "--help") => Ok(Request::Print(format!("{USAGE}\n"))),
         Some("-V" | "--version") => Ok(Request::Print(format!(
             "projdyn {}\n",
@@ -133,6 +149,7 @@ fn run_command() -> Result<ExitCode, ExitCode> {
         Ok(Request::Simulate(args)) => simulate::command(&args),
         Ok(Request::Identify(args)) => identify::command(&args),
         Ok(Request::Excite(args)) => excite::command(&args),
+        Ok(Request::Eval(args)) => eval::command(&args),
         Ok(Request::Print(text)) => {
             print_out(&text)?;
             Ok(ExitCode::SUCCESS)

@@ -26,8 +26,18 @@ pub struct Table {
 pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Error> {
     let file = std::fs::File::open(path)
         .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
+    read_table(file, display, max_bytes)
+}
+
+/// Reads a samples table from `reader` (a file, standard input), at most
+/// `max_bytes`; a UTF-8 byte-order mark (spreadsheets write one) is dropped.
+///
+/// # Errors
+/// As [`read_csv`].
+pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Table, Error> {
     let mut text = String::new();
-    file.take(max_bytes + 1)
+    reader
+        .take(max_bytes + 1)
         .read_to_string(&mut text)
         .map_err(|e| Error::at(display, "", ErrorKind::Read(e.to_string())))?;
     if text.len() as u64 > max_bytes {
@@ -37,6 +47,7 @@ pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Err
             format!("is larger than {max_bytes} bytes"),
         ));
     }
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -184,6 +195,12 @@ mod tests {
             error.contains("has no column `q2` (the header: t, q1)"),
             "{error}"
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_header() {
+        let table = read_table("\u{feff}t,q1\n0,1\n".as_bytes(), "bom.csv", 1 << 20).unwrap();
+        assert_eq!(table.header, vec!["t", "q1"]);
     }
 
     fn table_missing_column() -> String {

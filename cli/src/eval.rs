@@ -1,0 +1,281 @@
+//! `projdyn eval ROBOT --function NAME [--tip LINK] < states.csv > values.csv`:
+//! any generated function's values for a bundled robot or a robot file, at
+//! the states of a CSV, without writing code.
+//!
+//! ```text
+//! input   a header naming q1..qN, qd1..qN, qdd1..qN or tau1..tauN as the
+//!         function needs (other columns ignored), then one state a row
+//! output  a header out1..outK, then one row per input row: the result
+//!         flattened row-major (matrices row by row, the parts of a result
+//!         such as dynamics' M, b, g, friction one after the other)
+//! robot   a bundled robot's name (its compiled module), or a robot file
+//!         (YAML of either form, or a URDF with --tip), compiled at load
+//! ```
+
+use crate::robots::{bundled_robots, ensure_bundled, is_robot_file};
+use crate::{print_out, USAGE};
+use nalgebra::SVector;
+use projdyn::parameters::LinearInParameters;
+use projdyn::payload::CarriesPayload;
+use projdyn_input::table::read_table;
+use projdyn_input::{Error, Table};
+use projdyn_jit::{Function, LoadOptions, Part, Robot};
+use std::fmt::Write as _;
+use std::process::ExitCode;
+
+/// The largest states file read from standard input (bytes).
+const MAX_STATES_BYTES: u64 = 256 << 20;
+
+/// `projdyn eval`'s arguments.
+pub(crate) struct Arguments {
+    robot: String,
+    function: Function,
+    tip: Option<String>,
+}
+
+/// Parses the arguments after `eval`.
+pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Arguments, String> {
+    let (mut robot, mut function, mut tip) = (None, None, None);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--function" | "-f" => {
+                let name = args.next().ok_or("--function needs a function name")?;
+                let found = Function::from_name(&name).ok_or_else(|| {
+                    let names: Vec<&str> = Function::ALL.iter().map(|f| f.name()).collect();
+                    format!(
+                        "--function: `{name}` is not a function; the functions: {}",
+                        names.join(", ")
+                    )
+                })?;
+                if function.replace(found).is_some() {
+                    return Err("--function is given twice".to_string());
+                }
+            }
+            "--tip" => {
+                let link = args.next().ok_or("--tip needs a link name")?;
+                if tip.replace(link).is_some() {
+                    return Err("--tip is given twice".to_string());
+                }
+            }
+            flag if flag.starts_with('-') => {
+                return Err(format!("unknown option `{flag}`\n{USAGE}"))
+            }
+            value if robot.is_none() => robot = Some(value.to_string()),
+            value => return Err(format!("eval takes one robot (got `{value}` too)\n{USAGE}")),
+        }
+    }
+    Ok(Arguments {
+        robot: robot.ok_or(format!("eval needs a robot\n{USAGE}"))?,
+        function: function.ok_or(format!("eval needs --function NAME\n{USAGE}"))?,
+        tip,
+    })
+}
+
+/// A function's result in row-major order, part after part.
+fn row_major(parts: &[Part], entries: &[f64], out: &mut Vec<f64>) {
+    let mut rest = entries;
+    for part in parts {
+        let (mine, others) = rest.split_at(part.len().min(rest.len()));
+        rest = others;
+        if part.row_major {
+            out.extend_from_slice(mine);
+        } else {
+            for r in 0..part.rows {
+                out.extend((0..part.cols).map(|c| mine[c * part.rows + r]));
+            }
+        }
+    }
+}
+
+/// The argument columns of `table` for `function`, row by row.
+fn argument_columns(
+    table: &Table,
+    function: Function,
+    dof: usize,
+) -> Result<Vec<Vec<Vec<f64>>>, Error> {
+    function
+        .arguments()
+        .iter()
+        .map(|name| {
+            table
+                .joint_columns(name, dof, true)
+                .map(|columns| columns.unwrap_or_default())
+        })
+        .collect()
+}
+
+/// Runs `projdyn eval`: exit code 0, or 2 with one line.
+pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
+    let table = match read_table(std::io::stdin().lock(), "<stdin>", MAX_STATES_BYTES) {
+        Ok(table) => table,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(2));
+        }
+    };
+    match values(args, &table) {
+        Ok(csv) => {
+            print_out(&csv)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            Ok(ExitCode::from(2))
+        }
+    }
+}
+
+/// The output CSV, or the one-line reason there is none.
+fn values(args: &Arguments, table: &Table) -> Result<String, String> {
+    if is_robot_file(&args.robot) {
+        let options = LoadOptions {
+            tip: args.tip.clone(),
+            functions: vec![args.function],
+            ..LoadOptions::default()
+        };
+        let robot =
+            Robot::load(args.robot.as_ref(), &args.robot, &options).map_err(|e| e.to_string())?;
+        return loaded(&robot, args.function, table).map_err(|e| e.to_string());
+    }
+    if args.tip.is_some() {
+        return Err(format!(
+            "--tip is for a URDF file; `{}` is a bundled robot",
+            args.robot
+        ));
+    }
+    ensure_bundled(&args.robot).map_err(|e| e.to_string())?;
+    macro_rules! dispatch {
+        ($module:ident, $type:ident, $file:literal) => {
+            if args.robot == stringify!($module) {
+                return generated::<
+                    _,
+                    { projdyn_robots::$module::DOF },
+                    { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
+                    { projdyn_robots::$module::BASE_PARAMETER_COUNT },
+                >(&projdyn_robots::$module::$type, args.function, table)
+                .map_err(|e| e.to_string());
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(dispatch);
+    Err(format!(
+        "unknown robot `{}`; bundled robots: {}",
+        args.robot,
+        bundled_robots().join(", ")
+    ))
+}
+
+/// The CSV of `rows` results of `count` entries each.
+fn csv(count: usize, rows: usize, mut row: impl FnMut(usize, &mut Vec<f64>)) -> String {
+    let header: Vec<String> = (1..=count).map(|k| format!("out{k}")).collect();
+    let mut out = header.join(",");
+    out.push('\n');
+    let mut values = Vec::with_capacity(count);
+    for s in 0..rows {
+        values.clear();
+        row(s, &mut values);
+        let cells: Vec<String> = values.iter().map(f64::to_string).collect();
+        let _ = writeln!(out, "{}", cells.join(","));
+    }
+    out
+}
+
+fn loaded(robot: &Robot, function: Function, table: &Table) -> Result<String, Error> {
+    let columns = argument_columns(table, function, robot.dof())?;
+    let parts = robot.parts(function);
+    let count = robot.output_len(function);
+    let mut entries = vec![0.0; count];
+    let mut failure = None;
+    let out = csv(count, table.rows.len(), |s, values| {
+        let arguments: Vec<Vec<f64>> = columns
+            .iter()
+            .map(|argument| argument.iter().map(|joint| joint[s]).collect())
+            .collect();
+        let slices: Vec<&[f64]> = arguments.iter().map(Vec::as_slice).collect();
+        if let Err(e) = robot.evaluate(function, &slices, &mut entries) {
+            failure.get_or_insert(e.to_string());
+        }
+        row_major(&parts, &entries, values);
+    });
+    match failure {
+        Some(message) => Err(Error::invalid(&table.file, "", message)),
+        None => Ok(out),
+    }
+}
+
+fn generated<M, const N: usize, const P: usize, const B: usize>(
+    model: &M,
+    function: Function,
+    table: &Table,
+) -> Result<String, Error>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    let columns = argument_columns(table, function, N)?;
+    let parts = function.parts(N, P, B);
+    let count: usize = parts.iter().map(Part::len).sum();
+    Ok(csv(count, table.rows.len(), |s, values| {
+        let vector =
+            |k: usize| SVector::<f64, N>::from_fn(|j, _| columns.get(k).map_or(0.0, |c| c[j][s]));
+        let entries = evaluate(model, function, [vector(0), vector(1), vector(2)]);
+        row_major(&parts, &entries, values);
+    }))
+}
+
+/// A compiled-in robot's function at one state, laid out as `Function::parts`.
+fn evaluate<M, const N: usize, const P: usize, const B: usize>(
+    m: &M,
+    function: Function,
+    [a, b, c]: [SVector<f64, N>; 3],
+) -> Vec<f64>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    let pose = |p: nalgebra::Matrix4<f64>| p.transpose().as_slice().to_vec();
+    let flat = |s: &[f64]| s.to_vec();
+    match function {
+        Function::ForwardKinematics => pose(m.forward_kinematics(&a)),
+        Function::Jacobian => flat(m.jacobian(&a).as_slice()),
+        Function::JacobianDotQd => flat(m.jacobian_dot_qd(&a, &b).as_slice()),
+        Function::MassMatrix => flat(m.mass_matrix(&a).as_slice()),
+        Function::Coriolis => flat(m.coriolis(&a, &b).as_slice()),
+        Function::Gravity => flat(m.gravity(&a).as_slice()),
+        Function::Friction => flat(m.friction(&a).as_slice()),
+        Function::Dynamics => {
+            let d = m.dynamics(&a, &b);
+            [
+                d.mass_matrix.as_slice(),
+                d.coriolis.as_slice(),
+                d.gravity.as_slice(),
+                d.friction.as_slice(),
+            ]
+            .concat()
+        }
+        Function::Kinematics => {
+            let k = m.kinematics(&a, &b);
+            [
+                pose(k.pose),
+                flat(k.jacobian.as_slice()),
+                flat(k.jacobian_dot_qd.as_slice()),
+            ]
+            .concat()
+        }
+        Function::InverseDynamics => flat(m.inverse_dynamics(&a, &b, &c).as_slice()),
+        Function::MassMatrixInverse => flat(m.mass_matrix_inverse(&a).as_slice()),
+        Function::ForwardDynamics => flat(m.forward_dynamics(&a, &b, &c).as_slice()),
+        Function::JacobianDerivative => flat(m.jacobian_derivative(&a, &b).as_slice()),
+        Function::InverseDynamicsDerivatives => {
+            let (x, y) = m.inverse_dynamics_derivatives(&a, &b, &c);
+            [x.as_slice(), y.as_slice()].concat()
+        }
+        Function::ForwardDynamicsDerivatives => {
+            let (x, y, z) = m.forward_dynamics_derivatives(&a, &b, &c);
+            [x.as_slice(), y.as_slice(), z.as_slice()].concat()
+        }
+        Function::Regressor => flat(m.regressor(&a, &b, &c).as_slice()),
+        Function::BaseRegressor => flat(m.base_regressor(&a, &b, &c).as_slice()),
+        Function::PayloadRegressor => flat(m.payload_regressor(&a, &b, &c).as_slice()),
+        // A function added to the table and not yet here: NaN, never a wrong number.
+        _ => vec![f64::NAN; function.parts(N, P, B).iter().map(Part::len).sum()],
+    }
+}

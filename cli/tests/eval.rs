@@ -1,0 +1,150 @@
+//! `projdyn eval`: a function's values at the states of a CSV, for a bundled
+//! robot (its compiled module) or a robot file compiled at run time: the
+//! two agree, the layout is row-major, bad input is one line and exit 2.
+
+// Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use projdyn::RobotModel;
+use projdyn_robots::panda::Panda;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn eval(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .current_dir(workspace())
+        .arg("eval")
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// The output's rows, the header checked.
+fn rows(output: &Output, count: usize) -> Vec<Vec<f64>> {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8_lossy(&output.stdout);
+    let mut lines = text.lines();
+    let header: Vec<String> = (1..=count).map(|k| format!("out{k}")).collect();
+    assert_eq!(lines.next().unwrap(), header.join(","));
+    lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+fn panda_states() -> (String, Vec<[f64; 7]>) {
+    let states: Vec<[f64; 7]> = (0..5)
+        .map(|s| std::array::from_fn(|j| 0.3 * (s as f64) - 0.1 * j as f64))
+        .collect();
+    let names: Vec<String> = (1..=7).map(|j| format!("q{j}")).collect();
+    let mut csv = format!("{},note\n", names.join(","));
+    for q in &states {
+        let cells: Vec<String> = q.iter().map(f64::to_string).collect();
+        csv.push_str(&format!("{},0\n", cells.join(",")));
+    }
+    (csv, states)
+}
+
+#[test]
+fn a_bundled_robot_and_its_file_give_the_same_values() {
+    let (csv, _) = panda_states();
+    for function in ["gravity", "mass_matrix", "jacobian", "forward_kinematics"] {
+        let bundled = eval(&["panda", "--function", function], &csv);
+        let file = eval(&["robots/panda.yaml", "--function", function], &csv);
+        assert!(
+            bundled.status.success() && file.status.success(),
+            "{function}"
+        );
+        let (a, b) = (
+            String::from_utf8_lossy(&bundled.stdout),
+            String::from_utf8_lossy(&file.stdout),
+        );
+        let (a, b) = (a.lines().collect::<Vec<_>>(), b.lines().collect::<Vec<_>>());
+        assert_eq!(a.len(), 6, "{function}");
+        for (x, y) in a.iter().zip(&b).skip(1) {
+            for (x, y) in x.split(',').zip(y.split(',')) {
+                let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                assert!(
+                    (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+                    "{function}: {x} against {y}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_urdf_not_bundled_is_evaluated_with_no_rebuild_and_row_major() {
+    // The Panda's URDF, read directly with its tip: the same robot as the
+    // bundled DH table (armature and friction aside, which gravity and J
+    // do not see).
+    let (csv, states) = panda_states();
+    let urdf = ["robots/panda.urdf", "--tip", "panda_link8"];
+    let gravity = rows(
+        &eval(&[&urdf[..], &["--function", "gravity"]].concat(), &csv),
+        7,
+    );
+    let jacobian = rows(
+        &eval(&[&urdf[..], &["--function", "jacobian"]].concat(), &csv),
+        42,
+    );
+    for (s, q) in states.iter().enumerate() {
+        let q = nalgebra::SVector::from(*q);
+        let g = Panda.gravity(&q);
+        let j = Panda.jacobian(&q);
+        for i in 0..7 {
+            assert!(
+                (gravity[s][i] - g[i]).abs() < 1e-10,
+                "state {s}: g{}",
+                i + 1
+            );
+        }
+        // Row-major: entry (r, c) of the 6 x 7 Jacobian is out(7 r + c + 1).
+        for r in 0..6 {
+            for c in 0..7 {
+                assert!(
+                    (jacobian[s][7 * r + c] - j[(r, c)]).abs() < 1e-10,
+                    "state {s}: J({r}, {c})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let cases: [(&[&str], &str, &str); 6] = [
+        (&["panda", "--function", "gravity"], "q1,q2\n0,0\n", "error: <stdin>: has no column `q3`"),
+        (&["planar_2r", "--function", "gravity"], "q1,q2\n0.1,x\n", "error: <stdin>:2:5: `x` is not a number"),
+        (&["planar_2r", "--function", "rnea"], "q1,q2\n0,0\n", "--function: `rnea` is not a function; the functions: forward_kinematics,"),
+        (&["no_such_robot", "--function", "gravity"], "q1\n0\n", "error: no_such_robot: unknown robot; bundled robots:"),
+        (&["tests/bad_robots/indefinite_inertia.yaml", "--function", "gravity"], "q1,q2\n0,0\n", "error: tests/bad_robots/indefinite_inertia.yaml: joint 2 (elbow): link.inertia: is not positive semi-definite"),
+        (&["planar_2r", "--tip", "x", "--function", "gravity"], "q1,q2\n0,0\n", "error: --tip is for a URDF file"),
+    ];
+    for (args, stdin, message) in cases {
+        let output = eval(args, stdin);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.starts_with(message), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(output.stdout.is_empty(), "{args:?}");
+    }
+}

@@ -2,8 +2,8 @@
 //! robot, as a CSV of t, q, qd and qdd at 100 Hz over one period.
 
 use crate::{number, prepare_output, print_out, USAGE};
-use projdyn::parameters::LinearInParameters;
-use projdyn_ident::excite::{excite, Excitation, ExciteOptions};
+use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions};
+use projdyn_ident::{BaseRegressor, Linear};
 use projdyn_input::{write_atomically, Error};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -12,6 +12,8 @@ use std::process::ExitCode;
 /// `projdyn excite`'s arguments.
 pub(crate) struct Arguments {
     robot: String,
+    /// The tip link of a `.urdf` robot file.
+    tip: Option<String>,
     output: PathBuf,
     options: ExciteOptions,
 }
@@ -21,6 +23,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
     let mut robot = None;
     let mut parsed = Arguments {
         robot: String::new(),
+        tip: None,
         output: PathBuf::from("out/excitation.csv"),
         options: ExciteOptions::default(),
     };
@@ -54,6 +57,12 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                     "a whole number up to 100000",
                 )?
             }
+            "--tip" => {
+                let link = args.next().ok_or("--tip needs a link name")?;
+                if parsed.tip.replace(link).is_some() {
+                    return Err("--tip is given twice".to_string());
+                }
+            }
             "--seed" => o.seed = number(&arg, args.next(), |_: &u64| true, "a whole number")?,
             flag if flag.starts_with('-') => {
                 return Err(format!("unknown option `{flag}`\n{USAGE}"))
@@ -72,7 +81,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
 
 /// Runs `projdyn excite`: exit code 0, or 2 with one line.
 pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
-    let excited = match run(&args.robot, &args.options) {
+    let excited = match run(&args.robot, args.tip.as_deref(), &args.options) {
         Ok(excited) => excited,
         Err(e) => {
             eprintln!("error: {e}");
@@ -105,21 +114,28 @@ struct Excited {
 /// Rows per second of the written trajectory.
 const RATE: f64 = 100.0;
 
-/// Optimises an excitation of bundled robot `robot`.
+/// Optimises an excitation of `robot`: a bundled robot's name, or a robot
+/// file (with `tip` for a `.urdf`) compiled at run time.
 ///
 /// # Errors
 /// An unknown robot, or options or limits that allow no trajectory (bad input).
-fn run(robot: &str, options: &ExciteOptions) -> Result<Excited, Error> {
+fn run(robot: &str, tip: Option<&str>, options: &ExciteOptions) -> Result<Excited, Error> {
+    if crate::robots::is_robot_file(robot) {
+        let loaded = crate::robots::load(robot, tip)?;
+        return crate::robots::dispatch_loaded!(loaded, model, N => {
+            excite_robot::<_, N>(&model, robot, options)
+        });
+    }
     crate::robots::ensure_bundled(robot)?;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if robot == stringify!($module) {
-                return excite_robot::<
+                let model = Linear::<
                     _,
-                    { projdyn_robots::$module::DOF },
                     { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
                     { projdyn_robots::$module::BASE_PARAMETER_COUNT },
-                >(&projdyn_robots::$module::$type, robot, options);
+                >(&projdyn_robots::$module::$type);
+                return excite_robot::<_, { projdyn_robots::$module::DOF }>(&model, robot, options);
             }
         };
     }
@@ -127,15 +143,12 @@ fn run(robot: &str, options: &ExciteOptions) -> Result<Excited, Error> {
     unreachable!("robot `{robot}` is bundled but not dispatched")
 }
 
-fn excite_robot<R, const N: usize, const P: usize, const B: usize>(
+fn excite_robot<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     robot: &str,
     options: &ExciteOptions,
-) -> Result<Excited, Error>
-where
-    R: LinearInParameters<N, P, B>,
-{
-    let e = excite(model, options).map_err(|e| Error::invalid(robot, "", e.to_string()))?;
+) -> Result<Excited, Error> {
+    let e = excite_base(model, options).map_err(|e| Error::invalid(robot, "", e.to_string()))?;
     Ok(Excited {
         csv: csv(&e),
         summary: format!(

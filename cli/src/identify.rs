@@ -3,10 +3,9 @@
 //! prediction figure, and printed as a table.
 
 use crate::{number, prepare_output, print_out, USAGE};
-use nalgebra::SVector;
-use projdyn::parameters::LinearInParameters;
+use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
-use projdyn_ident::{identify, Fit, Observation};
+use projdyn_ident::{identify_base, BaseRegressor, Fit, Linear, Observation};
 use projdyn_input::table::read_csv;
 use projdyn_input::{write_atomically, Error, ErrorKind, Table};
 use std::fmt::Write;
@@ -16,6 +15,8 @@ use std::process::ExitCode;
 /// `projdyn identify`'s arguments.
 pub(crate) struct Arguments {
     robot: String,
+    /// The tip link of a `.urdf` robot file.
+    tip: Option<String>,
     samples: PathBuf,
     output: PathBuf,
     preparation: Preparation,
@@ -28,6 +29,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
     let mut positional = vec![];
     let mut parsed = Arguments {
         robot: String::new(),
+        tip: None,
         samples: PathBuf::new(),
         output: PathBuf::from("out/identify"),
         preparation: Preparation::default(),
@@ -53,6 +55,12 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                     |k: &usize| *k >= 1,
                     "a whole number from 1",
                 )?)
+            }
+            "--tip" => {
+                let link = args.next().ok_or("--tip needs a link name")?;
+                if parsed.tip.replace(link).is_some() {
+                    return Err("--tip is given twice".to_string());
+                }
             }
             "--validate" => {
                 parsed.validation = Some(
@@ -95,6 +103,7 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
     }
     let identified = match run(
         &args.robot,
+        args.tip.as_deref(),
         &args.samples,
         args.validation.as_deref(),
         &args.preparation,
@@ -140,24 +149,33 @@ struct Identified {
 /// (all bad input).
 fn run(
     robot: &str,
+    tip: Option<&str>,
     csv: &Path,
     validation: Option<&Path>,
     preparation: &Preparation,
 ) -> Result<Identified, Error> {
-    crate::robots::ensure_bundled(robot)?;
     let read = |path: &Path| read_csv(path, &path.display().to_string(), MAX_CSV_BYTES);
+    if crate::robots::is_robot_file(robot) {
+        let loaded = crate::robots::load(robot, tip)?;
+        let table = read(csv)?;
+        let validation = validation.map(read).transpose()?;
+        return crate::robots::dispatch_loaded!(loaded, model, N => {
+            fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation)
+        });
+    }
+    crate::robots::ensure_bundled(robot)?;
     let table = read(csv)?;
     let validation = validation.map(read).transpose()?;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if robot == stringify!($module) {
-                return fit_robot::<
+                let model = Linear::<
                     _,
-                    { projdyn_robots::$module::DOF },
                     { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
                     { projdyn_robots::$module::BASE_PARAMETER_COUNT },
-                >(
-                    &projdyn_robots::$module::$type,
+                >(&projdyn_robots::$module::$type);
+                return fit_robot::<_, { projdyn_robots::$module::DOF }>(
+                    &model,
                     &table,
                     validation.as_ref(),
                     preparation,
@@ -169,25 +187,28 @@ fn run(
     unreachable!("robot `{robot}` is bundled but not dispatched")
 }
 
-fn fit_robot<R, const N: usize, const P: usize, const B: usize>(
+fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     table: &Table,
     validation: Option<&Table>,
     preparation: &Preparation,
-) -> Result<Identified, Error>
-where
-    R: LinearInParameters<N, P, B>,
-{
+) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
-    let fit =
-        identify(model, samples).map_err(|e| Error::invalid(&table.file, "", e.to_string()))?;
-    let theta = SVector::<f64, B>::from_iterator(fit.values.iter().copied());
+    let fit = identify_base(model, samples)
+        .map_err(|e| Error::invalid(&table.file, "", e.to_string()))?;
+    let theta = DVector::from_iterator(fit.values.len(), fit.values.iter().copied());
+    let mut block = vec![0.0; N * fit.values.len()];
+    let mut y_b = DMatrix::zeros(N, fit.values.len());
     let measured: Vec<Vec<f64>> = samples
         .iter()
         .map(|o| o.tau.iter().copied().collect())
         .collect();
-    let predict = |o: &Observation<N>| model.base_regressor(&o.q, &o.qd, &o.qdd) * theta;
+    let mut predict = |o: &Observation<N>| {
+        model.fill_base_regressor(&o.q, &o.qd, &o.qdd, &mut block);
+        y_b.copy_from_slice(&block);
+        SVector::<f64, N>::from_iterator((&y_b * &theta).iter().copied())
+    };
     let predicted: Vec<Vec<f64>> = samples
         .iter()
         .map(|o| predict(o).iter().copied().collect())
@@ -263,7 +284,7 @@ impl Validation {
 /// Per joint, the RMS of measured minus predicted torque over `samples`.
 fn prediction_rms<const N: usize>(
     samples: &[Observation<N>],
-    predict: impl Fn(&Observation<N>) -> SVector<f64, N>,
+    mut predict: impl FnMut(&Observation<N>) -> SVector<f64, N>,
 ) -> Vec<f64> {
     let mut sum = [0.0; N];
     for o in samples {

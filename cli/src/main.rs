@@ -20,9 +20,9 @@ use std::path::Path;
 use std::process::ExitCode;
 
 pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
-       projdyn identify <robot> <samples.csv> [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
+       projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
                         [--torque-lag <s>] [--validate <other samples.csv>]
-       projdyn excite <robot> [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
+       projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
@@ -30,7 +30,11 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   --duration caps every run at that many simulated seconds.
   Exit code: 0 all ran and met their bounds, 1 a run failed or missed a bound, 2 bad input.
 
-  identify: fits a bundled robot's base parameters to measured torques (weighted
+  A robot is a bundled robot's name or a robot file (YAML of either form, or a URDF
+  with --tip), compiled at run time with no rebuild (up to 12 joints for identify
+  and excite).
+
+  identify: fits a robot's base parameters to measured torques (weighted
   least squares); the CSV has columns t, q1.., tau1.. and optionally qd1.., qdd1..
   (else estimated: zero-phase low-pass at --cutoff, 10 Hz, and central differences,
   then every k = floor(0.4 fs / fc)-th sample kept unless --decimate says).

@@ -1,6 +1,7 @@
 //! The robots the CLI knows: the bundled ones, compiled in, by name; any
 //! other robot file by its path, compiled at run time (projdyn-jit).
 
+use nalgebra::SVector;
 use projdyn_input::Error;
 
 /// The bundled robots' names.
@@ -39,3 +40,94 @@ pub(crate) fn is_robot_file(robot: &str) -> bool {
             .is_some_and(|e| e == "yaml" || e == "yml" || e == "urdf")
         || path.is_file()
 }
+
+/// The most joints a robot file may have for the commands that take its
+/// joint count as a type (identify, excite): each count is one copy of
+/// their code in the binary.
+pub(crate) const MAX_LOADED_DOF: usize = 12;
+
+/// A robot file loaded at run time (projdyn-jit), for a command.
+pub(crate) fn load(
+    robot: &str,
+    tip: Option<&str>,
+) -> Result<std::sync::Arc<projdyn_jit::Robot>, Error> {
+    let options = projdyn_jit::LoadOptions {
+        tip: tip.map(str::to_string),
+        ..projdyn_jit::LoadOptions::default()
+    };
+    let loaded = projdyn_jit::Robot::load(robot.as_ref(), robot, &options)
+        .map_err(|e| Error::invalid(robot, "", strip_file(robot, &e.to_string())))?;
+    if loaded.dof() > MAX_LOADED_DOF {
+        return Err(Error::invalid(
+            robot,
+            "",
+            format!(
+                "has {} joints; identify and excite take robot files of at most {MAX_LOADED_DOF}",
+                loaded.dof()
+            ),
+        ));
+    }
+    Ok(std::sync::Arc::new(loaded))
+}
+
+/// The loader's message without the file name the error's location repeats.
+fn strip_file(robot: &str, message: &str) -> String {
+    message
+        .strip_prefix(robot)
+        .map_or(message, |rest| {
+            rest.trim_start_matches(": ").trim_start_matches(':')
+        })
+        .to_string()
+}
+
+/// A loaded robot of `N` joints as identification reads it: its model and
+/// its base regressor, computed by its compiled code.
+// The closure's type is spelled out once, here, where it is made.
+#[allow(clippy::type_complexity)]
+pub(crate) fn regressed<const N: usize>(
+    robot: &std::sync::Arc<projdyn_jit::Robot>,
+) -> Result<
+    projdyn_ident::WithBase<
+        projdyn_jit::Typed<N>,
+        impl Fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>, &mut [f64]),
+    >,
+    Error,
+> {
+    let typed = projdyn_jit::Typed::<N>::new(robot.clone())
+        .map_err(|e| Error::invalid(robot.name(), "", e.to_string()))?;
+    let names = robot.base_parameter_names().to_vec();
+    let values = robot.base_parameters().to_vec();
+    let code = robot.clone();
+    let fill =
+        move |q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>, out: &mut [f64]| {
+            let arguments = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
+            if code
+                .evaluate(projdyn_jit::Function::BaseRegressor, &arguments, out)
+                .is_err()
+            {
+                out.fill(f64::NAN);
+            }
+        };
+    Ok(projdyn_ident::WithBase::new(typed, names, values, fill))
+}
+
+/// Evaluates `$body` with `$model` the loaded robot `$robot` as a
+/// `BaseRegressor<N>` and the constant `$n` its joint count (1 to
+/// MAX_LOADED_DOF): `dispatch_loaded!(robot, model, N => f::<_, N>(&model))`.
+macro_rules! dispatch_loaded {
+    ($robot:expr, $model:ident, $n:ident => $body:expr) => {
+        crate::robots::dispatch_loaded!(@arms $robot, $model, $n, $body, 1 2 3 4 5 6 7 8 9 10 11 12)
+    };
+    (@arms $robot:expr, $model:ident, $n:ident, $body:expr, $($k:literal)*) => {{
+        let robot = $robot;
+        match robot.dof() {
+            $($k => {
+                const $n: usize = $k;
+                let $model = crate::robots::regressed::<$n>(&robot)?;
+                $body
+            })*
+            _ => unreachable!("load() refuses robot files of more joints"),
+        }
+    }};
+}
+pub(crate) use dispatch_loaded;

@@ -15,7 +15,8 @@
 //!
 //! Deterministic for a given seed.
 
-use crate::identify::{condition_number, observation_matrix};
+use crate::identify::{base_observation_matrix, condition_number};
+use crate::regressor::{BaseRegressor, Linear};
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 
@@ -110,13 +111,26 @@ pub fn excite<R, const N: usize, const P: usize, const B: usize>(
 where
     R: LinearInParameters<N, P, B>,
 {
+    excite_base(&Linear::<R, P, B>(model), options)
+}
+
+/// [`excite`] for any model with a base regressor ([`BaseRegressor`]):
+/// a robot loaded at run time as well as a generated one.
+///
+/// # Errors
+/// As [`excite`].
+pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    options: &ExciteOptions,
+) -> Result<Excitation<N>, ExciteError> {
+    let b = model.base_names().len();
     if options.harmonics == 0
-        || options.samples * N <= B
+        || options.samples * N <= b
         || !(options.frequency > 0.0 && options.frequency.is_finite())
     {
         return Err(ExciteError::Options(format!(
             "need at least 1 harmonic, a positive frequency and more than {} samples (got {} harmonics, {} Hz, {} samples)",
-            B.div_ceil(N),
+            b.div_ceil(N),
             options.harmonics,
             options.frequency,
             options.samples
@@ -208,17 +222,14 @@ fn with_coefficients<const N: usize>(
 }
 
 /// cond(W) of the base regressor over one period.
-fn condition<R, const N: usize, const P: usize, const B: usize>(
+fn condition<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     e: &Excitation<N>,
     samples: usize,
-) -> f64
-where
-    R: LinearInParameters<N, P, B>,
-{
+) -> f64 {
     let period = e.period();
     let states = (0..samples).map(|s| e.at(period * s as f64 / samples as f64));
-    condition_number(&observation_matrix(model, states))
+    condition_number(&base_observation_matrix(model, states))
 }
 
 /// The limits an excitation keeps to, at 95 % of the robot's.

@@ -15,6 +15,7 @@
 //! observation matrix loses rank) is refused with the names of those it
 //! cannot separate.
 
+use crate::regressor::{BaseRegressor, Linear};
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn::parameters::LinearInParameters;
 
@@ -98,27 +99,36 @@ pub fn identify<R, const N: usize, const P: usize, const B: usize>(
 where
     R: LinearInParameters<N, P, B>,
 {
-    let needed = B + 2;
+    identify_base(&Linear::<R, P, B>(model), samples)
+}
+
+/// [`identify`] for any model with a base regressor ([`BaseRegressor`]):
+/// a robot loaded at run time as well as a generated one.
+///
+/// # Errors
+/// As [`identify`].
+pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    samples: &[Observation<N>],
+) -> Result<Fit, IdentifyError> {
+    let names = model.base_names();
+    let b = names.len();
+    let needed = b + 2;
     if samples.len() < needed {
         return Err(IdentifyError::TooFewSamples {
             samples: samples.len(),
             needed,
-            parameters: B,
+            parameters: b,
         });
     }
     check_finite(samples)?;
     let (w, y) = observations(model, samples);
-    let names: Vec<String> = model
-        .base_parameter_names()
-        .iter()
-        .map(|n| n.to_string())
-        .collect();
     check_rank(&w, &names)?;
     let condition = condition_number(&w);
     // Unweighted fit, then each joint's noise from its residuals.
     let ols = solve(&w, &y);
     let residual = &w * &ols - &y;
-    let degrees = (samples.len() - B) as f64;
+    let degrees = (samples.len() - b) as f64;
     let joint_sigma: Vec<f64> = (0..N)
         .map(|j| {
             let sum: f64 = residual.iter().skip(j).step_by(N).map(|r| r * r).sum();
@@ -132,16 +142,16 @@ where
         })
         .collect();
     let weight = |row: usize| 1.0 / joint_sigma[row % N];
-    let g = DMatrix::from_fn(w.nrows(), B, |r, c| w[(r, c)] * weight(r));
+    let g = DMatrix::from_fn(w.nrows(), b, |r, c| w[(r, c)] * weight(r));
     let y_w = DVector::from_fn(y.len(), |r, _| y[r] * weight(r));
     let theta = solve(&g, &y_w);
     let weighted_residual = &g * &theta - &y_w;
-    let s2 = weighted_residual.norm_squared() / (w.nrows() - B) as f64;
+    let s2 = weighted_residual.norm_squared() / (w.nrows() - b) as f64;
     let covariance = (g.transpose() * &g)
         .try_inverse()
-        .unwrap_or_else(|| DMatrix::from_element(B, B, f64::NAN))
+        .unwrap_or_else(|| DMatrix::from_element(b, b, f64::NAN))
         * s2;
-    let relative_std_dev = (0..B)
+    let relative_std_dev = (0..b)
         .map(|i| 100.0 * covariance[(i, i)].max(0.0).sqrt() / theta[i].abs())
         .collect();
     let fitted = &w * &theta - &y;
@@ -177,14 +187,11 @@ fn check_finite<const N: usize>(samples: &[Observation<N>]) -> Result<(), Identi
 }
 
 /// W and y, sample by sample (row `s N + j` is joint j of sample s).
-fn observations<R, const N: usize, const P: usize, const B: usize>(
+fn observations<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     samples: &[Observation<N>],
-) -> (DMatrix<f64>, DVector<f64>)
-where
-    R: LinearInParameters<N, P, B>,
-{
-    let w = observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
+) -> (DMatrix<f64>, DVector<f64>) {
+    let w = base_observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
     let mut y = DVector::zeros(samples.len() * N);
     for (s, o) in samples.iter().enumerate() {
         y.rows_mut(s * N, N).copy_from(&o.tau);
@@ -201,10 +208,24 @@ pub fn observation_matrix<R, const N: usize, const P: usize, const B: usize>(
 where
     R: LinearInParameters<N, P, B>,
 {
-    let mut w = DMatrix::zeros(states.len() * N, B);
+    base_observation_matrix(&Linear::<R, P, B>(model), states)
+}
+
+/// [`observation_matrix`] for any [`BaseRegressor`].
+pub fn base_observation_matrix<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    states: impl ExactSizeIterator<Item = (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>)>,
+) -> DMatrix<f64> {
+    let b = model.base_names().len();
+    let mut w = DMatrix::zeros(states.len() * N, b);
+    let mut block = vec![0.0; N * b];
     for (s, (q, qd, qdd)) in states.enumerate() {
-        w.view_mut((s * N, 0), (N, B))
-            .copy_from(&model.base_regressor(&q, &qd, &qdd));
+        model.fill_base_regressor(&q, &qd, &qdd, &mut block);
+        for c in 0..b {
+            for r in 0..N {
+                w[(s * N + r, c)] = block[c * N + r];
+            }
+        }
     }
     w
 }

@@ -7,10 +7,13 @@
 //! |---|---|
 //! | [`excite`] | excitation trajectories optimised for the condition number |
 //! | [`measured`] | the samples CSV as observations; qd and qdd estimated by a zero-phase low-pass |
+//! | [`regressor`] | [`BaseRegressor`]: the base regressor at a width known at run time, for compiled-in and loaded robots alike |
 //! | [`identify`](mod@identify) | base parameters by weighted least squares (Gautier), with deviations |
 
 pub mod excite;
 pub mod identify;
 pub mod measured;
+pub mod regressor;
 
-pub use identify::{identify, Fit, IdentifyError, Observation};
+pub use identify::{identify, identify_base, Fit, IdentifyError, Observation};
+pub use regressor::{BaseRegressor, Linear, WithBase};

@@ -114,17 +114,7 @@ impl Robot {
         let base = parameters.map(|p| p.base.clone());
         let (base_parameter_names, base_parameters, base_parameter_combinations) = match base {
             Some(base) => (
-                base.combinations
-                    .iter()
-                    .map(|terms| {
-                        let own = &standard_parameter_names[terms[0].0];
-                        if terms.len() > 1 {
-                            format!("{own}R")
-                        } else {
-                            own.clone()
-                        }
-                    })
-                    .collect(),
+                base.names(&standard_parameter_names),
                 base.values,
                 base.combinations,
             ),

@@ -46,6 +46,25 @@ pub struct BaseParameters {
     pub by_rules: bool,
 }
 
+impl BaseParameters {
+    /// Each base parameter's name: its own standard parameter's
+    /// (`standard`, in regressor order), with `R` where others are
+    /// regrouped into it (Khalil's `ZZ1R`).
+    pub fn names(&self, standard: &[String]) -> Vec<String> {
+        self.combinations
+            .iter()
+            .map(|terms| {
+                let own = &standard[terms[0].0];
+                if terms.len() > 1 {
+                    format!("{own}R")
+                } else {
+                    own.clone()
+                }
+            })
+            .collect()
+    }
+}
+
 /// A column whose norm is under this fraction of the largest is zero.
 const NEGLIGIBLE: f64 = 1e-12;
 

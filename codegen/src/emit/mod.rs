@@ -498,18 +498,7 @@ fn combination_text(name: &str, terms: &[(usize, f64)], standard: &[String]) -> 
 fn parameter_constants(chain: &Chain, parameters: &ParameterOutputs) -> TokenStream {
     let standard = crate::derive::regressor::standard_parameter_names(chain.dof());
     let base = &parameters.base;
-    let base_names: Vec<String> = base
-        .combinations
-        .iter()
-        .map(|terms| {
-            let own = &standard[terms[0].0];
-            if terms.len() > 1 {
-                format!("{own}R")
-            } else {
-                own.clone()
-            }
-        })
-        .collect();
+    let base_names = base.names(&standard);
     let literal = |v: f64| -> TokenStream {
         function::float_literal(v)
             .parse()

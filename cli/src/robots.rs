@@ -55,8 +55,17 @@ pub(crate) fn load(
         tip: tip.map(str::to_string),
         ..projdyn_jit::LoadOptions::default()
     };
-    let loaded = projdyn_jit::Robot::load(robot.as_ref(), robot, &options)
-        .map_err(|e| Error::invalid(robot, "", strip_file(robot, &e.to_string())))?;
+    let loaded =
+        projdyn_jit::Robot::load(robot.as_ref(), robot, &options).map_err(|e| match e {
+            // The robot file's own location (file:line:col, joint, field), kept whole.
+            projdyn_jit::Error::Robot(e) => Error {
+                location: e.location,
+                kind: projdyn_input::ErrorKind::Invalid {
+                    message: e.kind.to_string(),
+                },
+            },
+            other => Error::invalid(robot, "", other.to_string()),
+        })?;
     if loaded.dof() > MAX_LOADED_DOF {
         return Err(Error::invalid(
             robot,
@@ -68,16 +77,6 @@ pub(crate) fn load(
         ));
     }
     Ok(std::sync::Arc::new(loaded))
-}
-
-/// The loader's message without the file name the error's location repeats.
-fn strip_file(robot: &str, message: &str) -> String {
-    message
-        .strip_prefix(robot)
-        .map_or(message, |rest| {
-            rest.trim_start_matches(": ").trim_start_matches(':')
-        })
-        .to_string()
 }
 
 /// A loaded robot of `N` joints as identification reads it: its model and

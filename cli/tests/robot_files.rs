@@ -113,3 +113,18 @@ fn a_robot_file_is_excited_evaluated_and_identified_with_no_rebuild() {
         );
     }
 }
+
+#[test]
+fn a_bad_robot_file_is_named_with_its_line_and_column() {
+    let output = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .current_dir(workspace())
+        .args(["excite", "tests/bad_robots/duplicate_field.yaml"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(
+        stderr.trim_end(),
+        "error: tests/bad_robots/duplicate_field.yaml:15:5: joint 2: duplicate field `a`"
+    );
+}

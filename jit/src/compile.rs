@@ -80,7 +80,7 @@ pub fn compile(
     let started = Instant::now();
     let mut module = module()?;
     let call_conv = module.isa().default_call_conv();
-    let fuse = host_has_fma() && std::env::var_os("PROJDYN_JIT_NO_FMA").is_none();
+    let fuse = host_has_fma();
     let sin_cos_id = module
         .declare_function(SIN_COS, Linkage::Import, &sin_cos_signature(call_conv))
         .map_err(|e| Error::Compile {

@@ -15,6 +15,9 @@ pub enum Error {
         /// The constant.
         value: f64,
     },
+    /// Parameters that make no chain (a count, a value, a massless first moment).
+    #[error("{0}")]
+    Parameters(String),
     /// Cranelift could not compile a function (a bug, or an unsupported host).
     #[error("compiling {function}: {message}")]
     Compile {

@@ -8,6 +8,8 @@ use crate::error::Error;
 use nalgebra::DMatrix;
 use projdyn::friction::JointFriction;
 use projdyn_codegen::chain::Chain;
+use projdyn_codegen::derive::base::BaseParameters;
+use projdyn_codegen::derive::regressor::with_standard_parameters;
 use projdyn_codegen::derive::{derive_only, Stages};
 use projdyn_codegen::functions::{Function, Part};
 use projdyn_codegen::parse::{load_chain, Warning};
@@ -54,8 +56,7 @@ pub struct Robot {
     standard_parameter_names: Vec<String>,
     standard_parameters: Vec<f64>,
     base_parameter_names: Vec<String>,
-    base_parameters: Vec<f64>,
-    base_parameter_combinations: Vec<Vec<(usize, f64)>>,
+    base: BaseParameters,
     warnings: Vec<Warning>,
     /// Each function's code by [`Function::index`]. Declared before the
     /// code: fields drop in order, so every function pointer is gone
@@ -111,15 +112,16 @@ impl Robot {
         let standard_parameters = parameters.map(|p| p.standard.clone()).unwrap_or_default();
         let standard_parameter_names =
             projdyn_codegen::derive::regressor::standard_parameter_names(chain.dof());
-        let base = parameters.map(|p| p.base.clone());
-        let (base_parameter_names, base_parameters, base_parameter_combinations) = match base {
-            Some(base) => (
-                base.names(&standard_parameter_names),
-                base.values,
-                base.combinations,
-            ),
-            None => (vec![], vec![], vec![]),
-        };
+        let base = parameters.map_or(
+            BaseParameters {
+                columns: vec![],
+                combinations: vec![],
+                values: vec![],
+                by_rules: true,
+            },
+            |p| p.base.clone(),
+        );
+        let base_parameter_names = base.names(&standard_parameter_names);
         let (code, compiled, report) = compile(&chain, &derivation, &wanted)?;
         let mut functions: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
         for (function, code) in compiled {
@@ -139,13 +141,56 @@ impl Robot {
             standard_parameter_names,
             standard_parameters,
             base_parameter_names,
-            base_parameters,
-            base_parameter_combinations,
+            base,
             warnings: Vec::new(),
             functions,
             report,
             _code: code,
         })
+    }
+
+    /// This robot with other standard parameters (14 per joint, in
+    /// [`Robot::standard_parameter_names`] order): same kinematics, same
+    /// functions compiled, the dynamics of `standard`. How a controller's
+    /// model is made to differ from the plant (perturbed, or identified).
+    ///
+    /// # Errors
+    /// [`Error::Parameters`] for a wrong count, a non-finite value or a
+    /// first moment on a massless body; as [`Robot::from_chain`].
+    pub fn reparameterized(&self, standard: &[f64]) -> Result<Robot, Error> {
+        let chain = with_standard_parameters(&self.chain, standard).map_err(Error::Parameters)?;
+        let functions = Function::ALL
+            .iter()
+            .copied()
+            .filter(|f| self.has(*f))
+            .collect();
+        let options = LoadOptions {
+            functions,
+            ..LoadOptions::default()
+        };
+        let mut robot = Robot::from_chain(chain, &options)?;
+        robot.warnings.clone_from(&self.warnings);
+        Ok(robot)
+    }
+
+    /// This robot with the dynamics that base parameter values `base` give
+    /// (in [`Robot::base_parameter_names`] order, as `projdyn identify`
+    /// writes them): the parameters a fit cannot see keep the file's
+    /// values, each base parameter's own one takes what makes its
+    /// combination `base` ([`BaseParameters::standard_with`]). The
+    /// dynamics are the identified model's exactly, its base parameters `base`.
+    ///
+    /// # Errors
+    /// [`Error::Length`] for a wrong count; as [`Robot::reparameterized`].
+    pub fn with_base_parameters(&self, base: &[f64]) -> Result<Robot, Error> {
+        if base.len() != self.base.values.len() {
+            return Err(Error::Length {
+                what: "base parameters",
+                expected: self.base.values.len(),
+                got: base.len(),
+            });
+        }
+        self.reparameterized(&self.base.standard_with(base, &self.standard_parameters))
     }
 
     /// The robot's name (its file's `name`, or the URDF's robot name).
@@ -222,12 +267,12 @@ impl Robot {
 
     /// The base parameters of the robot file.
     pub fn base_parameters(&self) -> &[f64] {
-        &self.base_parameters
+        &self.base.values
     }
 
     /// Each base parameter as (standard index, coefficient) terms, its own first.
     pub fn base_parameter_combinations(&self) -> &[Vec<(usize, f64)>] {
-        &self.base_parameter_combinations
+        &self.base.combinations
     }
 
     /// What the file raised that was allowed.
@@ -250,7 +295,7 @@ impl Robot {
         function.parts(
             self.dof(),
             self.standard_parameters.len(),
-            self.base_parameters.len(),
+            self.base.values.len(),
         )
     }
 

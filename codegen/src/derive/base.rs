@@ -63,6 +63,24 @@ impl BaseParameters {
             })
             .collect()
     }
+
+    /// A full set of standard parameters whose base parameters are `base`:
+    /// `nominal` (the robot file's) for every parameter the fit cannot see,
+    /// and each base parameter's own one set so its combination gives its
+    /// value, `pi_own = beta - sum of the regrouped c pi_nominal`. Any such
+    /// set gives the same dynamics (tau = Y_b beta), so a model built from
+    /// it is the identified model exactly.
+    ///
+    /// Each own parameter appears in no other combination (its regressor
+    /// column is a base column), so setting it changes no other value.
+    pub fn standard_with(&self, base: &[f64], nominal: &[f64]) -> Vec<f64> {
+        let mut standard = nominal.to_vec();
+        for (terms, beta) in self.combinations.iter().zip(base) {
+            let regrouped: f64 = terms[1..].iter().map(|(j, c)| c * nominal[*j]).sum();
+            standard[terms[0].0] = beta - regrouped;
+        }
+        standard
+    }
 }
 
 /// A column whose norm is under this fraction of the largest is zero.

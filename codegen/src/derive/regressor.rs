@@ -22,7 +22,7 @@ use super::grouping::{moved_to_parent, symbolic_body, Combination};
 use super::joints::LinkTransform;
 use super::rnea::{self, OriginInertia};
 use super::Inputs;
-use crate::chain::Chain;
+use crate::chain::{Chain, Friction, Inertia};
 use crate::graph::{diff, Graph, Id, SymbolSource};
 
 /// Standard parameters per joint.
@@ -61,6 +61,71 @@ pub fn standard_parameters(chain: &Chain) -> Vec<f64> {
             ]
         })
         .collect()
+}
+
+/// `chain` with its standard parameters replaced by `values` (in
+/// [`standard_parameters`] order): the inverse of that map, so a model
+/// built from identified or perturbed parameters is a chain like any other.
+///
+/// ```text
+/// per body:  m = M,  c = (MX, MY, MZ) / m,  I_c = I_o - m (|c|^2 1 - c c^T)
+/// ```
+///
+/// The values need not be physical (an identified set seldom is exactly).
+///
+/// # Errors
+/// A wrong count; a non-finite value; a first moment on a body of zero
+/// mass (no centre of mass holds it), each naming the joint (1-based).
+pub fn with_standard_parameters(chain: &Chain, values: &[f64]) -> Result<Chain, String> {
+    let expected = chain.bodies.len() * PER_JOINT;
+    if values.len() != expected {
+        return Err(format!(
+            "{} standard parameters given; the chain has {expected} ({PER_JOINT} per joint)",
+            values.len()
+        ));
+    }
+    let mut out = chain.clone();
+    for (j, (body, p)) in out
+        .bodies
+        .iter_mut()
+        .zip(values.chunks(PER_JOINT))
+        .enumerate()
+    {
+        let joint = format!("joint {} ({})", j + 1, body.name);
+        if let Some(k) = p.iter().position(|x| !x.is_finite()) {
+            return Err(format!("{joint}: {}{} is {}", NAMES[k], j + 1, p[k]));
+        }
+        let (m, h) = (p[9], [p[6], p[7], p[8]]);
+        let com = if m != 0.0 {
+            h.map(|x| x / m)
+        } else if h.iter().all(|x| *x == 0.0) {
+            [0.0; 3]
+        } else {
+            return Err(format!(
+                "{joint}: a first moment ({}, {}, {}) kg m on a body of zero mass",
+                h[0], h[1], h[2]
+            ));
+        };
+        let rotational = [[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]];
+        let c2: f64 = com.iter().map(|x| x * x).sum();
+        body.inertia = Inertia {
+            mass: m,
+            com,
+            about_com: std::array::from_fn(|a| {
+                std::array::from_fn(|b| {
+                    let parallel_axis = if a == b { c2 } else { 0.0 } - com[a] * com[b];
+                    rotational[a][b] - m * parallel_axis
+                })
+            }),
+        };
+        body.actuator.armature = p[10];
+        body.actuator.friction = Friction {
+            viscous: p[11],
+            coulomb: p[12],
+            offset: p[13],
+        };
+    }
+    Ok(out)
 }
 
 /// `XX1`, `XY1`, ... for an `n`-joint chain.

@@ -278,3 +278,105 @@ macro_rules! identity_tests {
 }
 
 projdyn_robots::for_each_robot!(identity_tests);
+
+/// A model behind `&dyn RobotModel<N>` (how the scenario runner holds a
+/// generated or a loaded robot) is the model: the blanket `impl RobotModel
+/// for &R` forwards every function the generated robot overrides, so each
+/// answers bit for bit instead of falling back to the trait's defaults
+/// (M^-1 by LU, derivatives by differences), which would differ in the
+/// last bits or more.
+fn check_borrowed<const N: usize, R: RobotModel<N>>(model: &R, file: &str) {
+    let borrowed: &dyn RobotModel<N> = model;
+    check_forwarding(borrowed, model, file);
+}
+
+/// `through` is called through its own `RobotModel` impl (for
+/// `&dyn RobotModel<N>`, the blanket one), `model` directly.
+fn check_forwarding<const N: usize, B: RobotModel<N>, R: RobotModel<N>>(
+    through: B,
+    model: &R,
+    file: &str,
+) {
+    let robot = load(file);
+    fn bits<'a>(parts: impl IntoIterator<Item = &'a [f64]>) -> Vec<u64> {
+        parts.into_iter().flatten().map(|x| x.to_bits()).collect()
+    }
+    let same = |a: Vec<u64>, b: Vec<u64>, what: &str| {
+        assert!(a == b, "{file}: {what} through &dyn differs");
+    };
+    let mut rng = Rng::new(0xd1);
+    for _ in 0..20 {
+        let q: SVector<f64, N> = rng.joint_vector(&robot, 1.0);
+        let qd: SVector<f64, N> = rng.joint_vector(&robot, 0.7);
+        let tau: SVector<f64, N> = rng.joint_vector(&robot, 3.0);
+        same(
+            bits([through.mass_matrix_inverse(&q).as_slice()]),
+            bits([model.mass_matrix_inverse(&q).as_slice()]),
+            "M^-1",
+        );
+        same(
+            bits([through.forward_dynamics(&q, &qd, &tau).as_slice()]),
+            bits([model.forward_dynamics(&q, &qd, &tau).as_slice()]),
+            "forward dynamics",
+        );
+        let (a, b, c) = through.forward_dynamics_derivatives(&q, &qd, &tau);
+        let (x, y, z) = model.forward_dynamics_derivatives(&q, &qd, &tau);
+        same(
+            bits([a.as_slice(), b.as_slice(), c.as_slice()]),
+            bits([x.as_slice(), y.as_slice(), z.as_slice()]),
+            "forward dynamics derivatives",
+        );
+        let (a, b) = through.inverse_dynamics_derivatives(&q, &qd, &tau);
+        let (x, y) = model.inverse_dynamics_derivatives(&q, &qd, &tau);
+        same(
+            bits([a.as_slice(), b.as_slice()]),
+            bits([x.as_slice(), y.as_slice()]),
+            "inverse dynamics derivatives",
+        );
+        same(
+            bits([through.jacobian_derivative(&q, &qd).as_slice()]),
+            bits([model.jacobian_derivative(&q, &qd).as_slice()]),
+            "J-dot",
+        );
+        let (d, e) = (through.dynamics(&q, &qd), model.dynamics(&q, &qd));
+        same(
+            bits([
+                d.mass_matrix.as_slice(),
+                d.coriolis.as_slice(),
+                d.gravity.as_slice(),
+            ]),
+            bits([
+                e.mass_matrix.as_slice(),
+                e.coriolis.as_slice(),
+                e.gravity.as_slice(),
+            ]),
+            "dynamics",
+        );
+        let (k, l) = (through.kinematics(&q, &qd), model.kinematics(&q, &qd));
+        same(
+            bits([k.jacobian.as_slice(), k.jacobian_dot_qd.as_slice()]),
+            bits([l.jacobian.as_slice(), l.jacobian_dot_qd.as_slice()]),
+            "kinematics",
+        );
+        same(
+            bits([through.inverse_dynamics(&q, &qd, &tau).as_slice()]),
+            bits([model.inverse_dynamics(&q, &qd, &tau).as_slice()]),
+            "inverse dynamics",
+        );
+        same(
+            bits([through.friction(&qd).as_slice()]),
+            bits([model.friction(&qd).as_slice()]),
+            "friction",
+        );
+    }
+}
+
+#[test]
+fn a_borrowed_model_forwards_every_closed_form() {
+    macro_rules! each {
+        ($robot:ident, $ty:ident, $file:literal) => {
+            check_borrowed(&projdyn_robots::$robot::$ty, $file);
+        };
+    }
+    projdyn_robots::for_each_robot!(each);
+}

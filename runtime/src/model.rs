@@ -245,6 +245,100 @@ pub trait RobotModel<const N: usize> {
     }
 }
 
+/// A borrowed model is the model, every function forwarded (the closed
+/// forms a generated robot overrides the defaults with included): so
+/// `&dyn RobotModel<N>` drives the simulator and the controllers, and one
+/// copy of their code serves every robot of `N` joints, generated or
+/// loaded at run time.
+impl<R: RobotModel<N> + ?Sized, const N: usize> RobotModel<N> for &R {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn joint_names(&self) -> [&str; N] {
+        (**self).joint_names()
+    }
+    fn forward_kinematics(&self, q: &SVector<f64, N>) -> Matrix4<f64> {
+        (**self).forward_kinematics(q)
+    }
+    fn jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 6, N> {
+        (**self).jacobian(q)
+    }
+    fn jacobian_dot_qd(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Vector6<f64> {
+        (**self).jacobian_dot_qd(q, qd)
+    }
+    fn mass_matrix(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        (**self).mass_matrix(q)
+    }
+    fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        (**self).coriolis(q, qd)
+    }
+    fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N> {
+        (**self).gravity(q)
+    }
+    fn friction(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        (**self).friction(qd)
+    }
+    fn friction_parameters(&self) -> [crate::friction::JointFriction; N] {
+        (**self).friction_parameters()
+    }
+    fn position_limits(&self) -> [(f64, f64); N] {
+        (**self).position_limits()
+    }
+    fn velocity_limits(&self) -> [f64; N] {
+        (**self).velocity_limits()
+    }
+    fn effort_limits(&self) -> [f64; N] {
+        (**self).effort_limits()
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        (**self).inverse_dynamics(q, qd, qdd)
+    }
+    fn mass_matrix_inverse(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        (**self).mass_matrix_inverse(q)
+    }
+    fn forward_dynamics(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        (**self).forward_dynamics(q, qd, tau)
+    }
+    fn jacobian_derivative(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, 6, N> {
+        (**self).jacobian_derivative(q, qd)
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        (**self).forward_dynamics_derivatives(q, qd, tau)
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        (**self).inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Dynamics<N> {
+        (**self).dynamics(q, qd)
+    }
+    fn kinematics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Kinematics<N> {
+        (**self).kinematics(q, qd)
+    }
+    fn nonlinear_effects(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        (**self).nonlinear_effects(q, qd)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -40,6 +40,25 @@ fn index_source(modules: &[Module]) -> String {
         "/// Each generated robot's name and joint count, in file order.\npub const ROBOT_DOFS: &[(&str, usize)] = &[{}];",
         dofs.join(", ")
     );
+    // Absolute: a controller's model rebuilt from a bundled robot's file
+    // (other parameters, projdyn-scenario) finds it from any folder.
+    let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = manifest.parent().unwrap_or(manifest);
+    let files: Vec<String> = modules
+        .iter()
+        .map(|m| {
+            format!(
+                "({:?}, {:?})",
+                m.name,
+                root.join(&m.source).display().to_string()
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        index,
+        "/// Each generated robot's name and its robot file, an absolute path on the machine that built it.\npub const ROBOT_FILES: &[(&str, &str)] = &[{}];",
+        files.join(", ")
+    );
     let entries: String = modules
         .iter()
         .map(|m| {

@@ -21,6 +21,7 @@ mod operations;
 mod parameters;
 mod payload;
 mod projection;
+mod scenario_models;
 mod scenarios;
 mod simulation;
 mod snapshots;

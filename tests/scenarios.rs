@@ -281,12 +281,12 @@ fn every_bad_scenario_file_is_rejected_with_its_message() {
     }
     // The list of generated robots grows with every robot a user adds: the
     // snapshot holds the message with the list checked here and cut out.
-    let list = format!("generated robots: {}", projdyn_robots::ROBOTS.join(", "));
+    let list = format!("bundled robots: {}", projdyn_robots::ROBOTS.join(", "));
     let messages: Vec<String> = messages
         .iter()
         .map(|m| {
             if m.contains(&list) {
-                m.replace(&list, "generated robots: (every module of projdyn-robots)")
+                m.replace(&list, "bundled robots: (every module of projdyn-robots)")
             } else {
                 m.clone()
             }

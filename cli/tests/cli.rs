@@ -48,7 +48,7 @@ fn a_scenario_writes_its_series_figures_and_table() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(
-        stdout.contains("| 5_3b_task_hybrid_setpoint | task_hybrid |"),
+        stdout.contains("| 5_3b_task_hybrid_setpoint | phantom_omni | task_hybrid |"),
         "{stdout}"
     );
     let folder = out.join("5_3b_task_hybrid_setpoint");

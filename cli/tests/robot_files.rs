@@ -1,8 +1,9 @@
 //! A robot that is not bundled, named by its file on the command line,
 //! with no rebuild of anything: the URDF-form Panda of the test fixtures
 //! (its URDF beside the bundled DH table, armature and friction added) is
-//! excited, its torques along the trajectory evaluated, and its base
-//! parameters identified back from them.
+//! excited, its torques along the trajectory evaluated, its base
+//! parameters identified back from them, and the identified model set to
+//! drive the file's robot in a simulated scenario.
 
 // Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
 #![allow(clippy::unwrap_used)]
@@ -112,6 +113,35 @@ fn a_robot_file_is_excited_evaluated_and_identified_with_no_rebuild() {
             "{name}: identified {value}, file {truth}"
         );
     }
+    // The identified model drives the robot file's plant along the
+    // trajectory: a scenario naming both, simulated.
+    let scenario = dir.join("track.yaml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "robot: {}\nmodel: {{identified: fit/identified.yaml}}\ncontroller: {{law: joint_motion, kp: 400, kd: 40}}\nreference:\n  trajectory: {{file: excitation.csv, periodic: true}}\nduration: 2\nexpect: {{steady_error: 1e-4}}\n",
+            workspace().join(ROBOT).display()
+        ),
+    )
+    .unwrap();
+    let sim = dir.join("sim");
+    let run = projdyn(
+        &[
+            "simulate",
+            &scenario.display().to_string(),
+            "-o",
+            &sim.display().to_string(),
+            "--no-plots",
+        ],
+        None,
+    );
+    let table = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        table.contains("panda_urdf.yaml / fit/identified.yaml | joint_motion |")
+            && table.contains("| met |"),
+        "{table}"
+    );
+    assert!(sim.join("track/series.csv").is_file());
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //! it: `projdyn excite` writes two excitation trajectories, `projdyn
 //! simulate` runs the robot along them with encoder and torque noise, and
 //! `projdyn identify` fits the first run's positions and torques (qd and
-//! qdd estimated) and predicts the second's torques.
+//! qdd estimated) and predicts the second's torques; then the identified
+//! model drives the robot (its file the plant) along the second again.
 //!
 //! What must come back: the base parameters the fit says it determines
 //! (relative standard deviation under 1 %) lie within 1 % of the robot
@@ -12,7 +13,7 @@
 //! prediction error on the second trajectory is the noise level.
 
 // Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use projdyn::parameters::LinearInParameters;
 use projdyn_robots::panda::Panda;
@@ -45,6 +46,21 @@ struct Outcome {
     within_1: usize,
     /// Per joint: prediction error RMS on the second trajectory over the fit's residual RMS.
     prediction_over_noise: Vec<f64>,
+    /// Steady tracking error (rad) along the second trajectory with the
+    /// robot file as the controller's model, and with the identified one.
+    tracking: (f64, f64),
+}
+
+/// The worst steady error of `scenario`'s row in a results table.
+fn steady_error(results: &Path, scenario: &str) -> f64 {
+    let table = std::fs::read_to_string(results).unwrap();
+    let row = table
+        .lines()
+        .find(|l| l.starts_with(&format!("| {scenario} |")))
+        .unwrap_or_else(|| panic!("no row {scenario} in {table}"));
+    // | scenario | robots | law | passive | max error | steady: max, mean, final | ...
+    let steady = row.split('|').nth(6).unwrap().trim();
+    steady.split(',').next().unwrap().trim().parse().unwrap()
 }
 
 fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
@@ -119,10 +135,39 @@ fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
         .zip(predicted)
         .map(|(r, p)| p["prediction_rms"].as_f64().unwrap() / r["residual_rms"].as_f64().unwrap())
         .collect();
+    // The identified model in the controller, the robot's file the plant:
+    // the second trajectory again, same noise.
+    let text = std::fs::read_to_string(&files[1]).unwrap();
+    let identified_run = dir.join(format!("{robot}_identified_model.yaml"));
+    std::fs::write(
+        &identified_run,
+        format!("{text}model: {{identified: fit/identified.yaml}}\n"),
+    )
+    .unwrap();
+    let sim_identified = dir.join("sim-identified");
+    let table = projdyn(&[
+        "simulate",
+        path(&identified_run),
+        "-o",
+        path(&sim_identified),
+        "--no-plots",
+    ]);
+    assert!(
+        table.contains(&format!("| {robot} / fit/identified.yaml |")),
+        "{table}"
+    );
+    let tracking = (
+        steady_error(&sim.join("results.md"), &format!("{robot}_validation")),
+        steady_error(
+            &sim_identified.join("results.md"),
+            &format!("{robot}_identified_model"),
+        ),
+    );
     Outcome {
         determined,
         within_1,
         prediction_over_noise,
+        tracking,
     }
 }
 
@@ -130,6 +175,14 @@ fn report(robot: &str, outcome: &Outcome) {
     eprintln!(
         "{robot}: {} base parameters determined to 1 %, {} of them within 1 %; prediction error over noise per joint {:.2?}",
         outcome.determined, outcome.within_1, outcome.prediction_over_noise
+    );
+    let (exact, identified) = outcome.tracking;
+    eprintln!("{robot}: steady tracking error {exact:.3e} rad with the file's model, {identified:.3e} with the identified one");
+    // What the fit leaves undetermined is what the trajectory hardly
+    // excites: tracking it costs no more than a tenth more error.
+    assert!(
+        identified <= 1.1 * exact,
+        "{robot}: the identified model tracks with {identified:e} against {exact:e}"
     );
     for (j, ratio) in outcome.prediction_over_noise.iter().enumerate() {
         assert!(

@@ -7,6 +7,7 @@
 //! |---|---|
 //! | [`format`](mod@format) | the scenario YAML and its validation |
 //! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
+//! | `models` | the plant and the controller's model compiled from their files where needed |
 //! | [`run`] | robot, constraint and law dispatch; the simulation loop |
 //! | [`sample`] | one control sample |
 //! | [`record`] | the samples kept and their CSV |
@@ -15,12 +16,13 @@
 //! | [`plot`] | the PNG figures |
 //!
 //! ```text
-//! format -> run -> sample -> record, figures -> report, plot
+//! format -> models -> run -> sample -> record, figures -> report, plot
 //! ```
 
 pub mod error;
 pub mod figures;
 pub mod format;
+mod models;
 pub mod plot;
 pub mod record;
 pub mod report;

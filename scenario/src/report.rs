@@ -5,7 +5,7 @@
 //! numbers beside the same figures.
 
 use crate::figures::Figures;
-use crate::format::{Agreement, Comparison, Metric};
+use crate::format::{Agreement, Comparison, Metric, ModelSource};
 use crate::record::Recording;
 
 /// One thesis number beside ours.
@@ -44,6 +44,10 @@ impl Compared {
 pub struct Summary {
     /// Scenario name.
     pub name: String,
+    /// The plant (a bundled robot's name or the file as the scenario names it).
+    pub plant: String,
+    /// The controller's model when it is not the plant's own.
+    pub model: Option<String>,
     /// Law name.
     pub law: &'static str,
     /// Passive joints, 1-based.
@@ -105,6 +109,8 @@ impl Summary {
         .collect();
         Summary {
             name: s.name.clone(),
+            plant: s.robot.label().to_string(),
+            model: (s.model != ModelSource::Plant).then(|| s.model.label().to_string()),
             law: s.law.name(),
             passive: s.passive.iter().map(|j| j + 1).collect(),
             unit: if s.law.is_task_space() { "m" } else { "rad" },
@@ -142,8 +148,8 @@ fn error(value: f64) -> String {
 /// figure the worst over the run's axes (the comparison table has them per axis).
 pub fn table(summaries: &[Summary]) -> String {
     let mut out = String::from(
-        "| scenario | law | passive | max error on reference | steady error: max, mean, final | steady orientation error | steady force error | peak torque | bounds | thesis reports |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
+        "| scenario | plant / controller's model | law | passive | max error on reference | steady error: max, mean, final | steady orientation error | steady force error | peak torque | bounds | thesis reports |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for s in summaries {
         let passive = if s.passive.is_empty() {
@@ -182,9 +188,15 @@ pub fn table(summaries: &[Summary]) -> String {
             (None, Some(false)) => "MISSED".to_string(),
             (None, None) => "-".to_string(),
         };
+        // The plant alone when the controller models it exactly.
+        let robots = match &s.model {
+            Some(model) => format!("{} / {model}", s.plant),
+            None => s.plant.clone(),
+        };
         out.push_str(&format!(
-            "| {} | {} | {} | {} {} | {} | {} | {} | {:.3} N m | {} | {} |\n",
+            "| {} | {} | {} | {} | {} {} | {} | {} | {} | {:.3} N m | {} | {} |\n",
             s.name,
+            robots.replace('|', "\\|"),
             s.law,
             passive,
             error(s.max_error),

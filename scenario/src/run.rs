@@ -1,15 +1,20 @@
-//! Runs a [`Scenario`]: picks the generated robot, builds its constraint and
-//! law, and steps `projdyn::sim` for the duration, recording every sample.
+//! Runs a [`Scenario`]: takes the plant (a generated robot, or one compiled
+//! from its file) and the controller's model (the plant's own, or another),
+//! builds the constraint and the law, and steps `projdyn::sim` for the
+//! duration, recording every sample.
 //!
 //! ```text
-//!   each sample t:  d = evaluate(measured state)        projected dynamics
+//!   each sample t:  d = evaluate(model, measured state)  projected dynamics, the controller's model
 //!                   tau = law(d, reference(t), Gamma_c_hat[t - dt])
-//!                   sim.step(tau)                        plant, RK4, projection
+//!                   sim.step(tau)                        the plant, RK4, projection
 //!                   Gamma_c_hat[t] = estimate(d, applied torque)    (control.md §6, 2.15)
 //! ```
 
 use crate::error::{Error, ErrorKind};
-use crate::format::{Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, Scenario, Signal};
+use crate::format::{
+    Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, RobotSource, Scenario, Signal,
+};
+use crate::models;
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
 use crate::trajectory::Trajectory;
 use nalgebra::Const;
@@ -23,6 +28,7 @@ use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
 use projdyn::sim::{CurrentLimit, LimitKind, SimConfig, Simulator, StepReport};
 use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
+use std::sync::Arc;
 
 /// Simulates `scenario`, calling `progress` with the fraction done.
 ///
@@ -46,23 +52,78 @@ pub fn run_streaming(
     rows: &mut RowSink,
 ) -> Result<Recording, Error> {
     let mut watch = Watch { progress, rows };
-    macro_rules! dispatch {
-        ($module:ident, $type:ident, $file:literal) => {
-            if scenario.robot == stringify!($module) {
-                return with_constraint::<_, { projdyn_robots::$module::DOF }>(
-                    projdyn_robots::$module::$type,
-                    scenario,
-                    &mut watch,
-                );
+    let plant = models::plant(scenario)?;
+    let controller = models::controller(scenario, plant.as_ref())?;
+    if let RobotSource::Bundled(name) = &scenario.robot {
+        macro_rules! bundled {
+            ($module:ident, $type:ident, $file:literal) => {
+                if name == stringify!($module) {
+                    return with_models::<{ projdyn_robots::$module::DOF }>(
+                        &projdyn_robots::$module::$type,
+                        controller,
+                        scenario,
+                        &mut watch,
+                    );
+                }
+            };
+        }
+        projdyn_robots::for_each_robot!(bundled);
+    }
+    let Some(plant) = plant else {
+        let message = format!("unknown robot `{}`", scenario.robot.label());
+        return Err(Error::invalid(&scenario.file, "robot", message));
+    };
+    // One copy of the loop per joint count, for generated and compiled robots alike.
+    macro_rules! compiled {
+        ($($n:literal)*) => {
+            match plant.dof() {
+                $($n => {
+                    let typed = typed::<$n>(plant, scenario, "robot")?;
+                    with_models::<$n>(&typed, controller, scenario, &mut watch)
+                })*
+                dof => Err(Error::invalid(
+                    &scenario.file,
+                    "robot",
+                    format!("{} has {dof} joints; a scenario runs robots of 1 to {MAX_DOF}", scenario.robot.label()),
+                )),
             }
         };
     }
-    projdyn_robots::for_each_robot!(dispatch);
-    Err(Error::invalid(
-        &scenario.file,
-        "robot",
-        format!("unknown robot `{}`", scenario.robot),
-    ))
+    compiled!(1 2 3 4 5 6 7 8 9 10 11 12)
+}
+
+/// The most joints a scenario's robot may have: each count is one copy of
+/// the simulation loop and the laws in the binary.
+pub const MAX_DOF: usize = 12;
+
+/// A compiled robot as a model of `N` joints.
+fn typed<const N: usize>(
+    robot: Arc<projdyn_jit::Robot>,
+    s: &Scenario,
+    field: &str,
+) -> Result<projdyn_jit::Typed<N>, Error> {
+    projdyn_jit::Typed::<N>::new(robot).map_err(|e| Error::invalid(&s.file, field, e.to_string()))
+}
+
+/// The plant and the controller's model (the plant's own unless given).
+#[derive(Clone, Copy)]
+struct Models<'a, const N: usize> {
+    plant: &'a dyn RobotModel<N>,
+    controller: &'a dyn RobotModel<N>,
+}
+
+fn with_models<const N: usize>(
+    plant: &dyn RobotModel<N>,
+    controller: Option<Arc<projdyn_jit::Robot>>,
+    s: &Scenario,
+    watch: &mut Watch,
+) -> Result<Recording, Error> {
+    let model = controller.map(|c| typed::<N>(c, s, "model")).transpose()?;
+    let controller = match &model {
+        Some(model) => model as &dyn RobotModel<N>,
+        None => plant,
+    };
+    with_constraint(Models { plant, controller }, s, watch)
 }
 
 /// What a run reports as it goes: its progress, and each output sample.
@@ -71,34 +132,35 @@ struct Watch<'a> {
     rows: &'a mut RowSink<'a>,
 }
 
-fn with_constraint<R: RobotModel<N> + Copy, const N: usize>(
-    model: R,
+/// The constraint is the plant's (where its tool starts, for `start`).
+fn with_constraint<const N: usize>(
+    model: Models<N>,
     s: &Scenario,
     watch: &mut Watch,
 ) -> Result<Recording, Error> {
     let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
-    let start = ToolKinematics::evaluate(&model, &q0, &SVector::zeros()).position();
+    let start = ToolKinematics::evaluate(&model.plant, &q0, &SVector::zeros()).position();
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     match &s.constraint {
-        ConstraintSpec::None => simulate::<R, _, N, 0>(model, Unconstrained, s, watch),
+        ConstraintSpec::None => simulate::<_, N, 0>(model, Unconstrained, s, watch),
         ConstraintSpec::Plane { normal, offset, .. } => {
             let n = Vector3::from(*normal);
             let offset = match offset {
                 Anchor::Value(v) => *v,
                 Anchor::Start => n.dot(&start),
             };
-            simulate::<R, _, N, 1>(model, ToolPlane::new(n, offset).map_err(invalid)?, s, watch)
+            simulate::<_, N, 1>(model, ToolPlane::new(n, offset).map_err(invalid)?, s, watch)
         }
         ConstraintSpec::Point(target) => {
             let target = target.map_or(start, Vector3::from);
-            simulate::<R, _, N, 3>(model, ToolPoint::new(target), s, watch)
+            simulate::<_, N, 3>(model, ToolPoint::new(target), s, watch)
         }
         ConstraintSpec::Joint { index, value } => {
             let value = match value {
                 Anchor::Value(v) => *v,
                 Anchor::Start => q0[*index],
             };
-            simulate::<R, _, N, 1>(
+            simulate::<_, N, 1>(
                 model,
                 FixedJoint::<N>::new(*index, value).map_err(invalid)?,
                 s,
@@ -402,15 +464,12 @@ fn step_count(s: &Scenario) -> Result<usize, Error> {
     Ok(steps as usize)
 }
 
-/// Runs the loop; the model and constraint are small `Copy` values, shared
-/// by the plant and the reference (which solves joints onto the constraint).
-fn simulate<
-    R: RobotModel<N> + Copy,
-    C: Constraint<N, Rows = Const<K>> + Copy,
-    const N: usize,
-    const K: usize,
->(
-    model: R,
+/// Runs the loop: the plant in the simulator, the controller's model in
+/// the projected dynamics the law computes from and in the reference (which
+/// solves joints onto the constraint); the constraint, a small `Copy`
+/// value, shared by both.
+fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: usize>(
+    models: Models<N>,
     constraint: C,
     s: &Scenario,
     watch: &mut Watch,
@@ -450,7 +509,7 @@ fn simulate<
         SVector::from_column_slice(&s.qd0),
     );
     // A start the simulator refuses is a property of the file: bad input.
-    let mut sim = Simulator::<R, C, N, K>::with_velocity(model, constraint, q0, qd0, config)
+    let mut sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
         .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
     let options = Options {
         inertia: if s.aghili {
@@ -461,7 +520,8 @@ fn simulate<
         ..Options::default()
     };
     let resolved = s.with_start(sim.q().as_slice());
-    let mut step_law = law::<R, C, N, K>(&model, &constraint, &resolved, actuation)?;
+    let model = models.controller;
+    let mut step_law = law::<_, C, N, K>(&model, &constraint, &resolved, actuation)?;
     let steps = step_count(s)?;
     let mut recording = Recording::new(s, N, K, steps);
     // A start off the constraint is moved onto it; say where to.
@@ -471,10 +531,13 @@ fn simulate<
     let mut estimate = SVector::<f64, N>::zeros();
     for step in 0..steps {
         let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
-        let d = sim.dynamics(&options).map_err(stopped(t))?;
+        let measured = sim.measurement();
+        let d =
+            ConstrainedDynamics::evaluate(&model, &constraint, &measured.q, &measured.qd, &options)
+                .map_err(stopped(t))?;
         let (tau, desired) = step_law(&d, t, &estimate).map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
-        let failure = failure(&model, s, &report);
+        let failure = failure(&models.plant, s, &report);
         estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
         // Per-joint values outside range(I - P) cannot be reached (control.md §4.2).
         let reachable = match &s.force {

@@ -7,6 +7,7 @@
 //! Number fields take a number or an expression in `pi` (`pi/3`, `-2*pi/3`).
 
 mod raw;
+mod robot;
 mod types;
 mod validate;
 
@@ -53,11 +54,12 @@ fn parse_in(text: &str, file: &str, name: &str, folder: &Path) -> Result<Scenari
         },
         kind: ErrorKind::Yaml(message),
     })?;
-    let joints = validate::joint_names(&raw.robot);
+    let plant = robot::plant(&raw.robot, file, folder)?;
+    let model = robot::model(raw.model.as_ref(), &plant, file, folder)?;
     Validator {
         file,
         folder,
-        joints,
+        joints: &plant.joints,
     }
-    .scenario(raw, name)
+    .scenario(raw, name, plant.source, model)
 }

@@ -90,7 +90,9 @@ pub(super) struct RawSine {
 pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) description: String,
-    pub(super) robot: String,
+    pub(super) robot: RawRobot,
+    #[serde(default)]
+    pub(super) model: Option<RawRobot>,
     #[serde(default)]
     pub(super) constraint: Option<RawConstraint>,
     #[serde(default)]
@@ -119,6 +121,27 @@ pub(super) struct RawScenario {
     pub(super) expect: RawExpect,
     #[serde(default)]
     pub(super) thesis: Option<RawThesis>,
+}
+
+/// A robot: a bundled robot's name or a robot file's path, or a mapping
+/// with the file and its URDF tip, or (a controller's model only) the
+/// base parameters `projdyn identify` wrote.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawRobot {
+    Name(String),
+    Spec(RawRobotSpec),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRobotSpec {
+    #[serde(default)]
+    pub(super) file: Option<String>,
+    #[serde(default)]
+    pub(super) tip: Option<String>,
+    #[serde(default)]
+    pub(super) identified: Option<String>,
 }
 
 /// What the thesis reports: its words, or its words and its numbers.

@@ -265,6 +265,61 @@ pub struct NoiseSpec {
     pub seed: u64,
 }
 
+/// Where a robot comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotSource {
+    /// A bundled robot, compiled in (`projdyn_robots`), by name.
+    Bundled(String),
+    /// A robot file, compiled when the run starts (`projdyn_jit`).
+    File {
+        /// The file, resolved against the scenario's folder.
+        path: std::path::PathBuf,
+        /// The file as the scenario names it.
+        display: String,
+        /// The tip link of a URDF file.
+        tip: Option<String>,
+    },
+}
+
+impl RobotSource {
+    /// How the results table names it: the name, or the file as given.
+    pub fn label(&self) -> &str {
+        match self {
+            RobotSource::Bundled(name) => name,
+            RobotSource::File { display, .. } => display,
+        }
+    }
+}
+
+/// The model the controller computes with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelSource {
+    /// The plant's own: a perfect model.
+    Plant,
+    /// Another robot of as many joints (a perturbed file, a CAD estimate).
+    Robot(RobotSource),
+    /// The plant with base parameters `projdyn identify` wrote (its
+    /// `identified.yaml`): the parameters a fit cannot see keep the plant's
+    /// values, the dynamics are the identified ones exactly.
+    Identified {
+        /// The file as the scenario names it.
+        display: String,
+        /// Each base parameter's name and value, in the file's order.
+        base: Vec<(String, f64)>,
+    },
+}
+
+impl ModelSource {
+    /// How the results table names it (`-` for the plant's own).
+    pub fn label(&self) -> &str {
+        match self {
+            ModelSource::Plant => "-",
+            ModelSource::Robot(robot) => robot.label(),
+            ModelSource::Identified { display, .. } => display,
+        }
+    }
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -274,8 +329,10 @@ pub struct Scenario {
     pub file: String,
     /// What it replays.
     pub description: String,
-    /// A generated robot's name.
-    pub robot: String,
+    /// The plant: the robot the simulator integrates.
+    pub robot: RobotSource,
+    /// The controller's model of it (the plant's own unless the file says).
+    pub model: ModelSource,
     /// The constraint.
     pub constraint: ConstraintSpec,
     /// Passive joints, 0-based.

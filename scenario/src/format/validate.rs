@@ -13,21 +13,8 @@ pub(super) struct Validator<'a> {
     pub(super) file: &'a str,
     /// The folder files the scenario names are read relative to.
     pub(super) folder: &'a Path,
-    /// The robot's joint names ([`joint_names`] of the file's robot).
-    pub(super) joints: &'static [&'static str],
-}
-
-/// A generated robot's joint names (empty for an unknown robot).
-pub(super) fn joint_names(robot: &str) -> &'static [&'static str] {
-    macro_rules! names {
-        ($module:ident, $type:ident, $file:literal) => {
-            if robot == stringify!($module) {
-                return &projdyn_robots::$module::JOINT_NAMES;
-            }
-        };
-    }
-    projdyn_robots::for_each_robot!(names);
-    &[]
+    /// The plant's joint names.
+    pub(super) joints: &'a [String],
 }
 
 impl Validator<'_> {
@@ -186,9 +173,15 @@ impl Validator<'_> {
             .collect()
     }
 
-    pub(super) fn scenario(&self, raw: RawScenario, name: &str) -> Result<Scenario, Error> {
-        let dof = self.robot_dof(&raw.robot)?;
-        let robot_has = format!("{} ({dof} joints)", raw.robot);
+    pub(super) fn scenario(
+        &self,
+        raw: RawScenario,
+        name: &str,
+        robot: RobotSource,
+        model: ModelSource,
+    ) -> Result<Scenario, Error> {
+        let dof = self.joints.len();
+        let robot_has = format!("{} ({dof} joints)", robot.label());
         let constraint = self.constraint(raw.constraint.as_ref(), dof)?;
         let passive = self.passive(&raw.passive, dof)?;
         let controller = self.controller(&raw.controller)?;
@@ -229,7 +222,8 @@ impl Validator<'_> {
             name: name.to_string(),
             file: self.file.to_string(),
             description: raw.description.trim().to_string(),
-            robot: raw.robot.clone(),
+            robot,
+            model,
             constraint,
             passive,
             law,
@@ -263,24 +257,6 @@ impl Validator<'_> {
             thesis,
             compare,
         })
-    }
-
-    /// The joint count of a generated robot, from the table `projdyn-robots`'s
-    /// build script writes.
-    fn robot_dof(&self, robot: &str) -> Result<usize, Error> {
-        projdyn_robots::ROBOT_DOFS
-            .iter()
-            .find(|(name, _)| *name == robot)
-            .map(|(_, dof)| *dof)
-            .ok_or_else(|| {
-                self.invalid(
-                    "robot",
-                    format!(
-                        "unknown robot `{robot}`; generated robots: {}",
-                        projdyn_robots::ROBOTS.join(", ")
-                    ),
-                )
-            })
     }
 
     /// Passive joints, 1-based in the file, 0-based here; each once.

@@ -1,0 +1,227 @@
+//! The scenario's `robot:` and `model:` fields: a bundled robot by name, a
+//! robot file by its path (relative to the scenario's folder), or, for the
+//! controller's model, the base parameters an identification wrote. The
+//! files are parsed here, for their joints; they are compiled when the run
+//! starts ([`crate::models`]).
+
+use super::raw::{RawRobot, RawRobotSpec};
+use super::types::{ModelSource, RobotSource};
+use crate::error::{Error, ErrorKind};
+use projdyn_input::source;
+use serde::Deserialize;
+use std::path::Path;
+
+/// A robot found: where from, and its joints.
+pub(super) struct Resolved {
+    pub(super) source: RobotSource,
+    pub(super) joints: Vec<String>,
+}
+
+/// The plant of the scenario `file` (in `folder`), `robot:`.
+pub(super) fn plant(raw: &RawRobot, file: &str, folder: &Path) -> Result<Resolved, Error> {
+    let (name, tip) = match raw {
+        RawRobot::Name(name) => (name.as_str(), None),
+        RawRobot::Spec(spec) => plain_file(spec, file, "robot")?,
+    };
+    resolve(name, tip, file, folder, "robot")
+}
+
+/// The controller's model, `model:` (the plant's own without one).
+pub(super) fn model(
+    raw: Option<&RawRobot>,
+    plant: &Resolved,
+    file: &str,
+    folder: &Path,
+) -> Result<ModelSource, Error> {
+    let (name, tip) = match raw {
+        None => return Ok(ModelSource::Plant),
+        Some(RawRobot::Spec(RawRobotSpec {
+            identified: Some(identified),
+            file: None,
+            tip: None,
+        })) => return identified_model(identified, file, folder),
+        Some(RawRobot::Name(name)) => (name.as_str(), None),
+        Some(RawRobot::Spec(spec)) => plain_file(spec, file, "model")?,
+    };
+    let model = resolve(name, tip, file, folder, "model")?;
+    if model.joints.len() != plant.joints.len() {
+        return Err(Error::invalid(
+            file,
+            "model",
+            format!(
+                "{} has {} joints, the plant {} has {}; a controller's model needs as many as the plant",
+                model.source.label(),
+                model.joints.len(),
+                plant.source.label(),
+                plant.joints.len()
+            ),
+        ));
+    }
+    Ok(ModelSource::Robot(model.source))
+}
+
+/// `{file, tip}`: a robot file and its tip (no `identified`).
+fn plain_file<'a>(
+    spec: &'a RawRobotSpec,
+    file: &str,
+    field: &str,
+) -> Result<(&'a str, Option<&'a str>), Error> {
+    let valid = if field == "model" {
+        "`model: {file: robot.urdf, tip: link}` or `model: {identified: identified.yaml}`"
+    } else {
+        "`robot: {file: robot.urdf, tip: link}` (an identified model is the controller's: `model:`)"
+    };
+    match (&spec.file, &spec.identified) {
+        (Some(path), None) => Ok((path.as_str(), spec.tip.as_deref())),
+        (file_given, identified) => {
+            let what = match (file_given, identified) {
+                (Some(_), Some(_)) if field == "model" => {
+                    "gives both a robot file and identified parameters (`identified` replaces the plant's own; a file is another robot)"
+                }
+                (_, Some(_)) => "takes no identified parameters",
+                _ => "names no robot file",
+            };
+            Err(Error::invalid(
+                file,
+                field,
+                format!("{what}; write {valid}"),
+            ))
+        }
+    }
+}
+
+/// A bundled robot's name, or a file (relative to `folder`).
+fn resolve(
+    name: &str,
+    tip: Option<&str>,
+    file: &str,
+    folder: &Path,
+    field: &str,
+) -> Result<Resolved, Error> {
+    let path = folder.join(name);
+    let bundled = projdyn_robots::ROBOTS.contains(&name);
+    if bundled && tip.is_none() && !names_a_file(name, &path) {
+        return Ok(Resolved {
+            source: RobotSource::Bundled(name.to_string()),
+            joints: bundled_joint_names(name),
+        });
+    }
+    if bundled && !names_a_file(name, &path) {
+        return Err(Error::invalid(
+            file,
+            field,
+            format!(
+                "`{name}` is a bundled robot, and a tip is for a URDF file; write `{field}: {name}` for its tool as its file sets it, or `{field}: {{file: path/to/robot.urdf, tip: link}}`"
+            ),
+        ));
+    }
+    if !names_a_file(name, &path) {
+        return Err(Error::invalid(
+            file,
+            field,
+            format!(
+                "unknown robot `{name}`; bundled robots: {}; or a robot file's path (.yaml or .urdf, relative to the scenario's folder)",
+                projdyn_robots::ROBOTS.join(", ")
+            ),
+        ));
+    }
+    let loaded =
+        projdyn_codegen::parse::load_chain(&path, &beside(file, name), tip).map_err(|e| Error {
+            // The robot file's own location (file:line:col, joint, field).
+            location: e.location,
+            kind: ErrorKind::Invalid {
+                message: e.kind.to_string(),
+            },
+        })?;
+    Ok(Resolved {
+        joints: loaded.chain.bodies.iter().map(|b| b.name.clone()).collect(),
+        source: RobotSource::File {
+            path,
+            display: name.to_string(),
+            tip: tip.map(str::to_string),
+        },
+    })
+}
+
+/// A file the scenario `file` names, as messages show it: beside the
+/// scenario as the user named that (an absolute path stays whole).
+fn beside(file: &str, name: &str) -> String {
+    Path::new(file)
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// Whether `name` is a robot file rather than a bundled robot: it has a
+/// folder or a robot file's extension, or is a file that exists.
+fn names_a_file(name: &str, path: &Path) -> bool {
+    name.contains('/')
+        || name.contains(std::path::MAIN_SEPARATOR)
+        || Path::new(name)
+            .extension()
+            .is_some_and(|e| e == "yaml" || e == "yml" || e == "urdf")
+        || path.is_file()
+}
+
+/// A bundled robot's joint names.
+fn bundled_joint_names(robot: &str) -> Vec<String> {
+    macro_rules! names {
+        ($module:ident, $type:ident, $file:literal) => {
+            if robot == stringify!($module) {
+                return projdyn_robots::$module::JOINT_NAMES
+                    .iter()
+                    .map(|n| n.to_string())
+                    .collect();
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(names);
+    vec![]
+}
+
+/// What `projdyn identify` writes (`identified.yaml`), the part read here.
+#[derive(Deserialize)]
+struct IdentifiedFile {
+    base_parameters: Vec<IdentifiedParameter>,
+}
+
+#[derive(Deserialize)]
+struct IdentifiedParameter {
+    name: String,
+    value: f64,
+}
+
+/// `model: {identified: identified.yaml}`: the base parameters, by name.
+fn identified_model(name: &str, file: &str, folder: &Path) -> Result<ModelSource, Error> {
+    let path = folder.join(name);
+    let shown = beside(file, name);
+    let text = source::read_text(&path, source::MAX_YAML_BYTES)
+        .map_err(|reason| Error::at(&shown, "", ErrorKind::Read(reason)))?;
+    let parsed: IdentifiedFile = source::from_yaml(&text).map_err(|(line_col, message)| Error {
+        location: projdyn_input::Location {
+            file: shown.clone(),
+            line_col,
+            ..projdyn_input::Location::default()
+        },
+        kind: ErrorKind::Yaml(format!(
+            "{message} (model.identified of {file} names the identified.yaml `projdyn identify` writes)"
+        )),
+    })?;
+    if let Some(p) = parsed.base_parameters.iter().find(|p| !p.value.is_finite()) {
+        return Err(Error::invalid(
+            &shown,
+            "base_parameters",
+            format!("{} is {}; every value must be finite", p.name, p.value),
+        ));
+    }
+    Ok(ModelSource::Identified {
+        display: name.to_string(),
+        base: parsed
+            .base_parameters
+            .into_iter()
+            .map(|p| (p.name, p.value))
+            .collect(),
+    })
+}

@@ -1,0 +1,141 @@
+//! The robots of a run, compiled in memory (projdyn-jit) where the
+//! generated code does not have them: a plant from a robot file, and the
+//! controller's model when the scenario gives it one of its own (another
+//! file, or identified base parameters on the plant's file).
+//!
+//! ```text
+//! plant:       bundled -> generated code        file -> compiled
+//! controller:  none -> the plant itself         file -> compiled
+//!              identified -> the plant's file, its parameters replaced (Robot::with_base_parameters)
+//! ```
+
+use crate::error::Error;
+use crate::format::{ModelSource, RobotSource, Scenario};
+use projdyn_jit::{Function, LoadOptions, Robot};
+use std::path::Path;
+use std::sync::Arc;
+
+/// What the simulator and the controllers call (no derivatives, no regressors).
+const RUN_FUNCTIONS: [Function; 13] = [
+    Function::ForwardKinematics,
+    Function::Jacobian,
+    Function::JacobianDotQd,
+    Function::MassMatrix,
+    Function::Coriolis,
+    Function::Gravity,
+    Function::Friction,
+    Function::Dynamics,
+    Function::Kinematics,
+    Function::InverseDynamics,
+    Function::MassMatrixInverse,
+    Function::ForwardDynamics,
+    Function::JacobianDerivative,
+];
+
+/// The plant compiled from its file; `None` for a bundled robot, which
+/// runs its generated code.
+///
+/// # Errors
+/// A robot file that does not load or compile (`robot`).
+pub(crate) fn plant(s: &Scenario) -> Result<Option<Arc<Robot>>, Error> {
+    match &s.robot {
+        RobotSource::Bundled(_) => Ok(None),
+        file => compile(s, file, "robot").map(Some),
+    }
+}
+
+/// The controller's model compiled; `None` when it is the plant's own.
+///
+/// # Errors
+/// A file that does not load or compile; base parameters that are not
+/// the plant's (their names, their count), or that make no robot (`model`).
+pub(crate) fn controller(
+    s: &Scenario,
+    plant: Option<&Arc<Robot>>,
+) -> Result<Option<Arc<Robot>>, Error> {
+    match &s.model {
+        ModelSource::Plant => Ok(None),
+        ModelSource::Robot(robot) => compile(s, robot, "model").map(Some),
+        ModelSource::Identified { display, base } => {
+            let plant = match plant {
+                Some(plant) => plant.clone(),
+                None => compile(s, &s.robot, "model")?,
+            };
+            identified(&plant, display, base, s).map(|r| Some(Arc::new(r)))
+        }
+    }
+}
+
+/// `plant` with the base parameters `base`, checked against its own names.
+fn identified(
+    plant: &Robot,
+    display: &str,
+    base: &[(String, f64)],
+    s: &Scenario,
+) -> Result<Robot, Error> {
+    let expected = plant.base_parameter_names();
+    let invalid = |message: String| Error::invalid(&s.file, "model.identified", message);
+    if base.len() != expected.len() {
+        return Err(invalid(format!(
+            "{display} has {} base parameters, the plant {} has {}: identified for another robot?",
+            base.len(),
+            s.robot.label(),
+            expected.len()
+        )));
+    }
+    if let Some(((name, _), want)) = base
+        .iter()
+        .zip(expected)
+        .find(|((name, _), want)| name != *want)
+    {
+        return Err(invalid(format!(
+            "{display} names the base parameter `{name}` where the plant {} has `{want}`: identified for another robot?",
+            s.robot.label()
+        )));
+    }
+    let values: Vec<f64> = base.iter().map(|(_, v)| *v).collect();
+    plant
+        .with_base_parameters(&values)
+        .map_err(|e| invalid(format!("{display}: {e}")))
+}
+
+/// A robot compiled with the functions a run calls.
+fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>, Error> {
+    let (path, display, tip) = match robot {
+        RobotSource::File { path, display, tip } => (path.clone(), display.clone(), tip.clone()),
+        RobotSource::Bundled(name) => {
+            let file = projdyn_robots::ROBOT_FILES
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, f)| Path::new(f).to_path_buf())
+                .unwrap_or_default();
+            if !file.is_file() {
+                return Err(Error::invalid(
+                    &s.file,
+                    field,
+                    format!(
+                        "the bundled robot {name}'s file ({}) is not on this machine, and rebuilding its model needs it; name the robot file instead (`robot: path/to/{name}.yaml`)",
+                        file.display()
+                    ),
+                ));
+            }
+            (file.clone(), file.display().to_string(), None)
+        }
+    };
+    let options = LoadOptions {
+        tip,
+        functions: RUN_FUNCTIONS.to_vec(),
+        ..LoadOptions::default()
+    };
+    let loaded = Robot::load(&path, &display, &options).map_err(|e| match e {
+        // The robot file's own location (file:line:col, joint, field), kept whole.
+        projdyn_jit::Error::Robot(e) => Error::from(projdyn_input::Error {
+            location: e.location,
+            kind: projdyn_input::ErrorKind::Invalid {
+                message: e.kind.to_string(),
+            },
+        }),
+        other => Error::invalid(&s.file, field, format!("{display}: {other}")),
+    })?;
+    Ok(Arc::new(loaded))
+}

@@ -1,0 +1,2 @@
+robot: phantom_omni
+samples: 1000

@@ -75,6 +75,99 @@ fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
     );
 }
 
+/// Every scenario of `folder` with its plant compiled at run time from the
+/// bundled robot's file (`robot:` as a path) prints the table
+/// docs/thesis.md shows for the bundled robots: the same cells, where a
+/// number may differ only in the last printed digit or below 1e-9 (the
+/// rounding level, where the two codes' last bits show).
+fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
+    let mut summaries = vec![];
+    let mut relabel = vec![];
+    for file in yaml_files(folder) {
+        let mut scenario = load(&file);
+        let format::RobotSource::Bundled(name) = scenario.robot.clone() else {
+            panic!("{}: a bundled robot", scenario.name)
+        };
+        let (_, path) = projdyn_robots::ROBOT_FILES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .unwrap();
+        let display = format!("robots/{name}.yaml");
+        relabel.push((format!(" | {display} | "), format!(" | {name} | ")));
+        scenario.robot = format::RobotSource::File {
+            path: PathBuf::from(path),
+            display,
+            tip: None,
+        };
+        let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        summaries.push(Summary::of(&recording));
+    }
+    let mut table = projdyn_scenario::report::table(&summaries);
+    for (from, to) in &relabel {
+        table = table.replace(from, to);
+    }
+    let readme = std::fs::read_to_string(workspace().join("docs/thesis.md")).unwrap();
+    let mut last_digit = 0;
+    for line in table.lines().skip(2) {
+        let name = line.split('|').nth(1).unwrap();
+        let shown = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("|{name}|")))
+            .unwrap_or_else(|| panic!("docs/thesis.md has no row for{name}"));
+        for (ours, theirs) in line.split('|').zip(shown.split('|')) {
+            if ours != theirs {
+                last_digit += 1;
+                assert!(
+                    same_to_printing(ours, theirs),
+                    "{name}: `{ours}` from the file, `{theirs}` bundled"
+                );
+            }
+        }
+    }
+    eprintln!(
+        "{folder}: {} runs from robot files, {last_digit} cells apart in the last digit",
+        summaries.len()
+    );
+}
+
+/// Two table cells the same but for numbers in their last printed digit
+/// (1 % at three digits) or both under 1e-9.
+fn same_to_printing(a: &str, b: &str) -> bool {
+    let tokens = |s: &str| -> Vec<String> {
+        s.split([' ', ','])
+            .filter(|t| !t.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let (a, b) = (tokens(a), tokens(b));
+    a.len() == b.len()
+        && a.iter()
+            .zip(&b)
+            .all(|(x, y)| match (x.parse::<f64>(), y.parse::<f64>()) {
+                _ if x == y => true,
+                (Ok(x), Ok(y)) => {
+                    (x.abs() < 1e-9 && y.abs() < 1e-9)
+                        || (x - y).abs() <= 0.01 * x.abs().max(y.abs())
+                }
+                // "< 1e-12" beside a number under 1e-9
+                _ => [x, y]
+                    .iter()
+                    .all(|t| *t == "<" || t.parse::<f64>().is_ok_and(|v| v.abs() < 1e-9)),
+            })
+}
+
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
+#[test]
+fn every_thesis_scenario_from_its_robot_file_gives_the_bundled_table() {
+    every_scenario_from_its_robot_file_gives_the_bundled_table("scenarios/thesis");
+}
+
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
+#[test]
+fn every_redundant_arm_scenario_from_its_robot_file_gives_the_bundled_table() {
+    every_scenario_from_its_robot_file_gives_the_bundled_table("scenarios/arms");
+}
+
 #[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn every_thesis_scenario_runs_and_meets_its_bounds() {

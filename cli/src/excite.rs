@@ -2,7 +2,7 @@
 //! robot, as a CSV of t, q, qd and qdd at 100 Hz over one period.
 
 use crate::{number, prepare_output, print_out, USAGE};
-use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions};
+use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions, FREQUENCY_RANGE};
 use projdyn_ident::{BaseRegressor, Linear};
 use projdyn_input::{write_atomically, Error};
 use std::fmt::Write;
@@ -42,11 +42,16 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                 )?
             }
             "--frequency" => {
+                let (low, high) = FREQUENCY_RANGE;
                 o.frequency = number(
                     &arg,
                     args.next(),
-                    |f: &f64| f.is_finite() && *f > 0.0,
-                    "a positive number of Hz",
+                    |f: &f64| (low..=high).contains(f),
+                    &format!(
+                        "a number of Hz from {low} to {high} (a period of {} s to {} s)",
+                        1.0 / high,
+                        1.0 / low
+                    ),
                 )?
             }
             "--iterations" => {

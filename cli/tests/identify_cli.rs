@@ -212,7 +212,30 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
         ),
         (
             vec!["panda", "--frequency", "fast"],
-            "--frequency must be a positive number of Hz (got fast)",
+            "--frequency must be a number of Hz from 0.01 to 2 (a period of 0.5 s to 100 s) (got fast)",
+        ),
+        // A period that is not finite (it never ended), or a file of
+        // billions of rows, or one row.
+        (
+            vec!["phantom_omni", "--frequency", "5e-324"],
+            "--frequency must be a number of Hz from 0.01 to 2",
+        ),
+        (
+            vec!["phantom_omni", "--frequency", "1e-5"],
+            "--frequency must be a number of Hz from 0.01 to 2",
+        ),
+        (
+            vec!["phantom_omni", "--frequency", "1e3"],
+            "--frequency must be a number of Hz from 0.01 to 2",
+        ),
+        (
+            vec!["phantom_omni", "--frequency", "2", "--harmonics", "6"],
+            "need 1 to 5 harmonics at 2 Hz, the highest at most 10 Hz (got 6)",
+        ),
+        // One harmonic cannot excite the PHANTOM's every base parameter.
+        (
+            vec!["phantom_omni", "--harmonics", "1", "--iterations", "20"],
+            "leaves base parameters unexcited",
         ),
     ] {
         let run = excite(&args);

@@ -20,6 +20,18 @@ use crate::regressor::{BaseRegressor, Linear};
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
 
+/// The fundamental frequencies an excitation may have (Hz): a period from
+/// 0.5 s to 100 s (a written trajectory of at most 10,000 rows at 100 Hz).
+pub const FREQUENCY_RANGE: (f64, f64) = (0.01, 2.0);
+
+/// The highest harmonic's frequency (Hz), harmonics x frequency: ten
+/// samples of its period at a written trajectory's 100 Hz.
+pub const MAX_HARMONIC_HZ: f64 = 10.0;
+
+/// A condition number past this leaves base parameters unexcited: the
+/// trajectory is refused rather than written.
+pub const MAX_CONDITION: f64 = 1e8;
+
 /// The trajectory's shape and the search's effort.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExciteOptions {
@@ -98,6 +110,9 @@ pub enum ExciteError {
     /// Even the smallest start leaves the limits (the rest posture does).
     #[error("no trajectory about the middle of the joint ranges stays within the limits: {0}")]
     NoFeasibleStart(String),
+    /// The best trajectory found still leaves base parameters unexcited.
+    #[error("the best trajectory found has a condition number of {0:.3e} (over {max:.0e} leaves base parameters unexcited); give more harmonics, iterations or samples", max = MAX_CONDITION)]
+    Unexcited(f64),
 }
 
 /// A well-conditioned excitation of `model` (module docs).
@@ -123,19 +138,7 @@ pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     options: &ExciteOptions,
 ) -> Result<Excitation<N>, ExciteError> {
-    let b = model.base_names().len();
-    if options.harmonics == 0
-        || options.samples * N <= b
-        || !(options.frequency > 0.0 && options.frequency.is_finite())
-    {
-        return Err(ExciteError::Options(format!(
-            "need at least 1 harmonic, a positive frequency and more than {} samples (got {} harmonics, {} Hz, {} samples)",
-            b.div_ceil(N),
-            options.harmonics,
-            options.frequency,
-            options.samples
-        )));
-    }
+    check_options(options, model.base_names().len(), N)?;
     let limits = Limits::of(model);
     let mut rng = options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
     let mut gaussian = move || {
@@ -197,7 +200,41 @@ pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
         }
         step = step.clamp(1e-4, 2.0);
     }
+    // NaN (an overflowed regressor) is unexcited too.
+    if !(best.condition <= MAX_CONDITION) {
+        return Err(ExciteError::Unexcited(best.condition));
+    }
     Ok(best)
+}
+
+/// Options in their domain: a frequency in [`FREQUENCY_RANGE`], harmonics
+/// up to [`MAX_HARMONIC_HZ`], more samples than base parameters (`b`
+/// over `n` joints) and than twice the harmonics.
+fn check_options(options: &ExciteOptions, b: usize, n: usize) -> Result<(), ExciteError> {
+    let (low, high) = FREQUENCY_RANGE;
+    let f = options.frequency;
+    let h = options.harmonics;
+    let problem = if !(low..=high).contains(&f) {
+        Some(format!(
+            "the frequency must be from {low} to {high} Hz (a period of {} s to {} s; got {f:.3e} Hz)",
+            1.0 / high,
+            1.0 / low
+        ))
+    } else if h == 0 || h as f64 * f > MAX_HARMONIC_HZ {
+        Some(format!(
+            "need 1 to {} harmonics at {f} Hz, the highest at most {MAX_HARMONIC_HZ} Hz (got {h})",
+            (MAX_HARMONIC_HZ / f).floor()
+        ))
+    } else if options.samples * n <= b || options.samples <= 2 * h {
+        Some(format!(
+            "need more than {} samples a period (the base parameters over the joints, and twice the harmonics; got {})",
+            b.div_ceil(n).max(2 * h),
+            options.samples
+        ))
+    } else {
+        None
+    };
+    problem.map_or(Ok(()), |p| Err(ExciteError::Options(p)))
 }
 
 fn flatten<const N: usize>(e: &Excitation<N>) -> Vec<f64> {
@@ -272,7 +309,8 @@ impl<const N: usize> Limits<N> {
             let t = e.period() * s as f64 / samples as f64;
             let (q, qd, qdd) = e.at(t);
             for j in 0..N {
-                if q[j] < self.lower[j] || q[j] > self.upper[j] {
+                // Written to fail on NaN, which every comparison passes.
+                if !(q[j] >= self.lower[j] && q[j] <= self.upper[j]) {
                     return Err(format!(
                         "joint {} reaches {:.3} at t = {t:.2} s (range {:.3} to {:.3})",
                         j + 1,
@@ -281,7 +319,7 @@ impl<const N: usize> Limits<N> {
                         self.upper[j]
                     ));
                 }
-                if qd[j].abs() > self.speed[j] {
+                if !(qd[j].abs() <= self.speed[j]) {
                     return Err(format!(
                         "joint {} moves at {:.3} at t = {t:.2} s (limit {:.3})",
                         j + 1,
@@ -291,7 +329,7 @@ impl<const N: usize> Limits<N> {
                 }
             }
             let tau = model.inverse_dynamics(&q, &qd, &qdd);
-            if let Some(j) = (0..N).find(|&j| tau[j].abs() > self.effort[j]) {
+            if let Some(j) = (0..N).find(|&j| !(tau[j].abs() <= self.effort[j])) {
                 return Err(format!(
                     "joint {} needs {:.3} at t = {t:.2} s (limit {:.3})",
                     j + 1,

@@ -195,8 +195,16 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
 ) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
-    let fit = identify_base(model, samples)
-        .map_err(|e| Error::invalid(&table.file, "", e.to_string()))?;
+    let fit = identify_base(model, samples).map_err(|e| {
+        // A sample by its time: its index counts the samples kept (after
+        // the filter's edges and the decimation), not the file's rows.
+        let at = e.sample().and_then(|s| t.get(s));
+        let message = match at {
+            Some(t) => format!("at t = {t} s, {e}"),
+            None => e.to_string(),
+        };
+        Error::invalid(&table.file, "", message)
+    })?;
     let theta = DVector::from_iterator(fit.values.len(), fit.values.iter().copied());
     let mut block = vec![0.0; N * fit.values.len()];
     let mut y_b = DMatrix::zeros(N, fit.values.len());

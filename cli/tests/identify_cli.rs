@@ -129,6 +129,31 @@ fn bad_samples_exit_2_with_one_line() {
             "has no column `q3`",
         ),
         ("empty.csv", "", "is empty"),
+        (
+            "huge_qd.csv",
+            &with_sample(2, "1e160", "0.5"),
+            "at t = 0.02 s, sample 2: qd of joint 1 is 1e160, past 1e100",
+        ),
+        (
+            "overflowing_regressor.csv",
+            &with_sample(2, "1e90", "0.5"),
+            "at t = 0.02 s, sample 2: its regressor reaches 5.833e179 (row of joint 2), past 1e150",
+        ),
+        (
+            "huge_torque.csv",
+            &with_sample(3, "0.1", "1e300"),
+            "at t = 0.03 s, sample 3: tau of joint 1 is 1e300, past 1e100",
+        ),
+        (
+            "shuffled.csv",
+            &with_sample(3, "0.1", "0.5").replace("\n0.03,", "\n0.005,"),
+            "sample 4 at 0.005 s does not come after sample 3 at 0.02 s",
+        ),
+        (
+            "four_joints.csv",
+            "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4\n0,0,0,0,0,0,0,0,0\n",
+            "q4: the robot has 3 joints, and the file has a column `q4`",
+        ),
     ] {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
@@ -158,6 +183,29 @@ fn bad_samples_exit_2_with_one_line() {
     ]);
     assert_eq!(unknown.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown robot; bundled robots:"));
+}
+
+/// 40 PHANTOM samples 10 ms apart with qd and qdd given, sample `at`
+/// (0-based) with qd1 and tau1 as given.
+fn with_sample(at: usize, qd1: &str, tau1: &str) -> String {
+    let mut text = String::from("t,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,tau1,tau2,tau3\n");
+    for s in 0..40 {
+        let x = s as f64 * 0.01;
+        let (qd, tau) = if s == at {
+            (qd1.to_string(), tau1.to_string())
+        } else {
+            ((x.cos()).to_string(), "0.5".to_string())
+        };
+        text.push_str(&format!(
+            "{},{},{},{},{qd},0.2,0.3,{},0.1,0.2,{tau},0.01,0.02\n",
+            s as f64 / 100.0,
+            x.sin(),
+            -0.5 + x,
+            0.3 * x,
+            -(x.sin())
+        ));
+    }
+    text
 }
 
 fn excite(args: &[&str]) -> Output {

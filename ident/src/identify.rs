@@ -72,6 +72,40 @@ pub enum IdentifyError {
         /// 1-based joint.
         joint: usize,
     },
+    /// A sample past [`MAX_MAGNITUDE`]: no robot's, and its regressor
+    /// would overflow.
+    #[error("sample {sample}: {field} of joint {joint} is {value:e}, past {max:e}: no robot moves or pushes so", max = MAX_MAGNITUDE)]
+    TooLarge {
+        /// 0-based sample index.
+        sample: usize,
+        /// `q`, `qd`, `qdd` or `tau`.
+        field: &'static str,
+        /// 1-based joint.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A sample's regressor overflows (its entries past
+    /// [`MAX_REGRESSOR_ENTRY`], where W's products and norms stop being finite).
+    #[error("sample {sample}: its regressor reaches {value:.3e} (row of joint {joint}), past {max:e}; the state q, qd, qdd is too large to fit", max = MAX_REGRESSOR_ENTRY)]
+    Overflow {
+        /// 0-based sample index.
+        sample: usize,
+        /// 1-based joint of the row.
+        joint: usize,
+        /// The largest entry's magnitude (may be infinite or NaN).
+        value: f64,
+    },
+    /// The fit itself is not finite (the data's scale defeats double precision).
+    #[error(
+        "the fit is not finite ({name} = {value}); the data's magnitudes defeat double precision"
+    )]
+    NotFinite {
+        /// The first base parameter that came out non-finite.
+        name: String,
+        /// Its value.
+        value: f64,
+    },
     /// The samples do not excite every base parameter.
     #[error("the data does not excite every base parameter (observation matrix rank {rank} of {parameters}); not identifiable from it: {names}")]
     NotIdentifiable {
@@ -83,6 +117,25 @@ pub enum IdentifyError {
         names: String,
     },
 }
+
+impl IdentifyError {
+    /// The 0-based sample the error is about, where it is about one.
+    pub fn sample(&self) -> Option<usize> {
+        match self {
+            IdentifyError::NonFinite { sample, .. }
+            | IdentifyError::TooLarge { sample, .. }
+            | IdentifyError::Overflow { sample, .. } => Some(*sample),
+            _ => None,
+        }
+    }
+}
+
+/// The largest magnitude a sample's q, qd, qdd or tau may have.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// The largest magnitude of an entry of W: its squares and the column
+/// norms the SVD takes stay finite (1e150 squared times a million rows).
+pub const MAX_REGRESSOR_ENTRY: f64 = 1e150;
 
 /// A scaled singular value under this fraction of the largest counts as zero.
 const RANK_TOLERANCE: f64 = 1e-9;
@@ -123,6 +176,8 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
     }
     check_finite(samples)?;
     let (w, y) = observations(model, samples);
+    // Before any SVD: nalgebra's never converges on NaN.
+    check_regressor(&w, N)?;
     check_rank(&w, &names)?;
     let condition = condition_number(&w);
     // Unweighted fit, then each joint's noise from its residuals.
@@ -154,6 +209,12 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
     let relative_std_dev = (0..b)
         .map(|i| 100.0 * covariance[(i, i)].max(0.0).sqrt() / theta[i].abs())
         .collect();
+    if let Some(i) = theta.iter().position(|v| !v.is_finite()) {
+        return Err(IdentifyError::NotFinite {
+            name: names[i].clone(),
+            value: theta[i],
+        });
+    }
     let fitted = &w * &theta - &y;
     let residual_rms = (0..N)
         .map(|j| {
@@ -181,6 +242,41 @@ fn check_finite<const N: usize>(samples: &[Observation<N>]) -> Result<(), Identi
                     joint: j + 1,
                 });
             }
+            if let Some(j) = v.iter().position(|x| x.abs() > MAX_MAGNITUDE) {
+                return Err(IdentifyError::TooLarge {
+                    sample,
+                    field,
+                    joint: j + 1,
+                    value: v[j],
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every entry of W finite and within [`MAX_REGRESSOR_ENTRY`], or the
+/// first sample (of `n` rows each) where it is not.
+fn check_regressor(w: &DMatrix<f64>, n: usize) -> Result<(), IdentifyError> {
+    for (c, column) in w.column_iter().enumerate() {
+        if let Some(r) = column
+            .iter()
+            .position(|x| !(x.abs() <= MAX_REGRESSOR_ENTRY))
+        {
+            // The sample's worst entry over every column, for the message.
+            let sample = r / n;
+            let value = (0..w.ncols())
+                .flat_map(|k| (0..n).map(move |j| (k, j)))
+                .map(|(k, j)| w[(sample * n + j, k)].abs())
+                .fold(
+                    w[(r, c)].abs(),
+                    |m, x| if x.is_nan() || x > m { x } else { m },
+                );
+            return Err(IdentifyError::Overflow {
+                sample,
+                joint: r % n + 1,
+                value,
+            });
         }
     }
     Ok(())

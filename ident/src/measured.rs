@@ -93,6 +93,8 @@ pub fn observations<const N: usize>(
     preparation: &Preparation,
 ) -> Result<Prepared<N>, Error> {
     let t = table.required("t")?;
+    in_time_order(table, &t)?;
+    no_more_joints(table, N)?;
     let q = table
         .joints::<N>("q", true)?
         .unwrap_or_else(|| std::array::from_fn(|_| Vec::new()));
@@ -177,6 +179,41 @@ fn shifted(t: &[f64], x: &[f64], lag: f64) -> Vec<f64> {
             x[k - 1] + w * (x[k] - x[k - 1])
         })
         .collect()
+}
+
+/// Samples one after the other in time: a shuffled or repeated time
+/// would be fitted silently wrong (the torque lag reads neighbours).
+fn in_time_order(table: &Table, t: &[f64]) -> Result<(), Error> {
+    match t.windows(2).position(|pair| !(pair[1] > pair[0])) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(
+            &table.file,
+            "t",
+            format!(
+                "sample {} at {} s does not come after sample {} at {} s; samples must be in increasing time",
+                i + 2,
+                t[i + 1],
+                i + 1,
+                t[i]
+            ),
+        )),
+    }
+}
+
+/// No column of a joint past the robot's `n`: a 3-joint file fitted as a
+/// 2-joint robot would leave its third joint out silently.
+fn no_more_joints(table: &Table, n: usize) -> Result<(), Error> {
+    for prefix in ["q", "qd", "qdd", "tau"] {
+        let extra = format!("{prefix}{}", n + 1);
+        if table.header.iter().any(|h| *h == extra) {
+            return Err(Error::invalid(
+                &table.file,
+                &extra,
+                format!("the robot has {n} joints, and the file has a column `{extra}`: samples of another robot?"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The sampling step, which the filter needs uniform (within 1 %).

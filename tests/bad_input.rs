@@ -177,7 +177,7 @@ fn huge_lengths_are_refused_not_folded_to_infinity() {
     let e = parse_robot(&text, "huge.yaml").unwrap_err().to_string();
     assert_eq!(
         e,
-        "huge.yaml: joint 2 (elbow): a: is 1e160; a length must be within +-1000000 m"
+        "huge.yaml: joint 2 (elbow): a: is 1e160; a length must be within +-1e6 m"
     );
 }
 

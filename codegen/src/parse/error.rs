@@ -301,7 +301,7 @@ pub enum ErrorKind {
         function: &'static str,
     },
     /// A value beyond the range any robot has.
-    #[error("is {value:e}; {what} must be within +-{limit} {unit}")]
+    #[error("is {value:e}; {what} must be within +-{limit:e} {unit}")]
     OutOfRange {
         /// The value as given.
         value: f64,

@@ -556,6 +556,10 @@ impl<'a> Evaluator<'a> {
     fn urdf_robot(&mut self, raw: &RawUrdfRobot, mut chain: Chain) -> Result<Chain, Error> {
         if let Some(items) = &raw.gravity {
             chain.gravity = self.vector::<3>(items, "gravity")?;
+            for value in chain.gravity {
+                validate::in_range(value, "gravity", validate::MAX_GRAVITY, "m/s^2")
+                    .map_err(|kind| self.error("gravity", kind))?;
+            }
         }
         for (name, overrides) in &raw.joints {
             let Some(index) = chain.bodies.iter().position(|b| &b.name == name) else {

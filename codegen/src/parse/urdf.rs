@@ -19,8 +19,8 @@
 //! and any other) are never read.
 
 use super::validate::{
-    in_range, indefinite_beyond_rounding, inertia_error, triangle_violation, MAX_INERTIA,
-    MAX_LENGTH, MAX_MASS,
+    in_range, indefinite_beyond_rounding, inertia_error, triangle_violation, MAX_ANGLE,
+    MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_RATE_LIMIT,
 };
 use super::{Error, ErrorKind, Location, Warning};
 use crate::chain::{
@@ -488,6 +488,11 @@ impl<'a> Reader<'a> {
                 let kind = ErrorKind::InvertedLimits { lower, upper };
                 return Err(self.error(limit, element.clone(), "limit", kind));
             }
+            for (attribute, v) in [("lower", lower), ("upper", upper)] {
+                in_range(v, "a position limit", MAX_ANGLE, "rad or m").map_err(|kind| {
+                    self.error(limit, element.clone(), &format!("limit.{attribute}"), kind)
+                })?;
+            }
         }
         let positive = |attribute: &str| -> Result<Option<f64>, Error> {
             match value(attribute)? {
@@ -496,7 +501,18 @@ impl<'a> Reader<'a> {
                     let kind = ErrorKind::NonPositiveLimit { value: v };
                     Err(self.error(limit, element.clone(), &field, kind))
                 }
-                Some(v) if v > 0.0 => Ok(Some(v)),
+                Some(v) if v > 0.0 => {
+                    let (what, unit) = if attribute == "effort" {
+                        ("an effort limit", "N m or N")
+                    } else {
+                        ("a velocity limit", "rad/s or m/s")
+                    };
+                    in_range(v, what, MAX_RATE_LIMIT, unit)
+                        .map(|()| Some(v))
+                        .map_err(|kind| {
+                            self.error(limit, element.clone(), &format!("limit.{attribute}"), kind)
+                        })
+                }
                 _ => Ok(None),
             }
         };

@@ -85,6 +85,75 @@ pub(super) fn check_joint_data(
             return Err((field, ErrorKind::NonPositiveLimit { value }));
         }
     }
+    check_joint_ranges(actuator, limits)
+}
+
+/// The ranges of a joint's motor and limits, the same in both forms (a
+/// URDF's own values and a robot file's overrides of them).
+fn check_joint_ranges(
+    actuator: &Actuator,
+    limits: &Limits,
+) -> Result<(), (&'static str, ErrorKind)> {
+    let friction = &actuator.friction;
+    let coefficients = [
+        ("armature", actuator.armature, "an armature", "kg m^2"),
+        (
+            "friction.viscous",
+            friction.viscous,
+            "a friction coefficient",
+            "(SI)",
+        ),
+        (
+            "friction.coulomb",
+            friction.coulomb,
+            "a friction coefficient",
+            "(SI)",
+        ),
+        (
+            "friction.offset",
+            friction.offset,
+            "a friction coefficient",
+            "(SI)",
+        ),
+    ];
+    for (field, value, what, unit) in coefficients {
+        in_range(value, what, MAX_INERTIA, unit).map_err(|kind| (field, kind))?;
+    }
+    let bounds = [
+        (
+            "limits.lower",
+            limits.lower,
+            "a position limit",
+            MAX_ANGLE,
+            "rad or m",
+        ),
+        (
+            "limits.upper",
+            limits.upper,
+            "a position limit",
+            MAX_ANGLE,
+            "rad or m",
+        ),
+        (
+            "limits.velocity",
+            limits.velocity,
+            "a velocity limit",
+            MAX_RATE_LIMIT,
+            "rad/s or m/s",
+        ),
+        (
+            "limits.effort",
+            limits.effort,
+            "an effort limit",
+            MAX_RATE_LIMIT,
+            "N m or N",
+        ),
+    ];
+    for (field, value, what, limit, unit) in bounds {
+        if let Some(value) = value {
+            in_range(value, what, limit, unit).map_err(|kind| (field, kind))?;
+        }
+    }
     Ok(())
 }
 
@@ -170,7 +239,9 @@ pub(super) const MAX_MASS: f64 = 1e9;
 /// The largest inertia entry (kg m^2), armature or friction coefficient.
 pub(super) const MAX_INERTIA: f64 = 1e12;
 /// The largest gravity component (m/s^2).
-const MAX_GRAVITY: f64 = 1e6;
+pub(super) const MAX_GRAVITY: f64 = 1e6;
+/// The largest velocity (rad/s, m/s) or effort (N m, N) limit.
+pub(super) const MAX_RATE_LIMIT: f64 = 1e12;
 
 /// `value` within +-`limit`, else the error saying what the field holds.
 pub(super) fn in_range(
@@ -195,19 +266,12 @@ pub(super) fn in_range(
 fn check_ranges(joint: &super::Joint) -> Result<(), (&'static str, ErrorKind)> {
     let dh = &joint.dh;
     let link = &joint.link;
-    let checks: [(&'static str, f64, &'static str, f64, &'static str); 6] = [
+    let checks: [(&'static str, f64, &'static str, f64, &'static str); 5] = [
         ("a", dh.a, "a length", MAX_LENGTH, "m"),
         ("d", dh.d, "a length", MAX_LENGTH, "m"),
         ("alpha", dh.alpha, "an angle", MAX_ANGLE, "rad"),
         ("theta", dh.theta, "an angle", MAX_ANGLE, "rad"),
         ("link.mass", link.mass, "a mass", MAX_MASS, "kg"),
-        (
-            "armature",
-            joint.actuator.armature,
-            "an armature",
-            MAX_INERTIA,
-            "kg m^2",
-        ),
     ];
     for (field, value, what, limit, unit) in checks {
         in_range(value, what, limit, unit).map_err(|kind| (field, kind))?;
@@ -218,15 +282,6 @@ fn check_ranges(joint: &super::Joint) -> Result<(), (&'static str, ErrorKind)> {
     for value in link.inertia.iter().flatten() {
         in_range(value.abs(), "an inertia", MAX_INERTIA, "kg m^2")
             .map_err(|kind| ("link.inertia", kind))?;
-    }
-    let f = &joint.actuator.friction;
-    for (field, value) in [
-        ("friction.viscous", f.viscous),
-        ("friction.coulomb", f.coulomb),
-        ("friction.offset", f.offset),
-    ] {
-        in_range(value, "a friction coefficient", MAX_INERTIA, "(SI)")
-            .map_err(|kind| (field, kind))?;
     }
     Ok(())
 }

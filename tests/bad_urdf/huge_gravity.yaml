@@ -1,0 +1,4 @@
+name: huge_gravity
+urdf: ../urdf/tree.urdf
+tip: tool
+gravity: [1e160, 0, 0]

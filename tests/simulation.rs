@@ -423,3 +423,74 @@ fn torque_noise_is_on_the_measurement_only_with_its_deviation_per_joint() {
         );
     }
 }
+
+/// The PHANTOM with effort limits a hand-written model might give.
+struct BadLimits([f64; 3]);
+
+impl RobotModel<3> for BadLimits {
+    fn name(&self) -> &str {
+        "bad_limits"
+    }
+    fn joint_names(&self) -> [&str; 3] {
+        PhantomOmni.joint_names()
+    }
+    fn forward_kinematics(&self, q: &SVector<f64, 3>) -> nalgebra::Matrix4<f64> {
+        PhantomOmni.forward_kinematics(q)
+    }
+    fn jacobian(&self, q: &SVector<f64, 3>) -> nalgebra::SMatrix<f64, 6, 3> {
+        PhantomOmni.jacobian(q)
+    }
+    fn jacobian_dot_qd(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> nalgebra::Vector6<f64> {
+        PhantomOmni.jacobian_dot_qd(q, qd)
+    }
+    fn mass_matrix(&self, q: &SVector<f64, 3>) -> nalgebra::SMatrix<f64, 3, 3> {
+        PhantomOmni.mass_matrix(q)
+    }
+    fn coriolis(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> SVector<f64, 3> {
+        PhantomOmni.coriolis(q, qd)
+    }
+    fn gravity(&self, q: &SVector<f64, 3>) -> SVector<f64, 3> {
+        PhantomOmni.gravity(q)
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<f64, 3>,
+        qd: &SVector<f64, 3>,
+        qdd: &SVector<f64, 3>,
+    ) -> SVector<f64, 3> {
+        PhantomOmni.inverse_dynamics(q, qd, qdd)
+    }
+    fn effort_limits(&self) -> [f64; 3] {
+        self.0
+    }
+}
+
+/// Effort limits that are negative or NaN are refused at the start (the
+/// step's clamp would panic on them); infinite ones mean none.
+#[test]
+fn the_simulator_refuses_effort_limits_that_are_negative_or_nan() {
+    let q0 = Vector3::new(0.0, FRAC_PI_3, -std::f64::consts::FRAC_PI_6);
+    for limits in [[-1.0, 1.0, 1.0], [1.0, f64::NAN, 1.0], [1.0, 1.0, 0.0]] {
+        let sim = Simulator::<_, _, 3, 1>::new(
+            BadLimits(limits),
+            ToolPlane::z(0.0),
+            q0,
+            SimConfig::default(),
+        );
+        let Err(e) = sim else {
+            panic!("{limits:?} accepted")
+        };
+        assert!(
+            e.to_string().contains("effort limits must be positive"),
+            "{e}"
+        );
+    }
+    let mut sim = Simulator::<_, _, 3, 1>::new(
+        BadLimits([f64::INFINITY; 3]),
+        ToolPlane::z(0.0),
+        q0,
+        SimConfig::default(),
+    )
+    .unwrap();
+    sim.step(&Vector3::new(0.01, 0.02, 0.0)).unwrap();
+}

@@ -334,6 +334,13 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
                 what: "plant friction needs viscous >= 0 and coulomb >= 0, all finite",
             });
         }
+        // clamp(-bound, bound) panics on a NaN or negative bound; no
+        // limit is infinity.
+        if config.limits && !model.effort_limits().iter().all(|bound| *bound > 0.0) {
+            return Err(Error::Invalid {
+                what: "the model's effort limits must be positive (infinite for none), not negative or NaN",
+            });
+        }
         let (mut q, mut qd) = (q0, qd0);
         let projected = project_onto_constraint::<R, C, N, K>(
             &model,

@@ -1,5 +1,5 @@
 //! Regenerates every robot file of `robots/` into `OUT_DIR` through the
-//! codegen's build-script API, and writes the index `robots.rs` that
+//! codegen's build-script API, and writes the index (`projdyn_codegen::build::INDEX_FILE`) that
 //! `src/lib.rs` includes: one module per robot, the `ROBOTS` list, and the
 //! `for_each_robot!` macro the tests use to cover every robot.
 
@@ -15,7 +15,7 @@ fn main() {
         std::process::exit(1);
     };
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap_or_default());
-    let index = out_dir.join("robots.rs");
+    let index = out_dir.join(projdyn_codegen::build::INDEX_FILE);
     if let Err(e) = write_atomically(&index, index_source(&modules)) {
         println!("cargo::error={}: {e}", index.display());
         std::process::exit(1);

@@ -26,6 +26,12 @@
 use crate::{generate_file, write_atomically, Generated, Options};
 use std::path::{Path, PathBuf};
 
+/// The file name for an index of the generated modules in `OUT_DIR` (what
+/// `projdyn-robots` includes): no robot's module can take it, since a
+/// robot's name is an identifier and this has a hyphen (a robot named
+/// `robots` once replaced an index named `robots.rs`).
+pub const INDEX_FILE: &str = "robot-index.rs";
+
 /// One generated robot module.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Module {

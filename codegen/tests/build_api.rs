@@ -4,7 +4,7 @@
 // Helpers unwrap: a failed set-up is a failed test.
 #![allow(clippy::unwrap_used)]
 
-use projdyn_codegen::build::generate_dir;
+use projdyn_codegen::build::{generate_dir, INDEX_FILE};
 
 const ARM: &str = "name: arm
 convention: modified
@@ -43,5 +43,22 @@ fn a_folder_generates_its_good_files_and_reports_every_bad_one() {
         ("arm", "Arm")
     );
     assert_eq!(modules[0].file, out.join("arm.rs"));
+    // A robot named `robots` (or `index`) is a module like any other, and
+    // leaves the index's file alone.
+    std::fs::write(out.join(INDEX_FILE), "// the index").unwrap();
+    for name in ["robots", "index", "robot_index"] {
+        std::fs::write(
+            robots.join(format!("{name}.yaml")),
+            ARM.replace("name: arm", &format!("name: {name}")),
+        )
+        .unwrap();
+    }
+    let modules = generate_dir(&robots).unwrap();
+    assert_eq!(modules.len(), 4);
+    assert!(modules.iter().all(|m| m.file != out.join(INDEX_FILE)));
+    assert_eq!(
+        std::fs::read_to_string(out.join(INDEX_FILE)).unwrap(),
+        "// the index"
+    );
     let _ = std::fs::remove_dir_all(&root);
 }

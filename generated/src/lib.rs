@@ -13,4 +13,5 @@
 //! assert!((tool[(0, 3)] - 0.132).abs() < 1e-12);
 //! ```
 
-include!(concat!(env!("OUT_DIR"), "/robots.rs"));
+// The index: projdyn_codegen::build::INDEX_FILE, a name no robot module can take.
+include!(concat!(env!("OUT_DIR"), "/robot-index.rs"));

@@ -207,3 +207,24 @@ fn a_byte_order_mark_is_skipped() {
     );
     assert_eq!(robot.name, "arm");
 }
+
+/// 100,000 levels of flow nesting are refused by the depth check before any
+/// YAML parse (the URDF-form probe parsed the whole text first: 67 s).
+#[test]
+fn deep_flow_nesting_is_refused_before_any_parse() {
+    let depth = 100_000;
+    let text = format!(
+        "name: deep\nconvention: modified\njoints: {}{}\n",
+        "[".repeat(depth),
+        "]".repeat(depth)
+    );
+    let dir = workspace().join("target/bad-input");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("deep.yaml");
+    std::fs::write(&path, text).unwrap();
+    let e = projdyn_codegen::parse::load_chain(&path, "deep.yaml", None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("deep.yaml:3:"), "{e}");
+    assert!(e.contains("brackets nest more than 32 deep"), "{e}");
+}

@@ -131,7 +131,10 @@ fn names_urdf(text: &str) -> bool {
         #[serde(default)]
         urdf: Option<de::IgnoredAny>,
     }
-    serde_yaml::from_str::<Probe>(source::without_bom(text)).is_ok_and(|probe| probe.urdf.is_some())
+    // from_yaml checks the nesting first: serde_yaml alone takes quadratic
+    // time in it (100,000 levels: 67 s), and a file too deep is the DH
+    // route's error to report.
+    source::from_yaml::<Probe>(text).is_ok_and(|probe| probe.urdf.is_some())
 }
 
 /// A YAML problem of `file`, at the place [`source::from_yaml`] found it.

@@ -12,6 +12,8 @@
 //! reference read nothing else. Inertial data is held about the centre of
 //! mass in the body frame.
 
+pub mod check;
+
 /// The most joints a chain may have. The generated module grows as about
 /// n^1.9: at 32 joints it is 2 MiB of Rust that rustc compiles in about 12 s
 /// (debug) with 0.75 GiB of memory, and a control loop calls functions of

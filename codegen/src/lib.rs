@@ -92,11 +92,13 @@ pub struct Options {
 /// Generates the module of a chain.
 ///
 /// # Errors
-/// A constant of the generated code that is not finite: the chain's numbers
-/// are too large for f64 arithmetic (the front ends refuse the values that
-/// lead there, so this is the last line of defence).
+/// A chain [`chain::check::check`] refuses (a chain built in code gets the
+/// front ends' refusals, and any chain one with a joint that moves nothing);
+/// a constant of the generated code that is not finite (the last line of
+/// defence).
 #[cfg(feature = "emit")]
 pub fn generate_chain(chain: Chain) -> Result<Generated, Error> {
+    chain::check::check(&chain)?;
     let derivation = derive::derive(&chain);
     if let Some(function) = emit::non_finite_function(&derivation) {
         return Err(Error {

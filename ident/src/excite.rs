@@ -201,7 +201,7 @@ pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
         step = step.clamp(1e-4, 2.0);
     }
     // NaN (an overflowed regressor) is unexcited too.
-    if !(best.condition <= MAX_CONDITION) {
+    if best.condition.is_nan() || best.condition > MAX_CONDITION {
         return Err(ExciteError::Unexcited(best.condition));
     }
     Ok(best)
@@ -319,7 +319,7 @@ impl<const N: usize> Limits<N> {
                         self.upper[j]
                     ));
                 }
-                if !(qd[j].abs() <= self.speed[j]) {
+                if qd[j].is_nan() || qd[j].abs() > self.speed[j] {
                     return Err(format!(
                         "joint {} moves at {:.3} at t = {t:.2} s (limit {:.3})",
                         j + 1,
@@ -329,7 +329,7 @@ impl<const N: usize> Limits<N> {
                 }
             }
             let tau = model.inverse_dynamics(&q, &qd, &qdd);
-            if let Some(j) = (0..N).find(|&j| !(tau[j].abs() <= self.effort[j])) {
+            if let Some(j) = (0..N).find(|&j| tau[j].is_nan() || tau[j].abs() > self.effort[j]) {
                 return Err(format!(
                     "joint {} needs {:.3} at t = {t:.2} s (limit {:.3})",
                     j + 1,

@@ -261,7 +261,7 @@ fn check_regressor(w: &DMatrix<f64>, n: usize) -> Result<(), IdentifyError> {
     for (c, column) in w.column_iter().enumerate() {
         if let Some(r) = column
             .iter()
-            .position(|x| !(x.abs() <= MAX_REGRESSOR_ENTRY))
+            .position(|x| x.is_nan() || x.abs() > MAX_REGRESSOR_ENTRY)
         {
             // The sample's worst entry over every column, for the message.
             let sample = r / n;

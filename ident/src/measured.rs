@@ -184,7 +184,9 @@ fn shifted(t: &[f64], x: &[f64], lag: f64) -> Vec<f64> {
 /// Samples one after the other in time: a shuffled or repeated time
 /// would be fitted silently wrong (the torque lag reads neighbours).
 fn in_time_order(table: &Table, t: &[f64]) -> Result<(), Error> {
-    match t.windows(2).position(|pair| !(pair[1] > pair[0])) {
+    match t
+        .windows(2)
+        .position(|pair| pair[1].partial_cmp(&pair[0]) != Some(std::cmp::Ordering::Greater)) {
         None => Ok(()),
         Some(i) => Err(Error::invalid(
             &table.file,
@@ -205,7 +207,7 @@ fn in_time_order(table: &Table, t: &[f64]) -> Result<(), Error> {
 fn no_more_joints(table: &Table, n: usize) -> Result<(), Error> {
     for prefix in ["q", "qd", "qdd", "tau"] {
         let extra = format!("{prefix}{}", n + 1);
-        if table.header.iter().any(|h| *h == extra) {
+        if table.header.contains(&extra) {
             return Err(Error::invalid(
                 &table.file,
                 &extra,

@@ -91,8 +91,15 @@ impl Robot {
     /// Compiles the functions of a chain (built by a front end, or in code).
     ///
     /// # Errors
-    /// A chain whose numbers overflow f64, or a failure of the compiler.
+    /// A chain `projdyn_codegen::chain::check::check` refuses, one whose
+    /// numbers overflow f64, or a failure of the compiler.
     pub fn from_chain(chain: Chain, options: &LoadOptions) -> Result<Robot, Error> {
+        projdyn_codegen::chain::check::check(&chain)?;
+        Robot::build(chain, options)
+    }
+
+    /// A checked chain's functions compiled.
+    fn build(chain: Chain, options: &LoadOptions) -> Result<Robot, Error> {
         let wanted: Vec<Function> = if options.functions.is_empty() {
             Function::ALL.to_vec()
         } else {
@@ -168,7 +175,11 @@ impl Robot {
             functions,
             ..LoadOptions::default()
         };
-        let mut robot = Robot::from_chain(chain, &options)?;
+        // An identified model's standard parameters need not be physical
+        // (a base parameter's own one absorbs what the others leave): its
+        // numbers are checked, not its masses and inertias.
+        projdyn_codegen::chain::check::check_numbers(&chain)?;
+        let mut robot = Robot::build(chain, &options)?;
         robot.warnings.clone_from(&self.warnings);
         Ok(robot)
     }

@@ -220,6 +220,23 @@ pub enum ErrorKind {
     /// A movable joint whose axis has no direction.
     #[error("the axis is zero; a movable joint needs a direction")]
     ZeroAxis,
+    /// A chain's axis that is not a unit vector.
+    #[error("has norm {norm}; a chain's joint axis is a unit vector")]
+    NotUnit {
+        /// Its norm.
+        norm: f64,
+    },
+    /// A chain's rotation that is not one (R R^T off I, or a reflection).
+    #[error("is not a rotation (R R^T is {deviation:.3e} off the identity, det {det:.6}); it must be orthonormal with determinant +1")]
+    NotARotation {
+        /// Largest entry of R R^T - I.
+        deviation: f64,
+        /// Its determinant.
+        det: f64,
+    },
+    /// A joint whose diagonal entry of M is zero everywhere.
+    #[error("the joint moves no mass and has no armature (its diagonal entry of M(q) is zero), so M is singular and M^-1 divides by zero; give its link (or one beyond it) a mass or inertia that the joint moves, or the joint an armature")]
+    MovesNothing,
     /// A `mimic` joint on the chain's path.
     #[error("a mimic joint on the path to the tip is not supported; its variable would depend on another joint's")]
     MimicOnPath,

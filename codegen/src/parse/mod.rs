@@ -16,7 +16,7 @@ pub use projdyn_input::expr;
 mod robot;
 pub use projdyn_input::source;
 pub mod urdf;
-mod validate;
+pub(crate) mod validate;
 
 pub use error::{one_line, shortened, Error, ErrorKind, Location, Warning};
 pub use projdyn_input::Scalar;

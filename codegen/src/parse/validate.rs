@@ -13,11 +13,17 @@ const KEYWORDS: &[&str] = &[
 ];
 
 /// Checks that `name` is a valid Rust identifier (and not `pi`, which expressions reserve).
-pub(super) fn check_identifier(name: &str) -> Result<(), ErrorKind> {
+pub(crate) fn check_identifier(name: &str) -> Result<(), ErrorKind> {
     let invalid = |reason: &str| ErrorKind::InvalidName {
-        name: name.to_string(),
+        name: name.chars().take(MAX_NAME_LENGTH).collect(),
         reason: reason.to_string(),
     };
+    if name.len() > MAX_NAME_LENGTH {
+        return Err(invalid(&format!(
+            "it is {} bytes long, past {MAX_NAME_LENGTH} (the name is shown cut there)",
+            name.len()
+        )));
+    }
     let mut chars = name.chars();
     match chars.next() {
         None => return Err(invalid("it is empty")),
@@ -35,12 +41,17 @@ pub(super) fn check_identifier(name: &str) -> Result<(), ErrorKind> {
     Ok(())
 }
 
+/// The longest robot or joint name (bytes): a name is an identifier or a
+/// label, and a long one costs the emitter and every message its length
+/// many times over (a 15 MB URDF robot name took 3.2 GB).
+pub(crate) const MAX_NAME_LENGTH: usize = 128;
+
 /// Crates a generated module refers to by path: a robot module of that name
 /// would shadow them.
 const CRATE_NAMES: [&str; 5] = ["projdyn", "nalgebra", "std", "core", "alloc"];
 
 /// Checks a robot name: an identifier, snake_case, not a crate the generated code names.
-pub(super) fn check_robot_name(name: &str) -> Result<(), ErrorKind> {
+pub(crate) fn check_robot_name(name: &str) -> Result<(), ErrorKind> {
     check_identifier(name)?;
     let invalid = |reason: &str| ErrorKind::InvalidName {
         name: name.to_string(),
@@ -58,7 +69,7 @@ pub(super) fn check_robot_name(name: &str) -> Result<(), ErrorKind> {
 }
 
 /// Checks a joint's actuator and limits; the error names the field.
-pub(super) fn check_joint_data(
+pub(crate) fn check_joint_data(
     actuator: &Actuator,
     limits: &Limits,
 ) -> Result<(), (&'static str, ErrorKind)> {
@@ -231,20 +242,20 @@ pub(super) fn validate(robot: &Robot, file: &str) -> Result<Vec<Warning>, Error>
 
 /// The largest length (m) a robot file may give: past it, products of the
 /// generated code leave f64's range long before anything physical is meant.
-pub(super) const MAX_LENGTH: f64 = 1e6;
+pub(crate) const MAX_LENGTH: f64 = 1e6;
 /// The largest angle (rad): past it an angle has no digits left below a turn.
-pub(super) const MAX_ANGLE: f64 = 1e6;
+pub(crate) const MAX_ANGLE: f64 = 1e6;
 /// The largest mass (kg).
-pub(super) const MAX_MASS: f64 = 1e9;
+pub(crate) const MAX_MASS: f64 = 1e9;
 /// The largest inertia entry (kg m^2), armature or friction coefficient.
-pub(super) const MAX_INERTIA: f64 = 1e12;
+pub(crate) const MAX_INERTIA: f64 = 1e12;
 /// The largest gravity component (m/s^2).
-pub(super) const MAX_GRAVITY: f64 = 1e6;
+pub(crate) const MAX_GRAVITY: f64 = 1e6;
 /// The largest velocity (rad/s, m/s) or effort (N m, N) limit.
-pub(super) const MAX_RATE_LIMIT: f64 = 1e12;
+pub(crate) const MAX_RATE_LIMIT: f64 = 1e12;
 
 /// `value` within +-`limit`, else the error saying what the field holds.
-pub(super) fn in_range(
+pub(crate) fn in_range(
     value: f64,
     what: &'static str,
     limit: f64,
@@ -371,11 +382,11 @@ pub(super) fn inertia_error(inertia: &[[f64; 3]; 3]) -> Option<ErrorKind> {
 /// How far below zero a body's smallest principal moment may lie, as a
 /// fraction of its largest: the rounding of inertias printed to about six
 /// significant digits, which CAD exports are.
-pub(super) const INDEFINITE_ROUNDING: f64 = 1e-6;
+pub(crate) const INDEFINITE_ROUNDING: f64 = 1e-6;
 
 /// The smallest principal moment of a body's inertia (about its centre of
 /// mass), if it lies below zero by more than [`INDEFINITE_ROUNDING`] of the largest.
-pub(super) fn indefinite_beyond_rounding(inertia: &[[f64; 3]; 3]) -> Option<f64> {
+pub(crate) fn indefinite_beyond_rounding(inertia: &[[f64; 3]; 3]) -> Option<f64> {
     let [smallest, _, largest] = principal_moments(inertia);
     (smallest < -INDEFINITE_ROUNDING * largest.max(0.0)).then_some(smallest)
 }

@@ -420,3 +420,45 @@ proptest::proptest! {
         }
     }
 }
+
+/// URDF at scale: a chain of 100,000 fixed joints to one revolute joint
+/// loads (the link and joint names are looked up, not searched: this took
+/// 179 s), and 50,000 roots make a message of twenty names and a count.
+#[test]
+fn urdf_files_of_a_hundred_thousand_elements_load_in_linear_time() {
+    let dir = workspace().join("target/urdf-scale");
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = 100_000;
+    let mut text = String::from("<robot name=\"long\">\n");
+    for i in 0..=n {
+        text.push_str(&format!("<link name=\"l{i}\"/>\n"));
+    }
+    text.push_str("<link name=\"tip\"><inertial><mass value=\"1\"/><origin xyz=\"0.1 0 0\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n");
+    for i in 0..n {
+        text.push_str(&format!(
+            "<joint name=\"f{i}\" type=\"fixed\"><parent link=\"l{i}\"/><child link=\"l{}\"/><origin xyz=\"0.00001 0 0\"/></joint>\n",
+            i + 1
+        ));
+    }
+    text.push_str(&format!("<joint name=\"spin\" type=\"continuous\"><parent link=\"l{n}\"/><child link=\"tip\"/><axis xyz=\"0 0 1\"/></joint>\n</robot>\n"));
+    let path = dir.join("long.urdf");
+    std::fs::write(&path, &text).unwrap();
+    let loaded = load_chain(&path, "long.urdf", Some("tip")).unwrap();
+    assert_eq!(loaded.chain.dof(), 1);
+    // 100,000 offsets of 10 um: the joint is 1 m out.
+    let x = loaded.chain.bodies[0].placement.translation[0];
+    assert!((x - 1.0).abs() < 1e-9, "{x}");
+
+    let mut roots = String::from("<robot name=\"forest\">\n");
+    for i in 0..50_000 {
+        roots.push_str(&format!("<link name=\"r{i}\"/>\n"));
+    }
+    roots.push_str("</robot>\n");
+    let path = dir.join("forest.urdf");
+    std::fs::write(&path, &roots).unwrap();
+    let message = load_chain(&path, "forest.urdf", None)
+        .unwrap_err()
+        .to_string();
+    assert!(message.len() < 1000, "{} bytes", message.len());
+    assert!(message.contains("`r19`, and 49980 more"), "{message}");
+}

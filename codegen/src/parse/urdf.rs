@@ -28,6 +28,7 @@ use crate::chain::{
 };
 use crate::graph::trig::sin_cos;
 use roxmltree::{Document, Node};
+use std::collections::{HashMap, HashSet};
 
 /// The namespace of xacro macros, which must be expanded before a URDF is read.
 const XACRO: &str = "http://www.ros.org/wiki/xacro";
@@ -168,10 +169,12 @@ impl<'a> Reader<'a> {
 
     fn links(&self, robot: Node, warnings: &mut Vec<Warning>) -> Result<Vec<Link>, Error> {
         let mut links: Vec<Link> = Vec::new();
+        // Names looked up, not searched: a file of 200,000 links took 137 s.
+        let mut seen: HashSet<String> = HashSet::new();
         for node in robot.children().filter(|n| n.has_tag_name("link")) {
             let name = self.name_of(node, "link")?;
             let element = Some(format!("link `{name}`"));
-            if links.iter().any(|l| l.name == name) {
+            if !seen.insert(name.clone()) {
                 let kind = ErrorKind::DuplicateName {
                     what: "link",
                     name: name.clone(),
@@ -349,10 +352,16 @@ impl<'a> Reader<'a> {
 
     fn joints(&self, robot: Node<'a, 'a>, links: &[Link]) -> Result<Vec<Joint<'a>>, Error> {
         let mut joints: Vec<Joint> = Vec::new();
+        let index: HashMap<&str, usize> = links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), i))
+            .collect();
+        let mut seen: HashSet<String> = HashSet::new();
         for node in robot.children().filter(|n| n.has_tag_name("joint")) {
             let name = self.name_of(node, "joint")?;
             let element = Some(format!("joint `{name}`"));
-            if joints.iter().any(|j| j.name == name) {
+            if !seen.insert(name.clone()) {
                 let kind = ErrorKind::DuplicateName {
                     what: "joint",
                     name: name.clone(),
@@ -360,8 +369,8 @@ impl<'a> Reader<'a> {
                 return Err(self.error(node, element, "name", kind));
             }
             let kind = self.joint_type(node, &element)?;
-            let parent = self.link_reference(node, "parent", links, &element)?;
-            let child_link = self.link_reference(node, "child", links, &element)?;
+            let parent = self.link_reference(node, "parent", &index, &element)?;
+            let child_link = self.link_reference(node, "child", &index, &element)?;
             let origin = self.origin(node, &element, "origin")?;
             let axis = self.axis(node, kind, &element)?;
             let limits = self.limits(node, kind, &element)?;
@@ -407,7 +416,7 @@ impl<'a> Reader<'a> {
         &self,
         node: Node,
         role: &'static str,
-        links: &[Link],
+        index: &HashMap<&str, usize>,
         element: &Option<String>,
     ) -> Result<usize, Error> {
         let field = format!("{role}.link");
@@ -423,7 +432,7 @@ impl<'a> Reader<'a> {
             };
             self.error(reference, element.clone(), &field, kind)
         })?;
-        links.iter().position(|l| l.name == name).ok_or_else(|| {
+        index.get(name).copied().ok_or_else(|| {
             let kind = ErrorKind::UnknownLink {
                 name: name.to_string(),
             };
@@ -606,7 +615,10 @@ impl<'a> Reader<'a> {
         path: &[usize],
         tip: usize,
     ) -> Result<(Chain, Vec<Option<usize>>), Error> {
-        let on_path: Vec<bool> = (0..joints.len()).map(|j| path.contains(&j)).collect();
+        let mut on_path = vec![false; joints.len()];
+        for &j in path {
+            on_path[j] = true;
+        }
         let mut bodies: Vec<Body> = Vec::new();
         let mut pending = Placement::IDENTITY;
         for &j in path {
@@ -822,12 +834,26 @@ fn child<'a>(node: Node<'a, 'a>, tag: &str) -> Option<Node<'a, 'a>> {
     node.children().find(|n| n.has_tag_name(tag))
 }
 
+/// Names for a message, at most [`LISTED`] of them and the count of the
+/// rest (a file of 50,000 roots made a message of 500 KB).
 fn quoted<'s>(names: impl Iterator<Item = &'s str>) -> String {
-    names
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    let mut shown: Vec<String> = Vec::new();
+    let mut more = 0;
+    for n in names {
+        if shown.len() < LISTED {
+            shown.push(format!("`{n}`"));
+        } else {
+            more += 1;
+        }
+    }
+    if more > 0 {
+        shown.push(format!("and {more} more"));
+    }
+    shown.join(", ")
 }
+
+/// How many names a message lists.
+const LISTED: usize = 20;
 
 /// Rz(yaw) Ry(pitch) Rx(roll), exact at multiples of pi/2.
 pub fn rpy_rotation([roll, pitch, yaw]: [f64; 3]) -> [[f64; 3]; 3] {

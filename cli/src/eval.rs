@@ -186,7 +186,7 @@ fn loaded(robot: &Robot, function: Function, table: &Table) -> Result<String, Er
     let count = robot.output_len(function);
     let mut entries = vec![0.0; count];
     let mut failure = None;
-    let out = csv(count, table.rows.len(), |s, values| {
+    let out = csv(count, table.len(), |s, values| {
         let arguments: Vec<Vec<f64>> = columns
             .iter()
             .map(|argument| argument.iter().map(|joint| joint[s]).collect())
@@ -214,7 +214,7 @@ where
     let columns = argument_columns(table, function, N)?;
     let parts = function.parts(N, P, B);
     let count: usize = parts.iter().map(Part::len).sum();
-    Ok(csv(count, table.rows.len(), |s, values| {
+    Ok(csv(count, table.len(), |s, values| {
         let vector =
             |k: usize| SVector::<f64, N>::from_fn(|j, _| columns.get(k).map_or(0.0, |c| c[j][s]));
         let entries = evaluate(model, function, [vector(0), vector(1), vector(2)]);

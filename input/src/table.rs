@@ -7,14 +7,18 @@ use std::io::Read;
 use std::path::Path;
 
 /// A samples file: its header and numeric rows.
+///
+/// The values are held in one flat row-major vector (8 bytes a field: at
+/// most 4 times the file, whose shortest field is 2 bytes, and twice that
+/// while it grows; a vector a row was 32 times a one-column file).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
     /// The file as the user named it.
     pub file: String,
     /// Column names.
     pub header: Vec<String>,
-    /// Rows, each as long as the header.
-    pub rows: Vec<Vec<f64>>,
+    /// Every row's values, row after row, each row as long as the header.
+    values: Vec<f64>,
 }
 
 /// Reads a samples file (bounded in size).
@@ -48,8 +52,15 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
         ));
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    // Lone carriage returns (old Mac line ends) end lines too.
+    let separator = if !text.contains('\n') && text.contains('\r') {
+        '\r'
+    } else {
+        '\n'
+    };
     let mut lines = text
-        .lines()
+        .split(separator)
+        .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let Some((_, header_line)) = lines.next() else {
@@ -63,9 +74,9 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
         .split(',')
         .map(|h| h.trim().to_string())
         .collect();
-    let mut rows = Vec::new();
+    let mut values: Vec<f64> = Vec::new();
     for (index, line) in lines {
-        let mut row = Vec::with_capacity(header.len());
+        let start = values.len();
         let mut column = 1;
         for field in line.split(',') {
             let value: f64 = field.trim().parse().map_err(|_| {
@@ -84,38 +95,58 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
                     format!("`{}` is not finite", field.trim()),
                 ));
             }
-            row.push(value);
+            values.push(value);
             column += field.chars().count() + 1;
         }
-        if row.len() != header.len() {
+        let fields = values.len() - start;
+        if fields != header.len() {
             return Err(Error::at_line(
                 display,
                 index + 1,
                 1,
-                format!(
-                    "has {} fields; the header names {}",
-                    row.len(),
-                    header.len()
-                ),
+                format!("has {fields} fields; the header names {}", header.len()),
             ));
         }
-        rows.push(row);
     }
-    if rows.is_empty() {
+    if values.is_empty() {
         return Err(Error::invalid(display, "", "has a header but no samples"));
     }
+    values.shrink_to_fit();
     Ok(Table {
         file: display.to_string(),
         header,
-        rows,
+        values,
     })
 }
 
 impl Table {
+    /// The number of rows (samples).
+    pub fn len(&self) -> usize {
+        self.values.len() / self.header.len().max(1)
+    }
+
+    /// Whether the table has no rows (a table read from a file has some).
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Row `s` (0-based), as long as the header.
+    pub fn row(&self, s: usize) -> &[f64] {
+        let width = self.header.len();
+        &self.values[s * width..(s + 1) * width]
+    }
+
     /// The column named `name`, if the header has it.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.header.iter().position(|h| h == name)?;
-        Some(self.rows.iter().map(|r| r[k]).collect())
+        Some(
+            self.values
+                .iter()
+                .skip(k)
+                .step_by(self.header.len())
+                .copied()
+                .collect(),
+        )
     }
 
     /// The column named `name`.
@@ -183,6 +214,28 @@ mod tests {
         let q = table.joint_columns("q", 2, true).unwrap().unwrap();
         assert_eq!(q, vec![vec![1.0, 3.0], vec![2.0, 4.0]]);
         assert_eq!(table.joint_columns("qd", 2, false).unwrap(), None);
+    }
+
+    #[test]
+    fn line_ends_of_every_kind_read_alike_and_memory_stays_near_the_files() {
+        for (name, text) in [
+            ("lf.csv", "t,q1\n0,1\n0.5,3\n"),
+            ("crlf.csv", "t,q1\r\n0,1\r\n0.5,3\r\n"),
+            ("cr.csv", "t,q1\r0,1\r0.5,3\r"),
+        ] {
+            let table = read_table(text.as_bytes(), name, 1 << 20).unwrap();
+            assert_eq!(table.column("q1"), Some(vec![1.0, 3.0]), "{name}");
+            assert_eq!((table.len(), table.row(1)), (2, &[0.5, 3.0][..]), "{name}");
+        }
+        // One column of the shortest fields: 8 bytes held per 2 in the file.
+        let text = format!("x\n{}", "0\n".repeat(100_000));
+        let table = read_table(text.as_bytes(), "one.csv", 1 << 20).unwrap();
+        assert_eq!(table.len(), 100_000);
+        assert!(
+            table.values.capacity() * 8 <= 4 * text.len(),
+            "{}",
+            table.values.capacity()
+        );
     }
 
     #[test]

@@ -72,6 +72,16 @@ pub enum IdentifyError {
         /// 1-based joint.
         joint: usize,
     },
+    /// More samples than the observation matrix may hold.
+    #[error("{samples} samples make an observation matrix of {megabytes} MiB, past {max} MiB; take every k-th sample (--decimate k with k at least {decimate})", max = MAX_OBSERVATION_BYTES >> 20)]
+    TooManySamples {
+        /// Samples given.
+        samples: usize,
+        /// The matrix they make, MiB.
+        megabytes: usize,
+        /// The smallest decimation that fits.
+        decimate: usize,
+    },
     /// A sample past [`MAX_MAGNITUDE`]: no robot's, and its regressor
     /// would overflow.
     #[error("sample {sample}: {field} of joint {joint} is {value:e}, past {max:e}: no robot moves or pushes so", max = MAX_MAGNITUDE)]
@@ -130,6 +140,11 @@ impl IdentifyError {
     }
 }
 
+/// The largest observation matrix W (samples x joints rows, base
+/// parameters columns) a fit builds: the SVDs, the scaled and the weighted
+/// copies hold about four of it at once, so about 1 GiB in all.
+pub const MAX_OBSERVATION_BYTES: usize = 256 << 20;
+
 /// The largest magnitude a sample's q, qd, qdd or tau may have.
 pub const MAX_MAGNITUDE: f64 = 1e100;
 
@@ -172,6 +187,14 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
             samples: samples.len(),
             needed,
             parameters: b,
+        });
+    }
+    let bytes = samples.len().saturating_mul(N * b * 8);
+    if bytes > MAX_OBSERVATION_BYTES {
+        return Err(IdentifyError::TooManySamples {
+            samples: samples.len(),
+            megabytes: bytes >> 20,
+            decimate: bytes.div_ceil(MAX_OBSERVATION_BYTES),
         });
     }
     check_finite(samples)?;

@@ -156,6 +156,21 @@ fn data_that_cannot_be_fitted_is_refused_by_name() {
         message.contains("not identifiable from it") && message.contains("Fv3"),
         "{message}"
     );
+    // A million Panda samples would make a 3.9 GB W (and its SVD): refused
+    // before it is built, with the decimation that fits.
+    let panda_states = trajectory([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8], 0.5, 3, 100);
+    let panda_samples = observations(&Panda, &panda_states, 0.0, 1);
+    let many: Vec<_> = panda_samples
+        .iter()
+        .cycle()
+        .take(1_000_000)
+        .cloned()
+        .collect();
+    let message = identify(&Panda, &many).unwrap_err().to_string();
+    assert!(
+        message.starts_with("1000000 samples make an observation matrix of 3684 MiB, past 256 MiB; take every k-th sample (--decimate k with k at least 15)"),
+        "{message}"
+    );
     samples[7].tau[1] = f64::NAN;
     let nan = identify(&PhantomOmni, &samples).unwrap_err();
     assert_eq!(

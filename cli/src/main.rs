@@ -143,6 +143,13 @@ pub(crate) fn prepare_output(folder: &Path) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
+    // Ctrl-C exits without destructors: remove the temporaries of files
+    // being written first, so an interrupted run leaves the user's folder
+    // as it was (128 + SIGINT, as a shell reports it).
+    let _ = ctrlc::set_handler(|| {
+        projdyn_input::atomic::remove_pending();
+        std::process::exit(130);
+    });
     match run_command() {
         Ok(code) | Err(code) => code,
     }

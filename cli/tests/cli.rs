@@ -199,3 +199,56 @@ fn a_run_shorter_than_one_step_is_an_error_and_keeps_the_previous_results() {
         "previous results\n"
     );
 }
+
+/// Ctrl-C during a run: the process exits 130 and leaves no temporary
+/// (`.series.csv.*.tmp`) and no half-written series in the output folder.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_leaves_nothing_half_written() {
+    let out = scratch("interrupted");
+    let scenario = out.join("long.yaml");
+    std::fs::write(
+        &scenario,
+        "robot: phantom_omni\ncontroller: {law: joint_motion, kp: 15, kd: 10}\ninitial: {q: [0, 0.8, -0.5]}\nreference:\n  joints: [{amplitude: 0.1, omega: 1}, -0.8, 0.5]\nduration: 9000\noutput_dt: 0.001\nplant: {limits: false}\n",
+    )
+    .unwrap();
+    let results = out.join("results");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+        .arg("simulate")
+        .arg(&scenario)
+        .arg("-o")
+        .arg(&results)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let folder = results.join("long");
+    let temporaries = || -> Vec<String> {
+        std::fs::read_dir(&folder)
+            .map(|entries| {
+                entries
+                    .filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|n| n.ends_with(".tmp"))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    // The series is being written once its temporary exists.
+    let mut waited = 0;
+    while temporaries().is_empty() && waited < 600 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        waited += 1;
+    }
+    assert!(!temporaries().is_empty(), "the run never started writing");
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(temporaries(), Vec::<String>::new());
+    assert!(!folder.join("series.csv").exists());
+}

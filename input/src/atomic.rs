@@ -13,6 +13,36 @@ use std::collections::hash_map::RandomState;
 use std::hash::{BuildHasher, Hasher};
 use std::io::{Error, ErrorKind, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The temporaries of the files being written, for [`remove_pending`].
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes the temporary of every file being written and not yet committed
+/// or dropped: what a signal handler calls before the process exits (an
+/// interrupted `projdyn simulate` left a hidden `.series.csv.*.tmp` of
+/// tens of MB in the user's folder), since exiting runs no destructors.
+pub fn remove_pending() {
+    let pending = match PENDING.lock() {
+        Ok(guard) => guard,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    for temporary in pending.iter() {
+        let _ = std::fs::remove_file(temporary);
+    }
+}
+
+fn track(temporary: &Path, pending: bool) {
+    let mut list = match PENDING.lock() {
+        Ok(guard) => guard,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    if pending {
+        list.push(temporary.to_path_buf());
+    } else if let Some(i) = list.iter().position(|p| p == temporary) {
+        list.swap_remove(i);
+    }
+}
 
 /// Writes `contents` to `path` atomically.
 ///
@@ -64,6 +94,7 @@ impl AtomicFile {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let (temporary, file) = create_temporary(&directory, &name)?;
+        track(&temporary, true);
         Ok(AtomicFile {
             temporary,
             target,
@@ -101,6 +132,7 @@ impl AtomicFile {
         if result.is_err() {
             let _ = std::fs::remove_file(&self.temporary);
         }
+        track(&self.temporary, false);
         result
     }
 }
@@ -125,6 +157,7 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.file.take().is_some() {
             let _ = std::fs::remove_file(&self.temporary);
+            track(&self.temporary, false);
         }
     }
 }

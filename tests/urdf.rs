@@ -462,3 +462,60 @@ fn urdf_files_of_a_hundred_thousand_elements_load_in_linear_time() {
     assert!(message.len() < 1000, "{} bytes", message.len());
     assert!(message.contains("`r19`, and 49980 more"), "{message}");
 }
+
+/// An axis is a direction whatever its scale: `0 0 1e300` and `0 0
+/// 1e-300` are z (their squares overflow or vanish), and an absolute
+/// `urdf:` path is shown as written, not glued to the robot file's folder.
+#[test]
+fn an_axis_of_any_scale_is_its_direction_and_absolute_paths_print_whole() {
+    let dir = workspace().join("target/urdf-axis");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(workspace().join("tests/urdf/tree.urdf")).unwrap();
+    let reference = load_chain(
+        &workspace().join("tests/urdf/tree.urdf"),
+        "tree.urdf",
+        Some("tool"),
+    )
+    .unwrap();
+    for scale in ["1e300", "1e-300"] {
+        let s: f64 = scale.parse().unwrap();
+        let scaled = text.replacen(
+            "<axis xyz=\"0.3 0.4 0.8660254037844386\"/>",
+            &format!(
+                "<axis xyz=\"{:e} {:e} {:e}\"/>",
+                0.3 * s,
+                0.4 * s,
+                0.866_025_403_784_438_6 * s
+            ),
+            1,
+        );
+        assert_ne!(scaled, text, "{scale}");
+        let path = dir.join(format!("tree_{scale}.urdf"));
+        std::fs::write(&path, scaled).unwrap();
+        let loaded = load_chain(&path, "tree.urdf", Some("tool")).unwrap();
+        let i = reference
+            .chain
+            .bodies
+            .iter()
+            .position(|b| b.axis != [0.0, 0.0, 1.0] && b.axis != [1.0, 0.0, 0.0])
+            .unwrap();
+        for (a, b) in loaded.chain.bodies[i]
+            .axis
+            .iter()
+            .zip(reference.chain.bodies[i].axis)
+        {
+            assert!((a - b).abs() < 1e-15, "{scale}: {a} against {b}");
+        }
+    }
+    let absolute = dir.join("absolute.yaml");
+    std::fs::write(
+        &absolute,
+        "name: absolute\nurdf: /no/such/robot.urdf\ntip: tool\n",
+    )
+    .unwrap();
+    let message = load_chain(&absolute, "robots/absolute.yaml", None)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("`/no/such/robot.urdf`"), "{message}");
+    assert!(!message.contains("robots//no"), "{message}");
+}

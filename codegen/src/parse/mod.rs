@@ -89,9 +89,12 @@ pub fn load_chain(path: &Path, display: &str, tip: Option<&str>) -> Result<Loade
     }
     let raw: RawUrdfRobot = source::from_yaml(&text).map_err(|e| yaml_error(e, display))?;
     let urdf_path = path.parent().unwrap_or(Path::new("")).join(&raw.urdf);
+    // Beside the robot file as named, unless it is absolute.
     let urdf_display = match display.rfind('/') {
-        Some(cut) => format!("{}/{}", &display[..cut], raw.urdf),
-        None => raw.urdf.clone(),
+        Some(cut) if !Path::new(&raw.urdf).is_absolute() => {
+            format!("{}/{}", &display[..cut], raw.urdf)
+        }
+        _ => raw.urdf.clone(),
     };
     let urdf_text =
         source::read_text(&urdf_path, source::MAX_URDF_BYTES).map_err(|reason| Error {

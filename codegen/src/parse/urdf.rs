@@ -30,8 +30,9 @@ use crate::graph::trig::sin_cos;
 use roxmltree::{Document, Node};
 use std::collections::{HashMap, HashSet};
 
-/// The namespace of xacro macros, which must be expanded before a URDF is read.
-const XACRO: &str = "http://www.ros.org/wiki/xacro";
+/// The namespaces of xacro macros (both are common in ROS packages), which
+/// must be expanded before a URDF is read.
+const XACRO: [&str; 2] = ["http://www.ros.org/wiki/xacro", "http://ros.org/wiki/xacro"];
 
 /// What a URDF joint does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -138,10 +139,12 @@ impl<'a> Reader<'a> {
             };
             return Err(self.error(robot, None, "", kind));
         }
-        if let Some(macro_node) = robot
-            .descendants()
-            .find(|n| n.is_element() && n.tag_name().namespace() == Some(XACRO))
-        {
+        if let Some(macro_node) = robot.descendants().find(|n| {
+            n.is_element()
+                && n.tag_name()
+                    .namespace()
+                    .is_some_and(|ns| XACRO.contains(&ns))
+        }) {
             let kind = ErrorKind::XacroNotExpanded {
                 element: macro_node.tag_name().name().to_string(),
             };
@@ -453,10 +456,20 @@ impl<'a> Reader<'a> {
         let xyz = self
             .numbers::<3>(axis, "xyz", element, "axis.xyz")?
             .unwrap_or([1.0, 0.0, 0.0]);
-        let norm = xyz.iter().map(|x| x * x).sum::<f64>().sqrt();
         if kind == JointType::Fixed {
             return Ok(xyz);
         }
+        let mut norm = xyz.iter().map(|x| x * x).sum::<f64>().sqrt();
+        // 0 0 1e300 and 0 0 1e-300 are directions too, whose squares
+        // overflow or vanish: scaled by the largest component first.
+        let largest = xyz.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let xyz = if !(norm > 1e-150 && norm < 1e150) && largest > 0.0 && largest.is_finite() {
+            let scaled = xyz.map(|x| x / largest);
+            norm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
+            scaled
+        } else {
+            xyz
+        };
         if !(norm > 0.0 && norm.is_finite()) {
             let kind = ErrorKind::ZeroAxis;
             return Err(self.error(axis, element.clone(), "axis.xyz", kind));

@@ -125,6 +125,17 @@ fn resolve(
             ),
         ));
     }
+    if !path.is_file() {
+        // Located at the scenario's field: the file named is not there to point at.
+        return Err(Error::invalid(
+            file,
+            field,
+            format!(
+                "names the robot file `{}`, which is not a file",
+                beside(file, name)
+            ),
+        ));
+    }
     let loaded =
         projdyn_codegen::parse::load_chain(&path, &beside(file, name), tip).map_err(|e| Error {
             // The robot file's own location (file:line:col, joint, field).
@@ -197,8 +208,13 @@ struct IdentifiedParameter {
 fn identified_model(name: &str, file: &str, folder: &Path) -> Result<ModelSource, Error> {
     let path = folder.join(name);
     let shown = beside(file, name);
-    let text = source::read_text(&path, source::MAX_YAML_BYTES)
-        .map_err(|reason| Error::at(&shown, "", ErrorKind::Read(reason)))?;
+    let text = source::read_text(&path, source::MAX_YAML_BYTES).map_err(|reason| {
+        Error::invalid(
+            file,
+            "model.identified",
+            format!("`{shown}`: {reason}"),
+        )
+    })?;
     let parsed: IdentifiedFile = source::from_yaml(&text).map_err(|(line_col, message)| Error {
         location: projdyn_input::Location {
             file: shown.clone(),

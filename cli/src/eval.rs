@@ -12,7 +12,7 @@
 //!         (YAML of either form, or a URDF with --tip), compiled at load
 //! ```
 
-use crate::robots::{bundled_robots, ensure_bundled, is_robot_file};
+use crate::robots::{bundled_robots, check_tip, ensure_bundled, is_robot_file};
 use crate::{print_out, USAGE};
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
@@ -127,6 +127,7 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
 
 /// The output CSV, or the one-line reason there is none.
 fn values(args: &Arguments, table: &Table) -> Result<String, String> {
+    check_tip(&args.robot, args.tip.as_deref()).map_err(|e| e.to_string())?;
     if is_robot_file(&args.robot) {
         let options = LoadOptions {
             tip: args.tip.clone(),
@@ -136,12 +137,6 @@ fn values(args: &Arguments, table: &Table) -> Result<String, String> {
         let robot =
             Robot::load(args.robot.as_ref(), &args.robot, &options).map_err(|e| e.to_string())?;
         return loaded(&robot, args.function, table).map_err(|e| e.to_string());
-    }
-    if args.tip.is_some() {
-        return Err(format!(
-            "--tip is for a URDF file; `{}` is a bundled robot",
-            args.robot
-        ));
     }
     ensure_bundled(&args.robot).map_err(|e| e.to_string())?;
     macro_rules! dispatch {

@@ -27,10 +27,14 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         output: PathBuf::from("out/excitation.csv"),
         options: ExciteOptions::default(),
     };
+    let mut output_given = false;
     while let Some(arg) = args.next() {
         let o = &mut parsed.options;
         match arg.as_str() {
             "-o" | "--output" => {
+                if std::mem::replace(&mut output_given, true) {
+                    return Err("-o is given twice".to_string());
+                }
                 parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a file")?
             }
             "--harmonics" => {
@@ -93,6 +97,15 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
+    let named = args.output.as_os_str().to_string_lossy();
+    if named.ends_with('/') || named.ends_with(std::path::MAIN_SEPARATOR) || args.output.is_dir() {
+        eprintln!(
+            "error: {}: the output (-o) is a folder; give the trajectory's file (e.g. {}excitation.csv)",
+            args.output.display(),
+            if named.ends_with('/') { named.to_string() } else { format!("{named}/") }
+        );
+        return Ok(ExitCode::from(2));
+    }
     if let Some(folder) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
         if let Err(message) = prepare_output(folder) {
             eprintln!("error: {message}");
@@ -125,6 +138,7 @@ const RATE: f64 = 100.0;
 /// # Errors
 /// An unknown robot, or options or limits that allow no trajectory (bad input).
 fn run(robot: &str, tip: Option<&str>, options: &ExciteOptions) -> Result<Excited, Error> {
+    crate::robots::check_tip(robot, tip)?;
     if crate::robots::is_robot_file(robot) {
         let loaded = crate::robots::load(robot, tip)?;
         return crate::robots::dispatch_loaded!(loaded, model, N => {

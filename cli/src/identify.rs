@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
 use projdyn_ident::{identify_base, BaseRegressor, Fit, Linear, Observation};
 use projdyn_input::table::read_csv;
-use projdyn_input::{write_atomically, Error, ErrorKind, Table};
+use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -35,9 +35,13 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         preparation: Preparation::default(),
         validation: None,
     };
+    let mut output_given = false;
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "-o" | "--output" => {
+                if std::mem::replace(&mut output_given, true) {
+                    return Err("-o is given twice".to_string());
+                }
                 parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a folder")?
             }
             "--cutoff" => {
@@ -97,10 +101,6 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
 
 /// Runs `projdyn identify`: exit code 0, or 2 with one line.
 pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
-    if let Err(message) = prepare_output(&args.output) {
-        eprintln!("error: {message}");
-        return Ok(ExitCode::from(2));
-    }
     let identified = match run(
         &args.robot,
         args.tip.as_deref(),
@@ -114,12 +114,34 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
             return Ok(ExitCode::from(if e.is_bad_input() { 2 } else { 1 }));
         }
     };
+    // The folder once the inputs are read and fitted: a bad input leaves
+    // no folder behind.
+    if let Err(message) = prepare_output(&args.output) {
+        eprintln!("error: {message}");
+        return Ok(ExitCode::from(2));
+    }
+    // Both written before either is put in place, the figure first: a
+    // failure leaves the previous identified.yaml as it was.
+    let mut files = vec![];
     for (name, contents) in [
-        ("identified.yaml", identified.yaml.into_bytes()),
         ("prediction.png", identified.figure),
+        ("identified.yaml", identified.yaml.into_bytes()),
     ] {
         let path = args.output.join(name);
-        if let Err(e) = write_atomically(&path, contents) {
+        let written = AtomicFile::create(&path).and_then(|mut file| {
+            std::io::Write::write_all(&mut file, &contents)?;
+            Ok(file)
+        });
+        match written {
+            Ok(file) => files.push((path, file)),
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return Ok(ExitCode::FAILURE);
+            }
+        }
+    }
+    for (path, file) in files {
+        if let Err(e) = file.commit() {
             eprintln!("error: {}: {e}", path.display());
             return Ok(ExitCode::FAILURE);
         }
@@ -155,6 +177,7 @@ fn run(
     preparation: &Preparation,
 ) -> Result<Identified, Error> {
     let read = |path: &Path| read_csv(path, &path.display().to_string(), MAX_CSV_BYTES);
+    crate::robots::check_tip(robot, tip)?;
     if crate::robots::is_robot_file(robot) {
         let loaded = crate::robots::load(robot, tip)?;
         let table = read(csv)?;

@@ -29,6 +29,32 @@ pub(crate) fn ensure_bundled(robot: &str) -> Result<(), Error> {
     Err(Error::invalid(robot, "", message))
 }
 
+/// A `--tip` only where it means something: a `.urdf` file, whose chain
+/// ends where the user says (robot YAML names its own, a bundled robot has
+/// its tool).
+///
+/// # Errors
+/// A tip for a bundled robot or a robot YAML file (it would be ignored).
+pub(crate) fn check_tip(robot: &str, tip: Option<&str>) -> Result<(), Error> {
+    if tip.is_none()
+        || std::path::Path::new(robot)
+            .extension()
+            .is_some_and(|e| e == "urdf")
+    {
+        return Ok(());
+    }
+    let why = if is_robot_file(robot) {
+        "robot YAML names its own tip (`tip:` in its URDF form)"
+    } else {
+        "a bundled robot has its tool"
+    };
+    Err(Error::invalid(
+        robot,
+        "",
+        format!("--tip is for a .urdf file; {why}"),
+    ))
+}
+
 /// Whether `robot` names a robot file rather than a bundled robot: it has
 /// a folder or a robot file's extension, or is a file that exists.
 pub(crate) fn is_robot_file(robot: &str) -> bool {

@@ -26,9 +26,13 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         duration: None,
         plots: true,
     };
+    let mut output_given = false;
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "-o" | "--output" => {
+                if std::mem::replace(&mut output_given, true) {
+                    return Err("-o is given twice".to_string());
+                }
                 parsed.output = args.next().map(PathBuf::from).ok_or("-o needs a folder")?
             }
             "--duration" => {

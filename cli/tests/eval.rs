@@ -137,7 +137,7 @@ fn bad_input_is_one_line_and_exit_2() {
         (&["planar_2r", "--function", "rnea"], "q1,q2\n0,0\n", "--function: `rnea` is not a function; the functions: forward_kinematics,"),
         (&["no_such_robot", "--function", "gravity"], "q1\n0\n", "error: no_such_robot: unknown robot; bundled robots:"),
         (&["tests/bad_robots/indefinite_inertia.yaml", "--function", "gravity"], "q1,q2\n0,0\n", "error: tests/bad_robots/indefinite_inertia.yaml: joint 2 (elbow): link.inertia: is not positive semi-definite"),
-        (&["planar_2r", "--tip", "x", "--function", "gravity"], "q1,q2\n0,0\n", "error: --tip is for a URDF file"),
+        (&["planar_2r", "--tip", "x", "--function", "gravity"], "q1,q2\n0,0\n", "error: planar_2r: --tip is for a .urdf file; a bundled robot has its tool"),
     ];
     for (args, stdin, message) in cases {
         let output = eval(args, stdin);

@@ -175,6 +175,8 @@ fn bad_samples_exit_2_with_one_line() {
             );
         }
     }
+    // Bad input leaves no output folder behind.
+    assert!(!dir.join("out").exists());
     let unknown = identify(&[
         "no_such_robot",
         dir.join("nan.csv").to_str().unwrap(),
@@ -279,6 +281,22 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
         (
             vec!["phantom_omni", "--frequency", "2", "--harmonics", "6"],
             "need 1 to 5 harmonics at 2 Hz, the highest at most 10 Hz (got 6)",
+        ),
+        (
+            vec!["phantom_omni", "-o", "a.csv", "-o", "b.csv"],
+            "-o is given twice",
+        ),
+        (
+            vec!["phantom_omni", "--tip", "link3"],
+            "phantom_omni: --tip is for a .urdf file; a bundled robot has its tool",
+        ),
+        (
+            vec!["robots/puma560.yaml", "--tip", "link3"],
+            "robots/puma560.yaml: --tip is for a .urdf file; robot YAML names its own tip",
+        ),
+        (
+            vec!["phantom_omni", "-o", "target/cli-scratch/newdir/"],
+            "the output (-o) is a folder; give the trajectory's file (e.g. target/cli-scratch/newdir/excitation.csv)",
         ),
         // One harmonic cannot excite the PHANTOM's every base parameter.
         (

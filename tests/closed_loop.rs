@@ -455,3 +455,31 @@ fn unconstrained_task_motion_reaches_a_3_d_target() {
         sim.tool_position()
     );
 }
+
+/// Settings that would switch a guard off silently are refused: a NaN
+/// `min_authority` (every comparison with it is false) and NaN or negative
+/// rank tolerances (a NaN `rtol` drops out of the threshold's max).
+#[test]
+fn nan_guards_and_tolerances_are_refused_not_ignored() {
+    let q0 = Vector3::new(0.0, -FRAC_PI_4, FRAC_PI_2);
+    let sim = simulator(ToolPlane::z(0.0), q0, &[1]);
+    let d = sim.dynamics(&Options::default()).unwrap();
+    let mut law = ForcePriority::new(0.7, Actuation::with_passive(&[1]).unwrap());
+    let reference = ForcePriorityReference {
+        Gamma_d: Vector3::new(0.0, 0.1, 0.05),
+        Gamma_c_hat: Vector3::zeros(),
+        Gamma_free: Vector3::zeros(),
+    };
+    assert!(law.compute(&d, &reference).is_ok());
+    law.min_authority = f64::NAN;
+    let e = law.compute(&d, &reference).unwrap_err().to_string();
+    assert!(e.contains("min_authority must be finite"), "{e}");
+    for (rtol, atol) in [(f64::NAN, 1e-12), (1e-10, -1.0), (f64::INFINITY, 1e-12)] {
+        let options = Options {
+            tolerance: projdyn::linalg::Tolerance { rtol, atol },
+            ..Options::default()
+        };
+        let e = sim.dynamics(&options).unwrap_err().to_string();
+        assert!(e.contains("rank tolerance"), "{rtol} {atol}: {e}");
+    }
+}

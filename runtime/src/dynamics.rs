@@ -115,6 +115,11 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
         qd: &SVector<f64, N>,
         options: &Options,
     ) -> Result<Self, Error> {
+        if !options.tolerance.is_valid() {
+            return Err(Error::Invalid {
+                what: "the rank tolerance (rtol, atol) must be finite and not negative",
+            });
+        }
         ensure_finite("q", q.iter())?;
         ensure_finite("qd", qd.iter())?;
         let tool = ToolKinematics::evaluate(model, q, qd);

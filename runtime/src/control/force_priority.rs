@@ -130,6 +130,12 @@ impl<const N: usize, const K: usize> Controller<N, K> for ForcePriority<N> {
             "force reference",
             r.Gamma_d.iter().chain(&r.Gamma_c_hat).chain(&r.Gamma_free),
         )?;
+        // A NaN bound would turn the guard off (every comparison false).
+        if !(self.min_authority.is_finite() && self.min_authority >= 0.0) {
+            return Err(Error::Invalid {
+                what: "ForcePriority::min_authority must be finite and not negative",
+            });
+        }
         let authority = self.authority(dynamics);
         if authority.is_nan() || authority < self.min_authority {
             return Err(Error::Unsolvable {

@@ -34,6 +34,12 @@ impl Default for Tolerance {
 }
 
 impl Tolerance {
+    /// Whether both tolerances are finite and not negative (a NaN `rtol`
+    /// would drop out of the threshold's `max` unnoticed).
+    pub fn is_valid(&self) -> bool {
+        self.rtol.is_finite() && self.atol.is_finite() && self.rtol >= 0.0 && self.atol >= 0.0
+    }
+
     /// The threshold for a matrix whose largest singular value is `sigma_max`.
     pub fn threshold(&self, sigma_max: f64) -> f64 {
         self.atol.max(self.rtol * sigma_max)

@@ -120,7 +120,10 @@ pub fn yaml_error_parts(error: &serde_yaml::Error, text: &str) -> (Option<(usize
         .replace("expected u32", "expected a whole number, 0 or more");
     let message = without_type_names(&message);
     let line_col = error.location().map(|l| (l.line(), l.column()));
-    (line_col, with_joint_names(&message, text))
+    (
+        line_col,
+        with_joint_names(&message, text, line_col.map(|(l, _)| l)),
+    )
 }
 
 /// `struct RawLink` (or any `Raw...` type) becomes "a map of fields".
@@ -142,7 +145,7 @@ fn without_type_names(message: &str) -> String {
 
 /// `joints[2]` at the start of a message becomes `joint 3 (name)`, the name
 /// read from the document where it has one.
-fn with_joint_names(message: &str, text: &str) -> String {
+fn with_joint_names(message: &str, text: &str, line: Option<usize>) -> String {
     let Some(rest) = message.strip_prefix("joints[") else {
         return message.to_string();
     };
@@ -160,7 +163,10 @@ fn with_joint_names(message: &str, text: &str) -> String {
                 .get("name")?
                 .as_str()
                 .map(str::to_string)
-        });
+        })
+        // A document that does not parse (a duplicate field): the entry's
+        // `name:` at or above the error's line, within its list item.
+        .or_else(|| line.and_then(|l| name_near(text, l)));
     let joint = match name {
         Some(name) => format!("joint {} ({name})", index + 1),
         None => format!("joint {}", index + 1),
@@ -171,9 +177,54 @@ fn with_joint_names(message: &str, text: &str) -> String {
     format!("{joint}{rest}")
 }
 
+/// The `name: value` of the list entry holding 1-based `line` of `text`:
+/// on that line or above it, up to the line that starts the entry (`- `).
+fn name_near(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().take(line).collect();
+    for l in lines.iter().rev() {
+        if let Some(at) = l.find("name:") {
+            let before = l[..at].chars().last();
+            if before.map_or(true, |c| matches!(c, ' ' | '{' | ',' | '-')) {
+                let value: String = l[at + 5..]
+                    .trim_start()
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                if !value.is_empty() {
+                    return Some(value);
+                }
+            }
+        }
+        if l.trim_start().starts_with("- ") {
+            break;
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_duplicate_field_names_its_joint() {
+        for text in [
+            "joints:\n  - {name: j1, a: 0}\n  - {name: elbow, armature: 0.1, armature: 0.2}\n",
+            "joints:\n  - name: j1\n  - name: elbow\n    armature: 0.1\n    armature: 0.2\n",
+        ] {
+            // The document does not parse: the name is read near the error's line.
+            let error = serde_yaml::from_str::<serde_yaml::Value>(text).unwrap_err();
+            let located = with_joint_names(
+                "joints[1]: duplicate field `armature`",
+                text,
+                error.location().map(|l| l.line()),
+            );
+            assert_eq!(
+                located, "joint 2 (elbow): duplicate field `armature`",
+                "{text}"
+            );
+        }
+    }
 
     #[test]
     fn deep_flow_nesting_is_found_and_quoted_brackets_are_not() {

@@ -334,7 +334,14 @@ fn printed(robot: &str, samples: usize, fit: &Fit) -> String {
         fit.condition
     );
     for ((name, value), deviation) in fit.names.iter().zip(&fit.values).zip(&fit.relative_std_dev) {
-        let _ = writeln!(out, "| {name} | {value:.6e} | {deviation:.3} % |");
+        // As identified.yaml says it (.inf): a value of zero, or a fit
+        // that does not determine it.
+        let deviation = if deviation.is_finite() {
+            format!("{deviation:.3} %")
+        } else {
+            "inf".to_string()
+        };
+        let _ = writeln!(out, "| {name} | {value:.6e} | {deviation} |");
     }
     out.push_str("\n| joint | noise sigma | residual RMS |\n|---|---|---|\n");
     for (j, (sigma, rms)) in fit.joint_sigma.iter().zip(&fit.residual_rms).enumerate() {

@@ -370,6 +370,10 @@ fn every_bad_scenario_file_is_rejected_with_its_message() {
         .collect();
     for m in &messages {
         assert!(!m.ends_with(": accepted"), "{m}");
+        assert!(
+            !m.contains("Raw"),
+            "the format's type names stay inside: {m}"
+        );
         assert!(m.starts_with("tests/bad_scenarios/"), "{m}");
     }
     // The list of generated robots grows with every robot a user adds: the

@@ -44,6 +44,28 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
     parse_in(text, file, name, folder)
 }
 
+/// The forms a field takes, for serde's "data did not match any variant
+/// of untagged enum RawX" (the format's internal type names).
+const FORMS: [(&str, &str); 6] = [
+    ("RawRobot", "`robot:` and `model:` take a bundled robot's name, a robot file's path or {file: robot.urdf, tip: link} (model: also {identified: identified.yaml})"),
+    ("RawTrajectory", "`trajectory` takes a CSV file's path or {file: path, periodic: true}"),
+    ("RawOrientation", "`orientation` takes `start`, {rpy: [roll, pitch, yaw]} or {quaternion: [w, x, y, z]}"),
+    ("RawPlantFriction", "`friction` takes `model`, `none` or one {viscous, coulomb, offset} per joint"),
+    ("RawThesis", "`thesis` takes text, or {reports: text, compare: [...]}"),
+    ("RawPerJoint", "takes one number, or one number per joint"),
+];
+
+/// A YAML message without the format's internal type names.
+fn in_the_files_words(message: &str) -> String {
+    for (raw, forms) in FORMS {
+        let serde = format!("data did not match any variant of untagged enum {raw}");
+        if message.contains(&serde) {
+            return message.replace(&serde, forms);
+        }
+    }
+    message.to_string()
+}
+
 /// As [`parse`], trajectory files read relative to `folder`.
 fn parse_in(text: &str, file: &str, name: &str, folder: &Path) -> Result<Scenario, Error> {
     let raw: RawScenario = source::from_yaml(text).map_err(|(line_col, message)| Error {
@@ -52,7 +74,7 @@ fn parse_in(text: &str, file: &str, name: &str, folder: &Path) -> Result<Scenari
             line_col,
             ..Location::default()
         },
-        kind: ErrorKind::Yaml(message),
+        kind: ErrorKind::Yaml(in_the_files_words(&message)),
     })?;
     let plant = robot::plant(&raw.robot, file, folder)?;
     let model = robot::model(raw.model.as_ref(), &plant, file, folder)?;

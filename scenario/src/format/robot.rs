@@ -209,11 +209,7 @@ fn identified_model(name: &str, file: &str, folder: &Path) -> Result<ModelSource
     let path = folder.join(name);
     let shown = beside(file, name);
     let text = source::read_text(&path, source::MAX_YAML_BYTES).map_err(|reason| {
-        Error::invalid(
-            file,
-            "model.identified",
-            format!("`{shown}`: {reason}"),
-        )
+        Error::invalid(file, "model.identified", format!("`{shown}`: {reason}"))
     })?;
     let parsed: IdentifiedFile = source::from_yaml(&text).map_err(|(line_col, message)| Error {
         location: projdyn_input::Location {

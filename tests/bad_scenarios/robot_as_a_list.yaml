@@ -1,0 +1,6 @@
+robot: [1, 2]
+controller: {law: joint_motion, kp: 10, kd: 5}
+initial: {q: [0, 0, 0]}
+reference:
+  joints: [0, 0, 0]
+duration: 1

@@ -222,10 +222,19 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         // A sample by its time: its index counts the samples kept (after
         // the filter's edges and the decimation), not the file's rows.
         let at = e.sample().and_then(|s| t.get(s));
-        let message = match at {
+        let mut message = match at {
             Some(t) => format!("at t = {t} s, {e}"),
             None => e.to_string(),
         };
+        // Say where the file's samples went, when the preparation dropped some.
+        if matches!(e, projdyn_ident::IdentifyError::TooFewSamples { .. }) && samples.len() < table.len() {
+            message.push_str(&format!(
+                " ({} of the file's {} rows are kept: the low-pass filter's settling at both ends and the decimation by {} drop the rest; record longer, or give qd1.. and qdd1.. columns)",
+                samples.len(),
+                table.len(),
+                prepared.decimate
+            ));
+        }
         Error::invalid(&table.file, "", message)
     })?;
     let theta = DVector::from_iterator(fit.values.len(), fit.values.iter().copied());

@@ -150,6 +150,14 @@ fn bad_samples_exit_2_with_one_line() {
             "sample 4 at 0.005 s does not come after sample 3 at 0.02 s",
         ),
         (
+            "filtered_away.csv",
+            &(0..60).fold(String::from("t,q1,q2,q3,tau1,tau2,tau3\n"), |text, i| {
+                let t = f64::from(i) * 0.01;
+                text + &format!("{t},{},{},{},0.1,0.2,0.3\n", t.sin(), 0.5 * t.cos(), 0.2 * t)
+            }),
+            "0 samples are too few: 27 at least for 25 base parameters (0 of the file's 60 rows are kept: the low-pass filter's settling",
+        ),
+        (
             "four_joints.csv",
             "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4\n0,0,0,0,0,0,0,0,0\n",
             "q4: the robot has 3 joints, and the file has a column `q4`",

@@ -15,22 +15,18 @@ use projdyn_jit::{Function, LoadOptions, Robot};
 use std::path::Path;
 use std::sync::Arc;
 
-/// What the simulator and the controllers call (no derivatives, no regressors).
-const RUN_FUNCTIONS: [Function; 13] = [
-    Function::ForwardKinematics,
-    Function::Jacobian,
-    Function::JacobianDotQd,
-    Function::MassMatrix,
-    Function::Coriolis,
-    Function::Gravity,
-    Function::Friction,
-    Function::Dynamics,
-    Function::Kinematics,
-    Function::InverseDynamics,
-    Function::MassMatrixInverse,
-    Function::ForwardDynamics,
-    Function::JacobianDerivative,
-];
+/// What the simulator and the controllers call: every function but the
+/// derivatives and the regressors (their stages are the long ones to
+/// derive and compile).
+fn run_functions() -> Vec<Function> {
+    Function::ALL
+        .into_iter()
+        .filter(|f| {
+            let stages = f.stages();
+            !(stages.inverse_derivatives || stages.forward_derivatives || stages.parameters)
+        })
+        .collect()
+}
 
 /// The plant compiled from its file; `None` for a bundled robot, which
 /// runs its generated code.
@@ -124,7 +120,7 @@ fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>,
     };
     let options = LoadOptions {
         tip,
-        functions: RUN_FUNCTIONS.to_vec(),
+        functions: run_functions(),
         ..LoadOptions::default()
     };
     let loaded = Robot::load(&path, &display, &options).map_err(|e| match e {

@@ -152,29 +152,60 @@ fn yaml_error((line_col, message): (Option<(usize, usize)>, String), file: &str)
     }
 }
 
-/// `parameters`: a map whose keys must be unique (plain maps keep the last duplicate).
-#[derive(Debug, Default)]
-struct Parameters(BTreeMap<String, Scalar>);
+/// A map whose keys must be unique (plain maps keep the last duplicate):
+/// `parameters`, and the URDF form's `joints` overrides.
+#[derive(Debug)]
+struct UniqueMap<V>(BTreeMap<String, V>);
 
-impl<'de> Deserialize<'de> for Parameters {
+impl<V> Default for UniqueMap<V> {
+    fn default() -> Self {
+        UniqueMap(BTreeMap::new())
+    }
+}
+
+/// What a [`UniqueMap`]'s entries are, for its messages.
+trait Entry {
+    /// `parameter`, `joint override`.
+    const WHAT: &'static str;
+    /// What the map holds, for serde's "expected ...".
+    const EXPECTING: &'static str;
+}
+
+impl Entry for Scalar {
+    const WHAT: &'static str = "parameter";
+    const EXPECTING: &'static str = "a map of parameter names to numbers or expressions";
+}
+
+impl Entry for RawOverride {
+    const WHAT: &'static str = "joint";
+    const EXPECTING: &'static str = "a map of URDF joint names to their overrides";
+}
+
+/// `parameters`: names to numbers or expressions.
+type Parameters = UniqueMap<Scalar>;
+
+impl<'de, V: Deserialize<'de> + Entry> Deserialize<'de> for UniqueMap<V> {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct MapVisitor;
-        impl<'de> Visitor<'de> for MapVisitor {
-            type Value = Parameters;
+        struct MapVisitor<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de> + Entry> Visitor<'de> for MapVisitor<V> {
+            type Value = UniqueMap<V>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a map of parameter names to numbers or expressions")
+                f.write_str(V::EXPECTING)
             }
-            fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<Parameters, A::Error> {
+            fn visit_map<A: de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<UniqueMap<V>, A::Error> {
                 let mut out = BTreeMap::new();
-                while let Some((name, value)) = map.next_entry::<String, Scalar>()? {
+                while let Some((name, value)) = map.next_entry::<String, V>()? {
                     if out.insert(name.clone(), value).is_some() {
-                        return Err(de::Error::custom(format!("duplicate parameter `{name}`")));
+                        return Err(de::Error::custom(format!("duplicate {} `{name}`", V::WHAT)));
                     }
                 }
-                Ok(Parameters(out))
+                Ok(UniqueMap(out))
             }
         }
-        deserializer.deserialize_map(MapVisitor)
+        deserializer.deserialize_map(MapVisitor(std::marker::PhantomData))
     }
 }
 
@@ -288,7 +319,7 @@ struct RawUrdfRobot {
     #[serde(default)]
     parameters: Parameters,
     #[serde(default)]
-    joints: BTreeMap<String, RawOverride>,
+    joints: UniqueMap<RawOverride>,
 }
 
 /// Per-joint overrides of the URDF form, by URDF joint name.
@@ -567,7 +598,7 @@ impl<'a> Evaluator<'a> {
                     .map_err(|kind| self.error("gravity", kind))?;
             }
         }
-        for (name, overrides) in &raw.joints {
+        for (name, overrides) in &raw.joints.0 {
             let Some(index) = chain.bodies.iter().position(|b| &b.name == name) else {
                 let joints: Vec<String> = chain
                     .bodies

@@ -183,6 +183,22 @@ fn bad_samples_exit_2_with_one_line() {
             );
         }
     }
+    // A number past 1e6 prints in exponent form, not as 301 digits.
+    let cutoff = identify(&[
+        "phantom_omni",
+        dir.join("filtered_away.csv").to_str().unwrap(),
+        "-o",
+        dir.join("out").to_str().unwrap(),
+        "--cutoff",
+        "1e300",
+    ]);
+    let stderr = String::from_utf8_lossy(&cutoff.stderr);
+    assert!(
+        stderr.contains(
+            "--cutoff 1e300 Hz must lie between 0 and half the sampling rate (50.0000 Hz)"
+        ),
+        "{stderr}"
+    );
     // Bad input leaves no output folder behind.
     assert!(!dir.join("out").exists());
     let unknown = identify(&[

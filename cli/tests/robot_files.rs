@@ -155,6 +155,6 @@ fn a_bad_robot_file_is_named_with_its_line_and_column() {
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert_eq!(
         stderr.trim_end(),
-        "error: tests/bad_robots/duplicate_field.yaml:15:5: joint 2: duplicate field `a`"
+        "error: tests/bad_robots/duplicate_field.yaml:15:5: joint 2 (elbow): duplicate field `a`"
     );
 }

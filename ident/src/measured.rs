@@ -115,8 +115,9 @@ pub fn observations<const N: usize>(
                     &table.file,
                     "",
                     format!(
-                        "--cutoff {fc} Hz must lie between 0 and half the sampling rate ({:.4} Hz)",
-                        0.5 * fs
+                        "--cutoff {} Hz must lie between 0 and half the sampling rate ({} Hz)",
+                        projdyn_input::number::exact(fc),
+                        projdyn_input::number::shown(0.5 * fs, 4)
                     ),
                 ));
             }

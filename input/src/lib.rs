@@ -11,6 +11,7 @@
 //! | [`source`] | bounded reading; YAML with its nesting checked first |
 //! | [`expr`] | number expressions (`pi/2`, `l1 + 0.01`) |
 //! | [`scalar`] | a number field as written: a number or an expression |
+//! | [`number`] | numbers as messages show them (no 300-digit decimals) |
 //! | [`table`] | CSV tables of samples, columns by name |
 //! | [`signal`] | derivatives of sampled signals |
 //! | [`atomic`] | outputs that appear whole or not at all |
@@ -19,6 +20,7 @@ pub mod atomic;
 pub mod error;
 pub mod expr;
 pub mod location;
+pub mod number;
 pub mod scalar;
 pub mod signal;
 pub mod source;

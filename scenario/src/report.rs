@@ -194,7 +194,7 @@ pub fn table(summaries: &[Summary]) -> String {
             None => s.plant.clone(),
         };
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} {} | {} | {} | {} | {:.3} N m | {} | {} |\n",
+            "| {} | {} | {} | {} | {} {} | {} | {} | {} | {} N m | {} | {} |\n",
             s.name,
             robots.replace('|', "\\|"),
             s.law,
@@ -204,7 +204,7 @@ pub fn table(summaries: &[Summary]) -> String {
             steady,
             orientation,
             force,
-            s.peak_torque,
+            projdyn_input::number::shown(s.peak_torque, 3),
             bounds,
             s.thesis.as_deref().unwrap_or("-").replace('|', "\\|"),
         ));

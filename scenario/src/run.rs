@@ -591,10 +591,10 @@ fn failure<R: RobotModel<N>, const N: usize, const K: usize>(
             LimitKind::Velocity => ("velocity", "qd"),
         };
         return Some(format!(
-            "t = {t:.3} s: joint {} ({name}) left its {what} limit: {symbol} = {:.4}, limit {}",
+            "t = {t:.3} s: joint {} ({name}) left its {what} limit: {symbol} = {}, limit {}",
             exit.joint + 1,
-            exit.value,
-            exit.bound
+            projdyn_input::number::shown(exit.value, 4),
+            projdyn_input::number::exact(exit.bound)
         ));
     }
     let unilateral = matches!(

@@ -20,6 +20,13 @@ use std::path::Path;
 /// 7-joint arm, some 200 MB in memory.
 pub const MAX_TRAJECTORY_BYTES: u64 = 64 << 20;
 
+/// The closest two samples may be (s).
+pub const MIN_STEP: f64 = 1e-6;
+
+/// The largest speed or acceleration a trajectory may give or imply
+/// (rad/s, rad/s^2, or m for prismatic joints).
+pub const MAX_RATE: f64 = 1e6;
+
 /// Samples of a joint trajectory, one column of samples per joint: at
 /// least two samples, at increasing times (what [`Trajectory::load`] checks).
 #[derive(Clone, Debug, PartialEq)]
@@ -96,6 +103,20 @@ impl Trajectory {
                 ),
             ));
         }
+        // Closer samples make the interpolating quintic's coefficients
+        // overflow (samples 1e-300 s apart surfaced as "h is NaN").
+        if let Some(k) = t.windows(2).position(|w| w[1] - w[0] < MIN_STEP) {
+            return Err(Error::invalid(
+                display,
+                "t",
+                format!(
+                    "samples {} and {} are {:e} s apart; a trajectory's samples must be at least {MIN_STEP:e} s apart",
+                    k + 1,
+                    k + 2,
+                    t[k + 1] - t[k]
+                ),
+            ));
+        }
         let extra = format!("q{}", dof + 1);
         if table.column(&extra).is_some() {
             return Err(Error::invalid(
@@ -112,6 +133,22 @@ impl Trajectory {
         let qdd = table
             .joint_columns("qdd", dof, false)?
             .unwrap_or_else(|| derivative(&qd));
+        for (what, columns) in [("qd", &qd), ("qdd", &qdd)] {
+            for (j, column) in columns.iter().enumerate() {
+                if let Some(k) = column.iter().position(|x| x.is_nan() || x.abs() > MAX_RATE) {
+                    return Err(Error::invalid(
+                        display,
+                        &format!("{what}{}", j + 1),
+                        format!(
+                            "is {:e} at sample {} (t = {} s), past {MAX_RATE:e}: no joint moves so; is t in seconds?",
+                            column[k],
+                            k + 1,
+                            t[k]
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(Trajectory {
             file: display.to_string(),
             t,

@@ -1,0 +1,5 @@
+robot: phantom_omni
+controller: {law: joint_motion, kp: 10, kd: 5}
+reference:
+  trajectory: trajectories/too_close.csv
+duration: 1

@@ -30,7 +30,7 @@ fn payload() -> (Payload, Inertia) {
 
 fn check<R: CarriesPayload<N> + Copy, const N: usize>(model: R, file: &str) {
     let (runtime, inertia) = payload();
-    let carrying = WithPayload::new(model, runtime);
+    let carrying = WithPayload::new(model, runtime).unwrap();
     let mut merged = load(file);
     let last = merged.bodies.len() - 1;
     let moved = inertia.moved(&merged.tool);
@@ -99,7 +99,7 @@ fn check<R: CarriesPayload<N> + Copy, const N: usize>(model: R, file: &str) {
         }
     }
     // No payload is the robot.
-    let empty = WithPayload::new(carrying.robot, Payload::NONE);
+    let empty = WithPayload::new(carrying.robot, Payload::NONE).unwrap();
     let q: SVector<f64, N> = rng.joint_vector(&merged, 1.0);
     let qd: SVector<f64, N> = rng.joint_vector(&merged, 0.7);
     assert_eq!(
@@ -122,4 +122,33 @@ fn a_payload_at_run_time_is_the_payload_merged_into_the_last_link() {
         "tests/fixtures/panda_urdf.yaml",
     );
     check(projdyn_robots::scara::Scara, "robots/scara.yaml");
+}
+
+/// A payload no body can be is refused: negative mass, NaN, an asymmetric
+/// inertia.
+#[test]
+fn a_payload_no_body_can_be_is_refused() {
+    use nalgebra::{Matrix3, Vector3};
+    let good = Payload::from_com(
+        0.5,
+        Vector3::new(0.0, 0.0, 0.05),
+        Matrix3::identity() * 1e-3,
+    );
+    assert!(WithPayload::new(projdyn_robots::panda::Panda, good).is_ok());
+    let mut negative = good;
+    negative.mass = -0.5;
+    let mut nan = good;
+    nan.first_moment.x = f64::NAN;
+    let mut asymmetric = good;
+    asymmetric.inertia[(0, 1)] = 0.1;
+    for (payload, expected) in [
+        (negative, "mass must not be negative"),
+        (nan, "must be finite"),
+        (asymmetric, "must be symmetric"),
+    ] {
+        let e = WithPayload::new(projdyn_robots::panda::Panda, payload)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(expected), "{e}");
+    }
 }

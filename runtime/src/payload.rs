@@ -68,6 +68,31 @@ impl Payload {
         }
     }
 
+    /// A payload a body can be: every number finite, the mass not
+    /// negative, the inertia symmetric with a diagonal not negative.
+    ///
+    /// # Errors
+    /// [`crate::Error::Invalid`] naming what is wrong.
+    pub fn check(&self) -> Result<(), crate::Error> {
+        let finite = self.mass.is_finite()
+            && self.first_moment.iter().all(|x| x.is_finite())
+            && self.inertia.iter().all(|x| x.is_finite());
+        let invalid = |what| Err(crate::Error::Invalid { what });
+        if !finite {
+            return invalid("a payload's mass, first moment and inertia must be finite");
+        }
+        if self.mass < 0.0 {
+            return invalid("a payload's mass must not be negative");
+        }
+        let i = &self.inertia;
+        let scale = i.amax();
+        let asymmetric = (i - i.transpose()).amax() > 1e-12 * scale;
+        if asymmetric || (0..3).any(|k| i[(k, k)] < 0.0) {
+            return invalid("a payload's inertia must be symmetric with a diagonal not negative");
+        }
+        Ok(())
+    }
+
     /// The 10 parameters XXp, XYp, XZp, YYp, YZp, ZZp, MXp, MYp, MZp, Mp.
     #[must_use]
     pub fn parameters(&self) -> SVector<f64, 10> {
@@ -101,8 +126,12 @@ pub struct WithPayload<R> {
 
 impl<R> WithPayload<R> {
     /// `robot` carrying `payload`.
-    pub fn new(robot: R, payload: Payload) -> Self {
-        WithPayload { robot, payload }
+    ///
+    /// # Errors
+    /// A payload [`Payload::check`] refuses.
+    pub fn new(robot: R, payload: Payload) -> Result<Self, crate::Error> {
+        payload.check()?;
+        Ok(WithPayload { robot, payload })
     }
 }
 

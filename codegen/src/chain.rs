@@ -14,12 +14,23 @@
 
 pub mod check;
 
-/// The most joints a chain may have. The generated module grows as about
-/// n^1.9: at 32 joints it is 2 MiB of Rust that rustc compiles in about 12 s
-/// (debug) with 0.75 GiB of memory, and a control loop calls functions of
-/// tens of thousands of operations. Longer chains are refused, not slowed to
-/// a crawl.
-pub const MAX_JOINTS: usize = 32;
+/// The most joints a chain may have, set from building a general chain
+/// (offset links, full inertias, armature and friction on every joint) the
+/// way `robots/` is built, as a library crate whose every function rustc
+/// compiles (2 cores, 2026-12-22):
+///
+/// ```text
+/// joints   module    debug build        release build
+/// 12        2.5 MB
+/// 16        4.6 MB   19 s, 1.0 GB       89 s, 1.3 GB
+/// 24       11.6 MB   64 s, 1.9 GB      574 s, 5.3 GB (beside other builds)
+/// 32       ~36 MB   722 s, 4.3 GB      (reported; not practical)
+/// ```
+///
+/// Past 16 joints a build takes many minutes and gigabytes, and a control
+/// loop calls functions of tens of thousands of operations: longer chains
+/// are refused, not slowed to a crawl.
+pub const MAX_JOINTS: usize = 16;
 
 /// What a joint's variable moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

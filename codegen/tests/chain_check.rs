@@ -36,7 +36,7 @@ fn a_chain_built_in_code_is_checked_as_a_file_is() {
         ("40 bodies", |c| {
             let body = c.bodies[1].clone();
             c.bodies = (0..40).map(|i| { let mut b = body.clone(); b.name = format!("j{i}"); b }).collect();
-        }, "has 40 joints; projdyn generates chains of at most 32"),
+        }, "has 40 joints; projdyn generates chains of at most 16"),
         ("inf axis", |c| c.bodies[0].axis = [0.0, 0.0, f64::INFINITY], "joint 1 (j1): axis: has norm inf"),
         ("zero axis", |c| c.bodies[0].axis = [0.0; 3], "joint 1 (j1): axis: the axis is zero"),
         ("NaN placement", |c| c.bodies[1].placement.translation[0] = f64::NAN, "joint 2 (j2): placement.translation: is NaN"),

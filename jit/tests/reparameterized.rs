@@ -134,3 +134,17 @@ fn parameters_that_make_no_robot_are_errors_that_say_why() {
         "{error}"
     );
 }
+
+/// A fit's friction may come out a little negative (noise around a zero
+/// coefficient): an identified model is checked for its numbers, not for
+/// physics, and loads.
+#[test]
+fn an_identified_model_with_slightly_negative_friction_loads() {
+    let robot = load("robots/phantom_omni.yaml");
+    let mut base = robot.base_parameters().to_vec();
+    let names = robot.base_parameter_names();
+    let friction = names.iter().position(|n| n.starts_with("Fc")).unwrap();
+    base[friction] = -7.7e-7;
+    let identified = robot.with_base_parameters(&base).unwrap();
+    assert_eq!(identified.base_parameters()[friction], -7.7e-7);
+}

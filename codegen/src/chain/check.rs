@@ -16,8 +16,8 @@
 
 use super::{Body, Chain, Placement, MAX_JOINTS};
 use crate::parse::validate::{
-    check_joint_data, check_robot_name, in_range, indefinite_beyond_rounding, MAX_GRAVITY,
-    MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_NAME_LENGTH,
+    check_coefficient_signs, check_joint_limits, check_robot_name, in_range,
+    indefinite_beyond_rounding, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_NAME_LENGTH,
 };
 use crate::parse::{Error, ErrorKind, Location};
 use nalgebra::DVector;
@@ -119,13 +119,14 @@ fn check_body(body: &Body) -> Result<(), (String, ErrorKind)> {
     for value in inertia.about_com.iter().flatten() {
         in_range(*value, "an inertia", MAX_INERTIA, "kg m^2").map_err(named("link.inertia"))?;
     }
-    check_joint_data(&body.actuator, &body.limits)
+    check_joint_limits(&body.actuator, &body.limits)
         .map_err(|(field, kind)| (field.to_string(), kind))
 }
 
-/// A body's mass not negative, its inertia symmetric and positive
-/// semi-definite to CAD rounding.
+/// A body's mass, armature and friction not negative, its inertia
+/// symmetric and positive semi-definite to CAD rounding.
 fn check_physical(body: &Body) -> Result<(), (&'static str, ErrorKind)> {
+    check_coefficient_signs(&body.actuator)?;
     let inertia = &body.inertia;
     if inertia.mass < 0.0 {
         return Err(("link.mass", ErrorKind::NegativeMass { mass: inertia.mass }));

@@ -73,6 +73,15 @@ pub(crate) fn check_joint_data(
     actuator: &Actuator,
     limits: &Limits,
 ) -> Result<(), (&'static str, ErrorKind)> {
+    check_coefficient_signs(actuator)?;
+    check_joint_limits(actuator, limits)
+}
+
+/// Armature and friction coefficients not negative: physics, which an
+/// identified model's parameters need not respect.
+pub(crate) fn check_coefficient_signs(
+    actuator: &Actuator,
+) -> Result<(), (&'static str, ErrorKind)> {
     let friction = &actuator.friction;
     for (field, value) in [
         ("armature", actuator.armature),
@@ -83,6 +92,15 @@ pub(crate) fn check_joint_data(
             return Err((field, ErrorKind::NegativeCoefficient { value }));
         }
     }
+    Ok(())
+}
+
+/// Limits ordered and positive, and every number of the joint's motor and
+/// limits within its range.
+pub(crate) fn check_joint_limits(
+    actuator: &Actuator,
+    limits: &Limits,
+) -> Result<(), (&'static str, ErrorKind)> {
     if let (Some(lower), Some(upper)) = (limits.lower, limits.upper) {
         if lower > upper {
             return Err(("limits", ErrorKind::InvertedLimits { lower, upper }));

@@ -1,6 +1,7 @@
-//! Mutation tests of the front ends: every bundled robot file and every
-//! thesis scenario, mutated byte by byte, is either accepted or rejected
-//! with one line that names the file; nothing panics. The generator's CLI on
+//! Mutation tests of the front ends: every bundled robot file, every
+//! thesis scenario and a samples file for identification, mutated byte by
+//! byte, is either accepted or rejected with one line that names the file;
+//! nothing panics. excite over options far outside their range ends. The generator's CLI on
 //! mutated files exits 0 or 2, and writes nothing when it refuses.
 
 use projdyn_codegen::parse::parse_robot;
@@ -20,6 +21,78 @@ fn texts(folder: &str) -> Vec<String> {
         .map(|p| std::fs::read_to_string(p).unwrap())
         .filter(|t| !t.contains("\nurdf:"))
         .collect()
+}
+
+/// The PHANTOM's samples as `projdyn identify` reads them: the first 300
+/// rows of its committed excitation with constant torques added.
+fn samples_text() -> String {
+    let text = std::fs::read_to_string(
+        workspace().join("scenarios/identification/phantom_omni_excitation.csv"),
+    )
+    .unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{},tau1,tau2,tau3\n", lines.next().unwrap());
+    for line in lines.take(300) {
+        out.push_str(&format!("{line},0.01,0.02,0.005\n"));
+    }
+    out
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, failure_persistence: None, ..Default::default() })]
+
+    /// A mutated samples file is read, prepared and fitted, or refused with
+    /// one line naming it; nothing panics or hangs (huge values, shuffled
+    /// or repeated times, lone CRs, missing columns).
+    #[test]
+    fn mutated_samples_files_never_panic(seed in proptest::prelude::any::<u64>()) {
+        use projdyn_ident::measured::{observations, Preparation};
+        let text = mutate(&samples_text(), seed);
+        let check = |m: String| {
+            proptest::prop_assert!(m.starts_with("mutated.csv") && !m.contains('\n'), "{}", m);
+            Ok(())
+        };
+        match projdyn_input::table::read_table(text.as_bytes(), "mutated.csv", 1 << 24) {
+            Err(e) => check(e.to_string())?,
+            Ok(table) => match observations::<3>(&table, &Preparation::default()) {
+                Err(e) => check(e.to_string())?,
+                Ok(prepared) => {
+                    let fit = projdyn_ident::identify(&projdyn_robots::phantom_omni::PhantomOmni, &prepared.observations);
+                    if let Ok(fit) = fit {
+                        proptest::prop_assert!(fit.values.iter().all(|v| v.is_finite()));
+                    }
+                }
+            },
+        }
+    }
+
+    /// excite over options far outside their range ends at once, with a
+    /// trajectory whose period is finite and condition bounded, or an error.
+    #[test]
+    fn excite_ends_for_any_options(
+        log_frequency in -320.0f64..300.0,
+        harmonics in 0usize..30,
+        samples in 0usize..300,
+        seed in proptest::prelude::any::<u64>(),
+    ) {
+        use projdyn_ident::excite::{excite, ExciteOptions, MAX_CONDITION};
+        let options = ExciteOptions {
+            harmonics,
+            frequency: 10f64.powf(log_frequency),
+            iterations: 3,
+            samples,
+            seed,
+        };
+        let robot = projdyn_robots::phantom_omni::PhantomOmni;
+        if let Ok(e) = excite::<
+            _,
+            3,
+            { projdyn_robots::phantom_omni::STANDARD_PARAMETER_COUNT },
+            { projdyn_robots::phantom_omni::BASE_PARAMETER_COUNT },
+        >(&robot, &options) {
+            proptest::prop_assert!(e.period().is_finite() && e.condition <= MAX_CONDITION);
+        }
+    }
 }
 
 proptest::proptest! {

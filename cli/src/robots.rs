@@ -55,16 +55,10 @@ pub(crate) fn check_tip(robot: &str, tip: Option<&str>) -> Result<(), Error> {
     ))
 }
 
-/// Whether `robot` names a robot file rather than a bundled robot: it has
-/// a folder or a robot file's extension, or is a file that exists.
+/// Whether `robot` names a robot file rather than a bundled robot
+/// ([`projdyn_jit::names_a_robot_file`], the path as given).
 pub(crate) fn is_robot_file(robot: &str) -> bool {
-    let path = std::path::Path::new(robot);
-    robot.contains('/')
-        || robot.contains(std::path::MAIN_SEPARATOR)
-        || path
-            .extension()
-            .is_some_and(|e| e == "yaml" || e == "yml" || e == "urdf")
-        || path.is_file()
+    projdyn_jit::names_a_robot_file(robot, std::path::Path::new(robot))
 }
 
 /// The most joints a robot file may have for the commands that take its
@@ -84,12 +78,7 @@ pub(crate) fn load(
     let loaded =
         projdyn_jit::Robot::load(robot.as_ref(), robot, &options).map_err(|e| match e {
             // The robot file's own location (file:line:col, joint, field), kept whole.
-            projdyn_jit::Error::Robot(e) => Error {
-                location: e.location,
-                kind: projdyn_input::ErrorKind::Invalid {
-                    message: e.kind.to_string(),
-                },
-            },
+            projdyn_jit::Error::Robot(e) => Error::from(e),
             other => Error::invalid(robot, "", other.to_string()),
         })?;
     if loaded.dof() > MAX_LOADED_DOF {

@@ -36,7 +36,7 @@ pub mod typed;
 pub use compile::Compilation;
 pub use error::Error;
 pub use projdyn_codegen::functions::{Function, Part};
-pub use robot::{LoadOptions, Robot, MAX_DOF};
+pub use robot::{names_a_robot_file, LoadOptions, Robot, MAX_DOF};
 pub use typed::Typed;
 
 /// The two-ways-in page's example, compiled and run as a doctest.

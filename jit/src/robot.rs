@@ -67,6 +67,19 @@ pub struct Robot {
     _code: Code,
 }
 
+/// Whether `name` (as a user wrote it, `path` where it resolves) names a
+/// robot file rather than a bundled robot: it has a folder or a robot
+/// file's extension (`.yaml`, `.yml`, `.urdf`), or is a file that exists.
+/// The rule the CLI and the scenario runner share.
+pub fn names_a_robot_file(name: &str, path: &Path) -> bool {
+    name.contains('/')
+        || name.contains(std::path::MAIN_SEPARATOR)
+        || Path::new(name)
+            .extension()
+            .is_some_and(|e| e == "yaml" || e == "yml" || e == "urdf")
+        || path.is_file()
+}
+
 impl Robot {
     /// Loads a robot file (robot YAML of either form, or a `.urdf` with
     /// `options.tip`) and compiles its functions. `display` names the file

@@ -125,12 +125,7 @@ fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>,
     };
     let loaded = Robot::load(&path, &display, &options).map_err(|e| match e {
         // The robot file's own location (file:line:col, joint, field), kept whole.
-        projdyn_jit::Error::Robot(e) => Error::from(projdyn_input::Error {
-            location: e.location,
-            kind: projdyn_input::ErrorKind::Invalid {
-                message: e.kind.to_string(),
-            },
-        }),
+        projdyn_jit::Error::Robot(e) => Error::from(projdyn_input::Error::from(e)),
         other => Error::invalid(&s.file, field, format!("{display}: {other}")),
     })?;
     Ok(Arc::new(loaded))

@@ -351,6 +351,19 @@ pub struct Warning {
     pub kind: ErrorKind,
 }
 
+/// A robot file's problem as any tool reports one: its location (file,
+/// line:col, joint, field) kept whole, the kind as its message.
+impl From<Error> for projdyn_input::Error {
+    fn from(e: Error) -> Self {
+        projdyn_input::Error {
+            location: e.location,
+            kind: projdyn_input::ErrorKind::Invalid {
+                message: e.kind.to_string(),
+            },
+        }
+    }
+}
+
 impl From<Warning> for Error {
     fn from(warning: Warning) -> Self {
         Error {

@@ -100,13 +100,14 @@ fn resolve(
 ) -> Result<Resolved, Error> {
     let path = folder.join(name);
     let bundled = projdyn_robots::ROBOTS.contains(&name);
-    if bundled && tip.is_none() && !names_a_file(name, &path) {
+    let names_a_file = projdyn_jit::names_a_robot_file(name, &path);
+    if bundled && tip.is_none() && !names_a_file {
         return Ok(Resolved {
             source: RobotSource::Bundled(name.to_string()),
             joints: bundled_joint_names(name),
         });
     }
-    if bundled && !names_a_file(name, &path) {
+    if bundled && !names_a_file {
         return Err(Error::invalid(
             file,
             field,
@@ -115,7 +116,7 @@ fn resolve(
             ),
         ));
     }
-    if !names_a_file(name, &path) {
+    if !names_a_file {
         return Err(Error::invalid(
             file,
             field,
@@ -136,14 +137,9 @@ fn resolve(
             ),
         ));
     }
-    let loaded =
-        projdyn_codegen::parse::load_chain(&path, &beside(file, name), tip).map_err(|e| Error {
-            // The robot file's own location (file:line:col, joint, field).
-            location: e.location,
-            kind: ErrorKind::Invalid {
-                message: e.kind.to_string(),
-            },
-        })?;
+    let loaded = projdyn_codegen::parse::load_chain(&path, &beside(file, name), tip)
+        // The robot file's own location (file:line:col, joint, field).
+        .map_err(|e| Error::from(projdyn_input::Error::from(e)))?;
     Ok(Resolved {
         joints: loaded.chain.bodies.iter().map(|b| b.name.clone()).collect(),
         source: RobotSource::File {
@@ -163,17 +159,6 @@ fn beside(file: &str, name: &str) -> String {
         .join(name)
         .display()
         .to_string()
-}
-
-/// Whether `name` is a robot file rather than a bundled robot: it has a
-/// folder or a robot file's extension, or is a file that exists.
-fn names_a_file(name: &str, path: &Path) -> bool {
-    name.contains('/')
-        || name.contains(std::path::MAIN_SEPARATOR)
-        || Path::new(name)
-            .extension()
-            .is_some_and(|e| e == "yaml" || e == "yml" || e == "urdf")
-        || path.is_file()
 }
 
 /// A bundled robot's joint names.

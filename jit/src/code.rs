@@ -11,7 +11,7 @@
 //!   and every part's length against what it was lowered with, before the
 //!   call;
 //! - the code is pure arithmetic on those pointers and the stack, plus one
-//!   call of [`sin_cos`]: it does not unwind, allocate or keep a pointer;
+//!   call of [`sin_cos`] (for angles past the runtime's trig limit): it does not unwind, allocate or keep a pointer;
 //! - the memory it lives in is freed only when [`Code`] is dropped, which
 //!   owns every function pointer: nothing can call it afterwards.
 
@@ -95,6 +95,7 @@ impl Compiled {
     /// slice of `parts` of the same position. `None` (and nothing called)
     /// if the argument count, an argument's length, the part count or a
     /// part's length is not the function's.
+    #[inline]
     pub fn call(&self, arguments: &[&[f64]], parts: &mut [&mut [f64]]) -> Option<()> {
         if arguments.len() != self.arguments
             || arguments.iter().any(|a| a.len() != self.dof)
@@ -176,8 +177,9 @@ impl std::fmt::Debug for Code {
 /// The sines and cosines of `count` angles at `angles`, written to `sines`
 /// and `cosines`: the runtime's batched `sin_cos` (the one the generated
 /// code calls), four lanes at a time, on the runtime's CPU path (AVX2 and
-/// FMA where the CPU has them). Compiled code calls it once per function,
-/// with three stack arrays of `count` entries.
+/// FMA where the CPU has them). Compiled code takes its sines and cosines
+/// inline (`crate::trig`) and calls this only when an angle is past the
+/// runtime's limit or NaN, with three stack arrays of `count` entries.
 ///
 /// # Safety
 /// Each pointer addresses `count` valid `f64`s (compiled code passes its own

@@ -9,13 +9,17 @@
 //!   parts      where each part of the result goes (`Function::parts`), written in place
 //!   constants  every literal of the function, loaded where it is used, so
 //!              the load folds into the instruction that reads it
-//!   sines      every angle's sine and cosine from one call of the runtime's
-//!              batched sin_cos (`code::sin_cos`), before the rest
+//!   sines      every angle's sine and cosine before the rest, inline on
+//!              pairs of lanes (`trig`); angles past the runtime's LIMIT or
+//!              NaN call its batched sin_cos (`code::sin_cos`) instead
+//!   operands   the computed ones first, the loaded ones last: a load just
+//!              before its user folds into it as a memory operand
 //!   x y + c    one fused multiply-add where the host has FMA and the product
 //!              feeds only that sum, the emitter's own rule
 //!   outputs    each result entry stored in the order `Function::outputs` gives
 //! ```
 
+use crate::trig::{sin_cos_all, Constants, Slots};
 use cranelift_codegen::ir::{
     types, AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlotData, StackSlotKind,
     Value,
@@ -68,6 +72,31 @@ pub struct Lowered {
     pub angles: usize,
 }
 
+/// The function's constant table, as the inline trig reads it: each
+/// coefficient twice, loaded as one f64x2.
+struct Pool<'a> {
+    table: &'a mut Vec<f64>,
+    /// Each pair's offset in the table, by the coefficient's bits.
+    index: &'a mut HashMap<u64, usize>,
+    base: Value,
+}
+
+impl Constants for Pool<'_> {
+    fn splat(&mut self, builder: &mut FunctionBuilder, c: f64) -> Value {
+        let table = &mut *self.table;
+        let at = *self.index.entry(c.to_bits()).or_insert_with(|| {
+            table.extend([c, c]);
+            table.len() - 2
+        });
+        // Not `aligned`: the table is 8-byte aligned, and AVX's memory
+        // operands need no more.
+        let flags = MemFlagsData::new().with_notrap().with_readonly();
+        builder
+            .ins()
+            .load(types::F64X2, flags, self.base, (8 * at) as i32)
+    }
+}
+
 /// How each reached node's value is had.
 struct State<'a, 'b> {
     lowering: &'a Lowering<'a>,
@@ -77,6 +106,8 @@ struct State<'a, 'b> {
     /// Each literal's slot in the constant table.
     constant_slots: &'a mut Vec<f64>,
     constant_index: HashMap<u64, usize>,
+    /// Each coefficient pair's slot (the inline trig's), apart from the scalars'.
+    pair_index: HashMap<u64, usize>,
     values: Vec<Option<Value>>,
     /// Where each sine and cosine lies after the batched call: its slot and offset.
     trig_slots: HashMap<Id, (cranelift_codegen::ir::StackSlot, i32)>,
@@ -118,6 +149,7 @@ pub fn lower(
         constants,
         constant_slots: &mut constant_slots,
         constant_index: HashMap::new(),
+        pair_index: HashMap::new(),
         values: vec![None; graph.nodes().len()],
         trig_slots: HashMap::new(),
         uses,
@@ -172,8 +204,8 @@ impl State<'_, '_> {
         }
     }
 
-    /// Every angle's sine and cosine in one call: the angles gathered into a
-    /// stack slot, the results read back from two more.
+    /// Every angle's sine and cosine before the rest ([`crate::trig`]):
+    /// inline, two per vector, into two stack slots each use reads again.
     fn trig(&mut self, reachable: &[bool], sin_cos: FuncRef) {
         let graph = self.lowering.graph;
         let mut angles: Vec<Id> = Vec::new();
@@ -188,28 +220,43 @@ impl State<'_, '_> {
             return;
         }
         self.lowered.angles = angles.len();
-        let bytes = (8 * angles.len()) as u32;
+        // Whole pairs: the inline path stores two lanes at a time.
+        let bytes = (16 * angles.len().div_ceil(2)) as u32;
         let slot = |b: &mut FunctionBuilder| {
-            b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 3))
+            b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 4))
         };
-        let (x_slot, sin_slot, cos_slot) =
-            (slot(self.builder), slot(self.builder), slot(self.builder));
-        for (k, &angle) in angles.iter().enumerate() {
-            let value = self.value(angle);
-            self.builder
-                .ins()
-                .stack_store(types::I64, value, x_slot, (8 * k) as i32);
-        }
-        let address = |b: &mut FunctionBuilder, slot| b.ins().stack_addr(types::I64, slot, 0);
-        let x = address(self.builder, x_slot);
-        let s = address(self.builder, sin_slot);
-        let c = address(self.builder, cos_slot);
-        let count = self.builder.ins().iconst(types::I64, angles.len() as i64);
-        self.builder.ins().call(sin_cos, &[x, count, s, c]);
+        let slots = Slots {
+            angles: slot(self.builder),
+            sines: slot(self.builder),
+            cosines: slot(self.builder),
+        };
+        let values: Vec<Value> = angles.iter().map(|&a| self.value(a)).collect();
+        let count = angles.len() as i64;
+        let mut pool = Pool {
+            table: &mut *self.constant_slots,
+            index: &mut self.pair_index,
+            base: self.constants,
+        };
+        let slow = |b: &mut FunctionBuilder| {
+            let address = |b: &mut FunctionBuilder, slot| b.ins().stack_addr(types::I64, slot, 0);
+            let x = address(b, slots.angles);
+            let s = address(b, slots.sines);
+            let c = address(b, slots.cosines);
+            let count = b.ins().iconst(types::I64, count);
+            b.ins().call(sin_cos, &[x, count, s, c]);
+        };
+        sin_cos_all(
+            self.builder,
+            &mut pool,
+            self.lowering.fuse,
+            &values,
+            &slots,
+            slow,
+        );
         for (index, node) in graph.nodes().iter().enumerate() {
             let (angle, slot) = match node {
-                Node::Sin(a) if reachable[index] => (*a, sin_slot),
-                Node::Cos(a) if reachable[index] => (*a, cos_slot),
+                Node::Sin(a) if reachable[index] => (*a, slots.sines),
+                Node::Cos(a) if reachable[index] => (*a, slots.cosines),
                 _ => continue,
             };
             let k = angles.iter().position(|&a| a == angle).unwrap_or(0);
@@ -244,6 +291,31 @@ impl State<'_, '_> {
         value
     }
 
+    /// The values of an instruction's operands, the computed ones first and
+    /// the loaded ones (leaves) last: a load emitted just before the
+    /// instruction that reads it folds into it as a memory operand
+    /// (Cranelift sinks a load only past no other load), and it holds no
+    /// register while the other operands are computed.
+    fn values_of<const K: usize>(&mut self, ids: [Id; K]) -> [Value; K] {
+        let mut values = [None; K];
+        for leaves in [false, true] {
+            for (slot, &id) in values.iter_mut().zip(&ids) {
+                if self.is_leaf(id) == leaves {
+                    *slot = Some(self.value(id));
+                }
+            }
+        }
+        values.map(|v| v.unwrap_or_else(|| self.builder.ins().f64const(f64::NAN)))
+    }
+
+    /// Whether `id`'s value is loaded at each use (a literal, an argument, a sine or cosine).
+    fn is_leaf(&self, id: Id) -> bool {
+        matches!(
+            self.lowering.graph.node(id),
+            Node::Const(_) | Node::Symbol(_) | Node::Sin(_) | Node::Cos(_)
+        )
+    }
+
     fn constant(&mut self, bits: u64) -> Value {
         let slots = &mut *self.constant_slots;
         let index = *self.constant_index.entry(bits).or_insert_with(|| {
@@ -269,7 +341,7 @@ impl State<'_, '_> {
                 (Some((x, y)), _) => self.fma(x, y, false, a, false),
                 (None, Some((x, y))) => self.fma(x, y, false, b, false),
                 (None, None) => {
-                    let (a, b) = (self.value(a), self.value(b));
+                    let [a, b] = self.values_of([a, b]);
                     self.builder.ins().fadd(a, b)
                 }
             },
@@ -277,16 +349,16 @@ impl State<'_, '_> {
                 (Some((x, y)), _) => self.fma(x, y, true, a, false),
                 (None, Some((x, y))) => self.fma(x, y, false, b, true),
                 (None, None) => {
-                    let (a, b) = (self.value(a), self.value(b));
+                    let [a, b] = self.values_of([a, b]);
                     self.builder.ins().fsub(a, b)
                 }
             },
             Node::Mul(a, b) => {
-                let (a, b) = (self.value(a), self.value(b));
+                let [a, b] = self.values_of([a, b]);
                 self.builder.ins().fmul(a, b)
             }
             Node::Div(a, b) => {
-                let (a, b) = (self.value(a), self.value(b));
+                let [a, b] = self.values_of([a, b]);
                 self.builder.ins().fdiv(a, b)
             }
             Node::Neg(a) => {
@@ -316,9 +388,7 @@ impl State<'_, '_> {
     /// `±x y ± c` as one fused multiply-add (negation is exact).
     fn fma(&mut self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> Value {
         self.lowered.fused += 1;
-        let mut x = self.value(x);
-        let y = self.value(y);
-        let mut c = self.value(c);
+        let [mut x, y, mut c] = self.values_of([x, y, c]);
         if negate_x {
             x = self.builder.ins().fneg(x);
         }

@@ -328,7 +328,8 @@ impl Robot {
         self.parts(function).iter().map(Part::len).sum()
     }
 
-    fn compiled(&self, function: Function) -> Option<&Compiled> {
+    /// The compiled code of `function`, if it was compiled.
+    pub(crate) fn compiled(&self, function: Function) -> Option<&Compiled> {
         self.functions.get(function.index())?.as_ref()
     }
 

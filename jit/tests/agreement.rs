@@ -248,3 +248,42 @@ fn wrong_shapes_are_errors_that_say_what_was_expected() {
     .unwrap_err();
     assert!(bad.to_string().starts_with("tests/bad_robots/indefinite_inertia.yaml: joint 2 (elbow): link.inertia: is not positive semi-definite"), "{bad}");
 }
+
+/// The compiled code takes its sines and cosines inline, two angles per
+/// vector; an angle past `projdyn::trig::LIMIT`, or NaN, takes the
+/// runtime's function instead (libm there). Both paths give the generated
+/// module's values: every quadrant over many turns, the boundary itself,
+/// huge and non-finite angles, one odd angle among ordinary ones.
+#[test]
+fn sines_and_cosines_agree_inline_and_past_the_limit() {
+    use projdyn::RobotModel;
+    let file = "robots/panda.yaml";
+    let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
+    let loaded = robot.into_typed::<7>().unwrap();
+    let generated = projdyn_robots::panda::Panda;
+    let limit = projdyn::trig::LIMIT;
+    let odd = [
+        limit,
+        -limit,
+        limit * (1.0 + f64::EPSILON),
+        3.0e5 + 0.25,
+        -1.0e300,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    let mut rng = Rng::new(0x7_219);
+    for case in 0..2000 {
+        let mut q = SVector::<f64, 7>::from_fn(|_, _| rng.uniform(-60.0, 60.0));
+        if case % 4 == 1 {
+            q[case % 7] = odd[(case / 4) % odd.len()];
+        }
+        let (a, b) = (
+            loaded.forward_kinematics(&q),
+            generated.forward_kinematics(&q),
+        );
+        for (x, y) in a.iter().zip(b.iter()) {
+            let same = (x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-13 * y.abs().max(1.0);
+            assert!(same, "q = {q:?}: {x} against {y}");
+        }
+    }
+}

@@ -29,17 +29,24 @@ use nalgebra::ComplexField;
 pub const LIMIT: f64 = 1.0e5;
 
 /// 1.5 2^52: adding it rounds to an integer and leaves that integer in the low bits.
-const SHIFTER: f64 = 6_755_399_441_055_744.0;
+pub const SHIFTER: f64 = 6_755_399_441_055_744.0;
 
 // pi/2 = PIO2_1 + PIO2_1T to about 2^-86 (fdlibm's pio2_1, pio2_1t): PIO2_1
 // has 33 significant bits, so k * PIO2_1 and x - k * PIO2_1 are exact for
 // |k| < 2^20, and k * PIO2_1T errs by 1e-26 k: absolute errors stay below
 // 1e-20 at LIMIT. (fdlibm adds a third part only where the cancellation
 // leaves r tiny, to keep its relative accuracy; here absolute is what counts.)
-const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+/// pi/2's leading 33 bits.
+pub const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+/// pi/2 - PIO2_1.
+pub const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
 
-// fdlibm's minimax coefficients for sin and cos on [-pi/4, pi/4].
+/// fdlibm's minimax coefficients for sin on [-pi/4, pi/4]: sin r = r + r z (S1 + z S2 + ... + z^5 S6), z = r^2
+/// (public so that the run-time compiler emits the same kernel, `projdyn-jit`'s `trig`).
+pub const SIN: [f64; 6] = [S1, S2, S3, S4, S5, S6];
+/// fdlibm's minimax coefficients for cos on [-pi/4, pi/4]: cos r = 1 - z/2 + z^2 (C1 + z C2 + ... + z^5 C6).
+pub const COS: [f64; 6] = [C1, C2, C3, C4, C5, C6];
+
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;
 const S2: f64 = 8.333_333_333_322_489_461_24e-3;
 const S3: f64 = -1.984_126_982_985_794_931_34e-4;

@@ -519,3 +519,103 @@ fn an_axis_of_any_scale_is_its_direction_and_absolute_paths_print_whole() {
     assert!(message.contains("`/no/such/robot.urdf`"), "{message}");
     assert!(!message.contains("robots//no"), "{message}");
 }
+
+/// A URDF of `links` links whose shape comes from `seed`: each link hangs
+/// from a random earlier one (a deep chain, a bush or anything between),
+/// with every joint type, some names repeated, some parents missing, some
+/// joints pointing back up (cycles), some inertials broken, and the
+/// elements shuffled. Returns the text and a link to ask for as the tip.
+fn random_large_urdf(seed: u64, links: usize) -> (String, String) {
+    let mut rng = Rng::new(seed);
+    fn pick(rng: &mut Rng, n: usize) -> usize {
+        ((rng.unit() * n as f64) as usize).min(n.saturating_sub(1))
+    }
+    let chain_like = pick(&mut rng, 2) == 0;
+    // Half the files have defects; in half of all, one joint in 2,000
+    // moves, so that a tip's path has few enough joints to load.
+    let defects = pick(&mut rng, 2) == 0;
+    let moving_one_in = if pick(&mut rng, 2) == 0 { 2000 } else { 3 };
+    let mut elements = Vec::with_capacity(2 * links);
+    for i in 0..links {
+        let inertial = if (defects && pick(&mut rng, 3000) == 0) {
+            ["", "<inertial><mass value=\"-1\"/></inertial>", "<inertial><mass value=\"1e300\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"][pick(&mut rng, 3)]
+        } else {
+            "<inertial><mass value=\"0.5\"/><origin xyz=\"0.01 0 0.02\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+        };
+        let name = if (defects && pick(&mut rng, 2000) == 0) {
+            pick(&mut rng, i + 1)
+        } else {
+            i
+        };
+        elements.push(format!("<link name=\"l{name}\">{inertial}</link>"));
+        if i == 0 {
+            continue;
+        }
+        let parent = if (defects && pick(&mut rng, 1000) == 0) {
+            // A parent that does not exist, or one below: a cycle or a second parent.
+            [links + 7, i + pick(&mut rng, links - i)][pick(&mut rng, 2)]
+        } else if chain_like {
+            i - 1 - pick(&mut rng, 3).min(i - 1)
+        } else {
+            pick(&mut rng, i)
+        };
+        let kind = if (defects && pick(&mut rng, 500) == 0) {
+            ["floating", "planar", "bogus"][pick(&mut rng, 3)]
+        } else if pick(&mut rng, moving_one_in) == 0 {
+            ["revolute", "continuous", "prismatic"][pick(&mut rng, 3)]
+        } else {
+            "fixed"
+        };
+        let limit = if (defects && pick(&mut rng, 200) == 0) {
+            ""
+        } else {
+            "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>"
+        };
+        let axis = if (defects && pick(&mut rng, 500) == 0) {
+            ["0 1e300 0", "0 0 0", "nan 0 1"][pick(&mut rng, 3)]
+        } else {
+            ["0 0 1", "1 0 0"][pick(&mut rng, 2)]
+        };
+        elements.push(format!(
+            "<joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{parent}\"/><child link=\"l{i}\"/><origin xyz=\"0.001 0 0.002\" rpy=\"0 0.1 0\"/><axis xyz=\"{axis}\"/>{limit}</joint>"
+        ));
+    }
+    for k in (1..elements.len()).rev() {
+        let j = pick(&mut rng, k + 1);
+        elements.swap(k, j);
+    }
+    let tip = format!("l{}", pick(&mut rng, links + 2));
+    (
+        format!(
+            "<robot name=\"r{seed}\">\n{}\n</robot>\n",
+            elements.join("\n")
+        ),
+        tip,
+    )
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, failure_persistence: None, ..Default::default() })]
+    /// URDF at scale: random trees and chains of 500 to 20,000 links (every
+    /// joint type, repeated names, missing parents, cycles, broken
+    /// inertials, shuffled) load or are refused with one line naming the
+    /// file and at most 20 names; nothing panics, and each ends quickly
+    /// (the parser is linear: the 100,000-element test above).
+    #[test]
+    fn random_large_urdfs_load_or_are_refused_in_one_line(seed in proptest::prelude::any::<u64>(), log_links in 2.7f64..4.3) {
+        let links = 10f64.powf(log_links) as usize;
+        let (text, tip) = random_large_urdf(seed, links);
+        let display = "large.urdf";
+        for tip in [None, Some(tip.as_str())] {
+            match projdyn_codegen::parse::urdf::chain_from_urdf(&text, display, tip) {
+                Ok(urdf) => {
+                    proptest::prop_assert!(urdf.chain.dof() <= projdyn_codegen::chain::MAX_JOINTS);
+                }
+                Err(e) => {
+                    let m = e.to_string();
+                    proptest::prop_assert!(m.starts_with(display) && !m.contains('\n') && m.len() < 4000, "{}", m);
+                }
+            }
+        }
+    }
+}

@@ -55,6 +55,14 @@ fn module() -> Result<JITModule, Error> {
         .set("use_colocated_libcalls", "false")
         .map_err(|e| fail(&e))?;
     flags.set("is_pic", "false").map_err(|e| fail(&e))?;
+    // Cranelift's IR verifier checks what `lower` builds: on in debug
+    // builds (every test), off in release, where it would only cost load time.
+    let verify = if cfg!(debug_assertions) {
+        "true"
+    } else {
+        "false"
+    };
+    flags.set("enable_verifier", verify).map_err(|e| fail(&e))?;
     let isa = cranelift_native::builder()
         .map_err(|e| fail(&e))?
         .finish(settings::Flags::new(flags))

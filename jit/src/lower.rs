@@ -156,28 +156,45 @@ pub fn lower(
         lowered: Lowered::default(),
     };
     state.trig(&reachable, sin_cos);
-    for (index, _) in reachable.iter().enumerate().filter(|(_, &r)| r) {
-        let id = Id(index as u32);
-        if !state.deferred(id) {
-            state.value(id);
-        }
-    }
-    let mut remaining = lowering.outputs;
+    // Each output's place: its part's pointer and its offset there.
+    let flags = MemFlagsData::trusted().with_readonly();
+    let mut places = Vec::with_capacity(lowering.outputs.len());
     for (p, &length) in lowering.part_lengths.iter().enumerate() {
-        let flags = MemFlagsData::trusted().with_readonly();
         let part = state
             .builder
             .ins()
             .load(types::I64, flags, parts, (8 * p) as i32);
-        let (mine, rest) = remaining.split_at(length.min(remaining.len()));
-        remaining = rest;
-        for (k, &id) in mine.iter().enumerate() {
+        places.extend((0..length).map(|k| (part, (8 * k) as i32)));
+    }
+    let mut destinations: HashMap<Id, Vec<usize>> = HashMap::new();
+    for (k, &id) in lowering.outputs.iter().enumerate().take(places.len()) {
+        destinations.entry(id).or_default().push(k);
+    }
+    let mut stored = vec![false; places.len()];
+    let store = |state: &mut State, (part, offset): (Value, i32), value: Value| {
+        state
+            .builder
+            .ins()
+            .store(MemFlagsData::trusted(), value, part, offset);
+    };
+    // An output is stored as soon as it is computed: held to the end, the
+    // many entries of M or of a regressor would all be spilled.
+    for (index, _) in reachable.iter().enumerate().filter(|(_, &r)| r) {
+        let id = Id(index as u32);
+        if state.deferred(id) || state.is_leaf(id) {
+            continue;
+        }
+        let value = state.value(id);
+        for &k in destinations.get(&id).map_or(&[][..], Vec::as_slice) {
+            store(&mut state, places[k], value);
+            stored[k] = true;
+        }
+    }
+    // The outputs that are literals, arguments, sines or cosines.
+    for (k, &id) in lowering.outputs.iter().enumerate().take(places.len()) {
+        if !stored[k] {
             let value = state.value(id);
-            let offset = (8 * k) as i32;
-            state
-                .builder
-                .ins()
-                .store(MemFlagsData::trusted(), value, part, offset);
+            store(&mut state, places[k], value);
         }
     }
     let lowered = state.lowered;

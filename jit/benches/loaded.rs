@@ -4,8 +4,9 @@
 //! by batch in one run (the fastest of 30 batches each); then a load's
 //! wall time and peak memory, each in a child process of its own.
 //!
-//! `cargo bench -p projdyn-jit --bench loaded` prints the tables of
-//! BENCHMARKS.md.
+//! `cargo bench -p projdyn-jit --bench loaded --features chain-12` prints
+//! the tables of BENCHMARKS.md (without the feature, all but the 12-joint
+//! chain's speed table, whose generated module takes a minute to build).
 
 // A failed set-up is a failed benchmark.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
@@ -18,6 +19,13 @@ use projdyn_tests::{workspace, Rng};
 use std::hint::black_box;
 use std::process::Command;
 use std::time::Instant;
+
+/// The 12-joint chain's generated module (`--features chain-12`, jit/build.rs).
+#[cfg(feature = "chain-12")]
+#[allow(clippy::all, clippy::pedantic, unused)]
+mod chain_12 {
+    include!(concat!(env!("OUT_DIR"), "/chain_12.rs"));
+}
 
 const STATES: usize = 1024;
 const BATCHES: usize = 30;
@@ -205,5 +213,7 @@ fn main() {
     }
     compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
     compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
+    #[cfg(feature = "chain-12")]
+    compare(chain_12::Chain12, "jit/benches/chain_12.yaml");
     load_times();
 }

@@ -4,7 +4,7 @@
 
 use projdyn_scenario::{format, plot, run, Summary};
 use projdyn_tests::workspace;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn yaml_files(folder: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(workspace().join(folder))
@@ -94,10 +94,14 @@ fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
             .unwrap();
         let display = format!("robots/{name}.yaml");
         relabel.push((format!(" | {display} | "), format!(" | {name} | ")));
+        let chain = projdyn_codegen::parse::load_chain(Path::new(path), &display, None)
+            .unwrap()
+            .chain;
         scenario.robot = format::RobotSource::File {
             path: PathBuf::from(path),
             display,
             tip: None,
+            chain: std::sync::Arc::new(chain),
         };
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         summaries.push(Summary::of(&recording));

@@ -11,6 +11,7 @@
 
 use crate::error::Error;
 use crate::format::{ModelSource, RobotSource, Scenario};
+use projdyn_codegen::chain::Chain;
 use projdyn_jit::{Function, LoadOptions, Robot};
 use std::path::Path;
 use std::sync::Arc;
@@ -97,8 +98,16 @@ fn identified(
 
 /// A robot compiled with the functions a run calls.
 fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>, Error> {
-    let (path, display, tip) = match robot {
-        RobotSource::File { path, display, tip } => (path.clone(), display.clone(), tip.clone()),
+    let options = LoadOptions {
+        functions: run_functions(),
+        ..LoadOptions::default()
+    };
+    let (loaded, display) = match robot {
+        // Read and checked when the scenario was loaded.
+        RobotSource::File { chain, display, .. } => (
+            Robot::from_chain(Chain::clone(chain), &options),
+            display.clone(),
+        ),
         RobotSource::Bundled(name) => {
             let file = projdyn_robots::ROBOT_FILES
                 .iter()
@@ -115,15 +124,11 @@ fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>,
                     ),
                 ));
             }
-            (file.clone(), file.display().to_string(), None)
+            let display = file.display().to_string();
+            (Robot::load(&file, &display, &options), display)
         }
     };
-    let options = LoadOptions {
-        tip,
-        functions: run_functions(),
-        ..LoadOptions::default()
-    };
-    let loaded = Robot::load(&path, &display, &options).map_err(|e| match e {
+    let loaded = loaded.map_err(|e| match e {
         // The robot file's own location (file:line:col, joint, field), kept whole.
         projdyn_jit::Error::Robot(e) => Error::from(projdyn_input::Error::from(e)),
         other => Error::invalid(&s.file, field, format!("{display}: {other}")),

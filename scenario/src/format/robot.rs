@@ -146,6 +146,7 @@ fn resolve(
             path,
             display: name.to_string(),
             tip: tip.map(str::to_string),
+            chain: std::sync::Arc::new(loaded.chain),
         },
     })
 }

@@ -278,6 +278,10 @@ pub enum RobotSource {
         display: String,
         /// The tip link of a URDF file.
         tip: Option<String>,
+        /// The chain read from the file when the scenario was loaded: the
+        /// run compiles this, so the file is read once and cannot change
+        /// between the check and the run.
+        chain: std::sync::Arc<projdyn_codegen::chain::Chain>,
     },
 }
 

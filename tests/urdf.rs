@@ -537,12 +537,12 @@ fn random_large_urdf(seed: u64, links: usize) -> (String, String) {
     let moving_one_in = if pick(&mut rng, 2) == 0 { 2000 } else { 3 };
     let mut elements = Vec::with_capacity(2 * links);
     for i in 0..links {
-        let inertial = if (defects && pick(&mut rng, 3000) == 0) {
+        let inertial = if defects && pick(&mut rng, 3000) == 0 {
             ["", "<inertial><mass value=\"-1\"/></inertial>", "<inertial><mass value=\"1e300\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"][pick(&mut rng, 3)]
         } else {
             "<inertial><mass value=\"0.5\"/><origin xyz=\"0.01 0 0.02\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
         };
-        let name = if (defects && pick(&mut rng, 2000) == 0) {
+        let name = if defects && pick(&mut rng, 2000) == 0 {
             pick(&mut rng, i + 1)
         } else {
             i
@@ -551,7 +551,7 @@ fn random_large_urdf(seed: u64, links: usize) -> (String, String) {
         if i == 0 {
             continue;
         }
-        let parent = if (defects && pick(&mut rng, 1000) == 0) {
+        let parent = if defects && pick(&mut rng, 1000) == 0 {
             // A parent that does not exist, or one below: a cycle or a second parent.
             [links + 7, i + pick(&mut rng, links - i)][pick(&mut rng, 2)]
         } else if chain_like {
@@ -559,19 +559,19 @@ fn random_large_urdf(seed: u64, links: usize) -> (String, String) {
         } else {
             pick(&mut rng, i)
         };
-        let kind = if (defects && pick(&mut rng, 500) == 0) {
+        let kind = if defects && pick(&mut rng, 500) == 0 {
             ["floating", "planar", "bogus"][pick(&mut rng, 3)]
         } else if pick(&mut rng, moving_one_in) == 0 {
             ["revolute", "continuous", "prismatic"][pick(&mut rng, 3)]
         } else {
             "fixed"
         };
-        let limit = if (defects && pick(&mut rng, 200) == 0) {
+        let limit = if defects && pick(&mut rng, 200) == 0 {
             ""
         } else {
             "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>"
         };
-        let axis = if (defects && pick(&mut rng, 500) == 0) {
+        let axis = if defects && pick(&mut rng, 500) == 0 {
             ["0 1e300 0", "0 0 0", "nan 0 1"][pick(&mut rng, 3)]
         } else {
             ["0 0 1", "1 0 0"][pick(&mut rng, 2)]

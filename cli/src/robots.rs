@@ -64,7 +64,7 @@ pub(crate) fn is_robot_file(robot: &str) -> bool {
 /// The most joints a robot file may have for the commands that take its
 /// joint count as a type (identify, excite): each count is one copy of
 /// their code in the binary.
-pub(crate) const MAX_LOADED_DOF: usize = 12;
+pub(crate) const MAX_LOADED_DOF: usize = projdyn_jit::MAX_TYPED_DOF;
 
 /// A robot file loaded at run time (projdyn-jit), for a command.
 pub(crate) fn load(
@@ -129,19 +129,12 @@ pub(crate) fn regressed<const N: usize>(
 /// `BaseRegressor<N>` and the constant `$n` its joint count (1 to
 /// MAX_LOADED_DOF): `dispatch_loaded!(robot, model, N => f::<_, N>(&model))`.
 macro_rules! dispatch_loaded {
-    ($robot:expr, $model:ident, $n:ident => $body:expr) => {
-        crate::robots::dispatch_loaded!(@arms $robot, $model, $n, $body, 1 2 3 4 5 6 7 8 9 10 11 12)
-    };
-    (@arms $robot:expr, $model:ident, $n:ident, $body:expr, $($k:literal)*) => {{
+    ($robot:expr, $model:ident, $n:ident => $body:expr) => {{
         let robot = $robot;
-        match robot.dof() {
-            $($k => {
-                const $n: usize = $k;
-                let $model = crate::robots::regressed::<$n>(&robot)?;
-                $body
-            })*
-            _ => unreachable!("load() refuses robot files of more joints"),
-        }
+        projdyn_jit::with_joint_count!(robot.dof(), $n => {
+            let $model = crate::robots::regressed::<$n>(&robot)?;
+            $body
+        }, _ => unreachable!("load() refuses robot files of more joints"))
     }};
 }
 pub(crate) use dispatch_loaded;

@@ -39,7 +39,7 @@ pub use compile::Compilation;
 pub use error::Error;
 pub use projdyn_codegen::functions::{Function, Part};
 pub use robot::{names_a_robot_file, LoadOptions, Robot, MAX_DOF};
-pub use typed::Typed;
+pub use typed::{Typed, MAX_TYPED_DOF};
 
 /// The two-ways-in page's example, compiled and run as a doctest.
 #[cfg(doctest)]

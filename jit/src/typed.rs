@@ -24,6 +24,40 @@ use projdyn::RobotModel;
 use projdyn_codegen::functions::Function;
 use std::sync::Arc;
 
+/// The joint counts [`with_joint_count!`](crate::with_joint_count) turns
+/// into a type: 1 to 12. Each count is one copy, in the binary, of whatever
+/// its caller runs on a `Typed<N>` (the CLI's and the scenario runner's
+/// loops), so the bound is set by build time, not by the loader
+/// ([`crate::MAX_DOF`]).
+pub const MAX_TYPED_DOF: usize = 12;
+
+/// Runs `$body` with `$n` a `const usize` equal to `$dof` when it is 1 to
+/// [`MAX_TYPED_DOF`], else `$other`: the one match from a joint count known
+/// at run time to the type `Typed<N>` needs.
+///
+/// ```
+/// fn joints<const N: usize>() -> usize { N }
+/// let dof = 7;
+/// let n = projdyn_jit::with_joint_count!(dof, N => joints::<N>(), _ => 0);
+/// assert_eq!(n, 7);
+/// assert_eq!(projdyn_jit::with_joint_count!(13, N => joints::<N>(), _ => 0), 0);
+/// ```
+#[macro_export]
+macro_rules! with_joint_count {
+    ($dof:expr, $n:ident => $body:expr, _ => $other:expr) => {
+        $crate::with_joint_count!(@arms $dof, $n, $body, $other, 1 2 3 4 5 6 7 8 9 10 11 12)
+    };
+    (@arms $dof:expr, $n:ident, $body:expr, $other:expr, $($k:literal)*) => {
+        match $dof {
+            $($k => {
+                const $n: usize = $k;
+                $body
+            })*
+            _ => $other,
+        }
+    };
+}
+
 /// A loaded robot of `N` joints, with `P` standard and `B` base parameters
 /// for identification (`Robot::into_typed_parameters`); `P = B = 0` when
 /// only the dynamics are wanted (`Robot::into_typed`). Cloning shares the

@@ -74,27 +74,20 @@ pub fn run_streaming(
         return Err(Error::invalid(&scenario.file, "robot", message));
     };
     // One copy of the loop per joint count, for generated and compiled robots alike.
-    macro_rules! compiled {
-        ($($n:literal)*) => {
-            match plant.dof() {
-                $($n => {
-                    let typed = typed::<$n>(plant, scenario, "robot")?;
-                    with_models::<$n>(&typed, controller, scenario, &mut watch)
-                })*
-                dof => Err(Error::invalid(
-                    &scenario.file,
-                    "robot",
-                    format!("{} has {dof} joints; a scenario runs robots of 1 to {MAX_DOF}", scenario.robot.label()),
-                )),
-            }
-        };
-    }
-    compiled!(1 2 3 4 5 6 7 8 9 10 11 12)
+    let dof = plant.dof();
+    projdyn_jit::with_joint_count!(dof, N => {
+        let typed = typed::<N>(plant, scenario, "robot")?;
+        with_models::<N>(&typed, controller, scenario, &mut watch)
+    }, _ => Err(Error::invalid(
+        &scenario.file,
+        "robot",
+        format!("{} has {dof} joints; a scenario runs robots of 1 to {MAX_DOF}", scenario.robot.label()),
+    )))
 }
 
 /// The most joints a scenario's robot may have: each count is one copy of
 /// the simulation loop and the laws in the binary.
-pub const MAX_DOF: usize = 12;
+pub const MAX_DOF: usize = projdyn_jit::MAX_TYPED_DOF;
 
 /// A compiled robot as a model of `N` joints.
 fn typed<const N: usize>(

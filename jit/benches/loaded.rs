@@ -1,7 +1,7 @@
 //! The loaded (compiled in memory) robot against the generated module, as
 //! users call them: each function over a table of 1,024 distinct random
 //! states, called through a function pointer, the two alternating batch
-//! by batch in one run (the fastest of 30 batches each); then a load's
+//! by batch in one run (the fastest of 100 batches each); then a load's
 //! wall time and peak memory, each in a child process of its own.
 //!
 //! `cargo bench -p projdyn-jit --bench loaded --features chain-12` prints
@@ -28,7 +28,7 @@ mod chain_12 {
 }
 
 const STATES: usize = 1024;
-const BATCHES: usize = 30;
+const BATCHES: usize = 100;
 
 /// One state of the table.
 struct State<const N: usize> {

@@ -20,6 +20,7 @@
 //! | [`robot`] | [`Robot`]: the loaded robot, its constants, its functions on slices or nalgebra's dynamic types |
 //! | [`typed`] | [`Typed`]: a loaded robot as `projdyn::RobotModel<N>` (and the parameter and payload traits) |
 //! | [`lower`] | one function of the graph as Cranelift IR |
+//! | [`schedule`] | the order of a function's instructions: list scheduling with a register-pressure switch |
 //! | [`trig`] | the runtime's batched sine and cosine as Cranelift IR, inline |
 //! | [`compile`] | the host's instruction set, the module, the sizes |
 //! | [`code`] | the one module with `unsafe`: calling and freeing compiled code |
@@ -32,6 +33,7 @@ pub mod compile;
 pub mod error;
 pub mod lower;
 pub mod robot;
+pub mod schedule;
 pub mod trig;
 pub mod typed;
 

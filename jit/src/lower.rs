@@ -1,7 +1,7 @@
 //! One function of the expression graph as Cranelift IR: the graph after
 //! hash-consing is straight-line SSA, so each node it reaches becomes one
-//! instruction, in graph order (children before parents), the order the
-//! Rust emitter writes its statements in.
+//! instruction, in the order [`crate::schedule`] gives (children before
+//! parents).
 //!
 //! ```text
 //! fn(a0: *const f64, a1: *const f64, a2: *const f64, parts: *const *mut f64, constants: *const f64)
@@ -14,11 +14,14 @@
 //!              NaN call its batched sin_cos (`code::sin_cos`) instead
 //!   operands   the computed ones first, the loaded ones last: a load just
 //!              before its user folds into it as a memory operand
+//!   order      the instructions list-scheduled (`schedule`): the longest
+//!              path first while few values are live, else what frees one
 //!   x y + c    one fused multiply-add where the host has FMA and the product
 //!              feeds only that sum, the emitter's own rule
 //!   outputs    each result entry stored in the order `Function::outputs` gives
 //! ```
 
+use crate::schedule::schedule;
 use crate::trig::{sin_cos_all, Constants, Slots};
 use cranelift_codegen::ir::{
     types, AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlotData, StackSlotKind,
@@ -179,11 +182,13 @@ pub fn lower(
     };
     // An output is stored as soon as it is computed: held to the end, the
     // many entries of M or of a regressor would all be spilled.
-    for (index, _) in reachable.iter().enumerate().filter(|(_, &r)| r) {
-        let id = Id(index as u32);
-        if state.deferred(id) || state.is_leaf(id) {
-            continue;
-        }
+    let units: Vec<Id> = (0..reachable.len())
+        .filter(|&i| reachable[i])
+        .map(|i| Id(i as u32))
+        .filter(|&id| !state.deferred(id) && !state.is_leaf(id))
+        .collect();
+    let order = schedule(state.lowering.graph, &units, |id| state.is_leaf(id));
+    for id in order {
         let value = state.value(id);
         for &k in destinations.get(&id).map_or(&[][..], Vec::as_slice) {
             store(&mut state, places[k], value);

@@ -319,15 +319,14 @@ impl State<'_, '_> {
     /// (Cranelift sinks a load only past no other load), and it holds no
     /// register while the other operands are computed.
     fn values_of<const K: usize>(&mut self, ids: [Id; K]) -> [Value; K] {
-        let mut values = [None; K];
-        for leaves in [false, true] {
-            for (slot, &id) in values.iter_mut().zip(&ids) {
-                if self.is_leaf(id) == leaves {
-                    *slot = Some(self.value(id));
-                }
+        // Computed values are kept (`value` emits each once); leaves are
+        // loaded at each call, so here, last.
+        for &id in &ids {
+            if !self.is_leaf(id) {
+                self.value(id);
             }
         }
-        values.map(|v| v.unwrap_or_else(|| self.builder.ins().f64const(f64::NAN)))
+        ids.map(|id| self.value(id))
     }
 
     /// Whether `id`'s value is loaded at each use (a literal, an argument, a sine or cosine).

@@ -425,7 +425,10 @@ impl Robot {
         Ok(compiled)
     }
 
-    fn call_parts(
+    /// Runs `compiled` (the code of `function`, its arguments checked) and
+    /// finishes what the code leaves to Rust (the forward dynamics
+    /// derivatives' products with M^-1).
+    pub(crate) fn call_parts(
         &self,
         function: Function,
         compiled: &Compiled,

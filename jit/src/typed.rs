@@ -134,19 +134,14 @@ impl<const N: usize, const P: usize, const B: usize> Typed<N, P, B> {
             *slice = argument.as_slice();
         }
         let arguments = &slices[..arguments.len().min(3)];
-        // The compiled function directly (it checks every length itself):
-        // the robot's own checks and names are for its callers with slices
-        // of any length; here they cost as much as a short function. The
-        // forward dynamics derivatives finish on the robot's side.
-        let called = match self.robot.compiled(function) {
-            Some(compiled) if function != Function::ForwardDynamicsDerivatives => {
-                compiled.call(arguments, parts).is_some()
-            }
-            _ => self
-                .robot
-                .evaluate_parts(function, arguments, parts)
-                .is_ok(),
-        };
+        // The compiled function without the robot's named checks (the code
+        // checks every length itself): those are for callers with slices of
+        // any length, and here they cost as much as a short function.
+        let called = self.robot.compiled(function).is_some_and(|compiled| {
+            self.robot
+                .call_parts(function, compiled, arguments, parts)
+                .is_ok()
+        });
         if !called {
             for part in parts.iter_mut() {
                 part.fill(f64::NAN);

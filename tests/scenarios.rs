@@ -98,9 +98,7 @@ fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
             .unwrap()
             .chain;
         scenario.robot = format::RobotSource::File {
-            path: PathBuf::from(path),
             display,
-            tip: None,
             chain: std::sync::Arc::new(chain),
         };
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));

@@ -143,9 +143,7 @@ fn resolve(
     Ok(Resolved {
         joints: loaded.chain.bodies.iter().map(|b| b.name.clone()).collect(),
         source: RobotSource::File {
-            path,
             display: name.to_string(),
-            tip: tip.map(str::to_string),
             chain: std::sync::Arc::new(loaded.chain),
         },
     })

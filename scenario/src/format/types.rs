@@ -272,15 +272,11 @@ pub enum RobotSource {
     Bundled(String),
     /// A robot file, compiled when the run starts (`projdyn_jit`).
     File {
-        /// The file, resolved against the scenario's folder.
-        path: std::path::PathBuf,
         /// The file as the scenario names it.
         display: String,
-        /// The tip link of a URDF file.
-        tip: Option<String>,
-        /// The chain read from the file when the scenario was loaded: the
-        /// run compiles this, so the file is read once and cannot change
-        /// between the check and the run.
+        /// The chain read from the file (its tip applied, for a URDF) when
+        /// the scenario was loaded: the run compiles this, so the file is
+        /// read once and cannot change between the check and the run.
         chain: std::sync::Arc<projdyn_codegen::chain::Chain>,
     },
 }

@@ -366,21 +366,29 @@ fn operational_space<R: RobotModel<N>, const N: usize, const M: usize>(
             &postured(law).compute(&c.d, &reference).unwrap(),
         );
 
+        // Each choice among the torques that zero a passive joint
+        // (control.md §5.2 and §5.5) keeps the task and the contact.
         let passive = (rng.unit() * N as f64) as usize % N;
-        let under = TaskMotion {
-            actuation: Actuation::with_passive(&[passive]).unwrap(),
-            ..law
-        };
-        if let Ok(gamma) = under.compute(&c.d, &reference) {
-            assert_eq!(gamma[passive], 0.0, "{}: OS passive torque", c.label);
+        for compensation in [
+            Compensation::MinimumNorm,
+            Compensation::InertiaWeighted,
+            Compensation::Acceleration,
+        ] {
+            let mut actuation = Actuation::with_passive(&[passive]).unwrap();
+            actuation.compensation = compensation;
+            let under = TaskMotion { actuation, ..law };
+            let Ok(gamma) = under.compute(&c.d, &reference) else {
+                continue;
+            };
+            let label = format!("{}: {compensation:?}", c.label);
+            assert_eq!(gamma[passive], 0.0, "{label}: OS passive torque");
             let xdd = c.task_acceleration(&task, &c.plant(&gamma).qdd);
             assert!(
                 (xdd - xdd_des).amax() < 1e-6 * scale,
-                "{}: underactuated task xdd",
-                c.label
+                "{label}: underactuated task xdd"
             );
             let with = postured(under).compute(&c.d, &reference).unwrap();
-            assert_eq!(with[passive], 0.0, "{}: posture passive torque", c.label);
+            assert_eq!(with[passive], 0.0, "{label}: posture passive torque");
             unmoved("passive", &gamma, &with);
         }
 

@@ -16,6 +16,28 @@ use crate::linalg::Svd;
 use crate::{ConstrainedDynamics, Error};
 use nalgebra::{SMatrix, SVector};
 
+/// How a task law with passive joints chooses its torque where the task
+/// leaves a choice (docs/control.md §5.2 and §5.5). Joint laws and the
+/// hybrid laws compensate through the constraint force (4.19), which moves
+/// nothing, and do not read it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Compensation {
+    /// The thesis's (4.35): the smallest null-space torque that zeroes the
+    /// passive joints, `-N pinv((I - B) N) (I - B) J^T F`, then the posture
+    /// cut to what needs no passive torque. A torque norm is cheapest on the
+    /// light links, so they take the largest accelerations.
+    MinimumNorm,
+    /// The torque, zero on the passive joints, that gives the task its
+    /// acceleration with the joint accelerations nearest the posture's in
+    /// the kinetic-energy metric `|.|_M` (§5.5). With every joint actuated
+    /// it is the operational-space law itself.
+    #[default]
+    InertiaWeighted,
+    /// As `InertiaWeighted`, every joint's acceleration weighted alike
+    /// (`|.|`, rad/s^2 or m/s^2).
+    Acceleration,
+}
+
 /// Which joints have a motor: B = diag(beta_i), beta_i = 1 actuated, 0 passive.
 ///
 /// ```
@@ -30,6 +52,8 @@ pub struct Actuation<const N: usize> {
     /// A passive-torque residual above `relative_residual * |Gamma_in| +
     /// 1e-12` N m means the law has no solution (default 1e-8).
     pub relative_residual: f64,
+    /// How a task law chooses its torque with passive joints ([`Compensation`]).
+    pub compensation: Compensation,
 }
 
 impl<const N: usize> Default for Actuation<N> {
@@ -45,6 +69,7 @@ impl<const N: usize> Actuation<N> {
         Actuation {
             actuated: [true; N],
             relative_residual: 1e-8,
+            compensation: Compensation::default(),
         }
     }
 

@@ -20,9 +20,10 @@ mod force;
 mod force_priority;
 mod hybrid;
 mod motion;
+mod passive_task;
 mod task;
 
-pub use actuation::Actuation;
+pub use actuation::{Actuation, Compensation};
 pub use force::{force_command, JointForce, JointForceReference};
 pub use force_priority::{ForcePriority, ForcePriorityReference};
 pub use hybrid::{JointHybrid, JointHybridReference};

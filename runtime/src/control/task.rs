@@ -30,7 +30,7 @@
 //! the part of range(Q) that needs no passive torque (I - pinv(X) X).
 
 use super::force::constraint_torque;
-use super::{Actuation, Controller};
+use super::{passive_task, Actuation, Compensation, Controller};
 use crate::error::ensure_finite;
 use crate::kinematics::orientation_error;
 use crate::linalg::Svd;
@@ -474,6 +474,47 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         Ok(self.actuation.apply(&(y + d.mu * y)))
     }
 
+    /// The acceleration-level solve of docs/control.md §5.5, whatever the
+    /// actuation: the torque, zero on the passive joints, that gives the task
+    /// `xdd_des` with the joint accelerations nearest the posture's in the
+    /// metric of [`Actuation::compensation`] ([`Compensation::MinimumNorm`]
+    /// is read as [`Compensation::Acceleration`] here). [`Controller::compute`]
+    /// takes it with passive joints unless the compensation is
+    /// `MinimumNorm`; with every joint actuated, `InertiaWeighted` gives the
+    /// law of §5.1 and §5.4 on a free arm.
+    ///
+    /// # Errors
+    /// [`Error::Unsolvable`] when the actuated joints cannot give the task
+    /// its acceleration; [`Error::NonFinite`] for a non-finite posture or result.
+    pub fn compute_by_acceleration<const K: usize>(
+        &self,
+        d: &ConstrainedDynamics<N, K>,
+        xdd_des: &SVector<f64, M>,
+    ) -> Result<SVector<f64, N>, Error> {
+        let J = self.task.J(d);
+        let s = xdd_des - self.task.Jd_qd(d) + J * d.Mp_inv * (d.P * d.h - d.Dp_qd);
+        let Gamma_0 = match &self.posture {
+            Some(posture) => {
+                posture.ensure_finite()?;
+                posture.Gamma_0(d)
+            }
+            None => SVector::zeros(),
+        };
+        let beta = self.actuation.beta();
+        let Gamma = passive_task::solve(d, self.actuation.compensation, &beta, &J, &s, &Gamma_0)?;
+        self.actuation.finish(Gamma, Gamma.norm())
+    }
+
+    /// The coupling at this state (docs/control.md §5.5): the smallest
+    /// singular value of `J* = J A B pinv(B A B)`, `A = inv(Mp) P`, the task
+    /// Jacobian the actuated joints see with the passive ones moving as their
+    /// zero torque makes them (`J_a - J_p inv(M_pp) M_pa` on a free arm; `J`
+    /// when every joint is actuated). Zero where a task direction is out of
+    /// the actuated joints' reach; compare it with the fully actuated arm's.
+    pub fn coupling<const K: usize>(&self, d: &ConstrainedDynamics<N, K>) -> f64 {
+        passive_task::coupling(d, &self.actuation.beta(), &self.task.J(d))
+    }
+
     /// The null-space compensation of the passive joints (4.34-4.35).
     fn compensate_null_space<const K: usize>(
         &self,
@@ -503,6 +544,9 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMo
     ) -> Result<SVector<f64, N>, Error> {
         reference.ensure_finite()?;
         let xdd_des = self.acceleration_command(dynamics, reference);
+        if !self.actuation.is_full() && self.actuation.compensation != Compensation::MinimumNorm {
+            return self.compute_by_acceleration(dynamics, &xdd_des);
+        }
         let force = self.task_force(dynamics, &xdd_des)?;
         let Gamma = self.compensate_null_space(dynamics, &force)?;
         let Gamma_post = self.posture_torque(dynamics, &force)?;

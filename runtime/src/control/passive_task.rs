@@ -73,7 +73,7 @@ pub(super) fn solve<const N: usize, const M: usize, const K: usize>(
     // The task acceleration the torque gives, checked as computed: near a
     // rank loss of T, t0's rounding alone can miss it.
     let residual = (T * t - s).norm();
-    if !(residual <= 1e-9 * (s.norm() + 1.0)) {
+    if residual.is_nan() || residual > 1e-9 * (s.norm() + 1.0) {
         return Err(Error::Unsolvable {
             what: "task acceleration through the actuated joints' coupling to the passive ones",
             residual,

@@ -476,16 +476,21 @@ fn every_row_streams_and_only_a_plot_s_worth_is_kept() {
     long.settle = 20.0;
     long.output_dt = long.dt;
     let (mut rows, mut csv) = (0usize, String::new());
-    let recording = run::run_streaming(&long, &mut |_| {}, &mut |r, s| {
-        if rows == 0 {
-            csv = r.csv_header();
-        }
-        rows += 1;
-        if rows <= 3 {
-            csv.push('\n');
-            csv.push_str(projdyn_scenario::Recording::csv_row(s).trim_end());
-        }
-    })
+    let recording = run::run_streaming(
+        &long,
+        &mut |_| {},
+        &mut |r, s| {
+            if rows == 0 {
+                csv = r.csv_header();
+            }
+            rows += 1;
+            if rows <= 3 {
+                csv.push('\n');
+                csv.push_str(projdyn_scenario::Recording::csv_row(s).trim_end());
+            }
+        },
+        &mut |_| {},
+    )
     .unwrap();
     assert_eq!(rows, 25_000);
     assert!(
@@ -496,12 +501,17 @@ fn every_row_streams_and_only_a_plot_s_worth_is_kept() {
     assert!(csv.starts_with("t,q1,"), "{csv}");
     let short = format::parse(&text, "short.yaml", "short").unwrap();
     let mut streamed = String::new();
-    let kept = run::run_streaming(&short, &mut |_| {}, &mut |r, s| {
-        if streamed.is_empty() {
-            streamed = format!("{}\n", r.csv_header());
-        }
-        streamed.push_str(&projdyn_scenario::Recording::csv_row(s));
-    })
+    let kept = run::run_streaming(
+        &short,
+        &mut |_| {},
+        &mut |r, s| {
+            if streamed.is_empty() {
+                streamed = format!("{}\n", r.csv_header());
+            }
+            streamed.push_str(&projdyn_scenario::Recording::csv_row(s));
+        },
+        &mut |_| {},
+    )
     .unwrap();
     assert_eq!(streamed, kept.csv());
 }

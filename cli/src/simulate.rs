@@ -142,7 +142,8 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
                 .map(|()| true);
         }
     };
-    let recording = match run::run_streaming(&scenario, &mut progress, &mut rows) {
+    let mut warn = |message: &str| eprintln!("warning: {display}: {message}");
+    let recording = match run::run_streaming(&scenario, &mut progress, &mut rows, &mut warn) {
         Ok(recording) => recording,
         Err(e) => {
             // Nothing of a failed run stays: its CSV was never put in place.
@@ -155,6 +156,20 @@ fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
     };
     if interactive && started.elapsed().as_secs_f64() > 1.0 {
         eprintln!();
+    }
+    // A refused run took no step: it leaves no series and no figures.
+    if let Some(why) = &recording.refusal {
+        drop(file);
+        if new_folder {
+            let _ = std::fs::remove_dir(&folder);
+        }
+        let expected = if scenario.expect_refused {
+            ", as the file expects"
+        } else {
+            ""
+        };
+        eprintln!("refused{expected}: {display}: {why}");
+        return Ok(Summary::of(&recording));
     }
     if let Some(q) = &recording.projected_start {
         let given: Vec<String> = scenario.q0.iter().map(|v| format!("{v:.4}")).collect();

@@ -93,6 +93,20 @@ pub struct Figures {
     pub peak_torque: f64,
     /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
     pub peak_passive_torque: f64,
+    /// The passive joints' coupling (task laws with passive joints): at the
+    /// start, and its least value over the run with the time it fell to it.
+    pub coupling: Option<CouplingFigures>,
+}
+
+/// The coupling of [`Sample::coupling`] along a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CouplingFigures {
+    /// At the first step.
+    pub start: f64,
+    /// The least over the run.
+    pub least: f64,
+    /// When it was least (s).
+    pub least_at: f64,
 }
 
 /// Whether the force error of `s` is in constraint coordinates (lambda).
@@ -175,6 +189,16 @@ impl Figures {
         for &joint in &s.passive {
             let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
             self.peak_passive_torque = self.peak_passive_torque.max(passive);
+        }
+        if let Some(value) = sample.coupling {
+            let c = self.coupling.get_or_insert(CouplingFigures {
+                start: value,
+                least: value,
+                least_at: sample.t,
+            });
+            if value < c.least {
+                (c.least, c.least_at) = (value, sample.t);
+            }
         }
     }
 

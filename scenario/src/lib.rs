@@ -23,6 +23,7 @@ pub mod error;
 pub mod figures;
 pub mod format;
 mod models;
+pub mod passive;
 pub mod plot;
 pub mod record;
 pub mod report;

@@ -46,6 +46,10 @@ pub struct Recording {
     pub failure: Option<String>,
     /// Where the start was moved to when `initial.q` was off the constraint.
     pub projected_start: Option<Vec<f64>>,
+    /// What the law would do at the start with passive joints (task laws).
+    pub forecast: Option<crate::passive::Forecast>,
+    /// Why the run was refused before its first step (docs/control.md §5.5).
+    pub refusal: Option<String>,
 }
 
 impl Recording {
@@ -64,6 +68,8 @@ impl Recording {
             figures: Figures::new(scenario, dof, rows),
             failure: None,
             projected_start: None,
+            forecast: None,
+            refusal: None,
         }
     }
 
@@ -120,6 +126,9 @@ impl Recording {
         columns.extend((1..=self.rows).map(|i| format!("lambda{i}")));
         columns.extend((1..=self.rows).map(|i| format!("lambda_d{i}")));
         columns.extend(["fx", "fy", "fz"].map(String::from));
+        if self.scenario.reports_coupling() {
+            columns.push("coupling".to_string());
+        }
         columns.join(",")
     }
 
@@ -145,6 +154,7 @@ impl Recording {
         fields.extend(&s.lambda);
         fields.extend(&s.lambda_d);
         fields.extend(s.tool_force);
+        fields.extend(s.coupling);
         let line: Vec<String> = fields.iter().map(|v| format!("{v:.9e}")).collect();
         let mut out = line.join(",");
         out.push('\n');

@@ -75,6 +75,10 @@ pub struct Summary {
     pub bounds_met: Option<bool>,
     /// Why the run ended early: a joint out of range, a contact separating.
     pub failure: Option<String>,
+    /// Why the run was refused before it started (docs/control.md §5.5).
+    pub refusal: Option<String>,
+    /// Whether the file expects that refusal (`expect.refused`).
+    pub expect_refused: bool,
     /// What the thesis reports.
     pub thesis: Option<String>,
     /// The thesis's numbers beside ours.
@@ -102,6 +106,9 @@ impl Summary {
                 .zip(steady_orientation_error)
                 .map(|(b, e)| e <= b),
             recording.failure.as_ref().map(|_| false),
+            // Refused as the file expects, or run as it expects.
+            (recording.refusal.is_some() || s.expect_refused)
+                .then_some(recording.refusal.is_some() == s.expect_refused),
         ]
         .into_iter()
         .flatten()
@@ -123,6 +130,8 @@ impl Summary {
             peak_torque: figures.peak_torque,
             bounds_met: (!checks.is_empty()).then(|| checks.iter().all(|c| *c)),
             failure: recording.failure.clone(),
+            refusal: recording.refusal.clone(),
+            expect_refused: s.expect_refused,
             thesis: s.thesis.clone(),
             compared,
             figures: figures.clone(),
@@ -152,7 +161,7 @@ pub fn table(summaries: &[Summary]) -> String {
          |---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for s in summaries {
-        let passive = if s.passive.is_empty() {
+        let mut passive = if s.passive.is_empty() {
             "-".to_string()
         } else {
             s.passive
@@ -161,9 +170,15 @@ pub fn table(summaries: &[Summary]) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        // A run that ended early has no steady state.
+        if let Some(c) = &s.figures.coupling {
+            passive.push_str(&format!(
+                " (coupling {:.2}, least {:.2} at {:.2} s)",
+                c.start, c.least, c.least_at
+            ));
+        }
+        // A run that ended early, or never started, has no steady state.
         let steady_or_none = |e: String| {
-            if s.failure.is_some() {
+            if s.failure.is_some() || s.refusal.is_some() {
                 "-".to_string()
             } else {
                 e
@@ -184,9 +199,30 @@ pub fn table(summaries: &[Summary]) -> String {
         });
         let bounds = match (&s.failure, s.bounds_met) {
             (Some(why), _) => format!("FAILED ({why})"),
+            (None, Some(true)) if s.refusal.is_some() => {
+                format!(
+                    "refused, as expected ({})",
+                    s.refusal.as_deref().unwrap_or("")
+                )
+            }
+            (None, Some(false)) if s.refusal.is_some() => {
+                format!("REFUSED ({})", s.refusal.as_deref().unwrap_or(""))
+            }
+            (None, Some(false)) if s.expect_refused => {
+                "MISSED (expected a refusal at the start; the run started)".to_string()
+            }
             (None, Some(true)) => "met".to_string(),
             (None, Some(false)) => "MISSED".to_string(),
             (None, None) => "-".to_string(),
+        };
+        // A refused run took no step: it has no figures.
+        let (max_error, peak_torque) = if s.refusal.is_some() {
+            ("-".to_string(), "-".to_string())
+        } else {
+            (
+                format!("{} {}", error(s.max_error), s.unit),
+                format!("{} N m", projdyn_input::number::shown(s.peak_torque, 3)),
+            )
         };
         // The plant alone when the controller models it exactly.
         let robots = match &s.model {
@@ -194,17 +230,16 @@ pub fn table(summaries: &[Summary]) -> String {
             None => s.plant.clone(),
         };
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} {} | {} | {} | {} | {} N m | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             s.name,
             robots.replace('|', "\\|"),
             s.law,
             passive,
-            error(s.max_error),
-            s.unit,
+            max_error,
             steady,
             orientation,
             force,
-            projdyn_input::number::shown(s.peak_torque, 3),
+            peak_torque,
             bounds,
             s.thesis.as_deref().unwrap_or("-").replace('|', "\\|"),
         ));

@@ -15,6 +15,7 @@ use crate::format::{
     Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, RobotSource, Scenario, Signal,
 };
 use crate::models;
+use crate::passive::{self, Forecast};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
 use crate::trajectory::Trajectory;
 use nalgebra::Const;
@@ -37,12 +38,14 @@ use std::sync::Arc;
 /// law has no solution or the state diverges; [`ErrorKind::Invalid`] for a
 /// constraint the robot cannot start on.
 pub fn run(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Recording, Error> {
-    run_streaming(scenario, progress, &mut |_, _| {})
+    run_streaming(scenario, progress, &mut |_, _| {}, &mut |_| {})
 }
 
 /// [`run`], handing each output sample (one every `output_dt`) to `rows` as
 /// the run goes, with the recording so far (for its CSV header): how the CLI
 /// streams `series.csv` to disk while keeping only a plot's worth of samples.
+/// `warn` hears, before the first step, what the start shows may go wrong
+/// (a passive joint's forecast, docs/control.md §5.5).
 ///
 /// # Errors
 /// As [`run`].
@@ -50,8 +53,13 @@ pub fn run_streaming(
     scenario: &Scenario,
     progress: &mut dyn FnMut(f64),
     rows: &mut RowSink,
+    warn: &mut dyn FnMut(&str),
 ) -> Result<Recording, Error> {
-    let mut watch = Watch { progress, rows };
+    let mut watch = Watch {
+        progress,
+        rows,
+        warn,
+    };
     let plant = models::plant(scenario)?;
     let controller = models::controller(scenario, plant.as_ref())?;
     if let RobotSource::Bundled(name) = &scenario.robot {
@@ -123,6 +131,7 @@ fn with_models<const N: usize>(
 struct Watch<'a> {
     progress: &'a mut dyn FnMut(f64),
     rows: &'a mut RowSink<'a>,
+    warn: &'a mut dyn FnMut(&str),
 }
 
 /// The constraint is the plant's (where its tool starts, for `start`).
@@ -170,6 +179,8 @@ struct Desired<const N: usize> {
     joint: JointReference<N>,
     x: Vec<f64>,
     task_error: Vec<f64>,
+    /// The passive joints' coupling (task laws with passive joints, §5.5).
+    coupling: Option<f64>,
 }
 
 /// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
@@ -224,6 +235,7 @@ fn joint_reference<
         joint: JointReference { q, qd, qdd },
         x: vec![],
         task_error: vec![],
+        coupling: None,
     }
 }
 
@@ -236,6 +248,7 @@ fn followed<const N: usize>(trajectory: &Trajectory, t: f64) -> Desired<N> {
         joint: JointReference { q, qd, qdd },
         x: vec![],
         task_error: vec![],
+        coupling: None,
     }
 }
 
@@ -407,6 +420,7 @@ impl<'a, const N: usize> TaskLaw<'a, N> {
                 .map(|i| r.x[i])
                 .collect(),
             task_error: task.error(d, r).iter().copied().collect(),
+            coupling: (!motion.actuation.is_full()).then(|| coupling(&motion, d)),
         };
         Ok(match s.law {
             Law::TaskHybrid => Box::new(move |d, t, estimate| {
@@ -434,6 +448,61 @@ impl<'a, const N: usize> TaskLaw<'a, N> {
                 Ok((motion.compute(d, &r)?, desired(&r, d)))
             }),
         })
+    }
+}
+
+/// Why a task law with passive joints cannot be run within the robot's
+/// limits, if the start shows it (docs/control.md §5.5): the forecast's
+/// runaway joint, or a target that a joint with conserved momentum would
+/// have to swim to.
+fn refusal<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    s: &Scenario,
+    forecast: &Forecast,
+    q0: &SVector<f64, N>,
+) -> Option<String> {
+    if forecast.refuses() {
+        return Some(forecast.describe());
+    }
+    let held = passive::cyclic(model, &s.passive);
+    if held.is_empty() {
+        return None;
+    }
+    let target: Vec<f64> = s
+        .task_reference
+        .iter()
+        .map(|signal| signal.at(s.duration)[0])
+        .collect();
+    let start = ToolKinematics::evaluate(model, q0, &SVector::zeros());
+    let orientation = s
+        .orientation
+        .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
+    let gap = passive::reach_with_held(model, &s.task_axes, &target, &orientation, &held, q0);
+    (gap > passive::REACH_TOLERANCE).then(|| {
+        let name = model.joint_names()[0];
+        format!(
+            "joint 1 ({name}) is passive about the direction of gravity, so the arm's momentum about it stays zero and it turns only as a side effect of the other joints' motion, which this law does not plan; with joint 1 held at its start the other joints come no nearer to the target than {gap:.3e} (m, or rad on a rotation axis) (docs/control.md 5.5)"
+        )
+    })
+}
+
+/// The passive joints' coupling, sigma_min(J*) / sigma_min(J)
+/// (docs/control.md §5.5): J* is the task Jacobian the actuated joints see
+/// with the passive ones moving as their zero torque makes them (J* = J
+/// when all are actuated); near 0, a task direction is out of their reach.
+fn coupling<const N: usize, const M: usize, const K: usize>(
+    motion: &TaskMotion<N, M>,
+    d: &ConstrainedDynamics<N, K>,
+) -> f64 {
+    let full = TaskMotion {
+        actuation: Actuation::full(),
+        ..*motion
+    };
+    let (passive, actuated) = (motion.coupling(d), full.coupling(d));
+    if actuated > 0.0 {
+        passive / actuated
+    } else {
+        0.0
     }
 }
 
@@ -467,8 +536,9 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
     s: &Scenario,
     watch: &mut Watch,
 ) -> Result<Recording, Error> {
-    let actuation = Actuation::<N>::with_passive(&s.passive)
+    let mut actuation = Actuation::<N>::with_passive(&s.passive)
         .map_err(|e| Error::invalid(&s.file, "passive", e.to_string()))?;
+    actuation.compensation = s.compensation;
     let friction = match &s.plant_friction {
         PlantFriction::Model => None,
         PlantFriction::Joints(joints) => Some(core::array::from_fn(|i| {
@@ -522,6 +592,30 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
         recording.projected_start = Some(sim.q().as_slice().to_vec());
     }
     let mut estimate = SVector::<f64, N>::zeros();
+    if s.reports_coupling() {
+        let d = ConstrainedDynamics::evaluate(&model, &constraint, sim.q(), sim.qd(), &options)
+            .map_err(stopped(0.0))?;
+        let (tau, desired) = step_law(&d, 0.0, &estimate).map_err(stopped(0.0))?;
+        let forecast = Forecast::at_start(
+            &d,
+            &tau,
+            desired.coupling.unwrap_or(1.0),
+            &model.velocity_limits(),
+            &model.joint_names(),
+            s.kp,
+        );
+        recording.refusal = refusal(&model, s, &forecast, sim.q());
+        if recording.refusal.is_none() && forecast.warns() {
+            (watch.warn)(&format!(
+                "the run may leave a speed limit: {}",
+                forecast.describe()
+            ));
+        }
+        recording.forecast = Some(forecast);
+        if recording.refusal.is_some() {
+            return Ok(recording);
+        }
+    }
     for step in 0..steps {
         let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
         let measured = sim.measurement();
@@ -548,6 +642,7 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
                 x: [tool.x, tool.y, tool.z],
                 x_d: desired.x,
                 task_error: desired.task_error,
+                coupling: desired.coupling,
                 tau: sim.measurement().tau.as_slice().to_vec(),
                 gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
                 gamma_c_hat: estimate.as_slice().to_vec(),
@@ -557,7 +652,14 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
                 tool_force: d.tool_force(&report.plant.Gamma_c).into(),
             },
         );
-        if let Some(failure) = failure {
+        if let Some(mut failure) = failure {
+            // With passive joints, the coupling is the first suspect.
+            if let (Some(here), Some(start)) = (desired.coupling, &recording.forecast) {
+                failure.push_str(&format!(
+                    "; coupling sigma_min(J*)/sigma_min(J) {here:.2} here, {:.2} at the start (docs/control.md 5.5)",
+                    start.coupling
+                ));
+            }
             recording.failure = Some(failure);
             break;
         }

@@ -36,4 +36,9 @@ pub struct Sample {
     pub lambda_d: Vec<f64>,
     /// The tool's force on the environment, pinv(J_lin^T) Gamma_c (N, base frame).
     pub tool_force: [f64; 3],
+    /// The passive joints' coupling (task laws with passive joints, docs/control.md
+    /// §5.5): sigma_min(J*) / sigma_min(J), J* the task Jacobian of the actuated
+    /// joints with the passive ones moving as their zero torque makes them.
+    /// Near 0, a task direction is out of the actuated joints' reach.
+    pub coupling: Option<f64>,
 }

@@ -219,6 +219,8 @@ pub(super) struct RawController {
     #[serde(default)]
     pub(super) inertia: Option<String>,
     #[serde(default)]
+    pub(super) compensation: Option<String>,
+    #[serde(default)]
     pub(super) posture: Option<RawPosture>,
 }
 
@@ -363,4 +365,6 @@ pub(super) struct RawExpect {
     pub(super) steady_force_error: Option<Scalar>,
     #[serde(default, alias = "orientation_error")]
     pub(super) steady_orientation_error: Option<Scalar>,
+    #[serde(default)]
+    pub(super) refused: bool,
 }

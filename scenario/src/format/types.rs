@@ -102,6 +102,12 @@ impl Scenario {
         self.task_axes.get(i).is_some_and(|a| *a >= 3)
     }
 
+    /// Whether the run reports the passive joints' coupling (a task law
+    /// with passive joints, docs/control.md §5.5).
+    pub fn reports_coupling(&self) -> bool {
+        self.law.is_task_space() && !self.passive.is_empty()
+    }
+
     /// The linear task axes (0 to 2), in order: the ones `task_reference` follows.
     pub fn linear_axes(&self) -> impl Iterator<Item = usize> + '_ {
         self.task_axes.iter().copied().filter(|a| *a < 3)
@@ -354,6 +360,8 @@ pub struct Scenario {
     pub orientation: Option<[[f64; 3]; 3]>,
     /// Use Aghili's Mp (control.md §3 (b)) instead of the default (a).
     pub aghili: bool,
+    /// How a task law's null space cancels the passive joints' torque.
+    pub compensation: projdyn::control::Compensation,
     /// Initial q.
     pub q0: Vec<f64>,
     /// Initial qd.
@@ -387,6 +395,9 @@ pub struct Scenario {
     pub expect_force: Option<f64>,
     /// Bound on the steady-state orientation error (rad, task laws with angular axes).
     pub expect_orientation: Option<f64>,
+    /// The run is expected to be refused at the start (docs/control.md §5.5):
+    /// a refusal then counts as met, a run that starts as missed.
+    pub expect_refused: bool,
     /// The plant's friction.
     pub plant_friction: PlantFriction,
     /// Effort limits clamp the torque and leaving a position or velocity limit fails the run.

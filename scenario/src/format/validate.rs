@@ -4,6 +4,7 @@
 use super::raw::*;
 use super::types::*;
 use crate::error::{Error, ErrorKind};
+use projdyn::control::Compensation;
 use projdyn_input::{expr, Scalar};
 use std::path::Path;
 
@@ -234,6 +235,7 @@ impl Validator<'_> {
             posture,
             orientation,
             aghili: controller.aghili,
+            compensation: controller.compensation,
             q0,
             qd0,
             joint_reference,
@@ -252,6 +254,7 @@ impl Validator<'_> {
             expect_force: self
                 .optional_positive("expect.steady_force_error", &raw.expect.steady_force_error)?,
             expect_orientation,
+            expect_refused: raw.expect.refused,
             plant_friction,
             limits,
             thesis,
@@ -315,8 +318,20 @@ impl Validator<'_> {
                 ))
             }
         };
+        let compensation = match c.compensation.as_deref() {
+            None | Some("inertia_weighted") => Compensation::InertiaWeighted,
+            Some("acceleration") => Compensation::Acceleration,
+            Some("minimum_norm") => Compensation::MinimumNorm,
+            Some(other) => {
+                return Err(self.invalid(
+                    "controller.compensation",
+                    format!("unknown `{other}`; use inertia_weighted (the default), acceleration or minimum_norm (docs/control.md §5.5)"),
+                ))
+            }
+        };
         Ok(Controller {
             law,
+            compensation,
             kp: gain("controller.kp", &c.kp)?,
             kd: gain("controller.kd", &c.kd)?,
             force_gain,
@@ -991,6 +1006,7 @@ struct Controller {
     kd: f64,
     force_gain: f64,
     aghili: bool,
+    compensation: Compensation,
 }
 
 /// The run's times, as validated.

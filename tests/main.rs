@@ -19,6 +19,7 @@ mod limits;
 mod no_panic;
 mod operations;
 mod parameters;
+mod passive_arms;
 mod payload;
 mod projection;
 mod scenario_models;

@@ -37,6 +37,20 @@ fn every_scenario_runs_and_meets_its_bounds(folder: &str, at_least: usize) {
     for file in &files {
         let scenario = load(file);
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        // Refused before the start, as the file says (docs/control.md §5.5): no step.
+        assert_eq!(
+            recording.refusal.is_some(),
+            scenario.expect_refused,
+            "{}: {:?}",
+            scenario.name,
+            recording.refusal
+        );
+        if recording.refusal.is_some() {
+            assert_eq!(recording.steps, 0);
+            assert!(recording.samples.is_empty());
+            summaries.push(Summary::of(&recording));
+            continue;
+        }
         let steps = (scenario.duration / scenario.dt).round() as usize;
         assert_eq!(recording.failure, None, "{}", scenario.name);
         assert_eq!(recording.steps, steps);
@@ -85,8 +99,11 @@ fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
     let mut relabel = vec![];
     for file in yaml_files(folder) {
         let mut scenario = load(&file);
+        // A robot given as a file already runs compiled from it.
         let format::RobotSource::Bundled(name) = scenario.robot.clone() else {
-            panic!("{}: a bundled robot", scenario.name)
+            let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+            summaries.push(Summary::of(&recording));
+            continue;
         };
         let (_, path) = projdyn_robots::ROBOT_FILES
             .iter()
@@ -179,7 +196,7 @@ fn every_thesis_scenario_runs_and_meets_its_bounds() {
 #[ignore = "slow tier: cargo test --workspace -- --ignored"]
 #[test]
 fn every_redundant_arm_scenario_runs_and_meets_its_bounds() {
-    every_scenario_runs_and_meets_its_bounds("scenarios/arms", 4);
+    every_scenario_runs_and_meets_its_bounds("scenarios/arms", 14);
 }
 
 /// A run that leaves a joint's range fails, with the time, the joint and
@@ -514,4 +531,92 @@ fn every_row_streams_and_only_a_plot_s_worth_is_kept() {
     )
     .unwrap();
     assert_eq!(streamed, kept.csv());
+}
+
+/// A task law with passive joints is tried once at the start
+/// (docs/control.md §5.5): where it sends a joint to its speed limit far
+/// sooner than the task can respond, the run is refused before its first
+/// step, naming the joint; the table counts it met only if the file expects it.
+#[test]
+fn a_passive_joint_that_would_run_away_refuses_the_run_before_it_starts() {
+    let mut scenario = load(&workspace().join("scenarios/arms/ur5_wrist1_passive.yaml"));
+    assert!(scenario.expect_refused);
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let why = recording.refusal.clone().unwrap();
+    assert!(
+        why.contains("joint 4 (wrist_1)") && why.contains("speed limit 3.2"),
+        "{why}"
+    );
+    assert_eq!((recording.steps, recording.samples.len()), (0, 0));
+    let expected = Summary::of(&recording);
+    assert_eq!(expected.bounds_met, Some(true));
+    let table = projdyn_scenario::report::table(&[expected]);
+    assert!(
+        table.contains("| - | refused, as expected (at the start"),
+        "{table}"
+    );
+
+    scenario.expect_refused = false;
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let unexpected = Summary::of(&recording);
+    assert_eq!(unexpected.bounds_met, Some(false));
+    let table = projdyn_scenario::report::table(&[unexpected]);
+    assert!(table.contains("| REFUSED (at the start"), "{table}");
+}
+
+/// A passive base joint that gravity puts no torque on keeps the arm's
+/// momentum about it: a target its peers cannot reach with it held is
+/// refused, one in the arm's plane runs.
+#[test]
+fn a_passive_base_free_of_gravity_refuses_a_target_only_swimming_reaches() {
+    let out = load(&workspace().join("scenarios/arms/ur5_base_passive_out_of_plane.yaml"));
+    let why = run::run(&out, &mut |_| {}).unwrap().refusal.unwrap();
+    assert!(
+        why.contains("joint 1 (shoulder_pan)") && why.contains("momentum"),
+        "{why}"
+    );
+    let mut within = load(&workspace().join("scenarios/arms/ur5_base_passive_in_plane.yaml"));
+    within.duration = 0.05;
+    let recording = run::run(&within, &mut |_| {}).unwrap();
+    assert_eq!(recording.refusal, None);
+    assert_eq!(recording.steps, 50);
+    // The coupling along the run: a CSV column and the table's passive cell.
+    assert!(recording.csv_header().ends_with(",coupling"));
+    let c = recording.figures.coupling.unwrap();
+    assert!((0.2..0.3).contains(&c.start), "{c:?}");
+    // A file that expects a refusal which does not come misses.
+    within.expect_refused = true;
+    let summary = Summary::of(&run::run(&within, &mut |_| {}).unwrap());
+    assert_eq!(summary.bounds_met, Some(false));
+    let table = projdyn_scenario::report::table(&[summary]);
+    assert!(table.contains("| 1 (coupling 0.25) |"), "{table}");
+    assert!(table.contains("MISSED (expected a refusal"), "{table}");
+}
+
+/// Where the start is close to a speed limit but not refused, a warning
+/// comes before the first step; when the run then fails, its verdict
+/// names the coupling.
+#[test]
+fn a_start_near_a_speed_limit_warns_first_and_the_failure_names_the_coupling() {
+    let mut scenario = load(&workspace().join("scenarios/arms/ur5_base_passive_in_plane.yaml"));
+    (scenario.kp, scenario.kd) = (400.0, 40.0);
+    scenario.duration = 0.5;
+    let rows = std::cell::Cell::new(0);
+    let mut warnings = vec![];
+    let recording = run::run_streaming(
+        &scenario,
+        &mut |_| {},
+        &mut |_, _| rows.set(rows.get() + 1),
+        &mut |w| warnings.push((rows.get(), w.to_string())),
+    )
+    .unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let (rows_before, warning) = &warnings[0];
+    assert_eq!(*rows_before, 0, "the warning came after {rows_before} rows");
+    assert!(warning.contains("joint 4 (wrist_1)"), "{warning}");
+    let failure = recording.failure.unwrap();
+    assert!(
+        failure.contains("left its velocity limit") && failure.contains("coupling"),
+        "{failure}"
+    );
 }

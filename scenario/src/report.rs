@@ -170,11 +170,16 @@ pub fn table(summaries: &[Summary]) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
+        // Where it fell, when; a flat coupling's least is rounding noise.
         if let Some(c) = &s.figures.coupling {
-            passive.push_str(&format!(
-                " (coupling {:.2}, least {:.2} at {:.2} s)",
-                c.start, c.least, c.least_at
-            ));
+            passive.push_str(&if c.least < 0.99 * c.start {
+                format!(
+                    " (coupling {:.2}, least {:.2} at {:.2} s)",
+                    c.start, c.least, c.least_at
+                )
+            } else {
+                format!(" (coupling {:.2})", c.start)
+            });
         }
         // A run that ended early, or never started, has no steady state.
         let steady_or_none = |e: String| {

@@ -100,6 +100,7 @@ fn with_every_joint_actuated_the_inertia_weighted_solve_is_the_operational_space
 /// J* = J A B pinv(B A B) is, on a free arm, J_a - J_p inv(M_pp) M_pa
 /// (the passive rows of M qdd + h = 0 solved for qdd_p), computed here
 /// from the blocks of M; and J* = J when every joint is actuated.
+#[allow(non_snake_case)]
 #[test]
 fn the_coupling_is_the_generalized_jacobian_of_the_free_arm() {
     let mut rng = Rng::new(5);

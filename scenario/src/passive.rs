@@ -16,7 +16,7 @@
 //! Where that happens within a quarter of the time the task needs to
 //! respond, no gain schedule of this law keeps the arm inside its limits
 //! (the light wrist of a UR5 with wrist_1 passive reaches its 3.2 rad/s in
-//! 23 ms at every Kp from 4 to 49), so the run is refused before it starts
+//! 22 to 24 ms at Kp 4, 9 and 25 alike), so the run is refused before it starts
 //! with the joint, its acceleration and the coupling named.
 
 use nalgebra::{DMatrix, DVector, Matrix3, SVector, Vector3};

@@ -1,5 +1,5 @@
 description: >-
-  UR5 with joint 4 (wrist_1) passive. The wrist carries 1.6 kg of links under gravity with 0.03 kg m^2 of inertia about the joint; only the off-diagonal inertia of the shoulder and elbow can hold it, so the law sends it to its 3.2 rad/s limit in about 20 ms, at every gain: refused before the start.
+  UR5 with joint 4 (wrist_1) passive. The wrist carries 1.6 kg of links under gravity with 0.03 kg m^2 of inertia about the joint; only the off-diagonal inertia of the shoulder and elbow can hold it, so the law sends it to its 3.2 rad/s limit in about 20 ms, at Kp 4, 9 and 25 alike: refused before the start.
 robot: robots/ur5.yaml
 passive: [4]
 controller:

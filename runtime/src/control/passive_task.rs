@@ -132,12 +132,6 @@ fn metric<const N: usize, const K: usize>(
 ) -> Result<SMatrix<f64, N, N>, Error> {
     match compensation {
         Compensation::Acceleration | Compensation::MinimumNorm => Ok(SMatrix::identity()),
-        Compensation::InertiaWeighted if option_env!("PD_INV").is_some() => Cholesky::new(d.M)
-            .and_then(|c| c.l().try_inverse())
-            .ok_or(Error::Unsolvable {
-                what: "x",
-                residual: 0.0,
-            }),
         Compensation::InertiaWeighted => {
             Cholesky::new(d.M)
                 .map(|c| c.l().transpose())

@@ -620,3 +620,31 @@ fn a_start_near_a_speed_limit_warns_first_and_the_failure_names_the_coupling() {
         "{failure}"
     );
 }
+
+/// A missed bound is named in the table with its figure, the bound and the
+/// worst axis; a run stopped before any axis came on its reference shows
+/// no "max error on reference".
+#[test]
+fn a_missed_bound_is_named_and_an_unreached_reference_shows_no_error() {
+    let mut scenario = load(&workspace().join("scenarios/arms/panda_free_pose.yaml"));
+    scenario.duration = 0.5;
+    scenario.settle = 0.4;
+    let summary = Summary::of(&run::run(&scenario, &mut |_| {}).unwrap());
+    assert_eq!(summary.bounds_met, Some(false));
+    let table = projdyn_scenario::report::table(&[summary]);
+    let bounds = table.lines().last().unwrap().split('|').nth(10).unwrap();
+    assert!(
+        bounds.starts_with(" MISSED (steady error ")
+            && bounds.contains(" m > 1e-6 on ")
+            && bounds.contains("; steady orientation error "),
+        "{bounds}"
+    );
+
+    scenario.duration = 0.01;
+    scenario.settle = 0.005;
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let summary = Summary::of(&recording);
+    let table = projdyn_scenario::report::table(&[summary]);
+    let max_error = table.lines().last().unwrap().split('|').nth(5).unwrap();
+    assert_eq!(max_error, " not reached ", "{table}");
+}

@@ -5,7 +5,7 @@
 //! numbers beside the same figures.
 
 use crate::figures::Figures;
-use crate::format::{Agreement, Comparison, Metric, ModelSource};
+use crate::format::{Agreement, Comparison, Metric, ModelSource, Scenario};
 use crate::record::Recording;
 
 /// One thesis number beside ours.
@@ -79,6 +79,11 @@ pub struct Summary {
     pub refusal: Option<String>,
     /// Whether the file expects that refusal (`expect.refused`).
     pub expect_refused: bool,
+    /// Each `expect` bound the run missed: the figure, the bound, the axis.
+    pub missed: Vec<String>,
+    /// Whether any position axis came on its reference (else the run has
+    /// no "max error on reference" to show).
+    pub reached_reference: bool,
     /// What the thesis reports.
     pub thesis: Option<String>,
     /// The thesis's numbers beside ours.
@@ -98,6 +103,7 @@ impl Summary {
         let steady_force_error = figures.forces.iter().map(|f| f.steady_max).reduce(f64::max);
         let steady_orientation_error = figures.worst(Metric::SteadyError, true);
         let compared: Vec<Compared> = s.compare.iter().map(|c| Compared::of(c, figures)).collect();
+        let missed = missed_bounds(s, figures);
         let checks: Vec<bool> = [
             s.expect_position.map(|b| steady_position_error <= b),
             s.expect_max.map(|b| max_error <= b),
@@ -132,6 +138,11 @@ impl Summary {
             failure: recording.failure.clone(),
             refusal: recording.refusal.clone(),
             expect_refused: s.expect_refused,
+            missed,
+            reached_reference: figures
+                .axes
+                .iter()
+                .any(|a| !a.rotation && a.max_on_reference.is_some()),
             thesis: s.thesis.clone(),
             compared,
             figures: figures.clone(),
@@ -151,6 +162,48 @@ fn at_rounding_level(value: f64, text: String) -> String {
 
 fn error(value: f64) -> String {
     at_rounding_level(value, format!("{value:.2e}"))
+}
+
+/// The `expect` bounds `s`'s run missed, each as "figure value > bound on
+/// axis" (the worst axis).
+fn missed_bounds(s: &Scenario, figures: &Figures) -> Vec<String> {
+    let worst = |metric: Metric, rotations: bool| {
+        figures
+            .axes
+            .iter()
+            .filter(|a| a.rotation == rotations)
+            .map(|a| (a.value(metric), a.label.as_str(), a.unit))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    };
+    let force = figures
+        .forces
+        .iter()
+        .map(|a| (a.steady_max, a.label.as_str(), a.unit))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    [
+        (
+            "steady error",
+            s.expect_position,
+            worst(Metric::SteadyError, false),
+        ),
+        (
+            "max error on reference",
+            s.expect_max,
+            worst(Metric::MaxError, false),
+        ),
+        ("steady force error", s.expect_force, force),
+        (
+            "steady orientation error",
+            s.expect_orientation,
+            worst(Metric::SteadyError, true),
+        ),
+    ]
+    .into_iter()
+    .filter_map(|(what, bound, worst)| {
+        let (bound, (value, axis, unit)) = (bound?, worst?);
+        (value > bound).then(|| format!("{what} {value:.2e} {unit} > {bound:e} on {axis}"))
+    })
+    .collect()
 }
 
 /// The results table (Markdown) of several runs: one row per run, each
@@ -217,12 +270,20 @@ pub fn table(summaries: &[Summary]) -> String {
                 "MISSED (expected a refusal at the start; the run started)".to_string()
             }
             (None, Some(true)) => "met".to_string(),
+            (None, Some(false)) if !s.missed.is_empty() => {
+                format!("MISSED ({})", s.missed.join("; "))
+            }
             (None, Some(false)) => "MISSED".to_string(),
             (None, None) => "-".to_string(),
         };
         // A refused run took no step: it has no figures.
         let (max_error, peak_torque) = if s.refusal.is_some() {
             ("-".to_string(), "-".to_string())
+        } else if !s.reached_reference && !s.figures.axes.is_empty() {
+            (
+                "not reached".to_string(),
+                format!("{} N m", projdyn_input::number::shown(s.peak_torque, 3)),
+            )
         } else {
             (
                 format!("{} {}", error(s.max_error), s.unit),

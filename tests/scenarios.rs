@@ -648,3 +648,52 @@ fn a_missed_bound_is_named_and_an_unreached_reference_shows_no_error() {
     let max_error = table.lines().last().unwrap().split('|').nth(5).unwrap();
     assert_eq!(max_error, " not reached ", "{table}");
 }
+
+/// A joint whose command sat beyond its effort limit for longer than
+/// `expect.saturation` (10 ms by default) makes the run miss, named with the
+/// joint, when and how long; the peak torque cell gives the largest share
+/// of an effort limit.
+#[test]
+fn a_joint_held_at_its_effort_limit_misses_the_run() {
+    let scenario = load(&workspace().join("scenarios/arms/panda_free_pose.yaml"));
+    let steps = 100;
+    let record = |clamped: std::ops::Range<usize>| {
+        let mut recording = projdyn_scenario::Recording::new(&scenario, 7, 0, steps);
+        for step in 0..steps {
+            let mut demand = vec![0.1; 7];
+            demand[1] = if clamped.contains(&step) { 1.5 } else { 0.4 };
+            let sample = projdyn_scenario::sample::Sample {
+                t: step as f64 * scenario.dt,
+                q: vec![0.0; 7],
+                qd: vec![0.0; 7],
+                q_d: vec![0.0; 7],
+                qd_d: vec![0.0; 7],
+                x: [0.0; 3],
+                x_d: vec![0.0; 3],
+                task_error: vec![0.0; 6],
+                tau: vec![1.0; 7],
+                gamma_c: vec![0.0; 7],
+                gamma_c_hat: vec![0.0; 7],
+                gamma_d: vec![0.0; 7],
+                lambda: vec![],
+                lambda_d: vec![],
+                tool_force: [0.0; 3],
+                coupling: None,
+                effort_demand: demand,
+            };
+            recording.push(&mut |_, _| {}, sample);
+        }
+        Summary::of(&recording)
+    };
+    // 9 ms at the limit is within the default 10 ms.
+    let brief = record(20..29);
+    assert_eq!(brief.bounds_met, Some(true), "{:?}", brief.missed);
+    let long = record(20..35);
+    assert_eq!(long.bounds_met, Some(false));
+    let table = projdyn_scenario::report::table(&[long]);
+    assert!(
+        table.contains("(100 % of joint 2's limit)")
+            && table.contains("MISSED (joint 2 at its effort limit for 0.015 s from t = 0.020 s, more than 0.01 s)"),
+        "{table}"
+    );
+}

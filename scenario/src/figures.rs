@@ -96,6 +96,23 @@ pub struct Figures {
     /// The passive joints' coupling (task laws with passive joints): at the
     /// start, and its least value over the run with the time it fell to it.
     pub coupling: Option<CouplingFigures>,
+    /// The largest applied |tau_j| / effort_j and its joint (0-based).
+    pub peak_effort: Option<(f64, usize)>,
+    /// The longest time a joint's command sat beyond its effort limit.
+    pub saturation: Option<Saturation>,
+    /// Per joint, since when its command has been beyond its limit.
+    saturated_since: Vec<Option<f64>>,
+}
+
+/// A joint held at its effort limit: the command asked for more.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Saturation {
+    /// The joint, 0-based.
+    pub joint: usize,
+    /// When it reached the limit (s).
+    pub from: f64,
+    /// For how long it stayed there (s).
+    pub seconds: f64,
 }
 
 /// The coupling of [`Sample::coupling`] along a run.
@@ -190,6 +207,7 @@ impl Figures {
             let passive = sample.tau.get(joint).map_or(0.0, |t| t.abs());
             self.peak_passive_torque = self.peak_passive_torque.max(passive);
         }
+        self.add_effort(s, sample);
         if let Some(value) = sample.coupling {
             let c = self.coupling.get_or_insert(CouplingFigures {
                 start: value,
@@ -198,6 +216,35 @@ impl Figures {
             });
             if value < c.least {
                 (c.least, c.least_at) = (value, sample.t);
+            }
+        }
+    }
+
+    /// The effort figures of one step: the peak applied fraction, and how
+    /// long each joint's command has been clamped (with the limits on).
+    fn add_effort(&mut self, s: &Scenario, sample: &Sample) {
+        if self.saturated_since.len() != sample.effort_demand.len() {
+            self.saturated_since = vec![None; sample.effort_demand.len()];
+        }
+        for (joint, demand) in sample.effort_demand.iter().enumerate() {
+            let applied = if s.limits { demand.min(1.0) } else { *demand };
+            if *demand > 0.0 && !self.peak_effort.is_some_and(|(peak, _)| applied <= peak) {
+                self.peak_effort = Some((applied, joint));
+            }
+            let since = &mut self.saturated_since[joint];
+            if !(s.limits && *demand > 1.0) {
+                *since = None;
+                continue;
+            }
+            let from = *since.get_or_insert(sample.t);
+            // The command is held over the step, so the joint sits there until t + dt.
+            let seconds = sample.t + s.dt - from;
+            if !self.saturation.is_some_and(|w| seconds <= w.seconds) {
+                self.saturation = Some(Saturation {
+                    joint,
+                    from,
+                    seconds,
+                });
             }
         }
     }

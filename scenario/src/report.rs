@@ -112,6 +112,9 @@ impl Summary {
                 .zip(steady_orientation_error)
                 .map(|(b, e)| e <= b),
             recording.failure.as_ref().map(|_| false),
+            figures
+                .saturation
+                .map(|w| w.seconds <= s.expect_saturation + 1e-9),
             // Refused as the file expects, or run as it expects.
             (recording.refusal.is_some() || s.expect_refused)
                 .then_some(recording.refusal.is_some() == s.expect_refused),
@@ -164,6 +167,22 @@ fn error(value: f64) -> String {
     at_rounding_level(value, format!("{value:.2e}"))
 }
 
+/// The peak torque cell: N m, and the largest share of an effort limit
+/// with its joint where the robot has limits.
+fn peak(s: &Summary) -> String {
+    let torque = format!("{} N m", projdyn_input::number::shown(s.peak_torque, 3));
+    match s.figures.peak_effort {
+        Some((fraction, joint)) => {
+            format!(
+                "{torque} ({:.0} % of joint {}'s limit)",
+                fraction * 100.0,
+                joint + 1
+            )
+        }
+        None => torque,
+    }
+}
+
 /// The `expect` bounds `s`'s run missed, each as "figure value > bound on
 /// axis" (the worst axis).
 fn missed_bounds(s: &Scenario, figures: &Figures) -> Vec<String> {
@@ -203,6 +222,17 @@ fn missed_bounds(s: &Scenario, figures: &Figures) -> Vec<String> {
         let (bound, (value, axis, unit)) = (bound?, worst?);
         (value > bound).then(|| format!("{what} {value:.2e} {unit} > {bound:e} on {axis}"))
     })
+    .chain(figures.saturation.and_then(|w| {
+        (w.seconds > s.expect_saturation + 1e-9).then(|| {
+            format!(
+                "joint {} at its effort limit for {:.3} s from t = {:.3} s, more than {} s",
+                w.joint + 1,
+                w.seconds,
+                w.from,
+                s.expect_saturation
+            )
+        })
+    }))
     .collect()
 }
 
@@ -280,15 +310,9 @@ pub fn table(summaries: &[Summary]) -> String {
         let (max_error, peak_torque) = if s.refusal.is_some() {
             ("-".to_string(), "-".to_string())
         } else if !s.reached_reference && !s.figures.axes.is_empty() {
-            (
-                "not reached".to_string(),
-                format!("{} N m", projdyn_input::number::shown(s.peak_torque, 3)),
-            )
+            ("not reached".to_string(), peak(s))
         } else {
-            (
-                format!("{} {}", error(s.max_error), s.unit),
-                format!("{} N m", projdyn_input::number::shown(s.peak_torque, 3)),
-            )
+            (format!("{} {}", error(s.max_error), s.unit), peak(s))
         };
         // The plant alone when the controller models it exactly.
         let robots = match &s.model {

@@ -643,6 +643,7 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
                 x_d: desired.x,
                 task_error: desired.task_error,
                 coupling: desired.coupling,
+                effort_demand: effort_demand(&models.plant.effort_limits(), &tau),
                 tau: sim.measurement().tau.as_slice().to_vec(),
                 gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
                 gamma_c_hat: estimate.as_slice().to_vec(),
@@ -669,6 +670,21 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
     }
     (watch.progress)(1.0);
     Ok(recording)
+}
+
+/// |tau_j| / effort_j per joint, 0 where the joint has no limit.
+fn effort_demand<const N: usize>(effort: &[f64; N], tau: &SVector<f64, N>) -> Vec<f64> {
+    effort
+        .iter()
+        .zip(tau.iter())
+        .map(|(limit, t)| {
+            if limit.is_finite() && *limit > 0.0 {
+                t.abs() / limit
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// Why a step ends the run as failed: a joint out of its range (with the

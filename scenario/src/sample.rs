@@ -41,4 +41,7 @@ pub struct Sample {
     /// joints with the passive ones moving as their zero torque makes them.
     /// Near 0, a task direction is out of the actuated joints' reach.
     pub coupling: Option<f64>,
+    /// Each joint's commanded |tau| over its effort limit (0 for none):
+    /// above 1, the plant clamped it (with `plant.limits` on).
+    pub effort_demand: Vec<f64>,
 }

@@ -367,4 +367,6 @@ pub(super) struct RawExpect {
     pub(super) steady_orientation_error: Option<Scalar>,
     #[serde(default)]
     pub(super) refused: bool,
+    #[serde(default)]
+    pub(super) saturation: Option<Scalar>,
 }

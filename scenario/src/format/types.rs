@@ -326,6 +326,10 @@ impl ModelSource {
     }
 }
 
+/// How long a joint may sit at its effort limit, by default, in a run that
+/// counts as met (s): ten control periods at 1 kHz.
+pub const DEFAULT_SATURATION: f64 = 0.01;
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -398,6 +402,9 @@ pub struct Scenario {
     /// The run is expected to be refused at the start (docs/control.md §5.5):
     /// a refusal then counts as met, a run that starts as missed.
     pub expect_refused: bool,
+    /// The longest a joint may sit at its effort limit (s; default
+    /// [`DEFAULT_SATURATION`]) for the run to count as met.
+    pub expect_saturation: f64,
     /// The plant's friction.
     pub plant_friction: PlantFriction,
     /// Effort limits clamp the torque and leaving a position or velocity limit fails the run.

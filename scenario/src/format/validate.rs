@@ -255,6 +255,9 @@ impl Validator<'_> {
                 .optional_positive("expect.steady_force_error", &raw.expect.steady_force_error)?,
             expect_orientation,
             expect_refused: raw.expect.refused,
+            expect_saturation: self
+                .optional_positive("expect.saturation", &raw.expect.saturation)?
+                .unwrap_or(DEFAULT_SATURATION),
             plant_friction,
             limits,
             thesis,

@@ -216,3 +216,52 @@ fn a_model_equal_to_the_plant_changes_nothing_and_a_wrong_one_shows() {
         "{table}"
     );
 }
+
+/// `model: {scale: ...}` is the plant's own file with its parameters
+/// scaled: factors of 1 give the plant's own run; a 10 % heavier model
+/// (the PHANTOM's gravity compensation off by as much) shows in the steady
+/// error and in the table, which names the scaling; per-joint factors are
+/// read per joint.
+#[test]
+fn a_scaled_model_is_the_plant_with_a_known_error() {
+    let dir = scratch("scaled");
+    let file = "thesis/5_1_1a_joint_space.yaml";
+    let exact = run(&variant(&dir, file, None, None, None));
+    let ones = variant(
+        &dir,
+        file,
+        None,
+        Some("{scale: {mass: 1, inertia: 1, friction: 1, armature: 1}}"),
+        None,
+    );
+    assert!(matches!(ones.model, format::ModelSource::Scaled { .. }));
+    assert_agree("model: scaled by 1", &exact, &run(&ones), 1e-7);
+
+    let heavier = run(&variant(
+        &dir,
+        file,
+        None,
+        Some("{scale: {mass: 1.1, inertia: 0.9}}"),
+        None,
+    ));
+    let steady = |r: &Recording| Summary::of(r).steady_position_error;
+    assert!(
+        steady(&heavier) > 100.0 * steady(&exact),
+        "{:e} vs {:e}",
+        steady(&heavier),
+        steady(&exact)
+    );
+    let table = projdyn_scenario::report::table(&[Summary::of(&heavier)]);
+    assert!(
+        table.contains(" | phantom_omni / scaled (mass 1.1, inertia 0.9) | "),
+        "{table}"
+    );
+
+    // Only joint 3's link heavier: joint 3 is the one that sags.
+    let third = variant(&dir, file, None, Some("{scale: {mass: [1, 1, 1.5]}}"), None);
+    let format::ModelSource::Scaled { scale, label } = &third.model else {
+        panic!("{:?}", third.model)
+    };
+    assert_eq!(scale.mass, vec![1.0, 1.0, 1.5]);
+    assert_eq!(label, "scaled (mass per joint)");
+}

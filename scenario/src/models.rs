@@ -7,10 +7,11 @@
 //! plant:       bundled -> generated code        file -> compiled
 //! controller:  none -> the plant itself         file -> compiled
 //!              identified -> the plant's file, its parameters replaced (Robot::with_base_parameters)
+//!              scale -> the plant's file, its links' mass, inertia, friction, armature scaled
 //! ```
 
 use crate::error::Error;
-use crate::format::{ModelSource, RobotSource, Scenario};
+use crate::format::{ModelScale, ModelSource, RobotSource, Scenario};
 use projdyn_codegen::chain::Chain;
 use projdyn_jit::{Function, LoadOptions, Robot};
 use std::path::Path;
@@ -60,7 +61,31 @@ pub(crate) fn controller(
             };
             identified(&plant, display, base, s).map(|r| Some(Arc::new(r)))
         }
+        ModelSource::Scaled { scale, .. } => {
+            let (chain, display) = chain_of(s, &s.robot, "model")?;
+            compile_chain(scaled(chain, scale), &display, s, "model").map(Some)
+        }
     }
+}
+
+/// `chain` with each link's mass, rotational inertia, friction and
+/// armature multiplied by its factor (the centres of mass stay).
+fn scaled(mut chain: Chain, scale: &ModelScale) -> Chain {
+    for (i, body) in chain.bodies.iter_mut().enumerate() {
+        let factor = |f: &[f64]| f.get(i).copied().unwrap_or(1.0);
+        body.inertia.mass *= factor(&scale.mass);
+        for row in &mut body.inertia.about_com {
+            for value in row {
+                *value *= factor(&scale.inertia);
+            }
+        }
+        body.actuator.armature *= factor(&scale.armature);
+        let friction = &mut body.actuator.friction;
+        friction.viscous *= factor(&scale.friction);
+        friction.coulomb *= factor(&scale.friction);
+        friction.offset *= factor(&scale.friction);
+    }
+    chain
 }
 
 /// `plant` with the base parameters `base`, checked against its own names.
@@ -98,16 +123,15 @@ fn identified(
 
 /// A robot compiled with the functions a run calls.
 fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>, Error> {
-    let options = LoadOptions {
-        functions: run_functions(),
-        ..LoadOptions::default()
-    };
-    let (loaded, display) = match robot {
-        // Read and checked when the scenario was loaded.
-        RobotSource::File { chain, display, .. } => (
-            Robot::from_chain(Chain::clone(chain), &options),
-            display.clone(),
-        ),
+    let (chain, display) = chain_of(s, robot, field)?;
+    compile_chain(chain, &display, s, field)
+}
+
+/// The chain of `robot`: read when the scenario was loaded (a file), or
+/// from the file a bundled robot was generated from; and how to name it.
+fn chain_of(s: &Scenario, robot: &RobotSource, field: &str) -> Result<(Chain, String), Error> {
+    match robot {
+        RobotSource::File { chain, display, .. } => Ok((Chain::clone(chain), display.clone())),
         RobotSource::Bundled(name) => {
             let file = projdyn_robots::ROBOT_FILES
                 .iter()
@@ -125,10 +149,25 @@ fn compile(s: &Scenario, robot: &RobotSource, field: &str) -> Result<Arc<Robot>,
                 ));
             }
             let display = file.display().to_string();
-            (Robot::load(&file, &display, &options), display)
+            let loaded = projdyn_codegen::parse::load_chain(&file, &display, None)
+                .map_err(|e| Error::from(projdyn_input::Error::from(e)))?;
+            Ok((loaded.chain, display))
         }
+    }
+}
+
+/// `chain` compiled with the functions a run calls.
+fn compile_chain(
+    chain: Chain,
+    display: &str,
+    s: &Scenario,
+    field: &str,
+) -> Result<Arc<Robot>, Error> {
+    let options = LoadOptions {
+        functions: run_functions(),
+        ..LoadOptions::default()
     };
-    let loaded = loaded.map_err(|e| match e {
+    let loaded = Robot::from_chain(chain, &options).map_err(|e| match e {
         // The robot file's own location (file:line:col, joint, field), kept whole.
         projdyn_jit::Error::Robot(e) => Error::from(projdyn_input::Error::from(e)),
         other => Error::invalid(&s.file, field, format!("{display}: {other}")),

@@ -47,7 +47,7 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
 /// The forms a field takes, for serde's "data did not match any variant
 /// of untagged enum RawX" (the format's internal type names).
 const FORMS: [(&str, &str); 6] = [
-    ("RawRobot", "`robot:` and `model:` take a bundled robot's name, a robot file's path or {file: robot.urdf, tip: link} (model: also {identified: identified.yaml})"),
+    ("RawRobot", "`robot:` and `model:` take a bundled robot's name, a robot file's path or {file: robot.urdf, tip: link} (model: also {identified: identified.yaml} or {scale: {mass, inertia, friction, armature}})"),
     ("RawTrajectory", "`trajectory` takes a CSV file's path or {file: path, periodic: true}"),
     ("RawOrientation", "`orientation` takes `start`, {rpy: [roll, pitch, yaw]} or {quaternion: [w, x, y, z]}"),
     ("RawPlantFriction", "`friction` takes `model`, `none` or one {viscous, coulomb, offset} per joint"),
@@ -77,11 +77,12 @@ fn parse_in(text: &str, file: &str, name: &str, folder: &Path) -> Result<Scenari
         kind: ErrorKind::Yaml(in_the_files_words(&message)),
     })?;
     let plant = robot::plant(&raw.robot, file, folder)?;
-    let model = robot::model(raw.model.as_ref(), &plant, file, folder)?;
-    Validator {
+    let validator = Validator {
         file,
         folder,
         joints: &plant.joints,
-    }
-    .scenario(raw, name, plant.source, model)
+    };
+    let number = |field: &str, scalar: &projdyn_input::Scalar| validator.number(field, scalar);
+    let model = robot::model(raw.model.as_ref(), &plant, file, folder, &number)?;
+    validator.scenario(raw, name, plant.source, model)
 }

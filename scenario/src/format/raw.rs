@@ -142,6 +142,23 @@ pub(super) struct RawRobotSpec {
     pub(super) tip: Option<String>,
     #[serde(default)]
     pub(super) identified: Option<String>,
+    #[serde(default)]
+    pub(super) scale: Option<RawScale>,
+}
+
+/// The plant's parameters scaled for the controller's model: each a
+/// number for every link, or one per joint.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScale {
+    #[serde(default)]
+    pub(super) mass: Option<RawPerJoint>,
+    #[serde(default)]
+    pub(super) inertia: Option<RawPerJoint>,
+    #[serde(default)]
+    pub(super) friction: Option<RawPerJoint>,
+    #[serde(default)]
+    pub(super) armature: Option<RawPerJoint>,
 }
 
 /// What the thesis reports: its words, or its words and its numbers.

@@ -4,12 +4,15 @@
 //! files are parsed here, for their joints; they are compiled when the run
 //! starts ([`crate::models`]).
 
-use super::raw::{RawRobot, RawRobotSpec};
-use super::types::{ModelSource, RobotSource};
+use super::raw::{RawPerJoint, RawRobot, RawRobotSpec, RawScale};
+use super::types::{ModelScale, ModelSource, RobotSource};
 use crate::error::{Error, ErrorKind};
 use projdyn_input::source;
 use serde::Deserialize;
 use std::path::Path;
+
+/// The scenario's number reader (a number or an expression in `pi`), by field.
+pub(super) type Number<'a> = dyn Fn(&str, &projdyn_input::Scalar) -> Result<f64, Error> + 'a;
 
 /// A robot found: where from, and its joints.
 pub(super) struct Resolved {
@@ -32,6 +35,7 @@ pub(super) fn model(
     plant: &Resolved,
     file: &str,
     folder: &Path,
+    number: &Number,
 ) -> Result<ModelSource, Error> {
     let (name, tip) = match raw {
         None => return Ok(ModelSource::Plant),
@@ -39,7 +43,14 @@ pub(super) fn model(
             identified: Some(identified),
             file: None,
             tip: None,
+            scale: None,
         })) => return identified_model(identified, file, folder),
+        Some(RawRobot::Spec(RawRobotSpec {
+            scale: Some(scale),
+            file: None,
+            tip: None,
+            identified: None,
+        })) => return scaled_model(scale, plant.joints.len(), file, number),
         Some(RawRobot::Name(name)) => (name.as_str(), None),
         Some(RawRobot::Spec(spec)) => plain_file(spec, file, "model")?,
     };
@@ -67,10 +78,22 @@ fn plain_file<'a>(
     field: &str,
 ) -> Result<(&'a str, Option<&'a str>), Error> {
     let valid = if field == "model" {
-        "`model: {file: robot.urdf, tip: link}` or `model: {identified: identified.yaml}`"
+        "`model: {file: robot.urdf, tip: link}`, `model: {identified: identified.yaml}` or `model: {scale: {mass: 1.1}}`"
     } else {
         "`robot: {file: robot.urdf, tip: link}` (an identified model is the controller's: `model:`)"
     };
+    if spec.scale.is_some() {
+        let what = if field == "model" {
+            "scales the plant's own parameters, so it takes no file, tip or identified parameters beside it"
+        } else {
+            "takes no scale (a scaled model is the controller's: `model: {scale: ...}`)"
+        };
+        return Err(Error::invalid(
+            file,
+            field,
+            format!("{what}; write {valid}"),
+        ));
+    }
     match (&spec.file, &spec.identified) {
         (Some(path), None) => Ok((path.as_str(), spec.tip.as_deref())),
         (file_given, identified) => {
@@ -146,6 +169,66 @@ fn resolve(
             display: name.to_string(),
             chain: std::sync::Arc::new(loaded.chain),
         },
+    })
+}
+
+/// `model: {scale: {...}}`: factors on the plant's parameters, each one
+/// number or one per joint; mass > 0, the others >= 0, all finite.
+fn scaled_model(
+    raw: &RawScale,
+    joints: usize,
+    file: &str,
+    number: &Number,
+) -> Result<ModelSource, Error> {
+    let mut parts = vec![];
+    let mut factors = |name: &str, value: &Option<RawPerJoint>, positive: bool| {
+        let field = format!("model.scale.{name}");
+        let invalid = |message: String| Error::invalid(file, &field, message);
+        let values: Vec<f64> = match value {
+            None => return Ok(vec![1.0; joints]),
+            Some(RawPerJoint::All(s)) => vec![number(&field, s)?; joints],
+            Some(RawPerJoint::Each(list)) => {
+                if list.len() != joints {
+                    return Err(invalid(format!(
+                        "has {} values; give one number for every joint or one per joint ({joints})",
+                        list.len()
+                    )));
+                }
+                list.iter()
+                    .map(|s| number(&field, s))
+                    .collect::<Result<_, _>>()?
+            }
+        };
+        if let Some((i, v)) = values
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite() || **v < 0.0 || (positive && **v == 0.0))
+        {
+            let bound = if positive { "> 0" } else { ">= 0" };
+            return Err(invalid(format!(
+                "joint {}: {v} is not a factor; it must be finite and {bound}",
+                i + 1
+            )));
+        }
+        let shown = if values.iter().all(|v| *v == values[0]) {
+            format!("{}", values[0])
+        } else {
+            "per joint".to_string()
+        };
+        if value.is_some() {
+            parts.push(format!("{name} {shown}"));
+        }
+        Ok(values)
+    };
+    let scale = ModelScale {
+        mass: factors("mass", &raw.mass, true)?,
+        inertia: factors("inertia", &raw.inertia, false)?,
+        friction: factors("friction", &raw.friction, false)?,
+        armature: factors("armature", &raw.armature, false)?,
+    };
+    Ok(ModelSource::Scaled {
+        label: format!("scaled ({})", parts.join(", ")),
+        scale,
     })
 }
 

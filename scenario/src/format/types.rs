@@ -313,6 +313,27 @@ pub enum ModelSource {
         /// Each base parameter's name and value, in the file's order.
         base: Vec<(String, f64)>,
     },
+    /// The plant's own file with its parameters scaled: a model error of a
+    /// known size.
+    Scaled {
+        /// How the table names it: `scaled (mass 1.1, inertia 0.9)`.
+        label: String,
+        /// The factors, one per joint each.
+        scale: ModelScale,
+    },
+}
+
+/// Factors on the plant's parameters, one per joint (1 leaves a value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelScale {
+    /// On each link's mass (its centre of mass stays where it is).
+    pub mass: Vec<f64>,
+    /// On each link's rotational inertia about its centre of mass.
+    pub inertia: Vec<f64>,
+    /// On each joint's viscous and Coulomb friction (and its offset).
+    pub friction: Vec<f64>,
+    /// On each motor's armature.
+    pub armature: Vec<f64>,
 }
 
 impl ModelSource {
@@ -322,6 +343,7 @@ impl ModelSource {
             ModelSource::Plant => "-",
             ModelSource::Robot(robot) => robot.label(),
             ModelSource::Identified { display, .. } => display,
+            ModelSource::Scaled { label, .. } => label,
         }
     }
 }

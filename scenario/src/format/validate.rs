@@ -32,7 +32,7 @@ impl Validator<'_> {
         Error::invalid(self.file, field, message)
     }
 
-    fn number(&self, field: &str, scalar: &Scalar) -> Result<f64, Error> {
+    pub(super) fn number(&self, field: &str, scalar: &Scalar) -> Result<f64, Error> {
         let value = match scalar {
             Scalar::Number(x) => *x,
             Scalar::Text(text) => {

@@ -14,12 +14,10 @@
 
 use crate::robots::{bundled_robots, check_tip, ensure_bundled, is_robot_file};
 use crate::{print_out, USAGE};
-use nalgebra::SVector;
-use projdyn::parameters::LinearInParameters;
-use projdyn::payload::CarriesPayload;
 use projdyn_input::table::read_table;
 use projdyn_input::{Error, Table};
-use projdyn_jit::{Function, LoadOptions, Part, Robot};
+use projdyn_jit::dynamic::row_major;
+use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part, Robot};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
@@ -71,22 +69,6 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
     })
 }
 
-/// A function's result in row-major order, part after part.
-fn row_major(parts: &[Part], entries: &[f64], out: &mut Vec<f64>) {
-    let mut rest = entries;
-    for part in parts {
-        let (mine, others) = rest.split_at(part.len().min(rest.len()));
-        rest = others;
-        if part.row_major {
-            out.extend_from_slice(mine);
-        } else {
-            for r in 0..part.rows {
-                out.extend((0..part.cols).map(|c| mine[c * part.rows + r]));
-            }
-        }
-    }
-}
-
 /// The argument columns of `table` for `function`, row by row.
 fn argument_columns(
     table: &Table,
@@ -136,19 +118,19 @@ fn values(args: &Arguments, table: &Table) -> Result<String, String> {
         };
         let robot =
             Robot::load(args.robot.as_ref(), &args.robot, &options).map_err(|e| e.to_string())?;
-        return loaded(&robot, args.function, table).map_err(|e| e.to_string());
+        return evaluated(&robot, args.function, table).map_err(|e| e.to_string());
     }
     ensure_bundled(&args.robot).map_err(|e| e.to_string())?;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if args.robot == stringify!($module) {
-                return generated::<
+                let robot = CompiledIn::<
                     _,
                     { projdyn_robots::$module::DOF },
                     { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
                     { projdyn_robots::$module::BASE_PARAMETER_COUNT },
-                >(&projdyn_robots::$module::$type, args.function, table)
-                .map_err(|e| e.to_string());
+                >(projdyn_robots::$module::$type);
+                return evaluated(&robot, args.function, table).map_err(|e| e.to_string());
             }
         };
     }
@@ -161,13 +143,12 @@ fn values(args: &Arguments, table: &Table) -> Result<String, String> {
 }
 
 /// The CSV of `rows` results of `count` entries each.
-fn csv(count: usize, rows: usize, mut row: impl FnMut(usize, &mut Vec<f64>)) -> String {
+fn csv(count: usize, rows: usize, mut row: impl FnMut(usize, &mut [f64])) -> String {
     let header: Vec<String> = (1..=count).map(|k| format!("out{k}")).collect();
     let mut out = header.join(",");
     out.push('\n');
-    let mut values = Vec::with_capacity(count);
+    let mut values = vec![0.0; count];
     for s in 0..rows {
-        values.clear();
         row(s, &mut values);
         let cells: Vec<String> = values.iter().map(f64::to_string).collect();
         let _ = writeln!(out, "{}", cells.join(","));
@@ -175,10 +156,11 @@ fn csv(count: usize, rows: usize, mut row: impl FnMut(usize, &mut Vec<f64>)) -> 
     out
 }
 
-fn loaded(robot: &Robot, function: Function, table: &Table) -> Result<String, Error> {
+/// `function` of `robot` at every state of `table`, as CSV.
+fn evaluated(robot: &dyn DynRobot, function: Function, table: &Table) -> Result<String, Error> {
     let columns = argument_columns(table, function, robot.dof())?;
     let parts = robot.parts(function);
-    let count = robot.output_len(function);
+    let count = parts.iter().map(Part::len).sum();
     let mut entries = vec![0.0; count];
     let mut failure = None;
     let out = csv(count, table.len(), |s, values| {
@@ -195,82 +177,5 @@ fn loaded(robot: &Robot, function: Function, table: &Table) -> Result<String, Er
     match failure {
         Some(message) => Err(Error::invalid(&table.file, "", message)),
         None => Ok(out),
-    }
-}
-
-fn generated<M, const N: usize, const P: usize, const B: usize>(
-    model: &M,
-    function: Function,
-    table: &Table,
-) -> Result<String, Error>
-where
-    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
-{
-    let columns = argument_columns(table, function, N)?;
-    let parts = function.parts(N, P, B);
-    let count: usize = parts.iter().map(Part::len).sum();
-    Ok(csv(count, table.len(), |s, values| {
-        let vector =
-            |k: usize| SVector::<f64, N>::from_fn(|j, _| columns.get(k).map_or(0.0, |c| c[j][s]));
-        let entries = evaluate(model, function, [vector(0), vector(1), vector(2)]);
-        row_major(&parts, &entries, values);
-    }))
-}
-
-/// A compiled-in robot's function at one state, laid out as `Function::parts`.
-fn evaluate<M, const N: usize, const P: usize, const B: usize>(
-    m: &M,
-    function: Function,
-    [a, b, c]: [SVector<f64, N>; 3],
-) -> Vec<f64>
-where
-    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
-{
-    let pose = |p: nalgebra::Matrix4<f64>| p.transpose().as_slice().to_vec();
-    let flat = |s: &[f64]| s.to_vec();
-    match function {
-        Function::ForwardKinematics => pose(m.forward_kinematics(&a)),
-        Function::Jacobian => flat(m.jacobian(&a).as_slice()),
-        Function::JacobianDotQd => flat(m.jacobian_dot_qd(&a, &b).as_slice()),
-        Function::MassMatrix => flat(m.mass_matrix(&a).as_slice()),
-        Function::Coriolis => flat(m.coriolis(&a, &b).as_slice()),
-        Function::Gravity => flat(m.gravity(&a).as_slice()),
-        Function::Friction => flat(m.friction(&a).as_slice()),
-        Function::Dynamics => {
-            let d = m.dynamics(&a, &b);
-            [
-                d.mass_matrix.as_slice(),
-                d.coriolis.as_slice(),
-                d.gravity.as_slice(),
-                d.friction.as_slice(),
-            ]
-            .concat()
-        }
-        Function::Kinematics => {
-            let k = m.kinematics(&a, &b);
-            [
-                pose(k.pose),
-                flat(k.jacobian.as_slice()),
-                flat(k.jacobian_dot_qd.as_slice()),
-            ]
-            .concat()
-        }
-        Function::InverseDynamics => flat(m.inverse_dynamics(&a, &b, &c).as_slice()),
-        Function::MassMatrixInverse => flat(m.mass_matrix_inverse(&a).as_slice()),
-        Function::ForwardDynamics => flat(m.forward_dynamics(&a, &b, &c).as_slice()),
-        Function::JacobianDerivative => flat(m.jacobian_derivative(&a, &b).as_slice()),
-        Function::InverseDynamicsDerivatives => {
-            let (x, y) = m.inverse_dynamics_derivatives(&a, &b, &c);
-            [x.as_slice(), y.as_slice()].concat()
-        }
-        Function::ForwardDynamicsDerivatives => {
-            let (x, y, z) = m.forward_dynamics_derivatives(&a, &b, &c);
-            [x.as_slice(), y.as_slice(), z.as_slice()].concat()
-        }
-        Function::Regressor => flat(m.regressor(&a, &b, &c).as_slice()),
-        Function::BaseRegressor => flat(m.base_regressor(&a, &b, &c).as_slice()),
-        Function::PayloadRegressor => flat(m.payload_regressor(&a, &b, &c).as_slice()),
-        // A function added to the table and not yet here: NaN, never a wrong number.
-        _ => vec![f64::NAN; function.parts(N, P, B).iter().map(Part::len).sum()],
     }
 }

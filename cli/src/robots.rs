@@ -36,23 +36,19 @@ pub(crate) fn ensure_bundled(robot: &str) -> Result<(), Error> {
 /// # Errors
 /// A tip for a bundled robot or a robot YAML file (it would be ignored).
 pub(crate) fn check_tip(robot: &str, tip: Option<&str>) -> Result<(), Error> {
-    if tip.is_none()
-        || std::path::Path::new(robot)
-            .extension()
-            .is_some_and(|e| e == "urdf")
-    {
-        return Ok(());
-    }
     let why = if is_robot_file(robot) {
-        "robot YAML names its own tip (`tip:` in its URDF form)"
+        projdyn_jit::tip_refusal(robot.as_ref(), tip)
     } else {
-        "a bundled robot has its tool"
+        tip.map(|_| "a bundled robot has its tool")
     };
-    Err(Error::invalid(
-        robot,
-        "",
-        format!("--tip is for a .urdf file; {why}"),
-    ))
+    match why {
+        Some(why) => Err(Error::invalid(
+            robot,
+            "",
+            format!("--tip is for a .urdf file; {why}"),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Whether `robot` names a robot file rather than a bundled robot

@@ -78,6 +78,10 @@ pub struct Part {
     /// Whether its entries come row by row (the tool pose) rather than
     /// column by column (everything else).
     pub row_major: bool,
+    /// Whether it is a vector (tau, g, J-dot qd ...), not a matrix that
+    /// happens to have one column (a 1-joint robot's mass matrix): how a
+    /// caller with n-dimensional arrays shapes it.
+    pub vector: bool,
 }
 
 impl Part {
@@ -87,6 +91,14 @@ impl Part {
             rows,
             cols,
             row_major: false,
+            vector: false,
+        }
+    }
+
+    const fn vector(name: &'static str, rows: usize) -> Part {
+        Part {
+            vector: true,
+            ..Part::columns(name, rows, 1)
         }
     }
 
@@ -286,12 +298,12 @@ impl Function {
             row_major: true,
             ..Part::columns("pose", 4, 4)
         };
-        let vector = |name| Part::columns(name, n, 1);
+        let vector = |name| Part::vector(name, n);
         let square = |name| Part::columns(name, n, n);
         match self {
             Function::ForwardKinematics => vec![pose],
             Function::Jacobian => vec![Part::columns("jacobian", 6, n)],
-            Function::JacobianDotQd => vec![Part::columns("jacobian_dot_qd", 6, 1)],
+            Function::JacobianDotQd => vec![Part::vector("jacobian_dot_qd", 6)],
             Function::JacobianDerivative => vec![Part::columns("jacobian_derivative", 6, n)],
             Function::MassMatrix => vec![square("mass_matrix")],
             Function::MassMatrixInverse => vec![square("mass_matrix_inverse")],
@@ -309,7 +321,7 @@ impl Function {
             Function::Kinematics => vec![
                 pose,
                 Part::columns("jacobian", 6, n),
-                Part::columns("jacobian_dot_qd", 6, 1),
+                Part::vector("jacobian_dot_qd", 6),
             ],
             Function::InverseDynamicsDerivatives => vec![square("dtau_dq"), square("dtau_dqd")],
             Function::ForwardDynamicsDerivatives => {

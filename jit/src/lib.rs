@@ -18,6 +18,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`robot`] | [`Robot`]: the loaded robot, its constants, its functions on slices or nalgebra's dynamic types |
+//! | [`dynamic`] | [`DynRobot`]: a loaded robot or a compiled-in one ([`CompiledIn`]) behind one interface, its joint count a run-time value |
 //! | [`typed`] | [`Typed`]: a loaded robot as `projdyn::RobotModel<N>` (and the parameter and payload traits) |
 //! | [`lower`] | one function of the graph as Cranelift IR |
 //! | [`schedule`] | the order of a function's instructions: list scheduling with a register-pressure switch |
@@ -30,6 +31,7 @@
 
 pub mod code;
 pub mod compile;
+pub mod dynamic;
 pub mod error;
 pub mod lower;
 pub mod robot;
@@ -38,9 +40,10 @@ pub mod trig;
 pub mod typed;
 
 pub use compile::Compilation;
+pub use dynamic::{CompiledIn, DynRobot};
 pub use error::Error;
 pub use projdyn_codegen::functions::{Function, Part};
-pub use robot::{names_a_robot_file, LoadOptions, Robot, MAX_DOF};
+pub use robot::{names_a_robot_file, tip_refusal, LoadOptions, Robot, MAX_DOF};
 pub use typed::{Typed, MAX_TYPED_DOF};
 
 /// The two-ways-in page's example, compiled and run as a doctest.

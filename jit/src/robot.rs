@@ -80,6 +80,16 @@ pub fn names_a_robot_file(name: &str, path: &Path) -> bool {
         || path.is_file()
 }
 
+/// Why `tip` does not belong with the robot file at `path`, if it does not
+/// (a tip is for a `.urdf` file: it chooses where the chain ends; one given
+/// with robot YAML would be ignored).
+pub fn tip_refusal(path: &Path, tip: Option<&str>) -> Option<&'static str> {
+    let urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    (tip.is_some() && !urdf).then_some("robot YAML names its own tip (`tip:` in its URDF form)")
+}
+
 impl Robot {
     /// Loads a robot file (robot YAML of either form, or a `.urdf` with
     /// `options.tip`) and compiles its functions. `display` names the file
@@ -404,24 +414,7 @@ impl Robot {
         let compiled = self.compiled(function).ok_or(Error::NotCompiled {
             function: function.name(),
         })?;
-        let names = function.arguments();
-        if arguments.len() != names.len() {
-            return Err(Error::Arguments {
-                function: function.name(),
-                expected: names.len(),
-                got: arguments.len(),
-            });
-        }
-        let n = self.dof();
-        for (argument, name) in arguments.iter().zip(names) {
-            if argument.len() != n {
-                return Err(Error::Length {
-                    what: name,
-                    expected: n,
-                    got: argument.len(),
-                });
-            }
-        }
+        check_arguments(function, self.dof(), arguments)?;
         Ok(compiled)
     }
 
@@ -483,4 +476,36 @@ impl Robot {
             })
             .collect())
     }
+}
+
+/// Ok when `arguments` are what `function` takes for a robot of `dof`
+/// joints: one slice of `dof` entries per argument, in
+/// `function.arguments()` order.
+///
+/// # Errors
+/// [`Error::Arguments`] for another count, [`Error::Length`] naming the
+/// argument of another length.
+pub(crate) fn check_arguments(
+    function: Function,
+    dof: usize,
+    arguments: &[&[f64]],
+) -> Result<(), Error> {
+    let names = function.arguments();
+    if arguments.len() != names.len() {
+        return Err(Error::Arguments {
+            function: function.name(),
+            expected: names.len(),
+            got: arguments.len(),
+        });
+    }
+    for (argument, name) in arguments.iter().zip(names) {
+        if argument.len() != dof {
+            return Err(Error::Length {
+                what: name,
+                expected: dof,
+                got: argument.len(),
+            });
+        }
+    }
+    Ok(())
 }

@@ -1,0 +1,298 @@
+//! A robot whose joint count is a run-time value, whichever way it came
+//! in: [`DynRobot`], implemented by a loaded [`Robot`] and by a compiled-in
+//! (generated) model wrapped in [`CompiledIn`]. What a caller that names
+//! robots at run time holds: the CLI's `eval`, the Python package.
+//!
+//! ```text
+//! DynRobot::evaluate(function, [q, qd, qdd | tau], out)
+//!   out   the parts of Function::parts one after the other, each laid out
+//!         as its Part says (the tool pose row by row, the rest column by
+//!         column); row_major() reorders them row by row
+//! ```
+
+use crate::error::Error;
+use crate::robot::{check_arguments, Robot};
+use nalgebra::SVector;
+use projdyn::friction::JointFriction;
+use projdyn::parameters::LinearInParameters;
+use projdyn::payload::CarriesPayload;
+use projdyn_codegen::functions::{Function, Part};
+
+/// A robot's constants and every generated function, on slices.
+pub trait DynRobot: Send + Sync {
+    /// The robot's name.
+    fn name(&self) -> &str;
+    /// Degrees of freedom.
+    fn dof(&self) -> usize;
+    /// Joint names, base to tip.
+    fn joint_names(&self) -> Vec<String>;
+    /// (lower, upper) per joint (rad or m), infinite where none is given.
+    fn position_limits(&self) -> Vec<(f64, f64)>;
+    /// Speed limits (rad/s or m/s), infinite where none is given.
+    fn velocity_limits(&self) -> Vec<f64>;
+    /// Torque or force limits (N m or N), infinite where none is given.
+    fn effort_limits(&self) -> Vec<f64>;
+    /// Each joint's friction parameters.
+    fn friction_parameters(&self) -> Vec<JointFriction>;
+    /// Gravity in the base frame (m/s^2).
+    fn gravity_acceleration(&self) -> [f64; 3];
+    /// Names of the standard parameters, 14 per joint.
+    fn standard_parameter_names(&self) -> Vec<String>;
+    /// The standard parameters of the robot file.
+    fn standard_parameters(&self) -> Vec<f64>;
+    /// Names of the base parameters.
+    fn base_parameter_names(&self) -> Vec<String>;
+    /// The base parameters of the robot file.
+    fn base_parameters(&self) -> Vec<f64>;
+    /// Each base parameter as (standard index, coefficient) terms.
+    fn base_parameter_combinations(&self) -> Vec<Vec<(usize, f64)>>;
+    /// The parts of `function`'s result for this robot.
+    fn parts(&self, function: Function) -> Vec<Part>;
+    /// Evaluates `function` at `arguments` into `out` (the module's layout).
+    ///
+    /// # Errors
+    /// A wrong argument count or length, a wrong `out` length, a function
+    /// a loaded robot was loaded without.
+    fn evaluate(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), Error>;
+}
+
+/// Copies `entries` (as `parts` lay them out) into `out` (as many
+/// entries), every part row by row: the order of a C array of the part's
+/// shape.
+pub fn row_major(parts: &[Part], entries: &[f64], out: &mut [f64]) {
+    let (mut from, mut to) = (entries, out);
+    for part in parts {
+        let len = part.len().min(from.len()).min(to.len());
+        let (mine, others) = from.split_at(len);
+        let (target, rest) = std::mem::take(&mut to).split_at_mut(len);
+        (from, to) = (others, rest);
+        if part.row_major || part.cols == 1 || part.rows == 1 {
+            target.copy_from_slice(mine);
+        } else {
+            for (k, slot) in target.iter_mut().enumerate() {
+                let (r, c) = (k / part.cols, k % part.cols);
+                *slot = mine.get(c * part.rows + r).copied().unwrap_or(f64::NAN);
+            }
+        }
+    }
+}
+
+impl DynRobot for Robot {
+    fn name(&self) -> &str {
+        Robot::name(self)
+    }
+    fn dof(&self) -> usize {
+        Robot::dof(self)
+    }
+    fn joint_names(&self) -> Vec<String> {
+        Robot::joint_names(self).to_vec()
+    }
+    fn position_limits(&self) -> Vec<(f64, f64)> {
+        Robot::position_limits(self)
+    }
+    fn velocity_limits(&self) -> Vec<f64> {
+        Robot::velocity_limits(self)
+    }
+    fn effort_limits(&self) -> Vec<f64> {
+        Robot::effort_limits(self)
+    }
+    fn friction_parameters(&self) -> Vec<JointFriction> {
+        Robot::friction_parameters(self).to_vec()
+    }
+    fn gravity_acceleration(&self) -> [f64; 3] {
+        Robot::gravity_acceleration(self)
+    }
+    fn standard_parameter_names(&self) -> Vec<String> {
+        Robot::standard_parameter_names(self).to_vec()
+    }
+    fn standard_parameters(&self) -> Vec<f64> {
+        Robot::standard_parameters(self).to_vec()
+    }
+    fn base_parameter_names(&self) -> Vec<String> {
+        Robot::base_parameter_names(self).to_vec()
+    }
+    fn base_parameters(&self) -> Vec<f64> {
+        Robot::base_parameters(self).to_vec()
+    }
+    fn base_parameter_combinations(&self) -> Vec<Vec<(usize, f64)>> {
+        Robot::base_parameter_combinations(self).to_vec()
+    }
+    fn parts(&self, function: Function) -> Vec<Part> {
+        Robot::parts(self, function)
+    }
+    fn evaluate(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        Robot::evaluate(self, function, arguments, out)
+    }
+}
+
+/// A compiled-in model (a generated robot's unit struct) as a [`DynRobot`]:
+/// `N` joints, `P` standard and `B` base parameters, as its module's
+/// `DOF`, `STANDARD_PARAMETER_COUNT` and `BASE_PARAMETER_COUNT`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CompiledIn<M, const N: usize, const P: usize, const B: usize>(pub M);
+
+impl<M, const N: usize, const P: usize, const B: usize> CompiledIn<M, N, P, B>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    /// `function` at `[a, b, c]` (the arguments in order, zeros past its
+    /// own) into `out`, laid out as `Function::parts`; `None` if `out` has
+    /// another length.
+    fn write(
+        &self,
+        function: Function,
+        [a, b, c]: [SVector<f64, N>; 3],
+        out: &mut [f64],
+    ) -> Option<()> {
+        let m = &self.0;
+        let pose = |p: nalgebra::Matrix4<f64>| p.transpose();
+        match function {
+            Function::ForwardKinematics => put(out, &[pose(m.forward_kinematics(&a)).as_slice()]),
+            Function::Jacobian => put(out, &[m.jacobian(&a).as_slice()]),
+            Function::JacobianDotQd => put(out, &[m.jacobian_dot_qd(&a, &b).as_slice()]),
+            Function::MassMatrix => put(out, &[m.mass_matrix(&a).as_slice()]),
+            Function::Coriolis => put(out, &[m.coriolis(&a, &b).as_slice()]),
+            Function::Gravity => put(out, &[m.gravity(&a).as_slice()]),
+            // Friction takes qd alone: its one argument is `a`.
+            Function::Friction => put(out, &[m.friction(&a).as_slice()]),
+            Function::Dynamics => {
+                let d = m.dynamics(&a, &b);
+                put(
+                    out,
+                    &[
+                        d.mass_matrix.as_slice(),
+                        d.coriolis.as_slice(),
+                        d.gravity.as_slice(),
+                        d.friction.as_slice(),
+                    ],
+                )
+            }
+            Function::Kinematics => {
+                let k = m.kinematics(&a, &b);
+                put(
+                    out,
+                    &[
+                        pose(k.pose).as_slice(),
+                        k.jacobian.as_slice(),
+                        k.jacobian_dot_qd.as_slice(),
+                    ],
+                )
+            }
+            Function::InverseDynamics => put(out, &[m.inverse_dynamics(&a, &b, &c).as_slice()]),
+            Function::MassMatrixInverse => put(out, &[m.mass_matrix_inverse(&a).as_slice()]),
+            Function::ForwardDynamics => put(out, &[m.forward_dynamics(&a, &b, &c).as_slice()]),
+            Function::JacobianDerivative => put(out, &[m.jacobian_derivative(&a, &b).as_slice()]),
+            Function::InverseDynamicsDerivatives => {
+                let (x, y) = m.inverse_dynamics_derivatives(&a, &b, &c);
+                put(out, &[x.as_slice(), y.as_slice()])
+            }
+            Function::ForwardDynamicsDerivatives => {
+                let (x, y, z) = m.forward_dynamics_derivatives(&a, &b, &c);
+                put(out, &[x.as_slice(), y.as_slice(), z.as_slice()])
+            }
+            Function::Regressor => put(out, &[m.regressor(&a, &b, &c).as_slice()]),
+            Function::BaseRegressor => put(out, &[m.base_regressor(&a, &b, &c).as_slice()]),
+            Function::PayloadRegressor => put(out, &[m.payload_regressor(&a, &b, &c).as_slice()]),
+            // A function added to the table and not yet here: NaN, never a wrong number.
+            _ => {
+                out.fill(f64::NAN);
+                Some(())
+            }
+        }
+    }
+}
+
+/// Copies `parts` one after the other into `out`; `None` if their lengths
+/// do not add up to its.
+fn put(out: &mut [f64], parts: &[&[f64]]) -> Option<()> {
+    let mut rest = out;
+    for part in parts {
+        let (mine, others) = std::mem::take(&mut rest).split_at_mut_checked(part.len())?;
+        mine.copy_from_slice(part);
+        rest = others;
+    }
+    rest.is_empty().then_some(())
+}
+
+impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N> + Send + Sync,
+{
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn dof(&self) -> usize {
+        N
+    }
+    fn joint_names(&self) -> Vec<String> {
+        self.0.joint_names().map(str::to_string).to_vec()
+    }
+    fn position_limits(&self) -> Vec<(f64, f64)> {
+        self.0.position_limits().to_vec()
+    }
+    fn velocity_limits(&self) -> Vec<f64> {
+        self.0.velocity_limits().to_vec()
+    }
+    fn effort_limits(&self) -> Vec<f64> {
+        self.0.effort_limits().to_vec()
+    }
+    fn friction_parameters(&self) -> Vec<JointFriction> {
+        self.0.friction_parameters().to_vec()
+    }
+    fn gravity_acceleration(&self) -> [f64; 3] {
+        self.0.gravity_acceleration().into()
+    }
+    fn standard_parameter_names(&self) -> Vec<String> {
+        self.0
+            .standard_parameter_names()
+            .map(str::to_string)
+            .to_vec()
+    }
+    fn standard_parameters(&self) -> Vec<f64> {
+        self.0.standard_parameters().to_vec()
+    }
+    fn base_parameter_names(&self) -> Vec<String> {
+        self.0.base_parameter_names().map(str::to_string).to_vec()
+    }
+    fn base_parameters(&self) -> Vec<f64> {
+        self.0.base_parameters().to_vec()
+    }
+    fn base_parameter_combinations(&self) -> Vec<Vec<(usize, f64)>> {
+        self.0
+            .base_parameter_combinations()
+            .map(<[(usize, f64)]>::to_vec)
+            .to_vec()
+    }
+    fn parts(&self, function: Function) -> Vec<Part> {
+        function.parts(N, P, B)
+    }
+    fn evaluate(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        check_arguments(function, N, arguments)?;
+        let vector = |k: usize| {
+            arguments
+                .get(k)
+                .map_or_else(SVector::zeros, |a| SVector::from_column_slice(a))
+        };
+        self.write(function, [vector(0), vector(1), vector(2)], out)
+            .ok_or_else(|| Error::Length {
+                what: "out",
+                expected: function.parts(N, P, B).iter().map(Part::len).sum(),
+                got: out.len(),
+            })
+    }
+}

@@ -1,0 +1,160 @@
+"""Types of projdyn's extension module, `projdyn._projdyn`.
+
+Written by python/tools/write_stubs.py from the module's own docstrings
+(python/tests/test_stubs.py checks that they agree)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+Array = npt.NDArray[np.float64]
+
+__version__: str
+
+def bundled_robots() -> List[str]:
+    """The names of the robots compiled into the package."""
+
+def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
+    """Runs a scenario file (the scenario format of `projdyn simulate`,
+    scenarios/README.md) and returns its time series and summary: a dict
+    with `t` (k,) and `q`, `qd`, `q_d`, `qd_d`, `x`, `x_d`, `task_error`,
+    `tau`, `gamma_c`, `gamma_c_hat`, `gamma_d`, `lambda`, `lambda_d`,
+    `tool_force` (k, width) as series.csv names them, `coupling` (k,) for a
+    task law with passive joints, and `summary`: the results table's figures
+    (`met`, `failure`, `refusal`, `missed`, the errors, `peak_torque`) and
+    its Markdown `row`. The kept samples are one every `output_dt`, at most
+    20,000 (a longer run keeps them at the coarser interval that gives
+    20,000). The run holds no GIL.
+
+    Raises FileNotFoundError for a missing file, ValueError for a scenario
+    the runner refuses (file, line:col, field) or a run that cannot go on
+    (the time and the reason)."""
+
+class Robot:
+    """A robot: its joints, limits, friction and parameters, and every function
+    the generator emits (numpy float64 in and out; a `(dof,)` argument gives
+    one result, a `(k, dof)` argument k results stacked on a leading axis).
+
+    `Robot(path, tip=None)` loads a robot file and compiles its functions
+    in memory: robot YAML (a DH table, or the URDF form naming a URDF file
+    and its tip), or a `.urdf` file with `tip`, the link where the chain
+    ends. It raises FileNotFoundError for a missing file and ValueError for
+    a file the generator refuses (the message names the file, line:col,
+    joint and field). `Robot.bundled(name)` gives a bundled robot's
+    generated code instead.
+
+    Units: rad and N m for revolute joints, m and N for prismatic ones;
+    positions in m, every vector and matrix in the base frame."""
+
+    def __init__(self, path: Union[str, PathLike], tip: Optional[str] = None) -> None: ...
+    @staticmethod
+    def bundled(name: str) -> Robot:
+        """A bundled robot (`projdyn.bundled_robots()` lists them): its
+        generated code, compiled into the package."""
+    @property
+    def name(self) -> str:
+        """The robot's name."""
+    @property
+    def dof(self) -> int:
+        """Degrees of freedom."""
+    @property
+    def is_bundled(self) -> bool:
+        """Whether this is a bundled robot's generated code (else a file
+        compiled in memory)."""
+    @property
+    def joint_names(self) -> List[str]:
+        """Joint names, base to tip."""
+    @property
+    def position_limits(self) -> Array:
+        """(dof, 2): each joint's lower and upper position limit (rad or m),
+        infinite where the file gives none."""
+    @property
+    def velocity_limits(self) -> Array:
+        """(dof,): each joint's speed limit (rad/s or m/s), infinite where none is given."""
+    @property
+    def effort_limits(self) -> Array:
+        """(dof,): each joint's torque or force limit (N m or N), infinite where none is given."""
+    @property
+    def friction_parameters(self) -> Array:
+        """(dof, 3): each joint's friction coefficients viscous (N m s/rad),
+        Coulomb (N m) and offset (N m), as `friction(qd)` = viscous qd +
+        coulomb sgn(qd) + offset uses them (N s/m, N, N for prismatic joints)."""
+    @property
+    def gravity_acceleration(self) -> Array:
+        """(3,): gravity in the base frame (m/s^2)."""
+    @property
+    def standard_parameter_names(self) -> List[str]:
+        """Names of the standard parameters, 14 per joint j: XXj, XYj, XZj, YYj,
+        YZj, ZZj (inertia about the link frame's origin, kg m^2), MXj, MYj,
+        MZj (first moment, kg m), Mj (kg), Iaj (armature), Fvj, Fcj, Foj
+        (viscous, Coulomb friction, offset)."""
+    @property
+    def standard_parameters(self) -> Array:
+        """The robot file's standard parameters, in `standard_parameter_names` order."""
+    @property
+    def base_parameter_names(self) -> List[str]:
+        """Names of the base parameters (a name ending in R: others regrouped into it)."""
+    @property
+    def base_parameters(self) -> Array:
+        """The robot file's base parameters, in `base_parameter_names` order."""
+    @property
+    def base_parameter_combinations(self) -> List[List[Tuple[int, float]]]:
+        """Each base parameter as a list of (standard parameter index,
+        coefficient): base = sum of coefficient * standard, its own first."""
+    @property
+    def functions(self) -> List[str]:
+        """The names of the functions, as the methods are named."""
+    def forward_kinematics(self, q: ArrayLike) -> Array:
+        """Tool frame in the base frame (4, 4): a homogeneous transform, position in m."""
+    def jacobian(self, q: ArrayLike) -> Array:
+        """Geometric Jacobian J(q) (6, dof): rows 0-2 the linear velocity of the
+        tool origin (m/s), rows 3-5 the angular velocity (rad/s), base frame."""
+    def jacobian_dot_qd(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """J-dot(q, qd) qd (6,): the tool origin's linear (m/s^2) and angular
+        (rad/s^2) acceleration at qdd = 0, base frame."""
+    def mass_matrix(self, q: ArrayLike) -> Array:
+        """Joint-space inertia matrix M(q) (dof, dof), symmetric positive
+        definite, each joint's armature on its diagonal."""
+    def coriolis(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (dof,), without gravity."""
+    def gravity(self, q: ArrayLike) -> Array:
+        """Gravity torques g(q) (dof,)."""
+    def friction(self, qd: ArrayLike) -> Array:
+        """Joint friction viscous qd + coulomb sgn(qd) + offset (dof,), sgn(0) = 0."""
+    def dynamics(self, q: ArrayLike, qd: ArrayLike) -> Tuple[Array, Array, Array, Array]:
+        """(M, b, g, friction) in one pass: the inertia matrix (dof, dof), the
+        Coriolis, gravity and friction torques (dof,) each."""
+    def kinematics(self, q: ArrayLike, qd: ArrayLike) -> Tuple[Array, Array, Array]:
+        """(pose, J, J-dot qd) in one pass: as `forward_kinematics`, `jacobian`
+        and `jacobian_dot_qd`."""
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd)
+        (dof,): the joint torques (N m) or forces (N) the motors deliver."""
+    def mass_matrix_inverse(self, q: ArrayLike) -> Array:
+        """The inverse of the inertia matrix, M(q)^-1 (dof, dof)."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
+        """Forward dynamics qdd (dof,): the joint accelerations with
+        M(q) qdd + b(q, qd) + g(q) + friction(qd) = tau."""
+    def jacobian_derivative(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """J-dot(q, qd) (6, dof), the time derivative of the geometric Jacobian,
+        rows as in `jacobian`, base frame."""
+    def inverse_dynamics_derivatives(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Tuple[Array, Array]:
+        """(d tau / d q, d tau / d qd), each (dof, dof), column j the derivative
+        by joint j; friction's Coulomb part has derivative zero. d tau / d qdd
+        is `mass_matrix`."""
+    def forward_dynamics_derivatives(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Tuple[Array, Array, Array]:
+        """(d qdd / d q, d qdd / d qd, d qdd / d tau = M^-1), each (dof, dof), at
+        qdd = forward_dynamics(q, qd, tau)."""
+    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """The regressor Y (dof, len(standard_parameters)): Y @ standard_parameters
+        is inverse_dynamics."""
+    def base_regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """The base regressor (dof, len(base_parameters)): its product with
+        base_parameters is inverse_dynamics."""
+    def payload_regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """The payload regressor (dof, 10): the torques of a rigid body fixed to
+        the tool frame per unit of XX, XY, XZ, YY, YZ, ZZ (inertia about the
+        tool origin, tool axes, kg m^2), MX, MY, MZ (first moment, kg m), M (kg)."""

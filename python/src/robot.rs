@@ -1,0 +1,595 @@
+//! `projdyn.Robot`: a robot file compiled in memory at load, or a bundled
+//! robot's generated code; its constants as properties, every generated
+//! function as a method of the same name.
+
+use crate::arrays::{self, ArrayIn, States};
+use numpy::{PyArray1, PyArrayMethods};
+use projdyn_jit::dynamic::row_major;
+use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
+use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::prelude::*;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Batches at least this large are computed with the GIL released; a
+/// single state is faster without the hand-over.
+const DETACH_FROM: usize = 16;
+
+/// States per thread per GIL release in a batch: the group's arguments are
+/// copied into buffers reused from group to group (for a 7-joint arm, 344
+/// KiB per thread: they stay in cache and are not faulted in again).
+const GROUP_PER_THREAD: usize = 2048;
+
+/// The fewest states a thread is given: fewer are not worth its start.
+const MIN_PER_THREAD: usize = 512;
+
+/// The most threads a batch is split across.
+const MAX_THREADS: usize = 8;
+
+/// A robot: its joints, limits, friction and parameters, and every function
+/// the generator emits (numpy float64 in and out; a `(dof,)` argument gives
+/// one result, a `(k, dof)` argument k results stacked on a leading axis).
+///
+/// `Robot(path, tip=None)` loads a robot file and compiles its functions
+/// in memory: robot YAML (a DH table, or the URDF form naming a URDF file
+/// and its tip), or a `.urdf` file with `tip`, the link where the chain
+/// ends. It raises FileNotFoundError for a missing file and ValueError for
+/// a file the generator refuses (the message names the file, line:col,
+/// joint and field). `Robot.bundled(name)` gives a bundled robot's
+/// generated code instead.
+///
+/// Units: rad and N m for revolute joints, m and N for prismatic ones;
+/// positions in m, every vector and matrix in the base frame.
+#[pyclass(module = "projdyn", frozen)]
+pub(crate) struct Robot {
+    model: Arc<dyn DynRobot>,
+    /// `True` for a bundled robot's generated code.
+    bundled: bool,
+}
+
+/// A bundled robot's generated code by its module's name.
+fn bundled_model(name: &str) -> Option<Arc<dyn DynRobot>> {
+    macro_rules! pick {
+        ($module:ident, $type:ident, $file:literal) => {
+            if name == stringify!($module) {
+                return Some(Arc::new(CompiledIn::<
+                    _,
+                    { projdyn_robots::$module::DOF },
+                    { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
+                    { projdyn_robots::$module::BASE_PARAMETER_COUNT },
+                >(projdyn_robots::$module::$type)));
+            }
+        };
+    }
+    projdyn_robots::for_each_robot!(pick);
+    None
+}
+
+/// `count` states through `function`: `arguments` hold the states'
+/// entries state after state (one slice per argument), `values[p]` receives
+/// part `p` of each state row by row (`count` times the part's length).
+fn evaluate(
+    model: &dyn DynRobot,
+    function: Function,
+    parts: &[Part],
+    arguments: &[&[f64]],
+    count: usize,
+    values: &mut [&mut [f64]],
+) -> Result<(), projdyn_jit::Error> {
+    let n = model.dof();
+    let mut entries = vec![0.0; parts.iter().map(Part::len).sum()];
+    let mut state: [&[f64]; 3] = [&[]; 3];
+    let given = arguments.len().min(state.len());
+    for s in 0..count {
+        for (slot, argument) in state.iter_mut().zip(arguments) {
+            *slot = argument.get(s * n..(s + 1) * n).unwrap_or(&[]);
+        }
+        model.evaluate(function, &state[..given], &mut entries)?;
+        let mut rest = entries.as_slice();
+        for (part, out) in parts.iter().zip(values.iter_mut()) {
+            let len = part.len();
+            let (mine, others) = rest.split_at(len.min(rest.len()));
+            let target = out.get_mut(s * len..(s + 1) * len).unwrap_or_default();
+            row_major(std::slice::from_ref(part), mine, target);
+            rest = others;
+        }
+    }
+    Ok(())
+}
+
+/// Splits each part's output at `states` states: (the first states', the rest).
+fn split_states<'a>(
+    values: Vec<&'a mut [f64]>,
+    parts: &[Part],
+    states: usize,
+) -> (Vec<&'a mut [f64]>, Vec<&'a mut [f64]>) {
+    values
+        .into_iter()
+        .zip(parts)
+        .map(|(v, part)| {
+            let at = (states * part.len()).min(v.len());
+            v.split_at_mut(at)
+        })
+        .unzip()
+}
+
+/// A batch through `function` with the GIL released, group by group: each
+/// group's arguments are copied while the GIL is held (Python may change an
+/// array once it is released) into buffers reused from group to group, then
+/// computed without it, split across the machine's cores.
+fn evaluate_detached(
+    py: Python<'_>,
+    model: &dyn DynRobot,
+    function: Function,
+    parts: &[Part],
+    states: &States<'_>,
+    values: &mut [Vec<f64>],
+) -> Result<(), projdyn_jit::Error> {
+    let n = model.dof();
+    let count = states.count();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .clamp(1, MAX_THREADS);
+    let group = GROUP_PER_THREAD * threads;
+    let mut buffers: Vec<Vec<f64>> = states
+        .arguments
+        .iter()
+        .map(|_| Vec::with_capacity(group.min(count) * n))
+        .collect();
+    let mut rest: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
+    for start in (0..count).step_by(group) {
+        let end = (start + group).min(count);
+        for (buffer, argument) in buffers.iter_mut().zip(&states.arguments) {
+            buffer.clear();
+            buffer.extend_from_slice(argument.get(start * n..end * n).unwrap_or(&[]));
+        }
+        let (mut mine, others) = split_states(rest, parts, end - start);
+        rest = others;
+        let buffers = &buffers;
+        py.detach(|| {
+            let total = end - start;
+            let size = total.div_ceil(threads).max(MIN_PER_THREAD);
+            std::thread::scope(|scope| {
+                let mut spawned = Vec::new();
+                let mut first = 0;
+                loop {
+                    let last = (first + size).min(total);
+                    let (mut head, tail) = split_states(mine, parts, last - first);
+                    mine = tail;
+                    let arguments: Vec<&[f64]> = buffers
+                        .iter()
+                        .map(|b| b.get(first * n..last * n).unwrap_or(&[]))
+                        .collect();
+                    let share = last - first;
+                    if last == total {
+                        // The last share runs on this thread.
+                        let here = evaluate(model, function, parts, &arguments, share, &mut head);
+                        return spawned
+                            .into_iter()
+                            .map(|job: std::thread::ScopedJoinHandle<'_, _>| {
+                                job.join().unwrap_or(Err(projdyn_jit::Error::Internal))
+                            })
+                            .fold(here, Result::and);
+                    }
+                    spawned.push(scope.spawn(move || {
+                        evaluate(model, function, parts, &arguments, share, &mut head)
+                    }));
+                    first = last;
+                }
+            })
+        })?;
+    }
+    Ok(())
+}
+
+impl Robot {
+    /// `function` at the arguments `given` (name, array), shaped for Python.
+    fn call<'py>(
+        &self,
+        py: Python<'py>,
+        function: Function,
+        given: &[(&str, &ArrayIn<'py>)],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let states = arrays::states(self.model.dof(), given)?;
+        let parts = self.model.parts(function);
+        let count = states.count();
+        let mut values: Vec<Vec<f64>> = parts.iter().map(|p| vec![0.0; p.len() * count]).collect();
+        let model = &*self.model;
+        if count >= DETACH_FROM {
+            evaluate_detached(py, model, function, &parts, &states, &mut values)
+        } else {
+            let arguments: Vec<&[f64]> = states.arguments.iter().map(|a| &**a).collect();
+            let mut out: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
+            evaluate(model, function, &parts, &arguments, count, &mut out)
+        }
+        .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
+        arrays::results(py, &parts, states.batch, values)
+    }
+
+    /// A vector of the robot's as a numpy array.
+    fn vector<'py>(py: Python<'py>, values: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, values)
+    }
+
+    /// `rows` as a `(len, width)` numpy array.
+    fn table<'py>(py: Python<'py>, rows: Vec<f64>, width: usize) -> PyResult<Bound<'py, PyAny>> {
+        let len = rows.len() / width;
+        Ok(PyArray1::from_vec(py, rows)
+            .reshape([len, width])?
+            .into_any())
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Loads a robot file (the class's doc says how).
+    #[new]
+    #[pyo3(signature = (path, tip=None))]
+    fn new(py: Python<'_>, path: PathBuf, tip: Option<String>) -> PyResult<Self> {
+        let display = path.to_string_lossy().into_owned();
+        if !path.is_file() {
+            return Err(PyFileNotFoundError::new_err(format!(
+                "{display}: no such robot file"
+            )));
+        }
+        if let Some(why) = projdyn_jit::tip_refusal(&path, tip.as_deref()) {
+            return Err(PyValueError::new_err(format!(
+                "{display}: tip is for a .urdf file; {why}"
+            )));
+        }
+        let options = LoadOptions {
+            tip,
+            ..LoadOptions::default()
+        };
+        let loaded = py
+            .detach(|| projdyn_jit::Robot::load(&path, &display, &options))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Robot {
+            model: Arc::new(loaded),
+            bundled: false,
+        })
+    }
+
+    /// A bundled robot (`projdyn.bundled_robots()` lists them): its
+    /// generated code, compiled into the package.
+    #[staticmethod]
+    fn bundled(name: &str) -> PyResult<Self> {
+        let model = bundled_model(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "unknown bundled robot `{name}`; the bundled robots: {}",
+                projdyn_robots::ROBOTS.join(", ")
+            ))
+        })?;
+        Ok(Robot {
+            model,
+            bundled: true,
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        let how = if self.bundled { "bundled" } else { "loaded" };
+        format!(
+            "<projdyn.Robot {} ({} joints, {how})>",
+            self.model.name(),
+            self.model.dof()
+        )
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model.name().to_string()
+    }
+
+    /// Degrees of freedom.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// Whether this is a bundled robot's generated code (else a file
+    /// compiled in memory).
+    #[getter]
+    fn is_bundled(&self) -> bool {
+        self.bundled
+    }
+
+    /// Joint names, base to tip.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model.joint_names()
+    }
+
+    /// (dof, 2): each joint's lower and upper position limit (rad or m),
+    /// infinite where the file gives none.
+    #[getter]
+    fn position_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let flat = self
+            .model
+            .position_limits()
+            .into_iter()
+            .flat_map(|(lower, upper)| [lower, upper])
+            .collect();
+        Robot::table(py, flat, 2)
+    }
+
+    /// (dof,): each joint's speed limit (rad/s or m/s), infinite where none is given.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Robot::vector(py, self.model.velocity_limits())
+    }
+
+    /// (dof,): each joint's torque or force limit (N m or N), infinite where none is given.
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Robot::vector(py, self.model.effort_limits())
+    }
+
+    /// (dof, 3): each joint's friction coefficients viscous (N m s/rad),
+    /// Coulomb (N m) and offset (N m), as `friction(qd)` = viscous qd +
+    /// coulomb sgn(qd) + offset uses them (N s/m, N, N for prismatic joints).
+    #[getter]
+    fn friction_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let flat = self
+            .model
+            .friction_parameters()
+            .into_iter()
+            .flat_map(|f| [f.viscous, f.coulomb, f.offset])
+            .collect();
+        Robot::table(py, flat, 3)
+    }
+
+    /// (3,): gravity in the base frame (m/s^2).
+    #[getter]
+    fn gravity_acceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Robot::vector(py, self.model.gravity_acceleration().to_vec())
+    }
+
+    /// Names of the standard parameters, 14 per joint j: XXj, XYj, XZj, YYj,
+    /// YZj, ZZj (inertia about the link frame's origin, kg m^2), MXj, MYj,
+    /// MZj (first moment, kg m), Mj (kg), Iaj (armature), Fvj, Fcj, Foj
+    /// (viscous, Coulomb friction, offset).
+    #[getter]
+    fn standard_parameter_names(&self) -> Vec<String> {
+        self.model.standard_parameter_names()
+    }
+
+    /// The robot file's standard parameters, in `standard_parameter_names` order.
+    #[getter]
+    fn standard_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Robot::vector(py, self.model.standard_parameters())
+    }
+
+    /// Names of the base parameters (a name ending in R: others regrouped into it).
+    #[getter]
+    fn base_parameter_names(&self) -> Vec<String> {
+        self.model.base_parameter_names()
+    }
+
+    /// The robot file's base parameters, in `base_parameter_names` order.
+    #[getter]
+    fn base_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        Robot::vector(py, self.model.base_parameters())
+    }
+
+    /// Each base parameter as a list of (standard parameter index,
+    /// coefficient): base = sum of coefficient * standard, its own first.
+    #[getter]
+    fn base_parameter_combinations(&self) -> Vec<Vec<(usize, f64)>> {
+        self.model.base_parameter_combinations()
+    }
+
+    /// The names of the functions, as the methods are named.
+    #[getter]
+    fn functions(&self) -> Vec<&'static str> {
+        Function::ALL.iter().map(|f| f.name()).collect()
+    }
+
+    /// Tool frame in the base frame (4, 4): a homogeneous transform, position in m.
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::ForwardKinematics, &[("q", &q)])
+    }
+
+    /// Geometric Jacobian J(q) (6, dof): rows 0-2 the linear velocity of the
+    /// tool origin (m/s), rows 3-5 the angular velocity (rad/s), base frame.
+    fn jacobian<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Jacobian, &[("q", &q)])
+    }
+
+    /// J-dot(q, qd) qd (6,): the tool origin's linear (m/s^2) and angular
+    /// (rad/s^2) acceleration at qdd = 0, base frame.
+    fn jacobian_dot_qd<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::JacobianDotQd, &[("q", &q), ("qd", &qd)])
+    }
+
+    /// J-dot(q, qd) (6, dof), the time derivative of the geometric Jacobian,
+    /// rows as in `jacobian`, base frame.
+    fn jacobian_derivative<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::JacobianDerivative, &[("q", &q), ("qd", &qd)])
+    }
+
+    /// Joint-space inertia matrix M(q) (dof, dof), symmetric positive
+    /// definite, each joint's armature on its diagonal.
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::MassMatrix, &[("q", &q)])
+    }
+
+    /// The inverse of the inertia matrix, M(q)^-1 (dof, dof).
+    fn mass_matrix_inverse<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::MassMatrixInverse, &[("q", &q)])
+    }
+
+    /// Coriolis and centrifugal torques b(q, qd) = C(q, qd) qd (dof,), without gravity.
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Coriolis, &[("q", &q), ("qd", &qd)])
+    }
+
+    /// Gravity torques g(q) (dof,).
+    fn gravity<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Gravity, &[("q", &q)])
+    }
+
+    /// Joint friction viscous qd + coulomb sgn(qd) + offset (dof,), sgn(0) = 0.
+    fn friction<'py>(&self, py: Python<'py>, qd: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Friction, &[("qd", &qd)])
+    }
+
+    /// (M, b, g, friction) in one pass: the inertia matrix (dof, dof), the
+    /// Coriolis, gravity and friction torques (dof,) each.
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Dynamics, &[("q", &q), ("qd", &qd)])
+    }
+
+    /// (pose, J, J-dot qd) in one pass: as `forward_kinematics`, `jacobian`
+    /// and `jacobian_dot_qd`.
+    fn kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(py, Function::Kinematics, &[("q", &q), ("qd", &qd)])
+    }
+
+    /// Inverse dynamics tau = M(q) qdd + b(q, qd) + g(q) + friction(qd)
+    /// (dof,): the joint torques (N m) or forces (N) the motors deliver.
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        qdd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::InverseDynamics,
+            &[("q", &q), ("qd", &qd), ("qdd", &qdd)],
+        )
+    }
+
+    /// Forward dynamics qdd (dof,): the joint accelerations with
+    /// M(q) qdd + b(q, qd) + g(q) + friction(qd) = tau.
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        tau: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::ForwardDynamics,
+            &[("q", &q), ("qd", &qd), ("tau", &tau)],
+        )
+    }
+
+    /// (d tau / d q, d tau / d qd), each (dof, dof), column j the derivative
+    /// by joint j; friction's Coulomb part has derivative zero. d tau / d qdd
+    /// is `mass_matrix`.
+    fn inverse_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        qdd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::InverseDynamicsDerivatives,
+            &[("q", &q), ("qd", &qd), ("qdd", &qdd)],
+        )
+    }
+
+    /// (d qdd / d q, d qdd / d qd, d qdd / d tau = M^-1), each (dof, dof), at
+    /// qdd = forward_dynamics(q, qd, tau).
+    fn forward_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        tau: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::ForwardDynamicsDerivatives,
+            &[("q", &q), ("qd", &qd), ("tau", &tau)],
+        )
+    }
+
+    /// The regressor Y (dof, len(standard_parameters)): Y @ standard_parameters
+    /// is inverse_dynamics.
+    fn regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        qdd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::Regressor,
+            &[("q", &q), ("qd", &qd), ("qdd", &qdd)],
+        )
+    }
+
+    /// The base regressor (dof, len(base_parameters)): its product with
+    /// base_parameters is inverse_dynamics.
+    fn base_regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        qdd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::BaseRegressor,
+            &[("q", &q), ("qd", &qd), ("qdd", &qdd)],
+        )
+    }
+
+    /// The payload regressor (dof, 10): the torques of a rigid body fixed to
+    /// the tool frame per unit of XX, XY, XZ, YY, YZ, ZZ (inertia about the
+    /// tool origin, tool axes, kg m^2), MX, MY, MZ (first moment, kg m), M (kg).
+    fn payload_regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayIn<'py>,
+        qd: ArrayIn<'py>,
+        qdd: ArrayIn<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.call(
+            py,
+            Function::PayloadRegressor,
+            &[("q", &q), ("qd", &qd), ("qdd", &qdd)],
+        )
+    }
+}

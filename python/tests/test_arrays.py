@@ -1,0 +1,70 @@
+"""Batches, layouts and shapes: a batch is the stack of its single states,
+whatever the array's layout, through the GIL-released and threaded paths."""
+
+import numpy as np
+import pytest
+
+import projdyn
+from conftest import random_states
+from test_functions import arguments, as_tuple
+
+
+# 5 states run with the GIL held; 40 in one thread without it; 3,000 split
+# across threads (python/src/robot.rs: DETACH_FROM, MIN_PER_THREAD).
+@pytest.mark.parametrize("k", [5, 40, 3000])
+def test_a_batch_is_the_stack_of_its_states(panda, k):
+    q, qd, qdd = random_states(panda, k, seed=10)
+    picks = sorted({0, k // 2, k - 1})
+    for function in panda.functions:
+        batch = as_tuple(getattr(panda, function)(*arguments(panda, function, q, qd, qdd)))
+        for s in picks:
+            single = as_tuple(getattr(panda, function)(*arguments(panda, function, q[s], qd[s], qdd[s])))
+            for b, one in zip(batch, single):
+                assert b.shape == (k,) + one.shape
+                np.testing.assert_array_equal(b[s], one, err_msg=function)
+
+
+def test_result_shapes(panda):
+    n = panda.dof
+    q = np.zeros(n)
+    assert panda.forward_kinematics(q).shape == (4, 4)
+    assert panda.jacobian(q).shape == (6, n)
+    assert panda.jacobian_dot_qd(q, q).shape == (6,)
+    assert panda.mass_matrix(q).shape == (n, n)
+    assert panda.inverse_dynamics(q, q, q).shape == (n,)
+    assert [a.shape for a in panda.dynamics(q, q)] == [(n, n), (n,), (n,), (n,)]
+    assert [a.shape for a in panda.kinematics(q, q)] == [(4, 4), (6, n), (6,)]
+    assert panda.regressor(q, q, q).shape == (n, len(panda.standard_parameters))
+    assert panda.base_regressor(q, q, q).shape == (n, len(panda.base_parameters))
+    assert panda.payload_regressor(q, q, q).shape == (n, 10)
+    assert [a.shape for a in panda.forward_dynamics_derivatives(q, q, q)] == [(n, n)] * 3
+    assert panda.position_limits.shape == (n, 2)
+    assert panda.friction_parameters.shape == (n, 3)
+    assert len(panda.standard_parameter_names) == 14 * n
+
+
+def test_an_empty_batch_gives_empty_results(panda):
+    empty = np.zeros((0, panda.dof))
+    assert panda.mass_matrix(empty).shape == (0, panda.dof, panda.dof)
+    assert panda.inverse_dynamics(empty, empty, empty).shape == (0, panda.dof)
+
+
+def test_any_layout_and_element_type(panda):
+    q, qd, qdd = random_states(panda, 64, seed=11)
+    expected = panda.inverse_dynamics(q, qd, qdd)
+    fortran = np.asfortranarray(q)
+    strided = np.repeat(q, 2, axis=0)[::2]
+    assert not fortran.flags.c_contiguous and not strided.flags.c_contiguous
+    np.testing.assert_array_equal(panda.inverse_dynamics(fortran, qd, qdd), expected)
+    np.testing.assert_array_equal(panda.inverse_dynamics(strided, qd, qdd), expected)
+    np.testing.assert_array_equal(panda.inverse_dynamics(q.tolist(), qd, qdd), expected)
+    zero = [0] * panda.dof
+    np.testing.assert_array_equal(panda.gravity(zero), panda.gravity(np.zeros(panda.dof)))
+    np.testing.assert_array_equal(panda.gravity(np.zeros(panda.dof, dtype=np.float32)), panda.gravity(np.zeros(panda.dof)))
+
+
+def test_results_are_fresh_arrays(panda):
+    q = np.zeros(panda.dof)
+    a, b = panda.mass_matrix(q), panda.mass_matrix(q)
+    a[0, 0] = 99.0
+    assert b[0, 0] != 99.0 and a.dtype == np.float64 and a.flags.c_contiguous

@@ -1,0 +1,78 @@
+"""Writes projdyn/_projdyn.pyi from the built module's own docstrings.
+
+Run after changing a method or its doc comment in python/src, with the
+package built into the current environment (`pip install ./python`):
+
+    python python/tools/write_stubs.py
+
+python/tests/test_stubs.py fails while the stub and the module disagree.
+"""
+
+from pathlib import Path
+
+import projdyn
+from projdyn import _projdyn
+
+STUB = Path(__file__).resolve().parents[1] / "projdyn" / "_projdyn.pyi"
+
+#: The properties' types.
+PROPERTIES = {
+    "name": "str", "dof": "int", "is_bundled": "bool", "joint_names": "List[str]",
+    "position_limits": "Array", "velocity_limits": "Array", "effort_limits": "Array",
+    "friction_parameters": "Array", "gravity_acceleration": "Array",
+    "standard_parameter_names": "List[str]", "standard_parameters": "Array",
+    "base_parameter_names": "List[str]", "base_parameters": "Array",
+    "base_parameter_combinations": "List[List[Tuple[int, float]]]", "functions": "List[str]",
+}
+
+#: The functions whose result is several arrays.
+TUPLES = {
+    "dynamics": "Tuple[Array, Array, Array, Array]",
+    "kinematics": "Tuple[Array, Array, Array]",
+    "inverse_dynamics_derivatives": "Tuple[Array, Array]",
+    "forward_dynamics_derivatives": "Tuple[Array, Array, Array]",
+}
+
+HEADER = '''"""Types of projdyn's extension module, `projdyn._projdyn`.
+
+Written by python/tools/write_stubs.py from the module's own docstrings
+(python/tests/test_stubs.py checks that they agree)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+Array = npt.NDArray[np.float64]
+
+__version__: str
+'''
+
+
+def docstring(text: str, indent: str) -> str:
+    lines = ('"""' + "\n".join(line.rstrip() for line in text.split("\n")) + '"""').split("\n")
+    return "\n".join(indent + line if line else "" for line in lines)
+
+
+def stub() -> str:
+    robot = projdyn.Robot
+    out = [HEADER, "def bundled_robots() -> List[str]:", docstring(_projdyn.bundled_robots.__doc__, "    "), ""]
+    out += ["def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:", docstring(_projdyn.simulate.__doc__, "    "), ""]
+    out += ["class Robot:", docstring(robot.__doc__, "    "), ""]
+    out.append("    def __init__(self, path: Union[str, PathLike], tip: Optional[str] = None) -> None: ...")
+    out += ["    @staticmethod", "    def bundled(name: str) -> Robot:", docstring(robot.bundled.__doc__, "        ")]
+    for name, kind in PROPERTIES.items():
+        out += ["    @property", f"    def {name}(self) -> {kind}:", docstring(getattr(robot, name).__doc__, "        ")]
+    for name in robot.bundled(_projdyn.bundled_robots()[0]).functions:
+        method = getattr(robot, name)
+        arguments = method.__text_signature__.strip("()").split(", ")[1:]
+        signature = ", ".join(f"{a}: ArrayLike" for a in arguments)
+        out += [f"    def {name}(self, {signature}) -> {TUPLES.get(name, 'Array')}:", docstring(method.__doc__, "        ")]
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    STUB.write_text(stub())
+    print(f"wrote {STUB}")

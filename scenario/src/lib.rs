@@ -8,7 +8,9 @@
 //! | [`format`](mod@format) | the scenario YAML and its validation |
 //! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
 //! | `models` | the plant and the controller's model compiled from their files where needed |
-//! | [`run`] | robot, constraint and law dispatch; the simulation loop |
+//! | `law` | the scenario's law ready to step: its reference, the runtime's law, the desired values |
+//! | [`controller`] | model, constraint, law and force estimate as one object, for the simulator or any plant |
+//! | [`run`] | the plant and the simulation loop around the controller |
 //! | [`sample`] | one control sample |
 //! | [`record`] | the samples kept and their CSV |
 //! | [`figures`] | per-axis errors and torque peaks, step by step |
@@ -16,12 +18,14 @@
 //! | [`plot`] | the PNG figures |
 //!
 //! ```text
-//! format -> models -> run -> sample -> record, figures -> report, plot
+//! format -> models -> law -> controller -> run -> sample -> record, figures -> report, plot
 //! ```
 
+pub mod controller;
 pub mod error;
 pub mod figures;
 pub mod format;
+mod law;
 mod models;
 pub mod passive;
 pub mod plot;
@@ -31,6 +35,7 @@ pub mod run;
 pub mod sample;
 pub mod trajectory;
 
+pub use controller::Controller;
 pub use error::{Error, ErrorKind};
 pub use format::{load, Scenario};
 pub use record::Recording;

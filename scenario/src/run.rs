@@ -10,25 +10,19 @@
 //!                   Gamma_c_hat[t] = estimate(d, applied torque)    (control.md §6, 2.15)
 //! ```
 
+use crate::controller::{self, with_constraint, Command, ControlLoop, OnConstraint};
 use crate::error::{Error, ErrorKind};
-use crate::format::{
-    Anchor, ConstraintSpec, ForceSpec, Law, PlantFriction, RobotSource, Scenario, Signal,
-};
+use crate::format::{ConstraintSpec, ForceSpec, PlantFriction, RobotSource, Scenario};
+use crate::law::desired_force;
 use crate::models;
 use crate::passive::{self, Forecast};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
-use crate::trajectory::Trajectory;
-use nalgebra::Const;
-use nalgebra::{Matrix3, SVector, Vector3};
-use projdyn::constraint::{
-    Constraint, ConstraintState, FixedJoint, ToolPlane, ToolPoint, Unconstrained,
-};
-use projdyn::control::*;
-use projdyn::estimation::ForceEstimate;
+use nalgebra::{Const, Matrix3, SVector};
+use projdyn::constraint::Constraint;
 use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
 use projdyn::sim::{CurrentLimit, LimitKind, SimConfig, Simulator, StepReport};
-use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
+use projdyn::RobotModel;
 use std::sync::Arc;
 
 /// Simulates `scenario`, calling `progress` with the fraction done.
@@ -109,22 +103,24 @@ fn typed<const N: usize>(
 /// The plant and the controller's model (the plant's own unless given).
 #[derive(Clone, Copy)]
 struct Models<'a, const N: usize> {
-    plant: &'a dyn RobotModel<N>,
-    controller: &'a dyn RobotModel<N>,
+    plant: &'a (dyn RobotModel<N> + Sync),
+    controller: &'a (dyn RobotModel<N> + Sync),
 }
 
 fn with_models<const N: usize>(
-    plant: &dyn RobotModel<N>,
+    plant: &(dyn RobotModel<N> + Sync),
     controller: Option<Arc<projdyn_jit::Robot>>,
     s: &Scenario,
     watch: &mut Watch,
 ) -> Result<Recording, Error> {
     let model = controller.map(|c| typed::<N>(c, s, "model")).transpose()?;
     let controller = match &model {
-        Some(model) => model as &dyn RobotModel<N>,
+        Some(model) => model as &(dyn RobotModel<N> + Sync),
         None => plant,
     };
-    with_constraint(Models { plant, controller }, s, watch)
+    let models = Models { plant, controller };
+    // The constraint is the plant's (where its tool starts, for `start`).
+    with_constraint(&plant, s, Run { models, s, watch })
 }
 
 /// What a run reports as it goes: its progress, and each output sample.
@@ -134,320 +130,20 @@ struct Watch<'a> {
     warn: &'a mut dyn FnMut(&str),
 }
 
-/// The constraint is the plant's (where its tool starts, for `start`).
-fn with_constraint<const N: usize>(
-    model: Models<N>,
-    s: &Scenario,
-    watch: &mut Watch,
-) -> Result<Recording, Error> {
-    let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
-    let start = ToolKinematics::evaluate(&model.plant, &q0, &SVector::zeros()).position();
-    let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
-    match &s.constraint {
-        ConstraintSpec::None => simulate::<_, N, 0>(model, Unconstrained, s, watch),
-        ConstraintSpec::Plane { normal, offset, .. } => {
-            let n = Vector3::from(*normal);
-            let offset = match offset {
-                Anchor::Value(v) => *v,
-                Anchor::Start => n.dot(&start),
-            };
-            simulate::<_, N, 1>(model, ToolPlane::new(n, offset).map_err(invalid)?, s, watch)
-        }
-        ConstraintSpec::Point(target) => {
-            let target = target.map_or(start, Vector3::from);
-            simulate::<_, N, 3>(model, ToolPoint::new(target), s, watch)
-        }
-        ConstraintSpec::Joint { index, value } => {
-            let value = match value {
-                Anchor::Value(v) => *v,
-                Anchor::Start => q0[*index],
-            };
-            simulate::<_, N, 1>(
-                model,
-                FixedJoint::<N>::new(*index, value).map_err(invalid)?,
-                s,
-                watch,
-            )
-        }
-    }
+/// The run, continued once its constraint is built.
+struct Run<'r, 'w, const N: usize> {
+    models: Models<'r, N>,
+    s: &'r Scenario,
+    watch: &'r mut Watch<'w>,
 }
 
-/// The desired values of one sample: the joint reference (the state itself
-/// under a task law), the desired coordinates of the linear task axes and
-/// the task error e (one per task axis, m or rad; task laws).
-struct Desired<const N: usize> {
-    joint: JointReference<N>,
-    x: Vec<f64>,
-    task_error: Vec<f64>,
-    /// The passive joints' coupling (task laws with passive joints, §5.5).
-    coupling: Option<f64>,
-}
-
-/// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
-/// torques as given (not yet projected), or zero without a force law.
-fn desired_force<const N: usize, const K: usize>(
-    s: &Scenario,
-    d: &ConstrainedDynamics<N, K>,
-) -> SVector<f64, N> {
-    match &s.force {
-        Some(ForceSpec::Lambda(l)) => {
-            d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
-        }
-        Some(ForceSpec::Joint(g)) => SVector::from_column_slice(g),
-        None => SVector::zeros(),
-    }
-}
-
-/// The joint reference at `t`, a `solve` joint put on the constraint.
-fn joint_reference<
-    R: RobotModel<N>,
-    C: Constraint<N, Rows = Const<K>>,
-    const N: usize,
-    const K: usize,
->(
-    model: &R,
-    constraint: &C,
-    signals: &[Signal],
-    t: f64,
-    guess: &SVector<f64, N>,
-) -> Desired<N> {
-    let at = |t: f64| -> [SVector<f64, N>; 3] {
-        let mut out = [SVector::zeros(); 3];
-        for (i, signal) in signals.iter().enumerate() {
-            let v = signal.at(t);
-            for (o, value) in out.iter_mut().zip(v) {
-                o[i] = value;
-            }
-        }
-        out
-    };
-    let [mut q, mut qd, mut qdd] = at(t);
-    if let Some(j) = signals.iter().position(|s| *s == Signal::Solve) {
-        // Central differences of the solved joint give its velocity and acceleration.
-        let h = 1e-4;
-        let solved = |t: f64| solve_joint::<R, C, N, K>(model, constraint, &at(t)[0], j, guess[j]);
-        let (before, now, after) = (solved(t - h), solved(t), solved(t + h));
-        q[j] = now;
-        qd[j] = (after - before) / (2.0 * h);
-        qdd[j] = (after - 2.0 * now + before) / (h * h);
-    }
-    Desired {
-        joint: JointReference { q, qd, qdd },
-        x: vec![],
-        task_error: vec![],
-        coupling: None,
-    }
-}
-
-/// The joint reference at `t` from a trajectory file.
-fn followed<const N: usize>(trajectory: &Trajectory, t: f64) -> Desired<N> {
-    let [q, qd, qdd] = trajectory
-        .at(t)
-        .map(|x| SVector::<f64, N>::from_column_slice(&x));
-    Desired {
-        joint: JointReference { q, qd, qdd },
-        x: vec![],
-        task_error: vec![],
-        coupling: None,
-    }
-}
-
-/// Newton on joint `j` alone so that the one-row constraint holds at `q`.
-fn solve_joint<
-    R: RobotModel<N>,
-    C: Constraint<N, Rows = Const<K>>,
-    const N: usize,
-    const K: usize,
->(
-    model: &R,
-    constraint: &C,
-    q: &SVector<f64, N>,
-    j: usize,
-    guess: f64,
-) -> f64 {
-    let mut q = *q;
-    q[j] = guess;
-    for _ in 0..50 {
-        let tool = ToolKinematics::evaluate(model, &q, &SVector::zeros());
-        let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
-        let slope = c.Jc[(0, j)];
-        if c.phi[0].abs() < 1e-14 || slope.abs() < 1e-12 {
-            break;
-        }
-        q[j] -= c.phi[0] / slope;
-    }
-    q[j]
-}
-
-/// A law ready to run: the torque for a state, a time and the previous estimate.
-type Step<'a, const N: usize, const K: usize> = Box<
-    dyn FnMut(
-            &ConstrainedDynamics<N, K>,
-            f64,
-            &SVector<f64, N>,
-        ) -> Result<(SVector<f64, N>, Desired<N>), projdyn::Error>
-        + 'a,
->;
-
-fn law<'a, R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const K: usize>(
-    model: &'a R,
-    constraint: &'a C,
-    s: &'a Scenario,
-    actuation: Actuation<N>,
-) -> Result<Step<'a, N, K>, Error> {
-    let gains = JointGains::uniform(s.kp, s.kd);
-    let motion = JointMotion { gains, actuation };
-    let mut guess = SVector::<f64, N>::from_column_slice(&s.q0);
-    let mut reference = move |t: f64| {
-        if let Some(trajectory) = &s.joint_trajectory {
-            return followed(trajectory, t);
-        }
-        let desired =
-            joint_reference::<R, C, N, K>(model, constraint, &s.joint_reference, t, &guess);
-        guess = desired.joint.q;
-        desired
-    };
-    Ok(match s.law {
-        Law::JointMotion => Box::new(move |d, t, _| {
-            let desired = reference(t);
-            Ok((motion.compute(d, &desired.joint)?, desired))
-        }),
-        Law::JointHybrid => Box::new(move |d, t, estimate| {
-            let desired = reference(t);
-            let law = JointHybrid {
-                motion,
-                G_f: s.force_gain,
-            };
-            let r = JointHybridReference {
-                motion: desired.joint,
-                Gamma_d: desired_force(s, d),
-                Gamma_c_hat: *estimate,
-            };
-            Ok((law.compute(d, &r)?, desired))
-        }),
-        Law::ForcePriority => Box::new(move |d, t, estimate| {
-            let desired = reference(t);
-            // The free directions carry the joint-space motion law toward the reference.
-            let free = JointMotion {
-                gains,
-                actuation: Actuation::full(),
-            };
-            let law = ForcePriority::new(s.force_gain, actuation);
-            let r = ForcePriorityReference {
-                Gamma_d: desired_force(s, d),
-                Gamma_c_hat: *estimate,
-                Gamma_free: free.compute(d, &desired.joint)?,
-            };
-            Ok((law.compute(d, &r)?, desired))
-        }),
-        Law::TaskMotion | Law::TaskHybrid => return task_law(model, s, actuation),
-    })
-}
-
-/// A task law's step, for as many task axes as the scenario has.
-fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
-    model: &R,
-    s: &'a Scenario,
-    actuation: Actuation<N>,
-) -> Result<Step<'a, N, K>, Error> {
-    let q0 = SVector::from_column_slice(&s.q0);
-    let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros());
-    let orientation = s
-        .orientation
-        .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
-    let task = TaskLaw {
-        s,
-        actuation,
-        orientation,
-    };
-    match s.task_axes.len() {
-        1 => task.step::<K, 1>(),
-        2 => task.step::<K, 2>(),
-        3 => task.step::<K, 3>(),
-        4 => task.step::<K, 4>(),
-        5 => task.step::<K, 5>(),
-        _ => task.step::<K, 6>(),
-    }
-}
-
-/// What a task law's step is built from: the scenario, its passive joints
-/// and R_d (the scenario's, or the tool's at the start).
-struct TaskLaw<'a, const N: usize> {
-    s: &'a Scenario,
-    actuation: Actuation<N>,
-    orientation: Matrix3<f64>,
-}
-
-impl<'a, const N: usize> TaskLaw<'a, N> {
-    fn step<const K: usize, const M: usize>(self) -> Result<Step<'a, N, K>, Error> {
-        let TaskLaw {
-            s,
-            actuation,
-            orientation,
-        } = self;
-        let mut axes = [0; M];
-        axes.copy_from_slice(&s.task_axes);
-        let task = TaskSpace::axes(axes)
-            .map_err(|e| Error::invalid(&s.file, "controller.task", e.to_string()))?;
-        let posture = s.posture.as_ref().map(|p| {
-            let q = p.q.as_deref().unwrap_or(&s.q0);
-            Posture::hold(SVector::from_column_slice(q), p.kp, p.kd)
-        });
-        let motion = TaskMotion {
-            task,
-            gains: TaskGains::uniform(s.kp, s.kd),
-            actuation,
-            posture,
-        };
-        // The signals follow the linear axes in order; rotations hold R_d.
-        let reference = move |t: f64| {
-            let mut r = TaskReference::<M>::hold(SVector::zeros()).with_orientation(orientation);
-            let linear = (0..M).filter(|i| !s.is_angular(*i));
-            for (i, signal) in linear.zip(&s.task_reference) {
-                let [x, xd, xdd] = signal.at(t);
-                (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
-            }
-            r
-        };
-        let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
-            joint: JointReference {
-                q: *d.q(),
-                qd: *d.qd(),
-                qdd: SVector::zeros(),
-            },
-            x: (0..M)
-                .filter(|i| !s.is_angular(*i))
-                .map(|i| r.x[i])
-                .collect(),
-            task_error: task.error(d, r).iter().copied().collect(),
-            coupling: (!motion.actuation.is_full()).then(|| coupling(&motion, d)),
-        };
-        Ok(match s.law {
-            Law::TaskHybrid => Box::new(move |d, t, estimate| {
-                let r = reference(t);
-                let f_d = match &s.force {
-                    Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
-                    _ => SVector::zeros(),
-                };
-                let law = TaskHybrid {
-                    motion,
-                    K_f: s.force_gain,
-                };
-                let tau = law.compute(
-                    d,
-                    &TaskHybridReference {
-                        motion: r,
-                        F_d: f_d,
-                        Gamma_c_hat: *estimate,
-                    },
-                )?;
-                Ok((tau, desired(&r, d)))
-            }),
-            _ => Box::new(move |d, t, _| {
-                let r = reference(t);
-                Ok((motion.compute(d, &r)?, desired(&r, d)))
-            }),
-        })
+impl<const N: usize> OnConstraint<N> for Run<'_, '_, N> {
+    type Out = Recording;
+    fn on<C, const K: usize>(self, c: C) -> Result<Recording, Error>
+    where
+        C: Constraint<N, Rows = Const<K>> + Copy + Send + Sync + 'static,
+    {
+        simulate::<C, N, K>(self.models, c, self.s, self.watch)
     }
 }
 
@@ -486,26 +182,6 @@ fn refusal<R: RobotModel<N>, const N: usize>(
     })
 }
 
-/// The passive joints' coupling, sigma_min(J*) / sigma_min(J)
-/// (docs/control.md §5.5): J* is the task Jacobian the actuated joints see
-/// with the passive ones moving as their zero torque makes them (J* = J
-/// when all are actuated); near 0, a task direction is out of their reach.
-fn coupling<const N: usize, const M: usize, const K: usize>(
-    motion: &TaskMotion<N, M>,
-    d: &ConstrainedDynamics<N, K>,
-) -> f64 {
-    let full = TaskMotion {
-        actuation: Actuation::full(),
-        ..*motion
-    };
-    let (passive, actuated) = (motion.coupling(d), full.coupling(d));
-    if actuated > 0.0 {
-        passive / actuated
-    } else {
-        0.0
-    }
-}
-
 /// The control steps of a run: at least one, at most [`MAX_STEPS`].
 fn step_count(s: &Scenario) -> Result<usize, Error> {
     let steps = (s.duration / s.dt).round();
@@ -530,15 +206,16 @@ fn step_count(s: &Scenario) -> Result<usize, Error> {
 /// the projected dynamics the law computes from and in the reference (which
 /// solves joints onto the constraint); the constraint, a small `Copy`
 /// value, shared by both.
-fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: usize>(
+fn simulate<C, const N: usize, const K: usize>(
     models: Models<N>,
     constraint: C,
     s: &Scenario,
     watch: &mut Watch,
-) -> Result<Recording, Error> {
-    let mut actuation = Actuation::<N>::with_passive(&s.passive)
-        .map_err(|e| Error::invalid(&s.file, "passive", e.to_string()))?;
-    actuation.compensation = s.compensation;
+) -> Result<Recording, Error>
+where
+    C: Constraint<N, Rows = Const<K>> + Copy + Send,
+{
+    let actuation = controller::actuation::<N>(s)?;
     let friction = match &s.plant_friction {
         PlantFriction::Model => None,
         PlantFriction::Joints(joints) => Some(core::array::from_fn(|i| {
@@ -574,32 +251,23 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
     // A start the simulator refuses is a property of the file: bad input.
     let mut sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
         .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
-    let options = Options {
-        inertia: if s.aghili {
-            ConstraintInertia::Aghili
-        } else {
-            ConstraintInertia::default()
-        },
-        ..Options::default()
-    };
-    let resolved = s.with_start(sim.q().as_slice());
+    let resolved = Arc::new(s.with_start(sim.q().as_slice()));
     let model = models.controller;
-    let mut step_law = law::<_, C, N, K>(&model, &constraint, &resolved, actuation)?;
+    let mut control = ControlLoop::new(model, constraint, resolved)?;
     let steps = step_count(s)?;
     let mut recording = Recording::new(s, N, K, steps);
     // A start off the constraint is moved onto it; say where to.
     if (sim.q() - q0).amax() > 1e-9 {
         recording.projected_start = Some(sim.q().as_slice().to_vec());
     }
-    let mut estimate = SVector::<f64, N>::zeros();
     if s.reports_coupling() {
-        let d = ConstrainedDynamics::evaluate(&model, &constraint, sim.q(), sim.qd(), &options)
+        let start = control
+            .command(0.0, sim.q(), sim.qd())
             .map_err(stopped(0.0))?;
-        let (tau, desired) = step_law(&d, 0.0, &estimate).map_err(stopped(0.0))?;
         let forecast = Forecast::at_start(
-            &d,
-            &tau,
-            desired.coupling.unwrap_or(1.0),
+            &start.d,
+            &start.tau,
+            start.desired.coupling.unwrap_or(1.0),
             &model.velocity_limits(),
             &model.joint_names(),
             s.kp,
@@ -619,13 +287,13 @@ fn simulate<C: Constraint<N, Rows = Const<K>> + Copy, const N: usize, const K: u
     for step in 0..steps {
         let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
         let measured = sim.measurement();
-        let d =
-            ConstrainedDynamics::evaluate(&model, &constraint, &measured.q, &measured.qd, &options)
-                .map_err(stopped(t))?;
-        let (tau, desired) = step_law(&d, t, &estimate).map_err(stopped(t))?;
+        let Command { d, tau, desired } = control
+            .command(t, &measured.q, &measured.qd)
+            .map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
         let failure = failure(&models.plant, s, &report);
-        estimate = ForceEstimate::from_torque(&d, &report.applied).Gamma_c;
+        control.observe(&d, &report.applied);
+        let estimate = control.estimate();
         // Per-joint values outside range(I - P) cannot be reached (control.md §4.2).
         let reachable = match &s.force {
             Some(ForceSpec::Joint(_)) => d.I_minus_P * desired_force(s, &d),

@@ -1,0 +1,343 @@
+//! The law a scenario describes, ready to step: its reference at each
+//! time (joint signals, a `solve` joint put on the constraint, a trajectory
+//! file, or task signals with R_d), the runtime's law chosen by
+//! `controller.law`, and the desired values a sample records.
+//!
+//! ```text
+//! Step(d, t, Gamma_c_hat) -> (tau, Desired)    d: the projected dynamics of the measured state
+//! ```
+//!
+//! A step owns what it reads (the scenario behind an `Arc`, the model and
+//! the constraint by value), so a controller can outlive the call that
+//! built it (crate::controller::Controller, for plants outside the crate).
+
+use crate::error::Error;
+use crate::format::{ForceSpec, Law, Scenario, Signal};
+use crate::trajectory::Trajectory;
+use nalgebra::{Const, Matrix3, SVector};
+use projdyn::constraint::{Constraint, ConstraintState};
+use projdyn::control::*;
+use projdyn::kinematics::ToolKinematics;
+use projdyn::{ConstrainedDynamics, RobotModel};
+use std::sync::Arc;
+
+/// The desired values of one sample: the joint reference (the state itself
+/// under a task law), the desired coordinates of the linear task axes and
+/// the task error e (one per task axis, m or rad; task laws).
+pub(crate) struct Desired<const N: usize> {
+    pub(crate) joint: JointReference<N>,
+    pub(crate) x: Vec<f64>,
+    pub(crate) task_error: Vec<f64>,
+    /// The passive joints' coupling (task laws with passive joints, §5.5).
+    pub(crate) coupling: Option<f64>,
+}
+
+/// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
+/// torques as given (not yet projected), or zero without a force law.
+pub(crate) fn desired_force<const N: usize, const K: usize>(
+    s: &Scenario,
+    d: &ConstrainedDynamics<N, K>,
+) -> SVector<f64, N> {
+    match &s.force {
+        Some(ForceSpec::Lambda(l)) => {
+            d.constraint.Jc.transpose() * SVector::<f64, K>::from_column_slice(l)
+        }
+        Some(ForceSpec::Joint(g)) => SVector::from_column_slice(g),
+        None => SVector::zeros(),
+    }
+}
+
+/// The joint reference at `t`, a `solve` joint put on the constraint.
+fn joint_reference<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
+    model: &R,
+    constraint: &C,
+    signals: &[Signal],
+    t: f64,
+    guess: &SVector<f64, N>,
+) -> Desired<N> {
+    let at = |t: f64| -> [SVector<f64, N>; 3] {
+        let mut out = [SVector::zeros(); 3];
+        for (i, signal) in signals.iter().enumerate() {
+            let v = signal.at(t);
+            for (o, value) in out.iter_mut().zip(v) {
+                o[i] = value;
+            }
+        }
+        out
+    };
+    let [mut q, mut qd, mut qdd] = at(t);
+    if let Some(j) = signals.iter().position(|s| *s == Signal::Solve) {
+        // Central differences of the solved joint give its velocity and acceleration.
+        let h = 1e-4;
+        let solved = |t: f64| solve_joint::<R, C, N, K>(model, constraint, &at(t)[0], j, guess[j]);
+        let (before, now, after) = (solved(t - h), solved(t), solved(t + h));
+        q[j] = now;
+        qd[j] = (after - before) / (2.0 * h);
+        qdd[j] = (after - 2.0 * now + before) / (h * h);
+    }
+    Desired {
+        joint: JointReference { q, qd, qdd },
+        x: vec![],
+        task_error: vec![],
+        coupling: None,
+    }
+}
+
+/// The joint reference at `t` from a trajectory file.
+fn followed<const N: usize>(trajectory: &Trajectory, t: f64) -> Desired<N> {
+    let [q, qd, qdd] = trajectory
+        .at(t)
+        .map(|x| SVector::<f64, N>::from_column_slice(&x));
+    Desired {
+        joint: JointReference { q, qd, qdd },
+        x: vec![],
+        task_error: vec![],
+        coupling: None,
+    }
+}
+
+/// Newton on joint `j` alone so that the one-row constraint holds at `q`.
+fn solve_joint<
+    R: RobotModel<N>,
+    C: Constraint<N, Rows = Const<K>>,
+    const N: usize,
+    const K: usize,
+>(
+    model: &R,
+    constraint: &C,
+    q: &SVector<f64, N>,
+    j: usize,
+    guess: f64,
+) -> f64 {
+    let mut q = *q;
+    q[j] = guess;
+    for _ in 0..50 {
+        let tool = ToolKinematics::evaluate(model, &q, &SVector::zeros());
+        let c = ConstraintState::<N, K>::evaluate(constraint, &tool);
+        let slope = c.Jc[(0, j)];
+        if c.phi[0].abs() < 1e-14 || slope.abs() < 1e-12 {
+            break;
+        }
+        q[j] -= c.phi[0] / slope;
+    }
+    q[j]
+}
+
+/// A law ready to run: the torque for a state, a time and the previous
+/// estimate. `Send`, so a controller can move to the thread that runs it.
+pub(crate) type Step<'a, const N: usize, const K: usize> = Box<
+    dyn FnMut(
+            &ConstrainedDynamics<N, K>,
+            f64,
+            &SVector<f64, N>,
+        ) -> Result<(SVector<f64, N>, Desired<N>), projdyn::Error>
+        + Send
+        + 'a,
+>;
+
+/// The step of the scenario's `controller.law`; `model` (the controller's)
+/// and `constraint` put a `solve` joint on the constraint and give a task
+/// law its start.
+///
+/// # Errors
+/// A task the runtime refuses (`controller.task`).
+pub(crate) fn law<'a, R, C, const N: usize, const K: usize>(
+    model: R,
+    constraint: C,
+    s: Arc<Scenario>,
+    actuation: Actuation<N>,
+) -> Result<Step<'a, N, K>, Error>
+where
+    R: RobotModel<N> + Clone + Send + 'a,
+    C: Constraint<N, Rows = Const<K>> + Send + 'a,
+{
+    let gains = JointGains::uniform(s.kp, s.kd);
+    let motion = JointMotion { gains, actuation };
+    let mut guess = SVector::<f64, N>::from_column_slice(&s.q0);
+    let (signals, solver) = (s.clone(), model.clone());
+    let mut reference = move |t: f64| {
+        if let Some(trajectory) = &signals.joint_trajectory {
+            return followed(trajectory, t);
+        }
+        let desired = joint_reference::<R, C, N, K>(
+            &solver,
+            &constraint,
+            &signals.joint_reference,
+            t,
+            &guess,
+        );
+        guess = desired.joint.q;
+        desired
+    };
+    Ok(match s.law {
+        Law::JointMotion => Box::new(move |d, t, _| {
+            let desired = reference(t);
+            Ok((motion.compute(d, &desired.joint)?, desired))
+        }),
+        Law::JointHybrid => Box::new(move |d, t, estimate| {
+            let desired = reference(t);
+            let law = JointHybrid {
+                motion,
+                G_f: s.force_gain,
+            };
+            let r = JointHybridReference {
+                motion: desired.joint,
+                Gamma_d: desired_force(&s, d),
+                Gamma_c_hat: *estimate,
+            };
+            Ok((law.compute(d, &r)?, desired))
+        }),
+        Law::ForcePriority => Box::new(move |d, t, estimate| {
+            let desired = reference(t);
+            // The free directions carry the joint-space motion law toward the reference.
+            let free = JointMotion {
+                gains,
+                actuation: Actuation::full(),
+            };
+            let law = ForcePriority::new(s.force_gain, actuation);
+            let r = ForcePriorityReference {
+                Gamma_d: desired_force(&s, d),
+                Gamma_c_hat: *estimate,
+                Gamma_free: free.compute(d, &desired.joint)?,
+            };
+            Ok((law.compute(d, &r)?, desired))
+        }),
+        Law::TaskMotion | Law::TaskHybrid => return task_law(&model, s, actuation),
+    })
+}
+
+/// A task law's step, for as many task axes as the scenario has.
+fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
+    model: &R,
+    s: Arc<Scenario>,
+    actuation: Actuation<N>,
+) -> Result<Step<'a, N, K>, Error> {
+    let q0 = SVector::from_column_slice(&s.q0);
+    let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros());
+    let orientation = s
+        .orientation
+        .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
+    let axes = s.task_axes.len();
+    let task = TaskLaw {
+        s,
+        actuation,
+        orientation,
+    };
+    match axes {
+        1 => task.step::<K, 1>(),
+        2 => task.step::<K, 2>(),
+        3 => task.step::<K, 3>(),
+        4 => task.step::<K, 4>(),
+        5 => task.step::<K, 5>(),
+        _ => task.step::<K, 6>(),
+    }
+}
+
+/// What a task law's step is built from: the scenario, its passive joints
+/// and R_d (the scenario's, or the tool's at the start).
+struct TaskLaw<const N: usize> {
+    s: Arc<Scenario>,
+    actuation: Actuation<N>,
+    orientation: Matrix3<f64>,
+}
+
+impl<const N: usize> TaskLaw<N> {
+    fn step<'a, const K: usize, const M: usize>(self) -> Result<Step<'a, N, K>, Error> {
+        let TaskLaw {
+            s,
+            actuation,
+            orientation,
+        } = self;
+        let mut axes = [0; M];
+        axes.copy_from_slice(&s.task_axes);
+        let task = TaskSpace::axes(axes)
+            .map_err(|e| Error::invalid(&s.file, "controller.task", e.to_string()))?;
+        let posture = s.posture.as_ref().map(|p| {
+            let q = p.q.as_deref().unwrap_or(&s.q0);
+            Posture::hold(SVector::from_column_slice(q), p.kp, p.kd)
+        });
+        let motion = TaskMotion {
+            task,
+            gains: TaskGains::uniform(s.kp, s.kd),
+            actuation,
+            posture,
+        };
+        // The signals follow the linear axes in order; rotations hold R_d.
+        let signals = s.clone();
+        let reference = move |t: f64| {
+            let s = &signals;
+            let mut r = TaskReference::<M>::hold(SVector::zeros()).with_orientation(orientation);
+            let linear = (0..M).filter(|i| !s.is_angular(*i));
+            for (i, signal) in linear.zip(&s.task_reference) {
+                let [x, xd, xdd] = signal.at(t);
+                (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
+            }
+            r
+        };
+        let axes = s.clone();
+        let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
+            joint: JointReference {
+                q: *d.q(),
+                qd: *d.qd(),
+                qdd: SVector::zeros(),
+            },
+            x: (0..M)
+                .filter(|i| !axes.is_angular(*i))
+                .map(|i| r.x[i])
+                .collect(),
+            task_error: task.error(d, r).iter().copied().collect(),
+            coupling: (!motion.actuation.is_full()).then(|| coupling(&motion, d)),
+        };
+        Ok(match s.law {
+            Law::TaskHybrid => Box::new(move |d, t, estimate| {
+                let r = reference(t);
+                let f_d = match &s.force {
+                    Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
+                    _ => SVector::zeros(),
+                };
+                let law = TaskHybrid {
+                    motion,
+                    K_f: s.force_gain,
+                };
+                let tau = law.compute(
+                    d,
+                    &TaskHybridReference {
+                        motion: r,
+                        F_d: f_d,
+                        Gamma_c_hat: *estimate,
+                    },
+                )?;
+                Ok((tau, desired(&r, d)))
+            }),
+            _ => Box::new(move |d, t, _| {
+                let r = reference(t);
+                Ok((motion.compute(d, &r)?, desired(&r, d)))
+            }),
+        })
+    }
+}
+
+/// The passive joints' coupling, sigma_min(J*) / sigma_min(J)
+/// (docs/control.md §5.5): J* is the task Jacobian the actuated joints see
+/// with the passive ones moving as their zero torque makes them (J* = J
+/// when all are actuated); near 0, a task direction is out of their reach.
+pub(crate) fn coupling<const N: usize, const M: usize, const K: usize>(
+    motion: &TaskMotion<N, M>,
+    d: &ConstrainedDynamics<N, K>,
+) -> f64 {
+    let full = TaskMotion {
+        actuation: Actuation::full(),
+        ..*motion
+    };
+    let (passive, actuated) = (motion.coupling(d), full.coupling(d));
+    if actuated > 0.0 {
+        passive / actuated
+    } else {
+        0.0
+    }
+}

@@ -13,10 +13,15 @@ results stacked on a leading axis, computed in Rust.
     >>> tau.shape
     (7,)
 
+``Controller(robot, law, q0=..., kp=..., kd=..., ...)`` is a projected
+inverse-dynamics controller for any plant (``tau = ctrl(t, q, qd)`` each
+step), ``simulate("scenario.yaml")`` runs a scenario file on projdyn's own
+simulator.
+
 Units: rad and N m for revolute joints, m and N for prismatic ones; every
 vector and matrix in the robot's base frame.
 """
 
-from ._projdyn import Robot, __version__, bundled_robots, simulate
+from ._projdyn import Controller, Robot, __version__, bundled_robots, simulate
 
-__all__ = ["Robot", "bundled_robots", "simulate", "__version__"]
+__all__ = ["Controller", "Robot", "bundled_robots", "simulate", "__version__"]

@@ -158,3 +158,57 @@ class Robot:
         """The payload regressor (dof, 10): the torques of a rigid body fixed to
         the tool frame per unit of XX, XY, XZ, YY, YZ, ZZ (inertia about the
         tool origin, tool axes, kg m^2), MX, MY, MZ (first moment, kg m), M (kg)."""
+
+class Controller:
+    """A projected inverse-dynamics controller for any plant: the laws of the
+    scenario files (joint_motion, joint_hybrid, force_priority,
+    task_motion, task_hybrid; docs/controllers.md), the constraint's
+    projection and the force estimate inside.
+
+    `Controller(robot, law, *, kp, kd, q0, ...)` takes the fields of a
+    scenario file (scenarios/README.md) as keywords: those of its
+    `controller:` block (`law`, `kp`, `kd`, `force_gain`, `task`,
+    `inertia`, `compensation`, `posture`), and `constraint`, `passive`,
+    `reference`, `force` and `model` as the file writes them (dicts and
+    lists; numbers or expressions in `pi`). `q0` is the start: the task's
+    orientation, the posture and a `start` anchor are taken there.
+    `robot` is the controller's model (a `projdyn.Robot`).
+    `Controller.from_scenario(path)` takes a scenario file's controller.
+
+    Each step, `tau = ctrl(t, q, qd)` gives the joint torque (N m or N;
+    zero on passive joints) for the measured state at `t` (s, the
+    reference's time). The next step's force estimate assumes the plant
+    applied it; `ctrl.applied(tau)` corrects that when the plant clipped it.
+
+    Raises ValueError for fields the scenario format refuses (naming the
+    field and what is valid), and from a call for a state of the wrong
+    shape, non-finite values, or a state the law has no solution for."""
+
+    def __init__(self, robot: Robot, law: str, *, q0: ArrayLike, kp: Any = None, kd: Any = None, force_gain: Any = None, task: Any = None, inertia: Any = None, compensation: Any = None, posture: Any = None, constraint: Any = None, passive: Any = None, reference: Any = None, force: Any = None, model: Any = None) -> None: ...
+    @staticmethod
+    def from_scenario(path: Union[str, PathLike]) -> Controller:
+        """The controller of a scenario file (the format of `projdyn
+        simulate`, scenarios/README.md): its model, constraint and law,
+        started at its `initial.q`. Raises FileNotFoundError for a missing
+        file, ValueError for one the runner refuses."""
+    def __call__(self, t: float, q: ArrayLike, qd: ArrayLike) -> Array:
+        """Call self as a function."""
+    def applied(self, tau: ArrayLike) -> None:
+        """The torque (dof,) the plant applied after the last call (its effort
+        limits clipped it, or an actuator model changed it): the next force
+        estimate is made from it instead of the commanded one."""
+    @property
+    def estimate(self) -> Array:
+        """Gamma_c_hat (dof,): the constraint force (N m or N per joint)
+        estimated at the last step, which a force law compensates next."""
+    @property
+    def q0(self) -> Array:
+        """The start (dof,) the controller was built for (`initial.q`, or the
+        `q0` keyword): the task's orientation, the posture and a `start`
+        anchor were taken there."""
+    @property
+    def dof(self) -> int:
+        """The joint count: the length of q, qd and the torque."""
+    @property
+    def law(self) -> str:
+        """The law, as the scenario format names it (`task_motion`, ...)."""

@@ -6,6 +6,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`robot`] | the `Robot` class: loading, the robot's constants, the functions |
+//! | [`controller`] | the `Controller` class: a scenario's law driving any plant, one step per call |
 //! | [`simulate`] | `simulate(path)`: a scenario file run, its series and results row |
 //! | [`arrays`] | numpy in and out: shapes checked, batches, results shaped as the functions' parts |
 //!
@@ -13,6 +14,7 @@
 //! `python/projdyn/_projdyn.pyi` gives its types and docstrings.
 
 mod arrays;
+mod controller;
 mod robot;
 mod simulate;
 
@@ -28,6 +30,7 @@ fn bundled_robots() -> Vec<&'static str> {
 #[pymodule]
 fn _projdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
+    m.add_class::<controller::Controller>()?;
     m.add_function(wrap_pyfunction!(bundled_robots, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -43,8 +43,33 @@ const MAX_THREADS: usize = 8;
 #[pyclass(module = "projdyn", frozen)]
 pub(crate) struct Robot {
     model: Arc<dyn DynRobot>,
-    /// `True` for a bundled robot's generated code.
-    bundled: bool,
+    /// Where it came from, as a scenario's `robot:` names it.
+    source: Source,
+}
+
+/// A robot's origin: a bundled robot's name, or its file (absolute) and tip.
+#[derive(Clone, Debug)]
+pub(crate) enum Source {
+    Bundled(String),
+    File { path: PathBuf, tip: Option<String> },
+}
+
+impl Robot {
+    /// The robot as a scenario's `robot:` field names it: the bundled
+    /// robot's name, or `{file, tip}`.
+    pub(crate) fn scenario_field<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match &self.source {
+            Source::Bundled(name) => Ok(name.into_pyobject(py)?.into_any()),
+            Source::File { path, tip } => {
+                let spec = pyo3::types::PyDict::new(py);
+                spec.set_item("file", path.to_string_lossy())?;
+                if let Some(tip) = tip {
+                    spec.set_item("tip", tip)?;
+                }
+                Ok(spec.into_any())
+            }
+        }
+    }
 }
 
 /// A bundled robot's generated code by its module's name.
@@ -237,6 +262,10 @@ impl Robot {
                 "{display}: tip is for a .urdf file; {why}"
             )));
         }
+        let source = Source::File {
+            path: std::path::absolute(&path).unwrap_or_else(|_| path.clone()),
+            tip: tip.clone(),
+        };
         let options = LoadOptions {
             tip,
             ..LoadOptions::default()
@@ -246,7 +275,7 @@ impl Robot {
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(Robot {
             model: Arc::new(loaded),
-            bundled: false,
+            source,
         })
     }
 
@@ -262,12 +291,16 @@ impl Robot {
         })?;
         Ok(Robot {
             model,
-            bundled: true,
+            source: Source::Bundled(name.to_string()),
         })
     }
 
     fn __repr__(&self) -> String {
-        let how = if self.bundled { "bundled" } else { "loaded" };
+        let how = if self.is_bundled() {
+            "bundled"
+        } else {
+            "loaded"
+        };
         format!(
             "<projdyn.Robot {} ({} joints, {how})>",
             self.model.name(),
@@ -291,7 +324,7 @@ impl Robot {
     /// compiled in memory).
     #[getter]
     fn is_bundled(&self) -> bool {
-        self.bundled
+        matches!(self.source, Source::Bundled(_))
     }
 
     /// Joint names, base to tip.

@@ -70,7 +70,27 @@ def stub() -> str:
         arguments = method.__text_signature__.strip("()").split(", ")[1:]
         signature = ", ".join(f"{a}: ArrayLike" for a in arguments)
         out += [f"    def {name}(self, {signature}) -> {TUPLES.get(name, 'Array')}:", docstring(method.__doc__, "        ")]
+    out += controller()
     return "\n".join(out) + "\n"
+
+
+#: The Controller's keywords after `robot`, `law` and `q0`, as the scenario format takes them.
+KEYWORDS = ["kp", "kd", "force_gain", "task", "inertia", "compensation", "posture",
+            "constraint", "passive", "reference", "force", "model"]
+
+
+def controller() -> list:
+    c = projdyn.Controller
+    keywords = ", ".join(f"{k}: Any = None" for k in KEYWORDS)
+    out = ["", "class Controller:", docstring(c.__doc__, "    "), ""]
+    out.append(f"    def __init__(self, robot: Robot, law: str, *, q0: ArrayLike, {keywords}) -> None: ...")
+    out += ["    @staticmethod", "    def from_scenario(path: Union[str, PathLike]) -> Controller:",
+            docstring(c.from_scenario.__doc__, "        ")]
+    out += ["    def __call__(self, t: float, q: ArrayLike, qd: ArrayLike) -> Array:", docstring(c.__call__.__doc__, "        ")]
+    out += ["    def applied(self, tau: ArrayLike) -> None:", docstring(c.applied.__doc__, "        ")]
+    for name, kind in (("estimate", "Array"), ("q0", "Array"), ("dof", "int"), ("law", "str")):
+        out += ["    @property", f"    def {name}(self) -> {kind}:", docstring(getattr(c, name).__doc__, "        ")]
+    return out
 
 
 if __name__ == "__main__":

@@ -116,11 +116,7 @@ impl Controller {
             ("compensation", compensation),
             ("posture", posture),
         ];
-        for (name, value) in keywords {
-            if let Some(value) = value {
-                block.set_item(name, value)?;
-            }
-        }
+        set_given(&block, keywords)?;
         let doc = PyDict::new(py);
         doc.set_item("robot", robot.scenario_field(py)?)?;
         doc.set_item("controller", block)?;
@@ -134,11 +130,7 @@ impl Controller {
             ("force", force),
             ("model", model),
         ];
-        for (name, value) in fields {
-            if let Some(value) = value {
-                doc.set_item(name, value)?;
-            }
-        }
+        set_given(&doc, fields)?;
         // The runner's own field, unread by a controller.
         doc.set_item("duration", 1.0)?;
         let text = json_text(py, &doc)?;
@@ -237,6 +229,19 @@ impl Controller {
     fn __repr__(&self) -> String {
         format!("<projdyn.Controller {} ({} joints)>", self.law, self.dof)
     }
+}
+
+/// The keywords given (not `None`) as entries of `dict`.
+fn set_given<'py, const K: usize>(
+    dict: &Bound<'py, PyDict>,
+    keywords: [(&str, Option<Bound<'py, PyAny>>); K],
+) -> PyResult<()> {
+    for (name, value) in keywords {
+        if let Some(value) = value {
+            dict.set_item(name, value)?;
+        }
+    }
+    Ok(())
 }
 
 /// `doc` as JSON (which YAML reads), numpy arrays and scalars as lists

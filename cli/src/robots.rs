@@ -1,7 +1,6 @@
 //! The robots the CLI knows: the bundled ones, compiled in, by name; any
 //! other robot file by its path, compiled at run time (projdyn-jit).
 
-use nalgebra::SVector;
 use projdyn_input::Error;
 
 /// The bundled robots' names.
@@ -92,33 +91,11 @@ pub(crate) fn load(
 
 /// A loaded robot of `N` joints as identification reads it: its model and
 /// its base regressor, computed by its compiled code.
-// The closure's type is spelled out once, here, where it is made.
-#[allow(clippy::type_complexity)]
 pub(crate) fn regressed<const N: usize>(
     robot: &std::sync::Arc<projdyn_jit::Robot>,
-) -> Result<
-    projdyn_ident::WithBase<
-        projdyn_jit::Typed<N>,
-        impl Fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>, &mut [f64]),
-    >,
-    Error,
-> {
-    let typed = projdyn_jit::Typed::<N>::new(robot.clone())
-        .map_err(|e| Error::invalid(robot.name(), "", e.to_string()))?;
-    let names = robot.base_parameter_names().to_vec();
-    let values = robot.base_parameters().to_vec();
-    let code = robot.clone();
-    let fill =
-        move |q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>, out: &mut [f64]| {
-            let arguments = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
-            if code
-                .evaluate(projdyn_jit::Function::BaseRegressor, &arguments, out)
-                .is_err()
-            {
-                out.fill(f64::NAN);
-            }
-        };
-    Ok(projdyn_ident::WithBase::new(typed, names, values, fill))
+) -> Result<impl projdyn_ident::BaseRegressor<N>, Error> {
+    projdyn_ident::regressor::loaded::<N>(robot)
+        .map_err(|e| Error::invalid(robot.name(), "", e.to_string()))
 }
 
 /// Evaluates `$body` with `$model` the loaded robot `$robot` as a

@@ -172,3 +172,31 @@ where
         out.copy_from_slice(self.0.base_regressor(q, qd, qdd).as_slice());
     }
 }
+
+/// A robot compiled at run time (projdyn-jit) as a [`BaseRegressor`] of
+/// `N` joints: its base parameters from its file, Y_b from its compiled
+/// code (NaN in every entry if the call fails, which identification
+/// refuses as non-finite).
+///
+/// # Errors
+/// The robot has another joint count than `N`.
+#[cfg(feature = "jit")]
+pub fn loaded<const N: usize>(
+    robot: &std::sync::Arc<projdyn_jit::Robot>,
+) -> Result<impl BaseRegressor<N> + Send + Sync, projdyn_jit::Error> {
+    let typed = projdyn_jit::Typed::<N>::new(robot.clone())?;
+    let names = robot.base_parameter_names().to_vec();
+    let values = robot.base_parameters().to_vec();
+    let code = robot.clone();
+    let fill =
+        move |q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>, out: &mut [f64]| {
+            let arguments = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
+            if code
+                .evaluate(projdyn_jit::Function::BaseRegressor, &arguments, out)
+                .is_err()
+            {
+                out.fill(f64::NAN);
+            }
+        };
+    Ok(WithBase::new(typed, names, values, fill))
+}

@@ -120,6 +120,43 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
 }
 
 impl Table {
+    /// A table of `header.len()` columns from `values`, row after row (a
+    /// table built in memory, e.g. from a Python caller's arrays, named
+    /// `display` in errors).
+    ///
+    /// # Errors
+    /// No columns, no rows, a length that is not whole rows, or a value
+    /// that is not finite (named by its row and column).
+    pub fn from_rows(display: &str, header: Vec<String>, values: Vec<f64>) -> Result<Table, Error> {
+        let width = header.len();
+        if width == 0 || values.is_empty() || values.len() % width != 0 {
+            return Err(Error::invalid(
+                display,
+                "",
+                format!(
+                    "has {} values for {width} columns; give whole rows, at least one",
+                    values.len()
+                ),
+            ));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                display,
+                &header[i % width],
+                format!(
+                    "row {} (0-based) is {}; every value must be finite",
+                    i / width,
+                    values[i]
+                ),
+            ));
+        }
+        Ok(Table {
+            file: display.to_string(),
+            header,
+            values,
+        })
+    }
+
     /// The number of rows (samples).
     pub fn len(&self) -> usize {
         self.values.len() / self.header.len().max(1)

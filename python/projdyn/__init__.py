@@ -16,12 +16,14 @@ results stacked on a leading axis, computed in Rust.
 ``Controller(robot, law, q0=..., kp=..., kd=..., ...)`` is a projected
 inverse-dynamics controller for any plant (``tau = ctrl(t, q, qd)`` each
 step), ``simulate("scenario.yaml")`` runs a scenario file on projdyn's own
-simulator.
+simulator; ``excite(robot)`` designs an excitation trajectory and
+``identify(robot, t, q, tau)`` fits the robot's base parameters to
+measured torques.
 
 Units: rad and N m for revolute joints, m and N for prismatic ones; every
 vector and matrix in the robot's base frame.
 """
 
-from ._projdyn import Controller, Robot, __version__, bundled_robots, simulate
+from ._projdyn import Controller, Robot, __version__, bundled_robots, excite, identify, simulate
 
-__all__ = ["Controller", "Robot", "bundled_robots", "simulate", "__version__"]
+__all__ = ["Controller", "Robot", "bundled_robots", "excite", "identify", "simulate", "__version__"]

@@ -33,6 +33,38 @@ def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
     the runner refuses (file, line:col, field) or a run that cannot go on
     (the time and the reason)."""
 
+def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0) -> Dict[str, Any]:
+    """Fits the robot's base parameters to measured torques (weighted least
+    squares, Gautier 1990; the method of `projdyn identify`): `t` (k,) in s,
+    uniformly spaced unless `qd` and `qdd` are given; `q`, `tau` (k, dof)
+    in rad or m and N m or N. Without `qd` and `qdd` they are estimated by a
+    zero-phase low-pass at `cutoff` Hz and the samples decimated (every
+    `decimate`-th; by default floor(0.4 fs / cutoff)); `torque_lag` (s) is
+    how long the torque samples lag the motion they belong to.
+
+    Returns a dict: `names` and `values` of the base parameters (in the
+    robot's `base_parameter_names` order), `std_dev` (each value's standard
+    deviation, its units) and `relative_std_dev` (the same over the value's
+    magnitude, in %, as `projdyn identify` prints it), `condition` (of the weighted
+    observation matrix), `joint_sigma` and `residual_rms` per joint (N m),
+    `t` of the samples kept and `decimate`. Raises ValueError naming the
+    argument or the sample (by its time) for bad shapes, non-finite values,
+    too few samples or motion that does not excite every base parameter."""
+
+def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500, samples: int = 100, seed: int = 1, dt: float = 0.01) -> Dict[str, Any]:
+    """An excitation trajectory for identification (the method of `projdyn
+    excite`): per joint a finite Fourier series of `harmonics` harmonics of
+    `frequency` Hz (Swevers 1997), its coefficients searched (`iterations`
+    steps of an evolution strategy, `seed`) for the smallest condition
+    number of the base observation matrix over `samples` points a period,
+    within 95 % of the position, speed and effort limits.
+
+    Returns a dict: `frequency`, `period` (s), `condition`, `offset`
+    (dof,), `a` and `b` (dof, harmonics) (the sine and cosine coefficients
+    of qd, rad/s), and one period sampled every `dt` s: `t` (k,), `q`, `qd`,
+    `qdd` (k, dof). Raises ValueError for options out of range or a robot
+    whose limits no trajectory satisfies."""
+
 class Robot:
     """A robot: its joints, limits, friction and parameters, and every function
     the generator emits (numpy float64 in and out; a `(dof,)` argument gives

@@ -51,16 +51,32 @@ pub(crate) struct Robot {
 #[derive(Clone, Debug)]
 pub(crate) enum Source {
     Bundled(String),
-    File { path: PathBuf, tip: Option<String> },
+    File {
+        path: PathBuf,
+        tip: Option<String>,
+        /// The compiled robot itself, for what needs its typed form
+        /// (identification's base regressor).
+        compiled: Arc<projdyn_jit::Robot>,
+    },
 }
 
 impl Robot {
+    /// Where the robot came from.
+    pub(crate) fn source(&self) -> &Source {
+        &self.source
+    }
+
+    /// The joint count.
+    pub(crate) fn joint_count(&self) -> usize {
+        self.model.dof()
+    }
+
     /// The robot as a scenario's `robot:` field names it: the bundled
     /// robot's name, or `{file, tip}`.
     pub(crate) fn scenario_field<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         match &self.source {
             Source::Bundled(name) => Ok(name.into_pyobject(py)?.into_any()),
-            Source::File { path, tip } => {
+            Source::File { path, tip, .. } => {
                 let spec = pyo3::types::PyDict::new(py);
                 spec.set_item("file", path.to_string_lossy())?;
                 if let Some(tip) = tip {
@@ -262,20 +278,21 @@ impl Robot {
                 "{display}: tip is for a .urdf file; {why}"
             )));
         }
-        let source = Source::File {
-            path: std::path::absolute(&path).unwrap_or_else(|_| path.clone()),
-            tip: tip.clone(),
-        };
         let options = LoadOptions {
-            tip,
+            tip: tip.clone(),
             ..LoadOptions::default()
         };
         let loaded = py
             .detach(|| projdyn_jit::Robot::load(&path, &display, &options))
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let compiled = Arc::new(loaded);
         Ok(Robot {
-            model: Arc::new(loaded),
-            source,
+            model: compiled.clone(),
+            source: Source::File {
+                path: std::path::absolute(&path).unwrap_or_else(|_| path.clone()),
+                tip,
+                compiled,
+            },
         })
     }
 

@@ -21,7 +21,7 @@ def stub_docs():
 
 def test_the_stub_has_every_member_with_its_docstring():
     functions, class_doc, members = stub_docs()
-    for name in ("bundled_robots", "simulate"):
+    for name in ("bundled_robots", "simulate", "identify", "excite"):
         assert functions[name] == inspect.cleandoc(getattr(_projdyn, name).__doc__), name
     for cls in (projdyn.Robot, projdyn.Controller):
         name = cls.__name__

@@ -60,6 +60,12 @@ def stub() -> str:
     robot = projdyn.Robot
     out = [HEADER, "def bundled_robots() -> List[str]:", docstring(_projdyn.bundled_robots.__doc__, "    "), ""]
     out += ["def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:", docstring(_projdyn.simulate.__doc__, "    "), ""]
+    out += ["def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None,"
+            " qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None,"
+            " torque_lag: float = 0.0) -> Dict[str, Any]:", docstring(_projdyn.identify.__doc__, "    "), ""]
+    out += ["def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500,"
+            " samples: int = 100, seed: int = 1, dt: float = 0.01) -> Dict[str, Any]:",
+            docstring(_projdyn.excite.__doc__, "    "), ""]
     out += ["class Robot:", docstring(robot.__doc__, "    "), ""]
     out.append("    def __init__(self, path: Union[str, PathLike], tip: Optional[str] = None) -> None: ...")
     out += ["    @staticmethod", "    def bundled(name: str) -> Robot:", docstring(robot.bundled.__doc__, "        ")]

@@ -1,0 +1,96 @@
+"""projdyn.excite and projdyn.identify: the identification round trip on
+exact, noisy and differentiated data, for bundled and loaded robots."""
+
+import numpy as np
+import pytest
+
+import projdyn
+
+
+@pytest.fixture(scope="module")
+def excitation(panda):
+    # 200 steps of the search (of the CLI's 1,500): enough for a condition number under 1e3.
+    return projdyn.excite(panda, iterations=200, dt=0.02)
+
+
+def test_the_excitation_is_the_fourier_series_it_reports(panda, excitation):
+    e = excitation
+    assert e["q"].shape == e["qd"].shape == e["qdd"].shape == (len(e["t"]), 7)
+    assert e["a"].shape == e["b"].shape == (7, 5) and e["period"] == pytest.approx(10.0)
+    assert e["condition"] < 1e3
+    # q, qd and qdd are the series of the coefficients reported (ident/src/excite.rs):
+    # q = q0 + sum_k a_k / (w k) sin(w k t) - b_k / (w k) cos(w k t), qd its derivative.
+    w = 2 * np.pi * e["frequency"] * np.arange(1, 6)
+    s, c = np.sin(np.outer(e["t"], w)), np.cos(np.outer(e["t"], w))
+    np.testing.assert_allclose(e["offset"] + s @ (e["a"] / w).T - c @ (e["b"] / w).T, e["q"], atol=1e-12)
+    np.testing.assert_allclose(c @ e["a"].T + s @ e["b"].T, e["qd"], atol=1e-12)
+    np.testing.assert_allclose(c @ (e["b"] * w).T - s @ (e["a"] * w).T, e["qdd"], atol=1e-12)
+    # Within 95 % of the position limits, as the search promises.
+    low, high = panda.position_limits.T
+    middle, half = (low + high) / 2, (high - low) / 2
+    assert (np.abs(e["q"] - middle) <= 0.95 * half + 1e-9).all()
+
+
+def test_exact_torques_give_the_robots_base_parameters(panda, excitation):
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    fit = projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    assert fit["names"] == panda.base_parameter_names
+    np.testing.assert_allclose(fit["values"], panda.base_parameters, atol=1e-10)
+    assert fit["residual_rms"].max() < 1e-10
+
+
+def test_a_loaded_robot_fits_as_its_bundled_twin(panda, panda_loaded, excitation):
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    a = projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    b = projdyn.identify(panda_loaded, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    np.testing.assert_allclose(a["values"], b["values"], atol=1e-9)
+    np.testing.assert_allclose(b["values"], panda_loaded.base_parameters, atol=1e-9)
+
+
+def test_the_deviations_cover_the_noise(panda, excitation):
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    misses = []
+    for seed in range(5):
+        noisy = tau + np.random.default_rng(seed).normal(0, 0.05, tau.shape)
+        fit = projdyn.identify(panda, e["t"], e["q"], noisy, qd=e["qd"], qdd=e["qdd"])
+        # Each joint's sigma from 500 residuals: a few % of sampling error, and above 0.05
+        # by the share of the 69 parameters in the 3,500 equations the fit absorbs.
+        np.testing.assert_allclose(fit["joint_sigma"], 0.05, rtol=0.25)
+        misses.append(np.abs(fit["values"] - panda.base_parameters) / fit["std_dev"])
+    # Gaussian errors over their standard deviations: 5 runs x 69 parameters, none past 5.
+    assert np.max(misses) < 5.0
+    assert 0.3 < np.sqrt(np.mean(np.square(misses))) < 3.0
+
+
+def test_velocities_and_accelerations_estimated_from_q(panda):
+    # Sampled at 1 kHz, q alone: the zero-phase low-pass at 10 Hz estimates qd and qdd.
+    e = projdyn.excite(panda, iterations=200, dt=0.001)
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    fit = projdyn.identify(panda, e["t"], e["q"], tau)
+    assert fit["decimate"] == 40 and len(fit["t"]) < len(e["t"]) // 40
+    rms = np.sqrt(np.mean(tau**2, axis=0))
+    assert (fit["residual_rms"] < 1e-3 * rms + 1e-6).all()
+
+
+def test_bad_input_raises(panda, excitation):
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    with pytest.raises(ValueError, match=r"q has shape \[.*\]; expected \(\d+, 7\)"):
+        projdyn.identify(panda, e["t"], e["q"][:, :6], tau)
+    with pytest.raises(ValueError, match="give qd and qdd together"):
+        projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"])
+    bad = tau.copy()
+    bad[3, 2] = np.nan
+    with pytest.raises(ValueError, match=r"tau3: row 3 \(0-based\) is NaN"):
+        projdyn.identify(panda, e["t"], e["q"], bad)
+    with pytest.raises(ValueError, match="samples"):
+        projdyn.identify(panda, e["t"][:10], e["q"][:10], tau[:10], qd=e["qd"][:10], qdd=e["qdd"][:10])
+    with pytest.raises(ValueError, match="cutoff"):
+        projdyn.identify(panda, e["t"], e["q"], tau, cutoff=1000)
+    with pytest.raises(ValueError, match="projdyn.excite"):
+        projdyn.excite(panda, frequency=5.0)
+    with pytest.raises(ValueError, match="dt"):
+        projdyn.excite(panda, dt=0.0)

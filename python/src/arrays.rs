@@ -128,11 +128,22 @@ pub(crate) fn results<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut arrays = Vec::with_capacity(parts.len());
     for (part, entries) in parts.iter().zip(values) {
+        // A batch's entries are handed over without a copy; one state's are
+        // copied into numpy's own memory (fewer objects than a hand-over),
+        // and a vector is that flat array itself, without a reshape.
+        let flat = match batch {
+            Some(_) => PyArray1::from_vec(py, entries),
+            None => PyArray1::from_slice(py, &entries),
+        };
+        if part.vector && batch.is_none() {
+            arrays.push(flat.into_any());
+            continue;
+        }
         let mut shape = part_shape(part);
         if let Some(k) = batch {
             shape.insert(0, k);
         }
-        arrays.push(PyArray1::from_vec(py, entries).reshape(shape)?.into_any());
+        arrays.push(flat.reshape(shape)?.into_any());
     }
     match arrays.len() {
         1 => Ok(arrays.remove(0)),

@@ -346,7 +346,7 @@ fn too_many_joints(s: &Scenario, dof: usize) -> Error {
         format!(
             "{} has {dof} joints; a scenario runs robots of 1 to {}",
             s.robot.label(),
-            crate::run::MAX_DOF
+            projdyn_jit::MAX_TYPED_DOF
         ),
     )
 }

@@ -12,7 +12,7 @@
 
 use crate::error::Error;
 use crate::format::{Anchor, ConstraintSpec, RobotSource, Scenario};
-use crate::law::{self, Desired, Step};
+use crate::law::{self, Desired, Model, Step};
 use crate::models;
 use nalgebra::{Const, SVector, Vector3};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane, ToolPoint, Unconstrained};
@@ -29,9 +29,9 @@ pub(crate) struct Command<const N: usize, const K: usize> {
     pub(crate) desired: Desired<N>,
 }
 
-/// The controller of a scenario over a model `R` and a constraint `C`.
-pub(crate) struct ControlLoop<'a, R, C, const N: usize, const K: usize> {
-    pub(crate) model: R,
+/// The controller of a scenario over its model and a constraint `C`.
+pub(crate) struct ControlLoop<'a, C, const N: usize, const K: usize> {
+    pub(crate) model: Model<N>,
     constraint: C,
     options: Options,
     law: Step<'a, N, K>,
@@ -39,9 +39,8 @@ pub(crate) struct ControlLoop<'a, R, C, const N: usize, const K: usize> {
     estimate: SVector<f64, N>,
 }
 
-impl<'a, R, C, const N: usize, const K: usize> ControlLoop<'a, R, C, N, K>
+impl<'a, C, const N: usize, const K: usize> ControlLoop<'a, C, N, K>
 where
-    R: RobotModel<N> + Clone + Send + 'a,
     C: Constraint<N, Rows = Const<K>> + Copy + Send + 'a,
 {
     /// The scenario's law over `model` and `constraint`; `s` has its
@@ -49,7 +48,7 @@ where
     ///
     /// # Errors
     /// Passive joints or a task the runtime refuses (`passive`, `controller.task`).
-    pub(crate) fn new(model: R, constraint: C, s: Arc<Scenario>) -> Result<Self, Error> {
+    pub(crate) fn new(model: Model<N>, constraint: C, s: Arc<Scenario>) -> Result<Self, Error> {
         let options = Options {
             inertia: if s.aghili {
                 ConstraintInertia::Aghili
@@ -58,7 +57,7 @@ where
             },
             ..Options::default()
         };
-        let law = law::law(model.clone(), constraint, s.clone(), actuation(&s)?)?;
+        let law = law::law(&model, constraint, s.clone(), actuation(&s)?)?;
         Ok(ControlLoop {
             model,
             constraint,
@@ -76,7 +75,8 @@ where
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
     ) -> Result<Command<N, K>, projdyn::Error> {
-        let d = ConstrainedDynamics::evaluate(&self.model, &self.constraint, q, qd, &self.options)?;
+        let d =
+            ConstrainedDynamics::evaluate(&&*self.model, &self.constraint, q, qd, &self.options)?;
         let (tau, desired) = (self.law)(&d, t, &self.estimate)?;
         Ok(Command { d, tau, desired })
     }
@@ -184,15 +184,14 @@ trait Commands: Send {
 
 /// The loop, the last step's dynamics (for [`Commands::applied`]) and its
 /// torque.
-struct Owned<R, C, const N: usize, const K: usize> {
-    control: ControlLoop<'static, R, C, N, K>,
+struct Owned<C, const N: usize, const K: usize> {
+    control: ControlLoop<'static, C, N, K>,
     last: Option<ConstrainedDynamics<N, K>>,
     tau: SVector<f64, N>,
 }
 
-impl<R, C, const N: usize, const K: usize> Commands for Owned<R, C, N, K>
+impl<C, const N: usize, const K: usize> Commands for Owned<C, N, K>
 where
-    R: RobotModel<N> + Clone + Send + 'static,
     C: Constraint<N, Rows = Const<K>> + Copy + Send + 'static,
 {
     fn command(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<&[f64], projdyn::Error> {
@@ -220,12 +219,12 @@ where
 }
 
 /// Builds the owned loop once the constraint is known.
-struct Build<R> {
-    model: R,
+struct Build<const N: usize> {
+    model: Model<N>,
     scenario: Arc<Scenario>,
 }
 
-impl<R: RobotModel<N> + Clone + Send + 'static, const N: usize> OnConstraint<N> for Build<R> {
+impl<const N: usize> OnConstraint<N> for Build<N> {
     type Out = Box<dyn Commands>;
     fn on<C, const K: usize>(self, c: C) -> Result<Self::Out, Error>
     where
@@ -254,7 +253,8 @@ impl Controller {
             (_, Some(robot)) => projdyn_jit::with_joint_count!(dof, N => {
                 let typed = projdyn_jit::Typed::<N>::new(robot)
                     .map_err(|e| Error::invalid(&s.file, "robot", e.to_string()))?;
-                with_constraint(&typed, &s, Build { model: typed.clone(), scenario: s.clone() })?
+                let model: Model<N> = Arc::new(typed);
+                with_constraint(&&*model, &s, Build { model: model.clone(), scenario: s.clone() })?
             }, _ => return Err(too_many_joints(&s, dof))),
             (RobotSource::Bundled(name), None) => bundled(name, &s)?,
             (RobotSource::File { .. }, None) => return Err(too_many_joints(&s, dof)),
@@ -317,13 +317,13 @@ fn bundled(name: &str, s: &Arc<Scenario>) -> Result<Box<dyn Commands>, Error> {
     macro_rules! pick {
         ($module:ident, $type:ident, $file:literal) => {
             if name == stringify!($module) {
-                let model: &'static projdyn_robots::$module::$type =
-                    &projdyn_robots::$module::$type;
-                return with_constraint::<_, _, { projdyn_robots::$module::DOF }>(
-                    &model,
+                let model: Model<{ projdyn_robots::$module::DOF }> =
+                    Arc::new(&projdyn_robots::$module::$type);
+                return with_constraint(
+                    &&*model,
                     s,
                     Build {
-                        model,
+                        model: model.clone(),
                         scenario: s.clone(),
                     },
                 );

@@ -140,20 +140,24 @@ pub(crate) type Step<'a, const N: usize, const K: usize> = Box<
         + 'a,
 >;
 
+/// The controller's model: one type for every robot (a bundled robot's
+/// generated code, one compiled from its file), so the laws are compiled
+/// once per joint count, not once per robot.
+pub(crate) type Model<const N: usize> = Arc<dyn RobotModel<N> + Send + Sync>;
+
 /// The step of the scenario's `controller.law`; `model` (the controller's)
 /// and `constraint` put a `solve` joint on the constraint and give a task
 /// law its start.
 ///
 /// # Errors
 /// A task the runtime refuses (`controller.task`).
-pub(crate) fn law<'a, R, C, const N: usize, const K: usize>(
-    model: R,
+pub(crate) fn law<'a, C, const N: usize, const K: usize>(
+    model: &Model<N>,
     constraint: C,
     s: Arc<Scenario>,
     actuation: Actuation<N>,
 ) -> Result<Step<'a, N, K>, Error>
 where
-    R: RobotModel<N> + Clone + Send + 'a,
     C: Constraint<N, Rows = Const<K>> + Send + 'a,
 {
     let gains = JointGains::uniform(s.kp, s.kd);
@@ -164,8 +168,8 @@ where
         if let Some(trajectory) = &signals.joint_trajectory {
             return followed(trajectory, t);
         }
-        let desired = joint_reference::<R, C, N, K>(
-            &solver,
+        let desired = joint_reference::<_, C, N, K>(
+            &&*solver,
             &constraint,
             &signals.joint_reference,
             t,
@@ -207,7 +211,7 @@ where
             };
             Ok((law.compute(d, &r)?, desired))
         }),
-        Law::TaskMotion | Law::TaskHybrid => return task_law(&model, s, actuation),
+        Law::TaskMotion | Law::TaskHybrid => return task_law(&&**model, s, actuation),
     })
 }
 

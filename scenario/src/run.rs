@@ -13,7 +13,7 @@
 use crate::controller::{self, with_constraint, Command, ControlLoop, OnConstraint};
 use crate::error::{Error, ErrorKind};
 use crate::format::{ConstraintSpec, ForceSpec, PlantFriction, RobotSource, Scenario};
-use crate::law::desired_force;
+use crate::law::{desired_force, Model};
 use crate::models;
 use crate::passive::{self, Forecast};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
@@ -61,7 +61,7 @@ pub fn run_streaming(
             ($module:ident, $type:ident, $file:literal) => {
                 if name == stringify!($module) {
                     return with_models::<{ projdyn_robots::$module::DOF }>(
-                        &projdyn_robots::$module::$type,
+                        Arc::new(&projdyn_robots::$module::$type),
                         controller,
                         scenario,
                         &mut watch,
@@ -79,7 +79,7 @@ pub fn run_streaming(
     let dof = plant.dof();
     projdyn_jit::with_joint_count!(dof, N => {
         let typed = typed::<N>(plant, scenario, "robot")?;
-        with_models::<N>(&typed, controller, scenario, &mut watch)
+        with_models::<N>(Arc::new(typed), controller, scenario, &mut watch)
     }, _ => Err(Error::invalid(
         &scenario.file,
         "robot",
@@ -101,26 +101,27 @@ fn typed<const N: usize>(
 }
 
 /// The plant and the controller's model (the plant's own unless given).
-#[derive(Clone, Copy)]
 struct Models<'a, const N: usize> {
-    plant: &'a (dyn RobotModel<N> + Sync),
-    controller: &'a (dyn RobotModel<N> + Sync),
+    plant: &'a (dyn RobotModel<N> + Send + Sync),
+    controller: Model<N>,
 }
 
 fn with_models<const N: usize>(
-    plant: &(dyn RobotModel<N> + Sync),
+    plant: Model<N>,
     controller: Option<Arc<projdyn_jit::Robot>>,
     s: &Scenario,
     watch: &mut Watch,
 ) -> Result<Recording, Error> {
-    let model = controller.map(|c| typed::<N>(c, s, "model")).transpose()?;
-    let controller = match &model {
-        Some(model) => model as &(dyn RobotModel<N> + Sync),
-        None => plant,
+    let controller: Model<N> = match controller {
+        Some(c) => Arc::new(typed::<N>(c, s, "model")?),
+        None => plant.clone(),
     };
-    let models = Models { plant, controller };
+    let models = Models {
+        plant: &*plant,
+        controller,
+    };
     // The constraint is the plant's (where its tool starts, for `start`).
-    with_constraint(&plant, s, Run { models, s, watch })
+    with_constraint(&&*plant, s, Run { models, s, watch })
 }
 
 /// What a run reports as it goes: its progress, and each output sample.
@@ -252,8 +253,8 @@ where
     let mut sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
         .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
     let resolved = Arc::new(s.with_start(sim.q().as_slice()));
-    let model = models.controller;
-    let mut control = ControlLoop::new(model, constraint, resolved)?;
+    let mut control = ControlLoop::new(models.controller.clone(), constraint, resolved)?;
+    let model = &*models.controller;
     let steps = step_count(s)?;
     let mut recording = Recording::new(s, N, K, steps);
     // A start off the constraint is moved onto it; say where to.

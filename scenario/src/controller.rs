@@ -11,7 +11,7 @@
 //! ```
 
 use crate::error::Error;
-use crate::format::{Anchor, ConstraintSpec, RobotSource, Scenario};
+use crate::format::{Anchor, ConstraintSpec, ModelSource, RobotSource, Scenario};
 use crate::law::{self, Desired, Model, Step};
 use crate::models;
 use nalgebra::{Const, SVector, Vector3};
@@ -246,10 +246,14 @@ impl Controller {
     /// task the runtime refuses, a robot of more joints than a scenario runs.
     pub fn new(scenario: &Scenario) -> Result<Controller, Error> {
         let s = Arc::new(scenario.with_start(&scenario.q0));
-        let plant = models::plant(&s)?;
-        let model = models::controller(&s, plant.as_ref())?;
+        // The plant is compiled only when the model is the plant; a model
+        // of its own (a file, identified or scaled) needs it no further.
+        let model = match &s.model {
+            ModelSource::Plant => models::plant(&s)?,
+            _ => models::controller(&s, None)?,
+        };
         let dof = s.q0.len();
-        let inner = match (&s.robot, model.or(plant)) {
+        let inner = match (&s.robot, model) {
             (_, Some(robot)) => projdyn_jit::with_joint_count!(dof, N => {
                 let typed = projdyn_jit::Typed::<N>::new(robot)
                     .map_err(|e| Error::invalid(&s.file, "robot", e.to_string()))?;

@@ -697,3 +697,155 @@ fn a_joint_held_at_its_effort_limit_misses_the_run() {
         "{table}"
     );
 }
+
+/// The sample of `recording` at `t` (s), which the output interval must hit.
+fn sample_at(recording: &projdyn_scenario::Recording, t: f64) -> &projdyn_scenario::sample::Sample {
+    recording
+        .samples
+        .iter()
+        .find(|s| (s.t - t).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no sample at {t} s"))
+}
+
+/// The largest |x - x_d| of the tool over a run (m).
+fn worst_tool_error(recording: &projdyn_scenario::Recording) -> f64 {
+    recording
+        .samples
+        .iter()
+        .flat_map(|s| s.x.iter().zip(&s.x_d).map(|(x, x_d)| (x - x_d).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// Moves in task and joint space: the reference starts where the robot
+/// is (no `from`), passes each via point at its time, the robot follows it
+/// (the model is the plant: only the 1 ms sampling separates them) and
+/// ends on the target.
+#[test]
+fn moves_start_where_the_robot_is_and_end_on_their_targets() {
+    let task = "
+robot: panda
+controller:
+  law: task_motion
+  kp: 100
+  kd: 20
+  task: [x, y, z, rx, ry, rz]
+  posture: {q: start, kp: 16, kd: 8}
+initial: {q: [0, -0.3, 0, -2, 0, 1.8, 0.8]}
+reference:
+  task:
+    - {move: [0.40, 0.45], duration: [1, 1]}
+    - {move: 0.15, duration: 2, profile: trapezoid}
+    - {move: [0.55, 0.48], duration: 1, at: 0.5}
+duration: 4
+";
+    let recording = run::run(
+        &format::parse(task, "task.yaml", "task").unwrap(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let (first, last) = (
+        &recording.samples[0],
+        &recording.samples[recording.samples.len() - 1],
+    );
+    for axis in 0..3 {
+        assert!((first.x_d[axis] - first.x[axis]).abs() < 1e-12, "{first:?}");
+        assert!(
+            (last.x[axis] - [0.45, 0.15, 0.48][axis]).abs() < 1e-6,
+            "{last:?}"
+        );
+    }
+    let at = |t: f64| sample_at(&recording, t);
+    assert!((at(1.0).x_d[0] - 0.40).abs() < 1e-9);
+    assert!((at(1.5).x_d[2] - 0.55).abs() < 1e-9);
+    let worst = worst_tool_error(&recording);
+    assert!(worst < 1e-4, "followed within {worst} m");
+
+    let joints = "
+robot: phantom_omni
+controller: {law: joint_motion, kp: 100, kd: 20}
+initial: {q: [0, -0.5, 0.5]}
+reference:
+  joints: [{move: [0.4, -0.2], duration: [1, 1.5]}, {move: -0.8, duration: 1, profile: trapezoid}, start]
+duration: 4
+";
+    let recording = run::run(
+        &format::parse(joints, "joints.yaml", "joints").unwrap(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let (first, last) = (
+        &recording.samples[0],
+        &recording.samples[recording.samples.len() - 1],
+    );
+    assert_eq!(first.q_d, vec![0.0, -0.5, 0.5]);
+    assert!(recording.failure.is_none(), "{:?}", recording.failure);
+    for (q, target) in last.q.iter().zip([-0.2, -0.8, 0.5]) {
+        assert!((q - target).abs() < 1e-6, "{last:?}");
+    }
+}
+
+/// A task law following a CSV of the tool's coordinates (t, x, y, z; no
+/// rates, so they are estimated): the reference is the file's at its
+/// samples, the tool follows it, and holds its last point after it.
+#[test]
+fn a_task_trajectory_file_is_followed() {
+    let dir = workspace().join("target/scenario-scratch/task-trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A quarter circle of 5 cm radius in 2 s, at 50 Hz, from the tool's
+    // start, the angle a quintic smoothstep (at rest at both ends).
+    let mut csv = String::from("t,x,y,z\n");
+    let q0 = nalgebra::SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]);
+    let pose = projdyn::RobotModel::forward_kinematics(&projdyn_robots::panda::Panda, &q0);
+    let start = [pose[(0, 3)], pose[(1, 3)], pose[(2, 3)]];
+    for k in 0..=100 {
+        let (t, u) = (k as f64 * 0.02, k as f64 / 100.0);
+        let angle = std::f64::consts::FRAC_PI_2 * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        csv.push_str(&format!(
+            "{t},{},{},{}\n",
+            start[0] + 0.05 * angle.sin(),
+            start[1] + 0.05 * (1.0 - angle.cos()),
+            start[2]
+        ));
+    }
+    std::fs::write(dir.join("quarter.csv"), csv).unwrap();
+    std::fs::write(
+        dir.join("follow.yaml"),
+        "
+robot: panda
+controller:
+  law: task_motion
+  kp: 100
+  kd: 20
+  task: [x, y, z, rx, ry, rz]
+  posture: {q: start, kp: 16, kd: 8}
+initial: {q: [0, -0.3, 0, -2, 0, 1.8, 0.8]}
+reference:
+  trajectory: quarter.csv
+duration: 3
+",
+    )
+    .unwrap();
+    let scenario = load(&dir.join("follow.yaml"));
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let at = |t: f64| sample_at(&recording, t);
+    // At a sample time, the file's coordinates (k = 50: 45 degrees round).
+    let half = at(1.0);
+    let angle = std::f64::consts::PI / 4.0;
+    assert!(
+        (half.x_d[0] - (start[0] + 0.05 * angle.sin())).abs() < 1e-12,
+        "{half:?}"
+    );
+    assert!(
+        (half.x_d[1] - (start[1] + 0.05 * (1.0 - angle.cos()))).abs() < 1e-12,
+        "{half:?}"
+    );
+    let worst = worst_tool_error(&recording);
+    let last = &recording.samples[recording.samples.len() - 1];
+    let end = [start[0] + 0.05, start[1] + 0.05, start[2]];
+    for (x, end) in last.x.iter().zip(end) {
+        assert!((x - end).abs() < 1e-5, "{last:?}");
+    }
+    // The file starts where the tool is; the estimated rates and the 1 ms
+    // sampling are all that separate them.
+    assert!(worst < 1e-4, "followed within {worst} m");
+}

@@ -215,14 +215,27 @@ impl Table {
         count: usize,
         required: bool,
     ) -> Result<Option<Vec<Vec<f64>>>, Error> {
-        let present = (1..=count)
-            .filter(|j| self.column(&format!("{prefix}{j}")).is_some())
-            .count();
+        let names: Vec<String> = (1..=count).map(|j| format!("{prefix}{j}")).collect();
+        self.columns(&names, required)
+    }
+
+    /// The columns `names`, or None if none is there and they are not
+    /// `required`; some but not all is an error naming the first missing one.
+    ///
+    /// # Errors
+    /// Some of the columns but not all, or none where they are required.
+    pub fn columns(
+        &self,
+        names: &[String],
+        required: bool,
+    ) -> Result<Option<Vec<Vec<f64>>>, Error> {
+        let present = names.iter().filter(|n| self.column(n).is_some()).count();
         if present == 0 && !required {
             return Ok(None);
         }
-        (1..=count)
-            .map(|j| self.required(&format!("{prefix}{j}")))
+        names
+            .iter()
+            .map(|n| self.required(n))
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
     }

@@ -223,6 +223,9 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
 ) -> Result<Step<'a, N, K>, Error> {
     let q0 = SVector::from_column_slice(&s.q0);
     let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros());
+    // A task move without `from` starts where the tool is.
+    let p = start.position();
+    let s = Arc::new(s.with_tool_start(&[p.x, p.y, p.z]));
     let orientation = s
         .orientation
         .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
@@ -277,9 +280,19 @@ impl<const N: usize> TaskLaw<N> {
             let s = &signals;
             let mut r = TaskReference::<M>::hold(SVector::zeros()).with_orientation(orientation);
             let linear = (0..M).filter(|i| !s.is_angular(*i));
-            for (i, signal) in linear.zip(&s.task_reference) {
-                let [x, xd, xdd] = signal.at(t);
-                (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
+            match &s.task_trajectory {
+                Some(trajectory) => {
+                    let [x, xd, xdd] = trajectory.at(t);
+                    for (k, i) in linear.enumerate() {
+                        (r.x[i], r.xd[i], r.xdd[i]) = (x[k], xd[k], xdd[k]);
+                    }
+                }
+                None => {
+                    for (i, signal) in linear.zip(&s.task_reference) {
+                        let [x, xd, xdd] = signal.at(t);
+                        (r.x[i], r.xd[i], r.xdd[i]) = (x, xd, xdd);
+                    }
+                }
             }
             r
         };

@@ -6,6 +6,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`format`](mod@format) | the scenario YAML and its validation |
+//! | [`moves`] | point-to-point moves through via points (quintic, trapezoid): a reference component |
 //! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
 //! | `models` | the plant and the controller's model compiled from their files where needed |
 //! | `law` | the scenario's law ready to step: its reference, the runtime's law, the desired values |
@@ -25,8 +26,10 @@ pub mod controller;
 pub mod error;
 pub mod figures;
 pub mod format;
+mod hermite;
 mod law;
 mod models;
+pub mod moves;
 pub mod passive;
 pub mod plot;
 pub mod record;

@@ -165,12 +165,17 @@ fn refusal<R: RobotModel<N>, const N: usize>(
     if held.is_empty() {
         return None;
     }
-    let target: Vec<f64> = s
-        .task_reference
-        .iter()
-        .map(|signal| signal.at(s.duration)[0])
-        .collect();
     let start = ToolKinematics::evaluate(model, q0, &SVector::zeros());
+    let p = start.position();
+    let target: Vec<f64> = match &s.task_trajectory {
+        Some(trajectory) => trajectory.at(s.duration)[0].clone(),
+        None => s
+            .with_tool_start(&[p.x, p.y, p.z])
+            .task_reference
+            .iter()
+            .map(|signal| signal.at(s.duration)[0])
+            .collect(),
+    };
     let orientation = s
         .orientation
         .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));

@@ -1,9 +1,10 @@
-//! A joint trajectory from a CSV file: what a scenario's
+//! A joint or task trajectory from a CSV file: what a scenario's
 //! `reference.trajectory` follows, e.g. the excitation `projdyn excite`
-//! writes.
+//! writes, or a path of the tool.
 //!
 //! ```text
 //! file     t, q1..qn [, qd1..qdn] [, qdd1..qddn]    (t strictly increasing)
+//!          t, x, y, z [, xd..] [, xdd..]             a task law's: its linear axes
 //! missing  qd, qdd: three-point differences of q (then of qd) in t
 //! between  samples k, k+1: the quintic Hermite through q, qd, qdd at both,
 //!          so q, qd and qdd are continuous and match the file at its samples
@@ -12,8 +13,10 @@
 //! ```
 
 use crate::error::Error;
+use crate::hermite;
 use projdyn_input::signal::differentiate;
 use projdyn_input::table::read_csv;
+use projdyn_input::Table;
 use std::path::Path;
 
 /// The largest trajectory file read (bytes): about a million samples of a
@@ -26,6 +29,14 @@ pub const MIN_STEP: f64 = 1e-6;
 /// The largest speed or acceleration a trajectory may give or imply
 /// (rad/s, rad/s^2, or m for prismatic joints).
 pub const MAX_RATE: f64 = 1e6;
+
+/// What a trajectory file's columns are named: positions, rates and
+/// accelerations, one per joint or task axis.
+struct Columns {
+    q: Vec<String>,
+    qd: Vec<String>,
+    qdd: Vec<String>,
+}
 
 /// Samples of a joint trajectory, one column of samples per joint: at
 /// least two samples, at increasing times (what [`Trajectory::load`] checks).
@@ -45,33 +56,6 @@ pub struct Trajectory {
     periodic: bool,
 }
 
-/// The quintic Hermite basis on s in [0, 1], coefficients of s^0..s^5, in
-/// the order p0, h v0, h^2 a0, p1, h v1, h^2 a1.
-const HERMITE: [[f64; 6]; 6] = [
-    [1.0, 0.0, 0.0, -10.0, 15.0, -6.0],
-    [0.0, 1.0, 0.0, -6.0, 8.0, -3.0],
-    [0.0, 0.0, 0.5, -1.5, 1.5, -0.5],
-    [0.0, 0.0, 0.0, 10.0, -15.0, 6.0],
-    [0.0, 0.0, 0.0, -4.0, 7.0, -3.0],
-    [0.0, 0.0, 0.0, 0.5, -1.0, 0.5],
-];
-
-/// A basis polynomial and its first two derivatives at s.
-fn basis(c: &[f64; 6], s: f64) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for (k, ck) in c.iter().enumerate() {
-        let k = k as i32;
-        out[0] += ck * s.powi(k);
-        if k >= 1 {
-            out[1] += ck * f64::from(k) * s.powi(k - 1);
-        }
-        if k >= 2 {
-            out[2] += ck * f64::from(k * (k - 1)) * s.powi(k - 2);
-        }
-    }
-    out
-}
-
 impl Trajectory {
     /// Reads `path` (`display` as the scenario names it) for a robot of
     /// `dof` joints.
@@ -82,6 +66,53 @@ impl Trajectory {
     /// samples, or times that do not increase.
     pub fn load(path: &Path, display: &str, dof: usize, periodic: bool) -> Result<Self, Error> {
         let table = read_csv(path, display, MAX_TRAJECTORY_BYTES)?;
+        let extra = format!("q{}", dof + 1);
+        if table.column(&extra).is_some() {
+            return Err(Error::invalid(
+                display,
+                "",
+                format!("has a column `{extra}`: the robot has {dof} joints (a trajectory for another robot?)"),
+            ));
+        }
+        let name = |prefix: &str| (1..=dof).map(|j| format!("{prefix}{j}")).collect();
+        let columns = Columns {
+            q: name("q"),
+            qd: name("qd"),
+            qdd: name("qdd"),
+        };
+        Trajectory::from_table(&table, display, &columns, periodic)
+    }
+
+    /// Reads a task trajectory from `path`: `t` and the task's linear
+    /// coordinates `axes` (of `x`, `y`, `z`: the tool's position in the
+    /// base frame, m), optionally their rates `xd`.. and accelerations
+    /// `xdd`..; interpolated as a joint trajectory is.
+    ///
+    /// # Errors
+    /// As [`Trajectory::load`], for the axes' columns.
+    pub fn load_task(
+        path: &Path,
+        display: &str,
+        axes: &[&str],
+        periodic: bool,
+    ) -> Result<Self, Error> {
+        let table = read_csv(path, display, MAX_TRAJECTORY_BYTES)?;
+        let name = |suffix: &str| axes.iter().map(|a| format!("{a}{suffix}")).collect();
+        let columns = Columns {
+            q: name(""),
+            qd: name("d"),
+            qdd: name("dd"),
+        };
+        Trajectory::from_table(&table, display, &columns, periodic)
+    }
+
+    /// The trajectory of `table`'s columns.
+    fn from_table(
+        table: &Table,
+        display: &str,
+        columns: &Columns,
+        periodic: bool,
+    ) -> Result<Self, Error> {
         let t = table.required("t")?;
         if t.len() < 2 {
             return Err(Error::invalid(
@@ -117,30 +148,22 @@ impl Trajectory {
                 ),
             ));
         }
-        let extra = format!("q{}", dof + 1);
-        if table.column(&extra).is_some() {
-            return Err(Error::invalid(
-                display,
-                "",
-                format!("has a column `{extra}`: the robot has {dof} joints (a trajectory for another robot?)"),
-            ));
-        }
         let derivative = |x: &Vec<Vec<f64>>| x.iter().map(|x| differentiate(&t, x)).collect();
-        let q = table.joint_columns("q", dof, true)?.unwrap_or_default();
+        let q = table.columns(&columns.q, true)?.unwrap_or_default();
         let qd = table
-            .joint_columns("qd", dof, false)?
+            .columns(&columns.qd, false)?
             .unwrap_or_else(|| derivative(&q));
         let qdd = table
-            .joint_columns("qdd", dof, false)?
+            .columns(&columns.qdd, false)?
             .unwrap_or_else(|| derivative(&qd));
-        for (what, columns) in [("qd", &qd), ("qdd", &qdd)] {
-            for (j, column) in columns.iter().enumerate() {
+        for (names, values) in [(&columns.qd, &qd), (&columns.qdd, &qdd)] {
+            for (name, column) in names.iter().zip(values.iter()) {
                 if let Some(k) = column.iter().position(|x| x.is_nan() || x.abs() > MAX_RATE) {
                     return Err(Error::invalid(
                         display,
-                        &format!("{what}{}", j + 1),
+                        name,
                         format!(
-                            "is {:e} at sample {} (t = {} s), past {MAX_RATE:e}: no joint moves so; is t in seconds?",
+                            "is {:e} at sample {} (t = {} s), past {MAX_RATE:e}: no joint or tool moves so; is t in seconds?",
                             column[k],
                             k + 1,
                             t[k]
@@ -206,24 +229,11 @@ impl Trajectory {
         let k = after - 1;
         let h = self.t[k + 1] - self.t[k];
         let s = (t - self.t[k]) / h;
-        let b = HERMITE.map(|c| basis(&c, s));
+        let b = hermite::at(s);
         let joint = |j: usize| {
             let (q, qd, qdd) = (&self.q[j], &self.qd[j], &self.qdd[j]);
-            let weights = [
-                q[k],
-                h * qd[k],
-                h * h * qdd[k],
-                q[k + 1],
-                h * qd[k + 1],
-                h * h * qdd[k + 1],
-            ];
-            let mut out = [0.0; 3];
-            for (w, bi) in weights.iter().zip(&b) {
-                for (o, d) in out.iter_mut().zip(bi) {
-                    *o += w * d;
-                }
-            }
-            [out[0], out[1] / h, out[2] / (h * h)]
+            let sample = |k: usize| [q[k], qd[k], qdd[k]];
+            hermite::combine(&b, h, sample(k), sample(k + 1))
         };
         let values: Vec<[f64; 3]> = (0..self.q.len()).map(joint).collect();
         [0, 1, 2].map(|d| values.iter().map(|v| v[d]).collect())

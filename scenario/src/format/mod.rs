@@ -52,7 +52,7 @@ const FORMS: [(&str, &str); 6] = [
     ("RawOrientation", "`orientation` takes `start`, {rpy: [roll, pitch, yaw]} or {quaternion: [w, x, y, z]}"),
     ("RawPlantFriction", "`friction` takes `model`, `none` or one {viscous, coulomb, offset} per joint"),
     ("RawThesis", "`thesis` takes text, or {reports: text, compare: [...]}"),
-    ("RawPerJoint", "takes one number, or one number per joint"),
+    ("RawPerJoint", "takes one number, or a list of numbers (one per joint, or a move's points and durations)"),
 ];
 
 /// A YAML message without the format's internal type names.

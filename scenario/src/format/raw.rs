@@ -11,7 +11,7 @@ use std::fmt;
 /// `start` (the joint's value at the start, held).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum RawSignal {
-    Sine(RawSine),
+    Map(Box<RawSignalMap>),
     Scalar(Scalar),
 }
 
@@ -22,7 +22,7 @@ impl<'de> Deserialize<'de> for RawSignal {
             type Value = RawSignal;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str(
-                    "a number, an expression, `solve`, or {amplitude, omega, offset, phase}",
+                    "a number, an expression, `solve`, `start`, {amplitude, omega, offset, phase} or {move, duration, from, at, profile}",
                 )
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawSignal, E> {
@@ -38,9 +38,14 @@ impl<'de> Deserialize<'de> for RawSignal {
                 Ok(RawSignal::Scalar(Scalar::Text(v.to_string())))
             }
             fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<RawSignal, A::Error> {
-                // Deserialised as the struct, so a missing or unknown key is named.
-                RawSine::deserialize(de::value::MapAccessDeserializer::new(map))
-                    .map(RawSignal::Sine)
+                // Deserialised as the struct, so an unknown key is named;
+                // keys of a sine and a move mixed are refused here too, so
+                // the error has the map's line and column.
+                let map = RawSignalMap::deserialize(de::value::MapAccessDeserializer::new(map))?;
+                match map.mixed_keys() {
+                    Some(message) => Err(de::Error::custom(message)),
+                    None => Ok(RawSignal::Map(Box::new(map))),
+                }
             }
         }
         deserializer.deserialize_any(SignalVisitor)
@@ -74,15 +79,69 @@ impl<'de> Deserialize<'de> for RawPoint {
     }
 }
 
+/// A signal written as a map: a sine (`amplitude`, `omega`, `offset`,
+/// `phase`) or a move (`move`, `duration`, `from`, `at`, `profile`); which
+/// keys go together is checked in validation, naming the field.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct RawSine {
-    pub(super) amplitude: Scalar,
-    pub(super) omega: Scalar,
+pub(super) struct RawSignalMap {
+    #[serde(default)]
+    pub(super) amplitude: Option<Scalar>,
+    #[serde(default)]
+    pub(super) omega: Option<Scalar>,
     #[serde(default)]
     pub(super) offset: Option<Scalar>,
     #[serde(default)]
     pub(super) phase: Option<Scalar>,
+    #[serde(default, rename = "move")]
+    pub(super) to: Option<RawPerJoint>,
+    #[serde(default)]
+    pub(super) duration: Option<RawPerJoint>,
+    #[serde(default)]
+    pub(super) from: Option<Scalar>,
+    #[serde(default)]
+    pub(super) at: Option<Scalar>,
+    #[serde(default)]
+    pub(super) profile: Option<String>,
+}
+
+impl RawSignalMap {
+    /// What is wrong with the keys given together, if anything: a move's
+    /// keys beside a sine's, or a sine without its amplitude or omega.
+    fn mixed_keys(&self) -> Option<String> {
+        let sine = [
+            ("amplitude", self.amplitude.is_some()),
+            ("omega", self.omega.is_some()),
+            ("offset", self.offset.is_some()),
+            ("phase", self.phase.is_some()),
+        ];
+        let moving = [
+            ("duration", self.duration.is_some()),
+            ("from", self.from.is_some()),
+            ("at", self.at.is_some()),
+            ("profile", self.profile.is_some()),
+        ];
+        let first =
+            |keys: &[(&'static str, bool)]| keys.iter().find(|(_, given)| *given).map(|(k, _)| *k);
+        if self.to.is_some() {
+            return first(&sine).map(|key| {
+                format!("`{key}` is a sine's; a move is {{move, duration, from, at, profile}}")
+            });
+        }
+        if let Some(key) = first(&moving) {
+            return Some(format!(
+                "`{key}` is a move's, and a move needs `move: [via points..., target]`; a sine is {{amplitude, omega, offset, phase}}"
+            ));
+        }
+        let missing = match (&self.amplitude, &self.omega) {
+            (None, _) => "amplitude",
+            (_, None) => "omega",
+            _ => return None,
+        };
+        Some(format!(
+            "a sine needs `{missing}`: {{amplitude, omega, offset, phase}} is amplitude sin(omega t + phase) + offset; a move is {{move, duration, from, at, profile}}"
+        ))
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -363,8 +422,8 @@ pub(super) struct RawNoise {
     pub(super) seed: u64,
 }
 
-/// One number for every joint, or one per joint.
-#[derive(Debug, Deserialize)]
+/// One number for every joint, or one per joint (or per segment of a move).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(untagged)]
 pub(super) enum RawPerJoint {
     Each(Vec<Scalar>),

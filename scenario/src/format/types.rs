@@ -1,5 +1,6 @@
 //! A validated scenario: what the runner simulates.
 
+pub use crate::moves::{Move, Profile};
 pub use crate::trajectory::Trajectory;
 
 /// A value given as a number, or `start` (taken from the initial state).
@@ -38,7 +39,7 @@ pub enum ConstraintSpec {
 }
 
 /// One reference component.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Signal {
     /// A constant.
     Constant(f64),
@@ -53,6 +54,8 @@ pub enum Signal {
         /// Phase (rad).
         phase: f64,
     },
+    /// A point-to-point move through via points (`{move: [...], duration: ...}`).
+    Move(Move),
     /// A joint solved so that the joint reference satisfies the (one-row) constraint.
     Solve,
     /// The joint's value at the start of the run (after projection onto
@@ -66,6 +69,7 @@ impl Signal {
     pub fn at(&self, t: f64) -> [f64; 3] {
         match *self {
             Signal::Constant(c) => [c, 0.0, 0.0],
+            Signal::Move(ref m) => m.at(t),
             Signal::Sine {
                 amplitude,
                 omega,
@@ -86,12 +90,28 @@ impl Signal {
 
 impl Scenario {
     /// The scenario with every `start` joint reference replaced by that
-    /// joint's value in `q` (the run's actual start).
+    /// joint's value in `q` (the run's actual start), and a joint's move
+    /// without `from` started there.
     pub fn with_start(&self, q: &[f64]) -> Scenario {
         let mut resolved = self.clone();
         for (signal, value) in resolved.joint_reference.iter_mut().zip(q) {
-            if *signal == Signal::Start {
-                *signal = Signal::Constant(*value);
+            match signal {
+                Signal::Start => *signal = Signal::Constant(*value),
+                Signal::Move(m) => *m = m.from_start(*value),
+                _ => {}
+            }
+        }
+        resolved
+    }
+
+    /// The scenario with each task move without `from` started at the
+    /// tool's `position` (m, base frame) on its axis.
+    pub fn with_tool_start(&self, position: &[f64; 3]) -> Scenario {
+        let mut resolved = self.clone();
+        let axes: Vec<usize> = self.linear_axes().collect();
+        for (signal, axis) in resolved.task_reference.iter_mut().zip(axes) {
+            if let Signal::Move(m) = signal {
+                *m = m.from_start(position[axis]);
             }
         }
         resolved
@@ -397,8 +417,12 @@ pub struct Scenario {
     pub joint_reference: Vec<Signal>,
     /// The joint laws' reference from a file, instead of `joint_reference`.
     pub joint_trajectory: Option<Trajectory>,
-    /// Task reference for task laws, one per linear task axis (angular axes hold `orientation`).
+    /// Task reference for task laws, one per linear task axis (angular
+    /// axes hold `orientation`); empty when they follow `task_trajectory`.
     pub task_reference: Vec<Signal>,
+    /// The task laws' reference from a file (the linear axes' coordinates),
+    /// instead of `task_reference`.
+    pub task_trajectory: Option<Trajectory>,
     /// The desired force, for force laws.
     pub force: Option<ForceSpec>,
     /// Simulated time (s).

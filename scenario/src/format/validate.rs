@@ -137,19 +137,119 @@ impl Validator<'_> {
             RawSignal::Scalar(Scalar::Text(t)) if t.trim() == "solve" => Ok(Signal::Solve),
             RawSignal::Scalar(Scalar::Text(t)) if t.trim() == "start" => Ok(Signal::Start),
             RawSignal::Scalar(s) => Ok(Signal::Constant(self.number(field, s)?)),
-            RawSignal::Sine(sine) => Ok(Signal::Sine {
-                amplitude: self.number(&format!("{field}.amplitude"), &sine.amplitude)?,
-                omega: self.number(&format!("{field}.omega"), &sine.omega)?,
-                offset: sine
-                    .offset
-                    .as_ref()
-                    .map_or(Ok(0.0), |s| self.number(&format!("{field}.offset"), s))?,
-                phase: sine
-                    .phase
-                    .as_ref()
-                    .map_or(Ok(0.0), |s| self.number(&format!("{field}.phase"), s))?,
-            }),
+            RawSignal::Map(map) if map.to.is_some() => self.moved(field, map).map(Signal::Move),
+            RawSignal::Map(map) => self.sine(field, map),
         }
+    }
+
+    /// `{amplitude, omega, offset, phase}`: A sin(omega t + phase) + offset
+    /// (its keys checked when read, RawSignalMap::mixed_keys).
+    fn sine(&self, field: &str, map: &RawSignalMap) -> Result<Signal, Error> {
+        let number = |name: &str, value: &Option<Scalar>| {
+            value
+                .as_ref()
+                .map_or(Ok(0.0), |s| self.number(&format!("{field}.{name}"), s))
+        };
+        Ok(Signal::Sine {
+            amplitude: number("amplitude", &map.amplitude)?,
+            omega: number("omega", &map.omega)?,
+            offset: number("offset", &map.offset)?,
+            phase: number("phase", &map.phase)?,
+        })
+    }
+
+    /// `{move, duration, from, at, profile}`: a point-to-point move
+    /// (crate::moves).
+    fn moved(&self, field: &str, map: &RawSignalMap) -> Result<Move, Error> {
+        let points = match &map.to {
+            Some(RawPerJoint::All(s)) => vec![self.number(&format!("{field}.move"), s)?],
+            Some(RawPerJoint::Each(list)) => list
+                .iter()
+                .enumerate()
+                .map(|(i, s)| self.number(&format!("{field}.move[{i}]"), s))
+                .collect::<Result<Vec<f64>, Error>>()?,
+            None => vec![],
+        };
+        if points.is_empty() {
+            return Err(self.invalid(
+                &format!("{field}.move"),
+                "names no point; give the target, or the via points then the target",
+            ));
+        }
+        let durations = self.durations(field, map.duration.as_ref(), points.len())?;
+        let from = match &map.from {
+            None => None,
+            Some(Scalar::Text(t)) if t.trim() == "start" => None,
+            Some(s) => Some(self.number(&format!("{field}.from"), s)?),
+        };
+        let at = match &map.at {
+            None => 0.0,
+            Some(s) => self.number(&format!("{field}.at"), s)?,
+        };
+        // Finite: `number` refuses the rest.
+        if at < 0.0 {
+            return Err(self.invalid(
+                &format!("{field}.at"),
+                format!("is {at}; a move starts at 0 s or later"),
+            ));
+        }
+        let profile = match map.profile.as_deref().map(str::trim) {
+            None | Some("quintic") => Profile::Quintic,
+            Some("trapezoid") => Profile::Trapezoid,
+            Some(other) => {
+                return Err(self.invalid(
+                    &format!("{field}.profile"),
+                    format!("unknown profile `{other}`; quintic (through the via points, the default) or trapezoid (stopping at each)"),
+                ))
+            }
+        };
+        Ok(Move {
+            from,
+            points,
+            durations,
+            at,
+            profile,
+        })
+    }
+
+    /// A move's segment durations: one for every segment or one per point,
+    /// each at least [`crate::trajectory::MIN_STEP`].
+    fn durations(
+        &self,
+        field: &str,
+        raw: Option<&RawPerJoint>,
+        segments: usize,
+    ) -> Result<Vec<f64>, Error> {
+        let field = format!("{field}.duration");
+        let durations = match raw {
+            None => {
+                return Err(self.invalid(
+                    &field,
+                    format!("missing: each segment's time (s), one number for all {segments} or one per point"),
+                ))
+            }
+            Some(RawPerJoint::All(s)) => vec![self.number(&field, s)?; segments],
+            Some(RawPerJoint::Each(list)) => {
+                if list.len() != segments {
+                    return Err(self.invalid(
+                        &field,
+                        format!("has {} values for {segments} points; give one duration for every segment or one per point", list.len()),
+                    ));
+                }
+                list.iter()
+                    .enumerate()
+                    .map(|(i, s)| self.number(&format!("{field}[{i}]"), s))
+                    .collect::<Result<_, _>>()?
+            }
+        };
+        let shortest = crate::trajectory::MIN_STEP;
+        if let Some(d) = durations.iter().find(|d| **d < shortest) {
+            return Err(self.invalid(
+                &field,
+                format!("is {d}; a segment takes at least {shortest:e} s"),
+            ));
+        }
+        Ok(durations)
     }
 
     /// `expected` signals, one per joint (`per_joint`: entries named
@@ -188,7 +288,11 @@ impl Validator<'_> {
         let controller = self.controller(&raw.controller)?;
         let law = controller.law;
         let task_axes = self.task_axes(&raw.controller, law)?;
-        let joint_trajectory = self.trajectory(&raw.reference, law, dof)?;
+        let trajectory = self.trajectory(&raw.reference, law, dof, &task_axes)?;
+        let (joint_trajectory, task_trajectory) = match law.is_task_space() {
+            true => (None, trajectory),
+            false => (trajectory, None),
+        };
         let (q0, qd0) = self.initial(
             raw.initial.as_ref(),
             joint_trajectory.as_ref(),
@@ -241,6 +345,7 @@ impl Validator<'_> {
             joint_reference,
             joint_trajectory,
             task_reference,
+            task_trajectory,
             force,
             duration: timing.duration,
             dt: timing.dt,
@@ -453,24 +558,39 @@ impl Validator<'_> {
         }))
     }
 
-    /// `reference.trajectory`'s file, read relative to the scenario's folder.
+    /// `reference.trajectory`'s file, read relative to the scenario's
+    /// folder: joint positions for a joint law, the linear task axes'
+    /// coordinates for a task law.
     fn trajectory(
         &self,
         raw: &RawReference,
         law: Law,
         dof: usize,
+        task_axes: &[usize],
     ) -> Result<Option<Trajectory>, Error> {
         let field = "reference.trajectory";
         let Some(given) = &raw.trajectory else {
             return Ok(None);
         };
-        if law.is_task_space() {
-            return Err(self.invalid(field, "a task law follows reference.task"));
-        }
-        if raw.joints.is_some() {
+        let (other, given_too) = match law.is_task_space() {
+            true => ("reference.task", raw.task.is_some()),
+            false => ("reference.joints", raw.joints.is_some()),
+        };
+        if given_too {
             return Err(self.invalid(
                 field,
-                "give reference.joints or reference.trajectory, not both",
+                format!("give {other} or reference.trajectory, not both"),
+            ));
+        }
+        let axes: Vec<&str> = task_axes
+            .iter()
+            .filter(|a| **a < 3)
+            .map(|a| ["x", "y", "z"][*a])
+            .collect();
+        if law.is_task_space() && axes.is_empty() {
+            return Err(self.invalid(
+                field,
+                "a task trajectory gives the linear axes' coordinates, and controller.task has none (x, y, z)",
             ));
         }
         let (file, periodic) = match given {
@@ -485,7 +605,11 @@ impl Validator<'_> {
             .join(file)
             .display()
             .to_string();
-        match Trajectory::load(&path, &display, dof, periodic) {
+        let loaded = match law.is_task_space() {
+            true => Trajectory::load_task(&path, &display, &axes, periodic),
+            false => Trajectory::load(&path, &display, dof, periodic),
+        };
+        match loaded {
             Ok(trajectory) => Ok(Some(trajectory)),
             // A file that cannot be read is the scenario's error; one that
             // reads badly names its own line and column.
@@ -517,7 +641,7 @@ impl Validator<'_> {
                 }
                 None => Err(self.invalid(
                     "initial",
-                    "missing: initial.q, one value per joint (only reference.trajectory supplies its own start)",
+                    "missing: initial.q, one value per joint (only a joint law's reference.trajectory supplies its own start)",
                 )),
             };
         };
@@ -876,12 +1000,16 @@ impl Validator<'_> {
             if raw.joints.is_some() {
                 return Err(self.invalid("reference.joints", "a task law follows reference.task"));
             }
-            let task = raw.task.as_ref().ok_or_else(|| {
-                self.invalid(
-                    "reference.task",
-                    "missing: one signal per linear task axis (x, y, z)",
-                )
-            })?;
+            let task = match (&raw.task, &raw.trajectory) {
+                (Some(task), _) => task,
+                (None, Some(_)) => return Ok((vec![], vec![])),
+                (None, None) => {
+                    return Err(self.invalid(
+                        "reference.task",
+                        "missing: one signal per linear task axis (x, y, z), or a reference.trajectory file",
+                    ))
+                }
+            };
             let linear = task_axes.iter().filter(|a| **a < 3).count();
             if task.len() != linear {
                 return Err(self.invalid(

@@ -139,6 +139,19 @@ class Robot:
     @property
     def functions(self) -> List[str]:
         """The names of the functions, as the methods are named."""
+    def with_base_parameters(self, base: ArrayLike) -> Robot:
+        """This robot with the base parameters `base` (base_parameter_count,),
+        in `base_parameter_names` order, as `projdyn.identify` returns them
+        in its "values": its dynamics are the identified ones exactly; the
+        parameters a fit cannot see keep the file's values, each base
+        parameter's own one takes what makes its combination `base`.
+        Compiled in memory like `Robot(path)`; a bundled robot is rebuilt
+        from its robot file. The result is an ordinary loaded robot: every
+        function, identification, and a `projdyn.Controller`'s model.
+
+        Raises ValueError for a shape other than (base_parameter_count,), a
+        value that is not finite, or values that make no robot (a mass that
+        is not positive once the hidden parameters are added back)."""
     def forward_kinematics(self, q: ArrayLike) -> Array:
         """Tool frame in the base frame (4, 4): a homogeneous transform, position in m."""
     def jacobian(self, q: ArrayLike) -> Array:
@@ -204,7 +217,10 @@ class Controller:
     `reference`, `force` and `model` as the file writes them (dicts and
     lists; numbers or expressions in `pi`). `q0` is the start: the task's
     orientation, the posture and a `start` anchor are taken there.
-    `robot` is the controller's model (a `projdyn.Robot`).
+    `robot` is the controller's model (a `projdyn.Robot`): a bundled
+    robot's generated code, or a loaded one as it was compiled (with the
+    parameters `Robot.with_base_parameters` gave it); `model` names
+    another in the scenario's words.
     `Controller.from_scenario(path)` takes a scenario file's controller.
 
     Each step, `tau = ctrl(t, q, qd)` gives the joint torque (N m or N;

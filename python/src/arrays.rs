@@ -39,7 +39,7 @@ impl States<'_> {
 }
 
 /// A shape as numpy prints it: `(7,)`, `(5, 7)`.
-fn shape_text(shape: &[usize]) -> String {
+pub(crate) fn shape_text(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
         _ => {

@@ -10,7 +10,7 @@
 //! ```
 
 use crate::arrays::{self, ArrayIn};
-use crate::robot::Robot;
+use crate::robot::{Robot, Source};
 use numpy::PyArray1;
 use projdyn_scenario::Controller as ScenarioController;
 use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
@@ -34,7 +34,10 @@ const ORIGIN: &str = "projdyn.Controller";
 /// `reference`, `force` and `model` as the file writes them (dicts and
 /// lists; numbers or expressions in `pi`). `q0` is the start: the task's
 /// orientation, the posture and a `start` anchor are taken there.
-/// `robot` is the controller's model (a `projdyn.Robot`).
+/// `robot` is the controller's model (a `projdyn.Robot`): a bundled
+/// robot's generated code, or a loaded one as it was compiled (with the
+/// parameters `Robot.with_base_parameters` gave it); `model` names
+/// another in the scenario's words.
 /// `Controller.from_scenario(path)` takes a scenario file's controller.
 ///
 /// Each step, `tau = ctrl(t, q, qd)` gives the joint torque (N m or N;
@@ -55,7 +58,15 @@ pub(crate) struct Controller {
 impl Controller {
     /// The controller of a parsed scenario.
     fn of(scenario: &projdyn_scenario::Scenario) -> PyResult<Self> {
-        let inner = ScenarioController::new(scenario).map_err(value_error)?;
+        Controller::wrap(scenario, ScenarioController::new(scenario))
+    }
+
+    /// The scenario's controller, built.
+    fn wrap(
+        scenario: &projdyn_scenario::Scenario,
+        built: Result<ScenarioController, projdyn_scenario::Error>,
+    ) -> PyResult<Self> {
+        let inner = built.map_err(value_error)?;
         Ok(Controller {
             dof: inner.dof(),
             law: scenario.law.name().to_string(),
@@ -105,6 +116,12 @@ impl Controller {
         force: Option<Bound<'_, PyAny>>,
         model: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        // A loaded robot is the model as it was compiled (identified
+        // parameters included), unless `model` names another.
+        let compiled = match (robot.source(), &model) {
+            (Source::File { compiled, .. }, None) => Some(compiled.clone()),
+            _ => None,
+        };
         let block = PyDict::new(py);
         block.set_item("law", law)?;
         let keywords = [
@@ -136,7 +153,13 @@ impl Controller {
         let text = json_text(py, &doc)?;
         let scenario =
             projdyn_scenario::format::parse(&text, ORIGIN, "controller").map_err(value_error)?;
-        Controller::of(&scenario)
+        match compiled {
+            Some(model) => {
+                let built = py.detach(|| ScenarioController::with_model(&scenario, model));
+                Controller::wrap(&scenario, built)
+            }
+            None => Controller::of(&scenario),
+        }
     }
 
     /// The controller of a scenario file (the format of `projdyn

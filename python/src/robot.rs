@@ -88,6 +88,44 @@ impl Robot {
     }
 }
 
+/// `base` as `count` finite values.
+fn base_values(base: &ArrayIn<'_>, count: usize) -> PyResult<Vec<f64>> {
+    let view = base.as_array();
+    if view.shape() != [count] {
+        return Err(PyValueError::new_err(format!(
+            "base has shape {}; expected ({count},), one value per base parameter",
+            arrays::shape_text(view.shape())
+        )));
+    }
+    let values: Vec<f64> = view.iter().copied().collect();
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "base[{i}] is {v}; every base parameter must be finite"
+        )));
+    }
+    Ok(values)
+}
+
+/// A bundled robot's file (the path its build recorded), loaded and compiled.
+fn bundled_file(py: Python<'_>, name: &str) -> PyResult<(PathBuf, Arc<projdyn_jit::Robot>)> {
+    let path = projdyn_robots::ROBOT_FILES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, f)| PathBuf::from(f))
+        .unwrap_or_default();
+    if !path.is_file() {
+        return Err(PyValueError::new_err(format!(
+            "the bundled robot {name}'s file ({}) is not on this machine, and new parameters need it; load the robot file instead: projdyn.Robot(\"path/to/{name}.yaml\")",
+            path.display()
+        )));
+    }
+    let display = path.display().to_string();
+    let loaded = py
+        .detach(|| projdyn_jit::Robot::load(&path, &display, &LoadOptions::default()))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok((path, Arc::new(loaded)))
+}
+
 /// A bundled robot's generated code by its module's name.
 fn bundled_model(name: &str) -> Option<Arc<dyn DynRobot>> {
     macro_rules! pick {
@@ -427,6 +465,46 @@ impl Robot {
     #[getter]
     fn base_parameter_combinations(&self) -> Vec<Vec<(usize, f64)>> {
         self.model.base_parameter_combinations()
+    }
+
+    /// This robot with the base parameters `base` (base_parameter_count,),
+    /// in `base_parameter_names` order, as `projdyn.identify` returns them
+    /// in its "values": its dynamics are the identified ones exactly; the
+    /// parameters a fit cannot see keep the file's values, each base
+    /// parameter's own one takes what makes its combination `base`.
+    /// Compiled in memory like `Robot(path)`; a bundled robot is rebuilt
+    /// from its robot file. The result is an ordinary loaded robot: every
+    /// function, identification, and a `projdyn.Controller`'s model.
+    ///
+    /// Raises ValueError for a shape other than (base_parameter_count,), a
+    /// value that is not finite, or values that make no robot (a mass that
+    /// is not positive once the hidden parameters are added back).
+    fn with_base_parameters(&self, py: Python<'_>, base: ArrayIn<'_>) -> PyResult<Robot> {
+        let count = self.model.base_parameters().len();
+        let values = base_values(&base, count)?;
+        let (path, tip, file) = match &self.source {
+            Source::File {
+                path,
+                tip,
+                compiled,
+            } => (path.clone(), tip.clone(), compiled.clone()),
+            Source::Bundled(name) => {
+                let (path, file) = bundled_file(py, name)?;
+                (path, None, file)
+            }
+        };
+        let identified = py
+            .detach(|| file.with_base_parameters(&values))
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let compiled = Arc::new(identified);
+        Ok(Robot {
+            model: compiled.clone(),
+            source: Source::File {
+                path,
+                tip,
+                compiled,
+            },
+        })
     }
 
     /// The names of the functions, as the methods are named.

@@ -94,3 +94,43 @@ def test_bad_input_raises(panda, excitation):
         projdyn.excite(panda, frequency=5.0)
     with pytest.raises(ValueError, match="dt"):
         projdyn.excite(panda, dt=0.0)
+
+
+def test_a_fit_is_a_robot_whose_dynamics_are_the_fit(panda, excitation):
+    # A heavier plant: 20 % on every base parameter but the friction (kept >= 0 anyway).
+    e = excitation
+    heavier_values = panda.base_parameters * 1.2
+    heavier = panda.with_base_parameters(heavier_values)
+    assert not heavier.is_bundled and heavier.dof == 7
+    np.testing.assert_allclose(heavier.base_parameters, heavier_values, rtol=1e-9, atol=1e-12)
+    q, qd, qdd = e["q"][::50], e["qd"][::50], e["qdd"][::50]
+    # Inverse dynamics is linear in the base parameters: Y_b theta_b, with the fit's theta_b.
+    Y = panda.base_regressor(q, qd, qdd)
+    np.testing.assert_allclose(heavier.inverse_dynamics(q, qd, qdd), Y @ heavier_values, atol=1e-9)
+    # The fit of the heavier robot's torques is the heavier robot again.
+    tau = heavier.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    fit = projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    again = panda.with_base_parameters(fit["values"])
+    np.testing.assert_allclose(again.inverse_dynamics(q, qd, qdd), tau[::50], atol=1e-8)
+
+
+def test_a_fit_drives_a_controller_as_its_model(panda_loaded):
+    start = np.array([0, -0.3, 0, -2, 0, 1.8, 0.8])
+    hold = dict(kp=49, kd=14, reference={"joints": ["start"] * 7})
+    same = panda_loaded.with_base_parameters(panda_loaded.base_parameters)
+    heavier = panda_loaded.with_base_parameters(panda_loaded.base_parameters * 1.2)
+    exact, again, wrong = (projdyn.Controller(r, "joint_motion", q0=start, **hold) for r in (panda_loaded, same, heavier))
+    q, qd = start + 0.05, np.full(7, 0.2)
+    np.testing.assert_allclose(again(0.0, q, qd), exact(0.0, q, qd), rtol=1e-9, atol=1e-9)
+    # Every base parameter 1.2 times: M, b and g are 1.2 times, so is the torque.
+    np.testing.assert_allclose(wrong(0.0, q, qd), 1.2 * exact(0.0, q, qd), rtol=1e-9, atol=1e-9)
+
+
+def test_base_parameters_of_the_wrong_shape_or_not_finite_are_refused(panda):
+    n = len(panda.base_parameters)
+    with pytest.raises(ValueError, match=rf"base has shape \({n - 1},\); expected \({n},\)"):
+        panda.with_base_parameters(np.ones(n - 1))
+    bad = panda.base_parameters.copy()
+    bad[3] = np.nan
+    with pytest.raises(ValueError, match=r"base\[3\] is NaN"):
+        panda.with_base_parameters(bad)

@@ -71,6 +71,8 @@ def stub() -> str:
     out += ["    @staticmethod", "    def bundled(name: str) -> Robot:", docstring(robot.bundled.__doc__, "        ")]
     for name, kind in PROPERTIES.items():
         out += ["    @property", f"    def {name}(self) -> {kind}:", docstring(getattr(robot, name).__doc__, "        ")]
+    out += ["    def with_base_parameters(self, base: ArrayLike) -> Robot:",
+            docstring(robot.with_base_parameters.__doc__, "        ")]
     for name in robot.bundled(_projdyn.bundled_robots()[0]).functions:
         method = getattr(robot, name)
         arguments = method.__text_signature__.strip("()").split(", ")[1:]

@@ -252,6 +252,42 @@ impl Controller {
             ModelSource::Plant => models::plant(&s)?,
             _ => models::controller(&s, None)?,
         };
+        Controller::build(s, model)
+    }
+
+    /// The controller of `scenario` with `model` as its model (a robot
+    /// compiled at run time: a file, identified parameters), in place of
+    /// the scenario's `model:` and `robot:`. `model` must compile every
+    /// function but the derivatives and the regressors.
+    ///
+    /// # Errors
+    /// A model of another joint count than `initial.q`, or one without
+    /// those functions (`robot`); as [`Controller::new`].
+    pub fn with_model(
+        scenario: &Scenario,
+        model: Arc<projdyn_jit::Robot>,
+    ) -> Result<Controller, Error> {
+        let s = Arc::new(scenario.with_start(&scenario.q0));
+        if model.dof() != s.q0.len() {
+            return Err(Error::invalid(
+                &s.file,
+                "robot",
+                format!(
+                    "the model {} has {} joints and initial.q {} values",
+                    model.name(),
+                    model.dof(),
+                    s.q0.len()
+                ),
+            ));
+        }
+        Controller::build(s, Some(model))
+    }
+
+    /// The controller over `model` (compiled), or the scenario's bundled robot.
+    fn build(
+        s: Arc<Scenario>,
+        model: Option<Arc<projdyn_jit::Robot>>,
+    ) -> Result<Controller, Error> {
         let dof = s.q0.len();
         let inner = match (&s.robot, model) {
             (_, Some(robot)) => projdyn_jit::with_joint_count!(dof, N => {

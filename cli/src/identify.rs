@@ -271,6 +271,7 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     );
     let figure = projdyn_scenario::plot::torque_prediction(&title, t, &measured, &predicted)
         .map_err(|e| Error::at(&table.file, "", ErrorKind::Write(e)))?;
+    let file_values = model.base_values();
     let mut yaml = yaml(
         model.name(),
         &table.file,
@@ -278,8 +279,9 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         preparation,
         prepared.decimate,
         &fit,
+        &file_values,
     );
-    let mut table = printed(model.name(), samples.len(), &fit);
+    let mut table = printed(model.name(), samples.len(), &fit, &file_values);
     if let Some(v) = &validated {
         v.write(&mut table, &mut yaml);
     }
@@ -336,22 +338,70 @@ fn prediction_rms<const N: usize>(
     sum.iter().map(|s| (s / n).sqrt()).collect()
 }
 
-fn printed(robot: &str, samples: usize, fit: &Fit) -> String {
+/// One base parameter as the table and identified.yaml show it.
+struct Row<'a> {
+    name: &'a str,
+    value: f64,
+    relative_std_dev: f64,
+    file_value: f64,
+    /// (identified - file value) / std dev; `None` where the fit does not
+    /// determine it (an infinite or zero deviation).
+    from_file: Option<f64>,
+}
+
+/// The fit's base parameters beside the robot file's values `file`.
+fn rows<'a>(fit: &'a Fit, file: &'a [f64]) -> impl Iterator<Item = Row<'a>> {
+    fit.names
+        .iter()
+        .zip(&fit.values)
+        .zip(&fit.relative_std_dev)
+        .zip(file)
+        .map(|(((name, &value), &relative_std_dev), &file_value)| {
+            let std_dev = value.abs() * relative_std_dev / 100.0;
+            Row {
+                name,
+                value,
+                relative_std_dev,
+                file_value,
+                from_file: (std_dev.is_finite() && std_dev > 0.0)
+                    .then(|| (value - file_value) / std_dev),
+            }
+        })
+}
+
+/// The printed table: each base parameter's file value, identified value,
+/// relative deviation and distance from the file's value in deviations;
+/// then how many lie within 3, and each joint's noise and residual.
+fn printed(robot: &str, samples: usize, fit: &Fit, file: &[f64]) -> String {
     let mut out = format!(
-        "{robot}: {} base parameters from {samples} samples; condition number of W {:.3e}\n\n| parameter | value | relative std dev |\n|---|---|---|\n",
+        "{robot}: {} base parameters from {samples} samples; condition number of W {:.3e}\n\n| parameter | file value | identified | relative std dev | identified - file, in std devs |\n|---|---|---|---|---|\n",
         fit.names.len(),
         fit.condition
     );
-    for ((name, value), deviation) in fit.names.iter().zip(&fit.values).zip(&fit.relative_std_dev) {
+    for row in rows(fit, file) {
         // As identified.yaml says it (.inf): a value of zero, or a fit
         // that does not determine it.
-        let deviation = if deviation.is_finite() {
-            format!("{deviation:.3} %")
+        let deviation = if row.relative_std_dev.is_finite() {
+            format!("{:.3} %", row.relative_std_dev)
         } else {
             "inf".to_string()
         };
-        let _ = writeln!(out, "| {name} | {value:.6e} | {deviation} |");
+        let off = row
+            .from_file
+            .map_or("-".to_string(), |d| format!("{d:+.2}"));
+        let (name, file, value) = (row.name, row.file_value, row.value);
+        let _ = writeln!(
+            out,
+            "| {name} | {file:.6e} | {value:.6e} | {deviation} | {off} |"
+        );
     }
+    let determined: Vec<f64> = rows(fit, file).filter_map(|r| r.from_file).collect();
+    let within = determined.iter().filter(|d| d.abs() <= 3.0).count();
+    let _ = writeln!(
+        out,
+        "\n{within} of the {} determined base parameters lie within 3 standard deviations of the robot file's values (for data from that robot, about 99.7 % should; fewer say the file, or the model of friction and of the samples, is not the arm's)",
+        determined.len()
+    );
     out.push_str("\n| joint | noise sigma | residual RMS |\n|---|---|---|\n");
     for (j, (sigma, rms)) in fit.joint_sigma.iter().zip(&fit.residual_rms).enumerate() {
         let _ = writeln!(out, "| {} | {sigma:.4e} | {rms:.4e} |", j + 1);
@@ -366,20 +416,25 @@ fn yaml(
     preparation: &Preparation,
     decimate: usize,
     fit: &Fit,
+    file_values: &[f64],
 ) -> String {
     let mut out = format!(
         "# projdyn identify: base parameters by weighted least squares\nrobot: {robot}\nsamples_file: {file:?}\nsamples: {samples}\ncutoff_hz: {}\ndecimate: {decimate}\ntorque_lag_s: {}\ncondition_number: {:e}\nbase_parameters:\n",
         preparation.cutoff, preparation.torque_lag, fit.condition
     );
-    for ((name, value), deviation) in fit.names.iter().zip(&fit.values).zip(&fit.relative_std_dev) {
-        let deviation = if deviation.is_finite() {
-            format!("{deviation:e}")
+    for row in rows(fit, file_values) {
+        let deviation = if row.relative_std_dev.is_finite() {
+            format!("{:e}", row.relative_std_dev)
         } else {
             ".inf".to_string()
         };
+        let off = row
+            .from_file
+            .map_or(".nan".to_string(), |d| format!("{d:e}"));
+        let (name, value, file) = (row.name, row.value, row.file_value);
         let _ = writeln!(
             out,
-            "  - {{ name: {name}, value: {value:e}, relative_std_dev_percent: {deviation} }}"
+            "  - {{ name: {name}, value: {value:e}, relative_std_dev_percent: {deviation}, file_value: {file:e}, std_devs_from_file: {off} }}"
         );
     }
     out.push_str("joints:\n");

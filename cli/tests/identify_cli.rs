@@ -107,6 +107,37 @@ fn identify_fits_the_pandas_base_parameters_from_positions_and_torques() {
         checked >= 3,
         "only {checked} parameters determined to 0.2 %"
     );
+    // The robot file's values beside the fit's, exactly, and how far the
+    // fit lies from them in its own deviations; the table counts those within 3.
+    let mut within = 0;
+    for (p, truth) in parameters.iter().zip(truth) {
+        assert_eq!(p["file_value"].as_f64().unwrap(), truth, "{p:?}");
+        let (value, relative, off) = (
+            p["value"].as_f64().unwrap(),
+            p["relative_std_dev_percent"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY),
+            p["std_devs_from_file"].as_f64().unwrap(),
+        );
+        let std_dev = value.abs() * relative / 100.0;
+        if std_dev.is_finite() && std_dev > 0.0 {
+            assert!(
+                (off - (value - truth) / std_dev).abs() < 1e-9 * off.abs().max(1.0),
+                "{p:?}"
+            );
+            within += usize::from(off.abs() <= 3.0);
+        } else {
+            assert!(off.is_nan(), "{p:?}");
+        }
+    }
+    assert!(
+        stdout.contains(&format!("\n{within} of the ")),
+        "{within} within 3 deviations: {stdout}"
+    );
+    assert!(
+        stdout.contains("| parameter | file value | identified |"),
+        "{stdout}"
+    );
 }
 
 #[test]

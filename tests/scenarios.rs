@@ -2,6 +2,7 @@
 //! bounds; the CSV and PNG figures are written and well formed; bad scenario
 //! files get one clear message each.
 
+use projdyn_scenario::sample::Sample;
 use projdyn_scenario::{format, plot, run, Summary};
 use projdyn_tests::workspace;
 use std::path::{Path, PathBuf};
@@ -698,8 +699,20 @@ fn a_joint_held_at_its_effort_limit_misses_the_run() {
     );
 }
 
+/// The run of a scenario written inline.
+fn run_inline(text: &str) -> projdyn_scenario::Recording {
+    let scenario = format::parse(text, "inline.yaml", "inline").unwrap();
+    run::run(&scenario, &mut |_| {}).unwrap()
+}
+
+/// The first and the last sample of a run.
+fn ends(recording: &projdyn_scenario::Recording) -> (&Sample, &Sample) {
+    let samples = &recording.samples;
+    (&samples[0], &samples[samples.len() - 1])
+}
+
 /// The sample of `recording` at `t` (s), which the output interval must hit.
-fn sample_at(recording: &projdyn_scenario::Recording, t: f64) -> &projdyn_scenario::sample::Sample {
+fn sample_at(recording: &projdyn_scenario::Recording, t: f64) -> &Sample {
     recording
         .samples
         .iter()
@@ -738,15 +751,8 @@ reference:
     - {move: [0.55, 0.48], duration: 1, at: 0.5}
 duration: 4
 ";
-    let recording = run::run(
-        &format::parse(task, "task.yaml", "task").unwrap(),
-        &mut |_| {},
-    )
-    .unwrap();
-    let (first, last) = (
-        &recording.samples[0],
-        &recording.samples[recording.samples.len() - 1],
-    );
+    let recording = run_inline(task);
+    let (first, last) = ends(&recording);
     for axis in 0..3 {
         assert!((first.x_d[axis] - first.x[axis]).abs() < 1e-12, "{first:?}");
         assert!(
@@ -768,15 +774,8 @@ reference:
   joints: [{move: [0.4, -0.2], duration: [1, 1.5]}, {move: -0.8, duration: 1, profile: trapezoid}, start]
 duration: 4
 ";
-    let recording = run::run(
-        &format::parse(joints, "joints.yaml", "joints").unwrap(),
-        &mut |_| {},
-    )
-    .unwrap();
-    let (first, last) = (
-        &recording.samples[0],
-        &recording.samples[recording.samples.len() - 1],
-    );
+    let recording = run_inline(joints);
+    let (first, last) = ends(&recording);
     assert_eq!(first.q_d, vec![0.0, -0.5, 0.5]);
     assert!(recording.failure.is_none(), "{:?}", recording.failure);
     for (q, target) in last.q.iter().zip([-0.2, -0.8, 0.5]) {
@@ -840,7 +839,7 @@ duration: 3
         "{half:?}"
     );
     let worst = worst_tool_error(&recording);
-    let last = &recording.samples[recording.samples.len() - 1];
+    let (_, last) = ends(&recording);
     let end = [start[0] + 0.05, start[1] + 0.05, start[2]];
     for (x, end) in last.x.iter().zip(end) {
         assert!((x - end).abs() < 1e-5, "{last:?}");

@@ -227,3 +227,38 @@ fn an_ill_scaled_chain_keeps_its_base_parameters_exact() {
         677_240_126_682_131_376,
     );
 }
+
+/// A chain CI's random draw found (P R P P P, then R): joint 2's axis lies
+/// within 1e-4 of bodies 4 and 5's x-y planes, so their MX and MY are
+/// nearly parallel columns and MZ is the combination if taken in order,
+/// with coefficients of 9,105; an SVD solve for them missed its residual
+/// bound and kept a dependent column (rank 31 against 32 base parameters).
+/// Pivoted, the base parameters are as many as the rank, and their
+/// coefficients stay small.
+#[test]
+fn nearly_parallel_first_moment_columns_are_exchanged_for_a_well_conditioned_base() {
+    let seed = 17_382_305_815_471_719_516;
+    for n in [5, 6] {
+        let chain = random_chain(seed, n);
+        check_chain(&chain, seed);
+        let derivation = derive_only(
+            &chain,
+            Stages {
+                dynamics: true,
+                parameters: true,
+                ..Stages::NONE
+            },
+        );
+        let base = &derivation.outputs.parameters.as_ref().unwrap().base;
+        let largest = base
+            .combinations
+            .iter()
+            .flatten()
+            .map(|(_, c)| c.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            largest < 100.0,
+            "{n} joints: a base parameter's coefficient is {largest:.1e}"
+        );
+    }
+}

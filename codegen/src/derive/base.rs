@@ -15,7 +15,9 @@
 //!    gravity along a prismatic axis): scan the kept
 //!    columns in parameter order, keep one unless it is a combination of
 //!    those kept (Gram-Schmidt residual under 1e-7 of its norm);
-//!    W_dependent = W_kept beta
+//!    W_dependent = W_kept beta (Householder QR on unit columns); where a
+//!    dependent column carries over 4 times a kept one's unit column, the
+//!    two change places (a better-conditioned base regressor, smaller beta)
 //! theta_base = G_kept theta + beta G_dependent theta
 //! ```
 //!
@@ -118,21 +120,20 @@ pub fn base_parameters(
         .filter(|&k| grouped[k].0.iter().any(|&c| c != 0.0))
         .collect();
     let mut kept = independent_columns(&w, &candidates, negligible);
+    // Each exchange multiplies the kept unit columns' volume by more than
+    // PIVOT, and that volume is at most 1, so few are ever made; the bound
+    // only keeps rounding from cycling.
+    let mut exchanges = 0;
     loop {
         match dependencies(&w, &kept, &candidates, negligible) {
-            Ok(betas) => {
-                let combinations = combine(&kept, &betas, &grouped);
-                let values = combinations
-                    .iter()
-                    .map(|terms| terms.iter().map(|&(k, c)| c * standard[k]).sum())
-                    .collect();
-                return BaseParameters {
-                    columns: kept,
-                    combinations,
-                    values,
-                    by_rules,
-                };
-            }
+            Ok(dependencies) => match exchange(&dependencies) {
+                Some((position, column)) if exchanges < w.ncols() => {
+                    exchanges += 1;
+                    kept[position] = column;
+                    kept.sort_unstable();
+                }
+                _ => return assemble(kept, &dependencies, &grouped, standard, by_rules),
+            },
             // Not a combination after all (a residual near the threshold):
             // it is a base parameter of its own.
             Err(column) => {
@@ -141,6 +142,54 @@ pub fn base_parameters(
             }
         }
     }
+}
+
+/// The base parameters of the `kept` columns, the others expressed in them.
+fn assemble(
+    kept: Vec<usize>,
+    dependencies: &[Dependency],
+    grouped: &[Combination],
+    standard: &[f64],
+    by_rules: bool,
+) -> BaseParameters {
+    let combinations = combine(&kept, dependencies, grouped);
+    let values = combinations
+        .iter()
+        .map(|terms| terms.iter().map(|&(k, c)| c * standard[k]).sum())
+        .collect();
+    BaseParameters {
+        columns: kept,
+        combinations,
+        values,
+        by_rules,
+    }
+}
+
+/// A dependent column that carries more than this weight of a kept one's
+/// unit column replaces it: the rules' own combinations have weights near
+/// 1, and keeping their order keeps Khalil's names.
+const PIVOT: f64 = 4.0;
+
+/// The exchange that conditions the base regressor best, if any is worth
+/// it: the dependent column and the kept position where its weight on a
+/// unit column is largest, when over `PIVOT`.
+///
+/// Scanning in parameter order keeps whichever of a nearly dependent set
+/// comes first: behind a revolute joint whose axis lies almost in a later
+/// prismatic body's x-y plane, MX and MY of that body are nearly parallel
+/// and MZ, the well-conditioned one, is the combination, with coefficients
+/// of 10^4. Exchanging keeps MX and MZ with coefficients under 1, as column
+/// pivoting would (Gautier 1991).
+fn exchange(dependencies: &[Dependency]) -> Option<(usize, usize)> {
+    let mut best: Option<(usize, usize, f64)> = None;
+    for dependency in dependencies {
+        for (position, weight) in dependency.weights.iter().map(|w| w.abs()).enumerate() {
+            if weight > PIVOT && best.map_or(true, |(_, _, most)| weight > most) {
+                best = Some((position, dependency.column, weight));
+            }
+        }
+    }
+    best.map(|(position, column, _)| (position, column))
 }
 
 /// Step 2: every standard column is what the rules say, to rounding.
@@ -160,20 +209,29 @@ fn rules_hold(w: &DMatrix<f64>, grouped: &[Combination], negligible: f64) -> boo
     })
 }
 
+/// A column that the kept ones reproduce: W e_column = W_kept beta.
+struct Dependency {
+    column: usize,
+    beta: Vec<f64>,
+    /// beta on unit columns: the weight of each kept column's direction in
+    /// this one's, `beta_i |W e_kept_i| / |W e_column|`.
+    weights: Vec<f64>,
+}
+
 /// Each base parameter's terms: its grouped combination plus beta times
 /// each dependent one's, own parameter first, rounding dropped.
 fn combine(
     kept: &[usize],
-    betas: &[(usize, Vec<f64>)],
+    dependencies: &[Dependency],
     grouped: &[Combination],
 ) -> Vec<Vec<(usize, f64)>> {
     kept.iter()
         .enumerate()
         .map(|(i, &own)| {
             let mut total = grouped[own].clone();
-            for (dependent, beta) in betas {
-                if beta[i] != 0.0 {
-                    total = total + grouped[*dependent].clone() * beta[i];
+            for dependency in dependencies {
+                if dependency.beta[i] != 0.0 {
+                    total = total + grouped[dependency.column].clone() * dependency.beta[i];
                 }
             }
             let mut terms = vec![(own, total.0[own])];
@@ -197,34 +255,42 @@ fn dependencies(
     kept: &[usize],
     candidates: &[usize],
     negligible: f64,
-) -> Result<Vec<(usize, Vec<f64>)>, usize> {
+) -> Result<Vec<Dependency>, usize> {
     let w_kept = DMatrix::from_fn(w.nrows(), kept.len(), |r, c| w[(r, kept[c])]);
     // Solved with unit columns: the columns' scales span orders of
     // magnitude (a wrist's inertia beside a base's mass), and equilibrating
     // them keeps the coefficients' rounding near the columns' own.
     let norms: Vec<f64> = w_kept.column_iter().map(|c| c.norm()).collect();
     let unit = DMatrix::from_fn(w_kept.nrows(), kept.len(), |r, c| w_kept[(r, c)] / norms[c]);
-    let svd = unit.svd(true, true);
-    let mut betas = vec![];
+    // Householder QR, backward stable: on nearly parallel kept columns an
+    // SVD solve left residuals of 1e-6 where this leaves 1e-12.
+    let qr = unit.qr();
+    let (q, r) = (qr.q(), qr.r());
+    let mut dependencies = vec![];
     for &column in candidates.iter().filter(|c| !kept.contains(c)) {
         let target = w.column(column).into_owned();
         let scale = target.norm();
         if scale <= negligible {
             continue; // a parameter the torques never see
         }
-        let scaled_beta = svd.solve(&target, 1e-14).map_err(|_| column)?;
+        let scaled_beta = r
+            .solve_upper_triangular(&(q.transpose() * &target))
+            .ok_or(column)?;
         let beta = DVector::from_fn(kept.len(), |i, _| scaled_beta[i] / norms[i]);
         let residual = (&w_kept * &beta - &target).norm() / scale;
         if residual.is_nan() || residual > 1e-8 {
             return Err(column);
         }
-        let beta = beta
-            .iter()
-            .map(|&b| if b.abs() > 1e-11 { b } else { 0.0 })
-            .collect();
-        betas.push((column, beta));
+        dependencies.push(Dependency {
+            column,
+            beta: beta
+                .iter()
+                .map(|&b| if b.abs() > 1e-11 { b } else { 0.0 })
+                .collect(),
+            weights: scaled_beta.iter().map(|b| b / scale).collect(),
+        });
     }
-    Ok(betas)
+    Ok(dependencies)
 }
 
 /// Y at seeded random states, stacked: row `s n + i`, column k.

@@ -5,6 +5,7 @@
 use crate::{number, prepare_output, print_out, USAGE};
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
+use projdyn_ident::noise::{explained, Explained};
 use projdyn_ident::{identify_base, BaseRegressor, Fit, Linear, Observation};
 use projdyn_input::table::read_csv;
 use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
@@ -146,6 +147,9 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
             return Ok(ExitCode::FAILURE);
         }
     }
+    for warning in &identified.warnings {
+        eprintln!("warning: {warning}");
+    }
     print_out(&identified.table)?;
     print_out(&format!(
         "\nwritten: {}\n",
@@ -162,6 +166,8 @@ struct Identified {
     yaml: String,
     /// `prediction.png`.
     figure: Vec<u8>,
+    /// What the user should know of the fit (stderr and identified.yaml).
+    warnings: Vec<String>,
 }
 
 /// Fits bundled robot `robot` to the samples of `csv`.
@@ -272,16 +278,26 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     let figure = projdyn_scenario::plot::torque_prediction(&title, t, &measured, &predicted)
         .map_err(|e| Error::at(&table.file, "", ErrorKind::Write(e)))?;
     let file_values = model.base_values();
+    let explained = prepared
+        .noise
+        .as_ref()
+        .map(|noise| explained(model, samples, &fit.residual_rms, noise));
+    let warnings = warnings(explained.as_deref());
+    let outcome = Outcome {
+        fit: &fit,
+        file_values: &file_values,
+        explained: explained.as_deref(),
+        warnings: &warnings,
+    };
     let mut yaml = yaml(
         model.name(),
         &table.file,
         samples.len(),
         preparation,
         prepared.decimate,
-        &fit,
-        &file_values,
+        &outcome,
     );
-    let mut table = printed(model.name(), samples.len(), &fit, &file_values);
+    let mut table = printed(model.name(), samples.len(), &outcome);
     if let Some(v) = &validated {
         v.write(&mut table, &mut yaml);
     }
@@ -289,7 +305,30 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         table,
         yaml,
         figure,
+        warnings,
     })
+}
+
+/// A warning for each joint whose residual is well above what the data's
+/// noise explains, or for a noise that could not be read.
+fn warnings(explained: Option<&[Explained]>) -> Vec<String> {
+    let Some(explained) = explained else {
+        return vec!["the samples' noise could not be read (a sampling step that is not uniform, or too few samples), so the residual is not checked against it".to_string()];
+    };
+    explained
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.is_well_above_noise())
+        .map(|(j, e)| {
+            format!(
+                "joint {}: the residual RMS {:.3e} is well above the {:.3e} the samples' own noise explains ({:.3e} unexplained): the model misses something the arm does (Coulomb friction near reversals, a payload, joint flexibility, a torque lag: --torque-lag), or the robot file is not this arm's",
+                j + 1,
+                e.residual,
+                e.expected,
+                e.unexplained()
+            )
+        })
+        .collect()
 }
 
 /// The fit's torque prediction on other samples: its error per joint.
@@ -372,7 +411,18 @@ fn rows<'a>(fit: &'a Fit, file: &'a [f64]) -> impl Iterator<Item = Row<'a>> {
 /// The printed table: each base parameter's file value, identified value,
 /// relative deviation and distance from the file's value in deviations;
 /// then how many lie within 3, and each joint's noise and residual.
-fn printed(robot: &str, samples: usize, fit: &Fit, file: &[f64]) -> String {
+/// The fit and what is said of it, as the table and identified.yaml show them.
+struct Outcome<'a> {
+    fit: &'a Fit,
+    /// The robot file's base parameters.
+    file_values: &'a [f64],
+    /// Each joint's residual beside the samples' noise, where it was read.
+    explained: Option<&'a [Explained]>,
+    warnings: &'a [String],
+}
+
+fn printed(robot: &str, samples: usize, outcome: &Outcome) -> String {
+    let (fit, file, explained) = (outcome.fit, outcome.file_values, outcome.explained);
     let mut out = format!(
         "{robot}: {} base parameters from {samples} samples; condition number of W {:.3e}\n\n| parameter | file value | identified | relative std dev | identified - file, in std devs |\n|---|---|---|---|---|\n",
         fit.names.len(),
@@ -402,9 +452,22 @@ fn printed(robot: &str, samples: usize, fit: &Fit, file: &[f64]) -> String {
         "\n{within} of the {} determined base parameters lie within 3 standard deviations of the robot file's values (for data from that robot, about 99.7 % should; fewer say the file, or the model of friction and of the samples, is not the arm's)",
         determined.len()
     );
-    out.push_str("\n| joint | noise sigma | residual RMS |\n|---|---|---|\n");
+    out.push_str("\n| joint | noise sigma | residual RMS | the samples' noise explains | unexplained |\n|---|---|---|---|---|\n");
     for (j, (sigma, rms)) in fit.joint_sigma.iter().zip(&fit.residual_rms).enumerate() {
-        let _ = writeln!(out, "| {} | {sigma:.4e} | {rms:.4e} |", j + 1);
+        let (expected, unexplained) =
+            explained
+                .and_then(|e| e.get(j))
+                .map_or(("-".to_string(), "-".to_string()), |e| {
+                    (
+                        format!("{:.4e}", e.expected),
+                        format!("{:.4e}", e.unexplained()),
+                    )
+                });
+        let _ = writeln!(
+            out,
+            "| {} | {sigma:.4e} | {rms:.4e} | {expected} | {unexplained} |",
+            j + 1
+        );
     }
     out
 }
@@ -415,9 +478,10 @@ fn yaml(
     samples: usize,
     preparation: &Preparation,
     decimate: usize,
-    fit: &Fit,
-    file_values: &[f64],
+    outcome: &Outcome,
 ) -> String {
+    let (fit, file_values) = (outcome.fit, outcome.file_values);
+    let (explained, warnings) = (outcome.explained, outcome.warnings);
     let mut out = format!(
         "# projdyn identify: base parameters by weighted least squares\nrobot: {robot}\nsamples_file: {file:?}\nsamples: {samples}\ncutoff_hz: {}\ndecimate: {decimate}\ntorque_lag_s: {}\ncondition_number: {:e}\nbase_parameters:\n",
         preparation.cutoff, preparation.torque_lag, fit.condition
@@ -439,11 +503,24 @@ fn yaml(
     }
     out.push_str("joints:\n");
     for (j, (sigma, rms)) in fit.joint_sigma.iter().zip(&fit.residual_rms).enumerate() {
+        let noise = explained.and_then(|e| e.get(j)).map_or(String::new(), |e| {
+            format!(
+                ", explained_by_noise: {:e}, unexplained: {:e}",
+                e.expected,
+                e.unexplained()
+            )
+        });
         let _ = writeln!(
             out,
-            "  - {{ joint: {}, noise_sigma: {sigma:e}, residual_rms: {rms:e} }}",
+            "  - {{ joint: {}, noise_sigma: {sigma:e}, residual_rms: {rms:e}{noise} }}",
             j + 1
         );
+    }
+    if !warnings.is_empty() {
+        out.push_str("warnings:\n");
+        for warning in warnings {
+            let _ = writeln!(out, "  - {warning:?}");
+        }
     }
     out
 }

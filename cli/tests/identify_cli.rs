@@ -35,13 +35,19 @@ fn identify(args: &[&str]) -> Output {
 /// 60 s at 200 Hz of a five-harmonic multi-sine (0.25 Hz) about a Panda
 /// posture; torques with 0.02 N m of Gaussian noise; columns t, q, tau.
 fn samples_csv() -> String {
+    samples_csv_with(|_, _| [0.0; 7])
+}
+
+/// [`samples_csv`] with `unmodelled(q, qd)` added to the torques.
+fn samples_csv_with(unmodelled: impl Fn(&[f64], &[f64]) -> [f64; 7]) -> String {
     let q0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
     let mut rng = Rng::new(11);
     let states = multisine(q0, 1.2, &mut rng, 12_000, 200.0);
     let mut csv = String::from("t,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7\n");
     for (s, (q, qd, qdd)) in states.iter().enumerate() {
         let t = s as f64 / 200.0;
-        let tau = Panda.inverse_dynamics(q, qd, qdd);
+        let extra = unmodelled(q.as_slice(), qd.as_slice());
+        let tau = Panda.inverse_dynamics(q, qd, qdd) + nalgebra::SVector::from(extra);
         let _ = write!(csv, "{t}");
         for x in q.iter() {
             let _ = write!(csv, ",{x}");
@@ -138,6 +144,56 @@ fn identify_fits_the_pandas_base_parameters_from_positions_and_torques() {
         stdout.contains("| parameter | file value | identified |"),
         "{stdout}"
     );
+}
+
+/// The identified.yaml and stderr of `identify panda` on `csv`.
+fn identified(dir: &Path, csv: &str) -> (serde_yaml::Value, String) {
+    let file = dir.join("samples.csv");
+    std::fs::write(&file, csv).unwrap();
+    let out = dir.join("out");
+    let run = identify(&["panda", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr).to_string();
+    assert!(run.status.success(), "{stderr}");
+    let yaml = std::fs::read_to_string(out.join("identified.yaml")).unwrap();
+    (serde_yaml::from_str(&yaml).unwrap(), stderr)
+}
+
+#[test]
+fn a_residual_the_noise_does_not_explain_is_warned_of_on_its_joint() {
+    let dir = scratch("identify-noise");
+    // Noise alone: the residual is what the 0.02 N m of torque noise leaves
+    // after the 10 Hz low-pass at 200 Hz (g_tau = 0.30 of it, about 6e-3).
+    let (yaml, stderr) = identified(&dir, &samples_csv());
+    assert!(!stderr.contains("warning"), "{stderr}");
+    for joint in yaml["joints"].as_sequence().unwrap() {
+        let (residual, expected) = (
+            joint["residual_rms"].as_f64().unwrap(),
+            joint["explained_by_noise"].as_f64().unwrap(),
+        );
+        assert!(
+            (4e-3..9e-3).contains(&expected) && residual < 1.3 * expected,
+            "{joint:?}"
+        );
+    }
+    assert!(yaml["warnings"].is_null(), "{yaml:?}");
+    // A cogging torque on joint 3 that no rigid-body model has: 0.1 N m at
+    // 8 periods a radian, well inside the band the fit sees.
+    let (yaml, stderr) = identified(
+        &dir,
+        &samples_csv_with(|q, _| [0.0, 0.0, 0.1 * (8.0 * q[2]).sin(), 0.0, 0.0, 0.0, 0.0]),
+    );
+    let warned: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("warning: "))
+        .collect();
+    assert_eq!(warned.len(), 1, "{stderr}");
+    assert!(
+        warned[0].starts_with("warning: joint 3: the residual RMS"),
+        "{stderr}"
+    );
+    assert_eq!(yaml["warnings"].as_sequence().unwrap().len(), 1, "{yaml:?}");
+    let joint3 = &yaml["joints"][2];
+    assert!(joint3["unexplained"].as_f64().unwrap() > 0.03, "{joint3:?}");
 }
 
 #[test]

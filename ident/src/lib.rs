@@ -9,10 +9,12 @@
 //! | [`measured`] | the samples CSV as observations; qd and qdd estimated by a zero-phase low-pass |
 //! | [`regressor`] | [`BaseRegressor`]: the base regressor at a width known at run time, for compiled-in and loaded robots alike |
 //! | [`identify`](mod@identify) | base parameters by weighted least squares (Gautier), with deviations |
+//! | [`noise`] | the data's own noise, read above the low-pass cutoff, beside the fit's residual |
 
 pub mod excite;
 pub mod identify;
 pub mod measured;
+pub mod noise;
 pub mod regressor;
 
 pub use identify::{identify, identify_base, Fit, IdentifyError, Observation};

@@ -17,6 +17,7 @@
 //! ```
 
 use crate::identify::Observation;
+use crate::noise::{acceleration_gain, low_band_gain, sigma_above_cutoff, DataNoise};
 use nalgebra::SVector;
 use projdyn_input::signal::differentiate;
 use projdyn_input::{Error, Table};
@@ -57,6 +58,9 @@ pub struct Prepared<const N: usize> {
     pub observations: Vec<Observation<N>>,
     /// The decimation used.
     pub decimate: usize,
+    /// The measured signals' noise, where it can be read (a uniform
+    /// sampling step and enough samples): [`crate::noise`].
+    pub noise: Option<DataNoise>,
 }
 
 /// Per-joint columns of a table, for an `N`-joint robot.
@@ -105,8 +109,11 @@ pub fn observations<const N: usize>(
         table.joints::<N>("qd", false)?,
         table.joints::<N>("qdd", false)?,
     );
-    let (q, qd, qdd, tau, range, decimate) = match given {
-        (Some(qd), Some(qdd)) => (q, qd, qdd, tau, 0..t.len(), 1),
+    let (q, qd, qdd, tau, range, decimate, noise) = match given {
+        (Some(qd), Some(qdd)) => {
+            let noise = given_noise(table, &t, &tau, preparation.cutoff);
+            (q, qd, qdd, tau, 0..t.len(), 1, noise)
+        }
         _ => {
             let dt = uniform_step(table, &t)?;
             let (fs, fc) = (1.0 / dt, preparation.cutoff);
@@ -121,21 +128,29 @@ pub fn observations<const N: usize>(
                     ),
                 ));
             }
-            let filtered = q.map(|x| zero_phase_low_pass(&x, fc / fs));
+            let cutoff = fc / fs;
+            let filtered = q.clone().map(|x| zero_phase_low_pass(&x, cutoff));
             let qd = filtered.clone().map(|x| differentiate(&t, &x));
             let qdd = qd.clone().map(|x| differentiate(&t, &x));
-            let tau = tau.map(|x| zero_phase_low_pass(&x, fc / fs));
+            let filtered_tau = tau.clone().map(|x| zero_phase_low_pass(&x, cutoff));
             // The Q = 1.31 section rings longest: e^-7 of a step is left after 3 / fc.
             let edge = (3.0 * fs / fc).ceil() as usize;
             let white = ((0.4 * fs / fc).floor() as usize).max(1);
-            (
-                filtered,
-                qd,
-                qdd,
-                tau,
-                edge.min(t.len())..t.len().saturating_sub(edge),
-                white,
-            )
+            let range = edge.min(t.len())..t.len().saturating_sub(edge);
+            let sigmas = |raw: &[Vec<f64>; N], low: &[Vec<f64>; N]| -> Option<Vec<f64>> {
+                (0..N)
+                    .map(|j| sigma_above_cutoff(&raw[j], &low[j], range.clone(), cutoff))
+                    .collect()
+            };
+            let noise = sigmas(&tau, &filtered_tau)
+                .zip(sigmas(&q, &filtered))
+                .map(|(tau, q)| DataNoise {
+                    tau,
+                    q,
+                    tau_gain: low_band_gain(cutoff),
+                    qdd_gain: acceleration_gain(cutoff, dt),
+                });
+            (filtered, qd, qdd, filtered_tau, range, white, noise)
         }
     };
     let lag = preparation.torque_lag;
@@ -161,6 +176,34 @@ pub fn observations<const N: usize>(
         t: kept.iter().map(|&s| t[s]).collect(),
         observations,
         decimate: step,
+        noise,
+    })
+}
+
+/// The torque noise of samples whose qd and qdd are given (the fit's
+/// torques unfiltered), read above `cutoff` Hz where the step is uniform.
+fn given_noise<const N: usize>(
+    table: &Table,
+    t: &[f64],
+    tau: &[Vec<f64>; N],
+    cutoff: f64,
+) -> Option<DataNoise> {
+    let dt = uniform_step(table, t).ok()?;
+    let cutoff = cutoff * dt;
+    if !(cutoff > 0.0 && cutoff < 0.5) {
+        return None;
+    }
+    let edge = (3.0 / cutoff).ceil() as usize;
+    let range = edge.min(t.len())..t.len().saturating_sub(edge);
+    let tau = tau
+        .iter()
+        .map(|x| sigma_above_cutoff(x, &zero_phase_low_pass(x, cutoff), range.clone(), cutoff))
+        .collect::<Option<Vec<f64>>>()?;
+    Some(DataNoise {
+        tau,
+        q: vec![0.0; N],
+        tau_gain: 1.0,
+        qdd_gain: 0.0,
     })
 }
 

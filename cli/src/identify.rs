@@ -6,7 +6,7 @@ use crate::{number, prepare_output, print_out, USAGE};
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
 use projdyn_ident::noise::{explained, Explained};
-use projdyn_ident::{identify_base, BaseRegressor, Fit, Linear, Observation};
+use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, Observation};
 use projdyn_input::table::read_csv;
 use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
 use std::fmt::Write;
@@ -73,6 +73,14 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                         .map(PathBuf::from)
                         .ok_or("--validate needs a samples file")?,
                 )
+            }
+            "--reversal-window" => {
+                parsed.preparation.reversal_window = Some(number(
+                    &arg,
+                    args.next(),
+                    |s: &f64| s.is_finite() && *s >= 0.0,
+                    "a number of seconds from 0 (0: only rows where qd is zero are left out)",
+                )?)
             }
             "--torque-lag" => {
                 parsed.preparation.torque_lag = number(
@@ -224,7 +232,7 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
 ) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
-    let fit = identify_base(model, samples).map_err(|e| {
+    let fit = identify_prepared(model, &prepared).map_err(|e| {
         // A sample by its time: its index counts the samples kept (after
         // the filter's edges and the decimation), not the file's rows.
         let at = e.sample().and_then(|s| t.get(s));
@@ -265,7 +273,7 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
             Some(Validation {
                 file: other.file.clone(),
                 samples: prepared.observations.len(),
-                rms: prediction_rms(&prepared.observations, predict),
+                rms: prediction_rms(&prepared.observations, &prepared.sliding, predict),
             })
         }
         None => None,
@@ -343,7 +351,7 @@ impl Validation {
     fn write(&self, table: &mut String, yaml: &mut String) {
         let _ = write!(
             table,
-            "\nprediction on {} ({} samples):\n\n| joint | prediction error RMS |\n|---|---|\n",
+            "\nprediction on {} ({} samples; each joint's rows away from its reversals, as the fit takes them):\n\n| joint | prediction error RMS |\n|---|---|\n",
             self.file, self.samples
         );
         let _ = write!(
@@ -362,19 +370,25 @@ impl Validation {
     }
 }
 
-/// Per joint, the RMS of measured minus predicted torque over `samples`.
+/// Per joint, the RMS of measured minus predicted torque over the rows of
+/// `samples` that a fit would take (`sliding`, away from reversals).
 fn prediction_rms<const N: usize>(
     samples: &[Observation<N>],
+    sliding: &[[bool; N]],
     mut predict: impl FnMut(&Observation<N>) -> SVector<f64, N>,
 ) -> Vec<f64> {
-    let mut sum = [0.0; N];
-    for o in samples {
-        for (s, e) in sum.iter_mut().zip((o.tau - predict(o)).iter()) {
-            *s += e * e;
+    let (mut sum, mut count) = ([0.0; N], [0usize; N]);
+    for (o, rows) in samples.iter().zip(sliding) {
+        let error = o.tau - predict(o);
+        for j in (0..N).filter(|&j| rows[j]) {
+            sum[j] += error[j] * error[j];
+            count[j] += 1;
         }
     }
-    let n = samples.len().max(1) as f64;
-    sum.iter().map(|s| (s / n).sqrt()).collect()
+    sum.iter()
+        .zip(count)
+        .map(|(s, n)| (s / n.max(1) as f64).sqrt())
+        .collect()
 }
 
 /// One base parameter as the table and identified.yaml show it.
@@ -452,7 +466,7 @@ fn printed(robot: &str, samples: usize, outcome: &Outcome) -> String {
         "\n{within} of the {} determined base parameters lie within 3 standard deviations of the robot file's values (for data from that robot, about 99.7 % should; fewer say the file, or the model of friction and of the samples, is not the arm's)",
         determined.len()
     );
-    out.push_str("\n| joint | noise sigma | residual RMS | the samples' noise explains | unexplained |\n|---|---|---|---|---|\n");
+    out.push_str("\n| joint | rows left out near reversals | noise sigma | residual RMS | the samples' noise explains | unexplained |\n|---|---|---|---|---|---|\n");
     for (j, (sigma, rms)) in fit.joint_sigma.iter().zip(&fit.residual_rms).enumerate() {
         let (expected, unexplained) =
             explained
@@ -465,8 +479,9 @@ fn printed(robot: &str, samples: usize, outcome: &Outcome) -> String {
                 });
         let _ = writeln!(
             out,
-            "| {} | {sigma:.4e} | {rms:.4e} | {expected} | {unexplained} |",
-            j + 1
+            "| {} | {} of {samples} | {sigma:.4e} | {rms:.4e} | {expected} | {unexplained} |",
+            j + 1,
+            fit.left_out[j]
         );
     }
     out
@@ -512,8 +527,9 @@ fn yaml(
         });
         let _ = writeln!(
             out,
-            "  - {{ joint: {}, noise_sigma: {sigma:e}, residual_rms: {rms:e}{noise} }}",
-            j + 1
+            "  - {{ joint: {}, rows_left_out: {}, noise_sigma: {sigma:e}, residual_rms: {rms:e}{noise} }}",
+            j + 1,
+            fit.left_out[j]
         );
     }
     if !warnings.is_empty() {

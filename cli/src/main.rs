@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
        projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
-                        [--torque-lag <s>] [--validate <other samples.csv>]
+                        [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>]
        projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
@@ -40,6 +40,9 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   then every k = floor(0.4 fs / fc)-th sample kept unless --decimate says).
   --torque-lag: the torques belong to the motion that long before (negative: after;
   -T/2 for torques held over a control period T from their sample's time).
+  --reversal-window: each joint's rows within that long of a sign change of its qd
+  are left out (sticking, and the low-passed Coulomb step); 1 / cutoff by default
+  where qd is estimated, 0 (only where qd is zero) where it is given.
   --validate: the fit's torque prediction error per joint on other samples.
   Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
   and prints the parameters with their relative standard deviations.

@@ -212,3 +212,100 @@ fn the_phantom_is_identified_from_its_simulated_run_along_an_excitation() {
     assert!(outcome.determined >= 6, "{}", outcome.determined);
     assert!(outcome.within_1 * 10 >= outcome.determined * 9);
 }
+
+/// Each base parameter's distance from `truth` in its own standard
+/// deviations, for those the fit determines.
+fn distances(identified: &Path, truth: &[f64]) -> Vec<f64> {
+    let yaml: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(identified).unwrap()).unwrap();
+    let parameters = yaml["base_parameters"].as_sequence().unwrap();
+    parameters
+        .iter()
+        .zip(truth)
+        .filter_map(|(p, truth)| {
+            let value = p["value"].as_f64().unwrap();
+            let relative = p["relative_std_dev_percent"].as_f64()?;
+            let std_dev = value.abs() * relative / 100.0;
+            (std_dev.is_finite() && std_dev > 0.0).then(|| (value - truth).abs() / std_dev)
+        })
+        .collect()
+}
+
+#[ignore = "slow tier: cargo test --workspace -- --ignored"]
+#[test]
+fn the_pandas_coulomb_friction_is_identified_without_bias_away_from_reversals() {
+    let dir =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/cli-scratch/round-trip-coulomb");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/identification");
+    for file in ["panda_coulomb.yaml", "panda_excitation.csv"] {
+        std::fs::copy(scenarios.join(file), dir.join(file)).unwrap();
+    }
+    let sim = dir.join("sim");
+    projdyn(&[
+        "simulate",
+        path(&dir.join("panda_coulomb.yaml")),
+        "-o",
+        path(&sim),
+        "--no-plots",
+    ]);
+    // The truth: the robot file's parameters with the plant's friction.
+    let names = Panda.base_parameter_names();
+    let mut truth = Panda.base_parameters().to_vec();
+    for (name, value) in names.iter().zip(truth.iter_mut()) {
+        let joint = |prefix: &str| {
+            name.strip_prefix(prefix)
+                .and_then(|j| j.parse::<usize>().ok())
+        };
+        if let Some(j) = joint("Fv") {
+            *value = if j <= 4 { 0.2 } else { 0.05 };
+        } else if let Some(j) = joint("Fc") {
+            *value = if j <= 4 { 0.5 } else { 0.1 };
+        }
+    }
+    let series = sim.join("panda_coulomb").join("series.csv");
+    let fit = |window: Option<&str>| {
+        let out = dir.join(format!("fit-{}", window.unwrap_or("default")));
+        let mut args = vec![
+            "identify",
+            "panda",
+            path(&series),
+            "-o",
+            path(&out),
+            "--torque-lag",
+            "-0.0005",
+        ];
+        if let Some(w) = window {
+            args.extend(["--reversal-window", w]);
+        }
+        let run = Command::new(env!("CARGO_BIN_EXE_projdyn"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(run.status.success());
+        let within = |d: &Vec<f64>| d.iter().filter(|d| **d <= 3.0).count();
+        let d = distances(&out.join("identified.yaml"), &truth);
+        (
+            within(&d),
+            d.len(),
+            String::from_utf8_lossy(&run.stderr).into_owned(),
+        )
+    };
+    // By default, a first fit finds every joint's Coulomb friction and
+    // leaves out its rows within 1 / cutoff (0.1 s) of its reversals (12-24 %
+    // of them): honest deviations (on 2026-12-23, 69 of 69 within 3, the
+    // worst 2.2) and a residual the noise explains.
+    let (within, determined, stderr) = fit(None);
+    eprintln!("default window: {within} of {determined} within 3 standard deviations of the truth");
+    assert!(determined >= 60, "{determined}");
+    assert!(within * 100 >= determined * 95, "{within} of {determined}");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    // Every row kept but those where qd is zero: the sticking biases the
+    // friction (24 of 69 within 3, Fc7 24 deviations off), and the
+    // residual is warned of.
+    let (within, determined, stderr) = fit(Some("0"));
+    eprintln!("no window: {within} of {determined}");
+    assert!(within * 100 < determined * 60, "{within} of {determined}");
+    assert!(stderr.contains("warning: joint 1:"), "{stderr}");
+}

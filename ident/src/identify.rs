@@ -30,6 +30,30 @@ pub struct Observation<const N: usize> {
     pub qdd: SVector<f64, N>,
     /// Measured joint torques.
     pub tau: SVector<f64, N>,
+    /// sgn(qd) as the torques see it: the regressor's Coulomb columns
+    /// (`Fc1`..) take it. Where the torques are low-passed, the same
+    /// low-pass of sgn(qd) (Gautier's parallel filtering: the step at a
+    /// reversal smeared in both alike); else sgn(qd).
+    pub coulomb: SVector<f64, N>,
+}
+
+impl<const N: usize> Observation<N> {
+    /// A sample whose torques are as measured (not low-passed): its
+    /// Coulomb columns take sgn(qd).
+    pub fn new(
+        q: SVector<f64, N>,
+        qd: SVector<f64, N>,
+        qdd: SVector<f64, N>,
+        tau: SVector<f64, N>,
+    ) -> Self {
+        Observation {
+            q,
+            qd,
+            qdd,
+            tau,
+            coulomb: qd.map(projdyn::friction::sign),
+        }
+    }
 }
 
 /// The identified base parameters and how well the data determines them.
@@ -47,6 +71,8 @@ pub struct Fit {
     pub joint_sigma: Vec<f64>,
     /// Each joint's RMS torque residual of the weighted fit.
     pub residual_rms: Vec<f64>,
+    /// Each joint's rows left out of the fit (near its velocity reversals).
+    pub left_out: Vec<usize>,
 }
 
 /// Why the data cannot be fitted.
@@ -179,6 +205,61 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     samples: &[Observation<N>],
 ) -> Result<Fit, IdentifyError> {
+    identify_sliding(model, samples, &vec![[true; N]; samples.len()])
+}
+
+/// [`identify_base`] on prepared samples: each joint's rows near its
+/// velocity reversals left out where the window was given, or where a
+/// first fit over every row finds the joint's Coulomb friction (`Fc_j`
+/// over 3 of its standard deviations); [`Fit::left_out`] says how many.
+///
+/// # Errors
+/// As [`identify_sliding`].
+pub fn identify_prepared<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    prepared: &crate::measured::Prepared<N>,
+) -> Result<Fit, IdentifyError> {
+    let samples = &prepared.observations;
+    if prepared.window_given {
+        return identify_sliding(model, samples, &prepared.sliding);
+    }
+    let every_row = identify_base(model, samples)?;
+    let sticks: Vec<bool> = (0..N)
+        .map(|j| {
+            let name = format!("Fc{}", j + 1);
+            every_row
+                .names
+                .iter()
+                .position(|n| *n == name)
+                .is_some_and(|i| {
+                    let (value, relative) = (every_row.values[i], every_row.relative_std_dev[i]);
+                    value > 0.0 && relative.is_finite() && relative < 100.0 / 3.0
+                })
+        })
+        .collect();
+    if !sticks.contains(&true) {
+        return Ok(every_row);
+    }
+    let sliding: Vec<[bool; N]> = prepared
+        .sliding
+        .iter()
+        .map(|rows| std::array::from_fn(|j| rows[j] || !sticks[j]))
+        .collect();
+    identify_sliding(model, samples, &sliding)
+}
+
+/// [`identify_base`] on the rows where `sliding[s][j]`: each joint's rows
+/// away from its velocity reversals ([`crate::measured`]), where its
+/// friction is Fc sgn(qd) + Fv qd as the model has it.
+///
+/// # Errors
+/// As [`identify`]; a joint left with no rows cannot excite its parameters
+/// ([`IdentifyError::NotIdentifiable`]).
+pub fn identify_sliding<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    samples: &[Observation<N>],
+    sliding: &[[bool; N]],
+) -> Result<Fit, IdentifyError> {
     let names = model.base_names();
     let b = names.len();
     let needed = b + 2;
@@ -201,30 +282,34 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
     let (w, y) = observations(model, samples);
     // Before any SVD: nalgebra's never converges on NaN.
     check_regressor(&w, N)?;
+    // The rows that enter the fit, and each one's joint.
+    let rows: Vec<usize> = (0..w.nrows())
+        .filter(|&r| sliding.get(r / N).map_or(true, |s| s[r % N]))
+        .collect();
+    let row_joint: Vec<usize> = rows.iter().map(|r| r % N).collect();
+    let (w, y) = (w.select_rows(&rows), y.select_rows(&rows));
     check_rank(&w, &names)?;
     let condition = condition_number(&w);
     // Unweighted fit, then each joint's noise from its residuals.
     let ols = solve(&w, &y);
     let residual = &w * &ols - &y;
-    let degrees = (samples.len() - b) as f64;
+    let per_joint = |values, j| of_joint(values, &row_joint, j);
     let joint_sigma: Vec<f64> = (0..N)
         .map(|j| {
-            let sum: f64 = residual.iter().skip(j).step_by(N).map(|r| r * r).sum();
-            let scale = y
-                .iter()
-                .skip(j)
-                .step_by(N)
-                .fold(0.0, |m: f64, t| m.max(t.abs()));
+            let count = per_joint(&residual, j).count();
+            let sum: f64 = per_joint(&residual, j).map(|r| r * r).sum();
+            let scale = per_joint(&y, j).fold(0.0, |m: f64, t| m.max(t.abs()));
+            let degrees = count.saturating_sub(b).max(1) as f64;
             // Noise-free data leaves rounding: a floor keeps the weights finite.
             (sum / degrees).sqrt().max(1e-15 * scale.max(1.0))
         })
         .collect();
-    let weight = |row: usize| 1.0 / joint_sigma[row % N];
+    let weight = |r: usize| 1.0 / joint_sigma[row_joint[r]];
     let g = DMatrix::from_fn(w.nrows(), b, |r, c| w[(r, c)] * weight(r));
     let y_w = DVector::from_fn(y.len(), |r, _| y[r] * weight(r));
     let theta = solve(&g, &y_w);
     let weighted_residual = &g * &theta - &y_w;
-    let s2 = weighted_residual.norm_squared() / (w.nrows() - b) as f64;
+    let s2 = weighted_residual.norm_squared() / (w.nrows().saturating_sub(b).max(1)) as f64;
     let covariance = (g.transpose() * &g)
         .try_inverse()
         .unwrap_or_else(|| DMatrix::from_element(b, b, f64::NAN))
@@ -241,11 +326,19 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
     let fitted = &w * &theta - &y;
     let residual_rms = (0..N)
         .map(|j| {
-            let sum: f64 = fitted.iter().skip(j).step_by(N).map(|r| r * r).sum();
-            (sum / samples.len() as f64).sqrt()
+            let count = per_joint(&fitted, j).count().max(1) as f64;
+            (per_joint(&fitted, j).map(|r| r * r).sum::<f64>() / count).sqrt()
+        })
+        .collect();
+    let left_out = (0..N)
+        .map(|j| {
+            (0..samples.len())
+                .filter(|&s| !sliding.get(s).map_or(true, |r| r[j]))
+                .count()
         })
         .collect();
     Ok(Fit {
+        left_out,
         names,
         values: theta.iter().copied().collect(),
         relative_std_dev,
@@ -253,6 +346,19 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
         joint_sigma,
         residual_rms,
     })
+}
+
+/// The entries of `values` whose row is joint `j`'s.
+fn of_joint<'a>(
+    values: &'a DVector<f64>,
+    row_joint: &'a [usize],
+    j: usize,
+) -> impl Iterator<Item = f64> + 'a {
+    values
+        .iter()
+        .zip(row_joint)
+        .filter(move |(_, &joint)| joint == j)
+        .map(|(v, _)| *v)
 }
 
 fn check_finite<const N: usize>(samples: &[Observation<N>]) -> Result<(), IdentifyError> {
@@ -305,12 +411,23 @@ fn check_regressor(w: &DMatrix<f64>, n: usize) -> Result<(), IdentifyError> {
     Ok(())
 }
 
-/// W and y, sample by sample (row `s N + j` is joint j of sample s).
+/// W and y, sample by sample (row `s N + j` is joint j of sample s), the
+/// Coulomb columns `Fc1`.. (sgn(qd_j) on joint j's row, nothing on the
+/// others) from each sample's [`Observation::coulomb`].
 fn observations<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     samples: &[Observation<N>],
 ) -> (DMatrix<f64>, DVector<f64>) {
-    let w = base_observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
+    let mut w = base_observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
+    let names = model.base_names();
+    for j in 0..N {
+        let name = format!("Fc{}", j + 1);
+        if let Some(c) = names.iter().position(|n| *n == name) {
+            for (s, o) in samples.iter().enumerate() {
+                w[(s * N + j, c)] = o.coulomb[j];
+            }
+        }
+    }
     let mut y = DVector::zeros(samples.len() * N);
     for (s, o) in samples.iter().enumerate() {
         y.rows_mut(s * N, N).copy_from(&o.tau);

@@ -17,5 +17,7 @@ pub mod measured;
 pub mod noise;
 pub mod regressor;
 
-pub use identify::{identify, identify_base, Fit, IdentifyError, Observation};
+pub use identify::{
+    identify, identify_base, identify_prepared, identify_sliding, Fit, IdentifyError, Observation,
+};
 pub use regressor::{BaseRegressor, Linear, WithBase};

@@ -10,6 +10,16 @@
 //!          last 3 fs / fc samples, where the filter settles, are dropped
 //! lag      tau compared with the motion --torque-lag s earlier: tau(t + lag),
 //!          linearly interpolated, against q(t) (samples it runs past are dropped)
+//! sliding each joint's rows left out within --reversal-window s of a sign
+//!          change (or a zero) of its qd: there the joint sticks (its friction
+//!          anything within +-Fc, not Fc sgn(qd)), the sign of an estimated qd
+//!          is uncertain, and the low-passed torque smears the Coulomb step
+//!          over about 1 / fc each side while sgn(qd) in the regressor jumps;
+//!          1 / fc by default where the low-pass ran, 0 (only the zeros) else;
+//!          by default only on joints whose Coulomb friction a first fit over
+//!          every row finds (Fc_j over 3 of its standard deviations): a
+//!          joint without it neither sticks nor steps, and its rows at
+//!          reversals, where qdd peaks, carry the most of the inertias
 //! decimate every k-th sample kept, after the low-pass; by default, where the
 //!          low-pass ran, k = floor(0.4 fs / fc): the kept rate is 2.5 times the
 //!          cutoff, so the filtered noise is about white again and the standard
@@ -37,6 +47,10 @@ pub struct Preparation {
     /// negative when they lead it, as a torque held from its sample's time
     /// over a control period T does (by T / 2).
     pub torque_lag: f64,
+    /// How long (s) each side of a joint's velocity reversal its rows are
+    /// left out of the fit; `None`: 1 / cutoff where qd is estimated, 0
+    /// where it is given (module docs).
+    pub reversal_window: Option<f64>,
 }
 
 impl Default for Preparation {
@@ -45,6 +59,7 @@ impl Default for Preparation {
             cutoff: 10.0,
             decimate: None,
             torque_lag: 0.0,
+            reversal_window: None,
         }
     }
 }
@@ -56,6 +71,13 @@ pub struct Prepared<const N: usize> {
     pub t: Vec<f64>,
     /// Each kept sample.
     pub observations: Vec<Observation<N>>,
+    /// Per kept sample, whether each joint's row is away from its
+    /// velocity reversals (module docs).
+    pub sliding: Vec<[bool; N]>,
+    /// Whether the window was given (`--reversal-window`): then every
+    /// joint's rows near reversals are left out, else only those of joints
+    /// whose Coulomb friction the data shows ([`crate::identify_prepared`]).
+    pub window_given: bool,
     /// The decimation used.
     pub decimate: usize,
     /// The measured signals' noise, where it can be read (a uniform
@@ -109,10 +131,14 @@ pub fn observations<const N: usize>(
         table.joints::<N>("qd", false)?,
         table.joints::<N>("qdd", false)?,
     );
-    let (q, qd, qdd, tau, range, decimate, noise) = match given {
+    let estimated = !matches!(given, (Some(_), Some(_)));
+    let (q, qd, qdd, tau, coulomb, range, decimate, noise) = match given {
         (Some(qd), Some(qdd)) => {
             let noise = given_noise(table, &t, &tau, preparation.cutoff);
-            (q, qd, qdd, tau, 0..t.len(), 1, noise)
+            let coulomb = qd
+                .clone()
+                .map(|x| x.iter().map(|v| projdyn::friction::sign(*v)).collect());
+            (q, qd, qdd, tau, coulomb, 0..t.len(), 1, noise)
         }
         _ => {
             let dt = uniform_step(table, &t)?;
@@ -133,6 +159,11 @@ pub fn observations<const N: usize>(
             let qd = filtered.clone().map(|x| differentiate(&t, &x));
             let qdd = qd.clone().map(|x| differentiate(&t, &x));
             let filtered_tau = tau.clone().map(|x| zero_phase_low_pass(&x, cutoff));
+            // The Coulomb step as the low-passed torque sees it.
+            let coulomb = qd.clone().map(|x| {
+                let sign: Vec<f64> = x.iter().map(|v| projdyn::friction::sign(*v)).collect();
+                zero_phase_low_pass(&sign, cutoff)
+            });
             // The Q = 1.31 section rings longest: e^-7 of a step is left after 3 / fc.
             let edge = (3.0 * fs / fc).ceil() as usize;
             let white = ((0.4 * fs / fc).floor() as usize).max(1);
@@ -150,11 +181,26 @@ pub fn observations<const N: usize>(
                     tau_gain: low_band_gain(cutoff),
                     qdd_gain: acceleration_gain(cutoff, dt),
                 });
-            (filtered, qd, qdd, filtered_tau, range, white, noise)
+            (
+                filtered,
+                qd,
+                qdd,
+                filtered_tau,
+                coulomb,
+                range,
+                white,
+                noise,
+            )
         }
     };
     let lag = preparation.torque_lag;
     let tau = tau.map(|x| shifted(&t, &x, lag));
+    let window = preparation.reversal_window.unwrap_or(if estimated {
+        1.0 / preparation.cutoff
+    } else {
+        0.0
+    });
+    let sliding = qd.clone().map(|x| away_from_reversals(&t, &x, window));
     let step = preparation.decimate.unwrap_or(decimate).max(1);
     let vector =
         |columns: &[Vec<f64>; N], s: usize| SVector::<f64, N>::from_fn(|j, _| columns[j][s]);
@@ -170,14 +216,57 @@ pub fn observations<const N: usize>(
             qd: vector(&qd, s),
             qdd: vector(&qdd, s),
             tau: vector(&tau, s),
+            coulomb: vector(&coulomb, s),
         })
         .collect();
     Ok(Prepared {
         t: kept.iter().map(|&s| t[s]).collect(),
+        sliding: kept
+            .iter()
+            .map(|&s| std::array::from_fn(|j| sliding[j][s]))
+            .collect(),
+        window_given: preparation.reversal_window.is_some(),
         observations,
         decimate: step,
         noise,
     })
+}
+
+/// Per sample, whether `qd` keeps its sign over `window` s each side: no
+/// zero and no sign change between any two samples within it.
+fn away_from_reversals(t: &[f64], qd: &[f64], window: f64) -> Vec<bool> {
+    let n = qd.len().min(t.len());
+    // A reversal at sample s: qd is zero there, or changes sign from s - 1 to s.
+    let reversal: Vec<bool> = (0..n)
+        .map(|s| qd[s] == 0.0 || (s > 0 && qd[s - 1] * qd[s] < 0.0))
+        .collect();
+    // The time of the nearest reversal at or before, and at or after, each sample.
+    let mut before = vec![f64::NEG_INFINITY; n];
+    let mut last = f64::NEG_INFINITY;
+    for s in 0..n {
+        if reversal[s] {
+            last = t[s];
+        }
+        before[s] = last;
+    }
+    let mut next = f64::INFINITY;
+    (0..n)
+        .rev()
+        .map(|s| {
+            // A sign change lies between s - 1 and s: it reaches back to s - 1.
+            if reversal[s] {
+                next = if s > 0 && qd[s] != 0.0 {
+                    t[s - 1]
+                } else {
+                    t[s]
+                };
+            }
+            t[s] - before[s] > window && next - t[s] > window && !reversal[s]
+        })
+        .collect::<Vec<bool>>()
+        .into_iter()
+        .rev()
+        .collect()
 }
 
 /// The torque noise of samples whose qd and qdd are given (the fit's
@@ -373,6 +462,29 @@ mod tests {
                 "f = {f}: the output lags or leads the input by {phase}"
             );
         }
+    }
+
+    #[test]
+    fn rows_within_the_window_of_a_reversal_or_a_rest_are_left_out() {
+        // 100 Hz; qd changes sign between samples 50 and 51, and is zero at 80.
+        let t: Vec<f64> = (0..120).map(|s| s as f64 * 0.01).collect();
+        let qd: Vec<f64> = (0..120)
+            .map(|s| match s {
+                80 => 0.0,
+                s if s <= 50 => 1.0,
+                _ => -1.0,
+            })
+            .collect();
+        let sliding = away_from_reversals(&t, &qd, 0.055);
+        let left_out: Vec<usize> = (0..120).filter(|&s| !sliding[s]).collect();
+        // 0.055 s each side of the change (from sample 50 back, from 51 on)
+        // and of the rest.
+        let expected: Vec<usize> = (45..=56).chain(75..=85).collect();
+        assert_eq!(left_out, expected);
+        // No window: only the zero and the two samples of the change.
+        let sliding = away_from_reversals(&t, &qd, 0.0);
+        let left_out: Vec<usize> = (0..120).filter(|&s| !sliding[s]).collect();
+        assert_eq!(left_out, vec![50, 51, 80]);
     }
 
     #[test]

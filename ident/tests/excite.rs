@@ -25,12 +25,7 @@ fn samples<const N: usize, R: RobotModel<N>>(
         .map(|s| {
             let (q, qd, qdd) = e.at(s as f64 / 100.0);
             let noise = SVector::from_fn(|_, _| 0.02 * rng.gaussian());
-            Observation {
-                q,
-                qd,
-                qdd,
-                tau: model.inverse_dynamics(&q, &qd, &qdd) + noise,
-            }
+            Observation::new(q, qd, qdd, model.inverse_dynamics(&q, &qd, &qdd) + noise)
         })
         .collect()
 }

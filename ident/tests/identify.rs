@@ -32,12 +32,10 @@ fn observations<R: RobotModel<N>, const N: usize>(
     let mut noise = Rng::new(seed);
     states
         .iter()
-        .map(|&(q, qd, qdd)| Observation {
-            q,
-            qd,
-            qdd,
-            tau: model.inverse_dynamics(&q, &qd, &qdd)
-                + SVector::from_fn(|_, _| sigma * noise.gaussian()),
+        .map(|&(q, qd, qdd)| {
+            let tau = model.inverse_dynamics(&q, &qd, &qdd)
+                + SVector::from_fn(|_, _| sigma * noise.gaussian());
+            Observation::new(q, qd, qdd, tau)
         })
         .collect()
 }

@@ -33,14 +33,17 @@ def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
     the runner refuses (file, line:col, field) or a run that cannot go on
     (the time and the reason)."""
 
-def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0) -> Dict[str, Any]:
+def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:
     """Fits the robot's base parameters to measured torques (weighted least
     squares, Gautier 1990; the method of `projdyn identify`): `t` (k,) in s,
     uniformly spaced unless `qd` and `qdd` are given; `q`, `tau` (k, dof)
     in rad or m and N m or N. Without `qd` and `qdd` they are estimated by a
     zero-phase low-pass at `cutoff` Hz and the samples decimated (every
     `decimate`-th; by default floor(0.4 fs / cutoff)); `torque_lag` (s) is
-    how long the torque samples lag the motion they belong to.
+    how long the torque samples lag the motion they belong to. Each joint's
+    samples within `reversal_window` s of a sign change of its qd are left
+    out (its friction sticks there); by default 1 / cutoff where qd is
+    estimated, only on joints whose Coulomb friction a first fit finds.
 
     Returns a dict: `names` and `values` of the base parameters (in the
     robot's `base_parameter_names` order), `std_dev` (each value's standard

@@ -12,7 +12,7 @@ use crate::robot::{Robot, Source};
 use numpy::{PyArray1, PyArrayMethods};
 use projdyn_ident::excite::{excite_base, ExciteOptions};
 use projdyn_ident::measured::{observations, Preparation};
-use projdyn_ident::{identify_base, BaseRegressor, Fit, Linear};
+use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear};
 use projdyn_input::Table;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -78,7 +78,7 @@ impl WithModel for Fitting {
     fn run<R: BaseRegressor<N>, const N: usize>(self, model: &R) -> Result<Fitted, String> {
         let prepared =
             observations::<N>(&self.table, &self.preparation).map_err(|e| e.to_string())?;
-        let fit = identify_base(model, &prepared.observations).map_err(|e| {
+        let fit = identify_prepared(model, &prepared).map_err(|e| {
             // A sample by its time: its index counts the samples kept.
             match e.sample().and_then(|s| prepared.t.get(s)) {
                 Some(t) => format!("{ORIGIN}: at t = {t} s, {e}"),
@@ -127,7 +127,10 @@ fn matrix(
 /// in rad or m and N m or N. Without `qd` and `qdd` they are estimated by a
 /// zero-phase low-pass at `cutoff` Hz and the samples decimated (every
 /// `decimate`-th; by default floor(0.4 fs / cutoff)); `torque_lag` (s) is
-/// how long the torque samples lag the motion they belong to.
+/// how long the torque samples lag the motion they belong to. Each joint's
+/// samples within `reversal_window` s of a sign change of its qd are left
+/// out (its friction sticks there); by default 1 / cutoff where qd is
+/// estimated, only on joints whose Coulomb friction a first fit finds.
 ///
 /// Returns a dict: `names` and `values` of the base parameters (in the
 /// robot's `base_parameter_names` order), `std_dev` (each value's standard
@@ -138,7 +141,7 @@ fn matrix(
 /// argument or the sample (by its time) for bad shapes, non-finite values,
 /// too few samples or motion that does not excite every base parameter.
 #[pyfunction]
-#[pyo3(signature = (robot, t, q, tau, *, qd=None, qdd=None, cutoff=10.0, decimate=None, torque_lag=0.0))]
+#[pyo3(signature = (robot, t, q, tau, *, qd=None, qdd=None, cutoff=10.0, decimate=None, torque_lag=0.0, reversal_window=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn identify<'py>(
     py: Python<'py>,
@@ -151,7 +154,13 @@ pub(crate) fn identify<'py>(
     cutoff: f64,
     decimate: Option<usize>,
     torque_lag: f64,
+    reversal_window: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if reversal_window.is_some_and(|w| !(w.is_finite() && w >= 0.0)) {
+        return Err(PyValueError::new_err(
+            "reversal_window must be a number of seconds from 0",
+        ));
+    }
     let n = robot.joint_count();
     let (k, t) = matrix("t", &t, None, 1)?;
     let mut columns = vec![("t", 1, t)];
@@ -181,6 +190,7 @@ pub(crate) fn identify<'py>(
             cutoff,
             decimate,
             torque_lag,
+            reversal_window,
         },
     };
     let source = robot.source().clone();
@@ -205,6 +215,8 @@ pub(crate) fn identify<'py>(
     out.set_item("condition", fit.condition)?;
     out.set_item("joint_sigma", PyArray1::from_vec(py, fit.joint_sigma))?;
     out.set_item("residual_rms", PyArray1::from_vec(py, fit.residual_rms))?;
+    let left_out: Vec<u64> = fit.left_out.iter().map(|&n| n as u64).collect();
+    out.set_item("left_out", PyArray1::from_vec(py, left_out))?;
     out.set_item("t", PyArray1::from_vec(py, fitted.t))?;
     out.set_item("decimate", fitted.decimate)?;
     Ok(out)

@@ -75,6 +75,22 @@ def test_velocities_and_accelerations_estimated_from_q(panda):
     assert (fit["residual_rms"] < 1e-3 * rms + 1e-6).all()
 
 
+def test_rows_near_reversals_are_left_out_where_asked(panda):
+    e = projdyn.excite(panda, iterations=200, dt=0.001)
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    # No Coulomb friction in the torques: by default no joint loses a row.
+    fit = projdyn.identify(panda, e["t"], e["q"], tau)
+    assert (fit["left_out"] == 0).all()
+    # Asked for: every joint reverses in one period, so each loses rows
+    # within 0.1 s of its reversals, and the exact torques still fit.
+    windowed = projdyn.identify(panda, e["t"], e["q"], tau, reversal_window=0.1)
+    assert (windowed["left_out"] > 0).all() and (windowed["left_out"] < len(windowed["t"])).all()
+    rms = np.sqrt(np.mean(tau**2, axis=0))
+    assert (windowed["residual_rms"] < 1e-3 * rms + 1e-6).all()
+    with pytest.raises(ValueError, match="reversal_window"):
+        projdyn.identify(panda, e["t"], e["q"], tau, reversal_window=-1.0)
+
+
 def test_bad_input_raises(panda, excitation):
     e = excitation
     tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])

@@ -62,7 +62,8 @@ def stub() -> str:
     out += ["def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:", docstring(_projdyn.simulate.__doc__, "    "), ""]
     out += ["def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None,"
             " qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None,"
-            " torque_lag: float = 0.0) -> Dict[str, Any]:", docstring(_projdyn.identify.__doc__, "    "), ""]
+            " torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:",
+            docstring(_projdyn.identify.__doc__, "    "), ""]
     out += ["def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500,"
             " samples: int = 100, seed: int = 1, dt: float = 0.01) -> Dict[str, Any]:",
             docstring(_projdyn.excite.__doc__, "    "), ""]

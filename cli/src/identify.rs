@@ -6,7 +6,8 @@ use crate::{number, prepare_output, print_out, USAGE};
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
 use projdyn_ident::noise::{explained, Explained};
-use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, Observation};
+use projdyn_ident::payload::identify_payload;
+use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, Observation, PayloadRegressor};
 use projdyn_input::table::read_csv;
 use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
 use std::fmt::Write;
@@ -23,6 +24,8 @@ pub(crate) struct Arguments {
     preparation: Preparation,
     /// Other samples to check the fit's torque prediction on.
     validation: Option<PathBuf>,
+    /// Fit a payload on the tool, the robot's parameters as its file has them.
+    payload: bool,
 }
 
 /// Parses the arguments after `identify`.
@@ -35,6 +38,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         output: PathBuf::from("out/identify"),
         preparation: Preparation::default(),
         validation: None,
+        payload: false,
     };
     let mut output_given = false;
     while let Some(arg) = args.next() {
@@ -67,6 +71,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                     return Err("--tip is given twice".to_string());
                 }
             }
+            "--payload" => parsed.payload = true,
             "--validate" => {
                 parsed.validation = Some(
                     args.next()
@@ -110,13 +115,13 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
 
 /// Runs `projdyn identify`: exit code 0, or 2 with one line.
 pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
-    let identified = match run(
-        &args.robot,
-        args.tip.as_deref(),
-        &args.samples,
-        args.validation.as_deref(),
-        &args.preparation,
-    ) {
+    if args.payload && args.validation.is_some() {
+        eprintln!(
+            "error: --validate checks a fit of the base parameters; it does not go with --payload"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let identified = match run(args) {
         Ok(identified) => identified,
         Err(e) => {
             eprintln!("error: {e}");
@@ -132,10 +137,8 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
     // Both written before either is put in place, the figure first: a
     // failure leaves the previous identified.yaml as it was.
     let mut files = vec![];
-    for (name, contents) in [
-        ("prediction.png", identified.figure),
-        ("identified.yaml", identified.yaml.into_bytes()),
-    ] {
+    let written = identified.files.last().map(|(name, _)| *name).unwrap_or("");
+    for (name, contents) in identified.files {
         let path = args.output.join(name);
         let written = AtomicFile::create(&path).and_then(|mut file| {
             std::io::Write::write_all(&mut file, &contents)?;
@@ -161,7 +164,7 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
     print_out(&identified.table)?;
     print_out(&format!(
         "\nwritten: {}\n",
-        args.output.join("identified.yaml").display()
+        args.output.join(written).display()
     ))?;
     Ok(ExitCode::SUCCESS)
 }
@@ -170,11 +173,10 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
 struct Identified {
     /// The printed table.
     table: String,
-    /// `identified.yaml`.
-    yaml: String,
-    /// `prediction.png`.
-    figure: Vec<u8>,
-    /// What the user should know of the fit (stderr and identified.yaml).
+    /// Each file's name in the output folder and its contents, the YAML
+    /// last (`prediction.png`, `identified.yaml`; `payload.yaml`).
+    files: Vec<(&'static str, Vec<u8>)>,
+    /// What the user should know of the fit (stderr and the YAML).
     warnings: Vec<String>,
 }
 
@@ -183,13 +185,10 @@ struct Identified {
 /// # Errors
 /// An unknown robot, a bad samples file, or samples that cannot be fitted
 /// (all bad input).
-fn run(
-    robot: &str,
-    tip: Option<&str>,
-    csv: &Path,
-    validation: Option<&Path>,
-    preparation: &Preparation,
-) -> Result<Identified, Error> {
+fn run(args: &Arguments) -> Result<Identified, Error> {
+    let (robot, tip, csv) = (args.robot.as_str(), args.tip.as_deref(), &args.samples);
+    let (validation, preparation) = (args.validation.as_deref(), &args.preparation);
+    let payload = args.payload;
     let read = |path: &Path| read_csv(path, &path.display().to_string(), MAX_CSV_BYTES);
     crate::robots::check_tip(robot, tip)?;
     if crate::robots::is_robot_file(robot) {
@@ -197,7 +196,11 @@ fn run(
         let table = read(csv)?;
         let validation = validation.map(read).transpose()?;
         return crate::robots::dispatch_loaded!(loaded, model, N => {
-            fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation)
+            if payload {
+                fit_payload::<_, N>(&model, &table, preparation)
+            } else {
+                fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation)
+            }
         });
     }
     crate::robots::ensure_bundled(robot)?;
@@ -211,6 +214,13 @@ fn run(
                     { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
                     { projdyn_robots::$module::BASE_PARAMETER_COUNT },
                 >(&projdyn_robots::$module::$type);
+                if payload {
+                    return fit_payload::<_, { projdyn_robots::$module::DOF }>(
+                        &model,
+                        &table,
+                        preparation,
+                    );
+                }
                 return fit_robot::<_, { projdyn_robots::$module::DOF }>(
                     &model,
                     &table,
@@ -311,9 +321,90 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     }
     Ok(Identified {
         table,
-        yaml,
-        figure,
+        files: vec![
+            ("prediction.png", figure),
+            ("identified.yaml", yaml.into_bytes()),
+        ],
         warnings,
+    })
+}
+
+/// Fits a payload on `model`'s tool to the samples of `table`, the robot's
+/// parameters as its file has them.
+fn fit_payload<R: PayloadRegressor<N>, const N: usize>(
+    model: &R,
+    table: &Table,
+    preparation: &Preparation,
+) -> Result<Identified, Error> {
+    let prepared = observations::<N>(table, preparation)?;
+    let (t, samples) = (&prepared.t, &prepared.observations);
+    // Rows near reversals out where asked: the robot's friction is the file's.
+    let sliding = if prepared.window_given {
+        prepared.sliding.clone()
+    } else {
+        vec![[true; N]; samples.len()]
+    };
+    let fitted = identify_payload(model, samples, &sliding).map_err(|e| {
+        let message = match e.sample().and_then(|s| t.get(s)) {
+            Some(t) => format!("at t = {t} s, {e}"),
+            None => e.to_string(),
+        };
+        Error::invalid(&table.file, "", message)
+    })?;
+    let (fit, p) = (&fitted.fit, &fitted.payload);
+    let std_dev = |i: usize| fit.values[i].abs() * fit.relative_std_dev[i] / 100.0;
+    let (com, inertia) = (fitted.com(), fitted.inertia_about_com());
+    let mut out = format!(
+        "{}: a payload on the tool from {} samples; condition number of W {:.3e}\n\nmass {:.4} kg, centre of mass ({:.4}, {:.4}, {:.4}) m in the tool frame\n\n| parameter | identified | std dev | relative std dev |\n|---|---|---|---|\n",
+        model.name(),
+        samples.len(),
+        fit.condition,
+        p.mass,
+        com.x,
+        com.y,
+        com.z
+    );
+    let mut yaml = format!(
+        "# projdyn identify --payload: a payload on the tool, the robot's parameters from its file\nrobot: {}\nsamples_file: {:?}\nsamples: {}\ncondition_number: {:e}\nmass: {:e}\ncom: [{:e}, {:e}, {:e}]\ninertia_about_com: [[{:e}, {:e}, {:e}], [{:e}, {:e}, {:e}], [{:e}, {:e}, {:e}]]\nparameters:\n",
+        model.name(),
+        table.file,
+        samples.len(),
+        fit.condition,
+        p.mass,
+        com.x,
+        com.y,
+        com.z,
+        inertia[(0, 0)],
+        inertia[(0, 1)],
+        inertia[(0, 2)],
+        inertia[(1, 0)],
+        inertia[(1, 1)],
+        inertia[(1, 2)],
+        inertia[(2, 0)],
+        inertia[(2, 1)],
+        inertia[(2, 2)],
+    );
+    for (i, name) in fit.names.iter().enumerate() {
+        let (value, relative) = (fit.values[i], fit.relative_std_dev[i]);
+        let _ = writeln!(
+            out,
+            "| {name} | {value:.6e} | {:.3e} | {relative:.3} % |",
+            std_dev(i)
+        );
+        let _ = writeln!(
+            yaml,
+            "  - {{ name: {name}, value: {value:e}, std_dev: {:e} }}",
+            std_dev(i)
+        );
+    }
+    out.push_str("\n| joint | residual RMS |\n|---|---|\n");
+    for (j, rms) in fit.residual_rms.iter().enumerate() {
+        let _ = writeln!(out, "| {} | {rms:.4e} |", j + 1);
+    }
+    Ok(Identified {
+        table: out,
+        files: vec![("payload.yaml", yaml.into_bytes())],
+        warnings: vec![],
     })
 }
 

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
        projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
-                        [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>]
+                        [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>] [--payload]
        projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
@@ -44,6 +44,9 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   are left out (sticking, and the low-passed Coulomb step); 1 / cutoff by default
   where qd is estimated, 0 (only where qd is zero) where it is given.
   --validate: the fit's torque prediction error per joint on other samples.
+  --payload: fits instead the 10 parameters of a payload on the tool (mass, centre
+  of mass, inertia), the robot's own parameters as its file has them; writes
+  <output>/payload.yaml.
   Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
   and prints the parameters with their relative standard deviations.
   Exit code: 0 fitted, 2 bad input or data that cannot be fitted.

@@ -93,7 +93,7 @@ pub(crate) fn load(
 /// its base regressor, computed by its compiled code.
 pub(crate) fn regressed<const N: usize>(
     robot: &std::sync::Arc<projdyn_jit::Robot>,
-) -> Result<impl projdyn_ident::BaseRegressor<N>, Error> {
+) -> Result<impl projdyn_ident::BaseRegressor<N> + projdyn_ident::PayloadRegressor<N>, Error> {
     projdyn_ident::regressor::loaded::<N>(robot)
         .map_err(|e| Error::invalid(robot.name(), "", e.to_string()))
 }

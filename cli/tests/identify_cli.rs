@@ -40,6 +40,14 @@ fn samples_csv() -> String {
 
 /// [`samples_csv`] with `unmodelled(q, qd)` added to the torques.
 fn samples_csv_with(unmodelled: impl Fn(&[f64], &[f64]) -> [f64; 7]) -> String {
+    samples_csv_of(&Panda, unmodelled)
+}
+
+/// [`samples_csv_with`], the torques those of `plant`.
+fn samples_csv_of(
+    plant: &impl RobotModel<7>,
+    unmodelled: impl Fn(&[f64], &[f64]) -> [f64; 7],
+) -> String {
     let q0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
     let mut rng = Rng::new(11);
     let states = multisine(q0, 1.2, &mut rng, 12_000, 200.0);
@@ -47,7 +55,7 @@ fn samples_csv_with(unmodelled: impl Fn(&[f64], &[f64]) -> [f64; 7]) -> String {
     for (s, (q, qd, qdd)) in states.iter().enumerate() {
         let t = s as f64 / 200.0;
         let extra = unmodelled(q.as_slice(), qd.as_slice());
-        let tau = Panda.inverse_dynamics(q, qd, qdd) + nalgebra::SVector::from(extra);
+        let tau = plant.inverse_dynamics(q, qd, qdd) + nalgebra::SVector::from(extra);
         let _ = write!(csv, "{t}");
         for x in q.iter() {
             let _ = write!(csv, ",{x}");
@@ -194,6 +202,79 @@ fn a_residual_the_noise_does_not_explain_is_warned_of_on_its_joint() {
     assert_eq!(yaml["warnings"].as_sequence().unwrap().len(), 1, "{yaml:?}");
     let joint3 = &yaml["joints"][2];
     assert!(joint3["unexplained"].as_f64().unwrap() > 0.03, "{joint3:?}");
+}
+
+#[test]
+fn a_payload_on_the_tool_is_identified_from_the_motion() {
+    use nalgebra::{Matrix3, Vector3};
+    use projdyn::payload::{Payload, WithPayload};
+    // 1.5 kg, its centre 3 cm off the flange axis and 8 cm out, a box's inertia.
+    let com = Vector3::new(0.03, -0.02, 0.08);
+    let about_com = Matrix3::from_diagonal(&Vector3::new(4e-3, 5e-3, 2e-3));
+    let payload = Payload::from_com(1.5, com, about_com);
+    let plant = WithPayload::new(Panda, payload).unwrap();
+    let dir = scratch("identify-payload");
+    let file = dir.join("samples.csv");
+    std::fs::write(&file, samples_csv_of(&plant, |_, _| [0.0; 7])).unwrap();
+    let out = dir.join("out");
+    let run = identify(&[
+        "panda",
+        file.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--payload",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("| Mp |"), "{stdout}");
+    assert!(
+        !out.join("identified.yaml").exists(),
+        "only payload.yaml is written"
+    );
+    let yaml: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(out.join("payload.yaml")).unwrap()).unwrap();
+    let mass = yaml["mass"].as_f64().unwrap();
+    assert!((mass - 1.5).abs() < 0.015, "mass {mass}");
+    let found: Vec<f64> = (0..3).map(|i| yaml["com"][i].as_f64().unwrap()).collect();
+    for (i, (f, c)) in found.iter().zip(com.iter()).enumerate() {
+        assert!((f - c).abs() < 2e-3, "com[{i}] {f} against {c}");
+    }
+    // Each of the ten within 4 of its deviations of the truth (statistics
+    // alone, 0.02 N m of noise; the inertias' deviations are the largest).
+    let truth = [
+        payload.inertia[(0, 0)],
+        payload.inertia[(0, 1)],
+        payload.inertia[(0, 2)],
+        payload.inertia[(1, 1)],
+        payload.inertia[(1, 2)],
+        payload.inertia[(2, 2)],
+        payload.first_moment.x,
+        payload.first_moment.y,
+        payload.first_moment.z,
+        payload.mass,
+    ];
+    for (p, truth) in yaml["parameters"].as_sequence().unwrap().iter().zip(truth) {
+        let (value, std_dev) = (p["value"].as_f64().unwrap(), p["std_dev"].as_f64().unwrap());
+        assert!(
+            (value - truth).abs() < 4.0 * std_dev,
+            "{p:?} against {truth}"
+        );
+    }
+    // Validation is for the base parameters' fit.
+    let refused = identify(&[
+        "panda",
+        file.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--payload",
+        "--validate",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
 }
 
 #[test]

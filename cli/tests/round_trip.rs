@@ -302,7 +302,7 @@ fn the_pandas_coulomb_friction_is_identified_without_bias_away_from_reversals() 
     assert!(within * 100 >= determined * 95, "{within} of {determined}");
     assert!(!stderr.contains("warning"), "{stderr}");
     // Every row kept but those where qd is zero: the sticking biases the
-    // friction (24 of 69 within 3, Fc7 24 deviations off), and the
+    // friction (23 of 69 within 3 on 2026-12-23), and the
     // residual is warned of.
     let (within, determined, stderr) = fit(Some("0"));
     eprintln!("no window: {within} of {determined}");

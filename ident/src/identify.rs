@@ -211,7 +211,8 @@ pub fn identify_base<R: BaseRegressor<N>, const N: usize>(
 /// [`identify_base`] on prepared samples: each joint's rows near its
 /// velocity reversals left out where the window was given, or where a
 /// first fit over every row finds the joint's Coulomb friction (`Fc_j`
-/// over 3 of its standard deviations); [`Fit::left_out`] says how many.
+/// over 3 of its standard deviations and over the joint's noise sigma);
+/// [`Fit::left_out`] says how many.
 ///
 /// # Errors
 /// As [`identify_sliding`].
@@ -231,9 +232,15 @@ pub fn identify_prepared<R: BaseRegressor<N>, const N: usize>(
                 .names
                 .iter()
                 .position(|n| *n == name)
+                // Above 3 of its deviations and above the joint's torque
+                // noise: a friction under the noise neither sticks the fit
+                // measurably nor is told from it (the deviations of
+                // correlated samples, decimated under the default, run small).
                 .is_some_and(|i| {
                     let (value, relative) = (every_row.values[i], every_row.relative_std_dev[i]);
-                    value > 0.0 && relative.is_finite() && relative < 100.0 / 3.0
+                    value > every_row.joint_sigma[j]
+                        && relative.is_finite()
+                        && relative < 100.0 / 3.0
                 })
         })
         .collect();
@@ -261,7 +268,16 @@ pub fn identify_sliding<R: BaseRegressor<N>, const N: usize>(
     sliding: &[[bool; N]],
 ) -> Result<Fit, IdentifyError> {
     let names = model.base_names();
-    let b = names.len();
+    check_samples(samples, names.len())?;
+    let (w, y) = observations(model, samples);
+    fit_rows(w, y, sliding, names)
+}
+
+/// Enough samples for `b` parameters, not too many, and every value finite.
+pub(crate) fn check_samples<const N: usize>(
+    samples: &[Observation<N>],
+    b: usize,
+) -> Result<(), IdentifyError> {
     let needed = b + 2;
     if samples.len() < needed {
         return Err(IdentifyError::TooFewSamples {
@@ -278,8 +294,19 @@ pub fn identify_sliding<R: BaseRegressor<N>, const N: usize>(
             decimate: bytes.div_ceil(MAX_OBSERVATION_BYTES),
         });
     }
-    check_finite(samples)?;
-    let (w, y) = observations(model, samples);
+    check_finite(samples)
+}
+
+/// The weighted least-squares fit (module docs) of parameters `names` to
+/// `y = W theta` over the rows where `sliding[s][j]` (row `s N + j`).
+pub(crate) fn fit_rows<const N: usize>(
+    w: DMatrix<f64>,
+    y: DVector<f64>,
+    sliding: &[[bool; N]],
+    names: Vec<String>,
+) -> Result<Fit, IdentifyError> {
+    let b = names.len();
+    let samples = w.nrows() / N.max(1);
     // Before any SVD: nalgebra's never converges on NaN.
     check_regressor(&w, N)?;
     // The rows that enter the fit, and each one's joint.
@@ -332,7 +359,7 @@ pub fn identify_sliding<R: BaseRegressor<N>, const N: usize>(
         .collect();
     let left_out = (0..N)
         .map(|j| {
-            (0..samples.len())
+            (0..samples)
                 .filter(|&s| !sliding.get(s).map_or(true, |r| r[j]))
                 .count()
         })

@@ -9,15 +9,17 @@
 //! | [`measured`] | the samples CSV as observations; qd and qdd estimated by a zero-phase low-pass |
 //! | [`regressor`] | [`BaseRegressor`]: the base regressor at a width known at run time, for compiled-in and loaded robots alike |
 //! | [`identify`](mod@identify) | base parameters by weighted least squares (Gautier), with deviations |
+//! | [`payload`] | a payload's ten parameters on the tool, the robot known |
 //! | [`noise`] | the data's own noise, read above the low-pass cutoff, beside the fit's residual |
 
 pub mod excite;
 pub mod identify;
 pub mod measured;
 pub mod noise;
+pub mod payload;
 pub mod regressor;
 
 pub use identify::{
     identify, identify_base, identify_prepared, identify_sliding, Fit, IdentifyError, Observation,
 };
-pub use regressor::{BaseRegressor, Linear, WithBase};
+pub use regressor::{BaseRegressor, Linear, PayloadRegressor, WithBase};

@@ -6,7 +6,10 @@
 //! header   t, q1..qn, tau1..taun [, qd1..qdn, qdd1..qddn]   (any order, more columns ignored)
 //! estimate q and tau low-passed without phase: a fourth-order Butterworth
 //!          filter run forward, then backward (cutoff --cutoff, 10 Hz by default)
-//!          qd, qdd by central differences of the filtered q; the first and
+//!          qd, qdd by fourth-order central differences of the filtered q
+//!          (second-order ones, twice, scaled qdd by 1 - (w dt)^2 / 3: 5e-4 at
+//!          1.25 Hz sampled at 200 Hz, which a payload's inertias, a thousandth
+//!          of the arm's, read as a 1 % bias); the first and
 //!          last 3 fs / fc samples, where the filter settles, are dropped
 //! lag      tau compared with the motion --torque-lag s earlier: tau(t + lag),
 //!          linearly interpolated, against q(t) (samples it runs past are dropped)
@@ -17,7 +20,8 @@
 //!          over about 1 / fc each side while sgn(qd) in the regressor jumps;
 //!          1 / fc by default where the low-pass ran, 0 (only the zeros) else;
 //!          by default only on joints whose Coulomb friction a first fit over
-//!          every row finds (Fc_j over 3 of its standard deviations): a
+//!          every row finds (Fc_j over 3 of its standard deviations and over
+//!          the joint's torque noise): a
 //!          joint without it neither sticks nor steps, and its rows at
 //!          reversals, where qdd peaks, carry the most of the inertias
 //! decimate every k-th sample kept, after the low-pass; by default, where the
@@ -29,7 +33,6 @@
 use crate::identify::Observation;
 use crate::noise::{acceleration_gain, low_band_gain, sigma_above_cutoff, DataNoise};
 use nalgebra::SVector;
-use projdyn_input::signal::differentiate;
 use projdyn_input::{Error, Table};
 
 /// The largest samples file read (bytes).
@@ -156,8 +159,8 @@ pub fn observations<const N: usize>(
             }
             let cutoff = fc / fs;
             let filtered = q.clone().map(|x| zero_phase_low_pass(&x, cutoff));
-            let qd = filtered.clone().map(|x| differentiate(&t, &x));
-            let qdd = qd.clone().map(|x| differentiate(&t, &x));
+            let qd = filtered.clone().map(|x| derivative(&x, dt));
+            let qdd = qd.clone().map(|x| derivative(&x, dt));
             let filtered_tau = tau.clone().map(|x| zero_phase_low_pass(&x, cutoff));
             // The Coulomb step as the low-passed torque sees it.
             let coulomb = qd.clone().map(|x| {
@@ -230,6 +233,27 @@ pub fn observations<const N: usize>(
         decimate: step,
         noise,
     })
+}
+
+/// The derivative of `x` sampled every `dt` s: fourth-order central
+/// differences, (x[k-2] - 8 x[k-1] + 8 x[k+1] - x[k+2]) / (12 dt), whose
+/// error on a sinusoid is (w dt)^4 / 30 of it; second-order ones next to
+/// the ends and one-sided at them (samples the filter's edges drop).
+pub fn derivative(x: &[f64], dt: f64) -> Vec<f64> {
+    let n = x.len();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    (0..n)
+        .map(|k| {
+            if k >= 2 && k + 2 < n {
+                (x[k - 2] - 8.0 * x[k - 1] + 8.0 * x[k + 1] - x[k + 2]) / (12.0 * dt)
+            } else {
+                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                (x[b] - x[a]) / ((b - a) as f64 * dt)
+            }
+        })
+        .collect()
 }
 
 /// Per sample, whether `qd` keeps its sign over `window` s each side: no
@@ -485,6 +509,18 @@ mod tests {
         let sliding = away_from_reversals(&t, &qd, 0.0);
         let left_out: Vec<usize> = (0..120).filter(|&s| !sliding[s]).collect();
         assert_eq!(left_out, vec![50, 51, 80]);
+    }
+
+    #[test]
+    fn the_fourth_order_derivative_of_a_sine_is_exact_to_its_error_bound() {
+        // 1.25 Hz at 200 Hz: (w dt)^4 / 30 = 7.7e-8 of the amplitude.
+        let (w, dt) = (std::f64::consts::TAU * 1.25, 0.005);
+        let x: Vec<f64> = (0..400).map(|k| (w * k as f64 * dt).sin()).collect();
+        let d = derivative(&x, dt);
+        for (k, dk) in d.iter().enumerate().take(398).skip(2) {
+            let exact = w * (w * k as f64 * dt).cos();
+            assert!((dk - exact).abs() < 1e-7 * w, "{k}: {dk} against {exact}");
+        }
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! g_high^2 = sum (delta - h)^2         white noise's share above the cutoff
 //! sigma_x = 1.4826 median|x - L x| / g_high    (the median: friction's steps
 //!                                      at reversals leave spikes, not noise)
-//! g_tau^2 = sum h^2,  g_qdd^2 = sum (D D h)^2  (D: the central difference)
+//! g_tau^2 = sum h^2,  g_qdd^2 = sum (D D h)^2  (D: measured::derivative)
 //! expected_j^2 = (g_tau sigma_tau_j)^2 + mean_s sum_k (M_jk(q_s) g_qdd sigma_q_k)^2
 //! unexplained_j = sqrt(max(r_j^2 - expected_j^2, 0)),  r_j the fit's residual RMS
 //! well above: r_j > 2 expected_j and unexplained_j > 1e-3 RMS(tau_j)
@@ -23,9 +23,8 @@
 //! is for a warning, and the table shows its figures.
 
 use crate::identify::Observation;
-use crate::measured::zero_phase_low_pass;
+use crate::measured::{derivative, zero_phase_low_pass};
 use crate::regressor::BaseRegressor;
-use projdyn_input::signal::differentiate;
 
 /// Below this share of a joint's RMS torque, an unexplained residual is
 /// the preparation's own error (qdd by differences), not worth a warning.
@@ -117,11 +116,11 @@ pub fn low_band_gain(cutoff: f64) -> f64 {
 }
 
 /// g_qdd: the RMS of qdd estimated from white unit noise on q sampled
-/// every `dt` s (low-pass at `cutoff`, then two central differences).
+/// every `dt` s (low-pass at `cutoff`, then differentiated twice as
+/// [`derivative`]).
 pub fn acceleration_gain(cutoff: f64, dt: f64) -> f64 {
     let (h, _) = impulse_response(cutoff);
-    let t: Vec<f64> = (0..h.len()).map(|k| k as f64 * dt).collect();
-    let qdd = differentiate(&t, &differentiate(&t, &h));
+    let qdd = derivative(&derivative(&h, dt), dt);
     qdd.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
@@ -217,8 +216,7 @@ mod tests {
     fn the_acceleration_gain_is_what_two_differences_of_filtered_noise_give() {
         let (dt, cutoff) = (1e-3, 0.01);
         let noise = gaussian(3, 40_000);
-        let t: Vec<f64> = (0..noise.len()).map(|k| k as f64 * dt).collect();
-        let qdd = differentiate(&t, &differentiate(&t, &zero_phase_low_pass(&noise, cutoff)));
+        let qdd = derivative(&derivative(&zero_phase_low_pass(&noise, cutoff), dt), dt);
         let middle = &qdd[2000..38_000];
         let rms = (middle.iter().map(|v| v * v).sum::<f64>() / middle.len() as f64).sqrt();
         let gain = acceleration_gain(cutoff, dt);

@@ -5,6 +5,7 @@
 
 use nalgebra::SVector;
 use projdyn::parameters::LinearInParameters;
+use projdyn::payload::CarriesPayload;
 use projdyn::RobotModel;
 
 /// A model's base regressor Y_b (N x B), B known at run time.
@@ -23,6 +24,49 @@ pub trait BaseRegressor<const N: usize>: RobotModel<N> {
         qdd: &SVector<f64, N>,
         out: &mut [f64],
     );
+}
+
+/// A model whose payload regressor Y_p (N x 10, [`projdyn::payload`]) is
+/// known: a payload on its tool can be fitted ([`crate::payload`]).
+pub trait PayloadRegressor<const N: usize>: RobotModel<N> {
+    /// Y_p at (q, qd, qdd), written column by column into `out` (10 N entries).
+    fn fill_payload_regressor(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        out: &mut [f64],
+    );
+}
+
+impl<R, const N: usize, const P: usize, const B: usize> PayloadRegressor<N> for Linear<'_, R, P, B>
+where
+    R: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    fn fill_payload_regressor(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        out: &mut [f64],
+    ) {
+        out.copy_from_slice(self.0.payload_regressor(q, qd, qdd).as_slice());
+    }
+}
+
+impl<M, F, const N: usize> PayloadRegressor<N> for WithBase<M, F>
+where
+    M: CarriesPayload<N>,
+{
+    fn fill_payload_regressor(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        out: &mut [f64],
+    ) {
+        out.copy_from_slice(self.model.payload_regressor(q, qd, qdd).as_slice());
+    }
 }
 
 /// A compiled-in model, its parameter counts as types, as a [`BaseRegressor`].
@@ -183,7 +227,7 @@ where
 #[cfg(feature = "jit")]
 pub fn loaded<const N: usize>(
     robot: &std::sync::Arc<projdyn_jit::Robot>,
-) -> Result<impl BaseRegressor<N> + Send + Sync, projdyn_jit::Error> {
+) -> Result<impl BaseRegressor<N> + PayloadRegressor<N> + Send + Sync, projdyn_jit::Error> {
     let typed = projdyn_jit::Typed::<N>::new(robot.clone())?;
     let names = robot.base_parameter_names().to_vec();
     let values = robot.base_parameters().to_vec();

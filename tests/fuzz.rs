@@ -82,6 +82,7 @@ proptest::proptest! {
             iterations: 3,
             samples,
             seed,
+            workspace: None,
         };
         let robot = projdyn_robots::phantom_omni::PhantomOmni;
         if let Ok(e) = excite::<

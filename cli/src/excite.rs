@@ -2,12 +2,40 @@
 //! robot, as a CSV of t, q, qd and qdd at 100 Hz over one period.
 
 use crate::{number, prepare_output, print_out, USAGE};
-use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions, FREQUENCY_RANGE};
+use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions, Workspace, FREQUENCY_RANGE};
 use projdyn_ident::{BaseRegressor, Linear};
 use projdyn_input::{write_atomically, Error};
 use std::fmt::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// No bound on any axis.
+const FREE: Workspace = Workspace {
+    lower: [f64::NEG_INFINITY; 3],
+    upper: [f64::INFINITY; 3],
+};
+
+/// `--box xmin,ymin,zmin,xmax,ymax,zmax`: six finite numbers, each
+/// minimum under its maximum.
+fn parse_box(text: &str) -> Result<Workspace, String> {
+    let wrong = || {
+        format!(
+            "--box takes xmin,ymin,zmin,xmax,ymax,zmax in m, each min under its max (got `{text}`)"
+        )
+    };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(wrong)?;
+    match values[..] {
+        [x0, y0, z0, x1, y1, z1] if x0 < x1 && y0 < y1 && z0 < z1 => Ok(Workspace {
+            lower: [x0, y0, z0],
+            upper: [x1, y1, z1],
+        }),
+        _ => Err(wrong()),
+    }
+}
 
 /// `projdyn excite`'s arguments.
 pub(crate) struct Arguments {
@@ -73,6 +101,22 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                 }
             }
             "--seed" => o.seed = number(&arg, args.next(), |_: &u64| true, "a whole number")?,
+            "--box" => {
+                let text = args
+                    .next()
+                    .ok_or("--box needs xmin,ymin,zmin,xmax,ymax,zmax (m)")?;
+                let corners = parse_box(&text)?;
+                let w = o.workspace.get_or_insert(FREE);
+                for i in 0..3 {
+                    w.lower[i] = w.lower[i].max(corners.lower[i]);
+                    w.upper[i] = w.upper[i].min(corners.upper[i]);
+                }
+            }
+            "--above" => {
+                let z = number(&arg, args.next(), |z: &f64| z.is_finite(), "a height in m")?;
+                let w = o.workspace.get_or_insert(FREE);
+                w.lower[2] = w.lower[2].max(z);
+            }
             flag if flag.starts_with('-') => {
                 return Err(format!("unknown option `{flag}`\n{USAGE}"))
             }
@@ -168,17 +212,35 @@ fn excite_robot<R: BaseRegressor<N>, const N: usize>(
     options: &ExciteOptions,
 ) -> Result<Excited, Error> {
     let e = excite_base(model, options).map_err(|e| Error::invalid(robot, "", e.to_string()))?;
+    let mut summary = format!(
+        "{}: {} harmonics at {} Hz, one period of {} s; condition number of the base observation matrix {:.1} ({} samples a period)\n",
+        model.name(),
+        options.harmonics,
+        options.frequency,
+        e.period(),
+        e.condition,
+        options.samples
+    );
+    // What the box costs: the same search without it.
+    if let Some(w) = options.workspace {
+        let free = ExciteOptions {
+            workspace: None,
+            ..*options
+        };
+        if let Ok(unbounded) = excite_base(model, &free) {
+            let _ = writeln!(
+                summary,
+                "the tool stays inside the box from {:?} to {:?} m; without it the condition number is {:.1}: the box costs {:+.0} %",
+                w.lower,
+                w.upper,
+                unbounded.condition,
+                100.0 * (e.condition / unbounded.condition - 1.0)
+            );
+        }
+    }
     Ok(Excited {
         csv: csv(&e),
-        summary: format!(
-            "{}: {} harmonics at {} Hz, one period of {} s; condition number of the base observation matrix {:.1} ({} samples a period)\n",
-            model.name(),
-            options.harmonics,
-            options.frequency,
-            e.period(),
-            e.condition,
-            options.samples
-        ),
+        summary,
     })
 }
 

@@ -23,6 +23,7 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
        projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
                         [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>] [--payload]
        projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
+                      [--box <xmin,ymin,zmin,xmax,ymax,zmax>] [--above <z>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
@@ -55,6 +56,8 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   optimised for the condition number of the base observation matrix, within the
   robot's position, speed and effort limits; writes t, q, qd, qdd at 100 Hz over
   one period (default out/excitation.csv) and prints its condition number.
+  --box, --above: the tool's origin keeps inside that box of the base frame (m), or
+  above that height (a table); the summary says what the bound costs in condition.
 
   eval: a function's values at each state of a CSV read from standard input,
   whose header names q1..qN, qd1..qN, qdd1..qN or tau1..tauN as the function

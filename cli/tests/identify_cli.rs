@@ -502,3 +502,57 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn an_excitation_keeps_the_tool_above_a_table_and_says_what_it_costs() {
+    let dir = scratch("excite-above");
+    let path = dir.join("panda.csv");
+    let run = excite(&[
+        "panda",
+        "-o",
+        path.to_str().unwrap(),
+        "--above",
+        "0.3",
+        "--iterations",
+        "300",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("without it the condition number is"),
+        "{stdout}"
+    );
+    // Every written row (100 Hz, finer than the search's 40 Hz check) keeps
+    // the tool's origin above 0.3 m, to the millimetre between the checks.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lowest = f64::INFINITY;
+    for line in text.lines().skip(1) {
+        let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        let q = nalgebra::SVector::<f64, 7>::from_fn(|j, _| values[1 + j]);
+        lowest = lowest.min(Panda.forward_kinematics(&q)[(2, 3)]);
+    }
+    assert!(lowest > 0.299, "the tool reaches z = {lowest}");
+    // A box the arm's middle posture is not in is refused, naming the tool's place.
+    let run = excite(&[
+        "panda",
+        "-o",
+        path.to_str().unwrap(),
+        "--box",
+        "2,2,2,3,3,3",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("outside the box"), "{stderr}");
+    for bad in ["1,0,0,0,1,1", "0,0,0,1,1", "0,0,0,1,1,x"] {
+        let run = excite(&["panda", "-o", path.to_str().unwrap(), "--box", bad]);
+        assert_eq!(run.status.code(), Some(2), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&run.stderr).contains("--box takes"),
+            "{bad}"
+        );
+    }
+}

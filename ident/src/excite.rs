@@ -7,7 +7,9 @@
 //! qd_j    = sum_k a_jk cos(w k t) + b_jk sin(w k t)
 //! qdd_j   = sum_k w k (b_jk cos(w k t) - a_jk sin(w k t))      w = 2 pi f, k = 1..H
 //! cost    = cond(W), W the base regressor stacked over one period
-//! limits  position, speed and effort at 95 % of the robot's, on 4x the cost's grid
+//! limits  position, speed and effort at 95 % of the robot's, and the tool's
+//!         origin inside a box of the base frame where one is given (a table
+//!         the arm stands on: a lower z), on 4x the cost's grid
 //! search  a (1+1) evolution strategy from a small feasible start: a step is
 //!         kept if it stays within the limits and lowers the cost; the step
 //!         size grows by 1.5 after a success and shrinks by 0.9 after a failure
@@ -45,6 +47,25 @@ pub struct ExciteOptions {
     pub samples: usize,
     /// The search's seed.
     pub seed: u64,
+    /// A box the tool's origin keeps inside, where given.
+    pub workspace: Option<Workspace>,
+}
+
+/// A box of the base frame (m): each axis from `lower` to `upper`, an
+/// infinite bound leaving that side free (above a table: only a lower z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Workspace {
+    /// The lowest x, y, z.
+    pub lower: [f64; 3],
+    /// The highest x, y, z.
+    pub upper: [f64; 3],
+}
+
+impl Workspace {
+    /// Whether `p` lies inside (false for NaN).
+    pub fn contains(&self, p: [f64; 3]) -> bool {
+        (0..3).all(|i| p[i] >= self.lower[i] && p[i] <= self.upper[i])
+    }
 }
 
 impl Default for ExciteOptions {
@@ -55,6 +76,7 @@ impl Default for ExciteOptions {
             iterations: 1500,
             samples: 100,
             seed: 1,
+            workspace: None,
         }
     }
 }
@@ -139,7 +161,7 @@ pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
     options: &ExciteOptions,
 ) -> Result<Excitation<N>, ExciteError> {
     check_options(options, model.base_names().len(), N)?;
-    let limits = Limits::of(model);
+    let limits = Limits::of(model, options.workspace);
     let mut rng = options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
     let mut gaussian = move || {
         // xorshift64* with Box-Muller.
@@ -276,10 +298,11 @@ struct Limits<const N: usize> {
     middle: SVector<f64, N>,
     speed: SVector<f64, N>,
     effort: SVector<f64, N>,
+    workspace: Option<Workspace>,
 }
 
 impl<const N: usize> Limits<N> {
-    fn of<R: projdyn::RobotModel<N>>(model: &R) -> Self {
+    fn of<R: projdyn::RobotModel<N>>(model: &R, workspace: Option<Workspace>) -> Self {
         let position = model.position_limits();
         // A joint without a range swings within +-pi (revolute) of zero.
         let finite = |x: f64, default: f64| if x.is_finite() { x } else { default };
@@ -295,6 +318,7 @@ impl<const N: usize> Limits<N> {
             middle,
             speed,
             effort,
+            workspace,
         }
     }
 
@@ -325,6 +349,16 @@ impl<const N: usize> Limits<N> {
                         j + 1,
                         qd[j],
                         self.speed[j]
+                    ));
+                }
+            }
+            if let Some(workspace) = &self.workspace {
+                let pose = model.forward_kinematics(&q);
+                let p = [pose[(0, 3)], pose[(1, 3)], pose[(2, 3)]];
+                if !workspace.contains(p) {
+                    return Err(format!(
+                        "the tool reaches ({:.3}, {:.3}, {:.3}) m at t = {t:.2} s, outside the box from {:?} to {:?} m",
+                        p[0], p[1], p[2], workspace.lower, workspace.upper
                     ));
                 }
             }

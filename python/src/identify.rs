@@ -336,6 +336,7 @@ pub(crate) fn excite<'py>(
             iterations,
             samples,
             seed,
+            workspace: None,
         },
         dt,
     };

@@ -18,12 +18,30 @@ inverse-dynamics controller for any plant (``tau = ctrl(t, q, qd)`` each
 step), ``simulate("scenario.yaml")`` runs a scenario file on projdyn's own
 simulator; ``excite(robot)`` designs an excitation trajectory and
 ``identify(robot, t, q, tau)`` fits the robot's base parameters to
-measured torques.
+measured torques, ``identify_payload(robot, t, q, tau)`` a payload on its tool.
 
 Units: rad and N m for revolute joints, m and N for prismatic ones; every
 vector and matrix in the robot's base frame.
 """
 
-from ._projdyn import Controller, Robot, __version__, bundled_robots, excite, identify, simulate
+from ._projdyn import (
+    Controller,
+    Robot,
+    __version__,
+    bundled_robots,
+    excite,
+    identify,
+    identify_payload,
+    simulate,
+)
 
-__all__ = ["Controller", "Robot", "bundled_robots", "excite", "identify", "simulate", "__version__"]
+__all__ = [
+    "Controller",
+    "Robot",
+    "bundled_robots",
+    "excite",
+    "identify",
+    "identify_payload",
+    "simulate",
+    "__version__",
+]

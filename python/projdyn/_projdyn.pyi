@@ -54,13 +54,28 @@ def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Op
     argument or the sample (by its time) for bad shapes, non-finite values,
     too few samples or motion that does not excite every base parameter."""
 
-def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500, samples: int = 100, seed: int = 1, dt: float = 0.01) -> Dict[str, Any]:
+def identify_payload(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:
+    """Fits the ten parameters of a payload on the robot's tool (the method of
+    `projdyn identify --payload`), the robot's own parameters as its file
+    has them: the torques the robot alone does not explain against the
+    payload regressor, by weighted least squares. Arguments as `identify`.
+
+    Returns a dict: `names` (XXp XYp XZp YYp YZp ZZp: inertia about the
+    tool origin, tool axes, kg m^2; MXp MYp MZp: first moment, kg m; Mp: kg),
+    `values`, `std_dev`, `mass` (kg), `com` (3,) (m, tool frame),
+    `inertia_about_com` (3, 3) (kg m^2, tool axes), `condition`,
+    `residual_rms` per joint and `t` of the samples kept. Raises ValueError
+    as `identify`, or for motion that does not excite all ten (named)."""
+
+def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500, samples: int = 100, seed: int = 1, dt: float = 0.01, above: Optional[float] = None, workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None) -> Dict[str, Any]:
     """An excitation trajectory for identification (the method of `projdyn
     excite`): per joint a finite Fourier series of `harmonics` harmonics of
     `frequency` Hz (Swevers 1997), its coefficients searched (`iterations`
     steps of an evolution strategy, `seed`) for the smallest condition
     number of the base observation matrix over `samples` points a period,
-    within 95 % of the position, speed and effort limits.
+    within 95 % of the position, speed and effort limits, and with the
+    tool's origin above `above` m (z, base frame) and inside `workspace`
+    (`(lower xyz, upper xyz)`, m) where given.
 
     Returns a dict: `frequency`, `period` (s), `condition`, `offset`
     (dof,), `a` and `b` (dof, harmonics) (the sine and cosine coefficients

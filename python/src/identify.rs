@@ -4,15 +4,17 @@
 //! ```text
 //! excite(robot, ...)               -> dict: the Fourier coefficients, cond(W), one period sampled
 //! identify(robot, t, q, tau, ...)  -> dict: base parameters, deviations, cond(W), residuals
+//! identify_payload(robot, t, q, tau, ...) -> dict: a payload's ten parameters, mass, centre
 //! ```
 //!
 //! Both run without the GIL: the fit and the search are the long parts.
 
 use crate::robot::{Robot, Source};
 use numpy::{PyArray1, PyArrayMethods};
-use projdyn_ident::excite::{excite_base, ExciteOptions};
+use projdyn_ident::excite::{excite_base, ExciteOptions, Workspace};
 use projdyn_ident::measured::{observations, Preparation};
-use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear};
+use projdyn_ident::payload::{identify_payload as fit_payload, PayloadFit};
+use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, PayloadRegressor};
 use projdyn_input::Table;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -24,7 +26,10 @@ const ORIGIN: &str = "projdyn.identify";
 /// Work generic over the robot's joint count, given its base regressor.
 trait WithModel: Send {
     type Out: Send;
-    fn run<R: BaseRegressor<N>, const N: usize>(self, model: &R) -> Result<Self::Out, String>;
+    fn run<R: BaseRegressor<N> + PayloadRegressor<N>, const N: usize>(
+        self,
+        model: &R,
+    ) -> Result<Self::Out, String>;
 }
 
 /// Runs `work` with the robot of `source` as a `BaseRegressor<N>`.
@@ -75,7 +80,10 @@ struct Fitted {
 
 impl WithModel for Fitting {
     type Out = Fitted;
-    fn run<R: BaseRegressor<N>, const N: usize>(self, model: &R) -> Result<Fitted, String> {
+    fn run<R: BaseRegressor<N> + PayloadRegressor<N>, const N: usize>(
+        self,
+        model: &R,
+    ) -> Result<Fitted, String> {
         let prepared =
             observations::<N>(&self.table, &self.preparation).map_err(|e| e.to_string())?;
         let fit = identify_prepared(model, &prepared).map_err(|e| {
@@ -90,6 +98,32 @@ impl WithModel for Fitting {
             t: prepared.t,
             decimate: prepared.decimate,
         })
+    }
+}
+
+/// A payload fit of the samples in `table`.
+struct PayloadFitting(Fitting);
+
+impl WithModel for PayloadFitting {
+    type Out = (PayloadFit, Vec<f64>);
+    fn run<R: BaseRegressor<N> + PayloadRegressor<N>, const N: usize>(
+        self,
+        model: &R,
+    ) -> Result<Self::Out, String> {
+        let Fitting { table, preparation } = self.0;
+        let prepared = observations::<N>(&table, &preparation).map_err(|e| e.to_string())?;
+        let sliding = if prepared.window_given {
+            prepared.sliding.clone()
+        } else {
+            vec![[true; N]; prepared.observations.len()]
+        };
+        let fit = fit_payload(model, &prepared.observations, &sliding).map_err(|e| {
+            match e.sample().and_then(|s| prepared.t.get(s)) {
+                Some(t) => format!("{ORIGIN}: at t = {t} s, {e}"),
+                None => format!("{ORIGIN}: {e}"),
+            }
+        })?;
+        Ok((fit, prepared.t))
     }
 }
 
@@ -161,38 +195,16 @@ pub(crate) fn identify<'py>(
             "reversal_window must be a number of seconds from 0",
         ));
     }
-    let n = robot.joint_count();
-    let (k, t) = matrix("t", &t, None, 1)?;
-    let mut columns = vec![("t", 1, t)];
-    columns.push(("q", n, matrix("q", &q, Some(k), n)?.1));
-    columns.push(("tau", n, matrix("tau", &tau, Some(k), n)?.1));
-    match (qd, qdd) {
-        (Some(qd), Some(qdd)) => {
-            columns.push(("qd", n, matrix("qd", &qd, Some(k), n)?.1));
-            columns.push(("qdd", n, matrix("qdd", &qdd, Some(k), n)?.1));
-        }
-        (None, None) => {}
-        _ => {
-            return Err(PyValueError::new_err(
-                "give qd and qdd together, or neither (then both are estimated from q)",
-            ))
-        }
-    }
-    if decimate == Some(0) {
-        return Err(PyValueError::new_err(
-            "decimate is 0; give a whole number from 1",
-        ));
-    }
-    let table = table_of(&columns, k)?;
-    let fitting = Fitting {
-        table,
-        preparation: Preparation {
+    let fitting = samples_fitting(
+        &robot,
+        (t, q, tau, qd, qdd),
+        Preparation {
             cutoff,
             decimate,
             torque_lag,
             reversal_window,
         },
-    };
+    )?;
     let source = robot.source().clone();
     let fitted = py
         .detach(|| with_base_regressor(&source, fitting))
@@ -219,6 +231,121 @@ pub(crate) fn identify<'py>(
     out.set_item("left_out", PyArray1::from_vec(py, left_out))?;
     out.set_item("t", PyArray1::from_vec(py, fitted.t))?;
     out.set_item("decimate", fitted.decimate)?;
+    Ok(out)
+}
+
+/// The arrays t, q, tau (qd, qdd) of `identify`.
+type SampleArrays<'py> = (
+    crate::arrays::ArrayIn<'py>,
+    crate::arrays::ArrayIn<'py>,
+    crate::arrays::ArrayIn<'py>,
+    Option<crate::arrays::ArrayIn<'py>>,
+    Option<crate::arrays::ArrayIn<'py>>,
+);
+
+/// The samples' table and their preparation, the arrays checked.
+fn samples_fitting(
+    robot: &Robot,
+    (t, q, tau, qd, qdd): SampleArrays<'_>,
+    preparation: Preparation,
+) -> PyResult<Fitting> {
+    let n = robot.joint_count();
+    let (k, t) = matrix("t", &t, None, 1)?;
+    let mut columns = vec![("t", 1, t)];
+    columns.push(("q", n, matrix("q", &q, Some(k), n)?.1));
+    columns.push(("tau", n, matrix("tau", &tau, Some(k), n)?.1));
+    match (qd, qdd) {
+        (Some(qd), Some(qdd)) => {
+            columns.push(("qd", n, matrix("qd", &qd, Some(k), n)?.1));
+            columns.push(("qdd", n, matrix("qdd", &qdd, Some(k), n)?.1));
+        }
+        (None, None) => {}
+        _ => {
+            return Err(PyValueError::new_err(
+                "give qd and qdd together, or neither (then both are estimated from q)",
+            ))
+        }
+    }
+    if preparation.decimate == Some(0) {
+        return Err(PyValueError::new_err(
+            "decimate is 0; give a whole number from 1",
+        ));
+    }
+    let table = table_of(&columns, k)?;
+    Ok(Fitting { table, preparation })
+}
+
+/// Fits the ten parameters of a payload on the robot's tool (the method of
+/// `projdyn identify --payload`), the robot's own parameters as its file
+/// has them: the torques the robot alone does not explain against the
+/// payload regressor, by weighted least squares. Arguments as `identify`.
+///
+/// Returns a dict: `names` (XXp XYp XZp YYp YZp ZZp: inertia about the
+/// tool origin, tool axes, kg m^2; MXp MYp MZp: first moment, kg m; Mp: kg),
+/// `values`, `std_dev`, `mass` (kg), `com` (3,) (m, tool frame),
+/// `inertia_about_com` (3, 3) (kg m^2, tool axes), `condition`,
+/// `residual_rms` per joint and `t` of the samples kept. Raises ValueError
+/// as `identify`, or for motion that does not excite all ten (named).
+#[pyfunction]
+#[pyo3(signature = (robot, t, q, tau, *, qd=None, qdd=None, cutoff=10.0, decimate=None, torque_lag=0.0, reversal_window=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn identify_payload<'py>(
+    py: Python<'py>,
+    robot: PyRef<'py, Robot>,
+    t: crate::arrays::ArrayIn<'py>,
+    q: crate::arrays::ArrayIn<'py>,
+    tau: crate::arrays::ArrayIn<'py>,
+    qd: Option<crate::arrays::ArrayIn<'py>>,
+    qdd: Option<crate::arrays::ArrayIn<'py>>,
+    cutoff: f64,
+    decimate: Option<usize>,
+    torque_lag: f64,
+    reversal_window: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let fitting = samples_fitting(
+        &robot,
+        (t, q, tau, qd, qdd),
+        Preparation {
+            cutoff,
+            decimate,
+            torque_lag,
+            reversal_window,
+        },
+    )?;
+    let source = robot.source().clone();
+    let (fitted, t) = py
+        .detach(|| with_base_regressor(&source, PayloadFitting(fitting)))
+        .map_err(|e| PyValueError::new_err(e.replace("--cutoff", "cutoff")))?;
+    let out = PyDict::new(py);
+    let fit = &fitted.fit;
+    out.set_item("names", fit.names.clone())?;
+    out.set_item("values", PyArray1::from_vec(py, fit.values.clone()))?;
+    let std_dev: Vec<f64> = fit
+        .values
+        .iter()
+        .zip(&fit.relative_std_dev)
+        .map(|(v, r)| v.abs() * r / 100.0)
+        .collect();
+    out.set_item("std_dev", PyArray1::from_vec(py, std_dev))?;
+    out.set_item("mass", fitted.payload.mass)?;
+    out.set_item(
+        "com",
+        PyArray1::from_vec(py, fitted.com().as_slice().to_vec()),
+    )?;
+    let inertia = fitted.inertia_about_com();
+    let rows: Vec<f64> = (0..3)
+        .flat_map(|r| (0..3).map(move |c| inertia[(r, c)]))
+        .collect();
+    out.set_item(
+        "inertia_about_com",
+        PyArray1::from_vec(py, rows).reshape([3, 3])?,
+    )?;
+    out.set_item("condition", fit.condition)?;
+    out.set_item(
+        "residual_rms",
+        PyArray1::from_vec(py, fit.residual_rms.clone()),
+    )?;
+    out.set_item("t", PyArray1::from_vec(py, t))?;
     Ok(out)
 }
 
@@ -268,7 +395,10 @@ struct Excited {
 
 impl WithModel for Search {
     type Out = Excited;
-    fn run<R: BaseRegressor<N>, const N: usize>(self, model: &R) -> Result<Excited, String> {
+    fn run<R: BaseRegressor<N> + PayloadRegressor<N>, const N: usize>(
+        self,
+        model: &R,
+    ) -> Result<Excited, String> {
         let e = excite_base(model, &self.options).map_err(|e| format!("projdyn.excite: {e}"))?;
         let rows = (e.period() / self.dt).round() as usize;
         let t: Vec<f64> = (0..rows).map(|i| i as f64 * self.dt).collect();
@@ -293,12 +423,41 @@ impl WithModel for Search {
     }
 }
 
+/// The box of `above` and `workspace`, checked: finite, each lower under its upper.
+fn bounds(
+    above: Option<f64>,
+    workspace: Option<([f64; 3], [f64; 3])>,
+) -> PyResult<Option<Workspace>> {
+    if above.is_none() && workspace.is_none() {
+        return Ok(None);
+    }
+    let (mut lower, upper) = workspace.unwrap_or(([f64::NEG_INFINITY; 3], [f64::INFINITY; 3]));
+    if let Some((l, u)) = workspace {
+        if !(0..3).all(|i| l[i].is_finite() && u[i].is_finite() && l[i] < u[i]) {
+            return Err(PyValueError::new_err(format!(
+                "workspace {l:?} to {u:?}: give finite (xmin, ymin, zmin), (xmax, ymax, zmax) in m, each min under its max"
+            )));
+        }
+    }
+    if let Some(z) = above {
+        if !z.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "above = {z}; give a height in m"
+            )));
+        }
+        lower[2] = lower[2].max(z);
+    }
+    Ok(Some(Workspace { lower, upper }))
+}
+
 /// An excitation trajectory for identification (the method of `projdyn
 /// excite`): per joint a finite Fourier series of `harmonics` harmonics of
 /// `frequency` Hz (Swevers 1997), its coefficients searched (`iterations`
 /// steps of an evolution strategy, `seed`) for the smallest condition
 /// number of the base observation matrix over `samples` points a period,
-/// within 95 % of the position, speed and effort limits.
+/// within 95 % of the position, speed and effort limits, and with the
+/// tool's origin above `above` m (z, base frame) and inside `workspace`
+/// (`(lower xyz, upper xyz)`, m) where given.
 ///
 /// Returns a dict: `frequency`, `period` (s), `condition`, `offset`
 /// (dof,), `a` and `b` (dof, harmonics) (the sine and cosine coefficients
@@ -306,7 +465,7 @@ impl WithModel for Search {
 /// `qdd` (k, dof). Raises ValueError for options out of range or a robot
 /// whose limits no trajectory satisfies.
 #[pyfunction]
-#[pyo3(signature = (robot, *, harmonics=5, frequency=0.1, iterations=1500, samples=100, seed=1, dt=0.01))]
+#[pyo3(signature = (robot, *, harmonics=5, frequency=0.1, iterations=1500, samples=100, seed=1, dt=0.01, above=None, workspace=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn excite<'py>(
     py: Python<'py>,
@@ -317,7 +476,10 @@ pub(crate) fn excite<'py>(
     samples: usize,
     seed: u64,
     dt: f64,
+    above: Option<f64>,
+    workspace: Option<([f64; 3], [f64; 3])>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let bounded = bounds(above, workspace)?;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(PyValueError::new_err(format!(
             "dt = {dt} s; give a positive step (s)"
@@ -336,7 +498,7 @@ pub(crate) fn excite<'py>(
             iterations,
             samples,
             seed,
-            workspace: None,
+            workspace: bounded,
         },
         dt,
     };

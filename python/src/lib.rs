@@ -7,7 +7,7 @@
 //! |---|---|
 //! | [`robot`] | the `Robot` class: loading, the robot's constants, the functions |
 //! | [`controller`] | the `Controller` class: a scenario's law driving any plant, one step per call |
-//! | [`identify`](mod@identify) | `identify` and `excite`: projdyn-ident on numpy arrays |
+//! | [`identify`](mod@identify) | `identify`, `identify_payload` and `excite`: projdyn-ident on numpy arrays |
 //! | [`simulate`] | `simulate(path)`: a scenario file run, its series and results row |
 //! | [`arrays`] | numpy in and out: shapes checked, batches, results shaped as the functions' parts |
 //!
@@ -36,6 +36,7 @@ fn _projdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bundled_robots, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify_payload, m)?)?;
     m.add_function(wrap_pyfunction!(identify::excite, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

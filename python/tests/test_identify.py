@@ -91,6 +91,35 @@ def test_rows_near_reversals_are_left_out_where_asked(panda):
         projdyn.identify(panda, e["t"], e["q"], tau, reversal_window=-1.0)
 
 
+def test_a_payload_on_the_tool_comes_back_from_the_arms_torques(panda):
+    # 1.2 kg, its centre 5 cm out along the flange's z and 2 cm aside; the
+    # torques those of the arm carrying it (its base parameters plus the
+    # payload regressor's share), exact rates given.
+    e = projdyn.excite(panda, iterations=100)
+    com = np.array([0.02, 0.0, 0.05])
+    inertia_o = np.diag([3e-3, 3e-3, 1e-3]) + 1.2 * (com @ com * np.eye(3) - np.outer(com, com))
+    pi = np.array([inertia_o[0, 0], inertia_o[0, 1], inertia_o[0, 2], inertia_o[1, 1], inertia_o[1, 2],
+                   inertia_o[2, 2], *(1.2 * com), 1.2])
+    y_p = panda.payload_regressor(e["q"], e["qd"], e["qdd"])
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"]) + y_p @ pi
+    fit = projdyn.identify_payload(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    assert fit["names"][-1] == "Mp"
+    np.testing.assert_allclose(fit["values"], pi, rtol=1e-6, atol=1e-9)
+    assert abs(fit["mass"] - 1.2) < 1e-9
+    np.testing.assert_allclose(fit["com"], com, atol=1e-9)
+    np.testing.assert_allclose(fit["inertia_about_com"], np.diag([3e-3, 3e-3, 1e-3]), atol=1e-8)
+
+
+def test_an_excitation_keeps_the_tool_above_a_table(panda):
+    e = projdyn.excite(panda, iterations=100, above=0.3)
+    z = panda.forward_kinematics(e["q"])[:, 2, 3]
+    assert z.min() > 0.299
+    with pytest.raises(ValueError, match="workspace"):
+        projdyn.excite(panda, workspace=((0, 0, 0), (-1, 1, 1)))
+    with pytest.raises(ValueError, match="outside the box"):
+        projdyn.excite(panda, workspace=((2, 2, 2), (3, 3, 3)))
+
+
 def test_bad_input_raises(panda, excitation):
     e = excitation
     tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])

@@ -64,8 +64,15 @@ def stub() -> str:
             " qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None,"
             " torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:",
             docstring(_projdyn.identify.__doc__, "    "), ""]
+    out += ["def identify_payload(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *,"
+            " qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0,"
+            " decimate: Optional[int] = None, torque_lag: float = 0.0,"
+            " reversal_window: Optional[float] = None) -> Dict[str, Any]:",
+            docstring(_projdyn.identify_payload.__doc__, "    "), ""]
     out += ["def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500,"
-            " samples: int = 100, seed: int = 1, dt: float = 0.01) -> Dict[str, Any]:",
+            " samples: int = 100, seed: int = 1, dt: float = 0.01, above: Optional[float] = None,"
+            " workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None)"
+            " -> Dict[str, Any]:",
             docstring(_projdyn.excite.__doc__, "    "), ""]
     out += ["class Robot:", docstring(robot.__doc__, "    "), ""]
     out.append("    def __init__(self, path: Union[str, PathLike], tip: Optional[str] = None) -> None: ...")

@@ -13,6 +13,7 @@ use crate::robot::{Robot, Source};
 use numpy::{PyArray1, PyArrayMethods};
 use projdyn_ident::excite::{excite_base, ExciteOptions, Workspace};
 use projdyn_ident::measured::{observations, Preparation};
+use projdyn_ident::noise::{explained, Explained};
 use projdyn_ident::payload::{identify_payload as fit_payload, PayloadFit};
 use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, PayloadRegressor};
 use projdyn_input::Table;
@@ -76,6 +77,8 @@ struct Fitted {
     fit: Fit,
     t: Vec<f64>,
     decimate: usize,
+    /// Each joint's residual beside the samples' noise, where it was read.
+    explained: Option<Vec<Explained>>,
 }
 
 impl WithModel for Fitting {
@@ -93,10 +96,15 @@ impl WithModel for Fitting {
                 None => format!("{ORIGIN}: {e}"),
             }
         })?;
+        let explained = prepared
+            .noise
+            .as_ref()
+            .map(|noise| explained(model, &prepared.observations, &fit.residual_rms, noise));
         Ok(Fitted {
             fit,
             t: prepared.t,
             decimate: prepared.decimate,
+            explained,
         })
     }
 }
@@ -228,7 +236,18 @@ pub(crate) fn identify<'py>(
     out.set_item("joint_sigma", PyArray1::from_vec(py, fit.joint_sigma))?;
     out.set_item("residual_rms", PyArray1::from_vec(py, fit.residual_rms))?;
     let left_out: Vec<u64> = fit.left_out.iter().map(|&n| n as u64).collect();
+    let left_out_count = left_out.len();
     out.set_item("left_out", PyArray1::from_vec(py, left_out))?;
+    // NaN where the samples' noise could not be read (a non-uniform step).
+    let (expected, well_above): (Vec<f64>, Vec<bool>) = match &fitted.explained {
+        Some(e) => e
+            .iter()
+            .map(|e| (e.expected, e.is_well_above_noise()))
+            .unzip(),
+        None => (0..left_out_count).map(|_| (f64::NAN, false)).unzip(),
+    };
+    out.set_item("explained_by_noise", PyArray1::from_vec(py, expected))?;
+    out.set_item("well_above_noise", PyArray1::from_vec(py, well_above))?;
     out.set_item("t", PyArray1::from_vec(py, fitted.t))?;
     out.set_item("decimate", fitted.decimate)?;
     Ok(out)

@@ -73,6 +73,23 @@ def test_velocities_and_accelerations_estimated_from_q(panda):
     assert fit["decimate"] == 40 and len(fit["t"]) < len(e["t"]) // 40
     rms = np.sqrt(np.mean(tau**2, axis=0))
     assert (fit["residual_rms"] < 1e-3 * rms + 1e-6).all()
+    # Exact torques: no residual worth a warning.
+    assert fit["explained_by_noise"].shape == (7,) and not fit["well_above_noise"].any()
+
+
+def test_a_residual_past_the_noise_is_flagged_on_its_joint(panda):
+    e = projdyn.excite(panda, iterations=200, dt=0.001)
+    rng = np.random.default_rng(3)
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"]) + 0.02 * rng.standard_normal(e["q"].shape)
+    tau[:, 3] += 0.2 * np.sin(8.0 * e["q"][:, 3])   # a cogging torque no rigid body has
+    fit = projdyn.identify(panda, e["t"], e["q"], tau)
+    # Joint 4 is flagged, and it is the worst; a fit of one period (250 samples
+    # for 69 parameters) spreads some of it to the joints before it.
+    ratio = fit["residual_rms"] / fit["explained_by_noise"]
+    assert fit["well_above_noise"][3] and np.argmax(ratio) == 3, ratio
+    assert not fit["well_above_noise"][4:].any(), ratio
+    # The noise read from above the cutoff: 0.02 N m through the 10 Hz low-pass at 1 kHz.
+    assert np.all(np.abs(fit["explained_by_noise"][:3] / (0.02 * 0.135) - 1) < 0.3), fit["explained_by_noise"]
 
 
 def test_rows_near_reversals_are_left_out_where_asked(panda):

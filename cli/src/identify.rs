@@ -6,7 +6,7 @@ use crate::{number, prepare_output, print_out, USAGE};
 use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
 use projdyn_ident::noise::{explained, Explained};
-use projdyn_ident::payload::identify_payload;
+use projdyn_ident::payload::identify_payload_prepared;
 use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, Observation, PayloadRegressor};
 use projdyn_input::table::read_csv;
 use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
@@ -338,13 +338,7 @@ fn fit_payload<R: PayloadRegressor<N>, const N: usize>(
 ) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
-    // Rows near reversals out where asked: the robot's friction is the file's.
-    let sliding = if prepared.window_given {
-        prepared.sliding.clone()
-    } else {
-        vec![[true; N]; samples.len()]
-    };
-    let fitted = identify_payload(model, samples, &sliding).map_err(|e| {
+    let fitted = identify_payload_prepared(model, &prepared).map_err(|e| {
         let message = match e.sample().and_then(|s| t.get(s)) {
             Some(t) => format!("at t = {t} s, {e}"),
             None => e.to_string(),
@@ -352,7 +346,7 @@ fn fit_payload<R: PayloadRegressor<N>, const N: usize>(
         Error::invalid(&table.file, "", message)
     })?;
     let (fit, p) = (&fitted.fit, &fitted.payload);
-    let std_dev = |i: usize| fit.values[i].abs() * fit.relative_std_dev[i] / 100.0;
+    let std_dev = fit.std_dev();
     let (com, inertia) = (fitted.com(), fitted.inertia_about_com());
     let mut out = format!(
         "{}: a payload on the tool from {} samples; condition number of W {:.3e}\n\nmass {:.4} kg, centre of mass ({:.4}, {:.4}, {:.4}) m in the tool frame\n\n| parameter | identified | std dev | relative std dev |\n|---|---|---|---|\n",
@@ -389,12 +383,12 @@ fn fit_payload<R: PayloadRegressor<N>, const N: usize>(
         let _ = writeln!(
             out,
             "| {name} | {value:.6e} | {:.3e} | {relative:.3} % |",
-            std_dev(i)
+            std_dev[i]
         );
         let _ = writeln!(
             yaml,
             "  - {{ name: {name}, value: {value:e}, std_dev: {:e} }}",
-            std_dev(i)
+            std_dev[i]
         );
     }
     out.push_str("\n| joint | residual RMS |\n|---|---|\n");
@@ -499,23 +493,20 @@ fn rows<'a>(fit: &'a Fit, file: &'a [f64]) -> impl Iterator<Item = Row<'a>> {
         .iter()
         .zip(&fit.values)
         .zip(&fit.relative_std_dev)
+        .zip(fit.std_dev())
         .zip(file)
-        .map(|(((name, &value), &relative_std_dev), &file_value)| {
-            let std_dev = value.abs() * relative_std_dev / 100.0;
-            Row {
+        .map(
+            |((((name, &value), &relative_std_dev), std_dev), &file_value)| Row {
                 name,
                 value,
                 relative_std_dev,
                 file_value,
                 from_file: (std_dev.is_finite() && std_dev > 0.0)
                     .then(|| (value - file_value) / std_dev),
-            }
-        })
+            },
+        )
 }
 
-/// The printed table: each base parameter's file value, identified value,
-/// relative deviation and distance from the file's value in deviations;
-/// then how many lie within 3, and each joint's noise and residual.
 /// The fit and what is said of it, as the table and identified.yaml show them.
 struct Outcome<'a> {
     fit: &'a Fit,
@@ -526,6 +517,10 @@ struct Outcome<'a> {
     warnings: &'a [String],
 }
 
+/// The printed table: each base parameter's file value, identified value,
+/// relative deviation and distance from the file's value in deviations;
+/// then how many lie within 3, and each joint's rows left out, noise,
+/// residual and what of it the samples' noise explains.
 fn printed(robot: &str, samples: usize, outcome: &Outcome) -> String {
     let (fit, file, explained) = (outcome.fit, outcome.file_values, outcome.explained);
     let mut out = format!(

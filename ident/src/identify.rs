@@ -75,6 +75,17 @@ pub struct Fit {
     pub left_out: Vec<usize>,
 }
 
+impl Fit {
+    /// Each value's standard deviation, in its own units.
+    pub fn std_dev(&self) -> Vec<f64> {
+        self.values
+            .iter()
+            .zip(&self.relative_std_dev)
+            .map(|(v, r)| v.abs() * r / 100.0)
+            .collect()
+    }
+}
+
 /// Why the data cannot be fitted.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum IdentifyError {
@@ -227,11 +238,7 @@ pub fn identify_prepared<R: BaseRegressor<N>, const N: usize>(
     let every_row = identify_base(model, samples)?;
     let sticks: Vec<bool> = (0..N)
         .map(|j| {
-            let name = format!("Fc{}", j + 1);
-            every_row
-                .names
-                .iter()
-                .position(|n| *n == name)
+            coulomb_column(&every_row.names, j)
                 // Above 3 of its deviations and above the joint's torque
                 // noise: a friction under the noise neither sticks the fit
                 // measurably nor is told from it (the deviations of
@@ -438,6 +445,13 @@ fn check_regressor(w: &DMatrix<f64>, n: usize) -> Result<(), IdentifyError> {
     Ok(())
 }
 
+/// The base parameter of joint `j`'s (0-based) Coulomb friction, `Fc{j+1}`
+/// as the generator names it, where it is one.
+fn coulomb_column(names: &[String], j: usize) -> Option<usize> {
+    let name = format!("Fc{}", j + 1);
+    names.iter().position(|n| *n == name)
+}
+
 /// W and y, sample by sample (row `s N + j` is joint j of sample s), the
 /// Coulomb columns `Fc1`.. (sgn(qd_j) on joint j's row, nothing on the
 /// others) from each sample's [`Observation::coulomb`].
@@ -448,8 +462,7 @@ fn observations<R: BaseRegressor<N>, const N: usize>(
     let mut w = base_observation_matrix(model, samples.iter().map(|o| (o.q, o.qd, o.qdd)));
     let names = model.base_names();
     for j in 0..N {
-        let name = format!("Fc{}", j + 1);
-        if let Some(c) = names.iter().position(|n| *n == name) {
+        if let Some(c) = coulomb_column(&names, j) {
             for (s, o) in samples.iter().enumerate() {
                 w[(s * N + j, c)] = o.coulomb[j];
             }

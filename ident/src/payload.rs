@@ -47,6 +47,24 @@ impl PayloadFit {
     }
 }
 
+/// [`identify_payload`] on prepared samples: each joint's rows near its
+/// reversals left out where the window was given (the robot's friction is
+/// its file's, so no first fit decides it).
+///
+/// # Errors
+/// As [`identify_payload`].
+pub fn identify_payload_prepared<R: PayloadRegressor<N>, const N: usize>(
+    model: &R,
+    prepared: &crate::measured::Prepared<N>,
+) -> Result<PayloadFit, IdentifyError> {
+    let samples = &prepared.observations;
+    if prepared.window_given {
+        identify_payload(model, samples, &prepared.sliding)
+    } else {
+        identify_payload(model, samples, &vec![[true; N]; samples.len()])
+    }
+}
+
 /// Fits a payload on `model`'s tool to `samples`, each joint's rows where
 /// `sliding[s][j]`.
 ///

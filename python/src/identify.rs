@@ -14,7 +14,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use projdyn_ident::excite::{excite_base, ExciteOptions, Workspace};
 use projdyn_ident::measured::{observations, Preparation};
 use projdyn_ident::noise::{explained, Explained};
-use projdyn_ident::payload::{identify_payload as fit_payload, PayloadFit};
+use projdyn_ident::payload::{identify_payload_prepared, PayloadFit};
 use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, PayloadRegressor};
 use projdyn_input::Table;
 use pyo3::exceptions::PyValueError;
@@ -120,12 +120,7 @@ impl WithModel for PayloadFitting {
     ) -> Result<Self::Out, String> {
         let Fitting { table, preparation } = self.0;
         let prepared = observations::<N>(&table, &preparation).map_err(|e| e.to_string())?;
-        let sliding = if prepared.window_given {
-            prepared.sliding.clone()
-        } else {
-            vec![[true; N]; prepared.observations.len()]
-        };
-        let fit = fit_payload(model, &prepared.observations, &sliding).map_err(|e| {
+        let fit = identify_payload_prepared(model, &prepared).map_err(|e| {
             match e.sample().and_then(|s| prepared.t.get(s)) {
                 Some(t) => format!("{ORIGIN}: at t = {t} s, {e}"),
                 None => format!("{ORIGIN}: {e}"),
@@ -219,15 +214,9 @@ pub(crate) fn identify<'py>(
         .map_err(|e| PyValueError::new_err(e.replace("--cutoff", "cutoff")))?;
     let out = PyDict::new(py);
     let fit = fitted.fit;
+    out.set_item("std_dev", PyArray1::from_vec(py, fit.std_dev()))?;
     out.set_item("names", fit.names)?;
-    out.set_item("values", PyArray1::from_vec(py, fit.values.clone()))?;
-    let std_dev: Vec<f64> = fit
-        .values
-        .iter()
-        .zip(&fit.relative_std_dev)
-        .map(|(v, r)| v.abs() * r / 100.0)
-        .collect();
-    out.set_item("std_dev", PyArray1::from_vec(py, std_dev))?;
+    out.set_item("values", PyArray1::from_vec(py, fit.values))?;
     out.set_item(
         "relative_std_dev",
         PyArray1::from_vec(py, fit.relative_std_dev),
@@ -339,13 +328,7 @@ pub(crate) fn identify_payload<'py>(
     let fit = &fitted.fit;
     out.set_item("names", fit.names.clone())?;
     out.set_item("values", PyArray1::from_vec(py, fit.values.clone()))?;
-    let std_dev: Vec<f64> = fit
-        .values
-        .iter()
-        .zip(&fit.relative_std_dev)
-        .map(|(v, r)| v.abs() * r / 100.0)
-        .collect();
-    out.set_item("std_dev", PyArray1::from_vec(py, std_dev))?;
+    out.set_item("std_dev", PyArray1::from_vec(py, fit.std_dev()))?;
     out.set_item("mass", fitted.payload.mass)?;
     out.set_item(
         "com",

@@ -193,11 +193,6 @@ pub(crate) fn identify<'py>(
     torque_lag: f64,
     reversal_window: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if reversal_window.is_some_and(|w| !(w.is_finite() && w >= 0.0)) {
-        return Err(PyValueError::new_err(
-            "reversal_window must be a number of seconds from 0",
-        ));
-    }
     let fitting = samples_fitting(
         &robot,
         (t, q, tau, qd, qdd),
@@ -273,6 +268,14 @@ fn samples_fitting(
                 "give qd and qdd together, or neither (then both are estimated from q)",
             ))
         }
+    }
+    if preparation
+        .reversal_window
+        .is_some_and(|w| !(w.is_finite() && w >= 0.0))
+    {
+        return Err(PyValueError::new_err(
+            "reversal_window must be a number of seconds from 0",
+        ));
     }
     if preparation.decimate == Some(0) {
         return Err(PyValueError::new_err(

@@ -106,6 +106,8 @@ def test_rows_near_reversals_are_left_out_where_asked(panda):
     assert (windowed["residual_rms"] < 1e-3 * rms + 1e-6).all()
     with pytest.raises(ValueError, match="reversal_window"):
         projdyn.identify(panda, e["t"], e["q"], tau, reversal_window=-1.0)
+    with pytest.raises(ValueError, match="reversal_window"):
+        projdyn.identify_payload(panda, e["t"], e["q"], tau, reversal_window=float("nan"))
 
 
 def test_a_payload_on_the_tool_comes_back_from_the_arms_torques(panda):

@@ -31,7 +31,7 @@
 //! ```
 
 use crate::identify::Observation;
-use crate::noise::{acceleration_gain, low_band_gain, sigma_above_cutoff, DataNoise};
+use crate::noise::{sigma_above_cutoff, DataNoise, Gains};
 use nalgebra::SVector;
 use projdyn_input::{Error, Table};
 
@@ -171,9 +171,10 @@ pub fn observations<const N: usize>(
             let edge = (3.0 * fs / fc).ceil() as usize;
             let white = ((0.4 * fs / fc).floor() as usize).max(1);
             let range = edge.min(t.len())..t.len().saturating_sub(edge);
+            let gains = Gains::of(cutoff, dt);
             let sigmas = |raw: &[Vec<f64>; N], low: &[Vec<f64>; N]| -> Option<Vec<f64>> {
                 (0..N)
-                    .map(|j| sigma_above_cutoff(&raw[j], &low[j], range.clone(), cutoff))
+                    .map(|j| sigma_above_cutoff(&raw[j], &low[j], range.clone(), gains.high))
                     .collect()
             };
             let noise = sigmas(&tau, &filtered_tau)
@@ -181,8 +182,8 @@ pub fn observations<const N: usize>(
                 .map(|(tau, q)| DataNoise {
                     tau,
                     q,
-                    tau_gain: low_band_gain(cutoff),
-                    qdd_gain: acceleration_gain(cutoff, dt),
+                    tau_gain: gains.low,
+                    qdd_gain: gains.acceleration,
                 });
             (
                 filtered,
@@ -308,9 +309,10 @@ fn given_noise<const N: usize>(
     }
     let edge = (3.0 / cutoff).ceil() as usize;
     let range = edge.min(t.len())..t.len().saturating_sub(edge);
+    let high_gain = Gains::of(cutoff, dt).high;
     let tau = tau
         .iter()
-        .map(|x| sigma_above_cutoff(x, &zero_phase_low_pass(x, cutoff), range.clone(), cutoff))
+        .map(|x| sigma_above_cutoff(x, &zero_phase_low_pass(x, cutoff), range.clone(), high_gain))
         .collect::<Option<Vec<f64>>>()?;
     Some(DataNoise {
         tau,

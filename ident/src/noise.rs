@@ -73,14 +73,14 @@ impl Explained {
     }
 }
 
-/// The white-noise sigma of `x` (a motion band-limited below `cutoff`, a
-/// fraction of the sampling rate) over the samples `range`, from what
-/// the low-pass `filtered` removed; `None` for fewer than 16 samples.
+/// The white-noise sigma of `x` (a motion band-limited below the cutoff)
+/// over the samples `range`, from what the low-pass `filtered` removed,
+/// `high_gain` its [`Gains::high`]; `None` for fewer than 16 samples.
 pub fn sigma_above_cutoff(
     x: &[f64],
     filtered: &[f64],
     range: std::ops::Range<usize>,
-    cutoff: f64,
+    high_gain: f64,
 ) -> Option<f64> {
     let mut removed: Vec<f64> = range
         .filter_map(|s| Some((x.get(s)? - filtered.get(s)?).abs()))
@@ -90,7 +90,7 @@ pub fn sigma_above_cutoff(
     }
     let middle = removed.len() / 2;
     let (_, median, _) = removed.select_nth_unstable_by(middle, f64::total_cmp);
-    Some(1.4826 * *median / high_band_gain(cutoff))
+    Some(1.4826 * *median / high_gain)
 }
 
 /// The zero-phase low-pass's impulse response at `cutoff`, centred.
@@ -102,26 +102,32 @@ fn impulse_response(cutoff: f64) -> (Vec<f64>, usize) {
     (zero_phase_low_pass(&delta, cutoff), half)
 }
 
-/// g_high: the RMS of white unit noise above the cutoff.
-pub fn high_band_gain(cutoff: f64) -> f64 {
-    let (h, centre) = impulse_response(cutoff);
-    let sum: f64 = h.iter().map(|v| v * v).sum();
-    (1.0 - 2.0 * h[centre] + sum).max(f64::MIN_POSITIVE).sqrt()
+/// What the zero-phase low-pass does to white unit noise, from one
+/// impulse response: its RMS above the cutoff (g_high), after the low-pass
+/// (g_tau), and in qdd differentiated twice from it (g_qdd, 1/s^2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// g_high: above the cutoff.
+    pub high: f64,
+    /// g_tau: after the low-pass.
+    pub low: f64,
+    /// g_qdd: qdd from q low-passed, then twice [`derivative`].
+    pub acceleration: f64,
 }
 
-/// g_tau: the RMS of white unit noise after the low-pass.
-pub fn low_band_gain(cutoff: f64) -> f64 {
-    let (h, _) = impulse_response(cutoff);
-    h.iter().map(|v| v * v).sum::<f64>().sqrt()
-}
-
-/// g_qdd: the RMS of qdd estimated from white unit noise on q sampled
-/// every `dt` s (low-pass at `cutoff`, then differentiated twice as
-/// [`derivative`]).
-pub fn acceleration_gain(cutoff: f64, dt: f64) -> f64 {
-    let (h, _) = impulse_response(cutoff);
-    let qdd = derivative(&derivative(&h, dt), dt);
-    qdd.iter().map(|v| v * v).sum::<f64>().sqrt()
+impl Gains {
+    /// The gains of the low-pass at `cutoff` (a fraction of the sampling
+    /// rate) for samples every `dt` s.
+    pub fn of(cutoff: f64, dt: f64) -> Self {
+        let (h, centre) = impulse_response(cutoff);
+        let rms = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let sum: f64 = h.iter().map(|v| v * v).sum();
+        Gains {
+            high: (1.0 - 2.0 * h[centre] + sum).max(f64::MIN_POSITIVE).sqrt(),
+            low: sum.sqrt(),
+            acceleration: rms(&derivative(&derivative(&h, dt), dt)),
+        }
+    }
 }
 
 /// Each joint's fit residual `residual_rms` beside what `noise` explains,
@@ -198,14 +204,15 @@ mod tests {
             .map(|k| 10.0 * (std::f64::consts::TAU * 0.5 * k as f64 / fs).sin() + 0.05 * noise[k])
             .collect();
         let filtered = zero_phase_low_pass(&x, cutoff);
-        let sigma = sigma_above_cutoff(&x, &filtered, 1000..19_000, cutoff).unwrap();
+        let gains = Gains::of(cutoff, 1.0 / fs);
+        let sigma = sigma_above_cutoff(&x, &filtered, 1000..19_000, gains.high).unwrap();
         assert!((sigma / 0.05 - 1.0).abs() < 0.03, "sigma {sigma}");
         // What the low-pass lets through of the noise: as g_tau says.
         let passed: Vec<f64> = (1000..19_000)
             .map(|k| filtered[k] - 10.0 * (std::f64::consts::TAU * 0.5 * k as f64 / fs).sin())
             .collect();
         let rms = (passed.iter().map(|v| v * v).sum::<f64>() / passed.len() as f64).sqrt();
-        let predicted = 0.05 * low_band_gain(cutoff);
+        let predicted = 0.05 * gains.low;
         assert!(
             (rms / predicted - 1.0).abs() < 0.15,
             "{rms} through the filter, predicted {predicted}"
@@ -219,7 +226,7 @@ mod tests {
         let qdd = derivative(&derivative(&zero_phase_low_pass(&noise, cutoff), dt), dt);
         let middle = &qdd[2000..38_000];
         let rms = (middle.iter().map(|v| v * v).sum::<f64>() / middle.len() as f64).sqrt();
-        let gain = acceleration_gain(cutoff, dt);
+        let gain = Gains::of(cutoff, dt).acceleration;
         assert!((rms / gain - 1.0).abs() < 0.1, "{rms} against {gain}");
     }
 

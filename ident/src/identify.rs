@@ -73,6 +73,11 @@ pub struct Fit {
     pub residual_rms: Vec<f64>,
     /// Each joint's rows left out of the fit (near its velocity reversals).
     pub left_out: Vec<usize>,
+    /// The inverse of the values' covariance, `G^T G / s^2` (B x B): how
+    /// far other values are from these, in the data's own measure
+    /// (`d^T information d` is chi-squared with B degrees of freedom for
+    /// the true values).
+    pub information: DMatrix<f64>,
 }
 
 impl Fit {
@@ -344,7 +349,9 @@ pub(crate) fn fit_rows<const N: usize>(
     let theta = solve(&g, &y_w);
     let weighted_residual = &g * &theta - &y_w;
     let s2 = weighted_residual.norm_squared() / (w.nrows().saturating_sub(b).max(1)) as f64;
-    let covariance = (g.transpose() * &g)
+    let gram = g.transpose() * &g;
+    let information = &gram / s2.max(f64::MIN_POSITIVE);
+    let covariance = gram
         .try_inverse()
         .unwrap_or_else(|| DMatrix::from_element(b, b, f64::NAN))
         * s2;
@@ -373,6 +380,7 @@ pub(crate) fn fit_rows<const N: usize>(
         .collect();
     Ok(Fit {
         left_out,
+        information,
         names,
         values: theta.iter().copied().collect(),
         relative_std_dev,

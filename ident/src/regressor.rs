@@ -16,6 +16,13 @@ pub trait BaseRegressor<const N: usize>: RobotModel<N> {
     /// The base parameters of the model's own file.
     fn base_values(&self) -> Vec<f64>;
 
+    /// The model file's standard parameters (14 per joint,
+    /// [`projdyn::parameters`] order).
+    fn standard_values(&self) -> Vec<f64>;
+
+    /// Each base parameter as `(standard index, coefficient)` terms.
+    fn base_combinations(&self) -> Vec<Vec<(usize, f64)>>;
+
     /// Y_b at (q, qd, qdd), written column by column into `out` (N B entries).
     fn fill_base_regressor(
         &self,
@@ -141,19 +148,30 @@ where
 /// parameter count is known only at run time (one loaded from its file).
 pub struct WithBase<M, F> {
     model: M,
-    names: Vec<String>,
-    values: Vec<f64>,
+    parameters: Parameters,
     fill: F,
 }
 
+/// A model's parameters as its file gives them, counts known at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters {
+    /// The base parameters' names.
+    pub base_names: Vec<String>,
+    /// The base parameters' values.
+    pub base_values: Vec<f64>,
+    /// The standard parameters' values (14 per joint).
+    pub standard_values: Vec<f64>,
+    /// Each base parameter as `(standard index, coefficient)` terms.
+    pub combinations: Vec<Vec<(usize, f64)>>,
+}
+
 impl<M, F> WithBase<M, F> {
-    /// `model` with base parameters `names` (their file values `values`)
-    /// and `fill(q, qd, qdd, out)` writing Y_b column by column.
-    pub fn new(model: M, names: Vec<String>, values: Vec<f64>, fill: F) -> Self {
+    /// `model` with its `parameters` and `fill(q, qd, qdd, out)` writing
+    /// Y_b column by column.
+    pub fn new(model: M, parameters: Parameters, fill: F) -> Self {
         WithBase {
             model,
-            names,
-            values,
+            parameters,
             fill,
         }
     }
@@ -172,11 +190,19 @@ where
     F: Fn(&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>, &mut [f64]),
 {
     fn base_names(&self) -> Vec<String> {
-        self.names.clone()
+        self.parameters.base_names.clone()
     }
 
     fn base_values(&self) -> Vec<f64> {
-        self.values.clone()
+        self.parameters.base_values.clone()
+    }
+
+    fn standard_values(&self) -> Vec<f64> {
+        self.parameters.standard_values.clone()
+    }
+
+    fn base_combinations(&self) -> Vec<Vec<(usize, f64)>> {
+        self.parameters.combinations.clone()
     }
 
     fn fill_base_regressor(
@@ -206,6 +232,18 @@ where
         self.0.base_parameters().to_vec()
     }
 
+    fn standard_values(&self) -> Vec<f64> {
+        self.0.standard_parameters().to_vec()
+    }
+
+    fn base_combinations(&self) -> Vec<Vec<(usize, f64)>> {
+        self.0
+            .base_parameter_combinations()
+            .iter()
+            .map(|terms| terms.to_vec())
+            .collect()
+    }
+
     fn fill_base_regressor(
         &self,
         q: &SVector<f64, N>,
@@ -229,8 +267,12 @@ pub fn loaded<const N: usize>(
     robot: &std::sync::Arc<projdyn_jit::Robot>,
 ) -> Result<impl BaseRegressor<N> + PayloadRegressor<N> + Send + Sync, projdyn_jit::Error> {
     let typed = projdyn_jit::Typed::<N>::new(robot.clone())?;
-    let names = robot.base_parameter_names().to_vec();
-    let values = robot.base_parameters().to_vec();
+    let parameters = Parameters {
+        base_names: robot.base_parameter_names().to_vec(),
+        base_values: robot.base_parameters().to_vec(),
+        standard_values: robot.standard_parameters().to_vec(),
+        combinations: robot.base_parameter_combinations().to_vec(),
+    };
     let code = robot.clone();
     let fill =
         move |q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>, out: &mut [f64]| {
@@ -242,5 +284,5 @@ pub fn loaded<const N: usize>(
                 out.fill(f64::NAN);
             }
         };
-    Ok(WithBase::new(typed, names, values, fill))
+    Ok(WithBase::new(typed, parameters, fill))
 }

@@ -124,7 +124,16 @@ impl Inertia {
     pub fn combined(&self, other: &Inertia) -> Inertia {
         let mass = self.mass + other.mass;
         if mass == 0.0 {
-            return Inertia::ZERO;
+            // No centre of mass; a massless body's rotational inertia (a
+            // rotor's, the PUMA's waist) is the same about every point.
+            let about_com = std::array::from_fn(|i| {
+                std::array::from_fn(|j| self.about_com[i][j] + other.about_com[i][j])
+            });
+            return Inertia {
+                mass,
+                com: [0.0; 3],
+                about_com,
+            };
         }
         let com: [f64; 3] =
             [0, 1, 2].map(|i| (self.mass * self.com[i] + other.mass * other.com[i]) / mass);
@@ -269,5 +278,16 @@ mod tests {
         assert_eq!(both.about_com[1][1], 2.0);
         assert_eq!(both.about_com[2][2], 2.0);
         assert_eq!(both.about_com[0][0], 0.0);
+    }
+
+    /// A rotor without mass (the PUMA's waist: only Izz) keeps its inertia
+    /// when a massless link, such as a URDF's tool frame, rides on it.
+    #[test]
+    fn a_massless_rotor_keeps_its_inertia_beside_a_massless_link() {
+        let mut rotor = Inertia::ZERO;
+        rotor.about_com[2][2] = 0.35;
+        let both = rotor.combined(&Inertia::ZERO);
+        assert_eq!(both.mass, 0.0);
+        assert_eq!(both.about_com[2][2], 0.35);
     }
 }

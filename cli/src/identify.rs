@@ -7,6 +7,7 @@ use nalgebra::{DMatrix, DVector, SVector};
 use projdyn_ident::measured::{observations, Preparation, MAX_CSV_BYTES};
 use projdyn_ident::noise::{explained, Explained};
 use projdyn_ident::payload::identify_payload_prepared;
+use projdyn_ident::physical::Consistent;
 use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, Observation, PayloadRegressor};
 use projdyn_input::table::read_csv;
 use projdyn_input::{atomic::AtomicFile, Error, ErrorKind, Table};
@@ -26,6 +27,8 @@ pub(crate) struct Arguments {
     validation: Option<PathBuf>,
     /// Fit a payload on the tool, the robot's parameters as its file has them.
     payload: bool,
+    /// Also the physically consistent parameters nearest the fit, as a robot file.
+    physical: bool,
 }
 
 /// Parses the arguments after `identify`.
@@ -39,6 +42,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         preparation: Preparation::default(),
         validation: None,
         payload: false,
+        physical: false,
     };
     let mut output_given = false;
     while let Some(arg) = args.next() {
@@ -72,6 +76,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                 }
             }
             "--payload" => parsed.payload = true,
+            "--physical" => parsed.physical = true,
             "--validate" => {
                 parsed.validation = Some(
                     args.next()
@@ -118,6 +123,12 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
     if args.payload && args.validation.is_some() {
         eprintln!(
             "error: --validate checks a fit of the base parameters; it does not go with --payload"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    if args.payload && args.physical {
+        eprintln!(
+            "error: --physical makes a fit of the robot's parameters consistent; --payload fits a payload with the robot's known"
         );
         return Ok(ExitCode::from(2));
     }
@@ -195,15 +206,21 @@ fn run(args: &Arguments) -> Result<Identified, Error> {
         let loaded = crate::robots::load(robot, tip)?;
         let table = read(csv)?;
         let validation = validation.map(read).transpose()?;
+        let physical = args.physical.then(|| loaded.clone());
         return crate::robots::dispatch_loaded!(loaded, model, N => {
             if payload {
                 fit_payload::<_, N>(&model, &table, preparation)
             } else {
-                fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation)
+                fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation, physical.as_deref())
             }
         });
     }
     crate::robots::ensure_bundled(robot)?;
+    let physical = match args.physical {
+        true => Some(crate::robots::load_bundled(robot)?),
+        false => None,
+    };
+    let physical = physical.as_deref();
     let table = read(csv)?;
     let validation = validation.map(read).transpose()?;
     macro_rules! dispatch {
@@ -226,6 +243,7 @@ fn run(args: &Arguments) -> Result<Identified, Error> {
                     &table,
                     validation.as_ref(),
                     preparation,
+                    physical,
                 );
             }
         };
@@ -234,11 +252,14 @@ fn run(args: &Arguments) -> Result<Identified, Error> {
     unreachable!("robot `{robot}` is bundled but not dispatched")
 }
 
+/// Fits `model` to the samples of `table`; with `physical` (the robot
+/// loaded from its file), also the consistent parameters as a robot file.
 fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     table: &Table,
     validation: Option<&Table>,
     preparation: &Preparation,
+    physical: Option<&projdyn_jit::Robot>,
 ) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
@@ -261,18 +282,11 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         }
         Error::invalid(&table.file, "", message)
     })?;
-    let theta = DVector::from_iterator(fit.values.len(), fit.values.iter().copied());
-    let mut block = vec![0.0; N * fit.values.len()];
-    let mut y_b = DMatrix::zeros(N, fit.values.len());
     let measured: Vec<Vec<f64>> = samples
         .iter()
         .map(|o| o.tau.iter().copied().collect())
         .collect();
-    let mut predict = |o: &Observation<N>| {
-        model.fill_base_regressor(&o.q, &o.qd, &o.qdd, &mut block);
-        y_b.copy_from_slice(&block);
-        SVector::<f64, N>::from_iterator((&y_b * &theta).iter().copied())
-    };
+    let mut predict = predictor(model, &fit.values);
     let predicted: Vec<Vec<f64>> = samples
         .iter()
         .map(|o| predict(o).iter().copied().collect())
@@ -315,18 +329,156 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         prepared.decimate,
         &outcome,
     );
+    let samples_file = table.file.clone();
     let mut table = printed(model.name(), samples.len(), &outcome);
     if let Some(v) = &validated {
         v.write(&mut table, &mut yaml);
     }
+    let mut files = vec![("prediction.png", figure)];
+    let mut warnings = warnings;
+    if let Some(robot) = physical {
+        let physical = made_physical(model, &fit, robot, &prepared, &samples_file)?;
+        physical.write(&mut table, &mut yaml, &mut warnings);
+        files.push(("physical.urdf", physical.urdf.into_bytes()));
+        files.push(("physical.yaml", physical.yaml.into_bytes()));
+    }
+    files.push(("identified.yaml", yaml.into_bytes()));
     Ok(Identified {
         table,
-        files: vec![
-            ("prediction.png", figure),
-            ("identified.yaml", yaml.into_bytes()),
-        ],
+        files,
         warnings,
     })
+}
+
+/// Y_b(q, qd, qdd) theta for each sample: a model's torques at base parameters `theta`.
+fn predictor<'a, R: BaseRegressor<N>, const N: usize>(
+    model: &'a R,
+    theta: &[f64],
+) -> impl FnMut(&Observation<N>) -> SVector<f64, N> + 'a {
+    let theta = DVector::from_column_slice(theta);
+    let mut block = vec![0.0; N * theta.len()];
+    let mut y_b = DMatrix::zeros(N, theta.len());
+    move |o: &Observation<N>| {
+        model.fill_base_regressor(&o.q, &o.qd, &o.qdd, &mut block);
+        y_b.copy_from_slice(&block);
+        SVector::<f64, N>::from_iterator((&y_b * &theta).iter().copied())
+    }
+}
+
+/// The physically consistent parameters nearest a fit, written as a robot file.
+struct Physical {
+    consistent: Consistent,
+    /// The robot with them: its bodies and actuators.
+    chain: projdyn_codegen::chain::Chain,
+    /// The base parameters' names.
+    names: Vec<String>,
+    /// Each joint's RMS torque residual of the fit and of the consistent
+    /// parameters, over the rows the fit took.
+    residual: Vec<(f64, f64)>,
+    /// Each base parameter's move from the fit, in its deviations.
+    moves: Vec<f64>,
+    yaml: String,
+    urdf: String,
+}
+
+/// The consistent parameters nearest `fit` of `model`, `robot` its file
+/// loaded (for the chain to write).
+fn made_physical<R: BaseRegressor<N>, const N: usize>(
+    model: &R,
+    fit: &Fit,
+    robot: &projdyn_jit::Robot,
+    prepared: &projdyn_ident::measured::Prepared<N>,
+    samples_file: &str,
+) -> Result<Physical, Error> {
+    let fail = |e: String| Error::invalid(samples_file, "", e);
+    let consistent =
+        projdyn_ident::physical::consistent(model, fit).map_err(|e| fail(e.to_string()))?;
+    let chain = robot
+        .reparameterized(&consistent.standard)
+        .map_err(|e| {
+            fail(format!(
+                "the consistent parameters do not make a robot: {e}"
+            ))
+        })?
+        .chain()
+        .clone();
+    let (samples, sliding) = (&prepared.observations, &prepared.sliding);
+    let fitted = prediction_rms(samples, sliding, predictor(model, &fit.values));
+    let made = prediction_rms(samples, sliding, predictor(model, &consistent.base));
+    let name = format!("{}_physical", chain.name);
+    let header = format!(
+        "# projdyn identify --physical: {}'s physically consistent parameters nearest the fit to {samples_file}\n# (chi-squared {:.4e} from the fit; the robot file's own values {:.4e})\n",
+        model.name(),
+        consistent.chi_squared,
+        consistent.file_chi_squared
+    );
+    let (yaml, urdf) = crate::robot_file::robot_files(&chain, &name, &header, "physical.urdf");
+    Ok(Physical {
+        moves: consistent.std_devs_from_fit(fit),
+        names: fit.names.clone(),
+        residual: fitted.into_iter().zip(made).collect(),
+        consistent,
+        chain,
+        yaml,
+        urdf,
+    })
+}
+
+impl Physical {
+    /// Appends the consistent parameters to the table and identified.yaml;
+    /// a warning where the search stopped short.
+    fn write(&self, table: &mut String, yaml: &mut String, warnings: &mut Vec<String>) {
+        let c = &self.consistent;
+        let (worst, by) = self
+            .moves
+            .iter()
+            .enumerate()
+            .fold((0, 0.0_f64), |(w, m), (i, d)| {
+                if d.abs() > m.abs() {
+                    (i, *d)
+                } else {
+                    (w, m)
+                }
+            });
+        let worst_name = self.names.get(worst).map_or("-", String::as_str);
+        let _ = write!(
+            table,
+            "\nphysically consistent parameters (physical.yaml, physical.urdf): chi-squared {:.4e} from the fit over {} base parameters (the robot file's values: {:.4e}); the largest move {worst_name} by {by:+.2} std devs; {} Newton steps\n\n| joint | mass (kg) | centre of mass (m, body frame) | armature | viscous | Coulomb | residual RMS, fit | residual RMS, consistent |\n|---|---|---|---|---|---|---|---|\n",
+            c.chi_squared,
+            c.base.len(),
+            c.file_chi_squared,
+            c.steps
+        );
+        let _ = write!(
+            yaml,
+            "physical:\n  robot_file: physical.yaml\n  chi_squared: {:e}\n  file_chi_squared: {:e}\n  steps: {}\n  converged: {}\n  joints:\n",
+            c.chi_squared, c.file_chi_squared, c.steps, c.converged
+        );
+        for (j, (body, (fitted, made))) in self.chain.bodies.iter().zip(&self.residual).enumerate()
+        {
+            let (i, a) = (&body.inertia, &body.actuator);
+            let [x, y, z] = i.com;
+            let _ = writeln!(
+                table,
+                "| {} {} | {:.4} | ({x:.4}, {y:.4}, {z:.4}) | {:.3e} | {:.3e} | {:.3e} | {fitted:.4e} | {made:.4e} |",
+                j + 1,
+                body.name,
+                i.mass,
+                a.armature,
+                a.friction.viscous,
+                a.friction.coulomb
+            );
+            let _ = writeln!(
+                yaml,
+                "    - {{ joint: {}, mass: {:e}, residual_rms_fit: {fitted:e}, residual_rms: {made:e} }}",
+                j + 1,
+                i.mass
+            );
+        }
+        if !c.converged {
+            warnings.push(format!("the search for consistent parameters stopped after {} steps short of its tolerance: they are consistent, maybe not the nearest", c.steps));
+        }
+    }
 }
 
 /// Fits a payload on `model`'s tool to the samples of `table`, the robot's

@@ -12,6 +12,7 @@
 mod eval;
 mod excite;
 mod identify;
+mod robot_file;
 mod robots;
 mod simulate;
 
@@ -21,7 +22,7 @@ use std::process::ExitCode;
 
 pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
        projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
-                        [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>] [--payload]
+                        [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>] [--payload | --physical]
        projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
                       [--box <xmin,ymin,zmin,xmax,ymax,zmax>] [--above <z>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
@@ -48,6 +49,11 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   --payload: fits instead the 10 parameters of a payload on the tool (mass, centre
   of mass, inertia), the robot's own parameters as its file has them; writes
   <output>/payload.yaml.
+  --physical: also the physically consistent standard parameters nearest the fit
+  (every body's pseudo-inertia positive definite, armature and friction positive;
+  the robot file's values decide what the data cannot see), written as a robot
+  file, <output>/physical.yaml and the physical.urdf it names, that the generator
+  and the run-time loader read as they are; prints how far they are from the fit.
   Writes <output>/identified.yaml and <output>/prediction.png (default out/identify)
   and prints the parameters with their relative standard deviations.
   Exit code: 0 fitted, 2 bad input or data that cannot be fitted.

@@ -61,6 +61,28 @@ pub(crate) fn is_robot_file(robot: &str) -> bool {
 /// their code in the binary.
 pub(crate) const MAX_LOADED_DOF: usize = projdyn_jit::MAX_TYPED_DOF;
 
+/// The file a bundled robot was generated from, loaded at run time: for
+/// what needs its chain (a consistent fit written as a robot file).
+///
+/// # Errors
+/// The file is not on this machine (the binary was built elsewhere), or
+/// does not load.
+pub(crate) fn load_bundled(robot: &str) -> Result<std::sync::Arc<projdyn_jit::Robot>, Error> {
+    let file = projdyn_robots::ROBOT_FILES
+        .iter()
+        .find(|(name, _)| *name == robot)
+        .map(|(_, file)| *file)
+        .unwrap_or_default();
+    if !std::path::Path::new(file).is_file() {
+        return Err(Error::invalid(
+            robot,
+            "",
+            format!("the bundled robot's file ({file}) is not on this machine; name the robot file instead (path/to/{robot}.yaml)"),
+        ));
+    }
+    load(file, None)
+}
+
 /// A robot file loaded at run time (projdyn-jit), for a command.
 pub(crate) fn load(
     robot: &str,

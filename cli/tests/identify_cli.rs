@@ -277,6 +277,106 @@ fn a_payload_on_the_tool_is_identified_from_the_motion() {
     assert_eq!(refused.status.code(), Some(2));
 }
 
+/// `--physical`: the consistent parameters nearest the fit, as a robot
+/// file that the run-time loader and the generator read as they are. The
+/// Panda's file has no friction, so the fit finds some below zero; the
+/// written robot's bodies are rigid bodies, its friction is not negative,
+/// it predicts the torques as well as the fit (to a few percent), and it
+/// lies no further from the fit than the truth.
+#[test]
+fn a_physical_fit_is_written_as_a_robot_file_both_front_ends_read() {
+    let dir = scratch("identify-physical");
+    let csv = dir.join("samples.csv");
+    std::fs::write(&csv, samples_csv()).unwrap();
+    let out = dir.join("out");
+    let run = identify(&[
+        "panda",
+        csv.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--physical",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("physically consistent parameters"),
+        "{stdout}"
+    );
+    let yaml: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(out.join("identified.yaml")).unwrap())
+            .unwrap();
+    let physical = &yaml["physical"];
+    assert_eq!(physical["converged"].as_bool(), Some(true), "{physical:?}");
+    let (chi, file_chi) = (
+        physical["chi_squared"].as_f64().unwrap(),
+        physical["file_chi_squared"].as_f64().unwrap(),
+    );
+    assert!(
+        chi <= file_chi,
+        "chi-squared {chi} against the truth's {file_chi}"
+    );
+    for joint in physical["joints"].as_sequence().unwrap() {
+        let (fit, made) = (
+            joint["residual_rms_fit"].as_f64().unwrap(),
+            joint["residual_rms"].as_f64().unwrap(),
+        );
+        assert!(made <= 1.05 * fit, "{joint:?}");
+    }
+    let file = out.join("physical.yaml");
+    let display = file.display().to_string();
+    let loaded =
+        projdyn_jit::Robot::load(&file, &display, &projdyn_jit::LoadOptions::default()).unwrap();
+    assert!(loaded.warnings().is_empty(), "{:?}", loaded.warnings());
+    assert_eq!(loaded.name(), "panda_physical");
+    assert_eq!(
+        projdyn_ident::physical::check_physical(loaded.standard_parameters()),
+        Ok(())
+    );
+    // The loaded robot's base parameters: each within 3 of the fit's
+    // deviations of the fit, and at least as many within 3 of the truth as
+    // the fit's own (estimated qd and qdd bias a few of the fit's).
+    let truth = Panda.base_parameters();
+    let parameters = yaml["base_parameters"].as_sequence().unwrap();
+    let (mut fit_within, mut within) = (0, 0);
+    for ((p, value), truth) in parameters.iter().zip(loaded.base_parameters()).zip(truth) {
+        let fitted = p["value"].as_f64().unwrap();
+        let relative = p["relative_std_dev_percent"]
+            .as_f64()
+            .unwrap_or(f64::INFINITY);
+        let sd = fitted.abs() * relative / 100.0;
+        if !sd.is_finite() {
+            continue;
+        }
+        assert!(
+            (value - fitted).abs() <= 3.0 * sd + 1e-12,
+            "{}: {value} against the fit's {fitted} (sd {sd:e})",
+            p["name"].as_str().unwrap()
+        );
+        fit_within += usize::from((fitted - truth).abs() <= 3.0 * sd);
+        within += usize::from((value - truth).abs() <= 3.0 * sd);
+    }
+    assert!(
+        within >= fit_within,
+        "{within} within 3 sd of the truth, the fit {fit_within}"
+    );
+    // The generator, strict: a warning (a triangle inequality broken) would fail.
+    let strict = projdyn_codegen::Options {
+        strict: true,
+        tip: None,
+    };
+    let generated = projdyn_codegen::generate_file(&file, &display, &strict).unwrap();
+    assert_eq!(generated.chain.name, "panda_physical");
+    assert!(generated.source.contains("pub fn inverse_dynamics"));
+    // A payload fit keeps the robot's parameters: nothing to make consistent.
+    let both = identify(&["panda", csv.to_str().unwrap(), "--physical", "--payload"]);
+    assert_eq!(both.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&both.stderr).lines().count(), 1);
+}
+
 #[test]
 fn bad_samples_exit_2_with_one_line() {
     let dir = scratch("identify-bad");

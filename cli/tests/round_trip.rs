@@ -3,7 +3,8 @@
 //! simulate` runs the robot along them with encoder and torque noise, and
 //! `projdyn identify` fits the first run's positions and torques (qd and
 //! qdd estimated) and predicts the second's torques; then the identified
-//! model drives the robot (its file the plant) along the second again.
+//! model drives the robot (its file the plant) along the second again, and
+//! so does the physically consistent one (`--physical`: a robot file).
 //!
 //! What must come back: the base parameters the fit says it determines
 //! (relative standard deviation under 1 %) lie within 1 % of the robot
@@ -49,6 +50,8 @@ struct Outcome {
     /// Steady tracking error (rad) along the second trajectory with the
     /// robot file as the controller's model, and with the identified one.
     tracking: (f64, f64),
+    /// The same with the physically consistent robot file as the model.
+    tracking_physical: f64,
 }
 
 /// The worst steady error of `scenario`'s row in a results table.
@@ -106,6 +109,7 @@ fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
         "-0.0005",
         "--validate",
         path(&validation),
+        "--physical",
     ]);
     let yaml: serde_yaml::Value =
         serde_yaml::from_str(&std::fs::read_to_string(fit.join("identified.yaml")).unwrap())
@@ -163,11 +167,28 @@ fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
             &format!("{robot}_identified_model"),
         ),
     );
+    // The consistent fit as a robot file: the controller's model by its path.
+    let physical_run = dir.join(format!("{robot}_physical_model.yaml"));
+    std::fs::write(&physical_run, format!("{text}model: fit/physical.yaml\n")).unwrap();
+    let sim_physical = dir.join("sim-physical");
+    let table = projdyn(&[
+        "simulate",
+        path(&physical_run),
+        "-o",
+        path(&sim_physical),
+        "--no-plots",
+    ]);
+    assert!(table.contains("fit/physical.yaml"), "{table}");
+    let tracking_physical = steady_error(
+        &sim_physical.join("results.md"),
+        &format!("{robot}_physical_model"),
+    );
     Outcome {
         determined,
         within_1,
         prediction_over_noise,
         tracking,
+        tracking_physical,
     }
 }
 
@@ -177,12 +198,19 @@ fn report(robot: &str, outcome: &Outcome) {
         outcome.determined, outcome.within_1, outcome.prediction_over_noise
     );
     let (exact, identified) = outcome.tracking;
-    eprintln!("{robot}: steady tracking error {exact:.3e} rad with the file's model, {identified:.3e} with the identified one");
+    let physical = outcome.tracking_physical;
+    eprintln!("{robot}: steady tracking error {exact:.3e} rad with the file's model, {identified:.3e} with the identified one, {physical:.3e} with the consistent one");
     // What the fit leaves undetermined is what the trajectory hardly
     // excites: tracking it costs no more than a tenth more error.
     assert!(
         identified <= 1.1 * exact,
         "{robot}: the identified model tracks with {identified:e} against {exact:e}"
+    );
+    // The consistent model differs from the fit by a few of its
+    // deviations at most: it tracks as well, within the same tenth.
+    assert!(
+        physical <= 1.1 * exact,
+        "{robot}: the consistent model tracks with {physical:e} against {exact:e}"
     );
     for (j, ratio) in outcome.prediction_over_noise.iter().enumerate() {
         assert!(

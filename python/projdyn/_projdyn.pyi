@@ -33,7 +33,7 @@ def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
     the runner refuses (file, line:col, field) or a run that cannot go on
     (the time and the reason)."""
 
-def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:
+def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None, torque_lag: float = 0.0, reversal_window: Optional[float] = None, physical: bool = False) -> Dict[str, Any]:
     """Fits the robot's base parameters to measured torques (weighted least
     squares, Gautier 1990; the method of `projdyn identify`): `t` (k,) in s,
     uniformly spaced unless `qd` and `qdd` are given; `q`, `tau` (k, dof)
@@ -50,7 +50,16 @@ def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Op
     deviation, its units) and `relative_std_dev` (the same over the value's
     magnitude, in %, as `projdyn identify` prints it), `condition` (of the weighted
     observation matrix), `joint_sigma` and `residual_rms` per joint (N m),
-    `t` of the samples kept and `decimate`. Raises ValueError naming the
+    `t` of the samples kept and `decimate`. With `physical=True` (as
+    `projdyn identify --physical`), also `physical`: a dict of the
+    physically consistent standard parameters nearest the fit, `standard`
+    (standard_parameter_count,) in `standard_parameter_names` order (every
+    body's pseudo-inertia positive definite, armature and friction
+    positive; the robot file's values decide what the data cannot see),
+    their `base` parameters, `chi_squared` (their distance from the fit in
+    its own measure; the robot file's: `file_chi_squared`), `steps` and
+    `converged`; `robot.with_standard_parameters(physical["standard"])` is
+    that robot. Raises ValueError naming the
     argument or the sample (by its time) for bad shapes, non-finite values,
     too few samples or motion that does not excite every base parameter."""
 
@@ -170,6 +179,18 @@ class Robot:
         Raises ValueError for a shape other than (base_parameter_count,), a
         value that is not finite, or values that make no robot (a mass that
         is not positive once the hidden parameters are added back)."""
+    def with_standard_parameters(self, standard: ArrayLike) -> Robot:
+        """This robot with the standard parameters `standard`
+        (standard_parameter_count,), 14 per joint in
+        `standard_parameter_names` order (the inertia about each body
+        frame's origin, first moment, mass, armature, viscous, Coulomb and
+        offset friction), as `projdyn.identify(..., physical=True)` returns
+        them, or a file's perturbed: the same kinematics, their dynamics.
+        Compiled in memory like `Robot(path)`; a bundled robot is rebuilt
+        from its robot file.
+
+        Raises ValueError for a shape other than (standard_parameter_count,),
+        a value that is not finite, or a first moment on a body of zero mass."""
     def forward_kinematics(self, q: ArrayLike) -> Array:
         """Tool frame in the base frame (4, 4): a homogeneous transform, position in m."""
     def jacobian(self, q: ArrayLike) -> Array:

@@ -15,6 +15,7 @@ use projdyn_ident::excite::{excite_base, ExciteOptions, Workspace};
 use projdyn_ident::measured::{observations, Preparation};
 use projdyn_ident::noise::{explained, Explained};
 use projdyn_ident::payload::{identify_payload_prepared, PayloadFit};
+use projdyn_ident::physical::{consistent, Consistent};
 use projdyn_ident::{identify_prepared, BaseRegressor, Fit, Linear, PayloadRegressor};
 use projdyn_input::Table;
 use pyo3::exceptions::PyValueError;
@@ -70,10 +71,13 @@ fn with_base_regressor<W: WithModel>(source: &Source, work: W) -> Result<W::Out,
 struct Fitting {
     table: Table,
     preparation: Preparation,
+    /// Also the physically consistent parameters nearest the fit.
+    physical: bool,
 }
 
 /// The fit and the times of the samples it kept.
 struct Fitted {
+    consistent: Option<Consistent>,
     fit: Fit,
     t: Vec<f64>,
     decimate: usize,
@@ -100,7 +104,12 @@ impl WithModel for Fitting {
             .noise
             .as_ref()
             .map(|noise| explained(model, &prepared.observations, &fit.residual_rms, noise));
+        let consistent = match self.physical {
+            true => Some(consistent(model, &fit).map_err(|e| format!("{ORIGIN}: {e}"))?),
+            false => None,
+        };
         Ok(Fitted {
+            consistent,
             fit,
             t: prepared.t,
             decimate: prepared.decimate,
@@ -118,7 +127,9 @@ impl WithModel for PayloadFitting {
         self,
         model: &R,
     ) -> Result<Self::Out, String> {
-        let Fitting { table, preparation } = self.0;
+        let Fitting {
+            table, preparation, ..
+        } = self.0;
         let prepared = observations::<N>(&table, &preparation).map_err(|e| e.to_string())?;
         let fit = identify_payload_prepared(model, &prepared).map_err(|e| {
             match e.sample().and_then(|s| prepared.t.get(s)) {
@@ -174,11 +185,20 @@ fn matrix(
 /// deviation, its units) and `relative_std_dev` (the same over the value's
 /// magnitude, in %, as `projdyn identify` prints it), `condition` (of the weighted
 /// observation matrix), `joint_sigma` and `residual_rms` per joint (N m),
-/// `t` of the samples kept and `decimate`. Raises ValueError naming the
+/// `t` of the samples kept and `decimate`. With `physical=True` (as
+/// `projdyn identify --physical`), also `physical`: a dict of the
+/// physically consistent standard parameters nearest the fit, `standard`
+/// (standard_parameter_count,) in `standard_parameter_names` order (every
+/// body's pseudo-inertia positive definite, armature and friction
+/// positive; the robot file's values decide what the data cannot see),
+/// their `base` parameters, `chi_squared` (their distance from the fit in
+/// its own measure; the robot file's: `file_chi_squared`), `steps` and
+/// `converged`; `robot.with_standard_parameters(physical["standard"])` is
+/// that robot. Raises ValueError naming the
 /// argument or the sample (by its time) for bad shapes, non-finite values,
 /// too few samples or motion that does not excite every base parameter.
 #[pyfunction]
-#[pyo3(signature = (robot, t, q, tau, *, qd=None, qdd=None, cutoff=10.0, decimate=None, torque_lag=0.0, reversal_window=None))]
+#[pyo3(signature = (robot, t, q, tau, *, qd=None, qdd=None, cutoff=10.0, decimate=None, torque_lag=0.0, reversal_window=None, physical=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn identify<'py>(
     py: Python<'py>,
@@ -192,8 +212,9 @@ pub(crate) fn identify<'py>(
     decimate: Option<usize>,
     torque_lag: f64,
     reversal_window: Option<f64>,
+    physical: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let fitting = samples_fitting(
+    let mut fitting = samples_fitting(
         &robot,
         (t, q, tau, qd, qdd),
         Preparation {
@@ -203,6 +224,7 @@ pub(crate) fn identify<'py>(
             reversal_window,
         },
     )?;
+    fitting.physical = physical;
     let source = robot.source().clone();
     let fitted = py
         .detach(|| with_base_regressor(&source, fitting))
@@ -234,6 +256,16 @@ pub(crate) fn identify<'py>(
     out.set_item("well_above_noise", PyArray1::from_vec(py, well_above))?;
     out.set_item("t", PyArray1::from_vec(py, fitted.t))?;
     out.set_item("decimate", fitted.decimate)?;
+    if let Some(c) = fitted.consistent {
+        let physical = PyDict::new(py);
+        physical.set_item("standard", PyArray1::from_vec(py, c.standard))?;
+        physical.set_item("base", PyArray1::from_vec(py, c.base))?;
+        physical.set_item("chi_squared", c.chi_squared)?;
+        physical.set_item("file_chi_squared", c.file_chi_squared)?;
+        physical.set_item("steps", c.steps)?;
+        physical.set_item("converged", c.converged)?;
+        out.set_item("physical", physical)?;
+    }
     Ok(out)
 }
 
@@ -283,7 +315,11 @@ fn samples_fitting(
         ));
     }
     let table = table_of(&columns, k)?;
-    Ok(Fitting { table, preparation })
+    Ok(Fitting {
+        table,
+        preparation,
+        physical: false,
+    })
 }
 
 /// Fits the ten parameters of a payload on the robot's tool (the method of

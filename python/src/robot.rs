@@ -106,6 +106,38 @@ fn base_values(base: &ArrayIn<'_>, count: usize) -> PyResult<Vec<f64>> {
     Ok(values)
 }
 
+/// `robot` remade from its file (a bundled one's from the file it was
+/// generated from) by `make`, with the GIL released.
+fn rebuilt(
+    robot: &Robot,
+    py: Python<'_>,
+    make: impl FnOnce(&projdyn_jit::Robot) -> Result<projdyn_jit::Robot, projdyn_jit::Error> + Send,
+) -> PyResult<Robot> {
+    let (path, tip, file) = match &robot.source {
+        Source::File {
+            path,
+            tip,
+            compiled,
+        } => (path.clone(), tip.clone(), compiled.clone()),
+        Source::Bundled(name) => {
+            let (path, file) = bundled_file(py, name)?;
+            (path, None, file)
+        }
+    };
+    let made = py
+        .detach(|| make(&file))
+        .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+    let compiled = Arc::new(made);
+    Ok(Robot {
+        model: compiled.clone(),
+        source: Source::File {
+            path,
+            tip,
+            compiled,
+        },
+    })
+}
+
 /// A bundled robot's file (the path its build recorded), loaded and compiled.
 fn bundled_file(py: Python<'_>, name: &str) -> PyResult<(PathBuf, Arc<projdyn_jit::Robot>)> {
     let path = projdyn_robots::ROBOT_FILES
@@ -482,29 +514,36 @@ impl Robot {
     fn with_base_parameters(&self, py: Python<'_>, base: ArrayIn<'_>) -> PyResult<Robot> {
         let count = self.model.base_parameters().len();
         let values = base_values(&base, count)?;
-        let (path, tip, file) = match &self.source {
-            Source::File {
-                path,
-                tip,
-                compiled,
-            } => (path.clone(), tip.clone(), compiled.clone()),
-            Source::Bundled(name) => {
-                let (path, file) = bundled_file(py, name)?;
-                (path, None, file)
-            }
-        };
-        let identified = py
-            .detach(|| file.with_base_parameters(&values))
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
-        let compiled = Arc::new(identified);
-        Ok(Robot {
-            model: compiled.clone(),
-            source: Source::File {
-                path,
-                tip,
-                compiled,
-            },
-        })
+        rebuilt(self, py, |file| file.with_base_parameters(&values))
+    }
+
+    /// This robot with the standard parameters `standard`
+    /// (standard_parameter_count,), 14 per joint in
+    /// `standard_parameter_names` order (the inertia about each body
+    /// frame's origin, first moment, mass, armature, viscous, Coulomb and
+    /// offset friction), as `projdyn.identify(..., physical=True)` returns
+    /// them, or a file's perturbed: the same kinematics, their dynamics.
+    /// Compiled in memory like `Robot(path)`; a bundled robot is rebuilt
+    /// from its robot file.
+    ///
+    /// Raises ValueError for a shape other than (standard_parameter_count,),
+    /// a value that is not finite, or a first moment on a body of zero mass.
+    fn with_standard_parameters(&self, py: Python<'_>, standard: ArrayIn<'_>) -> PyResult<Robot> {
+        let count = self.model.standard_parameters().len();
+        let view = standard.as_array();
+        if view.shape() != [count] {
+            return Err(PyValueError::new_err(format!(
+                "standard has shape {}; expected ({count},), 14 per joint",
+                arrays::shape_text(view.shape())
+            )));
+        }
+        let values: Vec<f64> = view.iter().copied().collect();
+        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "standard[{i}] is {v}; every standard parameter must be finite"
+            )));
+        }
+        rebuilt(self, py, |file| file.reparameterized(&values))
     }
 
     /// The names of the functions, as the methods are named.

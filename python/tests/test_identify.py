@@ -198,3 +198,33 @@ def test_base_parameters_of_the_wrong_shape_or_not_finite_are_refused(panda):
     bad[3] = np.nan
     with pytest.raises(ValueError, match=r"base\[3\] is NaN"):
         panda.with_base_parameters(bad)
+
+
+def test_physical_parameters_are_a_robot_as_near_the_data_as_the_truth(panda, excitation):
+    # The Panda's file has no friction: with noise, the unconstrained fit finds some below
+    # zero. The consistent parameters are a robot (every body's pseudo-inertia positive
+    # definite, friction not negative), no further from the fit than the truth, and
+    # with_standard_parameters makes them a robot whose base parameters are theirs.
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    noisy = tau + np.random.default_rng(7).normal(0, 0.05, tau.shape)
+    fit = projdyn.identify(panda, e["t"], e["q"], noisy, qd=e["qd"], qdd=e["qdd"], physical=True)
+    p = fit["physical"]
+    assert p["converged"] and p["chi_squared"] <= p["file_chi_squared"]
+    friction = [i for i, n in enumerate(fit["names"]) if n[:2] in ("Fv", "Fc")]
+    assert (fit["values"][friction] < 0).any() and (p["base"][friction] >= 0).all()
+    standard = p["standard"].reshape(7, 14)
+    assert (standard[:, 9] > 0).all() and (standard[:, 10:13] >= 0).all()
+    for body in standard:
+        xx, xy, xz, yy, yz, zz, mx, my, mz, m = body[:10]
+        inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        sigma = np.trace(inertia) / 2 * np.eye(3) - inertia
+        pseudo = np.zeros((4, 4))
+        pseudo[:3, :3], pseudo[:3, 3], pseudo[3, :3], pseudo[3, 3] = sigma, (mx, my, mz), (mx, my, mz), m
+        assert np.linalg.eigvalsh(pseudo).min() > 0
+    robot = panda.with_standard_parameters(p["standard"])
+    np.testing.assert_allclose(robot.base_parameters, p["base"], rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(robot.standard_parameters, p["standard"], rtol=1e-12, atol=1e-15)
+    assert "physical" not in projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+    with pytest.raises(ValueError, match=r"standard has shape \(3,\); expected \(98,\)"):
+        panda.with_standard_parameters(np.zeros(3))

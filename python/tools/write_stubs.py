@@ -62,7 +62,8 @@ def stub() -> str:
     out += ["def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:", docstring(_projdyn.simulate.__doc__, "    "), ""]
     out += ["def identify(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *, qd: Optional[ArrayLike] = None,"
             " qdd: Optional[ArrayLike] = None, cutoff: float = 10.0, decimate: Optional[int] = None,"
-            " torque_lag: float = 0.0, reversal_window: Optional[float] = None) -> Dict[str, Any]:",
+            " torque_lag: float = 0.0, reversal_window: Optional[float] = None, physical: bool = False)"
+            " -> Dict[str, Any]:",
             docstring(_projdyn.identify.__doc__, "    "), ""]
     out += ["def identify_payload(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *,"
             " qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, cutoff: float = 10.0,"
@@ -81,6 +82,8 @@ def stub() -> str:
         out += ["    @property", f"    def {name}(self) -> {kind}:", docstring(getattr(robot, name).__doc__, "        ")]
     out += ["    def with_base_parameters(self, base: ArrayLike) -> Robot:",
             docstring(robot.with_base_parameters.__doc__, "        ")]
+    out += ["    def with_standard_parameters(self, standard: ArrayLike) -> Robot:",
+            docstring(robot.with_standard_parameters.__doc__, "        ")]
     for name in robot.bundled(_projdyn.bundled_robots()[0]).functions:
         method = getattr(robot, name)
         arguments = method.__text_signature__.strip("()").split(", ")[1:]

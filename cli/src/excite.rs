@@ -2,7 +2,9 @@
 //! robot, as a CSV of t, q, qd and qdd at 100 Hz over one period.
 
 use crate::{number, prepare_output, print_out, USAGE};
-use projdyn_ident::excite::{excite_base, Excitation, ExciteOptions, Workspace, FREQUENCY_RANGE};
+use projdyn_ident::excite::{
+    excite_base, Excitation, ExciteOptions, FrameJoint, Frames, Workspace, FREQUENCY_RANGE,
+};
 use projdyn_ident::{BaseRegressor, Linear};
 use projdyn_input::{write_atomically, Error};
 use std::fmt::Write;
@@ -44,6 +46,62 @@ pub(crate) struct Arguments {
     tip: Option<String>,
     output: PathBuf,
     options: ExciteOptions,
+    /// `--links`: the links (1-based) whose origins the box bounds too;
+    /// empty for every link.
+    links: Option<Vec<usize>>,
+}
+
+/// `--links all` or `--links 2,3,4`: the links whose origins keep inside
+/// the box (empty for all).
+fn parse_links(text: &str) -> Result<Vec<usize>, String> {
+    if text == "all" {
+        return Ok(vec![]);
+    }
+    text.split(',')
+        .map(|v| v.trim().parse::<usize>().ok().filter(|&k| k >= 1))
+        .collect::<Option<Vec<usize>>>()
+        .ok_or_else(|| {
+            format!("--links takes `all` or link numbers from 1, comma separated (got `{text}`)")
+        })
+}
+
+/// The chain's body frames as [`Frames`], `links` (1-based; empty for
+/// all) bounded.
+///
+/// # Errors
+/// A link past the chain's joints.
+fn frames(
+    chain: &projdyn_codegen::chain::Chain,
+    links: &[usize],
+    robot: &str,
+) -> Result<Frames, Error> {
+    let n = chain.dof();
+    if let Some(&k) = links.iter().find(|&&k| k > n) {
+        return Err(Error::invalid(
+            robot,
+            "",
+            format!("--links {k}: the robot has links 1 to {n}"),
+        ));
+    }
+    let joints = chain
+        .bodies
+        .iter()
+        .map(|b| FrameJoint {
+            name: b.name.clone(),
+            rotation: b.placement.rotation,
+            translation: b.placement.translation,
+            axis: b.axis,
+            prismatic: b.kind == projdyn_codegen::chain::JointKind::Prismatic,
+        })
+        .collect();
+    Ok(Frames {
+        joints,
+        bounded: if links.is_empty() {
+            (1..=n).collect()
+        } else {
+            links.to_vec()
+        },
+    })
 }
 
 /// Parses the arguments after `excite`.
@@ -54,6 +112,7 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         tip: None,
         output: PathBuf::from("out/excitation.csv"),
         options: ExciteOptions::default(),
+        links: None,
     };
     let mut output_given = false;
     while let Some(arg) = args.next() {
@@ -112,6 +171,12 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
                     w.upper[i] = w.upper[i].min(corners.upper[i]);
                 }
             }
+            "--links" => {
+                let text = args.next().ok_or("--links needs `all` or link numbers")?;
+                if parsed.links.replace(parse_links(&text)?).is_some() {
+                    return Err("--links is given twice".to_string());
+                }
+            }
             "--above" => {
                 let z = number(&arg, args.next(), |z: &f64| z.is_finite(), "a height in m")?;
                 let w = o.workspace.get_or_insert(FREE);
@@ -129,12 +194,22 @@ pub(crate) fn arguments(mut args: impl Iterator<Item = String>) -> Result<Argume
         }
     }
     parsed.robot = robot.ok_or(format!("excite needs a robot\n{USAGE}"))?;
+    if parsed.links.is_some() && parsed.options.workspace.is_none() {
+        return Err(
+            "--links bounds link origins by the box: give --box or --above too".to_string(),
+        );
+    }
     Ok(parsed)
 }
 
 /// Runs `projdyn excite`: exit code 0, or 2 with one line.
 pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
-    let excited = match run(&args.robot, args.tip.as_deref(), &args.options) {
+    let excited = match run(
+        &args.robot,
+        args.tip.as_deref(),
+        &args.options,
+        args.links.as_deref(),
+    ) {
         Ok(excited) => excited,
         Err(e) => {
             eprintln!("error: {e}");
@@ -181,15 +256,30 @@ const RATE: f64 = 100.0;
 ///
 /// # Errors
 /// An unknown robot, or options or limits that allow no trajectory (bad input).
-fn run(robot: &str, tip: Option<&str>, options: &ExciteOptions) -> Result<Excited, Error> {
+fn run(
+    robot: &str,
+    tip: Option<&str>,
+    options: &ExciteOptions,
+    links: Option<&[usize]>,
+) -> Result<Excited, Error> {
     crate::robots::check_tip(robot, tip)?;
+    let mut options = options.clone();
     if crate::robots::is_robot_file(robot) {
         let loaded = crate::robots::load(robot, tip)?;
+        if let Some(links) = links {
+            options.links = Some(frames(loaded.chain(), links, robot)?);
+        }
+        let options = &options;
         return crate::robots::dispatch_loaded!(loaded, model, N => {
             excite_robot::<_, N>(&model, robot, options)
         });
     }
     crate::robots::ensure_bundled(robot)?;
+    if let Some(links) = links {
+        let file = crate::robots::load_bundled(robot)?;
+        options.links = Some(frames(file.chain(), links, robot)?);
+    }
+    let options = &options;
     macro_rules! dispatch {
         ($module:ident, $type:ident, $file:literal) => {
             if robot == stringify!($module) {
@@ -225,12 +315,17 @@ fn excite_robot<R: BaseRegressor<N>, const N: usize>(
     if let Some(w) = options.workspace {
         let free = ExciteOptions {
             workspace: None,
-            ..*options
+            links: None,
+            ..options.clone()
         };
         if let Ok(unbounded) = excite_base(model, &free) {
             let _ = writeln!(
                 summary,
-                "the tool stays inside the box from {:?} to {:?} m; without it the condition number is {:.1}: the box costs {:+.0} %",
+                "the tool{} stays inside the box from {:?} to {:?} m; without it the condition number is {:.1}: the box costs {:+.0} %",
+                options.links.as_ref().map_or(String::new(), |f| {
+                    let links: Vec<String> = f.bounded.iter().map(usize::to_string).collect();
+                    format!(" (and the origins of links {})", links.join(", "))
+                }),
                 w.lower,
                 w.upper,
                 unbounded.condition,

@@ -24,7 +24,7 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
        projdyn identify <robot | robot file> <samples.csv> [--tip <link>] [-o <output folder>] [--cutoff <Hz>] [--decimate <k>]
                         [--torque-lag <s>] [--reversal-window <s>] [--validate <other samples.csv>] [--payload | --physical]
        projdyn excite <robot | robot file> [--tip <link>] [-o <trajectory.csv>] [--harmonics <h>] [--frequency <Hz>] [--iterations <n>] [--seed <s>]
-                      [--box <xmin,ymin,zmin,xmax,ymax,zmax>] [--above <z>]
+                      [--box <xmin,ymin,zmin,xmax,ymax,zmax>] [--above <z>] [--links <all | i,j,..>]
        projdyn eval <robot | robot file> --function <name> [--tip <link>] < states.csv > values.csv
 
   simulate: runs each scenario, writes <output>/<scenario>/series.csv and its PNG
@@ -64,6 +64,8 @@ pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>
   one period (default out/excitation.csv) and prints its condition number.
   --box, --above: the tool's origin keeps inside that box of the base frame (m), or
   above that height (a table); the summary says what the bound costs in condition.
+  --links: the origins of those links' frames (1-based, or all) keep inside it too
+  (an elbow above the table).
 
   eval: a function's values at each state of a CSV read from standard input,
   whose header names q1..qN, qd1..qN, qdd1..qN or tau1..tauN as the function

@@ -579,6 +579,18 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
             "-o is given twice",
         ),
         (
+            vec!["panda", "--links", "3"],
+            "--links bounds link origins by the box: give --box or --above too",
+        ),
+        (
+            vec!["panda", "--above", "0.2", "--links", "0,3"],
+            "--links takes `all` or link numbers from 1, comma separated (got `0,3`)",
+        ),
+        (
+            vec!["panda", "--above", "0.2", "--links", "8"],
+            "panda: --links 8: the robot has links 1 to 7",
+        ),
+        (
             vec!["phantom_omni", "--tip", "link3"],
             "phantom_omni: --tip is for a .urdf file; a bundled robot has its tool",
         ),
@@ -655,4 +667,76 @@ fn an_excitation_keeps_the_tool_above_a_table_and_says_what_it_costs() {
             "{bad}"
         );
     }
+}
+
+/// `--links`: the origins of the links asked for keep inside the box too,
+/// as the numeric reference's forward kinematics of the chain up to each
+/// link (its tool the link's frame) finds them on every written row. The
+/// box is the half space in front of the Panda (x >= -0.01 m) above 0.2 m:
+/// bounding the tool alone, the elbow's origin (link 4) swings to x =
+/// -0.22 m.
+#[test]
+fn an_excitation_keeps_the_links_asked_for_inside_the_box() {
+    let dir = scratch("excite-links");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let chain =
+        projdyn_codegen::parse::load_chain(&root.join("robots/panda.yaml"), "panda.yaml", None)
+            .unwrap()
+            .chain;
+    let up_to = |k: usize| {
+        let mut c = chain.clone();
+        c.bodies.truncate(k);
+        c.tool = projdyn_codegen::chain::Placement::IDENTITY;
+        c
+    };
+    let chains: Vec<_> = (3..=4).map(up_to).collect();
+    // The least x of links 3 and 4 over the rows of `csv`.
+    let least_x = |csv: &Path| {
+        let text = std::fs::read_to_string(csv).unwrap();
+        let mut least = f64::INFINITY;
+        for line in text.lines().skip(1) {
+            let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            for c in &chains {
+                let q = nalgebra::DVector::from_column_slice(&row[1..=c.dof()]);
+                least = least.min(projdyn_codegen::reference::forward_kinematics(c, &q)[(0, 3)]);
+            }
+        }
+        least
+    };
+    let run = |name: &str, links: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec![
+            "panda",
+            "--box",
+            "-0.01,-1,0.2,1,1,1.5",
+            "--iterations",
+            "150",
+            "-o",
+        ];
+        args.push(path.to_str().unwrap());
+        args.extend_from_slice(links);
+        let run = excite(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        (
+            least_x(&path),
+            String::from_utf8_lossy(&run.stdout).into_owned(),
+        )
+    };
+    let (free, _) = run("tool.csv", &[]);
+    assert!(
+        free < -0.05,
+        "the tool's bound alone keeps the elbow at x >= {free}: the test shows nothing"
+    );
+    let (bounded, stdout) = run("links.csv", &["--links", "3,4"]);
+    assert!(
+        stdout.contains("the tool (and the origins of links 3, 4) stays inside the box"),
+        "{stdout}"
+    );
+    // The search checks a grid of 400 points a period; the written 100 Hz
+    // rows lie between them, within a millimetre.
+    assert!(bounded >= -0.011, "a link origin at x = {bounded}");
 }

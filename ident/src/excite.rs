@@ -9,7 +9,8 @@
 //! cost    = cond(W), W the base regressor stacked over one period
 //! limits  position, speed and effort at 95 % of the robot's, and the tool's
 //!         origin inside a box of the base frame where one is given (a table
-//!         the arm stands on: a lower z), on 4x the cost's grid
+//!         the arm stands on: a lower z), and the origins of the links asked
+//!         for ([`Frames`]), on 4x the cost's grid
 //! search  a (1+1) evolution strategy from a small feasible start: a step is
 //!         kept if it stays within the limits and lowers the cost; the step
 //!         size grows by 1.5 after a success and shrinks by 0.9 after a failure
@@ -35,7 +36,7 @@ pub const MAX_HARMONIC_HZ: f64 = 10.0;
 pub const MAX_CONDITION: f64 = 1e8;
 
 /// The trajectory's shape and the search's effort.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ExciteOptions {
     /// Harmonics per joint.
     pub harmonics: usize,
@@ -49,6 +50,80 @@ pub struct ExciteOptions {
     pub seed: u64,
     /// A box the tool's origin keeps inside, where given.
     pub workspace: Option<Workspace>,
+    /// Links whose frame origins keep inside the box too (an elbow above
+    /// the table), where given.
+    pub links: Option<Frames>,
+}
+
+/// A serial chain's body frames, by numeric forward kinematics: for
+/// bounding the origins of links other than the tool.
+///
+/// ```text
+/// T_j = T_(j-1) placement_j motion_j(q_j)    motion: about the axis (revolute) or along it
+/// origin of body j = translation of T_j
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frames {
+    /// Each joint, base to tip.
+    pub joints: Vec<FrameJoint>,
+    /// The bodies (1-based) whose origins are bounded.
+    pub bounded: Vec<usize>,
+}
+
+/// One joint of [`Frames`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameJoint {
+    /// Its name, for messages.
+    pub name: String,
+    /// parent_R_joint, row-major.
+    pub rotation: [[f64; 3]; 3],
+    /// The joint frame's origin in the parent body frame (m).
+    pub translation: [f64; 3],
+    /// Unit axis in the joint frame.
+    pub axis: [f64; 3],
+    /// A translation along the axis rather than a rotation about it.
+    pub prismatic: bool,
+}
+
+impl Frames {
+    /// Each body's frame origin in the base frame at `q` (one per joint).
+    pub fn origins(&self, q: &[f64]) -> Vec<[f64; 3]> {
+        let mut rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut origin = [0.0; 3];
+        let mut out = Vec::with_capacity(self.joints.len());
+        for (joint, &qj) in self.joints.iter().zip(q) {
+            let rotate = |r: &[[f64; 3]; 3], v: [f64; 3]| -> [f64; 3] {
+                std::array::from_fn(|i| (0..3).map(|k| r[i][k] * v[k]).sum())
+            };
+            let step = rotate(&rotation, joint.translation);
+            origin = std::array::from_fn(|i| origin[i] + step[i]);
+            rotation = product(&rotation, &joint.rotation);
+            if joint.prismatic {
+                let along = rotate(&rotation, joint.axis.map(|a| a * qj));
+                origin = std::array::from_fn(|i| origin[i] + along[i]);
+            } else {
+                rotation = product(&rotation, &about(joint.axis, qj));
+            }
+            out.push(origin);
+        }
+        out
+    }
+}
+
+fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// Rotation by `angle` about unit `axis` (Rodrigues).
+fn about(axis: [f64; 3], angle: f64) -> [[f64; 3]; 3] {
+    let (s, c) = angle.sin_cos();
+    let [x, y, z] = axis;
+    let t = 1.0 - c;
+    [
+        [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
+    ]
 }
 
 /// A box of the base frame (m): each axis from `lower` to `upper`, an
@@ -77,6 +152,7 @@ impl Default for ExciteOptions {
             samples: 100,
             seed: 1,
             workspace: None,
+            links: None,
         }
     }
 }
@@ -161,7 +237,7 @@ pub fn excite_base<R: BaseRegressor<N>, const N: usize>(
     options: &ExciteOptions,
 ) -> Result<Excitation<N>, ExciteError> {
     check_options(options, model.base_names().len(), N)?;
-    let limits = Limits::of(model, options.workspace);
+    let limits = Limits::of(model, options.workspace, options.links.clone());
     let mut rng = options.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
     let mut gaussian = move || {
         // xorshift64* with Box-Muller.
@@ -299,10 +375,15 @@ struct Limits<const N: usize> {
     speed: SVector<f64, N>,
     effort: SVector<f64, N>,
     workspace: Option<Workspace>,
+    links: Option<Frames>,
 }
 
 impl<const N: usize> Limits<N> {
-    fn of<R: projdyn::RobotModel<N>>(model: &R, workspace: Option<Workspace>) -> Self {
+    fn of<R: projdyn::RobotModel<N>>(
+        model: &R,
+        workspace: Option<Workspace>,
+        links: Option<Frames>,
+    ) -> Self {
         let position = model.position_limits();
         // A joint without a range swings within +-pi (revolute) of zero.
         let finite = |x: f64, default: f64| if x.is_finite() { x } else { default };
@@ -319,6 +400,7 @@ impl<const N: usize> Limits<N> {
             speed,
             effort,
             workspace,
+            links,
         }
     }
 
@@ -360,6 +442,21 @@ impl<const N: usize> Limits<N> {
                         "the tool reaches ({:.3}, {:.3}, {:.3}) m at t = {t:.2} s, outside the box from {:?} to {:?} m",
                         p[0], p[1], p[2], workspace.lower, workspace.upper
                     ));
+                }
+                if let Some(frames) = &self.links {
+                    let origins = frames.origins(q.as_slice());
+                    for &body in &frames.bounded {
+                        let Some(&p) = origins.get(body.wrapping_sub(1)) else {
+                            continue;
+                        };
+                        if !workspace.contains(p) {
+                            let name = frames.joints.get(body - 1).map_or("", |j| j.name.as_str());
+                            return Err(format!(
+                                "link {body} ({name})'s origin reaches ({:.3}, {:.3}, {:.3}) m at t = {t:.2} s, outside the box from {:?} to {:?} m",
+                                p[0], p[1], p[2], workspace.lower, workspace.upper
+                            ));
+                        }
+                    }
                 }
             }
             let tau = model.inverse_dynamics(&q, &qd, &qdd);

@@ -540,6 +540,7 @@ pub(crate) fn excite<'py>(
             samples,
             seed,
             workspace: bounded,
+            links: None,
         },
         dt,
     };

@@ -3,7 +3,7 @@
 
 use crate::{number, prepare_output, print_out, USAGE};
 use projdyn_ident::excite::{
-    excite_base, Excitation, ExciteOptions, FrameJoint, Frames, Workspace, FREQUENCY_RANGE,
+    excite_base, Excitation, ExciteOptions, Frames, Workspace, FREQUENCY_RANGE,
 };
 use projdyn_ident::{BaseRegressor, Linear};
 use projdyn_input::{write_atomically, Error};
@@ -63,45 +63,6 @@ fn parse_links(text: &str) -> Result<Vec<usize>, String> {
         .ok_or_else(|| {
             format!("--links takes `all` or link numbers from 1, comma separated (got `{text}`)")
         })
-}
-
-/// The chain's body frames as [`Frames`], `links` (1-based; empty for
-/// all) bounded.
-///
-/// # Errors
-/// A link past the chain's joints.
-fn frames(
-    chain: &projdyn_codegen::chain::Chain,
-    links: &[usize],
-    robot: &str,
-) -> Result<Frames, Error> {
-    let n = chain.dof();
-    if let Some(&k) = links.iter().find(|&&k| k > n) {
-        return Err(Error::invalid(
-            robot,
-            "",
-            format!("--links {k}: the robot has links 1 to {n}"),
-        ));
-    }
-    let joints = chain
-        .bodies
-        .iter()
-        .map(|b| FrameJoint {
-            name: b.name.clone(),
-            rotation: b.placement.rotation,
-            translation: b.placement.translation,
-            axis: b.axis,
-            prismatic: b.kind == projdyn_codegen::chain::JointKind::Prismatic,
-        })
-        .collect();
-    Ok(Frames {
-        joints,
-        bounded: if links.is_empty() {
-            (1..=n).collect()
-        } else {
-            links.to_vec()
-        },
-    })
 }
 
 /// Parses the arguments after `excite`.
@@ -267,7 +228,10 @@ fn run(
     if crate::robots::is_robot_file(robot) {
         let loaded = crate::robots::load(robot, tip)?;
         if let Some(links) = links {
-            options.links = Some(frames(loaded.chain(), links, robot)?);
+            options.links = Some(
+                Frames::of(&loaded, links)
+                    .map_err(|e| Error::invalid(robot, "", format!("--links: {e}")))?,
+            );
         }
         let options = &options;
         return crate::robots::dispatch_loaded!(loaded, model, N => {
@@ -277,7 +241,10 @@ fn run(
     crate::robots::ensure_bundled(robot)?;
     if let Some(links) = links {
         let file = crate::robots::load_bundled(robot)?;
-        options.links = Some(frames(file.chain(), links, robot)?);
+        options.links = Some(
+            Frames::of(&file, links)
+                .map_err(|e| Error::invalid(robot, "", format!("--links: {e}")))?,
+        );
     }
     let options = &options;
     macro_rules! dispatch {

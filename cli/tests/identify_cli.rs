@@ -588,7 +588,7 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
         ),
         (
             vec!["panda", "--above", "0.2", "--links", "8"],
-            "panda: --links 8: the robot has links 1 to 7",
+            "panda: --links: link 8 is not one of the robot's links 1 to 7",
         ),
         (
             vec!["phantom_omni", "--tip", "link3"],

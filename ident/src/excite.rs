@@ -86,6 +86,37 @@ pub struct FrameJoint {
 }
 
 impl Frames {
+    /// The body frames of a robot loaded from its file, `links` (1-based;
+    /// empty for all) bounded.
+    ///
+    /// # Errors
+    /// A link past the robot's joints, as a message.
+    #[cfg(feature = "jit")]
+    pub fn of(robot: &projdyn_jit::Robot, links: &[usize]) -> Result<Frames, String> {
+        let n = robot.dof();
+        if let Some(&k) = links.iter().find(|&&k| k == 0 || k > n) {
+            return Err(format!("link {k} is not one of the robot's links 1 to {n}"));
+        }
+        let joints = robot
+            .chain()
+            .bodies
+            .iter()
+            .map(|b| FrameJoint {
+                name: b.name.clone(),
+                rotation: b.placement.rotation,
+                translation: b.placement.translation,
+                axis: b.axis,
+                prismatic: b.kind == projdyn_codegen::chain::JointKind::Prismatic,
+            })
+            .collect();
+        let bounded = if links.is_empty() {
+            (1..=n).collect()
+        } else {
+            links.to_vec()
+        };
+        Ok(Frames { joints, bounded })
+    }
+
     /// Each body's frame origin in the base frame at `q` (one per joint).
     pub fn origins(&self, q: &[f64]) -> Vec<[f64; 3]> {
         let mut rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];

@@ -76,7 +76,7 @@ def identify_payload(robot: Robot, t: ArrayLike, q: ArrayLike, tau: ArrayLike, *
     `residual_rms` per joint and `t` of the samples kept. Raises ValueError
     as `identify`, or for motion that does not excite all ten (named)."""
 
-def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500, samples: int = 100, seed: int = 1, dt: float = 0.01, above: Optional[float] = None, workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None) -> Dict[str, Any]:
+def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500, samples: int = 100, seed: int = 1, dt: float = 0.01, above: Optional[float] = None, workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None, links: Optional[Union[str, List[int]]] = None) -> Dict[str, Any]:
     """An excitation trajectory for identification (the method of `projdyn
     excite`): per joint a finite Fourier series of `harmonics` harmonics of
     `frequency` Hz (Swevers 1997), its coefficients searched (`iterations`
@@ -84,7 +84,9 @@ def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iteratio
     number of the base observation matrix over `samples` points a period,
     within 95 % of the position, speed and effort limits, and with the
     tool's origin above `above` m (z, base frame) and inside `workspace`
-    (`(lower xyz, upper xyz)`, m) where given.
+    (`(lower xyz, upper xyz)`, m) where given; `links` (`"all"`, or a list
+    of link numbers from 1) bounds those links' frame origins too (an elbow
+    above the table; a bundled robot's from its robot file).
 
     Returns a dict: `frequency`, `period` (s), `condition`, `offset`
     (dof,), `a` and `b` (dof, harmonics) (the sine and cosine coefficients

@@ -11,7 +11,7 @@
 
 use crate::robot::{Robot, Source};
 use numpy::{PyArray1, PyArrayMethods};
-use projdyn_ident::excite::{excite_base, ExciteOptions, Workspace};
+use projdyn_ident::excite::{excite_base, ExciteOptions, Frames, Workspace};
 use projdyn_ident::measured::{observations, Preparation};
 use projdyn_ident::noise::{explained, Explained};
 use projdyn_ident::payload::{identify_payload_prepared, PayloadFit};
@@ -491,6 +491,35 @@ fn bounds(
     Ok(Some(Workspace { lower, upper }))
 }
 
+/// `excite`'s `links`: "all", or link numbers from 1.
+#[derive(FromPyObject)]
+pub(crate) enum Links {
+    /// Link numbers.
+    Numbers(Vec<usize>),
+    /// "all".
+    Named(String),
+}
+
+/// The robot's body frames with `links` bounded.
+fn link_frames(py: Python<'_>, robot: &Robot, links: Links) -> PyResult<Frames> {
+    let numbers = match links {
+        Links::Named(all) if all == "all" => vec![],
+        Links::Named(other) => {
+            return Err(PyValueError::new_err(format!(
+                "links = {other:?}; give \"all\" or a list of link numbers from 1"
+            )))
+        }
+        Links::Numbers(numbers) if numbers.is_empty() => {
+            return Err(PyValueError::new_err(
+                "links = []; give \"all\" or a list of link numbers from 1",
+            ))
+        }
+        Links::Numbers(numbers) => numbers,
+    };
+    let file = crate::robot::file_of(py, robot)?;
+    Frames::of(&file, &numbers).map_err(|e| PyValueError::new_err(format!("links: {e}")))
+}
+
 /// An excitation trajectory for identification (the method of `projdyn
 /// excite`): per joint a finite Fourier series of `harmonics` harmonics of
 /// `frequency` Hz (Swevers 1997), its coefficients searched (`iterations`
@@ -498,7 +527,9 @@ fn bounds(
 /// number of the base observation matrix over `samples` points a period,
 /// within 95 % of the position, speed and effort limits, and with the
 /// tool's origin above `above` m (z, base frame) and inside `workspace`
-/// (`(lower xyz, upper xyz)`, m) where given.
+/// (`(lower xyz, upper xyz)`, m) where given; `links` (`"all"`, or a list
+/// of link numbers from 1) bounds those links' frame origins too (an elbow
+/// above the table; a bundled robot's from its robot file).
 ///
 /// Returns a dict: `frequency`, `period` (s), `condition`, `offset`
 /// (dof,), `a` and `b` (dof, harmonics) (the sine and cosine coefficients
@@ -506,7 +537,7 @@ fn bounds(
 /// `qdd` (k, dof). Raises ValueError for options out of range or a robot
 /// whose limits no trajectory satisfies.
 #[pyfunction]
-#[pyo3(signature = (robot, *, harmonics=5, frequency=0.1, iterations=1500, samples=100, seed=1, dt=0.01, above=None, workspace=None))]
+#[pyo3(signature = (robot, *, harmonics=5, frequency=0.1, iterations=1500, samples=100, seed=1, dt=0.01, above=None, workspace=None, links=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn excite<'py>(
     py: Python<'py>,
@@ -519,8 +550,18 @@ pub(crate) fn excite<'py>(
     dt: f64,
     above: Option<f64>,
     workspace: Option<([f64; 3], [f64; 3])>,
+    links: Option<Links>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let bounded = bounds(above, workspace)?;
+    let links = match (links, bounded.is_some()) {
+        (None, _) => None,
+        (Some(_), false) => {
+            return Err(PyValueError::new_err(
+                "links bounds link origins by the box: give above or workspace too",
+            ))
+        }
+        (Some(links), true) => Some(link_frames(py, &robot, links)?),
+    };
     if !(dt.is_finite() && dt > 0.0) {
         return Err(PyValueError::new_err(format!(
             "dt = {dt} s; give a positive step (s)"
@@ -540,7 +581,7 @@ pub(crate) fn excite<'py>(
             samples,
             seed,
             workspace: bounded,
-            links: None,
+            links,
         },
         dt,
     };

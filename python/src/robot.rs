@@ -106,14 +106,13 @@ fn base_values(base: &ArrayIn<'_>, count: usize) -> PyResult<Vec<f64>> {
     Ok(values)
 }
 
-/// `robot` remade from its file (a bundled one's from the file it was
-/// generated from) by `make`, with the GIL released.
-fn rebuilt(
+/// The robot as loaded from its file (a bundled one's from the file it was
+/// generated from): its path, tip and compiled code.
+fn loaded_file(
     robot: &Robot,
     py: Python<'_>,
-    make: impl FnOnce(&projdyn_jit::Robot) -> Result<projdyn_jit::Robot, projdyn_jit::Error> + Send,
-) -> PyResult<Robot> {
-    let (path, tip, file) = match &robot.source {
+) -> PyResult<(PathBuf, Option<String>, Arc<projdyn_jit::Robot>)> {
+    Ok(match &robot.source {
         Source::File {
             path,
             tip,
@@ -123,7 +122,21 @@ fn rebuilt(
             let (path, file) = bundled_file(py, name)?;
             (path, None, file)
         }
-    };
+    })
+}
+
+/// The robot loaded from its file ([`loaded_file`]): its chain and code.
+pub(crate) fn file_of(py: Python<'_>, robot: &Robot) -> PyResult<Arc<projdyn_jit::Robot>> {
+    Ok(loaded_file(robot, py)?.2)
+}
+
+/// `robot` remade from its file ([`loaded_file`]) by `make`, with the GIL released.
+fn rebuilt(
+    robot: &Robot,
+    py: Python<'_>,
+    make: impl FnOnce(&projdyn_jit::Robot) -> Result<projdyn_jit::Robot, projdyn_jit::Error> + Send,
+) -> PyResult<Robot> {
+    let (path, tip, file) = loaded_file(robot, py)?;
     let made = py
         .detach(|| make(&file))
         .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;

@@ -139,6 +139,35 @@ def test_an_excitation_keeps_the_tool_above_a_table(panda):
         projdyn.excite(panda, workspace=((2, 2, 2), (3, 3, 3)))
 
 
+def _panda_link_origins(q):
+    # Frames 3 and 4 of the Panda's modified DH table (robots/panda.yaml):
+    # T_i = Rx(alpha) Tx(a) Rz(q_i) Tz(d), rows (a, alpha, d) of joints 1-4.
+    rows = [(0, 0, 0.333), (0, -np.pi / 2, 0), (0, np.pi / 2, 0.316), (0.0825, np.pi / 2, 0)]
+    t, out = np.eye(4), []
+    for (a, alpha, d), angle in zip(rows, q):
+        ca, sa, c, s = np.cos(alpha), np.sin(alpha), np.cos(angle), np.sin(angle)
+        step = np.array([[c, -s, 0, a], [s * ca, c * ca, -sa, -sa * d], [s * sa, c * sa, ca, ca * d], [0, 0, 0, 1]])
+        t = t @ step
+        out.append(t[:3, 3].copy())
+    return out[2], out[3]
+
+
+def test_an_excitation_keeps_the_links_asked_for_inside_the_box(panda):
+    box = ((-0.01, -1, 0.2), (1, 1, 1.5))
+    e = projdyn.excite(panda, iterations=100, workspace=box, links=[3, 4])
+    least = min(min(p[0] for p in _panda_link_origins(q)) for q in e["q"])
+    assert least > -0.011
+    free = projdyn.excite(panda, iterations=100, workspace=box)
+    # The tool's bound alone lets the elbow swing behind the base: the check shows something.
+    assert min(min(p[0] for p in _panda_link_origins(q)) for q in free["q"]) < -0.05
+    with pytest.raises(ValueError, match="give above or workspace too"):
+        projdyn.excite(panda, links="all")
+    with pytest.raises(ValueError, match="link 9 is not one of the robot's links 1 to 7"):
+        projdyn.excite(panda, above=0.3, links=[9])
+    with pytest.raises(ValueError, match='give "all" or a list'):
+        projdyn.excite(panda, above=0.3, links="some")
+
+
 def test_bad_input_raises(panda, excitation):
     e = excitation
     tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])

@@ -72,8 +72,8 @@ def stub() -> str:
             docstring(_projdyn.identify_payload.__doc__, "    "), ""]
     out += ["def excite(robot: Robot, *, harmonics: int = 5, frequency: float = 0.1, iterations: int = 1500,"
             " samples: int = 100, seed: int = 1, dt: float = 0.01, above: Optional[float] = None,"
-            " workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None)"
-            " -> Dict[str, Any]:",
+            " workspace: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None,"
+            " links: Optional[Union[str, List[int]]] = None) -> Dict[str, Any]:",
             docstring(_projdyn.excite.__doc__, "    "), ""]
     out += ["class Robot:", docstring(robot.__doc__, "    "), ""]
     out.append("    def __init__(self, path: Union[str, PathLike], tip: Optional[str] = None) -> None: ...")

@@ -83,6 +83,7 @@ proptest::proptest! {
             samples,
             seed,
             workspace: None,
+            links: None,
         };
         let robot = projdyn_robots::phantom_omni::PhantomOmni;
         if let Ok(e) = excite::<

@@ -211,13 +211,14 @@ mod tests {
 
     /// Written and read back through a folder: the same chain, every
     /// placement, inertia, actuator and limit to rounding.
-    fn round_trip(file: &str) {
+    fn round_trip(file: &str, tip: Option<&str>) {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let chain = load_chain(&root.join(file), file, None).unwrap().chain;
+        let chain = load_chain(&root.join(file), file, tip).unwrap().chain;
+        // One folder per file: the tests run in parallel.
         let folder = std::env::temp_dir().join(format!(
             "projdyn-robot-file-{}-{}",
             std::process::id(),
-            chain.name
+            file.replace(['/', '.'], "_")
         ));
         std::fs::create_dir_all(&folder).unwrap();
         let (yaml, urdf) = robot_files(&chain, "written", "# a test\n", "written.urdf");
@@ -276,8 +277,17 @@ mod tests {
             "robots/puma560.yaml",
             "robots/scara.yaml",
         ] {
-            round_trip(file);
+            round_trip(file, None);
         }
+    }
+
+    /// URDF chains: Franka's Panda as URDF, and a tree with an unaligned
+    /// axis, fixed joints with rpy inside the chain, a prismatic joint, a
+    /// locked branch (a camera) and fingers riding on the tool.
+    #[test]
+    fn urdf_chains_read_back_as_the_chain_they_were_written_from() {
+        round_trip("robots/panda.urdf", None);
+        round_trip("tests/urdf/tree.urdf", Some("tool"));
     }
 
     #[test]

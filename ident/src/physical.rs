@@ -20,8 +20,8 @@
 //! K maps standard parameters to base parameters, theta_b and C are the
 //! fit's estimate and covariance ([`Fit::information`] is C^-1). The
 //! problem is convex (a quadratic, and log-determinant barriers that are
-//! self-concordant), so Newton's method finds its one minimum in tens of
-//! steps from any consistent start. The data sees only K theta; the
+//! self-concordant), so damped Newton finds its one minimum from any
+//! consistent start, in tens to hundreds of steps. The data sees only K theta; the
 //! divergence picks, among the standard parameters with the same base
 //! parameters, the consistent ones nearest the file's, and keeps every body
 //! strictly inside the cone (the log-Cholesky parametrization of the same
@@ -44,7 +44,7 @@ const LAMBDA: f64 = 1e-3;
 const GAMMA: f64 = 1e-3;
 
 /// Newton's most steps.
-const MAX_STEPS: usize = 500;
+const MAX_STEPS: usize = 2000;
 
 /// Physically consistent standard parameters and how far they are from the fit.
 #[derive(Clone, Debug, PartialEq)]

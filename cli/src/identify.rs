@@ -291,17 +291,16 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
         .iter()
         .map(|o| predict(o).iter().copied().collect())
         .collect();
-    let validated = match validation {
-        Some(other) => {
-            let prepared = observations::<N>(other, preparation)?;
-            Some(Validation {
-                file: other.file.clone(),
-                samples: prepared.observations.len(),
-                rms: prediction_rms(&prepared.observations, &prepared.sliding, predict),
-            })
-        }
-        None => None,
-    };
+    let other = validation
+        .map(|other| observations::<N>(other, preparation))
+        .transpose()?;
+    let validated = validation
+        .zip(other.as_ref())
+        .map(|(table, prepared)| Validation {
+            file: table.file.clone(),
+            samples: prepared.observations.len(),
+            rms: prediction_rms(&prepared.observations, &prepared.sliding, predict),
+        });
     let title = format!(
         "{}: measured and predicted torque ({} samples)",
         model.name(),
@@ -337,7 +336,7 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     let mut files = vec![("prediction.png", figure)];
     let mut warnings = warnings;
     if let Some(robot) = physical {
-        let physical = made_physical(model, &fit, robot, &prepared, &samples_file)?;
+        let physical = made_physical(model, &fit, robot, &prepared, other.as_ref(), &samples_file)?;
         physical.write(&mut table, &mut yaml, &mut warnings);
         files.push(("physical.urdf", physical.urdf.into_bytes()));
         files.push(("physical.yaml", physical.yaml.into_bytes()));
@@ -377,6 +376,9 @@ struct Physical {
     residual: Vec<(f64, f64)>,
     /// Each base parameter's move from the fit, in its deviations.
     moves: Vec<f64>,
+    /// With `--validate`: each joint's prediction error RMS on the other
+    /// samples, of the fit and of the consistent parameters.
+    validation: Option<Vec<(f64, f64)>>,
     yaml: String,
     urdf: String,
 }
@@ -388,6 +390,7 @@ fn made_physical<R: BaseRegressor<N>, const N: usize>(
     fit: &Fit,
     robot: &projdyn_jit::Robot,
     prepared: &projdyn_ident::measured::Prepared<N>,
+    other: Option<&projdyn_ident::measured::Prepared<N>>,
     samples_file: &str,
 ) -> Result<Physical, Error> {
     let fail = |e: String| Error::invalid(samples_file, "", e);
@@ -405,6 +408,14 @@ fn made_physical<R: BaseRegressor<N>, const N: usize>(
     let (samples, sliding) = (&prepared.observations, &prepared.sliding);
     let fitted = prediction_rms(samples, sliding, predictor(model, &fit.values));
     let made = prediction_rms(samples, sliding, predictor(model, &consistent.base));
+    let validation = other.map(|o| {
+        let rms =
+            |theta: &[f64]| prediction_rms(&o.observations, &o.sliding, predictor(model, theta));
+        rms(&fit.values)
+            .into_iter()
+            .zip(rms(&consistent.base))
+            .collect()
+    });
     let name = format!("{}_physical", chain.name);
     let header = format!(
         "# projdyn identify --physical: {}'s physically consistent parameters nearest the fit to {samples_file}\n# (chi-squared {:.4e} from the fit; the robot file's own values {:.4e})\n",
@@ -415,6 +426,7 @@ fn made_physical<R: BaseRegressor<N>, const N: usize>(
     let (yaml, urdf) = crate::robot_file::robot_files(&chain, &name, &header, "physical.urdf");
     Ok(Physical {
         moves: consistent.std_devs_from_fit(fit),
+        validation,
         names: fit.names.clone(),
         residual: fitted.into_iter().zip(made).collect(),
         consistent,
@@ -474,6 +486,18 @@ impl Physical {
                 j + 1,
                 i.mass
             );
+        }
+        if let Some(validation) = &self.validation {
+            table.push_str("\n| joint | prediction error RMS on the other samples, fit | consistent |\n|---|---|---|\n");
+            yaml.push_str("  validation:\n");
+            for (j, (fitted, made)) in validation.iter().enumerate() {
+                let _ = writeln!(table, "| {} | {fitted:.4e} | {made:.4e} |", j + 1);
+                let _ = writeln!(
+                    yaml,
+                    "    - {{ joint: {}, prediction_rms_fit: {fitted:e}, prediction_rms: {made:e} }}",
+                    j + 1
+                );
+            }
         }
         if !c.converged {
             warnings.push(format!("the search for consistent parameters stopped after {} steps short of its tolerance: they are consistent, maybe not the nearest", c.steps));

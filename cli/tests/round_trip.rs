@@ -134,6 +134,15 @@ fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
     }
     let residual = yaml["joints"].as_sequence().unwrap();
     let predicted = yaml["validation"]["joints"].as_sequence().unwrap();
+    // The consistent parameters predict the other samples as the fit does.
+    let physical = yaml["physical"]["validation"].as_sequence().unwrap();
+    for joint in physical {
+        let (fit, made) = (
+            joint["prediction_rms_fit"].as_f64().unwrap(),
+            joint["prediction_rms"].as_f64().unwrap(),
+        );
+        assert!(made <= 1.05 * fit, "{robot}: {joint:?}");
+    }
     let prediction_over_noise = residual
         .iter()
         .zip(predicted)

@@ -156,14 +156,24 @@ fn identify_fits_the_pandas_base_parameters_from_positions_and_torques() {
 
 /// The identified.yaml and stderr of `identify panda` on `csv`.
 fn identified(dir: &Path, csv: &str) -> (serde_yaml::Value, String) {
+    let (yaml, stderr, _) = identified_with(dir, csv, &[]);
+    (yaml, stderr)
+}
+
+/// [`identified`] with `extra` arguments, and its stdout: the samples in
+/// `dir/samples.csv`, the output in `dir/out`.
+fn identified_with(dir: &Path, csv: &str, extra: &[&str]) -> (serde_yaml::Value, String, String) {
     let file = dir.join("samples.csv");
     std::fs::write(&file, csv).unwrap();
     let out = dir.join("out");
-    let run = identify(&["panda", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let mut args = vec!["panda", file.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let run = identify(&args);
     let stderr = String::from_utf8_lossy(&run.stderr).to_string();
     assert!(run.status.success(), "{stderr}");
     let yaml = std::fs::read_to_string(out.join("identified.yaml")).unwrap();
-    (serde_yaml::from_str(&yaml).unwrap(), stderr)
+    let stdout = String::from_utf8_lossy(&run.stdout).to_string();
+    (serde_yaml::from_str(&yaml).unwrap(), stderr, stdout)
 }
 
 #[test]
@@ -286,29 +296,12 @@ fn a_payload_on_the_tool_is_identified_from_the_motion() {
 #[test]
 fn a_physical_fit_is_written_as_a_robot_file_both_front_ends_read() {
     let dir = scratch("identify-physical");
-    let csv = dir.join("samples.csv");
-    std::fs::write(&csv, samples_csv()).unwrap();
-    let out = dir.join("out");
-    let run = identify(&[
-        "panda",
-        csv.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--physical",
-    ]);
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let (yaml, _, stdout) = identified_with(&dir, &samples_csv(), &["--physical"]);
+    let (csv, out) = (dir.join("samples.csv"), dir.join("out"));
     assert!(
         stdout.contains("physically consistent parameters"),
         "{stdout}"
     );
-    let yaml: serde_yaml::Value =
-        serde_yaml::from_str(&std::fs::read_to_string(out.join("identified.yaml")).unwrap())
-            .unwrap();
     let physical = &yaml["physical"];
     assert_eq!(physical["converged"].as_bool(), Some(true), "{physical:?}");
     let (chi, file_chi) = (

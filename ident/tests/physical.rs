@@ -35,6 +35,21 @@ fn model() -> Linear<'static, Panda, 98, 69> {
     Linear::<Panda, 98, 69>(&Panda)
 }
 
+/// Every base parameter within 3.5 of the fit's deviations of the Panda's own.
+fn within_deviations_of_the_truth(fit: &Fit, base: &[f64]) {
+    let truth = Panda.base_parameters();
+    for (i, sd) in fit.std_dev().iter().enumerate() {
+        let off = (base[i] - truth[i]).abs();
+        assert!(
+            off <= 3.5 * sd + 1e-9,
+            "{}: {} against {} (sd {sd:.3e})",
+            fit.names[i],
+            base[i],
+            truth[i]
+        );
+    }
+}
+
 /// The Panda's file has no friction, so the unconstrained fit gives some
 /// friction coefficients below zero; the consistent fit is physical, no
 /// further from the estimate than the truth, and within 3.5 deviations of
@@ -67,17 +82,7 @@ fn the_pandas_consistent_parameters_are_physical_and_as_near_the_data_as_the_tru
     for (a, b) in base.iter().zip(&consistent.base) {
         assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0));
     }
-    let truth = Panda.base_parameters();
-    for (i, sd) in fit.std_dev().iter().enumerate() {
-        let off = (consistent.base[i] - truth[i]).abs();
-        assert!(
-            off <= 3.5 * sd + 1e-9,
-            "{}: {} against {} (sd {sd:.3e})",
-            fit.names[i],
-            consistent.base[i],
-            truth[i]
-        );
-    }
+    within_deviations_of_the_truth(&fit, &consistent.base);
     for (name, v) in model().base_names().iter().zip(&consistent.base) {
         if name.starts_with("Fv") || name.starts_with("Fc") {
             assert!(*v >= 0.0, "{name} = {v}");
@@ -127,16 +132,6 @@ fn a_wrong_prior_moves_only_what_the_data_cannot_see() {
     let consistent = consistent_with(&fit, &prior, &model.base_combinations()).unwrap();
     assert!(consistent.converged, "{} steps", consistent.steps);
     assert_eq!(check_physical(&consistent.standard), Ok(()));
-    let truth = Panda.base_parameters();
-    for (i, sd) in fit.std_dev().iter().enumerate() {
-        let off = (consistent.base[i] - truth[i]).abs();
-        assert!(
-            off <= 3.5 * sd + 1e-9,
-            "{}: {} against {} (sd {sd:.3e})",
-            fit.names[i],
-            consistent.base[i],
-            truth[i]
-        );
-    }
+    within_deviations_of_the_truth(&fit, &consistent.base);
     assert!(consistent.chi_squared <= consistent.file_chi_squared);
 }

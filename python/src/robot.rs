@@ -88,19 +88,26 @@ impl Robot {
     }
 }
 
-/// `base` as `count` finite values.
-fn base_values(base: &ArrayIn<'_>, count: usize) -> PyResult<Vec<f64>> {
-    let view = base.as_array();
+/// The argument `name` as `count` finite values of `kind` ("base" or
+/// "standard") parameters; `layout` says what the count is.
+fn parameter_values(
+    array: &ArrayIn<'_>,
+    name: &str,
+    count: usize,
+    kind: &str,
+    layout: &str,
+) -> PyResult<Vec<f64>> {
+    let view = array.as_array();
     if view.shape() != [count] {
         return Err(PyValueError::new_err(format!(
-            "base has shape {}; expected ({count},), one value per base parameter",
+            "{name} has shape {}; expected ({count},), {layout}",
             arrays::shape_text(view.shape())
         )));
     }
     let values: Vec<f64> = view.iter().copied().collect();
     if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(PyValueError::new_err(format!(
-            "base[{i}] is {v}; every base parameter must be finite"
+            "{name}[{i}] is {v}; every {kind} parameter must be finite"
         )));
     }
     Ok(values)
@@ -526,7 +533,8 @@ impl Robot {
     /// is not positive once the hidden parameters are added back).
     fn with_base_parameters(&self, py: Python<'_>, base: ArrayIn<'_>) -> PyResult<Robot> {
         let count = self.model.base_parameters().len();
-        let values = base_values(&base, count)?;
+        let values =
+            parameter_values(&base, "base", count, "base", "one value per base parameter")?;
         rebuilt(self, py, |file| file.with_base_parameters(&values))
     }
 
@@ -543,19 +551,7 @@ impl Robot {
     /// a value that is not finite, or a first moment on a body of zero mass.
     fn with_standard_parameters(&self, py: Python<'_>, standard: ArrayIn<'_>) -> PyResult<Robot> {
         let count = self.model.standard_parameters().len();
-        let view = standard.as_array();
-        if view.shape() != [count] {
-            return Err(PyValueError::new_err(format!(
-                "standard has shape {}; expected ({count},), 14 per joint",
-                arrays::shape_text(view.shape())
-            )));
-        }
-        let values: Vec<f64> = view.iter().copied().collect();
-        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "standard[{i}] is {v}; every standard parameter must be finite"
-            )));
-        }
+        let values = parameter_values(&standard, "standard", count, "standard", "14 per joint")?;
         rebuilt(self, py, |file| file.reparameterized(&values))
     }
 

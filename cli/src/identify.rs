@@ -423,7 +423,8 @@ fn made_physical<R: BaseRegressor<N>, const N: usize>(
         consistent.chi_squared,
         consistent.file_chi_squared
     );
-    let (yaml, urdf) = crate::robot_file::robot_files(&chain, &name, &header, "physical.urdf");
+    let (yaml, urdf) =
+        projdyn_codegen::chain::write::robot_files(&chain, &name, &header, "physical.urdf");
     Ok(Physical {
         moves: consistent.std_devs_from_fit(fit),
         validation,

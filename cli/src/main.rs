@@ -12,7 +12,6 @@
 mod eval;
 mod excite;
 mod identify;
-mod robot_file;
 mod robots;
 mod simulate;
 

@@ -8,11 +8,12 @@
 //! ```
 //!
 //! The front ends fill it: a DH table ([`crate::parse::dh`]) or a URDF file
-//! ([`crate::parse::urdf`]). The derivations, the emitter and the numeric
-//! reference read nothing else. Inertial data is held about the centre of
-//! mass in the body frame.
+//! ([`crate::parse::urdf`]); [`write`] puts it back into robot files. The
+//! derivations, the emitter and the numeric reference read nothing else.
+//! Inertial data is held about the centre of mass in the body frame.
 
 pub mod check;
+pub mod write;
 
 /// The most joints a chain may have, set from building a general chain
 /// (offset links, full inertias, armature and friction on every joint) the

@@ -227,6 +227,15 @@ impl Robot {
         self.reparameterized(&self.base.standard_with(base, &self.standard_parameters))
     }
 
+    /// This robot written back as robot files
+    /// ([`projdyn_codegen::chain::write`]): the robot YAML, named `name`
+    /// with `header` (comment lines) first, and the URDF it names,
+    /// `urdf_name`, to be put beside it. Both front ends read them back as
+    /// this robot's chain, its parameters included.
+    pub fn robot_files(&self, name: &str, header: &str, urdf_name: &str) -> (String, String) {
+        projdyn_codegen::chain::write::robot_files(&self.chain, name, header, urdf_name)
+    }
+
     /// The robot's name (its file's `name`, or the URDF's robot name).
     pub fn name(&self) -> &str {
         &self.chain.name

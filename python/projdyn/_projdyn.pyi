@@ -193,6 +193,18 @@ class Robot:
 
         Raises ValueError for a shape other than (standard_parameter_count,),
         a value that is not finite, or a first moment on a body of zero mass."""
+    def write_robot_file(self, path: Union[str, PathLike]) -> None:
+        """Writes this robot as a robot file that the CLI, the build-time
+        generator and `Robot(path)` read as it is: the robot YAML at `path`
+        (ending in `.yaml`; its `name` is the robot's) and the URDF it names
+        beside it (the same name ending in `.urdf`), both written whole or
+        not at all, the URDF first. A robot from
+        `with_standard_parameters(identify(..., physical=True)["physical"]["standard"])`
+        becomes a file a controller's model or `robots/` can take. Nothing
+        else is touched.
+
+        Raises ValueError for a path not ending in `.yaml`, OSError if a
+        file cannot be written."""
     def forward_kinematics(self, q: ArrayLike) -> Array:
         """Tool frame in the base frame (4, 4): a homogeneous transform, position in m."""
     def jacobian(self, q: ArrayLike) -> Array:

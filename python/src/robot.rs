@@ -555,6 +555,40 @@ impl Robot {
         rebuilt(self, py, |file| file.reparameterized(&values))
     }
 
+    /// Writes this robot as a robot file that the CLI, the build-time
+    /// generator and `Robot(path)` read as it is: the robot YAML at `path`
+    /// (ending in `.yaml`; its `name` is the robot's) and the URDF it names
+    /// beside it (the same name ending in `.urdf`), both written whole or
+    /// not at all, the URDF first. A robot from
+    /// `with_standard_parameters(identify(..., physical=True)["physical"]["standard"])`
+    /// becomes a file a controller's model or `robots/` can take. Nothing
+    /// else is touched.
+    ///
+    /// Raises ValueError for a path not ending in `.yaml`, OSError if a
+    /// file cannot be written.
+    fn write_robot_file(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        if path.extension().and_then(|e| e.to_str()) != Some("yaml") {
+            return Err(PyValueError::new_err(format!(
+                "{}: a robot file's path ends in .yaml (its URDF is written beside it)",
+                path.display()
+            )));
+        }
+        let urdf = path.with_extension("urdf");
+        let urdf_name = urdf
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let file = file_of(py, self)?;
+        let header = "# written by projdyn (Robot.write_robot_file)\n";
+        let (yaml, urdf_text) = file.robot_files(file.name(), header, &urdf_name);
+        let write = |at: &std::path::Path, text: &str| {
+            projdyn_input::write_atomically(at, text)
+                .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", at.display())))
+        };
+        write(&urdf, &urdf_text)?;
+        write(&path, &yaml)
+    }
+
     /// The names of the functions, as the methods are named.
     #[getter]
     fn functions(&self) -> Vec<&'static str> {

@@ -255,5 +255,28 @@ def test_physical_parameters_are_a_robot_as_near_the_data_as_the_truth(panda, ex
     np.testing.assert_allclose(robot.base_parameters, p["base"], rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(robot.standard_parameters, p["standard"], rtol=1e-12, atol=1e-15)
     assert "physical" not in projdyn.identify(panda, e["t"], e["q"], tau, qd=e["qd"], qdd=e["qdd"])
+
+
+def _physical_robot(panda, excitation):
+    e = excitation
+    tau = panda.inverse_dynamics(e["q"], e["qd"], e["qdd"])
+    noisy = tau + np.random.default_rng(7).normal(0, 0.05, tau.shape)
+    fit = projdyn.identify(panda, e["t"], e["q"], noisy, qd=e["qd"], qdd=e["qdd"], physical=True)
+    return panda.with_standard_parameters(fit["physical"]["standard"])
+
+
+def test_a_consistent_robot_is_written_as_a_robot_file_that_loads_back(panda, excitation, tmp_path):
+    robot = _physical_robot(panda, excitation)
+    path = tmp_path / "physical.yaml"
+    robot.write_robot_file(path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["physical.urdf", "physical.yaml"]
+    back = projdyn.Robot(path)
+    np.testing.assert_allclose(back.standard_parameters, robot.standard_parameters, rtol=1e-12, atol=1e-15)
+    q = excitation["q"][:50]
+    np.testing.assert_allclose(back.mass_matrix(q), robot.mass_matrix(q), rtol=1e-12, atol=1e-14)
+    with pytest.raises(ValueError, match=r"ends in \.yaml"):
+        robot.write_robot_file(tmp_path / "physical.txt")
+    with pytest.raises(OSError):
+        robot.write_robot_file(tmp_path / "no_such_folder" / "physical.yaml")
     with pytest.raises(ValueError, match=r"standard has shape \(3,\); expected \(98,\)"):
         panda.with_standard_parameters(np.zeros(3))

@@ -84,6 +84,8 @@ def stub() -> str:
             docstring(robot.with_base_parameters.__doc__, "        ")]
     out += ["    def with_standard_parameters(self, standard: ArrayLike) -> Robot:",
             docstring(robot.with_standard_parameters.__doc__, "        ")]
+    out += ["    def write_robot_file(self, path: Union[str, PathLike]) -> None:",
+            docstring(robot.write_robot_file.__doc__, "        ")]
     for name in robot.bundled(_projdyn.bundled_robots()[0]).functions:
         method = getattr(robot, name)
         arguments = method.__text_signature__.strip("()").split(", ")[1:]

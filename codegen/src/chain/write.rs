@@ -9,16 +9,12 @@
 //! base --joint 1 (origin = placement 1, axis)--> <joint 1>_link --...--> <joint n>_link --fixed (tool)--> tool
 //! ```
 
-use projdyn_codegen::chain::{Body, Chain, JointKind, Placement};
+use crate::chain::{Body, Chain, JointKind, Placement};
 use std::fmt::Write;
 
-/// The robot YAML and the URDF it names (`urdf_name`, beside it).
-pub(crate) fn robot_files(
-    chain: &Chain,
-    name: &str,
-    header: &str,
-    urdf_name: &str,
-) -> (String, String) {
+/// The robot YAML (named `name`, `header` its first lines, comments) and
+/// the URDF it names (`urdf_name`, beside it).
+pub fn robot_files(chain: &Chain, name: &str, header: &str, urdf_name: &str) -> (String, String) {
     (yaml(chain, name, header, urdf_name), urdf(chain, name))
 }
 
@@ -203,7 +199,7 @@ fn quoted(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use projdyn_codegen::parse::load_chain;
+    use crate::parse::load_chain;
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
@@ -292,7 +288,7 @@ mod tests {
 
     #[test]
     fn rpy_gives_back_rotations_at_and_away_from_gimbal_lock() {
-        use projdyn_codegen::parse::urdf::rpy_rotation;
+        use crate::parse::urdf::rpy_rotation;
         let half = std::f64::consts::FRAC_PI_2;
         for angles in [
             [0.3, -1.1, 2.9],

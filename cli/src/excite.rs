@@ -229,7 +229,7 @@ fn run(
         let loaded = crate::robots::load(robot, tip)?;
         if let Some(links) = links {
             options.links = Some(
-                Frames::of(&loaded, links)
+                Frames::of(loaded.chain(), links)
                     .map_err(|e| Error::invalid(robot, "", format!("--links: {e}")))?,
             );
         }
@@ -240,9 +240,9 @@ fn run(
     }
     crate::robots::ensure_bundled(robot)?;
     if let Some(links) = links {
-        let file = crate::robots::load_bundled(robot)?;
+        let chain = crate::robots::bundled_chain(robot)?;
         options.links = Some(
-            Frames::of(&file, links)
+            Frames::of(&chain, links)
                 .map_err(|e| Error::invalid(robot, "", format!("--links: {e}")))?,
         );
     }

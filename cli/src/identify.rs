@@ -206,21 +206,21 @@ fn run(args: &Arguments) -> Result<Identified, Error> {
         let loaded = crate::robots::load(robot, tip)?;
         let table = read(csv)?;
         let validation = validation.map(read).transpose()?;
-        let physical = args.physical.then(|| loaded.clone());
+        let physical = args.physical.then(|| loaded.chain().clone());
         return crate::robots::dispatch_loaded!(loaded, model, N => {
             if payload {
                 fit_payload::<_, N>(&model, &table, preparation)
             } else {
-                fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation, physical.as_deref())
+                fit_robot::<_, N>(&model, &table, validation.as_ref(), preparation, physical.as_ref())
             }
         });
     }
     crate::robots::ensure_bundled(robot)?;
     let physical = match args.physical {
-        true => Some(crate::robots::load_bundled(robot)?),
+        true => Some(crate::robots::bundled_chain(robot)?),
         false => None,
     };
-    let physical = physical.as_deref();
+    let physical = physical.as_ref();
     let table = read(csv)?;
     let validation = validation.map(read).transpose()?;
     macro_rules! dispatch {
@@ -252,14 +252,14 @@ fn run(args: &Arguments) -> Result<Identified, Error> {
     unreachable!("robot `{robot}` is bundled but not dispatched")
 }
 
-/// Fits `model` to the samples of `table`; with `physical` (the robot
-/// loaded from its file), also the consistent parameters as a robot file.
+/// Fits `model` to the samples of `table`; with `physical` (the chain of
+/// its robot file), also the consistent parameters as a robot file.
 fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     table: &Table,
     validation: Option<&Table>,
     preparation: &Preparation,
-    physical: Option<&projdyn_jit::Robot>,
+    physical: Option<&projdyn_codegen::chain::Chain>,
 ) -> Result<Identified, Error> {
     let prepared = observations::<N>(table, preparation)?;
     let (t, samples) = (&prepared.t, &prepared.observations);
@@ -335,8 +335,8 @@ fn fit_robot<R: BaseRegressor<N>, const N: usize>(
     }
     let mut files = vec![("prediction.png", figure)];
     let mut warnings = warnings;
-    if let Some(robot) = physical {
-        let physical = made_physical(model, &fit, robot, &prepared, other.as_ref(), &samples_file)?;
+    if let Some(file) = physical {
+        let physical = made_physical(model, &fit, file, &prepared, other.as_ref(), &samples_file)?;
         physical.write(&mut table, &mut yaml, &mut warnings);
         files.push(("physical.urdf", physical.urdf.into_bytes()));
         files.push(("physical.yaml", physical.yaml.into_bytes()));
@@ -383,12 +383,12 @@ struct Physical {
     urdf: String,
 }
 
-/// The consistent parameters nearest `fit` of `model`, `robot` its file
-/// loaded (for the chain to write).
+/// The consistent parameters nearest `fit` of `model`, `file` the chain of
+/// its robot file (the bodies to write).
 fn made_physical<R: BaseRegressor<N>, const N: usize>(
     model: &R,
     fit: &Fit,
-    robot: &projdyn_jit::Robot,
+    file: &projdyn_codegen::chain::Chain,
     prepared: &projdyn_ident::measured::Prepared<N>,
     other: Option<&projdyn_ident::measured::Prepared<N>>,
     samples_file: &str,
@@ -396,15 +396,14 @@ fn made_physical<R: BaseRegressor<N>, const N: usize>(
     let fail = |e: String| Error::invalid(samples_file, "", e);
     let consistent =
         projdyn_ident::physical::consistent(model, fit).map_err(|e| fail(e.to_string()))?;
-    let chain = robot
-        .reparameterized(&consistent.standard)
-        .map_err(|e| {
-            fail(format!(
-                "the consistent parameters do not make a robot: {e}"
-            ))
-        })?
-        .chain()
-        .clone();
+    // The chain alone: nothing of it is called here, so nothing is compiled.
+    let chain =
+        projdyn_codegen::derive::regressor::with_standard_parameters(file, &consistent.standard)
+            .map_err(|e| {
+                fail(format!(
+                    "the consistent parameters do not make a robot: {e}"
+                ))
+            })?;
     let (samples, sliding) = (&prepared.observations, &prepared.sliding);
     let fitted = prediction_rms(samples, sliding, predictor(model, &fit.values));
     let made = prediction_rms(samples, sliding, predictor(model, &consistent.base));

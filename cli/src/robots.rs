@@ -61,13 +61,14 @@ pub(crate) fn is_robot_file(robot: &str) -> bool {
 /// their code in the binary.
 pub(crate) const MAX_LOADED_DOF: usize = projdyn_jit::MAX_TYPED_DOF;
 
-/// The file a bundled robot was generated from, loaded at run time: for
-/// what needs its chain (a consistent fit written as a robot file).
+/// The chain of the file a bundled robot was generated from, read (not
+/// compiled): for what needs its bodies (a consistent fit written as a
+/// robot file, link origins bounded).
 ///
 /// # Errors
 /// The file is not on this machine (the binary was built elsewhere), or
 /// does not load.
-pub(crate) fn load_bundled(robot: &str) -> Result<std::sync::Arc<projdyn_jit::Robot>, Error> {
+pub(crate) fn bundled_chain(robot: &str) -> Result<projdyn_codegen::chain::Chain, Error> {
     let file = projdyn_robots::ROBOT_FILES
         .iter()
         .find(|(name, _)| *name == robot)
@@ -80,7 +81,9 @@ pub(crate) fn load_bundled(robot: &str) -> Result<std::sync::Arc<projdyn_jit::Ro
             format!("the bundled robot's file ({file}) is not on this machine; name the robot file instead (path/to/{robot}.yaml)"),
         ));
     }
-    load(file, None)
+    let loaded =
+        projdyn_codegen::parse::load_chain(file.as_ref(), file, None).map_err(Error::from)?;
+    Ok(loaded.chain)
 }
 
 /// A robot file loaded at run time (projdyn-jit), for a command.

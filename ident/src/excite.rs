@@ -86,19 +86,18 @@ pub struct FrameJoint {
 }
 
 impl Frames {
-    /// The body frames of a robot loaded from its file, `links` (1-based;
-    /// empty for all) bounded.
+    /// The body frames of a robot file's chain, `links` (1-based; empty
+    /// for all) bounded.
     ///
     /// # Errors
-    /// A link past the robot's joints, as a message.
+    /// A link past the chain's joints, as a message.
     #[cfg(feature = "jit")]
-    pub fn of(robot: &projdyn_jit::Robot, links: &[usize]) -> Result<Frames, String> {
-        let n = robot.dof();
+    pub fn of(chain: &projdyn_codegen::chain::Chain, links: &[usize]) -> Result<Frames, String> {
+        let n = chain.dof();
         if let Some(&k) = links.iter().find(|&&k| k == 0 || k > n) {
             return Err(format!("link {k} is not one of the robot's links 1 to {n}"));
         }
-        let joints = robot
-            .chain()
+        let joints = chain
             .bodies
             .iter()
             .map(|b| FrameJoint {

@@ -517,7 +517,7 @@ fn link_frames(py: Python<'_>, robot: &Robot, links: Links) -> PyResult<Frames> 
         Links::Numbers(numbers) => numbers,
     };
     let file = crate::robot::file_of(py, robot)?;
-    Frames::of(&file, &numbers).map_err(|e| PyValueError::new_err(format!("links: {e}")))
+    Frames::of(file.chain(), &numbers).map_err(|e| PyValueError::new_err(format!("links: {e}")))
 }
 
 /// An excitation trajectory for identification (the method of `projdyn

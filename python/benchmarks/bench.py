@@ -34,6 +34,8 @@ def main():
     tau = loaded.inverse_dynamics(q, qd, qdd)
     rows = []
     x = np.zeros(7)
+    # For scale: the machine's cost of the cheapest numpy call on 7-vectors.
+    rows.append(("numpy: one np.add of two 7-vectors", per_call(lambda: np.add(x, x), 100_000) * 1e9, None))
     for name, robot in (("bundled", bundled), ("loaded from panda.urdf", loaded)):
         single = per_call(lambda: robot.inverse_dynamics(x, x, x), 100_000)
         rows.append((f"projdyn {name}: one inverse_dynamics call", single * 1e9, None))

@@ -11,7 +11,10 @@
 //!       several parts a tuple of those, in the function's order
 //! ```
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::ndarray::ArrayView2;
+use numpy::{
+    AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods, ToPyArray,
+};
 use projdyn_jit::Part;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -20,6 +23,63 @@ use std::borrow::Cow;
 
 /// An argument as the functions take it: any array-like numpy converts to float64.
 pub(crate) type ArrayIn<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// A state argument as Python gave it: read by [`one_state`] when it is
+/// the common case, else by numpy ([`read`]).
+pub(crate) type StateIn<'py> = Bound<'py, PyAny>;
+
+/// One state given the way a control loop gives it, every argument a
+/// float64 array `(dof,)` in one block of memory with finite entries: the
+/// arguments' entries one after another, copied out without numpy's
+/// borrow bookkeeping (which costs more than the function called, about
+/// 0.2 us an argument); `None` for anything else (a batch, a list, another
+/// dtype, a strided view, a non-finite entry), which [`read`] and
+/// [`states`] take, with their errors.
+pub(crate) fn one_state(dof: usize, given: &[(&str, &StateIn<'_>)]) -> Option<Vec<f64>> {
+    let mut entries = Vec::with_capacity(dof * given.len());
+    for (_, object) in given {
+        let array = object.cast::<PyArray1<f64>>().ok()?;
+        if array.len() != dof {
+            return None;
+        }
+        entries.extend(array.to_vec().ok()?);
+    }
+    (dof > 0 && entries.iter().all(|v| v.is_finite())).then_some(entries)
+}
+
+/// `f` of the arguments `given` (name, object) read as [`States`]: one
+/// state as a control loop gives it by [`one_state`], anything else by
+/// numpy ([`read`], then [`states`] with its errors).
+pub(crate) fn with_states<'py, R>(
+    dof: usize,
+    given: &[(&'static str, &StateIn<'py>)],
+    f: impl FnOnce(&States<'_>) -> PyResult<R>,
+) -> PyResult<R> {
+    if let Some(entries) = one_state(dof, given) {
+        return f(&States::one(&entries, dof));
+    }
+    let read = read(given)?;
+    f(&states(dof, &read)?)
+}
+
+/// Each argument as numpy reads it into float64; an error keeps numpy's
+/// type (TypeError, ValueError) and names the argument.
+pub(crate) fn read<'py>(
+    given: &[(&'static str, &StateIn<'py>)],
+) -> PyResult<Vec<(&'static str, ArrayIn<'py>)>> {
+    given
+        .iter()
+        .map(|(name, object)| {
+            object
+                .extract::<ArrayIn<'py>>()
+                .map(|array| (*name, array))
+                .map_err(|e| {
+                    let py = object.py();
+                    PyErr::from_type(e.get_type(py), format!("{name}: {}", e.value(py)))
+                })
+        })
+        .collect()
+}
 
 /// The arguments of one call, checked: finite, of the robot's joint count,
 /// all one state or all the same batch.
@@ -31,10 +91,18 @@ pub(crate) struct States<'a> {
     pub(crate) arguments: Vec<Cow<'a, [f64]>>,
 }
 
-impl States<'_> {
+impl<'a> States<'a> {
     /// The number of states: k, or 1.
     pub(crate) fn count(&self) -> usize {
         self.batch.unwrap_or(1)
+    }
+
+    /// One state, its arguments' entries one after another (`one_state`'s).
+    pub(crate) fn one(entries: &'a [f64], dof: usize) -> Self {
+        States {
+            batch: None,
+            arguments: entries.chunks(dof.max(1)).map(Cow::Borrowed).collect(),
+        }
     }
 }
 
@@ -55,7 +123,7 @@ pub(crate) fn shape_text(shape: &[usize]) -> String {
 /// `ValueError` naming the argument: a shape other than `(dof,)` or
 /// `(k, dof)`, a batch size other than the first argument's, or an entry
 /// that is not finite (named by its index).
-pub(crate) fn states<'a>(dof: usize, given: &[(&str, &'a ArrayIn<'_>)]) -> PyResult<States<'a>> {
+pub(crate) fn states<'a>(dof: usize, given: &'a [(&str, ArrayIn<'_>)]) -> PyResult<States<'a>> {
     let mut first: Option<(&str, Vec<usize>, Option<usize>)> = None;
     let mut arguments = Vec::with_capacity(given.len());
     for (name, array) in given {
@@ -115,6 +183,26 @@ fn part_shape(part: &Part) -> Vec<usize> {
     }
 }
 
+/// Part `part` of one state's result from its `entries` (row by row),
+/// copied into an array of numpy's own of the part's shape: one numpy
+/// call, fewer objects than handing the memory over, no reshape.
+///
+/// # Errors
+/// `ValueError` if `entries` is not the part's length (not expected).
+pub(crate) fn one_part<'py>(
+    py: Python<'py>,
+    part: &Part,
+    entries: &[f64],
+) -> PyResult<Bound<'py, PyAny>> {
+    if part.vector {
+        return Ok(PyArray1::from_slice(py, entries).into_any());
+    }
+    let matrix = ArrayView2::from_shape((part.rows, part.cols), entries).map_err(|e| {
+        PyValueError::new_err(format!("a result of shape {:?}: {e}", part_shape(part)))
+    })?;
+    Ok(matrix.to_pyarray(py).into_any())
+}
+
 /// The result of a call: `values[p]` holds part `p` of every state, row by
 /// row, state after state.
 ///
@@ -128,22 +216,14 @@ pub(crate) fn results<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut arrays = Vec::with_capacity(parts.len());
     for (part, entries) in parts.iter().zip(values) {
-        // A batch's entries are handed over without a copy; one state's are
-        // copied into numpy's own memory (fewer objects than a hand-over),
-        // and a vector is that flat array itself, without a reshape.
-        let flat = match batch {
-            Some(_) => PyArray1::from_vec(py, entries),
-            None => PyArray1::from_slice(py, &entries),
-        };
-        if part.vector && batch.is_none() {
-            arrays.push(flat.into_any());
+        // A batch's entries are handed over without a copy.
+        let Some(k) = batch else {
+            arrays.push(one_part(py, part, &entries)?);
             continue;
-        }
+        };
         let mut shape = part_shape(part);
-        if let Some(k) = batch {
-            shape.insert(0, k);
-        }
-        arrays.push(flat.reshape(shape)?.into_any());
+        shape.insert(0, k);
+        arrays.push(PyArray1::from_vec(py, entries).reshape(shape)?.into_any());
     }
     match arrays.len() {
         1 => Ok(arrays.remove(0)),

@@ -9,7 +9,7 @@
 //! ctrl.applied(tau_applied)                when the plant clipped the torque
 //! ```
 
-use crate::arrays::{self, ArrayIn};
+use crate::arrays::{self, StateIn};
 use crate::robot::{Robot, Source};
 use numpy::PyArray1;
 use projdyn_scenario::Controller as ScenarioController;
@@ -185,41 +185,43 @@ impl Controller {
         &self,
         py: Python<'py>,
         t: f64,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if !t.is_finite() {
             return Err(PyValueError::new_err(format!(
                 "t is {t}; it must be finite"
             )));
         }
-        let states = arrays::states(self.dof, &[("q", &q), ("qd", &qd)])?;
-        if states.batch.is_some() {
-            return Err(PyValueError::new_err(format!(
-                "a controller takes one state: q and qd of shape ({},)",
-                self.dof
-            )));
-        }
-        let mut controller = self.lock();
-        let tau = controller
-            .command(t, &states.arguments[0], &states.arguments[1])
-            .map_err(|e| PyValueError::new_err(format!("t = {t} s: {e}")))?;
-        Ok(PyArray1::from_slice(py, tau))
+        arrays::with_states(self.dof, &[("q", &q), ("qd", &qd)], |states| {
+            if states.batch.is_some() {
+                return Err(PyValueError::new_err(format!(
+                    "a controller takes one state: q and qd of shape ({},)",
+                    self.dof
+                )));
+            }
+            let mut controller = self.lock();
+            let tau = controller
+                .command(t, &states.arguments[0], &states.arguments[1])
+                .map_err(|e| PyValueError::new_err(format!("t = {t} s: {e}")))?;
+            Ok(PyArray1::from_slice(py, tau))
+        })
     }
 
     /// The torque (dof,) the plant applied after the last call (its effort
     /// limits clipped it, or an actuator model changed it): the next force
     /// estimate is made from it instead of the commanded one.
-    fn applied(&self, tau: ArrayIn<'_>) -> PyResult<()> {
-        let states = arrays::states(self.dof, &[("tau", &tau)])?;
-        if states.batch.is_some() {
-            return Err(PyValueError::new_err(format!(
-                "tau takes one torque of shape ({},)",
-                self.dof
-            )));
-        }
-        self.lock().applied(&states.arguments[0]);
-        Ok(())
+    fn applied(&self, tau: StateIn<'_>) -> PyResult<()> {
+        arrays::with_states(self.dof, &[("tau", &tau)], |states| {
+            if states.batch.is_some() {
+                return Err(PyValueError::new_err(format!(
+                    "tau takes one torque of shape ({},)",
+                    self.dof
+                )));
+            }
+            self.lock().applied(&states.arguments[0]);
+            Ok(())
+        })
     }
 
     /// Gamma_c_hat (dof,): the constraint force (N m or N per joint)

@@ -2,12 +2,13 @@
 //! robot's generated code; its constants as properties, every generated
 //! function as a method of the same name.
 
-use crate::arrays::{self, ArrayIn, States};
+use crate::arrays::{self, ArrayIn, StateIn, States};
 use numpy::{PyArray1, PyArrayMethods};
 use projdyn_jit::dynamic::row_major;
 use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
 use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -209,13 +210,32 @@ fn evaluate(
 ) -> Result<(), projdyn_jit::Error> {
     let n = model.dof();
     let mut entries = vec![0.0; parts.iter().map(Part::len).sum()];
-    let mut state: [&[f64]; 3] = [&[]; 3];
-    let given = arguments.len().min(state.len());
-    for s in 0..count {
+    // State s's arguments (at most three).
+    let given = arguments.len().min(3);
+    let state = |s: usize| {
+        let mut state: [&[f64]; 3] = [&[]; 3];
         for (slot, argument) in state.iter_mut().zip(arguments) {
             *slot = argument.get(s * n..(s + 1) * n).unwrap_or(&[]);
         }
-        model.evaluate(function, &state[..given], &mut entries)?;
+        state
+    };
+    // One part laid out row by row already (a vector: tau, qdd, g) is
+    // written in place, without the copy through `entries`.
+    let in_place = match (parts, &mut *values) {
+        ([part], [out]) if part.row_major || part.rows == 1 || part.cols == 1 => {
+            Some((part.len(), out))
+        }
+        _ => None,
+    };
+    if let Some((len, out)) = in_place {
+        for s in 0..count {
+            let target = out.get_mut(s * len..(s + 1) * len).unwrap_or_default();
+            model.evaluate(function, &state(s)[..given], target)?;
+        }
+        return Ok(());
+    }
+    for s in 0..count {
+        model.evaluate(function, &state(s)[..given], &mut entries)?;
         let mut rest = entries.as_slice();
         for (part, out) in parts.iter().zip(values.iter_mut()) {
             let len = part.len();
@@ -319,22 +339,64 @@ impl Robot {
         &self,
         py: Python<'py>,
         function: Function,
-        given: &[(&str, &ArrayIn<'py>)],
+        given: &[(&'static str, &StateIn<'py>)],
     ) -> PyResult<Bound<'py, PyAny>> {
-        let states = arrays::states(self.model.dof(), given)?;
+        let dof = self.model.dof();
         let parts = self.model.parts(function);
-        let count = states.count();
-        let mut values: Vec<Vec<f64>> = parts.iter().map(|p| vec![0.0; p.len() * count]).collect();
-        let model = &*self.model;
-        if count >= DETACH_FROM {
-            evaluate_detached(py, model, function, &parts, &states, &mut values)
-        } else {
-            let arguments: Vec<&[f64]> = states.arguments.iter().map(|a| &**a).collect();
-            let mut out: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
-            evaluate(model, function, &parts, &arguments, count, &mut out)
+        if let Some(entries) = arrays::one_state(dof, given) {
+            return self.call_one(py, function, &parts, &entries);
         }
-        .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
-        arrays::results(py, &parts, states.batch, values)
+        arrays::with_states(dof, given, |states| {
+            let count = states.count();
+            let mut values: Vec<Vec<f64>> =
+                parts.iter().map(|p| vec![0.0; p.len() * count]).collect();
+            let model = &*self.model;
+            if count >= DETACH_FROM {
+                evaluate_detached(py, model, function, &parts, states, &mut values)
+            } else {
+                let arguments: Vec<&[f64]> = states.arguments.iter().map(|a| &**a).collect();
+                let mut out: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
+                evaluate(model, function, &parts, &arguments, count, &mut out)
+            }
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
+            arrays::results(py, &parts, states.batch, values)
+        })
+    }
+
+    /// `function` at one state, `entries` its arguments one after another
+    /// (`arrays::one_state`'s): the path of a control loop's calls, with
+    /// one buffer for the result and no copy of the arguments.
+    fn call_one<'py>(
+        &self,
+        py: Python<'py>,
+        function: Function,
+        parts: &[Part],
+        entries: &[f64],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let dof = self.model.dof().max(1);
+        let mut arguments: [&[f64]; 3] = [&[]; 3];
+        for (slot, argument) in arguments.iter_mut().zip(entries.chunks(dof)) {
+            *slot = argument;
+        }
+        let given = (entries.len() / dof).min(arguments.len());
+        let total: usize = parts.iter().map(Part::len).sum();
+        let mut buffer = vec![0.0; 2 * total];
+        let (module, rows) = buffer.split_at_mut(total);
+        self.model
+            .evaluate(function, &arguments[..given], module)
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
+        row_major(parts, module, rows);
+        let mut results = Vec::with_capacity(parts.len());
+        let mut rest: &[f64] = rows;
+        for part in parts {
+            let (mine, others) = rest.split_at(part.len().min(rest.len()));
+            results.push(arrays::one_part(py, part, mine)?);
+            rest = others;
+        }
+        match results.len() {
+            1 => Ok(results.remove(0)),
+            _ => Ok(PyTuple::new(py, results)?.into_any()),
+        }
     }
 
     /// A vector of the robot's as a numpy array.
@@ -599,14 +661,14 @@ impl Robot {
     fn forward_kinematics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
+        q: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::ForwardKinematics, &[("q", &q)])
     }
 
     /// Geometric Jacobian J(q) (6, dof): rows 0-2 the linear velocity of the
     /// tool origin (m/s), rows 3-5 the angular velocity (rad/s), base frame.
-    fn jacobian<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn jacobian<'py>(&self, py: Python<'py>, q: StateIn<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Jacobian, &[("q", &q)])
     }
 
@@ -615,8 +677,8 @@ impl Robot {
     fn jacobian_dot_qd<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::JacobianDotQd, &[("q", &q), ("qd", &qd)])
     }
@@ -626,15 +688,15 @@ impl Robot {
     fn jacobian_derivative<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::JacobianDerivative, &[("q", &q), ("qd", &qd)])
     }
 
     /// Joint-space inertia matrix M(q) (dof, dof), symmetric positive
     /// definite, each joint's armature on its diagonal.
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: StateIn<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::MassMatrix, &[("q", &q)])
     }
 
@@ -642,7 +704,7 @@ impl Robot {
     fn mass_matrix_inverse<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
+        q: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::MassMatrixInverse, &[("q", &q)])
     }
@@ -651,19 +713,19 @@ impl Robot {
     fn coriolis<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Coriolis, &[("q", &q), ("qd", &qd)])
     }
 
     /// Gravity torques g(q) (dof,).
-    fn gravity<'py>(&self, py: Python<'py>, q: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn gravity<'py>(&self, py: Python<'py>, q: StateIn<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Gravity, &[("q", &q)])
     }
 
     /// Joint friction viscous qd + coulomb sgn(qd) + offset (dof,), sgn(0) = 0.
-    fn friction<'py>(&self, py: Python<'py>, qd: ArrayIn<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn friction<'py>(&self, py: Python<'py>, qd: StateIn<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Friction, &[("qd", &qd)])
     }
 
@@ -672,8 +734,8 @@ impl Robot {
     fn dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Dynamics, &[("q", &q), ("qd", &qd)])
     }
@@ -683,8 +745,8 @@ impl Robot {
     fn kinematics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(py, Function::Kinematics, &[("q", &q), ("qd", &qd)])
     }
@@ -694,9 +756,9 @@ impl Robot {
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        qdd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        qdd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -710,9 +772,9 @@ impl Robot {
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        tau: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        tau: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -727,9 +789,9 @@ impl Robot {
     fn inverse_dynamics_derivatives<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        qdd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        qdd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -743,9 +805,9 @@ impl Robot {
     fn forward_dynamics_derivatives<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        tau: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        tau: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -759,9 +821,9 @@ impl Robot {
     fn regressor<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        qdd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        qdd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -775,9 +837,9 @@ impl Robot {
     fn base_regressor<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        qdd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        qdd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,
@@ -792,9 +854,9 @@ impl Robot {
     fn payload_regressor<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayIn<'py>,
-        qd: ArrayIn<'py>,
-        qdd: ArrayIn<'py>,
+        q: StateIn<'py>,
+        qd: StateIn<'py>,
+        qdd: StateIn<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.call(
             py,

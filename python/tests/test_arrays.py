@@ -68,3 +68,31 @@ def test_results_are_fresh_arrays(panda):
     a, b = panda.mass_matrix(q), panda.mass_matrix(q)
     a[0, 0] = 99.0
     assert b[0, 0] != 99.0 and a.dtype == np.float64 and a.flags.c_contiguous
+
+
+def test_one_state_is_the_same_on_both_reading_paths(panda, panda_loaded):
+    # A float64 vector in one block, read-only or not, is read directly
+    # (python/src/arrays.rs: one_state); a list or a strided view goes
+    # through numpy. Both must give the same arrays, C-ordered and owned.
+    for robot in (panda, panda_loaded):
+        q, qd, qdd = (a[0] for a in random_states(robot, 1, seed=12))
+        for function in robot.functions:
+            direct = as_tuple(getattr(robot, function)(*arguments(robot, function, q, qd, qdd)))
+            strided = np.repeat(q, 2)[::2]
+            frozen = q.copy()
+            frozen.flags.writeable = False
+            for other in (q.tolist(), strided, frozen):
+                read = as_tuple(getattr(robot, function)(*arguments(robot, function, other, qd, qdd)))
+                for a, b in zip(direct, read):
+                    np.testing.assert_array_equal(a, b, err_msg=function)
+            for a in direct:
+                assert a.dtype == np.float64 and a.flags.c_contiguous and a.flags.owndata, function
+
+
+def test_a_non_finite_float64_vector_is_refused_like_any_other(panda):
+    q = np.zeros(panda.dof)
+    q[3] = np.inf
+    with pytest.raises(ValueError, match=r"q\[3\] is inf; every entry must be finite"):
+        panda.mass_matrix(q)
+    with pytest.raises(ValueError, match=r"qd has shape \(6,\); expected \(7,\)"):
+        panda.inverse_dynamics(np.zeros(7), np.zeros(6), np.zeros(7))

@@ -25,8 +25,10 @@ def test_bad_arguments_raise_value_error(panda, panda_loaded, call, message):
 
 
 def test_arguments_numpy_cannot_convert(panda):
-    with pytest.raises((TypeError, ValueError)):
+    with pytest.raises(ValueError, match="^q: could not convert string to float"):
         panda.gravity("not a state")
+    with pytest.raises(TypeError, match="^qd: "):
+        panda.coriolis(np.zeros(7), object())
     with pytest.raises(TypeError):
         panda.gravity()
 

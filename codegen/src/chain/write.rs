@@ -12,8 +12,9 @@
 use crate::chain::{Body, Chain, JointKind, Placement};
 use std::fmt::Write;
 
-/// The robot YAML (named `name`, `header` its first lines, comments) and
-/// the URDF it names (`urdf_name`, beside it).
+/// The robot YAML (named `name`, a robot name as the loader takes it:
+/// snake_case ASCII; `header` its first lines, each written as a comment
+/// whatever it holds) and the URDF it names (`urdf_name`, beside it).
 pub fn robot_files(chain: &Chain, name: &str, header: &str, urdf_name: &str) -> (String, String) {
     (yaml(chain, name, header, urdf_name), urdf(chain, name))
 }
@@ -27,7 +28,7 @@ fn link_name(body: &Body) -> String {
 fn urdf(chain: &Chain, name: &str) -> String {
     let mut out = format!(
         "<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n  <link name=\"base\"/>\n",
-        xml(&format!("written by projdyn from {}", chain.source)),
+        xml_comment(&format!("written by projdyn from {}", chain.source)),
         xml(name)
     );
     let mut parent = "base".to_string();
@@ -120,7 +121,9 @@ fn tool_joint_name(chain: &Chain) -> String {
 fn yaml(chain: &Chain, name: &str, header: &str, urdf_name: &str) -> String {
     let [gx, gy, gz] = chain.gravity;
     let mut out = format!(
-        "{header}name: {name}\ndescription: {}\nurdf: {}\ntip: tool\ngravity: [{gx:e}, {gy:e}, {gz:e}]\njoints:\n",
+        "{}name: {}\ndescription: {}\nurdf: {}\ntip: tool\ngravity: [{gx:e}, {gy:e}, {gz:e}]\njoints:\n",
+        comments(header),
+        quoted(name),
         quoted(&format!("{} (written by projdyn from {})", chain.description, chain.source)),
         quoted(urdf_name)
     );
@@ -171,11 +174,51 @@ fn rpy(r: &[[f64; 3]; 3]) -> [f64; 3] {
 
 /// Text as an XML attribute value.
 fn xml(text: &str) -> String {
-    text.replace('&', "&amp;")
+    xml_characters(text)
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
         .replace('\'', "&apos;")
+}
+
+/// Text XML 1.0 can hold: a control character other than tab and line
+/// breaks (which no XML document may contain, escaped or not) becomes the
+/// replacement character.
+fn xml_characters(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            '\t' | '\n' | '\r' => c,
+            c if c.is_control() => char::REPLACEMENT_CHARACTER,
+            c => c,
+        })
+        .collect()
+}
+
+/// Text as the body of an XML comment, which may not hold `--` nor end in
+/// `-`: a file path such as `runs--old/robot.yaml` stays readable.
+fn xml_comment(text: &str) -> String {
+    let mut out = xml_characters(text);
+    while out.contains("--") {
+        out = out.replace("--", "- -");
+    }
+    if out.ends_with('-') {
+        out.push(' ');
+    }
+    out
+}
+
+/// `header` as YAML comment lines: each of its lines (a line break inside
+/// a path included) starts with `#`, so no header ends up as content.
+fn comments(header: &str) -> String {
+    header
+        .split(['\n', '\r'])
+        .filter(|line| !line.is_empty())
+        .map(|line| match line.starts_with('#') {
+            true => format!("{line}\n"),
+            false => format!("# {line}\n"),
+        })
+        .collect()
 }
 
 /// Text as a double-quoted YAML scalar.
@@ -284,6 +327,43 @@ mod tests {
     fn urdf_chains_read_back_as_the_chain_they_were_written_from() {
         round_trip("robots/panda.urdf", None);
         round_trip("tests/urdf/tree.urdf", Some("tool"));
+    }
+
+    /// A header and a source path holding what YAML and XML give meaning
+    /// to (a line break, `--`, a control character) are written as text:
+    /// the files still read back.
+    #[test]
+    fn headers_names_and_paths_are_written_as_text() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let mut chain = load_chain(&root.join("robots/planar_2r.yaml"), "planar_2r.yaml", None)
+            .unwrap()
+            .chain;
+        chain.source = "runs--old/robot-\u{7}.yaml--".to_string();
+        let name = "arm_2";
+        let header = "# fitted to samples\nof a second line.csv\n";
+        let (yaml, urdf) = robot_files(&chain, name, header, "written.urdf");
+        assert!(yaml.starts_with("# fitted to samples\n# of a second line.csv\nname: "));
+        let comment = urdf
+            .split("<!--")
+            .nth(1)
+            .unwrap()
+            .split("-->")
+            .next()
+            .unwrap();
+        assert!(
+            !comment.contains("--") && !comment.contains('\u{7}'),
+            "{comment}"
+        );
+        let folder =
+            std::env::temp_dir().join(format!("projdyn-robot-file-text-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::write(folder.join("written.yaml"), &yaml).unwrap();
+        std::fs::write(folder.join("written.urdf"), &urdf).unwrap();
+        let back = load_chain(&folder.join("written.yaml"), "written.yaml", None);
+        std::fs::remove_dir_all(&folder).unwrap();
+        let back = back.unwrap_or_else(|e| panic!("{e}\n{yaml}\n{urdf}")).chain;
+        assert_eq!(back.name, name);
+        assert_eq!(back.dof(), 2);
     }
 
     #[test]

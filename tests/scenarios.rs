@@ -322,8 +322,8 @@ fn csv_and_figures_are_written_and_well_formed() {
     let columns = lines.next().unwrap_or_default().split(',').count();
     assert_eq!(
         columns,
-        1 + 8 * 3 + 3 + 2 + 3,
-        "t, 8 per-joint quantities, x y z, lambda1 and lambda_d1, fx fy fz"
+        1 + 8 * 3 + 3 + 2 + 3 + 6,
+        "t, 8 per-joint quantities, x y z, lambda1 and lambda_d1, fx fy fz, vx ... wz"
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 200, "1 s at output_dt 5 ms");
@@ -343,7 +343,8 @@ fn csv_and_figures_are_written_and_well_formed() {
             "torques",
             "forces",
             "contact",
-            "tool"
+            "tool",
+            "tool_velocity"
         ]
     );
     for (name, bytes) in &figures {
@@ -670,6 +671,8 @@ fn a_joint_held_at_its_effort_limit_misses_the_run() {
                 q_d: vec![0.0; 7],
                 qd_d: vec![0.0; 7],
                 x: [0.0; 3],
+                tool_velocity: [0.0; 6],
+                null_space_torque: vec![0.0; 7],
                 x_d: vec![0.0; 3],
                 task_error: vec![0.0; 6],
                 tau: vec![1.0; 7],
@@ -847,4 +850,99 @@ duration: 3
     // The file starts where the tool is; the estimated rates and the 1 ms
     // sampling are all that separate them.
     assert!(worst < 1e-4, "followed within {worst} m");
+}
+
+/// The signals the thesis plots beside the input (figures 5.13-5.19): the
+/// tool velocity is J qd (central differences of the recorded position
+/// agree), and the null-space torque N_P tau moves no task and stays in
+/// the motion space. On the Panda's table task (x, y, rx, ry and one
+/// contact row: 7 - 4 - 1 = 2 null directions, where the posture acts) it
+/// is nonzero; on the PHANTOM's hybrid set point (3 - 2 - 1 = 0) there is
+/// no null space and it is zero, though that law's torque has a
+/// constraint-space part; a joint law has no such columns.
+#[test]
+#[allow(non_snake_case)] // J, Mp, P as docs/control.md writes them
+fn the_tool_velocity_and_the_null_space_torque_are_recorded() {
+    use nalgebra::{SMatrix, SVector, Vector3};
+    use projdyn::constraint::ToolPlane;
+    use projdyn::{ConstrainedDynamics, Options, RobotModel};
+    let mut table = load(&workspace().join("scenarios/arms/panda_plane_force.yaml"));
+    table.duration = 3.0;
+    let recording = run::run(&table, &mut |_| {}).unwrap();
+    let header = recording.csv_header();
+    assert!(
+        header.contains(",fz,vx,vy,vz,wx,wy,wz,tau_null1,") && header.ends_with("tau_null7"),
+        "{header}"
+    );
+    let samples = &recording.samples;
+    let panda = projdyn_robots::panda::Panda;
+    let mut largest = 0.0_f64;
+    for k in 1..samples.len() - 1 {
+        let (before, s, after) = (&samples[k - 1], &samples[k], &samples[k + 1]);
+        let q = SVector::<f64, 7>::from_column_slice(&s.q);
+        let qd = SVector::<f64, 7>::from_column_slice(&s.qd);
+        let v = panda.jacobian(&q) * qd;
+        for a in 0..6 {
+            assert!(
+                (s.tool_velocity[a] - v[a]).abs() <= 1e-12 * (1.0 + v.amax()),
+                "t = {}: J qd",
+                s.t
+            );
+        }
+        if s.t > 1.0 {
+            for a in 0..3 {
+                let slope = (after.x[a] - before.x[a]) / (after.t - before.t);
+                assert!(
+                    (slope - s.tool_velocity[a]).abs() < 1e-5 + 1e-3 * v.amax(),
+                    "t = {}: v{a} {} against {slope}",
+                    s.t,
+                    s.tool_velocity[a]
+                );
+            }
+        }
+        let plane = ToolPlane::new(Vector3::z(), s.x[2]).unwrap();
+        let d = ConstrainedDynamics::<7, 1>::evaluate(&panda, &plane, &q, &qd, &Options::default())
+            .unwrap();
+        let tau_null = SVector::<f64, 7>::from_column_slice(&s.null_space_torque);
+        let J_tool = panda.jacobian(&q);
+        let J = SMatrix::<f64, 4, 7>::from_fn(|r, c| J_tool[([0, 1, 3, 4][r], c)]);
+        let scale = 1e-9 * (1.0 + tau_null.amax()) * d.Mp_inv.amax();
+        assert!(
+            (J * d.Mp_inv * d.P * tau_null).amax() < scale,
+            "t = {}: the null-space torque accelerates the task",
+            s.t
+        );
+        assert!(
+            (d.P * tau_null - tau_null).amax() < 1e-9 * (1.0 + tau_null.amax()),
+            "t = {}: outside range(P)",
+            s.t
+        );
+        largest = largest.max(tau_null.amax());
+    }
+    assert!(largest > 0.05, "the posture's torque: {largest} N m");
+
+    let setpoint = load(&workspace().join("scenarios/thesis/5_3b_task_hybrid_setpoint.yaml"));
+    let recording = run::run(&setpoint, &mut |_| {}).unwrap();
+    let torque = recording
+        .samples
+        .iter()
+        .flat_map(|s| &s.tau)
+        .fold(0.0_f64, |m, t| m.max(t.abs()));
+    let null = recording
+        .samples
+        .iter()
+        .flat_map(|s| &s.null_space_torque)
+        .fold(0.0_f64, |m, t| m.max(t.abs()));
+    assert!(
+        torque > 1e-3 && null < 1e-9 * torque,
+        "no null space, yet {null} N m of {torque}"
+    );
+
+    let joint = load(&workspace().join("scenarios/thesis/5_1_1a_joint_space.yaml"));
+    let recording = run::run(&joint, &mut |_| {}).unwrap();
+    assert!(!recording.csv_header().contains("tau_null"));
+    assert!(recording
+        .samples
+        .iter()
+        .all(|s| s.null_space_torque.is_empty()));
 }

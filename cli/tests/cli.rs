@@ -60,6 +60,7 @@ fn a_scenario_writes_its_series_figures_and_table() {
         "forces.png",
         "contact.png",
         "tool.png",
+        "tool_velocity.png",
     ] {
         let size = std::fs::metadata(folder.join(file))
             .map(|m| m.len())

@@ -22,7 +22,9 @@ def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
     scenarios/README.md) and returns its time series and summary: a dict
     with `t` (k,) and `q`, `qd`, `q_d`, `qd_d`, `x`, `x_d`, `task_error`,
     `tau`, `gamma_c`, `gamma_c_hat`, `gamma_d`, `lambda`, `lambda_d`,
-    `tool_force` (k, width) as series.csv names them, `coupling` (k,) for a
+    `tool_force`, `tool_velocity` (vx, vy, vz, wx, wy, wz) and
+    `null_space_torque` (k, width; width 0 for a joint law) as series.csv
+    names them, `coupling` (k,) for a
     task law with passive joints, and `summary`: the results table's figures
     (`met`, `failure`, `refusal`, `missed`, the errors, `peak_torque`) and
     its Markdown `row`. The kept samples are one every `output_dt`, at most

@@ -24,7 +24,7 @@ use std::path::PathBuf;
 type Series = (&'static str, fn(&Sample) -> &[f64]);
 
 /// Each vector series of a sample, as `series.csv` names them.
-const SERIES: [Series; 14] = [
+const SERIES: [Series; 16] = [
     ("q", |s| &s.q),
     ("qd", |s| &s.qd),
     ("q_d", |s| &s.q_d),
@@ -39,6 +39,8 @@ const SERIES: [Series; 14] = [
     ("lambda", |s| &s.lambda),
     ("lambda_d", |s| &s.lambda_d),
     ("tool_force", |s| &s.tool_force),
+    ("tool_velocity", |s| &s.tool_velocity),
+    ("null_space_torque", |s| &s.null_space_torque),
 ];
 
 /// The kept samples' series `get` as a `(k, width)` array.
@@ -92,7 +94,9 @@ fn summary<'py>(py: Python<'py>, recording: &Recording) -> PyResult<Bound<'py, P
 /// scenarios/README.md) and returns its time series and summary: a dict
 /// with `t` (k,) and `q`, `qd`, `q_d`, `qd_d`, `x`, `x_d`, `task_error`,
 /// `tau`, `gamma_c`, `gamma_c_hat`, `gamma_d`, `lambda`, `lambda_d`,
-/// `tool_force` (k, width) as series.csv names them, `coupling` (k,) for a
+/// `tool_force`, `tool_velocity` (vx, vy, vz, wx, wy, wz) and
+/// `null_space_torque` (k, width; width 0 for a joint law) as series.csv
+/// names them, `coupling` (k,) for a
 /// task law with passive joints, and `summary`: the results table's figures
 /// (`met`, `failure`, `refusal`, `missed`, the errors, `peak_torque`) and
 /// its Markdown `row`. The kept samples are one every `output_dt`, at most

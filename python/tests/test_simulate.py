@@ -26,8 +26,11 @@ def test_a_thesis_scenario_runs_and_meets_its_bound():
     assert np.abs(run["q"][steady] - run["q_d"][steady]).max() <= 1e-5
     assert summary["steady_error"] <= 1e-5
     assert summary["row"].startswith("| 5_1_1a_joint_space |")
-    # The tool stays on its plane (normal z, through the start).
+    # The tool stays on its plane (normal z, through the start): no speed along z.
     assert np.ptp(run["x"][:, 2]) < 1e-9
+    assert run["tool_velocity"].shape == (k, 6) and np.abs(run["tool_velocity"][:, 2]).max() < 1e-6
+    # A joint law has no task, so no null-space torque.
+    assert run["null_space_torque"].shape == (k, 0)
 
 
 def test_a_refused_run_says_why():

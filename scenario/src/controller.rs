@@ -44,11 +44,18 @@ where
     C: Constraint<N, Rows = Const<K>> + Copy + Send + 'a,
 {
     /// The scenario's law over `model` and `constraint`; `s` has its
-    /// `start` references resolved (Scenario::with_start).
+    /// `start` references resolved (Scenario::with_start). `records`: the
+    /// steps also give what only a recording shows (the coupling, the
+    /// null-space torque), at the cost of an SVD or two a step.
     ///
     /// # Errors
     /// Passive joints or a task the runtime refuses (`passive`, `controller.task`).
-    pub(crate) fn new(model: Model<N>, constraint: C, s: Arc<Scenario>) -> Result<Self, Error> {
+    pub(crate) fn new(
+        model: Model<N>,
+        constraint: C,
+        s: Arc<Scenario>,
+        records: bool,
+    ) -> Result<Self, Error> {
         let options = Options {
             inertia: if s.aghili {
                 ConstraintInertia::Aghili
@@ -57,7 +64,7 @@ where
             },
             ..Options::default()
         };
-        let law = law::law(&model, constraint, s.clone(), actuation(&s)?)?;
+        let law = law::law(&model, constraint, s.clone(), actuation(&s)?, records)?;
         Ok(ControlLoop {
             model,
             constraint,
@@ -231,7 +238,8 @@ impl<const N: usize> OnConstraint<N> for Build<N> {
         C: Constraint<N, Rows = Const<K>> + Copy + Send + Sync + 'static,
     {
         Ok(Box::new(Owned {
-            control: ControlLoop::new(self.model, c, self.scenario)?,
+            // A plant outside the crate records nothing of the steps.
+            control: ControlLoop::new(self.model, c, self.scenario, false)?,
             last: None,
             tau: SVector::zeros(),
         }))

@@ -30,6 +30,8 @@ pub(crate) struct Desired<const N: usize> {
     pub(crate) task_error: Vec<f64>,
     /// The passive joints' coupling (task laws with passive joints, §5.5).
     pub(crate) coupling: Option<f64>,
+    /// N P tau of the commanded torque (task laws; empty for joint laws).
+    pub(crate) null_space_torque: Vec<f64>,
 }
 
 /// Gamma_d of the scenario at this state: Jc^T lambda_d, or the joint
@@ -85,6 +87,7 @@ fn joint_reference<
         x: vec![],
         task_error: vec![],
         coupling: None,
+        null_space_torque: vec![],
     }
 }
 
@@ -98,6 +101,7 @@ fn followed<const N: usize>(trajectory: &Trajectory, t: f64) -> Desired<N> {
         x: vec![],
         task_error: vec![],
         coupling: None,
+        null_space_torque: vec![],
     }
 }
 
@@ -156,6 +160,7 @@ pub(crate) fn law<'a, C, const N: usize, const K: usize>(
     constraint: C,
     s: Arc<Scenario>,
     actuation: Actuation<N>,
+    records: bool,
 ) -> Result<Step<'a, N, K>, Error>
 where
     C: Constraint<N, Rows = Const<K>> + Send + 'a,
@@ -211,7 +216,7 @@ where
             };
             Ok((law.compute(d, &r)?, desired))
         }),
-        Law::TaskMotion | Law::TaskHybrid => return task_law(&&**model, s, actuation),
+        Law::TaskMotion | Law::TaskHybrid => return task_law(&&**model, s, actuation, records),
     })
 }
 
@@ -220,6 +225,7 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
     model: &R,
     s: Arc<Scenario>,
     actuation: Actuation<N>,
+    records: bool,
 ) -> Result<Step<'a, N, K>, Error> {
     let q0 = SVector::from_column_slice(&s.q0);
     let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros());
@@ -234,6 +240,7 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
         s,
         actuation,
         orientation,
+        records,
     };
     match axes {
         1 => task.step::<K, 1>(),
@@ -245,12 +252,14 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
     }
 }
 
-/// What a task law's step is built from: the scenario, its passive joints
-/// and R_d (the scenario's, or the tool's at the start).
+/// What a task law's step is built from: the scenario, its passive joints,
+/// R_d (the scenario's, or the tool's at the start) and whether its steps
+/// give what only a recording shows.
 struct TaskLaw<const N: usize> {
     s: Arc<Scenario>,
     actuation: Actuation<N>,
     orientation: Matrix3<f64>,
+    records: bool,
 }
 
 impl<const N: usize> TaskLaw<N> {
@@ -259,6 +268,7 @@ impl<const N: usize> TaskLaw<N> {
             s,
             actuation,
             orientation,
+            records,
         } = self;
         let mut axes = [0; M];
         axes.copy_from_slice(&s.task_axes);
@@ -297,7 +307,9 @@ impl<const N: usize> TaskLaw<N> {
             r
         };
         let axes = s.clone();
-        let desired = move |r: &TaskReference<M>, d: &ConstrainedDynamics<N, K>| Desired {
+        let desired = move |r: &TaskReference<M>,
+                            d: &ConstrainedDynamics<N, K>,
+                            tau: &SVector<f64, N>| Desired {
             joint: JointReference {
                 q: *d.q(),
                 qd: *d.qd(),
@@ -308,7 +320,11 @@ impl<const N: usize> TaskLaw<N> {
                 .map(|i| r.x[i])
                 .collect(),
             task_error: task.error(d, r).iter().copied().collect(),
-            coupling: (!motion.actuation.is_full()).then(|| coupling(&motion, d)),
+            coupling: (records && !motion.actuation.is_full()).then(|| coupling(&motion, d)),
+            null_space_torque: match records {
+                true => null_space_torque(&motion, d, tau),
+                false => vec![],
+            },
         };
         Ok(match s.law {
             Law::TaskHybrid => Box::new(move |d, t, estimate| {
@@ -329,13 +345,33 @@ impl<const N: usize> TaskLaw<N> {
                         Gamma_c_hat: *estimate,
                     },
                 )?;
-                Ok((tau, desired(&r, d)))
+                Ok((tau, desired(&r, d, &tau)))
             }),
             _ => Box::new(move |d, t, _| {
                 let r = reference(t);
-                Ok((motion.compute(d, &r)?, desired(&r, d)))
+                let tau = motion.compute(d, &r)?;
+                Ok((tau, desired(&r, d, &tau)))
             }),
         })
+    }
+}
+
+/// N_P tau = P N tau, the null-space torque of `tau` (docs/control.md
+/// §5.2 and §5.4): N = I - J^T JT#, JT# = Lambda_c J inv(Mp) P. It is
+/// zero on the task's torque J^T F (N J^T = 0) and on the constraint
+/// space's, (I - P) x and mu x (P N (I - P) = 0, P mu = 0), so of a task
+/// law's torque it keeps the posture's N_P Gamma_0 and, with passive
+/// joints, the compensation's P N Gamma_0: what the thesis plots as the
+/// null-space torque. NaN entries where the task inertia does not exist
+/// (the run stops there anyway).
+pub(crate) fn null_space_torque<const N: usize, const M: usize, const K: usize>(
+    motion: &TaskMotion<N, M>,
+    d: &ConstrainedDynamics<N, K>,
+    tau: &SVector<f64, N>,
+) -> Vec<f64> {
+    match motion.null_space_projector(d) {
+        Ok(projector) => (d.P * (projector * tau)).iter().copied().collect(),
+        Err(_) => vec![f64::NAN; N],
     }
 }
 

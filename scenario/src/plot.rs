@@ -1,7 +1,8 @@
 //! PNG figures of a run in the style of the thesis's: joint positions and
 //! velocities against the desired, input torques, constraint forces (the
 //! plant's, the estimate and the desired), the end-effector force (the
-//! multipliers and the tool force), and the tool position.
+//! multipliers and the tool force), the tool position and velocity, and
+//! under a task law the null-space torque beneath the input.
 //!
 //! Rendered in memory with plotters and a bundled font (no system font or
 //! graphics library), encoded with `png`, written atomically by the caller.
@@ -119,23 +120,37 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
             )?,
         ),
     ];
-    let torques = Panel {
-        y_label: "torque (N m)".into(),
-        series: (0..n)
+    let per_joint_curves = |label: &str, value: &dyn Fn(&Sample, usize) -> f64| {
+        (0..n)
             .map(|i| {
                 series(
-                    format!("tau{}", i + 1),
+                    format!("{label}{}", i + 1),
                     PALETTE[i % PALETTE.len()],
                     s,
-                    |x| x.tau[i],
+                    |x| value(x, i),
                 )
             })
-            .collect(),
+            .collect()
     };
-    out.push((
-        "torques",
-        render(&format!("{name}: input torques"), &[torques])?,
-    ));
+    let mut torques = vec![Panel {
+        y_label: "torque (N m)".into(),
+        series: per_joint_curves("tau", &|x, i| x.tau[i]),
+    }];
+    // Under a task law, the thesis's figures 5.14, 5.17 and 5.19 put the
+    // null-space torque N_P tau beneath the input.
+    if task {
+        torques.push(Panel {
+            y_label: "null-space torque (N m)".into(),
+            series: per_joint_curves("tau_null", &|x, i| {
+                x.null_space_torque.get(i).copied().unwrap_or(f64::NAN)
+            }),
+        });
+    }
+    let title = match task {
+        true => format!("{name}: input and null-space torques"),
+        false => format!("{name}: input torques"),
+    };
+    out.push(("torques", render(&title, &torques)?));
     if recording.rows > 0 {
         let forces: Vec<Panel> = (0..n)
             .map(|i| Panel {
@@ -189,6 +204,19 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
     out.push((
         "tool",
         render(&format!("{name}: end-effector position"), &tool)?,
+    ));
+    // The linear velocity always; the angular one when the task turns the tool.
+    let angular = recording.scenario.task_axes.iter().any(|a| *a >= 3);
+    let names = ["vx", "vy", "vz", "wx", "wy", "wz"];
+    let velocity: Vec<Panel> = (0..if angular { 6 } else { 3 })
+        .map(|a| Panel {
+            y_label: format!("{} ({})", names[a], if a < 3 { "m/s" } else { "rad/s" }),
+            series: vec![series(names[a], ACTUAL, s, |x| x.tool_velocity[a])],
+        })
+        .collect();
+    out.push((
+        "tool_velocity",
+        render(&format!("{name}: end-effector velocity"), &velocity)?,
     ));
     // Rotation axes have no coordinate to plot against a target: their error
     // d . log(R_d R^T) is what converges.

@@ -126,6 +126,10 @@ impl Recording {
         columns.extend((1..=self.rows).map(|i| format!("lambda{i}")));
         columns.extend((1..=self.rows).map(|i| format!("lambda_d{i}")));
         columns.extend(["fx", "fy", "fz"].map(String::from));
+        columns.extend(["vx", "vy", "vz", "wx", "wy", "wz"].map(String::from));
+        if !self.scenario.task_axes.is_empty() {
+            columns.extend(joints("tau_null"));
+        }
         if self.scenario.reports_coupling() {
             columns.push("coupling".to_string());
         }
@@ -154,6 +158,8 @@ impl Recording {
         fields.extend(&s.lambda);
         fields.extend(&s.lambda_d);
         fields.extend(s.tool_force);
+        fields.extend(s.tool_velocity);
+        fields.extend(&s.null_space_torque);
         fields.extend(s.coupling);
         let line: Vec<String> = fields.iter().map(|v| format!("{v:.9e}")).collect();
         let mut out = line.join(",");

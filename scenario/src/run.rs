@@ -258,7 +258,7 @@ where
     let mut sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
         .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
     let resolved = Arc::new(s.with_start(sim.q().as_slice()));
-    let mut control = ControlLoop::new(models.controller.clone(), constraint, resolved)?;
+    let mut control = ControlLoop::new(models.controller.clone(), constraint, resolved, true)?;
     let model = &*models.controller;
     let steps = step_count(s)?;
     let mut recording = Recording::new(s, N, K, steps);
@@ -291,7 +291,8 @@ where
         }
     }
     for step in 0..steps {
-        let (t, q, qd, tool) = (sim.time(), *sim.q(), *sim.qd(), sim.tool_position());
+        let (t, q, qd) = (sim.time(), *sim.q(), *sim.qd());
+        let tool = models.plant.kinematics(&q, &qd);
         let measured = sim.measurement();
         let Command { d, tau, desired } = control
             .command(t, &measured.q, &measured.qd)
@@ -313,7 +314,9 @@ where
                 qd: qd.as_slice().to_vec(),
                 q_d: desired.joint.q.as_slice().to_vec(),
                 qd_d: desired.joint.qd.as_slice().to_vec(),
-                x: [tool.x, tool.y, tool.z],
+                x: [tool.pose[(0, 3)], tool.pose[(1, 3)], tool.pose[(2, 3)]],
+                tool_velocity: (tool.jacobian * qd).into(),
+                null_space_torque: desired.null_space_torque,
                 x_d: desired.x,
                 task_error: desired.task_error,
                 coupling: desired.coupling,

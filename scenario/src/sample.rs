@@ -17,12 +17,21 @@ pub struct Sample {
     pub qd_d: Vec<f64>,
     /// Tool position (m, base frame).
     pub x: [f64; 3],
+    /// Tool velocity J qd at the true state (base frame): the origin's
+    /// linear velocity (m/s), then the angular velocity (rad/s).
+    pub tool_velocity: [f64; 6],
     /// Desired coordinates of the linear task axes (task laws).
     pub x_d: Vec<f64>,
     /// The task error e, one per task axis (m on linear, rad on angular axes).
     pub task_error: Vec<f64>,
     /// Applied torque (after saturation; passive joints 0).
     pub tau: Vec<f64>,
+    /// The null-space torque of the commanded torque, N_P tau = P N tau
+    /// with N = I - J^T JT# (task laws; empty for joint laws): zero on the
+    /// task's torque and the constraint space's, it keeps the posture's and
+    /// the passive joints' compensation (thesis figures 5.14, 5.17, 5.19;
+    /// docs/control.md §5.2, §5.4).
+    pub null_space_torque: Vec<f64>,
     /// Constraint force of the plant, Gamma_c = Jc^T lambda.
     pub gamma_c: Vec<f64>,
     /// Sensorless estimate of Gamma_c from the applied torque (control.md §6).

@@ -946,3 +946,63 @@ fn the_tool_velocity_and_the_null_space_torque_are_recorded() {
         .iter()
         .all(|s| s.null_space_torque.is_empty()));
 }
+
+/// Friction at rest (docs/control.md §5.6) on the UR5 with joint friction:
+/// the model's Coulomb compensation takes the free pose task and the table
+/// task to the target, and the table's force to the desired one, where
+/// the same runs without it stick millimetres short and 1.5 % off in
+/// force; integral action takes away the steady error of a model 10 %
+/// too heavy.
+#[test]
+fn friction_compensation_and_integral_action_reach_what_a_pd_law_cannot() {
+    let steady =
+        |recording: &projdyn_scenario::Recording| Summary::of(recording).steady_position_error;
+    let run_with = |file: &str, change: &dyn Fn(&mut format::Scenario)| {
+        let mut scenario = load(&workspace().join(file));
+        change(&mut scenario);
+        run::run(&scenario, &mut |_| {}).unwrap()
+    };
+    let force_error = |recording: &projdyn_scenario::Recording| {
+        recording
+            .samples
+            .iter()
+            .filter(|s| s.t >= recording.scenario.settle)
+            .map(|s| (s.lambda[0] - s.lambda_d[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    let free = "scenarios/arms/ur5_friction_free_pose.yaml";
+    let (with, without) = (
+        run_with(free, &|_| {}),
+        run_with(free, &|s| s.friction_compensation = false),
+    );
+    assert!(steady(&with) < 1e-9, "{:?}", steady(&with));
+    assert!(steady(&without) > 1e-3, "{:?}", steady(&without));
+
+    let table = "scenarios/arms/ur5_friction_table.yaml";
+    let (with, without) = (
+        run_with(table, &|_| {}),
+        run_with(table, &|s| s.friction_compensation = false),
+    );
+    assert!(
+        steady(&with) < 1e-9 && force_error(&with) < 1e-6 * 10.0,
+        "{:?} {}",
+        steady(&with),
+        force_error(&with)
+    );
+    assert!(
+        steady(&without) > 1e-3 && force_error(&without) > 0.01 * 10.0,
+        "{:?} {}",
+        steady(&without),
+        force_error(&without)
+    );
+    // The table stays a table: the tool never lifts off nor sinks in.
+    assert!(with.samples.iter().all(|s| s.lambda[0] < 0.0));
+
+    let heavier = "scenarios/arms/ur5_heavier_model_integral.yaml";
+    let (with, without) = (
+        run_with(heavier, &|_| {}),
+        run_with(heavier, &|s| s.integral = None),
+    );
+    assert!(steady(&with) < 1e-6, "{:?}", steady(&with));
+    assert!(steady(&without) > 1e-2, "{:?}", steady(&without));
+}

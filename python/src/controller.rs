@@ -30,7 +30,8 @@ const ORIGIN: &str = "projdyn.Controller";
 /// `Controller(robot, law, *, kp, kd, q0, ...)` takes the fields of a
 /// scenario file (scenarios/README.md) as keywords: those of its
 /// `controller:` block (`law`, `kp`, `kd`, `force_gain`, `task`,
-/// `inertia`, `compensation`, `posture`), and `constraint`, `passive`,
+/// `inertia`, `compensation`, `posture`, `friction_compensation`,
+/// `integral`), and `constraint`, `passive`,
 /// `reference`, `force` and `model` as the file writes them (dicts and
 /// lists; numbers or expressions in `pi`). `q0` is the start: the task's
 /// orientation, the posture and a `start` anchor are taken there.
@@ -95,8 +96,8 @@ impl Controller {
     /// Builds a controller from a scenario's fields (the class's doc says which).
     #[new]
     #[pyo3(signature = (robot, law, *, q0, kp=None, kd=None, force_gain=None, task=None,
-        inertia=None, compensation=None, posture=None, constraint=None, passive=None,
-        reference=None, force=None, model=None))]
+        inertia=None, compensation=None, posture=None, friction_compensation=None,
+        integral=None, constraint=None, passive=None, reference=None, force=None, model=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -110,6 +111,8 @@ impl Controller {
         inertia: Option<Bound<'_, PyAny>>,
         compensation: Option<Bound<'_, PyAny>>,
         posture: Option<Bound<'_, PyAny>>,
+        friction_compensation: Option<Bound<'_, PyAny>>,
+        integral: Option<Bound<'_, PyAny>>,
         constraint: Option<Bound<'_, PyAny>>,
         passive: Option<Bound<'_, PyAny>>,
         reference: Option<Bound<'_, PyAny>>,
@@ -132,6 +135,8 @@ impl Controller {
             ("inertia", inertia),
             ("compensation", compensation),
             ("posture", posture),
+            ("friction_compensation", friction_compensation),
+            ("integral", integral),
         ];
         set_given(&block, keywords)?;
         let doc = PyDict::new(py);

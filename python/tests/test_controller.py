@@ -104,3 +104,22 @@ def test_bad_fields_and_states_raise(panda):
         controller(0.0, START, np.array([0, 0, np.nan, 0, 0, 0, 0]))
     with pytest.raises(ValueError, match="t is inf"):
         controller(np.inf, START, np.zeros(7))
+
+
+def test_friction_compensation_acts_at_rest_only(robots_dir):
+    # The UR5 with joint friction: a joint the measurement shows at rest gets
+    # its Coulomb torque, through the law (docs/control.md 5.6); a moving
+    # one has it from the model already, so moving, nothing changes.
+    ur5 = projdyn.Robot(robots_dir.parent / "examples" / "user-crate" / "robots" / "ur5.yaml")
+    q0 = np.array([0, -1.2, 1.5, -1.9, -1.57, 0])
+    fields = dict(q0=q0, kp=25, kd=10, task=["x", "y", "z"], reference={"task": [-0.6, -0.2, 0.33]})
+    plain = projdyn.Controller(ur5, "task_motion", **fields)
+    compensated = projdyn.Controller(ur5, "task_motion", friction_compensation=True,
+                                     integral={"ki": 25, "limit": 20}, **fields)
+    at_rest = compensated(0.0, q0, np.zeros(6)) - plain(0.0, q0, np.zeros(6))
+    assert np.abs(at_rest).max() > 0.1
+    moving = np.full(6, 0.01)
+    np.testing.assert_allclose(compensated(0.0, q0, moving), plain(0.0, q0, moving), rtol=1e-12, atol=1e-12)
+    with pytest.raises(ValueError, match="friction_compensation: is for task laws"):
+        projdyn.Controller(ur5, "joint_motion", q0=q0, kp=1, kd=1, friction_compensation=True,
+                           reference={"joints": list(q0)})

@@ -14,10 +14,12 @@ use crate::error::Error;
 use crate::format::{Anchor, ConstraintSpec, ModelSource, RobotSource, Scenario};
 use crate::law::{self, Desired, Model, Step};
 use crate::models;
+use crate::steady;
 use nalgebra::{Const, SVector, Vector3};
 use projdyn::constraint::{Constraint, FixedJoint, ToolPlane, ToolPoint, Unconstrained};
 use projdyn::control::Actuation;
 use projdyn::estimation::ForceEstimate;
+use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
 use projdyn::{ConstrainedDynamics, ConstraintInertia, Options, RobotModel};
 use std::sync::Arc;
@@ -35,6 +37,9 @@ pub(crate) struct ControlLoop<'a, C, const N: usize, const K: usize> {
     constraint: C,
     options: Options,
     law: Step<'a, N, K>,
+    /// The model's joint friction, when a joint at rest gets its Coulomb
+    /// torque (`controller.friction_compensation`, crate::steady).
+    rest_friction: Option<[JointFriction; N]>,
     /// Gamma_c_hat: the constraint force estimated at the last step (2.15).
     estimate: SVector<f64, N>,
 }
@@ -66,6 +71,7 @@ where
         };
         let law = law::law(&model, constraint, s.clone(), actuation(&s)?, records)?;
         Ok(ControlLoop {
+            rest_friction: s.friction_compensation.then(|| model.friction_parameters()),
             model,
             constraint,
             options,
@@ -82,9 +88,16 @@ where
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
     ) -> Result<Command<N, K>, projdyn::Error> {
-        let d =
+        let mut d =
             ConstrainedDynamics::evaluate(&&*self.model, &self.constraint, q, qd, &self.options)?;
-        let (tau, desired) = (self.law)(&d, t, &self.estimate)?;
+        let (mut tau, mut desired) = (self.law)(&d, t, &self.estimate)?;
+        // A joint at rest: its friction taken as the Coulomb torque the
+        // law's drive will meet, and the law computed again with it.
+        let rest = self.rest_friction.as_ref();
+        if let Some(friction) = rest.and_then(|f| steady::friction_at_rest(f, &d, &tau)) {
+            d.h += friction;
+            (tau, desired) = (self.law)(&d, t, &self.estimate)?;
+        }
         Ok(Command { d, tau, desired })
     }
 

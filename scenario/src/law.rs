@@ -13,6 +13,7 @@
 
 use crate::error::Error;
 use crate::format::{ForceSpec, Law, Scenario, Signal};
+use crate::steady::Integral;
 use crate::trajectory::Trajectory;
 use nalgebra::{Const, Matrix3, SVector};
 use projdyn::constraint::{Constraint, ConstraintState};
@@ -237,6 +238,7 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
         .map_or(start.rotation(), |r| Matrix3::from_fn(|i, j| r[i][j]));
     let axes = s.task_axes.len();
     let task = TaskLaw {
+        effort: model.effort_limits(),
         s,
         actuation,
         orientation,
@@ -260,6 +262,8 @@ struct TaskLaw<const N: usize> {
     actuation: Actuation<N>,
     orientation: Matrix3<f64>,
     records: bool,
+    /// The model's effort limits, at which an integral term waits.
+    effort: [f64; N],
 }
 
 impl<const N: usize> TaskLaw<N> {
@@ -269,7 +273,9 @@ impl<const N: usize> TaskLaw<N> {
             actuation,
             orientation,
             records,
+            effort,
         } = self;
+        let mut integral = Integral::<N, M>::new(s.integral, effort);
         let mut axes = [0; M];
         axes.copy_from_slice(&s.task_axes);
         let task = TaskSpace::axes(axes)
@@ -329,6 +335,8 @@ impl<const N: usize> TaskLaw<N> {
         Ok(match s.law {
             Law::TaskHybrid => Box::new(move |d, t, estimate| {
                 let r = reference(t);
+                let mut driven = r;
+                driven.xdd += integral.acceleration(t, &task.error(d, &r));
                 let f_d = match &s.force {
                     Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
                     _ => SVector::zeros(),
@@ -340,16 +348,20 @@ impl<const N: usize> TaskLaw<N> {
                 let tau = law.compute(
                     d,
                     &TaskHybridReference {
-                        motion: r,
+                        motion: driven,
                         F_d: f_d,
                         Gamma_c_hat: *estimate,
                     },
                 )?;
+                integral.commanded(&tau);
                 Ok((tau, desired(&r, d, &tau)))
             }),
             _ => Box::new(move |d, t, _| {
                 let r = reference(t);
-                let tau = motion.compute(d, &r)?;
+                let mut driven = r;
+                driven.xdd += integral.acceleration(t, &task.error(d, &r));
+                let tau = motion.compute(d, &driven)?;
+                integral.commanded(&tau);
                 Ok((tau, desired(&r, d, &tau)))
             }),
         })

@@ -10,6 +10,7 @@
 //! | [`trajectory`] | a joint trajectory from a CSV, interpolated: `reference.trajectory` |
 //! | `models` | the plant and the controller's model compiled from their files where needed |
 //! | `law` | the scenario's law ready to step: its reference, the runtime's law, the desired values |
+//! | `steady` | what a task law may add for friction at rest: integral action, Coulomb compensation |
 //! | [`controller`] | model, constraint, law and force estimate as one object, for the simulator or any plant |
 //! | [`run`] | the plant and the simulation loop around the controller |
 //! | [`sample`] | one control sample |
@@ -36,6 +37,7 @@ pub mod record;
 pub mod report;
 pub mod run;
 pub mod sample;
+mod steady;
 pub mod trajectory;
 
 pub use controller::Controller;

@@ -298,6 +298,19 @@ pub(super) struct RawController {
     pub(super) compensation: Option<String>,
     #[serde(default)]
     pub(super) posture: Option<RawPosture>,
+    #[serde(default)]
+    pub(super) integral: Option<RawIntegral>,
+    #[serde(default)]
+    pub(super) friction_compensation: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawIntegral {
+    pub(super) ki: Scalar,
+    pub(super) limit: Scalar,
+    #[serde(default)]
+    pub(super) zone: Option<Scalar>,
 }
 
 #[derive(Debug, Deserialize)]

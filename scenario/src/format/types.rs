@@ -214,6 +214,23 @@ pub struct PostureSpec {
     pub kd: f64,
 }
 
+/// Integral action on a task law's error (docs/control.md §5.6):
+/// xdd_des += Ki z with z = the integral of e over time, each axis's
+/// |Ki z| held within `limit`; an axis integrates only while its |e| is
+/// within `zone`, and none while a joint's command is at its effort limit
+/// (anti-windup: a large move does not fill the integral on its way).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegralSpec {
+    /// Ki (1/s^3).
+    pub ki: f64,
+    /// The most acceleration the term commands per axis (m/s^2 on linear
+    /// axes, rad/s^2 on rotations).
+    pub limit: f64,
+    /// The error within which an axis integrates (m or rad); unbounded
+    /// when not given.
+    pub zone: f64,
+}
+
 /// A figure of a run, per axis (a joint of a joint law, a task axis, a
 /// force component), as the results report it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -402,6 +419,12 @@ pub struct Scenario {
     pub task_axes: Vec<usize>,
     /// The joint posture in the task's null space (task laws).
     pub posture: Option<PostureSpec>,
+    /// Integral action on the task error (task laws; off by default).
+    pub integral: Option<IntegralSpec>,
+    /// Model-based Coulomb friction compensation at rest (task laws; off by
+    /// default): a joint the measurement shows at rest gets its model's
+    /// Coulomb torque in the direction the law drives it (docs/control.md §5.6).
+    pub friction_compensation: bool,
     /// R_d, the tool orientation angular axes hold, row-major; `None` for the initial one.
     pub orientation: Option<[[f64; 3]; 3]>,
     /// Use Aghili's Mp (control.md §3 (b)) instead of the default (a).

@@ -311,6 +311,17 @@ impl Validator<'_> {
         let timing = self.timing(&raw)?;
         let orientation = self.orientation(&raw.reference, &task_axes)?;
         let posture = self.posture(raw.controller.posture.as_ref(), law, dof, &robot_has)?;
+        let integral = self.integral(raw.controller.integral.as_ref(), law)?;
+        let friction_compensation = raw.controller.friction_compensation.unwrap_or(false);
+        if friction_compensation && !law.is_task_space() {
+            return Err(self.invalid(
+                "controller.friction_compensation",
+                format!(
+                    "is for task laws (task_motion, task_hybrid), not `{}`",
+                    law.name()
+                ),
+            ));
+        }
         let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;
         let (thesis, compare) = self.thesis(raw.thesis.as_ref(), dof)?;
         let expect_orientation = self.optional_positive(
@@ -337,6 +348,8 @@ impl Validator<'_> {
             force_gain: controller.force_gain,
             task_axes,
             posture,
+            integral,
+            friction_compensation,
             orientation,
             aghili: controller.aghili,
             compensation: controller.compensation,
@@ -854,6 +867,28 @@ impl Validator<'_> {
             });
         }
         Ok((Some(numbers.reports.clone()), compare))
+    }
+
+    /// The integral action of a task law: Ki and the most acceleration it commands.
+    fn integral(&self, raw: Option<&RawIntegral>, law: Law) -> Result<Option<IntegralSpec>, Error> {
+        let Some(i) = raw else { return Ok(None) };
+        if !law.is_task_space() {
+            return Err(self.invalid(
+                "controller.integral",
+                format!(
+                    "is for task laws (task_motion, task_hybrid), not `{}`",
+                    law.name()
+                ),
+            ));
+        }
+        Ok(Some(IntegralSpec {
+            ki: self.positive("controller.integral.ki", &i.ki)?,
+            limit: self.positive("controller.integral.limit", &i.limit)?,
+            zone: match &i.zone {
+                Some(zone) => self.positive("controller.integral.zone", zone)?,
+                None => f64::INFINITY,
+            },
+        }))
     }
 
     /// The posture of a task law: q (or `start`), Kq and Dq.

@@ -3,11 +3,10 @@ description: >-
   Universal Robots UR5 (standard DH, the manufacturer's table), link masses
   and centres of mass as in Kufieta (2014); the inertias are those of solid
   cylinders of the links' size, illustrative rather than identified.
-  Joint friction is zero here (examples/user-crate/robots/ur5.yaml has the
-  same arm with friction): the passive-joint scenarios of scenarios/arms
-  show what the coupling allows, and the task laws have no friction
-  compensation at rest, so Coulomb friction would stop them short of the
-  target whatever the passive joints do.
+  Joint friction is zero here, so the passive-joint scenarios of
+  scenarios/arms show what the coupling allows and nothing else;
+  examples/user-crate/robots/ur5.yaml has the same arm with friction,
+  which ur5_friction_*.yaml drive with the friction compensation at rest.
 convention: standard
 gravity: [0, 0, -9.81]
 joints:

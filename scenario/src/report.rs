@@ -5,7 +5,7 @@
 //! numbers beside the same figures.
 
 use crate::figures::Figures;
-use crate::format::{Agreement, Comparison, Metric, ModelSource, Scenario};
+use crate::format::{Agreement, Comparison, ForceSpec, Metric, ModelSource, Scenario};
 use crate::record::Recording;
 
 /// One thesis number beside ours.
@@ -19,6 +19,30 @@ pub struct Compared {
     pub unit: &'static str,
     /// Whether ours relates to the thesis's as `comparison.agreement` says.
     pub holds: bool,
+    /// What the thesis's number became here.
+    pub verdict: Verdict,
+}
+
+/// What a thesis number became in the replay.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Ours within the stated factor of the thesis's.
+    Reproduced,
+    /// Ours at most the thesis's (a bound, not the same value).
+    WithinBound,
+    /// Ours outside what would reproduce it.
+    NotReproduced,
+}
+
+impl Verdict {
+    /// As the comparison table writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Reproduced => "reproduced",
+            Verdict::WithinBound => "within the stated bound",
+            Verdict::NotReproduced => "NOT reproduced",
+        }
+    }
 }
 
 impl Compared {
@@ -30,11 +54,20 @@ impl Compared {
             Agreement::Factor(f) => v <= comparison.thesis * f && v * f >= comparison.thesis,
             Agreement::Differs => v > comparison.thesis,
         });
+        // A number the file says differs but came out at most the
+        // thesis's is reproduced after all (and the file's claim fails).
+        let verdict = match (comparison.agreement, holds) {
+            (Agreement::Factor(_), true) => Verdict::Reproduced,
+            (Agreement::UpperBound, true) => Verdict::WithinBound,
+            (Agreement::Differs, false) if ours.is_some() => Verdict::WithinBound,
+            _ => Verdict::NotReproduced,
+        };
         Compared {
             comparison: comparison.clone(),
             ours,
             unit: axis.map_or("", |a| a.unit),
             holds,
+            verdict,
         }
     }
 }
@@ -65,6 +98,11 @@ pub struct Summary {
     pub final_error: f64,
     /// Largest force error from `settle` to the end (force laws only).
     pub steady_force_error: Option<f64>,
+    /// That error over the largest desired force component (force laws
+    /// with a nonzero desired force).
+    pub force_error_share: Option<f64>,
+    /// Whether the file bounds the force error (`expect.steady_force_error`).
+    pub force_bounded: bool,
     /// Largest orientation error from `settle` to the end (rad; task laws with rotations).
     pub steady_orientation_error: Option<f64>,
     /// Largest |tau_i| over the run (N m).
@@ -135,6 +173,8 @@ impl Summary {
             steady_mean_error: worst(Metric::SteadyMeanError),
             final_error: worst(Metric::FinalError),
             steady_force_error,
+            force_error_share: steady_force_error.zip(desired_force(s)).map(|(e, d)| e / d),
+            force_bounded: s.expect_force.is_some(),
             steady_orientation_error,
             peak_torque: figures.peak_torque,
             bounds_met: (!checks.is_empty()).then(|| checks.iter().all(|c| *c)),
@@ -299,6 +339,18 @@ pub fn table(summaries: &[Summary]) -> String {
             (None, Some(false)) if s.expect_refused => {
                 "MISSED (expected a refusal at the start; the run started)".to_string()
             }
+            // Every bound held, but a thesis number is not reproduced
+            // (as the file states): not "met".
+            (None, Some(true)) if not_reproduced(s).is_some() => format!(
+                "NOT reproduced, as stated ({})",
+                not_reproduced(s).unwrap_or_default()
+            ),
+            // Every stated bound held, but a force law left the force far
+            // from its reference where the file bounds no force.
+            (None, Some(true)) if unheld_force(s).is_some() => format!(
+                "force NOT held ({:.0} % of the desired; the file bounds no force)",
+                100.0 * unheld_force(s).unwrap_or_default()
+            ),
             (None, Some(true)) => "met".to_string(),
             (None, Some(false)) if !s.missed.is_empty() => {
                 format!("MISSED ({})", s.missed.join("; "))
@@ -337,6 +389,39 @@ pub fn table(summaries: &[Summary]) -> String {
     out
 }
 
+/// The share of the desired force a run's steady force error is, when it
+/// exceeds [`FORCE_HELD`] and no `expect` bound covers the force.
+fn unheld_force(s: &Summary) -> Option<f64> {
+    s.force_error_share
+        .filter(|share| *share > FORCE_HELD && !s.force_bounded)
+}
+
+/// The steady force error, as a share of the desired force, above which a
+/// run without a force bound is not shown as met.
+pub const FORCE_HELD: f64 = 0.1;
+
+/// The largest |component| of the scenario's desired force (lambda_d or
+/// Gamma_d), if any is nonzero.
+fn desired_force(s: &Scenario) -> Option<f64> {
+    let values = match &s.force {
+        Some(ForceSpec::Lambda(v) | ForceSpec::Joint(v)) => v,
+        None => return None,
+    };
+    let largest = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    (largest > 0.0).then_some(largest)
+}
+
+/// The thesis's numbers a run does not reproduce, as "metric axis, ...".
+fn not_reproduced(s: &Summary) -> Option<String> {
+    let names: Vec<String> = s
+        .compared
+        .iter()
+        .filter(|c| c.verdict == Verdict::NotReproduced)
+        .map(|c| format!("{} {}", c.comparison.metric.name(), c.comparison.axis))
+        .collect();
+    (!names.is_empty()).then(|| names.join(", "))
+}
+
 /// The thesis's numbers beside ours (Markdown), one row per number; empty
 /// when no run states any.
 pub fn comparison_table(summaries: &[Summary]) -> String {
@@ -368,7 +453,10 @@ pub fn comparison_table(summaries: &[Summary]) -> String {
                     c.unit,
                     agreement,
                     why.replace('|', "\\|"),
-                    if c.holds { "yes" } else { "NO" },
+                    match (c.verdict, c.holds) {
+                        (v, true) => v.name().to_string(),
+                        (v, false) => format!("{}; the file expects otherwise", v.name()),
+                    },
                 )
             })
         })
@@ -377,7 +465,7 @@ pub fn comparison_table(summaries: &[Summary]) -> String {
         return String::new();
     }
     let mut out = String::from(
-        "| scenario | metric | ours | thesis | expected | holds |\n|---|---|---|---|---|---|\n",
+        "| scenario | metric | ours | thesis | expected | verdict |\n|---|---|---|---|---|---|\n",
     );
     out.extend(rows);
     out

@@ -89,6 +89,10 @@ pub struct Figures {
     pub axes: Vec<AxisFigures>,
     /// One per joint (`f1`...) or constraint row (`lambda1`..., task_hybrid), force laws only.
     pub forces: Vec<AxisFigures>,
+    /// One per joint (`f_hat1`...), joint-space force laws only: the
+    /// sensorless estimate's error, Gamma_c_hat - Gamma_d. The thesis had no
+    /// force sensor: the force errors it reports are of its estimate.
+    pub estimates: Vec<AxisFigures>,
     /// Largest |tau_i| over the run.
     pub peak_torque: f64,
     /// Largest |tau_i| of a passive joint over the run (0 when the law holds).
@@ -156,9 +160,16 @@ impl Figures {
                 .map(|i| AxisFigures::new(format!("f{i}"), "N m"))
                 .collect(),
         };
+        let estimates = match (s.law.controls_force(), force_in_lambda(s)) {
+            (true, false) => (1..=dof)
+                .map(|i| AxisFigures::new(format!("f_hat{i}"), "N m"))
+                .collect(),
+            _ => vec![],
+        };
         Figures {
             axes,
             forces,
+            estimates,
             ..Figures::default()
         }
     }
@@ -200,6 +211,10 @@ impl Figures {
         };
         for (axis, e) in self.forces.iter_mut().zip(forces) {
             axis.add(e, steady);
+        }
+        let estimated = sample.gamma_c_hat.iter().zip(&sample.gamma_d);
+        for (axis, (hat, d)) in self.estimates.iter_mut().zip(estimated) {
+            axis.add(hat - d, steady);
         }
         let peak = sample.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs()));
         self.peak_torque = self.peak_torque.max(peak);
@@ -264,6 +279,7 @@ impl Figures {
         self.axes
             .iter()
             .chain(&self.forces)
+            .chain(&self.estimates)
             .find(|a| a.label == label)
     }
 }

@@ -30,6 +30,8 @@ settle: 4
 expect: {steady_error: 1e-9}
 thesis:
   reports: force ss 0.0002, 0.001 N m
-  compare:
+  compare:   # the thesis had no force sensor: its figures are its estimate's (f_hat), the plant's beside them (f)
+    - {metric: steady_force_error, axis: f_hat2, value: 0.0002, differs: true, why: "Pi = 0: the estimate sees the force this law cannot control, as the plant has it (docs/control.md 4.5)"}
+    - {metric: steady_force_error, axis: f_hat3, value: 0.001, differs: true, why: "Pi = 0, as above"}
     - {metric: steady_force_error, axis: f2, value: 0.0002, differs: true, why: "Pi = 0: this law cannot control the force with joint 2 passive (docs/control.md 4.5)"}
     - {metric: steady_force_error, axis: f3, value: 0.001, differs: true, why: "Pi = 0, as above"}

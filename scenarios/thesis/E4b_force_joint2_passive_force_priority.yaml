@@ -24,6 +24,8 @@ settle: 4
 expect: {steady_error: 1e-4}
 thesis:
   reports: force ss 0.0002, 0.001 N m
-  compare:
+  compare:   # the thesis had no force sensor: its figures are its estimate's (f_hat), the plant's beside them (f)
+    - {metric: steady_force_error, axis: f_hat2, value: 0.0002, upper_bound: true, why: "the estimate, from the model and the commanded torque, agrees with the desired force as the thesis's did; the plant's force (f2) does not"}
+    - {metric: steady_force_error, axis: f_hat3, value: 0.001, upper_bound: true, why: "as for f_hat2; the plant's f3 is off"}
     - {metric: steady_force_error, axis: f2, value: 0.0002, differs: true, why: "the law's torque is the frictionless dynamics' answer; with the arm held by friction the table takes only part of it, and the model-based estimate it feeds back cannot see that"}
     - {metric: steady_force_error, axis: f3, value: 0.001, differs: true, why: as for f2}

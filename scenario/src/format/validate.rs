@@ -826,13 +826,14 @@ impl Validator<'_> {
             };
             let valid = known_axis("e")
                 || known_axis("f")
+                || known_axis("f_hat")
                 || known_axis("lambda")
                 || AXIS_NAMES.contains(&c.axis.as_str());
             if !valid {
                 return Err(self.invalid(
                     &format!("{field}.axis"),
                     format!(
-                        "unknown axis `{}`; axes are e1 to e{dof} (joints), f1 to f{dof} (joint forces), lambda1... (constraint rows), or a task axis ({})",
+                        "unknown axis `{}`; axes are e1 to e{dof} (joints), f1 to f{dof} (joint forces), f_hat1 to f_hat{dof} (their sensorless estimates), lambda1... (constraint rows), or a task axis ({})",
                         c.axis,
                         AXIS_NAMES.join(", ")
                     ),

@@ -313,14 +313,8 @@ impl Validator<'_> {
         let posture = self.posture(raw.controller.posture.as_ref(), law, dof, &robot_has)?;
         let integral = self.integral(raw.controller.integral.as_ref(), law)?;
         let friction_compensation = raw.controller.friction_compensation.unwrap_or(false);
-        if friction_compensation && !law.is_task_space() {
-            return Err(self.invalid(
-                "controller.friction_compensation",
-                format!(
-                    "is for task laws (task_motion, task_hybrid), not `{}`",
-                    law.name()
-                ),
-            ));
+        if friction_compensation {
+            self.task_laws_only("controller.friction_compensation", law)?;
         }
         let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;
         let (thesis, compare) = self.thesis(raw.thesis.as_ref(), dof)?;
@@ -873,15 +867,7 @@ impl Validator<'_> {
     /// The integral action of a task law: Ki and the most acceleration it commands.
     fn integral(&self, raw: Option<&RawIntegral>, law: Law) -> Result<Option<IntegralSpec>, Error> {
         let Some(i) = raw else { return Ok(None) };
-        if !law.is_task_space() {
-            return Err(self.invalid(
-                "controller.integral",
-                format!(
-                    "is for task laws (task_motion, task_hybrid), not `{}`",
-                    law.name()
-                ),
-            ));
-        }
+        self.task_laws_only("controller.integral", law)?;
         Ok(Some(IntegralSpec {
             ki: self.positive("controller.integral.ki", &i.ki)?,
             limit: self.positive("controller.integral.limit", &i.limit)?,
@@ -890,6 +876,20 @@ impl Validator<'_> {
                 None => f64::INFINITY,
             },
         }))
+    }
+
+    /// An error naming `field` unless `law` is a task law.
+    fn task_laws_only(&self, field: &str, law: Law) -> Result<(), Error> {
+        match law.is_task_space() {
+            true => Ok(()),
+            false => Err(self.invalid(
+                field,
+                format!(
+                    "is for task laws (task_motion, task_hybrid), not `{}`",
+                    law.name()
+                ),
+            )),
+        }
     }
 
     /// The posture of a task law: q (or `start`), Kq and Dq.

@@ -225,8 +225,20 @@ pub(crate) fn results<'py>(
         shape.insert(0, k);
         arrays.push(PyArray1::from_vec(py, entries).reshape(shape)?.into_any());
     }
-    match arrays.len() {
-        1 => Ok(arrays.remove(0)),
-        _ => Ok(PyTuple::new(py, arrays)?.into_any()),
+    single_or_tuple(py, arrays)
+}
+
+/// A function's result parts as Python gets them: one array alone, several
+/// as a tuple in the function's order.
+///
+/// # Errors
+/// Python's, if the tuple cannot be made (not expected).
+pub(crate) fn single_or_tuple<'py>(
+    py: Python<'py>,
+    mut parts: Vec<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    match parts.len() {
+        1 => Ok(parts.remove(0)),
+        _ => Ok(PyTuple::new(py, parts)?.into_any()),
     }
 }

@@ -8,7 +8,6 @@ use projdyn_jit::dynamic::row_major;
 use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
 use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -346,21 +345,21 @@ impl Robot {
         if let Some(entries) = arrays::one_state(dof, given) {
             return self.call_one(py, function, &parts, &entries);
         }
-        arrays::with_states(dof, given, |states| {
-            let count = states.count();
-            let mut values: Vec<Vec<f64>> =
-                parts.iter().map(|p| vec![0.0; p.len() * count]).collect();
-            let model = &*self.model;
-            if count >= DETACH_FROM {
-                evaluate_detached(py, model, function, &parts, states, &mut values)
-            } else {
-                let arguments: Vec<&[f64]> = states.arguments.iter().map(|a| &**a).collect();
-                let mut out: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
-                evaluate(model, function, &parts, &arguments, count, &mut out)
-            }
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
-            arrays::results(py, &parts, states.batch, values)
-        })
+        // Anything else is read by numpy (`one_state` was tried above).
+        let read = arrays::read(given)?;
+        let states = arrays::states(dof, &read)?;
+        let count = states.count();
+        let mut values: Vec<Vec<f64>> = parts.iter().map(|p| vec![0.0; p.len() * count]).collect();
+        let model = &*self.model;
+        if count >= DETACH_FROM {
+            evaluate_detached(py, model, function, &parts, &states, &mut values)
+        } else {
+            let arguments: Vec<&[f64]> = states.arguments.iter().map(|a| &**a).collect();
+            let mut out: Vec<&mut [f64]> = values.iter_mut().map(Vec::as_mut_slice).collect();
+            evaluate(model, function, &parts, &arguments, count, &mut out)
+        }
+        .map_err(|e| PyValueError::new_err(format!("{}: {e}", function.name())))?;
+        arrays::results(py, &parts, states.batch, values)
     }
 
     /// `function` at one state, `entries` its arguments one after another
@@ -393,10 +392,7 @@ impl Robot {
             results.push(arrays::one_part(py, part, mine)?);
             rest = others;
         }
-        match results.len() {
-            1 => Ok(results.remove(0)),
-            _ => Ok(PyTuple::new(py, results)?.into_any()),
-        }
+        arrays::single_or_tuple(py, results)
     }
 
     /// A vector of the robot's as a numpy array.

@@ -151,20 +151,21 @@ impl Figures {
                 .map(|i| AxisFigures::new(format!("e{i}"), "rad"))
                 .collect()
         };
-        let forces = match (s.law.controls_force(), force_in_lambda(s)) {
-            (false, _) => vec![],
-            (true, true) => (1..=rows)
-                .map(|i| AxisFigures::new(format!("lambda{i}"), "N"))
-                .collect(),
-            (true, false) => (1..=dof)
-                .map(|i| AxisFigures::new(format!("f{i}"), "N m"))
-                .collect(),
+        // A joint-space force law also keeps its estimate's error per joint.
+        let per_joint = |prefix: &str| {
+            (1..=dof)
+                .map(|i| AxisFigures::new(format!("{prefix}{i}"), "N m"))
+                .collect()
         };
-        let estimates = match (s.law.controls_force(), force_in_lambda(s)) {
-            (true, false) => (1..=dof)
-                .map(|i| AxisFigures::new(format!("f_hat{i}"), "N m"))
-                .collect(),
-            _ => vec![],
+        let (forces, estimates) = match (s.law.controls_force(), force_in_lambda(s)) {
+            (false, _) => (vec![], vec![]),
+            (true, true) => (
+                (1..=rows)
+                    .map(|i| AxisFigures::new(format!("lambda{i}"), "N"))
+                    .collect(),
+                vec![],
+            ),
+            (true, false) => (per_joint("f"), per_joint("f_hat")),
         };
         Figures {
             axes,

@@ -313,8 +313,11 @@ impl<const N: usize> TaskLaw<N> {
             r
         };
         let axes = s.clone();
+        // `error` is the step's task error e, computed once for the
+        // integral and the recording.
         let desired = move |r: &TaskReference<M>,
                             d: &ConstrainedDynamics<N, K>,
+                            error: &SVector<f64, M>,
                             tau: &SVector<f64, N>| Desired {
             joint: JointReference {
                 q: *d.q(),
@@ -325,7 +328,7 @@ impl<const N: usize> TaskLaw<N> {
                 .filter(|i| !axes.is_angular(*i))
                 .map(|i| r.x[i])
                 .collect(),
-            task_error: task.error(d, r).iter().copied().collect(),
+            task_error: error.iter().copied().collect(),
             coupling: (records && !motion.actuation.is_full()).then(|| coupling(&motion, d)),
             null_space_torque: match records {
                 true => null_space_torque(&motion, d, tau),
@@ -335,8 +338,9 @@ impl<const N: usize> TaskLaw<N> {
         Ok(match s.law {
             Law::TaskHybrid => Box::new(move |d, t, estimate| {
                 let r = reference(t);
+                let error = task.error(d, &r);
                 let mut driven = r;
-                driven.xdd += integral.acceleration(t, &task.error(d, &r));
+                driven.xdd += integral.acceleration(t, &error);
                 let f_d = match &s.force {
                     Some(ForceSpec::Lambda(l)) => SVector::<f64, K>::from_column_slice(l),
                     _ => SVector::zeros(),
@@ -354,15 +358,16 @@ impl<const N: usize> TaskLaw<N> {
                     },
                 )?;
                 integral.commanded(&tau);
-                Ok((tau, desired(&r, d, &tau)))
+                Ok((tau, desired(&r, d, &error, &tau)))
             }),
             _ => Box::new(move |d, t, _| {
                 let r = reference(t);
+                let error = task.error(d, &r);
                 let mut driven = r;
-                driven.xdd += integral.acceleration(t, &task.error(d, &r));
+                driven.xdd += integral.acceleration(t, &error);
                 let tau = motion.compute(d, &driven)?;
                 integral.commanded(&tau);
-                Ok((tau, desired(&r, d, &tau)))
+                Ok((tau, desired(&r, d, &error, &tau)))
             }),
         })
     }

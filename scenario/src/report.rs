@@ -325,6 +325,7 @@ pub fn table(summaries: &[Summary]) -> String {
         let force = s.steady_force_error.map_or("-".to_string(), |e| {
             steady_or_none(at_rounding_level(e, format!("{e:.1e}")))
         });
+        let (not_reproduced, unheld) = (not_reproduced(s), unheld_force(s));
         let bounds = match (&s.failure, s.bounds_met) {
             (Some(why), _) => format!("FAILED ({why})"),
             (None, Some(true)) if s.refusal.is_some() => {
@@ -341,15 +342,15 @@ pub fn table(summaries: &[Summary]) -> String {
             }
             // Every bound held, but a thesis number is not reproduced
             // (as the file states): not "met".
-            (None, Some(true)) if not_reproduced(s).is_some() => format!(
+            (None, Some(true)) if not_reproduced.is_some() => format!(
                 "NOT reproduced, as stated ({})",
-                not_reproduced(s).unwrap_or_default()
+                not_reproduced.unwrap_or_default()
             ),
             // Every stated bound held, but a force law left the force far
             // from its reference where the file bounds no force.
-            (None, Some(true)) if unheld_force(s).is_some() => format!(
+            (None, Some(true)) if unheld.is_some() => format!(
                 "force NOT held ({:.0} % of the desired; the file bounds no force)",
-                100.0 * unheld_force(s).unwrap_or_default()
+                100.0 * unheld.unwrap_or_default()
             ),
             (None, Some(true)) => "met".to_string(),
             (None, Some(false)) if !s.missed.is_empty() => {

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.1.1 (Fig. 5.2-5.5): joint-space motion control (4.6) on the
+  Thesis 5.1.1 (Fig. 5.4-5.5): joint-space motion control (4.6) on the
   vertical constraint (tool on a horizontal plane), fully actuated.
 robot: phantom_omni
 constraint:

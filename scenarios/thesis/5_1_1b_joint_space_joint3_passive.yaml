@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.1.1 (Fig. 5.6-5.9): joint-space motion control of the
+  Thesis 5.1.1 (Fig. 5.6-5.8): joint-space motion control of the
   underactuated arm (4.19) on the vertical constraint, joint 3 passive.
 robot: phantom_omni
 constraint:

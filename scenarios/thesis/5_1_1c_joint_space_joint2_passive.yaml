@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.1.1 (Fig. 5.10-5.13): joint-space motion control of the
+  Thesis 5.1.1 (Fig. 5.9-5.10): joint-space motion control of the
   underactuated arm (4.19) on the vertical constraint, joint 2 passive.
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.1.2 (Fig. 5.14-5.16): operational-space motion control (4.30) on
+  Thesis 5.1.2 (Fig. 5.11-5.12): operational-space motion control (4.30) on
   the vertical constraint z = 0, fully actuated: the tool to (0.152, 0.1).
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.1.2 (Fig. 5.17-5.19): operational-space motion control of the
+  Thesis 5.1.2 (Fig. 5.13-5.14): operational-space motion control of the
   underactuated arm (4.35, null-space torque) on z = 0, joint 3 passive.
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.2 (Fig. 5.20-5.22): operational-space motion control (4.35) on the
+  Thesis 5.2 (Fig. 5.15-5.17): operational-space motion control (4.35) on the
   horizontal constraint x = 0.132 m, joint 3 passive: the tool up to z = 0.03.
 robot: phantom_omni
 constraint:

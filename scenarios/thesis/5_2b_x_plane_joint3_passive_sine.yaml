@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.2 (Fig. 5.23-5.25): as 5.2a with a sinusoidal reference
+  Thesis 5.2 (Fig. 5.18-5.19): as 5.2a with a sinusoidal reference
   y = 0.03 sin(0.5 t), with the thesis's own gains Kp 10, Kd 0.
 robot: phantom_omni
 constraint:

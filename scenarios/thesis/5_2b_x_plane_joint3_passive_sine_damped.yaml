@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.2 (Fig. 5.23-5.25) with Kd 5 in place of the thesis's 0: as
+  Thesis 5.2 (Fig. 5.18-5.19) with Kd 5 in place of the thesis's 0: as
   5.2a with a sinusoidal reference y = 0.03 sin(0.5 t).
 robot: phantom_omni
 constraint:

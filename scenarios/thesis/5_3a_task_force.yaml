@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.3 (Fig. 5.26-5.27): operational-space force control (4.36) on
+  Thesis 5.3 (Fig. 5.20): operational-space force control (4.36) on
   z = 0 from x0, pressing down with 1 N while holding the tool.
 robot: phantom_omni
 constraint:

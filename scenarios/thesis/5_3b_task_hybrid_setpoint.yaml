@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.3 (Fig. 5.28-5.31): operational-space hybrid motion/force control
+  Thesis 5.3 (Fig. 5.21-5.22): operational-space hybrid motion/force control
   (4.39) on z = 0, fully actuated: a set-point while pressing with 0.1 N.
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.3 (Fig. 5.32-5.35): operational-space hybrid control (4.39) on
+  Thesis 5.3 (Fig. 5.23-5.24): operational-space hybrid control (4.39) on
   z = 0, fully actuated: a sinusoid in y while pressing with 0.1 N.
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 5.3 (Fig. 5.36-5.39): as 5.3c with joint 2 passive, (I + H) applied
+  Thesis 5.3 (Fig. 5.25-5.26): as 5.3c with joint 2 passive, (I + H) applied
   to the hybrid law. One plane and one passive joint leave no controllable
   force (Pi = 0, docs/control.md 4.5): motion is kept, the force is not.
 robot: phantom_omni

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 6.3, experiment 1 (Fig. 6.6-6.8): joint-space motion control (4.19)
+  Thesis 6.3, experiment 1 (Fig. 6.2-6.3): joint-space motion control (4.19)
   of the PHANTOM on the table, joint 2 passive.
 robot: phantom_omni
 constraint:

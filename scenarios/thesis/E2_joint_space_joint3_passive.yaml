@@ -1,5 +1,5 @@
 description: >-
-  Thesis 6.3, experiment 2 (Fig. 6.9-6.11): as E1 with joint 3 passive.
+  Thesis 6.3, experiment 2 (Fig. 6.4-6.5): as E1 with joint 3 passive.
 robot: phantom_omni
 constraint:
   plane: {normal: [0, 0, 1], offset: 0}   # the tip at z = 0 on the target

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 6.3, experiment 3 (Fig. 6.12-6.15): joint-space hybrid motion/force
+  Thesis 6.3, experiment 3 (Fig. 6.6-6.7): joint-space hybrid motion/force
   control, (4.21) with B = I, i.e. (4.12), pressing with (0, 0.1, 0.05) N m.
 robot: phantom_omni
 constraint:

@@ -1,5 +1,5 @@
 description: >-
-  Thesis 6.3, experiment 6 (Fig. 6.20-6.21): operational-space motion
+  Thesis 6.3, experiment 6 (Fig. 6.10): operational-space motion
   control, fully actuated and unconstrained, to x0 + (0.02, 0.03, -0.035) m.
 robot: phantom_omni
 # No constraint: P = I, Khatib's law (docs/control.md 5).

@@ -10,6 +10,7 @@ mod arms;
 mod bad_input;
 mod closed_form;
 mod closed_loop;
+mod contact;
 mod controllers;
 mod friction;
 mod fuzz;

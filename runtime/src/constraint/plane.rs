@@ -62,6 +62,11 @@ impl ToolPlane {
     pub fn normal(&self) -> Vector3<f64> {
         self.normal
     }
+
+    /// The offset along the unit normal: the plane is `normal() . p = offset()`.
+    pub fn offset(&self) -> f64 {
+        self.offset
+    }
 }
 
 impl<const N: usize> Constraint<N> for ToolPlane {

@@ -3,7 +3,8 @@
 //! Baumgarte stabilisation and projection back onto the constraint,
 //! passive joints at exactly zero torque, the robot's effort limits, joint
 //! friction with stiction, and optional actuator saturation, encoder noise
-//! and the velocity filter of control.md §7.
+//! and the velocity filter of control.md §7. The tool may meet a compliant
+//! surface ([`PlaneContact`]) instead of an ideal constraint.
 //!
 //! ```text
 //!   per control period dt:
@@ -12,10 +13,12 @@
 //!       modes  = plant::friction_modes     stuck joints (at rest, held within
 //!                                          their Coulomb bound) or slip signs
 //!       RK4 on (q, qd), qdd from the KKT plant with those modes held
-//!                (the first stage reuses the modes' solve)
+//!                (the first stage reuses the modes' solve), the contact's
+//!                Jv^T F added to Gamma at each stage, its anchor held
 //!       a joint whose velocity crossed zero stops there (qd_i = 0): it
 //!                sticks or slides back at the next substep's modes
 //!       plant::project_holding onto the constraint, stuck joints kept still
+//!       the contact's anchor: kept while it sticks, dragged while it slides
 //!     report: the plant at the start, |phi|, the energy friction took,
 //!             the first position or velocity limit left
 //!     measure: q_m = q + noise, qd_m = filter(q_m), qdd_m = filter(qd_m)
@@ -29,11 +32,13 @@
 //! held over a substep, and the zero crossing ends its slide.
 
 mod actuator;
+mod contact;
 mod filter;
 pub mod noise;
 pub mod plant;
 
 pub use actuator::CurrentLimit;
+pub use contact::{ContactForce, PlaneContact};
 pub use filter::VelocityFilter;
 pub use noise::{Gaussian, SplitMix64};
 
@@ -44,7 +49,7 @@ use crate::friction::JointFriction;
 use crate::linalg::Tolerance;
 use crate::{ConstrainedDynamics, Error, Options, RobotModel};
 use nalgebra::Const;
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 pub use plant::PlantAcceleration;
 use plant::{friction_modes, project_holding, project_onto_constraint, FrictionModes, Plant};
 
@@ -97,6 +102,10 @@ pub struct SimConfig<const N: usize> {
     /// Hold the applied torque within the model's effort limits and report
     /// each step that leaves a position or velocity limit. Default on.
     pub limits: bool,
+    /// A compliant surface the tool meets, felt as a force (with the
+    /// simulator's constraint [`Unconstrained`](crate::constraint::Unconstrained),
+    /// a table that is not ideal). Default none.
+    pub contact: Option<PlaneContact>,
 }
 
 impl<const N: usize> Default for SimConfig<N> {
@@ -115,6 +124,7 @@ impl<const N: usize> Default for SimConfig<N> {
             tolerance: Tolerance::default(),
             friction: None,
             limits: true,
+            contact: None,
         }
     }
 }
@@ -150,6 +160,8 @@ pub struct StepReport<const N: usize, const K: usize> {
     /// The first joint out of its position or velocity limit at the end of
     /// the step, if any (with [`SimConfig::limits`] on).
     pub limit: Option<LimitExit>,
+    /// The contact's force at the start of the step (with [`SimConfig::contact`]).
+    pub contact: Option<ContactForce>,
 }
 
 /// Which limit a joint left.
@@ -270,6 +282,8 @@ pub struct Simulator<R, C, const N: usize, const K: usize> {
     torque_noise: Gaussian,
     /// The plant's friction: the config's, else the model's.
     friction: [JointFriction; N],
+    /// Where the contact's friction spring is anchored (none out of contact).
+    anchor: Option<Vector3<f64>>,
 }
 
 impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const K: usize>
@@ -387,6 +401,7 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
             noise: Gaussian::new(config.seed),
             torque_noise: Gaussian::new(config.seed ^ TORQUE_NOISE_STREAM),
             friction,
+            anchor: None,
         })
     }
 
@@ -465,14 +480,27 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
     /// [`Error::NonFinite`] for a non-finite command or a diverging state
     /// (the state is then left as it was), [`Error::Unsolvable`] from the plant.
     pub fn step(&mut self, command: &SVector<f64, N>) -> Result<StepReport<N, K>, Error> {
+        // The substeps move the contact's anchor as they go; a step that
+        // fails leaves it, with the state, as it was.
+        let anchor = self.anchor;
+        let report = self.step_substeps(command);
+        if report.is_err() {
+            self.anchor = anchor;
+        }
+        report
+    }
+
+    fn step_substeps(&mut self, command: &SVector<f64, N>) -> Result<StepReport<N, K>, Error> {
         ensure_finite("torque command", command.iter())?;
         let applied = self.applied_torque(command);
         let h = self.config.dt / self.config.substeps as f64;
         let (mut q, mut qd) = (self.q, self.qd);
         let (mut violation, mut dissipated) = (0.0, 0.0);
         let mut start = None;
+        let contact = self.contact_at(&q, &qd).map(|(force, _)| force);
         for _ in 0..self.config.substeps {
-            let (modes, at_start) = self.friction_modes(&q, &qd, &applied)?;
+            let pushed = applied + self.contact_torque(&q, &qd);
+            let (modes, at_start) = self.friction_modes(&q, &qd, &pushed)?;
             start.get_or_insert(at_start);
             let (q1, mut qd1, work) = self.rk4(&q, &qd, &at_start, &applied, &modes, h)?;
             dissipated += work;
@@ -499,6 +527,7 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
             if let Some(before) = energy_before {
                 dissipated += (before - self.kinetic_energy(&q, &qd)).max(0.0);
             }
+            self.anchor = self.next_anchor(&q, &qd);
         }
         let Some(plant) = start else {
             return Err(Error::Invalid {
@@ -525,7 +554,52 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
             violation,
             dissipated,
             limit,
+            contact,
         })
+    }
+
+    /// The contact's force at the current state, if there is a contact.
+    pub fn contact(&self) -> Option<ContactForce> {
+        self.contact_at(&self.q, &self.qd).map(|(force, _)| force)
+    }
+
+    /// The energy the contact's springs hold at the current state (J; 0
+    /// without a contact).
+    pub fn contact_energy(&self) -> f64 {
+        self.config.contact.map_or(0.0, |c| {
+            c.stored_energy(&self.tool_position(), self.anchor.as_ref())
+        })
+    }
+
+    /// The contact's force at `(q, qd)` and the tool's linear Jacobian there.
+    #[allow(non_snake_case)]
+    fn contact_at(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+    ) -> Option<(ContactForce, nalgebra::SMatrix<f64, 3, N>)> {
+        let contact = self.config.contact.as_ref()?;
+        let tool = crate::kinematics::ToolKinematics::evaluate(&self.model, q, qd);
+        let Jv = tool.linear_jacobian();
+        let force = contact.force(&tool.position(), &(Jv * qd), self.anchor.as_ref());
+        Some((force, Jv))
+    }
+
+    /// Jv^T F, the contact's force as joint torques (zero without one).
+    #[allow(non_snake_case)]
+    fn contact_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        match self.contact_at(q, qd) {
+            Some((contact, Jv)) => Jv.transpose() * contact.force,
+            None => SVector::zeros(),
+        }
+    }
+
+    /// The contact's anchor after a substep ending at `(q, qd)`.
+    fn next_anchor(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Option<Vector3<f64>> {
+        let contact = self.config.contact.as_ref()?;
+        let tool = crate::kinematics::ToolKinematics::evaluate(&self.model, q, qd);
+        let v = tool.linear_jacobian() * qd;
+        contact.next_anchor(&tool.position(), &v, self.anchor.as_ref())
     }
 
     /// |phi(q)| at the current state.
@@ -592,9 +666,10 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         applied: &SVector<f64, N>,
         modes: &FrictionModes<N>,
     ) -> Result<PlantAcceleration<N, K>, Error> {
+        let pushed = applied + self.contact_torque(q, qd);
         Plant::<N, K>::evaluate(&self.model, &self.constraint, q, qd, self.config.baumgarte)?
             .with_friction(&self.friction, modes, qd)
-            .solve(applied, &modes.stuck, &self.config.tolerance)
+            .solve(&pushed, &modes.stuck, &self.config.tolerance)
     }
 
     /// One classical Runge-Kutta step of (q, qd)' = (qd, qdd(q, qd)) from

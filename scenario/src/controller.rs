@@ -134,6 +134,27 @@ pub(crate) trait OnConstraint<const N: usize> {
         C: Constraint<N, Rows = Const<K>> + Copy + Send + Sync + 'static;
 }
 
+/// The scenario's plane, its `start` offset where the model's tool
+/// starts; none unless the constraint is a plane.
+pub(crate) fn tool_plane<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    s: &Scenario,
+) -> Option<Result<ToolPlane, Error>> {
+    let ConstraintSpec::Plane { normal, offset, .. } = &s.constraint else {
+        return None;
+    };
+    let n = Vector3::from(*normal);
+    let offset = match offset {
+        Anchor::Value(v) => *v,
+        Anchor::Start => {
+            let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
+            n.dot(&ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position())
+        }
+    };
+    let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
+    Some(ToolPlane::new(n, offset).map_err(invalid))
+}
+
 /// The scenario's constraint, built where the tool is at `q0` (for
 /// `offset: start`), handed to `next`.
 ///
@@ -149,14 +170,10 @@ pub(crate) fn with_constraint<R: RobotModel<N>, V: OnConstraint<N>, const N: usi
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     match &s.constraint {
         ConstraintSpec::None => next.on::<_, 0>(Unconstrained),
-        ConstraintSpec::Plane { normal, offset, .. } => {
-            let n = Vector3::from(*normal);
-            let offset = match offset {
-                Anchor::Value(v) => *v,
-                Anchor::Start => n.dot(&start),
-            };
-            next.on::<_, 1>(ToolPlane::new(n, offset).map_err(invalid)?)
-        }
+        ConstraintSpec::Plane { .. } => match tool_plane(model, s) {
+            Some(plane) => next.on::<_, 1>(plane?),
+            None => next.on::<_, 0>(Unconstrained),
+        },
         ConstraintSpec::Point(target) => {
             let target = target.map_or(start, Vector3::from);
             next.on::<_, 3>(ToolPoint::new(target))

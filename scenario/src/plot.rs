@@ -104,18 +104,24 @@ pub fn figures(recording: &Recording) -> Result<Vec<(&'static str, Vec<u8>)>, St
     } else {
         Some(&|x: &Sample, i| x.qd_d[i])
     };
+    // The joint figures say what their angles are, where the file does.
+    let angles = recording
+        .scenario
+        .angles
+        .as_ref()
+        .map_or(String::new(), |a| format!(" ({a})"));
     let mut out = vec![
         (
             "joints",
             render(
-                &format!("{name}: joint positions"),
+                &format!("{name}: joint positions{angles}"),
                 &per_joint("q", "rad", &|x, i| x.q[i], joint_desired),
             )?,
         ),
         (
             "velocities",
             render(
-                &format!("{name}: joint velocities"),
+                &format!("{name}: joint velocities{angles}"),
                 &per_joint("qd", "rad/s", &|x, i| x.qd[i], velocity_desired),
             )?,
         ),

@@ -77,7 +77,8 @@ impl Compared {
 pub struct Summary {
     /// Scenario name.
     pub name: String,
-    /// The plant (a bundled robot's name or the file as the scenario names it).
+    /// The plant (a bundled robot's name or the file as the scenario names
+    /// it, and its table where that is compliant).
     pub plant: String,
     /// The controller's model when it is not the plant's own.
     pub model: Option<String>,
@@ -163,7 +164,14 @@ impl Summary {
         .collect();
         Summary {
             name: s.name.clone(),
-            plant: s.robot.label().to_string(),
+            plant: match &s.contact {
+                Some(c) => format!(
+                    "{} on a compliant table (mu {})",
+                    s.robot.label(),
+                    c.friction
+                ),
+                None => s.robot.label().to_string(),
+            },
             model: (s.model != ModelSource::Plant).then(|| s.model.label().to_string()),
             law: s.law.name(),
             passive: s.passive.iter().map(|j| j + 1).collect(),

@@ -19,9 +19,10 @@ use crate::passive::{self, Forecast};
 use crate::record::{Recording, RowSink, Sample, MAX_STEPS};
 use nalgebra::{Const, Matrix3, SVector};
 use projdyn::constraint::Constraint;
+use projdyn::constraint::Unconstrained;
 use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
-use projdyn::sim::{CurrentLimit, LimitKind, SimConfig, Simulator, StepReport};
+use projdyn::sim::{CurrentLimit, LimitKind, PlaneContact, SimConfig, Simulator, StepReport};
 use projdyn::RobotModel;
 use std::sync::Arc;
 
@@ -247,16 +248,57 @@ where
         config.torque_noise = SVector::from_column_slice(&noise.torque);
         config.seed = noise.seed;
     }
-    let stopped = |t: f64| {
-        move |error: projdyn::Error| Error::at(&s.file, "", ErrorKind::Simulation { t, error })
-    };
     let (q0, qd0) = (
         SVector::from_column_slice(&s.q0),
         SVector::from_column_slice(&s.qd0),
     );
     // A start the simulator refuses is a property of the file: bad input.
-    let mut sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
-        .map_err(|e| Error::invalid(&s.file, "initial", format!("cannot start: {e}")))?;
+    let cannot_start = |e| Error::invalid(&s.file, "initial", format!("cannot start: {e}"));
+    let sim = Simulator::with_velocity(models.plant, constraint, q0, qd0, config)
+        .map_err(cannot_start)?;
+    let Some(contact) = s.contact else {
+        return drive(sim, models, constraint, s, watch);
+    };
+    // A compliant table: the plant is the free robot pressing on it,
+    // started where the ideal plane's simulator projected the start.
+    let plane = match controller::tool_plane(&models.plant, s) {
+        Some(plane) => plane?,
+        None => {
+            return Err(Error::invalid(
+                &s.file,
+                "plant.contact",
+                "needs a plane constraint",
+            ))
+        }
+    };
+    let table = PlaneContact::new(plane, contact.stiffness, contact.damping, contact.friction)
+        .map_err(|e| Error::invalid(&s.file, "plant.contact", e.to_string()))?;
+    let config = SimConfig {
+        contact: Some(table),
+        ..config
+    };
+    let free = Simulator::with_velocity(models.plant, Unconstrained, *sim.q(), *sim.qd(), config)
+        .map_err(cannot_start)?;
+    drive(free, models, constraint, s, watch)
+}
+
+/// The loop itself, on a plant with constraint `PC` (the scenario's own, or
+/// none with a compliant table) while the controller projects onto `constraint`.
+fn drive<'p, PC, C, const N: usize, const PK: usize, const K: usize>(
+    mut sim: Simulator<&'p (dyn RobotModel<N> + Send + Sync), PC, N, PK>,
+    models: Models<'p, N>,
+    constraint: C,
+    s: &Scenario,
+    watch: &mut Watch,
+) -> Result<Recording, Error>
+where
+    PC: Constraint<N, Rows = Const<PK>>,
+    C: Constraint<N, Rows = Const<K>> + Copy + Send,
+{
+    let stopped = |t: f64| {
+        move |error: projdyn::Error| Error::at(&s.file, "", ErrorKind::Simulation { t, error })
+    };
+    let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
     let resolved = Arc::new(s.with_start(sim.q().as_slice()));
     let mut control = ControlLoop::new(models.controller.clone(), constraint, resolved, true)?;
     let model = &*models.controller;
@@ -299,6 +341,7 @@ where
             .map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
         let failure = failure(&models.plant, s, &report);
+        let (gamma_c, lambda) = environment_force(&report, &tool);
         control.observe(&d, &report.applied);
         let estimate = control.estimate();
         // Per-joint values outside range(I - P) cannot be reached (control.md §4.2).
@@ -322,12 +365,12 @@ where
                 coupling: desired.coupling,
                 effort_demand: effort_demand(&models.plant.effort_limits(), &tau),
                 tau: sim.measurement().tau.as_slice().to_vec(),
-                gamma_c: report.plant.Gamma_c.as_slice().to_vec(),
+                gamma_c: gamma_c.as_slice().to_vec(),
                 gamma_c_hat: estimate.as_slice().to_vec(),
                 gamma_d: reachable.as_slice().to_vec(),
-                lambda: report.plant.lambda.as_slice().to_vec(),
+                lambda,
                 lambda_d: d.multiplier(&reachable).as_slice().to_vec(),
-                tool_force: d.tool_force(&report.plant.Gamma_c).into(),
+                tool_force: d.tool_force(&gamma_c).into(),
             },
         );
         if let Some(mut failure) = failure {
@@ -347,6 +390,27 @@ where
     }
     (watch.progress)(1.0);
     Ok(recording)
+}
+
+/// Gamma_c, the robot's force on its environment in joint torques, and
+/// lambda, its multiplier: the ideal constraint's (Gamma_c = Jc^T lambda),
+/// or the compliant table's, -Jv^T F with F its force on the tool, friction
+/// included, and lambda = -Fn (a plane pushing, lambda < 0, as the ideal one).
+#[allow(non_snake_case)]
+fn environment_force<const N: usize, const PK: usize>(
+    report: &StepReport<N, PK>,
+    tool: &projdyn::model::Kinematics<N>,
+) -> (SVector<f64, N>, Vec<f64>) {
+    match &report.contact {
+        Some(contact) => {
+            let Jv = tool.jacobian.fixed_rows::<3>(0);
+            (-(Jv.transpose() * contact.force), vec![-contact.normal])
+        }
+        None => (
+            report.plant.Gamma_c,
+            report.plant.lambda.as_slice().to_vec(),
+        ),
+    }
 }
 
 /// |tau_j| / effort_j per joint, 0 where the joint has no limit.

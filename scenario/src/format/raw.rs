@@ -149,6 +149,8 @@ impl RawSignalMap {
 pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) description: String,
+    #[serde(default)]
+    pub(super) angles: Option<String>,
     pub(super) robot: RawRobot,
     #[serde(default)]
     pub(super) model: Option<RawRobot>,
@@ -382,6 +384,16 @@ pub(super) struct RawPlant {
     pub(super) friction: Option<RawPlantFriction>,
     #[serde(default)]
     pub(super) limits: Option<bool>,
+    #[serde(default)]
+    pub(super) contact: Option<RawContact>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawContact {
+    pub(super) stiffness: Scalar,
+    pub(super) damping: Scalar,
+    pub(super) friction: Scalar,
 }
 
 /// `model`, `none`, or one `{viscous, coulomb, offset}` per joint.

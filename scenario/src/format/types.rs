@@ -203,6 +203,18 @@ pub enum PlantFriction {
     Joints(Vec<[f64; 3]>),
 }
 
+/// A compliant table in the plant where the controller sees an ideal
+/// plane: `plant.contact` (projdyn::sim::PlaneContact).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactSpec {
+    /// Normal and tangential stiffness k (N/m).
+    pub stiffness: f64,
+    /// Normal and tangential damping c (N s/m).
+    pub damping: f64,
+    /// Coulomb coefficient mu at the tool.
+    pub friction: f64,
+}
+
 /// A posture for the null space of a task law.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PostureSpec {
@@ -398,6 +410,9 @@ pub struct Scenario {
     pub file: String,
     /// What it replays.
     pub description: String,
+    /// What the joint angles are, for the joint figures' titles (e.g. a
+    /// convention other than the hardware's), where the file says.
+    pub angles: Option<String>,
     /// The plant: the robot the simulator integrates.
     pub robot: RobotSource,
     /// The controller's model of it (the plant's own unless the file says).
@@ -476,6 +491,9 @@ pub struct Scenario {
     pub expect_saturation: f64,
     /// The plant's friction.
     pub plant_friction: PlantFriction,
+    /// The plant's plane as a compliant contact with friction, where the
+    /// constraint (which the controller projects onto) is ideal.
+    pub contact: Option<ContactSpec>,
     /// Effort limits clamp the torque and leaving a position or velocity limit fails the run.
     pub limits: bool,
     /// What the thesis reports for this case, in its words.

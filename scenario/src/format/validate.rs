@@ -317,6 +317,7 @@ impl Validator<'_> {
             self.task_laws_only("controller.friction_compensation", law)?;
         }
         let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;
+        let contact = self.contact(raw.plant.as_ref(), &constraint)?;
         let (thesis, compare) = self.thesis(raw.thesis.as_ref(), dof)?;
         let expect_orientation = self.optional_positive(
             "expect.steady_orientation_error",
@@ -332,6 +333,12 @@ impl Validator<'_> {
             name: name.to_string(),
             file: self.file.to_string(),
             description: raw.description.trim().to_string(),
+            angles: raw
+                .angles
+                .as_deref()
+                .map(str::trim)
+                .filter(|a| !a.is_empty())
+                .map(str::to_string),
             robot,
             model,
             constraint,
@@ -371,6 +378,7 @@ impl Validator<'_> {
                 .optional_positive("expect.saturation", &raw.expect.saturation)?
                 .unwrap_or(DEFAULT_SATURATION),
             plant_friction,
+            contact,
             limits,
             thesis,
             compare,
@@ -980,6 +988,28 @@ impl Validator<'_> {
             }
         };
         Ok((friction, plant.limits.unwrap_or(true)))
+    }
+
+    /// `plant.contact`: the plane constraint, compliant in the plant.
+    fn contact(
+        &self,
+        raw: Option<&RawPlant>,
+        constraint: &ConstraintSpec,
+    ) -> Result<Option<ContactSpec>, Error> {
+        let Some(c) = raw.and_then(|p| p.contact.as_ref()) else {
+            return Ok(None);
+        };
+        if !matches!(constraint, ConstraintSpec::Plane { .. }) {
+            return Err(self.invalid(
+                "plant.contact",
+                "is the plane constraint made compliant in the plant; give `constraint: {plane: ...}` with it",
+            ));
+        }
+        Ok(Some(ContactSpec {
+            stiffness: self.positive("plant.contact.stiffness", &c.stiffness)?,
+            damping: self.non_negative("plant.contact.damping", &c.damping)?,
+            friction: self.non_negative("plant.contact.friction", &c.friction)?,
+        }))
     }
 
     fn task_axes(&self, c: &RawController, law: Law) -> Result<Vec<usize>, Error> {

@@ -3,7 +3,7 @@
 //! files get one clear message each.
 
 use projdyn_scenario::sample::Sample;
-use projdyn_scenario::{format, plot, run, Summary};
+use projdyn_scenario::{format, plot, run, Recording, Summary};
 use projdyn_tests::workspace;
 use std::path::{Path, PathBuf};
 
@@ -111,7 +111,7 @@ fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
             .find(|(n, _)| *n == name)
             .unwrap();
         let display = format!("robots/{name}.yaml");
-        relabel.push((format!(" | {display} | "), format!(" | {name} | ")));
+        relabel.push((format!(" | {display} "), format!(" | {name} ")));
         let chain = projdyn_codegen::parse::load_chain(Path::new(path), &display, None)
             .unwrap()
             .chain;
@@ -272,6 +272,7 @@ fn the_force_priority_law_refuses_near_its_singularity() {
     scenario.law = format::Law::ForcePriority;
     scenario.saturation = None;
     scenario.plant_friction = format::PlantFriction::Joints(vec![[0.0; 3]; 3]);
+    scenario.contact = None;
     scenario.constraint = format::ConstraintSpec::Plane {
         normal: [0.0, 0.0, 1.0],
         offset: format::Anchor::Value(0.0),
@@ -284,6 +285,92 @@ fn the_force_priority_law_refuses_near_its_singularity() {
     ];
     let error = run::run(&scenario, &mut |_| {}).unwrap_err().to_string();
     assert!(error.contains("near a singularity of W B"), "{error}");
+}
+
+/// The joints' largest difference between two runs' samples (rad).
+fn largest_difference(a: &Recording, b: &Recording) -> f64 {
+    assert_eq!(a.samples.len(), b.samples.len());
+    a.samples
+        .iter()
+        .zip(&b.samples)
+        .flat_map(|(x, y)| x.q.iter().zip(&y.q).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// On an ideal plane E1, E2 and E3 are one motion, whatever the model: the
+/// passive joint and the force reference change only (I - P) tau, which the
+/// constraint takes whole. On the chapter's compliant table with the
+/// stylus's friction, (I - P) tau presses the tool in and sets the friction
+/// bound, so the three runs part, as the hardware's did.
+#[test]
+fn e1_e2_and_e3_differ_on_the_compliant_table_and_not_on_the_ideal_plane() {
+    let runs = |contact: bool| -> Vec<Recording> {
+        [
+            "E1_joint_space_joint2_passive",
+            "E2_joint_space_joint3_passive",
+            "E3_joint_hybrid",
+        ]
+        .iter()
+        .map(|name| {
+            let path = workspace().join(format!("scenarios/thesis/{name}.yaml"));
+            let mut scenario = load(&path);
+            assert!(
+                scenario.contact.is_some(),
+                "{name} runs on the chapter's plant"
+            );
+            if !contact {
+                scenario.contact = None;
+            }
+            scenario.duration = 6.0;
+            scenario.settle = 5.0;
+            run::run(&scenario, &mut |_| {}).unwrap()
+        })
+        .collect()
+    };
+    let ideal = runs(false);
+    for other in &ideal[1..] {
+        let d = largest_difference(&ideal[0], other);
+        assert!(d < 1e-9, "on the ideal plane the runs differ by {d:e} rad");
+    }
+    let table = runs(true);
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        let d = largest_difference(&table[i], &table[j]);
+        assert!(
+            d > 1e-3,
+            "E{} and E{} differ by only {d:e} rad",
+            i + 1,
+            j + 1
+        );
+    }
+}
+
+/// Chapter 6's runs drive one plant (docs/thesis.md, "The plant of chapter
+/// 6"): E1 to E5, from both starts, the same compliant table and the
+/// robot's own joint friction (none); E6 and E7, free, the same joints. E4b
+/// alone, the derived law, keeps the ideal plane and its joint friction.
+#[test]
+fn the_chapter_6_runs_share_one_plant() {
+    let table = format::ContactSpec {
+        stiffness: 2000.0,
+        damping: 12.0,
+        friction: 0.005,
+    };
+    let mut on_the_table = 0;
+    for path in yaml_files("scenarios/thesis") {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if !name.starts_with('E') || name.starts_with("E4b") {
+            continue;
+        }
+        let s = load(&path);
+        assert_eq!(s.plant_friction, format::PlantFriction::Model, "{name}");
+        if matches!(s.constraint, format::ConstraintSpec::None) {
+            assert_eq!(s.contact, None, "{name}");
+        } else {
+            assert_eq!(s.contact, Some(table), "{name}");
+            on_the_table += 1;
+        }
+    }
+    assert_eq!(on_the_table, 10, "E1 to E5 from two starts");
 }
 
 /// A pull on a unilateral plane fails the run: the contact would separate.

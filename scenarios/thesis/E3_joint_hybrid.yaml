@@ -1,6 +1,8 @@
 description: >-
   Thesis 6.3, experiment 3 (Fig. 6.6-6.7): joint-space hybrid motion/force
   control, (4.21) with B = I, i.e. (4.12), pressing with (0, 0.1, 0.05) N m.
+  From the projected start; E3_joint_hybrid_hardware_start runs the other.
+angles: DH angles, hardware q3 = DH q3 + pi
 robot: phantom_omni
 constraint:
   plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the tip at z = 0 on the target; a surface
@@ -16,16 +18,22 @@ reference:
   joints: [{amplitude: 0.1, omega: 0.4*pi}, -pi/4, pi/2]
 force:
   joint: [0, 0.1, 0.05]   # = Jc^T lambda with lambda = -0.536 N on the target
+# The chapter's plant, the same in E1-E5 (docs/thesis.md, "The plant of
+# chapter 6"): the table is a compliant contact, with the stylus's friction.
+plant:
+  contact: {stiffness: 2000, damping: 12, friction: 0.005}
 duration: 20
 # G_D = 1 leaves a damping ratio of about 0.08: the settle window (15 s on)
 # sees the tail of the start's transient, still decaying.
 settle: 15
-expect: {steady_error: 1e-3}
+# On the chapter's plant the stylus's friction lags joint 1's sine by up to
+# 2e-2 rad; the table's give leaves joints 2 and 3 about 1e-3 rad off.
+expect: {steady_error: 3e-2}
 thesis:
   reports: max e1 0.015; ss e2 0.013, e3 0.022 rad; force ss 0.004 (j2), 0.003 (j3) N m
   compare:
     - {metric: max_error, axis: e1, value: 0.015, factor: 2, why: "the same law and gains on estimated inertias (the thesis gives none): the same order"}
-    - {metric: steady_error, axis: e2, value: 0.013, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}
-    - {metric: steady_error, axis: e3, value: 0.022, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}
-    - {metric: steady_force_error, axis: f2, value: 0.004, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}
-    - {metric: steady_force_error, axis: f3, value: 0.003, upper_bound: true, why: "a model-exact replay has no friction, stylus or noise"}
+    - {metric: steady_error, axis: e2, value: 0.013, upper_bound: true, why: "the chapter's plant has the table's give and the stylus's friction, not the hardware's noise or its masses"}
+    - {metric: steady_error, axis: e3, value: 0.022, upper_bound: true, why: "the chapter's plant has the table's give and the stylus's friction, not the hardware's noise or its masses"}
+    - {metric: steady_force_error, axis: f2, value: 0.004, upper_bound: true, why: "the chapter's plant has the table's give and the stylus's friction, not the hardware's noise or its masses"}
+    - {metric: steady_force_error, axis: f3, value: 0.003, upper_bound: true, why: "the chapter's plant has the table's give and the stylus's friction, not the hardware's noise or its masses"}

@@ -5,6 +5,8 @@ description: >-
   With one constraint and one passive joint Pi = 0: the law keeps the
   motion and cannot control the force (the thesis: "only position or
   constraint force can be controlled"). E4b runs the force-priority law.
+  From the projected start; E4a_force_joint2_passive_hybrid_hardware_start runs the other.
+angles: DH angles, hardware q3 = DH q3 + pi
 robot: phantom_omni
 constraint:
   plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the table: it pushes, never pulls
@@ -18,16 +20,18 @@ reference:
   joints: [start, start, start]
 force:
   joint: [0, 0.1, 0.05]   # N m; at this start only its part (I - P) Gamma_d is reachable
-# Assumed, as the thesis gives neither: torque constants 0.1 N m/A (1.6 A is
-# then 0.16 N m, above what the experiment asks), and Coulomb friction of
-# 0.015 N m per joint, the least of 0.01, 0.015, 0.02 N m that holds E4b's
-# arm within 1e-4 rad (0.01 lets it creep 1e-4 rad; none lets it fold).
+# Assumed, as the thesis gives none: torque constants 0.1 N m/A (1.6 A is
+# then 0.16 N m, above what the experiment asks).
 saturation: {torque_constant: [0.1, 0.1, 0.1]}
+# The chapter's plant, the same in E1-E5 (docs/thesis.md, "The plant of
+# chapter 6"): the table is a compliant contact, with the stylus's friction.
 plant:
-  friction: [{coulomb: 0.015}, {coulomb: 0.015}, {coulomb: 0.015}]
+  contact: {stiffness: 2000, damping: 12, friction: 0.005}
 duration: 5
 settle: 4
-expect: {steady_error: 1e-9}
+# The table gives under the arm and its pressing: the joints settle 1e-3 to
+# 2e-3 rad from the start they hold.
+expect: {steady_error: 3e-3}
 thesis:
   reports: force ss 0.0002, 0.001 N m
   compare:   # the thesis had no force sensor: its figures are its estimate's (f_hat), the plant's beside them (f)

@@ -3,6 +3,7 @@ description: >-
   (docs/control.md 4.6, derived, not in the thesis): the constraint force first, joint 1's
   PD toward the start in what is left. Nothing controls the arm's fall
   with joint 2 passive: the plant's friction holds it, as the hardware's did.
+angles: DH angles, hardware q3 = DH q3 + pi
 robot: phantom_omni
 constraint:
   plane: {normal: [0, 0, 1], offset: 0, unilateral: true}   # the table: it pushes, never pulls
@@ -14,8 +15,11 @@ reference:
   joints: [start, start, start]
 force:
   joint: [0, 0.1, 0.05]
-# Torque constants and friction assumed as in E4a. Without friction the arm
-# folds and leaves joint 2's range within 0.15 s; 0.01 N m lets it creep.
+# Torque constants assumed as in E4a. Not the chapter's plant (docs/thesis.md):
+# this derived law leaves nothing to hold passive joint 2, so the run keeps the
+# ideal plane and 0.015 N m of Coulomb friction per joint, the least of 0.01,
+# 0.015, 0.02 N m that holds the arm within 1e-4 rad (0.01 lets it creep, none
+# lets it fold within 0.15 s; on the chapter's table it folds at 0.14 s).
 saturation: {torque_constant: [0.1, 0.1, 0.1]}
 plant:
   friction: [{coulomb: 0.015}, {coulomb: 0.015}, {coulomb: 0.015}]

@@ -1,6 +1,7 @@
 description: >-
   Thesis 6.3, experiment 6 (Fig. 6.10): operational-space motion
   control, fully actuated and unconstrained, to x0 + (0.02, 0.03, -0.035) m.
+angles: DH angles, hardware q3 = DH q3 + pi
 robot: phantom_omni
 # No constraint: P = I, Khatib's law (docs/control.md 5).
 controller: {law: task_motion, task: [x, y, z], kp: 25, kd: 10}   # gains not given

@@ -1,5 +1,6 @@
 description: >-
   Thesis 6.3, experiment 7 (Fig. 6.11): as E6 with x = x0 + 0.001 sin(2 pi t).
+angles: DH angles, hardware q3 = DH q3 + pi
 robot: phantom_omni
 # No constraint: P = I, Khatib's law (docs/control.md 5).
 controller: {law: task_motion, task: [x, y, z], kp: 25, kd: 10}

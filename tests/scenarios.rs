@@ -373,7 +373,8 @@ fn the_chapter_6_runs_share_one_plant() {
     assert_eq!(on_the_table, 10, "E1 to E5 from two starts");
 }
 
-/// A pull on a unilateral plane fails the run: the contact would separate.
+/// A pull on a unilateral plane fails the run: the contact would separate,
+/// and on a compliant table does.
 #[test]
 fn pulling_on_a_unilateral_plane_fails_the_run() {
     let mut scenario = load(&workspace().join("scenarios/thesis/5_3a_task_force.yaml"));
@@ -384,6 +385,19 @@ fn pulling_on_a_unilateral_plane_fails_the_run() {
         failure.contains("pulls on the unilateral plane"),
         "{failure}"
     );
+    // On a compliant table the pull lifts the tool off: the run ends there.
+    scenario.contact = Some(format::ContactSpec {
+        stiffness: 2000.0,
+        damping: 12.0,
+        friction: 0.1,
+    });
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    let failure = recording.failure.expect("a pull lifts the tool");
+    assert!(failure.contains("left the compliant table"), "{failure}");
+    // Pressing, it stays on.
+    scenario.force = Some(format::ForceSpec::Lambda(vec![-0.5]));
+    let recording = run::run(&scenario, &mut |_| {}).unwrap();
+    assert_eq!(recording.failure, None);
 }
 
 /// Thesis 5.3d: with joint 2 passive the hybrid law keeps the motion but not the force.

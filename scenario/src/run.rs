@@ -340,7 +340,7 @@ where
             .command(t, &measured.q, &measured.qd)
             .map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
-        let failure = failure(&models.plant, s, &report);
+        let failure = failure(&models.plant, s, &report).or_else(|| left_the_table(&report));
         let (gamma_c, lambda) = environment_force(&report, &tool);
         control.observe(&d, &report.applied);
         let estimate = control.estimate();
@@ -390,6 +390,24 @@ where
     }
     (watch.progress)(1.0);
     Ok(recording)
+}
+
+/// How far above a compliant table (m) the tool may be before it has left
+/// it: the start is on its surface, and a tool pressing on it is below.
+const LIFT_OFF: f64 = 1e-6;
+
+/// Why a run on a compliant table fails: the tool is above it, so the
+/// plane the controller projects onto no longer holds (a bilateral or
+/// unilateral plane alike: a table cannot pull).
+fn left_the_table<const N: usize, const K: usize>(report: &StepReport<N, K>) -> Option<String> {
+    let contact = report.contact?;
+    (contact.depth < -LIFT_OFF).then(|| {
+        format!(
+            "t = {:.3} s: the tool left the compliant table ({:.3} mm above it): the controller's plane no longer holds",
+            report.t,
+            -contact.depth * 1e3
+        )
+    })
 }
 
 /// Gamma_c, the robot's force on its environment in joint torques, and

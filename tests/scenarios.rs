@@ -373,6 +373,27 @@ fn the_chapter_6_runs_share_one_plant() {
     assert_eq!(on_the_table, 10, "E1 to E5 from two starts");
 }
 
+/// The steady cell names its window and its worst axis's trend: E6's set
+/// point still converges at the end (its last second's error a tenth of
+/// the one before), E7's sine lag is periodic, flat.
+#[test]
+fn the_steady_cell_names_its_window_and_whether_the_error_still_falls() {
+    let steady_cell = |name: &str| {
+        let path = workspace().join(format!("scenarios/thesis/{name}.yaml"));
+        let summary = Summary::of(&run::run(&load(&path), &mut |_| {}).unwrap());
+        let trend = summary.steady_trend.unwrap();
+        let table = projdyn_scenario::report::table(&[summary]);
+        let row = table.lines().nth(2).unwrap().to_string();
+        (row.split('|').nth(6).unwrap().trim().to_string(), trend)
+    };
+    let (free, trend) = steady_cell("E6_task_space_free");
+    assert!(trend < 0.5, "{trend}");
+    assert!(free.ends_with("m (4-5 s, falling x0.09)"), "{free}");
+    let (sine, trend) = steady_cell("E7_task_space_free_sine");
+    assert!((0.5..2.0).contains(&trend), "{trend}");
+    assert!(sine.ends_with("m (4-5 s, flat)"), "{sine}");
+}
+
 /// A pull on a unilateral plane fails the run: the contact would separate,
 /// and on a compliant table does.
 #[test]

@@ -26,8 +26,10 @@ def simulate(path: Union[str, PathLike]) -> Dict[str, Any]:
     `null_space_torque` (k, width; width 0 for a joint law) as series.csv
     names them, `coupling` (k,) for a
     task law with passive joints, and `summary`: the results table's figures
-    (`met`, `failure`, `refusal`, `missed`, the errors, `peak_torque`) and
-    its Markdown `row`. The kept samples are one every `output_dt`, at most
+    (`met`, `failure`, `refusal`, `missed`, the errors, the settle
+    window `steady_window` (from, to) in s and `steady_trend`, the worst
+    axis's largest error over the window's last half over its first half,
+    `peak_torque`) and its Markdown `row`. The kept samples are one every `output_dt`, at most
     20,000 (a longer run keeps them at the coarser interval that gives
     20,000). The run holds no GIL.
 

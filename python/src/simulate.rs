@@ -79,6 +79,8 @@ fn summary<'py>(py: Python<'py>, recording: &Recording) -> PyResult<Bound<'py, P
     out.set_item("steady_error", s.steady_position_error)?;
     out.set_item("steady_mean_error", s.steady_mean_error)?;
     out.set_item("final_error", s.final_error)?;
+    out.set_item("steady_window", s.steady_window)?;
+    out.set_item("steady_trend", s.steady_trend)?;
     out.set_item("steady_force_error", s.steady_force_error)?;
     out.set_item("steady_orientation_error", s.steady_orientation_error)?;
     out.set_item("peak_torque", s.peak_torque)?;
@@ -98,8 +100,10 @@ fn summary<'py>(py: Python<'py>, recording: &Recording) -> PyResult<Bound<'py, P
 /// `null_space_torque` (k, width; width 0 for a joint law) as series.csv
 /// names them, `coupling` (k,) for a
 /// task law with passive joints, and `summary`: the results table's figures
-/// (`met`, `failure`, `refusal`, `missed`, the errors, `peak_torque`) and
-/// its Markdown `row`. The kept samples are one every `output_dt`, at most
+/// (`met`, `failure`, `refusal`, `missed`, the errors, the settle
+/// window `steady_window` (from, to) in s and `steady_trend`, the worst
+/// axis's largest error over the window's last half over its first half,
+/// `peak_torque`) and its Markdown `row`. The kept samples are one every `output_dt`, at most
 /// 20,000 (a longer run keeps them at the coarser interval that gives
 /// 20,000). The run holds no GIL.
 ///

@@ -25,6 +25,9 @@ def test_a_thesis_scenario_runs_and_meets_its_bound():
     steady = t >= 15.0
     assert np.abs(run["q"][steady] - run["q_d"][steady]).max() <= 1e-5
     assert summary["steady_error"] <= 1e-5
+    # Its window, 15 s to the end; a sine's lag neither falls nor grows there.
+    assert summary["steady_window"] == (15.0, 20.0)
+    assert 0.5 < summary["steady_trend"] < 2.0 and "(15-20 s, flat)" in summary["row"]
     assert summary["row"].startswith("| 5_1_1a_joint_space |")
     # The tool stays on its plane (normal z, through the start): no speed along z.
     assert np.ptp(run["x"][:, 2]) < 1e-9

@@ -28,6 +28,11 @@ pub struct AxisFigures {
     pub max_on_reference: Option<f64>,
     /// max |e| over the settle window.
     pub steady_max: f64,
+    /// max |e| over the settle window's last half: against `steady_max`,
+    /// whether the error is still falling at the end (the trend).
+    pub late_max: f64,
+    /// max |e| over the settle window's first half.
+    pub early_max: f64,
     steady_sum: f64,
     steady_count: usize,
     /// |e| at the last step.
@@ -43,7 +48,8 @@ impl AxisFigures {
         }
     }
 
-    fn add(&mut self, error: f64, steady: bool) {
+    fn add(&mut self, error: f64, window: Window) {
+        let steady = window != Window::Before;
         let first = *self.first.get_or_insert(error);
         let crossed = error == 0.0 || error.signum() != first.signum();
         if !self.on_reference && (crossed || error.abs() <= 1e-6 + ON_REFERENCE * first.abs()) {
@@ -53,12 +59,32 @@ impl AxisFigures {
             let max = self.max_on_reference.unwrap_or(0.0).max(error.abs());
             self.max_on_reference = Some(max);
         }
+        match window {
+            Window::Before => {}
+            Window::Early => self.early_max = self.early_max.max(error.abs()),
+            Window::Late => self.late_max = self.late_max.max(error.abs()),
+        }
         if steady {
             self.steady_max = self.steady_max.max(error.abs());
             self.steady_sum += error.abs();
             self.steady_count += 1;
         }
         self.last = error.abs();
+    }
+
+    /// The trend over the settle window: max |e| over its last half over
+    /// max |e| over its first (1 where both are 0): below 1 the error is
+    /// still falling when the run ends, above 1 it grows.
+    pub fn trend(&self) -> f64 {
+        if self.early_max == 0.0 {
+            if self.late_max == 0.0 {
+                1.0
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            self.late_max / self.early_max
+        }
     }
 
     /// mean |e| over the settle window.
@@ -78,6 +104,26 @@ impl AxisFigures {
             Metric::SteadyError | Metric::SteadyForceError => self.steady_max,
             Metric::SteadyMeanError => self.steady_mean(),
             Metric::FinalError => self.last,
+        }
+    }
+}
+
+/// Where a sample falls: before the settle window, or in its first or last half.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Window {
+    Before,
+    Early,
+    Late,
+}
+
+impl Window {
+    fn of(s: &Scenario, t: f64) -> Self {
+        if t < s.settle {
+            Window::Before
+        } else if t < 0.5 * (s.settle + s.duration) {
+            Window::Early
+        } else {
+            Window::Late
         }
     }
 }
@@ -177,7 +223,7 @@ impl Figures {
 
     /// Takes one step's sample into the figures.
     pub fn add(&mut self, s: &Scenario, sample: &Sample) {
-        let steady = sample.t >= s.settle;
+        let steady = Window::of(s, sample.t);
         let errors: Vec<f64> = if s.law.is_task_space() {
             sample.task_error.clone()
         } else {
@@ -273,6 +319,16 @@ impl Figures {
             .filter(|a| a.rotation == rotations)
             .map(|a| a.value(metric))
             .reduce(f64::max)
+    }
+
+    /// The trend of the position axis with the largest steady error (see
+    /// [`AxisFigures::trend`]).
+    pub fn steady_trend(&self) -> Option<f64> {
+        self.axes
+            .iter()
+            .filter(|a| !a.rotation)
+            .max_by(|a, b| a.steady_max.total_cmp(&b.steady_max))
+            .map(AxisFigures::trend)
     }
 
     /// The axis `label`'s figures, motion or force.

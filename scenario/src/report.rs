@@ -93,6 +93,11 @@ pub struct Summary {
     pub max_error: f64,
     /// Largest position error from `settle` to the end.
     pub steady_position_error: f64,
+    /// The settle window (s): from `settle` to the end of the run.
+    pub steady_window: (f64, f64),
+    /// The worst position axis's trend over the window: its max |e| over
+    /// the last half over that of the first (below 1: still falling).
+    pub steady_trend: Option<f64>,
     /// Largest mean position error over the settle window.
     pub steady_mean_error: f64,
     /// Largest position error at the end.
@@ -178,6 +183,8 @@ impl Summary {
             unit: if s.law.is_task_space() { "m" } else { "rad" },
             max_error,
             steady_position_error,
+            steady_window: (s.settle, s.duration),
+            steady_trend: figures.steady_trend(),
             steady_mean_error: worst(Metric::SteadyMeanError),
             final_error: worst(Metric::FinalError),
             steady_force_error,
@@ -209,6 +216,34 @@ fn at_rounding_level(value: f64, text: String) -> String {
     } else {
         text
     }
+}
+
+/// Trend ratios (last half over first) beyond which the window's error
+/// counts as still falling or as rising.
+const FALLING: f64 = 0.5;
+const RISING: f64 = 2.0;
+
+/// The steady cell's window and trend: `15-20 s, falling x0.21` (the last
+/// half's max 0.21 times the first half's), `flat`, or `rising x3.1`; no
+/// trend where the error is at the rounding level.
+fn window(s: &Summary) -> String {
+    let (from, to) = s.steady_window;
+    let exact = projdyn_input::number::exact;
+    let ratio = |r: f64| {
+        if r.is_finite() {
+            format!(" x{}", projdyn_input::number::shown(r, 2))
+        } else {
+            String::new()
+        }
+    };
+    let trend = match s.steady_trend {
+        _ if s.steady_position_error < 1e-12 => String::new(),
+        Some(r) if r <= FALLING => format!(", falling{}", ratio(r)),
+        Some(r) if r >= RISING => format!(", rising{}", ratio(r)),
+        Some(_) => ", flat".to_string(),
+        None => String::new(),
+    };
+    format!("{}-{} s{trend}", exact(from), exact(to))
 }
 
 fn error(value: f64) -> String {
@@ -321,11 +356,12 @@ pub fn table(summaries: &[Summary]) -> String {
             }
         };
         let steady = steady_or_none(format!(
-            "{}, {}, {} {}",
+            "{}, {}, {} {} ({})",
             error(s.steady_position_error),
             error(s.steady_mean_error),
             error(s.final_error),
-            s.unit
+            s.unit,
+            window(s)
         ));
         let orientation = s.steady_orientation_error.map_or("-".to_string(), |e| {
             steady_or_none(format!("{} rad", error(e)))

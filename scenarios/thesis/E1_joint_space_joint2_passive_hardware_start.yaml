@@ -22,8 +22,8 @@ reference:
 plant:
   contact: {stiffness: 2000, damping: 12, friction: 0.005}
 duration: 20
-# G_D = 1 leaves a damping ratio of about 0.08: the settle window (15 s on)
-# sees the tail of the start's transient, still decaying.
+# G_D = 1 leaves a damping ratio of about 0.08; on the table the start's
+# transient has died out by 15 s (the window's trend is flat).
 settle: 15
 # The reference is below the table: joint 2 stops 6.7e-2 rad short of it.
 expect: {steady_error: 7e-2}

@@ -20,8 +20,8 @@ reference:
 plant:
   contact: {stiffness: 2000, damping: 12, friction: 0.005}
 duration: 20
-# G_D = 1 leaves a damping ratio of about 0.08: the settle window (15 s on)
-# sees the tail of the start's transient, still decaying.
+# G_D = 1 leaves a damping ratio of about 0.08; on the table the start's
+# transient has died out by 15 s (the window's trend is flat).
 settle: 15
 # On the chapter's plant the stylus's friction lags joint 1's sine by up to
 # 2e-2 rad; the table's give leaves joints 2 and 3 about 1e-3 rad off.

@@ -25,7 +25,7 @@ fn on_the_table() -> Simulator<Panda, Unconstrained, 7, 0> {
     let height = Panda.forward_kinematics(&q0)[(2, 3)];
     let table = PlaneContact::new(ToolPlane::z(height), STIFFNESS, DAMPING, MU).unwrap();
     let config = SimConfig {
-        contact: Some(table),
+        contact: Some(table.into()),
         ..SimConfig::default()
     };
     Simulator::new(Panda, Unconstrained, q0, config).unwrap()

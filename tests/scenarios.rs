@@ -394,6 +394,34 @@ fn the_steady_cell_names_its_window_and_whether_the_error_still_falls() {
     assert!(sine.ends_with("m (4-5 s, flat)"), "{sine}");
 }
 
+/// A point held with give: the tool sits where the hold's spring carries
+/// its load (|x - point| = |F| / k at rest), where the ideal point holds it
+/// exactly; the orientation task converges either way.
+#[test]
+fn a_compliant_point_gives_by_its_load_over_its_stiffness() {
+    let path = workspace().join("scenarios/arms/panda_pivot_compliant.yaml");
+    let mut scenario = load(&path);
+    let k = scenario.contact.unwrap().stiffness;
+    let drift = |r: &Recording| {
+        let (first, last) = (&r.samples[0], r.samples.last().unwrap());
+        let moved: f64 = (0..3).map(|i| (last.x[i] - first.x[i]).powi(2)).sum();
+        let load: f64 = last.lambda.iter().map(|l| l * l).sum();
+        (moved.sqrt(), load.sqrt())
+    };
+    let compliant = run::run(&scenario, &mut |_| {}).unwrap();
+    let (moved, load) = drift(&compliant);
+    assert!(load > 10.0, "the hold carries {load} N");
+    assert!(
+        (moved - load / k).abs() < 1e-3 * moved,
+        "moved {moved:e} m, load / k {:e}",
+        load / k
+    );
+    assert!(Summary::of(&compliant).bounds_met == Some(true));
+    scenario.contact = None;
+    let (moved, _) = drift(&run::run(&scenario, &mut |_| {}).unwrap());
+    assert!(moved < 1e-12, "the ideal point moved {moved:e} m");
+}
+
 /// A pull on a unilateral plane fails the run: the contact would separate,
 /// and on a compliant table does.
 #[test]

@@ -155,6 +155,24 @@ pub(crate) fn tool_plane<R: RobotModel<N>, const N: usize>(
     Some(ToolPlane::new(n, offset).map_err(invalid))
 }
 
+/// The scenario's point, where the model's tool starts for `start`; none
+/// unless the constraint is a point.
+pub(crate) fn tool_point<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    s: &Scenario,
+) -> Option<Vector3<f64>> {
+    let ConstraintSpec::Point(target) = &s.constraint else {
+        return None;
+    };
+    Some(target.map_or_else(
+        || {
+            let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
+            ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position()
+        },
+        Vector3::from,
+    ))
+}
+
 /// The scenario's constraint, built where the tool is at `q0` (for
 /// `offset: start`), handed to `next`.
 ///
@@ -166,7 +184,6 @@ pub(crate) fn with_constraint<R: RobotModel<N>, V: OnConstraint<N>, const N: usi
     next: V,
 ) -> Result<V::Out, Error> {
     let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
-    let start = ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position();
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     match &s.constraint {
         ConstraintSpec::None => next.on::<_, 0>(Unconstrained),
@@ -174,10 +191,10 @@ pub(crate) fn with_constraint<R: RobotModel<N>, V: OnConstraint<N>, const N: usi
             Some(plane) => next.on::<_, 1>(plane?),
             None => next.on::<_, 0>(Unconstrained),
         },
-        ConstraintSpec::Point(target) => {
-            let target = target.map_or(start, Vector3::from);
-            next.on::<_, 3>(ToolPoint::new(target))
-        }
+        ConstraintSpec::Point(_) => match tool_point(model, s) {
+            Some(target) => next.on::<_, 3>(ToolPoint::new(target)),
+            None => next.on::<_, 0>(Unconstrained),
+        },
         ConstraintSpec::Joint { index, value } => {
             let value = match value {
                 Anchor::Value(v) => *v,

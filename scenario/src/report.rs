@@ -5,7 +5,9 @@
 //! numbers beside the same figures.
 
 use crate::figures::Figures;
-use crate::format::{Agreement, Comparison, ForceSpec, Metric, ModelSource, Scenario};
+use crate::format::{
+    Agreement, Comparison, ConstraintSpec, ForceSpec, Metric, ModelSource, Scenario,
+};
 use crate::record::Recording;
 
 /// One thesis number beside ours.
@@ -169,13 +171,18 @@ impl Summary {
         .collect();
         Summary {
             name: s.name.clone(),
-            plant: match &s.contact {
-                Some(c) => format!(
+            plant: match (&s.contact, &s.constraint) {
+                (Some(c), ConstraintSpec::Point(_)) => format!(
+                    "{} held by a compliant point (k {})",
+                    s.robot.label(),
+                    c.stiffness
+                ),
+                (Some(c), _) => format!(
                     "{} on a compliant table (mu {})",
                     s.robot.label(),
                     c.friction
                 ),
-                None => s.robot.label().to_string(),
+                (None, _) => s.robot.label().to_string(),
             },
             model: (s.model != ModelSource::Plant).then(|| s.model.label().to_string()),
             law: s.law.name(),

@@ -12,7 +12,7 @@
 
 use crate::controller::{self, with_constraint, Command, ControlLoop, OnConstraint};
 use crate::error::{Error, ErrorKind};
-use crate::format::{ConstraintSpec, ForceSpec, PlantFriction, RobotSource, Scenario};
+use crate::format::{ConstraintSpec, ContactSpec, ForceSpec, PlantFriction, RobotSource, Scenario};
 use crate::law::{desired_force, Model};
 use crate::models;
 use crate::passive::{self, Forecast};
@@ -22,7 +22,9 @@ use projdyn::constraint::Constraint;
 use projdyn::constraint::Unconstrained;
 use projdyn::friction::JointFriction;
 use projdyn::kinematics::ToolKinematics;
-use projdyn::sim::{CurrentLimit, LimitKind, PlaneContact, SimConfig, Simulator, StepReport};
+use projdyn::sim::{
+    Contact, CurrentLimit, LimitKind, PlaneContact, PointContact, SimConfig, Simulator, StepReport,
+};
 use projdyn::RobotModel;
 use std::sync::Arc;
 
@@ -259,20 +261,9 @@ where
     let Some(contact) = s.contact else {
         return drive(sim, models, constraint, s, watch);
     };
-    // A compliant table: the plant is the free robot pressing on it,
-    // started where the ideal plane's simulator projected the start.
-    let plane = match controller::tool_plane(&models.plant, s) {
-        Some(plane) => plane?,
-        None => {
-            return Err(Error::invalid(
-                &s.file,
-                "plant.contact",
-                "needs a plane constraint",
-            ))
-        }
-    };
-    let table = PlaneContact::new(plane, contact.stiffness, contact.damping, contact.friction)
-        .map_err(|e| Error::invalid(&s.file, "plant.contact", e.to_string()))?;
+    // A compliant table or hold: the plant is the free robot pressing on
+    // it, started where the ideal constraint's simulator projected the start.
+    let table = compliant(&models.plant, s, &contact)?;
     let config = SimConfig {
         contact: Some(table),
         ..config
@@ -280,6 +271,29 @@ where
     let free = Simulator::with_velocity(models.plant, Unconstrained, *sim.q(), *sim.qd(), config)
         .map_err(cannot_start)?;
     drive(free, models, constraint, s, watch)
+}
+
+/// The scenario's plane or point as a compliant contact.
+fn compliant<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    s: &Scenario,
+    c: &ContactSpec,
+) -> Result<Contact, Error> {
+    let invalid = |e: projdyn::Error| Error::invalid(&s.file, "plant.contact", e.to_string());
+    if let Some(plane) = controller::tool_plane(model, s) {
+        let table = PlaneContact::new(plane?, c.stiffness, c.damping, c.friction);
+        return table.map(Contact::from).map_err(invalid);
+    }
+    match controller::tool_point(model, s) {
+        Some(point) => PointContact::new(point, c.stiffness, c.damping)
+            .map(Contact::from)
+            .map_err(invalid),
+        None => Err(Error::invalid(
+            &s.file,
+            "plant.contact",
+            "needs a plane or point constraint",
+        )),
+    }
 }
 
 /// The loop itself, on a plant with constraint `PC` (the scenario's own, or
@@ -341,7 +355,7 @@ where
             .map_err(stopped(t))?;
         let report = sim.step(&tau).map_err(stopped(t))?;
         let failure = failure(&models.plant, s, &report).or_else(|| left_the_table(&report));
-        let (gamma_c, lambda) = environment_force(&report, &tool);
+        let (gamma_c, lambda) = environment_force(&report, &tool, K);
         control.observe(&d, &report.applied);
         let estimate = control.estimate();
         // Per-joint values outside range(I - P) cannot be reached (control.md §4.2).
@@ -411,24 +425,30 @@ fn left_the_table<const N: usize, const K: usize>(report: &StepReport<N, K>) -> 
 }
 
 /// Gamma_c, the robot's force on its environment in joint torques, and
-/// lambda, its multiplier: the ideal constraint's (Gamma_c = Jc^T lambda),
-/// or the compliant table's, -Jv^T F with F its force on the tool, friction
-/// included, and lambda = -Fn (a plane pushing, lambda < 0, as the ideal one).
+/// lambda, its multipliers (`rows` of them, the controller's constraint's):
+/// the ideal constraint's (Gamma_c = Jc^T lambda), or the compliant
+/// contact's, Gamma_c = -Jv^T F with F its force on the tool (a table's
+/// friction included) and lambda = -Fn for a plane (pushing, lambda < 0,
+/// as the ideal one), -F for a point (its rows are x, y, z).
 #[allow(non_snake_case)]
 fn environment_force<const N: usize, const PK: usize>(
     report: &StepReport<N, PK>,
     tool: &projdyn::model::Kinematics<N>,
+    rows: usize,
 ) -> (SVector<f64, N>, Vec<f64>) {
-    match &report.contact {
-        Some(contact) => {
-            let Jv = tool.jacobian.fixed_rows::<3>(0);
-            (-(Jv.transpose() * contact.force), vec![-contact.normal])
-        }
-        None => (
+    let Some(contact) = &report.contact else {
+        return (
             report.plant.Gamma_c,
             report.plant.lambda.as_slice().to_vec(),
-        ),
-    }
+        );
+    };
+    let Jv = tool.jacobian.fixed_rows::<3>(0);
+    let lambda = if rows == 3 {
+        (-contact.force).as_slice().to_vec()
+    } else {
+        vec![-contact.normal]
+    };
+    (-(Jv.transpose() * contact.force), lambda)
 }
 
 /// |tau_j| / effort_j per joint, 0 where the joint has no limit.

@@ -1,7 +1,8 @@
-//! A compliant contact between the tool point and a plane: what a real
-//! table does where the ideal constraint of control.md §3 holds the tool
-//! on the surface exactly. The plant feels it as a force; a controller may
-//! still project onto the ideal plane.
+//! Compliant contacts of the tool point: a plane (what a real table does
+//! where the ideal constraint of control.md §3 holds the tool on the
+//! surface exactly) and a point (a fixture that holds the tool with some
+//! give). The plant feels them as a force; a controller may still project
+//! onto the ideal constraint.
 //!
 //! ```text
 //!   depth  d = offset - n . p   (> 0: the tool is in the surface),  d' = -n . v
@@ -23,6 +24,113 @@
 use crate::constraint::ToolPlane;
 use crate::Error;
 use nalgebra::Vector3;
+
+/// A compliant contact of the tool: on a plane, or held at a point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Contact {
+    /// A surface that pushes, with Coulomb friction.
+    Plane(PlaneContact),
+    /// A spring and damper holding the tool at a point.
+    Point(PointContact),
+}
+
+impl Contact {
+    /// The force on the tool at `(p, v)`, a plane's friction spring
+    /// anchored at `anchor`.
+    pub fn force(
+        &self,
+        p: &Vector3<f64>,
+        v: &Vector3<f64>,
+        anchor: Option<&Vector3<f64>>,
+    ) -> ContactForce {
+        match self {
+            Contact::Plane(c) => c.force(p, v, anchor),
+            Contact::Point(c) => c.force(p, v),
+        }
+    }
+
+    /// A plane's friction anchor after a substep ending at `(p, v)` (a
+    /// point has none).
+    pub fn next_anchor(
+        &self,
+        p: &Vector3<f64>,
+        v: &Vector3<f64>,
+        anchor: Option<&Vector3<f64>>,
+    ) -> Option<Vector3<f64>> {
+        match self {
+            Contact::Plane(c) => c.next_anchor(p, v, anchor),
+            Contact::Point(_) => None,
+        }
+    }
+
+    /// The energy the contact's springs hold (J).
+    pub fn stored_energy(&self, p: &Vector3<f64>, anchor: Option<&Vector3<f64>>) -> f64 {
+        match self {
+            Contact::Plane(c) => c.stored_energy(p, anchor),
+            Contact::Point(c) => c.stored_energy(p),
+        }
+    }
+}
+
+impl From<PlaneContact> for Contact {
+    fn from(c: PlaneContact) -> Self {
+        Contact::Plane(c)
+    }
+}
+
+impl From<PointContact> for Contact {
+    fn from(c: PointContact) -> Self {
+        Contact::Point(c)
+    }
+}
+
+/// The tool held at a point by a spring and a damper, both ways:
+/// F = -k (p - point) - c v. No friction: nothing slides.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointContact {
+    point: Vector3<f64>,
+    stiffness: f64,
+    damping: f64,
+}
+
+impl PointContact {
+    /// The tool held at `point` (m, base frame) with stiffness `k` (N/m,
+    /// > 0) and damping `c` (N s/m, >= 0).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a stiffness that is not positive, a negative
+    /// damping, or anything not finite.
+    pub fn new(point: Vector3<f64>, k: f64, c: f64) -> Result<Self, Error> {
+        let finite = k.is_finite() && c.is_finite() && point.iter().all(|x| x.is_finite());
+        if !(finite && k > 0.0 && c >= 0.0) {
+            return Err(Error::Invalid {
+                what: "a point contact needs stiffness > 0 and damping >= 0, all finite",
+            });
+        }
+        Ok(PointContact {
+            point,
+            stiffness: k,
+            damping: c,
+        })
+    }
+
+    /// The force on the tool at `p` with velocity `v`; `normal` is its size
+    /// and `depth` 0 (the tool is always held).
+    pub fn force(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> ContactForce {
+        let force = -(p - self.point) * self.stiffness - v * self.damping;
+        ContactForce {
+            force,
+            normal: force.norm(),
+            sticking: true,
+            depth: 0.0,
+        }
+    }
+
+    /// k |p - point|^2 / 2 (J).
+    pub fn stored_energy(&self, p: &Vector3<f64>) -> f64 {
+        0.5 * self.stiffness * (p - self.point).norm_squared()
+    }
+}
 
 /// The tool on a compliant plane with Coulomb friction (see the module).
 ///
@@ -223,6 +331,20 @@ mod laws {
         assert!((after.force.y + 0.4).abs() < 1e-12);
         // The move only shortens the spring.
         assert!(c.stored_energy(&p, Some(&next)) < c.stored_energy(&p, Some(&a)));
+    }
+
+    #[test]
+    fn a_point_holds_the_tool_both_ways() {
+        let c = PointContact::new(Vector3::new(0.1, 0.0, 0.2), 1000.0, 10.0).unwrap();
+        let f = c.force(&Vector3::new(0.1, 1e-3, 0.2), &Vector3::new(0.0, 0.0, -0.1));
+        assert!(
+            (f.force - Vector3::new(0.0, -1.0, 1.0)).norm() < 1e-12,
+            "{}",
+            f.force
+        );
+        assert!((c.stored_energy(&Vector3::new(0.1, 1e-3, 0.2)) - 5e-4).abs() < 1e-15);
+        assert!(PointContact::new(Vector3::zeros(), 0.0, 1.0).is_err());
+        assert!(PointContact::new(Vector3::zeros(), 1.0, -1.0).is_err());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! passive joints at exactly zero torque, the robot's effort limits, joint
 //! friction with stiction, and optional actuator saturation, encoder noise
 //! and the velocity filter of control.md §7. The tool may meet a compliant
-//! surface ([`PlaneContact`]) instead of an ideal constraint.
+//! surface or fixture ([`Contact`]) instead of an ideal constraint.
 //!
 //! ```text
 //!   per control period dt:
@@ -38,7 +38,7 @@ pub mod noise;
 pub mod plant;
 
 pub use actuator::CurrentLimit;
-pub use contact::{ContactForce, PlaneContact};
+pub use contact::{Contact, ContactForce, PlaneContact, PointContact};
 pub use filter::VelocityFilter;
 pub use noise::{Gaussian, SplitMix64};
 
@@ -102,10 +102,10 @@ pub struct SimConfig<const N: usize> {
     /// Hold the applied torque within the model's effort limits and report
     /// each step that leaves a position or velocity limit. Default on.
     pub limits: bool,
-    /// A compliant surface the tool meets, felt as a force (with the
-    /// simulator's constraint [`Unconstrained`](crate::constraint::Unconstrained),
-    /// a table that is not ideal). Default none.
-    pub contact: Option<PlaneContact>,
+    /// A compliant surface or fixture the tool meets, felt as a force (with
+    /// the simulator's constraint [`Unconstrained`](crate::constraint::Unconstrained),
+    /// a table or a hold that is not ideal). Default none.
+    pub contact: Option<Contact>,
 }
 
 impl<const N: usize> Default for SimConfig<N> {

@@ -393,7 +393,8 @@ pub(super) struct RawPlant {
 pub(super) struct RawContact {
     pub(super) stiffness: Scalar,
     pub(super) damping: Scalar,
-    pub(super) friction: Scalar,
+    #[serde(default)]
+    pub(super) friction: Option<Scalar>,
 }
 
 /// `model`, `none`, or one `{viscous, coulomb, offset}` per joint.

@@ -203,15 +203,16 @@ pub enum PlantFriction {
     Joints(Vec<[f64; 3]>),
 }
 
-/// A compliant table in the plant where the controller sees an ideal
-/// plane: `plant.contact` (projdyn::sim::PlaneContact).
+/// A compliant table (or hold, for a point) in the plant where the
+/// controller sees an ideal plane (or point): `plant.contact`
+/// (projdyn::sim::PlaneContact, PointContact).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactSpec {
     /// Normal and tangential stiffness k (N/m).
     pub stiffness: f64,
     /// Normal and tangential damping c (N s/m).
     pub damping: f64,
-    /// Coulomb coefficient mu at the tool.
+    /// Coulomb coefficient mu at the tool (a plane's; 0 for a point).
     pub friction: f64,
 }
 

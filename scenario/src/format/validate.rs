@@ -990,7 +990,7 @@ impl Validator<'_> {
         Ok((friction, plant.limits.unwrap_or(true)))
     }
 
-    /// `plant.contact`: the plane constraint, compliant in the plant.
+    /// `plant.contact`: the plane or point constraint, compliant in the plant.
     fn contact(
         &self,
         raw: Option<&RawPlant>,
@@ -999,16 +999,30 @@ impl Validator<'_> {
         let Some(c) = raw.and_then(|p| p.contact.as_ref()) else {
             return Ok(None);
         };
-        if !matches!(constraint, ConstraintSpec::Plane { .. }) {
-            return Err(self.invalid(
-                "plant.contact",
-                "is the plane constraint made compliant in the plant; give `constraint: {plane: ...}` with it",
-            ));
+        let friction = match &c.friction {
+            Some(mu) => self.non_negative("plant.contact.friction", mu)?,
+            None => 0.0,
+        };
+        match constraint {
+            ConstraintSpec::Plane { .. } => {}
+            ConstraintSpec::Point(_) if friction == 0.0 => {}
+            ConstraintSpec::Point(_) => {
+                return Err(self.invalid(
+                    "plant.contact.friction",
+                    "a point holds the tool every way, so nothing slides for friction to act on; leave it out (or 0) for a point",
+                ))
+            }
+            _ => {
+                return Err(self.invalid(
+                    "plant.contact",
+                    "is the plane or point constraint made compliant in the plant; give `constraint: {plane: ...}` or `{point: ...}` with it",
+                ))
+            }
         }
         Ok(Some(ContactSpec {
             stiffness: self.positive("plant.contact.stiffness", &c.stiffness)?,
             damping: self.non_negative("plant.contact.damping", &c.damping)?,
-            friction: self.non_negative("plant.contact.friction", &c.friction)?,
+            friction,
         }))
     }
 

@@ -1,6 +1,6 @@
 robot: phantom_omni
 constraint:
-  point: start
+  joint: {index: 1, value: start}
 controller: {law: joint_motion, kp: 10, kd: 10}
 initial: {q: [0, 1.0, -0.5]}
 reference:

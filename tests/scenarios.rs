@@ -1101,8 +1101,8 @@ fn the_tool_velocity_and_the_null_space_torque_are_recorded() {
 /// the model's Coulomb compensation takes the free pose task and the table
 /// task to the target, and the table's force to the desired one, where
 /// the same runs without it stick millimetres short and 1.5 % off in
-/// force; integral action takes away the steady error of a model 10 %
-/// too heavy.
+/// force; under encoder noise a rest band keeps the compensation working;
+/// integral action takes away the steady error of a model 10 % too heavy.
 #[test]
 fn friction_compensation_and_integral_action_reach_what_a_pd_law_cannot() {
     let steady =
@@ -1123,7 +1123,7 @@ fn friction_compensation_and_integral_action_reach_what_a_pd_law_cannot() {
     let free = "scenarios/arms/ur5_friction_free_pose.yaml";
     let (with, without) = (
         run_with(free, &|_| {}),
-        run_with(free, &|s| s.friction_compensation = false),
+        run_with(free, &|s| s.friction_compensation = None),
     );
     assert!(steady(&with) < 1e-9, "{:?}", steady(&with));
     assert!(steady(&without) > 1e-3, "{:?}", steady(&without));
@@ -1131,7 +1131,7 @@ fn friction_compensation_and_integral_action_reach_what_a_pd_law_cannot() {
     let table = "scenarios/arms/ur5_friction_table.yaml";
     let (with, without) = (
         run_with(table, &|_| {}),
-        run_with(table, &|s| s.friction_compensation = false),
+        run_with(table, &|s| s.friction_compensation = None),
     );
     assert!(
         steady(&with) < 1e-9 && force_error(&with) < 1e-6 * 10.0,
@@ -1147,6 +1147,24 @@ fn friction_compensation_and_integral_action_reach_what_a_pd_law_cannot() {
     );
     // The table stays a table: the tool never lifts off nor sinks in.
     assert!(with.samples.iter().all(|s| s.lambda[0] < 0.0));
+
+    // Under encoder noise (1e-6 rad, the velocity filtered at 150 rad/s) no
+    // measured speed is exactly zero: compensation at rest needs a band.
+    let noisy = |band: Option<f64>| {
+        let recording = run_with(free, &|s| {
+            s.noise = Some(format::NoiseSpec {
+                encoder: 1e-6,
+                filter_wn: Some(150.0),
+                torque: vec![0.0; 6],
+                seed: 1,
+            });
+            s.friction_compensation = band;
+        });
+        steady(&recording)
+    };
+    let (none, exact, banded) = (noisy(None), noisy(Some(0.0)), noisy(Some(0.002)));
+    assert!(none > 1e-3 && exact > 1e-3, "{none:e} {exact:e}");
+    assert!(banded < 1e-4, "a 0.002 rad/s band: {banded:e} m");
 
     let heavier = "scenarios/arms/ur5_heavier_model_integral.yaml";
     let (with, without) = (

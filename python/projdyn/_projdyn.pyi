@@ -270,8 +270,9 @@ class Controller:
     `Controller(robot, law, *, kp, kd, q0, ...)` takes the fields of a
     scenario file (scenarios/README.md) as keywords: those of its
     `controller:` block (`law`, `kp`, `kd`, `force_gain`, `task`,
-    `inertia`, `compensation`, `posture`, `friction_compensation`,
-    `integral`), and `constraint`, `passive`,
+    `inertia`, `compensation`, `posture`, `friction_compensation` (True,
+    or `{"rest_band": 0.002}` for a measured speed that noise keeps off
+    zero), `integral`), and `constraint`, `passive`,
     `reference`, `force` and `model` as the file writes them (dicts and
     lists; numbers or expressions in `pi`). `q0` is the start: the task's
     orientation, the posture and a `start` anchor are taken there.

@@ -120,6 +120,16 @@ def test_friction_compensation_acts_at_rest_only(robots_dir):
     assert np.abs(at_rest).max() > 0.1
     moving = np.full(6, 0.01)
     np.testing.assert_allclose(compensated(0.0, q0, moving), plain(0.0, q0, moving), rtol=1e-12, atol=1e-12)
+    # Noise keeps a measured speed off zero: within a rest band a slow joint
+    # counts as at rest, its Coulomb sign the drive's, not its speed's.
+    banded = projdyn.Controller(ur5, "task_motion", friction_compensation={"rest_band": 0.02},
+                                **fields)
+    slow = np.full(6, -0.01)
+    assert np.abs(banded(0.0, q0, slow) - plain(0.0, q0, slow)).max() > 0.1
+    np.testing.assert_allclose(banded(0.0, q0, moving * 3), plain(0.0, q0, moving * 3),
+                               rtol=1e-12, atol=1e-12)
+    with pytest.raises(ValueError, match="rest_band: must be >= 0"):
+        projdyn.Controller(ur5, "task_motion", friction_compensation={"rest_band": -1}, **fields)
     with pytest.raises(ValueError, match="friction_compensation: is for task laws"):
         projdyn.Controller(ur5, "joint_motion", q0=q0, kp=1, kd=1, friction_compensation=True,
                            reference={"joints": list(q0)})

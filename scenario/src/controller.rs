@@ -37,9 +37,9 @@ pub(crate) struct ControlLoop<'a, C, const N: usize, const K: usize> {
     constraint: C,
     options: Options,
     law: Step<'a, N, K>,
-    /// The model's joint friction, when a joint at rest gets its Coulomb
-    /// torque (`controller.friction_compensation`, crate::steady).
-    rest_friction: Option<[JointFriction; N]>,
+    /// The model's joint friction and the rest band, when a joint at rest
+    /// gets its Coulomb torque (`controller.friction_compensation`, crate::steady).
+    rest_friction: Option<([JointFriction; N], f64)>,
     /// Gamma_c_hat: the constraint force estimated at the last step (2.15).
     estimate: SVector<f64, N>,
 }
@@ -71,7 +71,9 @@ where
         };
         let law = law::law(&model, constraint, s.clone(), actuation(&s)?, records)?;
         Ok(ControlLoop {
-            rest_friction: s.friction_compensation.then(|| model.friction_parameters()),
+            rest_friction: s
+                .friction_compensation
+                .map(|band| (model.friction_parameters(), band)),
             model,
             constraint,
             options,
@@ -94,7 +96,8 @@ where
         // A joint at rest: its friction taken as the Coulomb torque the
         // law's drive will meet, and the law computed again with it.
         let rest = self.rest_friction.as_ref();
-        if let Some(friction) = rest.and_then(|f| steady::friction_at_rest(f, &d, &tau)) {
+        let at_rest = rest.and_then(|(f, band)| steady::friction_at_rest(f, *band, &d, &tau));
+        if let Some(friction) = at_rest {
             d.h += friction;
             (tau, desired) = (self.law)(&d, t, &self.estimate)?;
         }

@@ -4,7 +4,8 @@
 //! error.
 //!
 //! ```text
-//! at rest:   qd_i = 0:   h_i += Fc_i sgn(drive_i),   drive = P (tau - h)
+//! at rest:   |qd_i| <= band (0: qd_i = 0):
+//!            h_i += Fc_i (sgn(drive_i) - sgn(qd_i)),   drive = P (tau - h)
 //!            and the law computed again from that h
 //! integral:  z_i += e_i dt   where |e_i| <= zone (none while the last
 //!                           command had a joint at its effort limit)
@@ -25,17 +26,21 @@ use nalgebra::SVector;
 use projdyn::friction::{sign, JointFriction};
 use projdyn::ConstrainedDynamics;
 
-/// Fc_i sgn(drive_i) at each joint with qd_i = 0, drive = P (tau - h) (the
-/// torque `tau` spends on moving the arm, beyond holding it): what to add
-/// to the model's h at rest; `None` when no joint at rest has any.
+/// At each joint at rest, |qd_i| <= `band` (0: qd_i = 0 exactly), the
+/// Coulomb torque Fc_i sgn(drive_i) in place of the model's Fc_i sgn(qd_i),
+/// drive = P (tau - h) (the torque `tau` spends on moving the arm, beyond
+/// holding it): what to add to the model's h; `None` when it adds nothing.
+/// A band lets a measured speed that noise keeps off zero count as rest.
 pub(crate) fn friction_at_rest<const N: usize, const K: usize>(
     friction: &[JointFriction; N],
+    band: f64,
     d: &ConstrainedDynamics<N, K>,
     tau: &SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
     let drive = d.P * (tau - d.h);
-    let rest = SVector::<f64, N>::from_fn(|i, _| match d.qd()[i] == 0.0 {
-        true => friction[i].coulomb * sign(drive[i]),
+    let qd = d.qd();
+    let rest = SVector::<f64, N>::from_fn(|i, _| match qd[i].abs() <= band {
+        true => friction[i].coulomb * (sign(drive[i]) - sign(qd[i])),
         false => 0.0,
     });
     rest.iter().any(|v| *v != 0.0).then_some(rest)

@@ -46,12 +46,13 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scenario, Error> {
 
 /// The forms a field takes, for serde's "data did not match any variant
 /// of untagged enum RawX" (the format's internal type names).
-const FORMS: [(&str, &str); 6] = [
+const FORMS: [(&str, &str); 7] = [
     ("RawRobot", "`robot:` and `model:` take a bundled robot's name, a robot file's path or {file: robot.urdf, tip: link} (model: also {identified: identified.yaml} or {scale: {mass, inertia, friction, armature}})"),
     ("RawTrajectory", "`trajectory` takes a CSV file's path or {file: path, periodic: true}"),
     ("RawOrientation", "`orientation` takes `start`, {rpy: [roll, pitch, yaw]} or {quaternion: [w, x, y, z]}"),
     ("RawPlantFriction", "`friction` takes `model`, `none` or one {viscous, coulomb, offset} per joint"),
     ("RawThesis", "`thesis` takes text, or {reports: text, compare: [...]}"),
+    ("RawFrictionCompensation", "`friction_compensation` takes true, false or {rest_band: speed}"),
     ("RawPerJoint", "takes one number, or a list of numbers (one per joint, or a move's points and durations)"),
 ];
 

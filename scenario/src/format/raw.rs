@@ -303,7 +303,21 @@ pub(super) struct RawController {
     #[serde(default)]
     pub(super) integral: Option<RawIntegral>,
     #[serde(default)]
-    pub(super) friction_compensation: Option<bool>,
+    pub(super) friction_compensation: Option<RawFrictionCompensation>,
+}
+
+/// `true`, `false`, or `{rest_band: speed}`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawFrictionCompensation {
+    Flag(bool),
+    Band(RawRestBand),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRestBand {
+    pub(super) rest_band: Scalar,
 }
 
 #[derive(Debug, Deserialize)]

@@ -438,9 +438,10 @@ pub struct Scenario {
     /// Integral action on the task error (task laws; off by default).
     pub integral: Option<IntegralSpec>,
     /// Model-based Coulomb friction compensation at rest (task laws; off by
-    /// default): a joint the measurement shows at rest gets its model's
+    /// default, `None`): a joint the measurement shows at rest, its speed
+    /// within this band (rad/s or m/s; 0: exactly at rest), gets its model's
     /// Coulomb torque in the direction the law drives it (docs/control.md §5.6).
-    pub friction_compensation: bool,
+    pub friction_compensation: Option<f64>,
     /// R_d, the tool orientation angular axes hold, row-major; `None` for the initial one.
     pub orientation: Option<[[f64; 3]; 3]>,
     /// Use Aghili's Mp (control.md §3 (b)) instead of the default (a).

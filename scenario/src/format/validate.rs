@@ -312,8 +312,14 @@ impl Validator<'_> {
         let orientation = self.orientation(&raw.reference, &task_axes)?;
         let posture = self.posture(raw.controller.posture.as_ref(), law, dof, &robot_has)?;
         let integral = self.integral(raw.controller.integral.as_ref(), law)?;
-        let friction_compensation = raw.controller.friction_compensation.unwrap_or(false);
-        if friction_compensation {
+        let friction_compensation = match &raw.controller.friction_compensation {
+            None | Some(RawFrictionCompensation::Flag(false)) => None,
+            Some(RawFrictionCompensation::Flag(true)) => Some(0.0),
+            Some(RawFrictionCompensation::Band(b)) => {
+                Some(self.non_negative("controller.friction_compensation.rest_band", &b.rest_band)?)
+            }
+        };
+        if friction_compensation.is_some() {
             self.task_laws_only("controller.friction_compensation", law)?;
         }
         let (plant_friction, limits) = self.plant(raw.plant.as_ref(), dof, &robot_has)?;

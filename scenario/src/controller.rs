@@ -149,10 +149,7 @@ pub(crate) fn tool_plane<R: RobotModel<N>, const N: usize>(
     let n = Vector3::from(*normal);
     let offset = match offset {
         Anchor::Value(v) => *v,
-        Anchor::Start => {
-            let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
-            n.dot(&ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position())
-        }
+        Anchor::Start => n.dot(&tool_start(model, s)),
     };
     let invalid = |e: projdyn::Error| Error::invalid(&s.file, "constraint", e.to_string());
     Some(ToolPlane::new(n, offset).map_err(invalid))
@@ -167,13 +164,13 @@ pub(crate) fn tool_point<R: RobotModel<N>, const N: usize>(
     let ConstraintSpec::Point(target) = &s.constraint else {
         return None;
     };
-    Some(target.map_or_else(
-        || {
-            let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
-            ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position()
-        },
-        Vector3::from,
-    ))
+    Some(target.map_or_else(|| tool_start(model, s), Vector3::from))
+}
+
+/// Where the model's tool is at the scenario's `initial.q` (for `start`).
+fn tool_start<R: RobotModel<N>, const N: usize>(model: &R, s: &Scenario) -> Vector3<f64> {
+    let q0 = SVector::<f64, N>::from_column_slice(&s.q0);
+    ToolKinematics::evaluate(model, &q0, &SVector::zeros()).position()
 }
 
 /// The scenario's constraint, built where the tool is at `q0` (for

@@ -497,11 +497,13 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         let (mut q, mut qd) = (self.q, self.qd);
         let (mut violation, mut dissipated) = (0.0, 0.0);
         let mut start = None;
-        let contact = self.contact_at(&q, &qd).map(|(force, _)| force);
+        let mut contact = None;
         for _ in 0..self.config.substeps {
-            let pushed = applied + self.contact_torque(&q, &qd);
+            let (pushed, touch) = self.pushed(&q, &qd, &applied);
             let (modes, at_start) = self.friction_modes(&q, &qd, &pushed)?;
-            start.get_or_insert(at_start);
+            if start.is_none() {
+                (start, contact) = (Some(at_start), touch);
+            }
             let (q1, mut qd1, work) = self.rk4(&q, &qd, &at_start, &applied, &modes, h)?;
             dissipated += work;
             let mut held = modes.stuck;
@@ -585,12 +587,18 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         Some((force, Jv))
     }
 
-    /// Jv^T F, the contact's force as joint torques (zero without one).
+    /// `applied` plus Jv^T F, the contact's force as joint torques, and
+    /// that force (`applied` and none without a contact).
     #[allow(non_snake_case)]
-    fn contact_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+    fn pushed(
+        &self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        applied: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, Option<ContactForce>) {
         match self.contact_at(q, qd) {
-            Some((contact, Jv)) => Jv.transpose() * contact.force,
-            None => SVector::zeros(),
+            Some((contact, Jv)) => (applied + Jv.transpose() * contact.force, Some(contact)),
+            None => (*applied, None),
         }
     }
 
@@ -666,7 +674,7 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
         applied: &SVector<f64, N>,
         modes: &FrictionModes<N>,
     ) -> Result<PlantAcceleration<N, K>, Error> {
-        let pushed = applied + self.contact_torque(q, qd);
+        let (pushed, _) = self.pushed(q, qd, applied);
         Plant::<N, K>::evaluate(&self.model, &self.constraint, q, qd, self.config.baumgarte)?
             .with_friction(&self.friction, modes, qd)
             .solve(&pushed, &modes.stuck, &self.config.tolerance)

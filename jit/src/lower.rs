@@ -428,7 +428,7 @@ impl State<'_, '_> {
                 .iter()
                 .position(|&a| a == vector)
                 .map(|v| (v, index)),
-            SymbolSource::Parameter => None,
+            SymbolSource::Parameter | SymbolSource::Lane { .. } => None,
         };
         match place {
             Some((vector, index)) => {

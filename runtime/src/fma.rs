@@ -90,20 +90,46 @@ pub fn dispatch<T>(plain: impl FnOnce() -> T, fused_body: impl FnOnce() -> T) ->
 pub trait Body<A> {
     /// What the body returns.
     type Output;
-    /// The body on the path `F` (fused when true).
-    fn run<const F: bool>(arguments: A) -> Self::Output;
+    /// The body on the path `F` (fused when true), `path` the proof that
+    /// this process takes it (what [`crate::lanes::Lanes`] need).
+    fn run<const F: bool>(arguments: A, path: Path<F>) -> Self::Output;
+}
+
+/// Proof that the CPU path `F` runs here: a `Path<true>` exists only where
+/// the fused path does ([`run`] makes it: on x86-64, where AVX2 and FMA are
+/// present), so code holding one may use their instructions
+/// ([`crate::lanes`]). A `Path<false>` anyone may make.
+#[derive(Clone, Copy, Debug)]
+pub struct Path<const F: bool>(());
+
+impl Path<false> {
+    /// The plain path, which every CPU has.
+    #[must_use]
+    pub const fn plain() -> Self {
+        Path(())
+    }
+}
+
+impl Path<true> {
+    /// The fused path, if this process takes it ([`fused`]).
+    #[must_use]
+    pub fn fused() -> Option<Self> {
+        fused().then_some(Path(()))
+    }
 }
 
 /// [`dispatch`] for a [`Body`]: `B::run::<true>` compiled for AVX2 and FMA
 /// where [`fused`] says so, `B::run::<FUSED>` elsewhere.
 ///
 /// ```
-/// use projdyn::fma::{mul_add, run, Body};
+/// use projdyn::fma::{mul_add, run, Body, Path};
 /// struct Fma3;
 /// impl Body<(f64, f64, f64)> for Fma3 {
 ///     type Output = f64;
 ///     #[inline(always)]
-///     fn run<const F: bool>((a, b, c): (f64, f64, f64)) -> f64 { mul_add::<F>(a, b, c) }
+///     fn run<const F: bool>((a, b, c): (f64, f64, f64), _: Path<F>) -> f64 {
+///         mul_add::<F>(a, b, c)
+///     }
 /// }
 /// let r = run::<Fma3, _>((0.1, 10.0, -1.0));
 /// assert!(r == 0.0 || r == 5.551115123125783e-17);
@@ -118,9 +144,9 @@ pub fn run<B: Body<A>, A>(arguments: A) -> B::Output {
         return unsafe { run_with_avx2_fma::<B, A>(arguments) };
     }
     if FUSED {
-        B::run::<true>(arguments)
+        B::run::<true>(arguments, Path(()))
     } else {
-        B::run::<false>(arguments)
+        B::run::<false>(arguments, Path(()))
     }
 }
 
@@ -129,7 +155,7 @@ pub fn run<B: Body<A>, A>(arguments: A) -> B::Output {
 #[cfg(all(target_arch = "x86_64", not(target_feature = "fma")))]
 #[target_feature(enable = "avx2,fma")]
 fn run_with_avx2_fma<B: Body<A>, A>(arguments: A) -> B::Output {
-    B::run::<true>(arguments)
+    B::run::<true>(arguments, Path(()))
 }
 
 /// Calls `body` in a function compiled for AVX2 and FMA, so that the body,

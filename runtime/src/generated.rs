@@ -10,8 +10,9 @@
 //! | [`RobotModel`], [`LinearInParameters`], [`CarriesPayload`] | the traits the robot's unit struct implements |
 //! | [`Dynamics`], [`Kinematics`] | the results of `dynamics` and `kinematics` |
 //! | [`JointFriction`], [`sign`] | the friction constants, and sgn with sgn(0) = 0 |
-//! | [`dispatch`], [`run`], [`Body`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
+//! | [`dispatch`], [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
+//! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!
 //! Changing what an item means, or removing one, raises [`CONTRACT`];
@@ -19,11 +20,12 @@
 
 /// The contract's version. A generated module asserts at compile time that
 /// it equals the version it was generated for.
-pub const CONTRACT: u32 = 2;
+pub const CONTRACT: u32 = 3;
 
 pub use crate::derivatives::forward_from_inverse;
-pub use crate::fma::{dispatch, mul_add, run, Body};
+pub use crate::fma::{dispatch, mul_add, run, Body, Path};
 pub use crate::friction::{sign, JointFriction};
+pub use crate::lanes::{mul_add as lane_mul_add, Lanes};
 pub use crate::model::{Dynamics, Kinematics, RobotModel};
 pub use crate::parameters::LinearInParameters;
 pub use crate::payload::CarriesPayload;

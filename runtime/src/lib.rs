@@ -68,6 +68,7 @@ pub mod fma;
 pub mod friction;
 pub mod generated;
 pub mod kinematics;
+pub mod lanes;
 pub mod linalg;
 pub mod model;
 pub mod parameters;

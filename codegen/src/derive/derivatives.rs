@@ -11,12 +11,128 @@
 //! J-dot        = sum_j dJ/dq_j qd_j the Jacobian along the motion
 //! ```
 //!
+//! On lanes ([`on_lanes`]), what a generated module emits: the seeds in
+//! joint order, (q1, qd1, q2, qd2), (q3, qd3, ..), [`LANES`] to a group, and
+//! each group's tangent of tau as one directional derivative whose seeds are
+//! lane symbols (1 in one lane, 0 in the others). Evaluated on lanes, lane k
+//! of a group's tangent is d tau / d (its k-th seed). A group's tangent is
+//! nonzero from its first joint on, so the grouping by joint keeps what the
+//! per-coordinate passes skip, and the tangent program is written once per
+//! group instead of once per seed: the Panda's d tau is 1,910 operations on
+//! 4 lanes and 622 scalar ones, against 5,407 scalar ones in columns.
+//!
 //! Coulomb friction's sgn(qd) differentiates to 0: the derivatives hold away
 //! from qd = 0, where it jumps.
 
 use super::Inputs;
-use crate::graph::{diff, Graph, Id};
+use crate::graph::{diff, Graph, Id, SymbolSource};
 use std::collections::HashMap;
+
+/// Seeds per group: the lanes of `projdyn::generated::Lanes`.
+pub const LANES: usize = 4;
+
+/// A coordinate a derivative is taken by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Seed {
+    /// q_j (0-based).
+    Q(usize),
+    /// qd_j (0-based).
+    Qd(usize),
+}
+
+/// Derivatives as tangent programs on lanes: `groups[g]` seeds its lanes
+/// with `seeds[g * LANES..]` and gives each output's tangent.
+#[derive(Clone, Debug)]
+pub struct OnLanes {
+    /// The seeds, in lane order: (q1, qd1, q2, qd2, ..) but those whose
+    /// derivative is 0 whatever the state (q1 about a vertical axis).
+    pub seeds: Vec<Seed>,
+    /// The node 0: the derivative by a seed left out.
+    pub zero: Id,
+    /// Per group, one tangent node per output; lane k of group g's
+    /// tangent of output i is d output_i / d `seeds[g * LANES + k]`.
+    pub groups: Vec<Vec<Id>>,
+}
+
+impl OnLanes {
+    /// The (group, lane) carrying seed `seed`.
+    pub fn lane_of(&self, seed: Seed) -> Option<(usize, usize)> {
+        let position = self.seeds.iter().position(|&s| s == seed)?;
+        Some((position / LANES, position % LANES))
+    }
+
+    /// Every group's tangents.
+    pub fn nodes(&self) -> Vec<Id> {
+        self.groups.concat()
+    }
+}
+
+/// The tangents of `outputs` (functions of q and qd) on lanes, seeds in
+/// joint order, those whose `columns` (d outputs / d q and d / d qd, as
+/// [`inverse_dynamics`] gives them) are all 0 left out.
+pub fn on_lanes(
+    g: &mut Graph,
+    outputs: &[Id],
+    columns: (&Columns, &Columns),
+    inputs: &Inputs,
+) -> OnLanes {
+    let lanes: Vec<Id> = (0..LANES)
+        .map(|lane| g.symbol(&format!("seed{}", lane + 1), SymbolSource::Lane { lane }))
+        .collect();
+    let zero = g.zero();
+    let moves = |column: &Vec<Id>| column.iter().any(|&id| id != zero);
+    let seeds: Vec<Seed> = (0..inputs.q.len())
+        .flat_map(|j| [Seed::Q(j), Seed::Qd(j)])
+        .filter(|&seed| match seed {
+            Seed::Q(j) => moves(&columns.0[j]),
+            Seed::Qd(j) => moves(&columns.1[j]),
+        })
+        .collect();
+    let groups = seeds
+        .chunks(LANES)
+        .map(|group| {
+            let tangents: Vec<(Id, Id)> = group
+                .iter()
+                .zip(&lanes)
+                .map(|(&seed, &lane)| match seed {
+                    Seed::Q(j) => (inputs.q[j], lane),
+                    Seed::Qd(j) => (inputs.qd[j], lane),
+                })
+                .collect();
+            diff::directional(g, outputs, &tangents)
+        })
+        .collect();
+    OnLanes {
+        seeds,
+        zero,
+        groups,
+    }
+}
+
+/// `on_lanes` with the qdd symbols replaced by forward dynamics' nodes: the
+/// tangents of tau at qdd = forward dynamics (see [`at_forward_dynamics`]).
+pub fn on_lanes_at_forward_dynamics(
+    g: &mut Graph,
+    tangents: &OnLanes,
+    inputs: &Inputs,
+    forward_dynamics: &[Id],
+) -> OnLanes {
+    let at_forward_dynamics: HashMap<Id, Id> = inputs
+        .qdd
+        .iter()
+        .copied()
+        .zip(forward_dynamics.iter().copied())
+        .collect();
+    OnLanes {
+        seeds: tangents.seeds.clone(),
+        zero: tangents.zero,
+        groups: tangents
+            .groups
+            .iter()
+            .map(|group| g.substitute(group, &at_forward_dynamics))
+            .collect(),
+    }
+}
 
 /// (d tau / d q, d tau / d qd) of `tau`, one column (n entries) per joint.
 pub fn inverse_dynamics(g: &mut Graph, tau: &[Id], inputs: &Inputs) -> (Columns, Columns) {
@@ -68,4 +184,71 @@ pub fn jacobian(g: &mut Graph, jacobian: &[[Id; 6]], inputs: &Inputs) -> Vec<[Id
             [d[0], d[1], d[2], d[3], d[4], d[5]]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::Node;
+
+    /// Each lane of each group, evaluated with its seed 1 and the others 0,
+    /// is its seed's column (the same graph arithmetic, zeros added), on
+    /// the Panda (d tau / d q1 = 0 is left out) and the PUMA 560, at qdd
+    /// and at qdd = forward dynamics.
+    #[test]
+    fn each_lane_of_a_group_is_the_column_of_its_seed() {
+        for robot in ["panda", "puma560"] {
+            let path = format!("{}/../robots/{robot}.yaml", env!("CARGO_MANIFEST_DIR"));
+            let chain = crate::parse::load_chain(std::path::Path::new(&path), robot, None)
+                .map(|loaded| loaded.chain)
+                .unwrap();
+            let d = crate::derive::derive(&chain);
+            let lanes = d.outputs.lanes.as_ref().unwrap();
+            let inverse = d.outputs.inverse_derivatives.as_ref().unwrap();
+            let forward = d.outputs.forward_derivatives.as_ref().unwrap();
+            let pairs = [
+                (lanes.inverse.as_ref().unwrap(), (&inverse.dq, &inverse.dqd)),
+                (
+                    lanes.forward.as_ref().unwrap(),
+                    (&forward.dtau_dq, &forward.dtau_dqd),
+                ),
+            ];
+            let g = &d.graph;
+            let lane_symbols: Vec<(usize, usize)> = g
+                .symbols()
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| match s.source {
+                    SymbolSource::Lane { lane } => Some((i, lane)),
+                    _ => None,
+                })
+                .collect();
+            assert_eq!(lane_symbols.len(), LANES, "{robot}");
+            for (tangents, (dq, dqd)) in pairs {
+                let n = dq.len();
+                for j in 0..n {
+                    for (seed, column) in [(Seed::Q(j), &dq[j]), (Seed::Qd(j), &dqd[j])] {
+                        let Some((group, lane)) = tangents.lane_of(seed) else {
+                            assert!(column.iter().all(|&c| g.node(c) == Node::Const(0)));
+                            continue;
+                        };
+                        let mut values: Vec<f64> = (0..g.symbols().len())
+                            .map(|i| 0.3 + 0.17 * i as f64)
+                            .collect();
+                        for &(symbol, k) in &lane_symbols {
+                            values[symbol] = if k == lane { 1.0 } else { 0.0 };
+                        }
+                        let at = g.evaluate(&values);
+                        for (i, &c) in column.iter().enumerate() {
+                            let (a, b) = (at[tangents.groups[group][i].index()], at[c.index()]);
+                            assert!(
+                                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                                "{robot} {seed:?} row {i}: {a} against {b}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

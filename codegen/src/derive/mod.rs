@@ -112,6 +112,10 @@ pub struct Stages {
     pub jacobian_derivative: bool,
     /// The regressors and the standard and base parameters.
     pub parameters: bool,
+    /// The derivative stages built also as tangent programs on lanes
+    /// ([`derivatives::on_lanes`]): what a generated module emits. Loaded
+    /// models compile the per-coordinate columns.
+    pub lanes: bool,
 }
 
 impl Stages {
@@ -124,6 +128,7 @@ impl Stages {
         forward_derivatives: false,
         jacobian_derivative: false,
         parameters: false,
+        lanes: false,
     };
 
     /// Every stage: what a generated module holds.
@@ -135,6 +140,7 @@ impl Stages {
         forward_derivatives: true,
         jacobian_derivative: true,
         parameters: true,
+        lanes: true,
     };
 
     /// These stages and every stage they build on.
@@ -156,6 +162,7 @@ impl Stages {
             forward_derivatives: self.forward_derivatives || other.forward_derivatives,
             jacobian_derivative: self.jacobian_derivative || other.jacobian_derivative,
             parameters: self.parameters || other.parameters,
+            lanes: self.lanes || other.lanes,
         }
     }
 }
@@ -214,6 +221,16 @@ pub struct ForwardDerivatives {
     pub dtau_dqd: Vec<Vec<Id>>,
 }
 
+/// The lanes stage's outputs: the derivatives built as tangent programs.
+#[derive(Clone, Debug)]
+pub struct LaneOutputs {
+    /// d tau / d (q, qd), if the inverse derivatives stage was built.
+    pub inverse: Option<derivatives::OnLanes>,
+    /// d tau / d (q, qd) at qdd = forward dynamics, if the forward
+    /// derivatives stage was built.
+    pub forward: Option<derivatives::OnLanes>,
+}
+
 /// The parameters stage's outputs.
 #[derive(Clone, Debug)]
 pub struct ParameterOutputs {
@@ -244,6 +261,8 @@ pub struct Outputs {
     pub jacobian_derivative: Option<Vec<[Id; 6]>>,
     /// The parameters stage.
     pub parameters: Option<ParameterOutputs>,
+    /// The lanes stage.
+    pub lanes: Option<LaneOutputs>,
 }
 
 /// A robot's graph with the outputs of the stages built.
@@ -389,6 +408,28 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
             base,
         }
     });
+    // The lanes last, so that every other stage is numbered as without them.
+    let lanes = stages.lanes.then(|| {
+        let inverse = match (&dynamics, &inverse_derivatives) {
+            (Some(d), Some(columns)) => Some(derivatives::on_lanes(
+                &mut g,
+                &d.inverse_dynamics,
+                (&columns.dq, &columns.dqd),
+                &inputs,
+            )),
+            _ => None,
+        };
+        let forward = match (&inverse, &forward, stages.forward_derivatives) {
+            (Some(tangents), Some(f), true) => Some(derivatives::on_lanes_at_forward_dynamics(
+                &mut g,
+                tangents,
+                &inputs,
+                &f.forward_dynamics,
+            )),
+            _ => None,
+        };
+        LaneOutputs { inverse, forward }
+    });
     Derivation {
         graph: g,
         inputs,
@@ -401,6 +442,7 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
             forward_derivatives,
             jacobian_derivative,
             parameters,
+            lanes,
         },
     }
 }

@@ -11,6 +11,11 @@
 //! the fused path a fused step rounds once, and two functions that share a
 //! node may differ in its last bits when one of them uses the product
 //! elsewhere too.
+//!
+//! A node that depends on a lane seed (the derivatives' tangents,
+//! derive/derivatives.rs) is a `projdyn::generated::Lanes<F>` value: the
+//! same text, its operators and `lane_mul_add` taking an `f64` operand as the
+//! same value in every lane. An [`Entry`] of the result may pick one lane.
 
 use super::contract;
 use crate::graph::{Graph, Id, Node, SymbolSource};
@@ -108,6 +113,21 @@ impl Shape {
     }
 }
 
+/// One entry of a function's result: a node's value, or one lane of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Entry {
+    /// The node.
+    pub node: Id,
+    /// The lane, for a node on lanes (a node on none is the same in all).
+    pub lane: Option<usize>,
+}
+
+impl From<Id> for Entry {
+    fn from(node: Id) -> Self {
+        Entry { node, lane: None }
+    }
+}
+
 /// The body of one function, as Rust source, and the arguments it reads.
 pub struct Body {
     /// Statements and the final expression, braces excluded.
@@ -118,6 +138,9 @@ pub struct Body {
     /// the batched trig. Such a body becomes a function generic over
     /// `const F: bool`, and the public function picks `F` (`projdyn::fma`).
     pub generic: bool,
+    /// Whether it holds values on lanes, whose seeds take the proof of the
+    /// CPU path (`path`, a `projdyn::generated::Path<F>`).
+    pub lanes: bool,
 }
 
 /// The order of the statements: the nodes `first` reaches, then the rest,
@@ -134,6 +157,14 @@ fn schedule(reachable: &[bool], first: &[bool]) -> Vec<Id> {
 /// Renders the body that returns `outputs` in `shape`, the nodes `first`
 /// reaches computed before the others.
 pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body {
+    let entries: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
+    body_of_entries(graph, &entries, first, shape)
+}
+
+/// [`body`] for a result of entries, some of them lanes of a node.
+pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape) -> Body {
+    let outputs: Vec<Id> = entries.iter().map(|e| e.node).collect();
+    let outputs = &outputs[..];
     let reachable = graph.reachable(outputs);
     let mut uses = vec![0usize; graph.nodes().len()];
     for (index, node) in graph.nodes().iter().enumerate() {
@@ -146,8 +177,11 @@ pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body 
     for output in outputs {
         uses[output.index()] += 1;
     }
+    let on_lanes = graph.on_lanes();
     let mut emitter = Emitter {
         graph,
+        uses_lanes: (0..on_lanes.len()).any(|i| reachable[i] && on_lanes[i]),
+        on_lanes,
         fused: Cell::new(false),
         trig: false,
         bound: HashMap::new(),
@@ -186,23 +220,31 @@ pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body 
             }
         };
     }
-    let entries: Vec<String> = outputs.iter().map(|&id| emitter.render(id, 0)).collect();
+    let entries: Vec<String> = entries
+        .iter()
+        .map(|entry| match entry.lane {
+            Some(lane) if emitter.on_lanes[entry.node.index()] => {
+                format!("{}[{lane}]", emitter.render(entry.node, ATOM))
+            }
+            _ => emitter.render(entry.node, 0),
+        })
+        .collect();
     let result = shape.build(&entries);
     let result_reads = emitter.reads.take();
     let statements = in_blocks(&emitter.statements, &result_reads);
     let fused = emitter.fused.get();
-    let source = if fused {
-        format!(
-            "let mul_add = {}::<F>;\n{statements}{result}",
-            contract::path("mul_add")
-        )
-    } else {
-        format!("{statements}{result}")
-    };
+    let mut header = String::new();
+    if fused {
+        let _ = writeln!(header, "let mul_add = {}::<F>;", contract::path("mul_add"));
+    }
+    if emitter.uses_lanes {
+        let _ = writeln!(header, "use {};", contract::path("{lane_mul_add, Lanes}"));
+    }
     Body {
-        source,
+        source: format!("{header}{statements}{result}"),
         used_arguments: emitter.used_arguments,
-        generic: fused || emitter.trig || shape.calls(),
+        generic: fused || emitter.trig || emitter.uses_lanes || shape.calls(),
+        lanes: emitter.uses_lanes,
     }
 }
 
@@ -305,6 +347,10 @@ fn in_blocks(statements: &[Statement], result_reads: &[String]) -> String {
 
 struct Emitter<'g> {
     graph: &'g Graph,
+    /// Which nodes are on lanes ([`Graph::on_lanes`]).
+    on_lanes: Vec<bool>,
+    /// Whether the body holds any value on lanes.
+    uses_lanes: bool,
     fused: Cell<bool>,
     trig: bool,
     bound: HashMap<Id, String>,
@@ -347,12 +393,21 @@ impl Emitter<'_> {
     fn bind_symbol(&mut self, id: Id, symbol: usize) {
         let symbol = &self.graph.symbols()[symbol];
         let name = self.fresh_name(Some(&symbol.name));
-        if let SymbolSource::Input { vector, index } = symbol.source {
-            self.used_arguments.insert(vector);
+        let text = match symbol.source {
+            SymbolSource::Input { vector, index } => {
+                self.used_arguments.insert(vector);
+                Some(format!("let {name} = {vector}[{index}];\n"))
+            }
+            SymbolSource::Lane { lane } => {
+                Some(format!("let {name} = Lanes::unit({lane}, path);\n"))
+            }
+            SymbolSource::Parameter => None,
+        };
+        if let Some(text) = text {
             self.statements.push(Statement {
                 binds: vec![name.clone()],
                 reads: Vec::new(),
-                text: format!("let {name} = {vector}[{index}];\n"),
+                text,
             });
         }
         self.bound.insert(id, name);
@@ -438,10 +493,16 @@ impl Emitter<'_> {
 
     /// `mul_add(±x, y, ±c)`: `x y + c` with the signs given. Negating is
     /// exact, so without FMA this rounds as `c + x y`, `c - x y` or `x y - c`.
-    fn mul_add(&self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> String {
-        self.fused.set(true);
+    /// On lanes (`sum` is on lanes) it is `lane_mul_add`.
+    fn mul_add(&self, sum: Id, (x, y): (Id, Id), negate_x: bool, c: Id, negate_c: bool) -> String {
+        let function = if self.on_lanes[sum.index()] {
+            "lane_mul_add"
+        } else {
+            self.fused.set(true);
+            "mul_add"
+        };
         format!(
-            "mul_add({}, {}, {})",
+            "{function}({}, {}, {})",
             self.signed(x, negate_x),
             self.render(y, 0),
             self.signed(c, negate_c)
@@ -470,13 +531,13 @@ impl Emitter<'_> {
             }
             Node::Symbol(s) => (self.graph.symbols()[s as usize].name.clone(), ATOM),
             Node::Add(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => (self.mul_add(x, y, false, a, false), ATOM),
-                (None, Some((x, y))) => (self.mul_add(x, y, false, b, false), ATOM),
+                (Some(xy), _) => (self.mul_add(id, xy, false, a, false), ATOM),
+                (None, Some(xy)) => (self.mul_add(id, xy, false, b, false), ATOM),
                 (None, None) => (self.binary(a, "+", b, SUM), SUM),
             },
             Node::Sub(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => (self.mul_add(x, y, true, a, false), ATOM),
-                (None, Some((x, y))) => (self.mul_add(x, y, false, b, true), ATOM),
+                (Some(xy), _) => (self.mul_add(id, xy, true, a, false), ATOM),
+                (None, Some(xy)) => (self.mul_add(id, xy, false, b, true), ATOM),
                 (None, None) => (self.binary(a, "-", b, SUM), SUM),
             },
             Node::Mul(a, b) => (self.binary(a, "*", b, PRODUCT), PRODUCT),
@@ -601,5 +662,39 @@ mod tests {
         let plain = g.add(a, x);
         let neither = body(&g, &[plain], &[], &Shape::Vector);
         assert!(!neither.generic && !neither.source.contains("mul_add"));
+    }
+
+    #[test]
+    fn a_value_on_lanes_is_written_with_lanes_and_its_entries_pick_a_lane() {
+        let mut g = Graph::new();
+        let (a, x, _) = three_inputs(&mut g);
+        let seed = g.symbol("seed1", SymbolSource::Lane { lane: 0 });
+        // a + x seed on lanes (fused), a + x x a scalar.
+        let xs = g.mul(x, seed);
+        let tangent = g.add(a, xs);
+        let xx = g.mul(x, x);
+        let scalar = g.add(a, xx);
+        let entries = [
+            Entry {
+                node: tangent,
+                lane: Some(1),
+            },
+            Entry {
+                node: tangent,
+                lane: Some(3),
+            },
+            Entry::from(scalar),
+        ];
+        let body = body_of_entries(&g, &entries, &[], &Shape::Vector);
+        let text = &body.source;
+        assert!(body.lanes && body.generic, "{text}");
+        assert!(
+            text.contains("use projdyn::generated::{lane_mul_add, Lanes};"),
+            "{text}"
+        );
+        assert!(text.contains("let seed1 = Lanes::unit(0, path);"), "{text}");
+        assert!(text.contains("lane_mul_add(x, seed1, a)"), "{text}");
+        assert!(text.contains("[1], ") && text.contains("[3], "), "{text}");
+        assert!(text.contains("mul_add(x, x, a)"), "{text}");
     }
 }

@@ -36,11 +36,12 @@ pub mod function;
 pub mod names;
 
 use crate::chain::Chain;
+use crate::derive::derivatives::{OnLanes, Seed};
 use crate::derive::{Derivation, ParameterOutputs, Stages};
 use crate::functions::{Function, Trait};
 use crate::graph::count::OpCounts;
 use crate::graph::Id;
-use function::Shape;
+use function::{Entry, Shape};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 use std::collections::HashSet;
@@ -48,12 +49,16 @@ use std::collections::HashSet;
 /// One generated function, before it becomes tokens: its entry of the
 /// function table, its result's Rust form and nodes, and how to schedule
 /// and wrap its body ([`FunctionSpec::new`] sets the defaults).
+#[derive(Clone)]
 struct FunctionSpec {
     function: Function,
     name: &'static str,
     arguments: &'static [&'static str],
     returns: TokenStream,
     outputs: Vec<Id>,
+    /// The result's entries: `outputs`, or lanes of them for a function
+    /// whose tangents run on lanes ([`FunctionSpec::on_lanes`]).
+    entries: Vec<Entry>,
     shape: Shape,
     /// Nodes to compute before the rest (with what they need), so that a
     /// latency-bound chain starts early; the rest follow in graph order.
@@ -74,6 +79,7 @@ impl FunctionSpec {
             name: function.name(),
             arguments: function.arguments(),
             returns,
+            entries: outputs.iter().copied().map(Entry::from).collect(),
             outputs,
             shape,
             first: vec![],
@@ -85,6 +91,52 @@ impl FunctionSpec {
     fn first(mut self, nodes: Vec<Id>) -> Self {
         self.first = nodes;
         self
+    }
+
+    /// The result from entries, the first `2 n n` of them (d tau / d q and
+    /// d tau / d qd of `n` joints, column by column) lanes of `tangents`'
+    /// groups (or 0, for a seed left out), then `rest`.
+    fn on_lanes(mut self, tangents: &OnLanes, n: usize, rest: &[Id]) -> Self {
+        let mut entries = Vec::new();
+        for seed in [Seed::Q as fn(usize) -> Seed, Seed::Qd] {
+            for j in 0..n {
+                match tangents.lane_of(seed(j)) {
+                    Some((group, lane)) => {
+                        entries.extend(tangents.groups[group].iter().map(|&node| Entry {
+                            node,
+                            lane: Some(lane),
+                        }))
+                    }
+                    None => entries.extend((0..n).map(|_| Entry::from(tangents.zero))),
+                }
+            }
+        }
+        entries.extend(rest.iter().copied().map(Entry::from));
+        self.outputs = entries.iter().map(|e| e.node).collect();
+        self.entries = entries;
+        self
+    }
+
+    /// [`FunctionSpec::on_lanes`] where `tangents` take fewer operations
+    /// than the columns (an operation on lanes costs at least a scalar one):
+    /// on the Panda and the PUMA 560, not on the 2- and 4-joint robots.
+    fn on_lanes_if_shorter(
+        self,
+        graph: &crate::graph::Graph,
+        tangents: Option<&OnLanes>,
+        n: usize,
+        rest: &[Id],
+    ) -> Self {
+        let Some(tangents) = tangents else {
+            return self;
+        };
+        let columns = graph.count(&self.outputs).total();
+        let on_lanes = self.clone().on_lanes(tangents, n, rest);
+        if graph.count(&on_lanes.outputs).total() < columns {
+            on_lanes
+        } else {
+            self
+        }
     }
 
     /// Emits the body as a `Body` type for its length.
@@ -180,14 +232,22 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
             let outputs = function.outputs(derivation)?;
             let (returns, shape) = rust_form(function, n);
             let spec = FunctionSpec::new(function, outputs, returns, shape);
+            let lanes = derivation.outputs.lanes.as_ref();
             Some(match function {
-                Function::InverseDynamicsDerivatives => spec.long(),
+                Function::InverseDynamicsDerivatives => {
+                    let tangents = lanes.and_then(|l| l.inverse.as_ref());
+                    spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &[])
+                        .long()
+                }
                 // The factorisation is a chain of dependent divisions: started
                 // first, the derivatives' independent arithmetic overlaps it
                 // (0.77 us against 1.19 us in graph order, on the Panda).
                 Function::ForwardDynamicsDerivatives => {
                     let inverse = Function::MassMatrixInverse.outputs(derivation)?;
-                    spec.long().first(inverse)
+                    let tangents = lanes.and_then(|l| l.forward.as_ref());
+                    spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &inverse)
+                        .long()
+                        .first(inverse)
                 }
                 _ => spec,
             })
@@ -225,8 +285,9 @@ fn function_tokens(
     derivation: &Derivation,
     chain: &Chain,
 ) -> Result<(TokenStream, OpCounts), syn::Error> {
-    let counts = derivation.graph.count(&spec.outputs);
-    let body = function::body(&derivation.graph, &spec.outputs, &spec.first, &spec.shape);
+    let (counts, on_lanes) = derivation.graph.count_split(&spec.outputs);
+    let body =
+        function::body_of_entries(&derivation.graph, &spec.entries, &spec.first, &spec.shape);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
     let docs = doc_lines(&[
         spec.function.summary().to_string(),
@@ -237,13 +298,20 @@ fn function_tokens(
             chain.source,
             spec.function.algorithm()
         ),
-        format!("Operations: {counts}."),
+        if on_lanes.total() == 0 {
+            format!("Operations: {counts}.")
+        } else {
+            format!(
+                "Operations: {counts}; of them {on_lanes} on 4 lanes, each lane the derivative by one joint coordinate."
+            )
+        },
         String::new(),
         "Generated by projdyn-codegen; do not edit.".to_string(),
     ]);
     let signature = Signature {
         spec,
         used: &body.used_arguments,
+        lanes: body.lanes,
     };
     let tokens = if body.generic {
         dispatched_function(&docs, &signature, &block)
@@ -277,6 +345,12 @@ fn long_function(docs: &TokenStream, signature: &Signature, block: &syn::Block) 
         }
     });
     let allow = allow_literals();
+    // The proof of the CPU path, which the lanes' seeds take.
+    let path = if signature.lanes {
+        format_ident!("path")
+    } else {
+        format_ident!("_path")
+    };
     quote! {
         #docs
         #[must_use]
@@ -292,7 +366,7 @@ fn long_function(docs: &TokenStream, signature: &Signature, block: &syn::Block) 
 
             #allow
             #[inline(always)]
-            fn run<const F: bool>((#(#pattern,)*): (#(#argument_types,)*)) -> #returns #block
+            fn run<const F: bool>((#(#pattern,)*): (#(#argument_types,)*), #path: projdyn::generated::Path<F>) -> #returns #block
         }
     }
 }
@@ -302,6 +376,8 @@ struct Signature<'a> {
     spec: &'a FunctionSpec,
     /// The arguments its body reads; the others are named `_q` in the body.
     used: &'a HashSet<&'static str>,
+    /// Whether its body holds values on lanes (and so reads `path`).
+    lanes: bool,
 }
 
 impl Signature<'_> {
@@ -679,8 +755,13 @@ pub fn module_source(
         counts.push((spec.name, count));
     }
     // A trait is implemented only where every one of its functions was
-    // derived (a partial derivation emits its functions alone).
-    if derivation.stages == Stages::ALL {
+    // derived (a partial derivation emits its functions alone); the lanes
+    // change only how the derivatives are computed.
+    let lanes_aside = Stages {
+        lanes: Stages::ALL.lanes,
+        ..derivation.stages
+    };
+    if lanes_aside == Stages::ALL {
         items.push(model_impl(chain, &specs));
     }
     if parameters.is_some() {

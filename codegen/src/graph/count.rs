@@ -63,21 +63,56 @@ impl Graph {
             .any(|node| matches!(self.node(node), Node::Sin(_) | Node::Cos(_)))
     }
 
+    /// Marks every node that depends on a lane seed
+    /// ([`SymbolSource::Lane`](super::SymbolSource::Lane)): the values a
+    /// generated body holds on lanes; indexed like [`Graph::nodes`].
+    pub fn on_lanes(&self) -> Vec<bool> {
+        let mut lanes: Vec<bool> = Vec::with_capacity(self.nodes().len());
+        for node in self.nodes() {
+            let own = match node {
+                Node::Symbol(s) => matches!(
+                    self.symbols()[*s as usize].source,
+                    super::SymbolSource::Lane { .. }
+                ),
+                _ => node.children().any(|c| lanes[c.index()]),
+            };
+            lanes.push(own);
+        }
+        lanes
+    }
+
     /// Counts the operations of the nodes the outputs depend on.
     pub fn count(&self, outputs: &[Id]) -> OpCounts {
-        let mut counts = OpCounts::default();
-        for (node, needed) in self.nodes().iter().zip(self.reachable(outputs)) {
-            if !needed {
-                continue;
-            }
-            match node {
-                Node::Const(_) | Node::Symbol(_) => {}
-                Node::Add(..) | Node::Sub(..) | Node::Neg(_) | Node::Sign(_) => counts.add += 1,
-                Node::Mul(..) => counts.mul += 1,
-                Node::Div(..) => counts.div += 1,
-                Node::Sin(_) | Node::Cos(_) => counts.trig += 1,
+        self.count_split(outputs).0
+    }
+
+    /// The operations of the nodes the outputs depend on (all of them), and
+    /// of those among them on lanes.
+    pub fn count_split(&self, outputs: &[Id]) -> (OpCounts, OpCounts) {
+        let on_lanes = self.on_lanes();
+        let (mut all, mut lanes) = (OpCounts::default(), OpCounts::default());
+        let needed = self.reachable(outputs);
+        for (index, node) in self.nodes().iter().enumerate() {
+            if needed[index] {
+                all.add_node(node);
+                if on_lanes[index] {
+                    lanes.add_node(node);
+                }
             }
         }
-        counts
+        (all, lanes)
+    }
+}
+
+impl OpCounts {
+    /// Counts `node`'s operation.
+    fn add_node(&mut self, node: &Node) {
+        match node {
+            Node::Const(_) | Node::Symbol(_) => {}
+            Node::Add(..) | Node::Sub(..) | Node::Neg(_) | Node::Sign(_) => self.add += 1,
+            Node::Mul(..) => self.mul += 1,
+            Node::Div(..) => self.div += 1,
+            Node::Sin(_) | Node::Cos(_) => self.trig += 1,
+        }
     }
 }

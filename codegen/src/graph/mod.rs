@@ -77,6 +77,13 @@ pub enum SymbolSource {
     },
     /// A named model parameter (reserved for identification and symbolic models).
     Parameter,
+    /// The seed of one lane of a tangent program (derive/derivatives.rs): 1
+    /// in lane `lane` of a [`LANES`](crate::derive::derivatives::LANES)-wide
+    /// value, 0 in the others. Only the Rust emitter gives it a value.
+    Lane {
+        /// 0-based lane.
+        lane: usize,
+    },
 }
 
 /// A named leaf of the graph.

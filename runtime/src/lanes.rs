@@ -1,0 +1,311 @@
+//! Four `f64` lanes: the tangents of the generated derivatives, four seeds
+//! at a time.
+//!
+//! Forward-mode differentiation repeats one tangent program per seed (d / d
+//! q_j, d / d qd_j). The generated derivatives run it once per group of four
+//! seeds instead, each lane a seed: a tangent is a [`Lanes`], and a value
+//! that no seed moves stays an `f64`, broadcast where it meets a tangent.
+//!
+//! `F` is the body's CPU path ([`crate::fma`]). On the fused path of an
+//! x86-64 CPU each operation is one AVX instruction on a 256-bit register
+//! (`vaddpd`, `vfmadd..pd`); elsewhere it is four scalar ones, which round
+//! exactly alike. LLVM does not make vectors of four separate scalars that
+//! live in registers, so the AVX path is written with the intrinsics. A
+//! `Lanes<true>` is made only from a [`Path<true>`], the proof that the
+//! fused path runs in this process (so AVX2 and FMA are there), and from
+//! other `Lanes<true>`: this module's `unsafe` rests on that.
+//!
+//! ```
+//! use projdyn::fma::Path;
+//! use projdyn::lanes::{mul_add, Lanes};
+//! let seed = Lanes::unit(2, Path::plain());
+//! let tangent = 3.0 * seed + mul_add(2.0, seed, 1.0);
+//! assert_eq!(tangent[2], 6.0);
+//! assert_eq!(tangent[0], 1.0);
+//! ```
+
+use crate::fma::Path;
+use core::ops::{Add, Div, Index, Mul, Neg, Sub};
+
+/// How many seeds one pass of a tangent program carries.
+pub const LANES: usize = 4;
+
+/// Four `f64` lanes on CPU path `F` (aligned as a 256-bit register).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub struct Lanes<const F: bool>([f64; LANES]);
+
+impl<const F: bool> Lanes<F> {
+    /// 1 in lane `lane` (modulo [`LANES`]), 0 in the others: the seed of
+    /// that lane, on the path `path` proves.
+    #[inline(always)]
+    #[must_use]
+    pub const fn unit(lane: usize, path: Path<F>) -> Self {
+        let _ = path;
+        let mut lanes = [0.0; LANES];
+        lanes[lane % LANES] = 1.0;
+        Lanes(lanes)
+    }
+
+    /// The lanes as an array.
+    #[inline(always)]
+    #[must_use]
+    pub const fn to_array(self) -> [f64; LANES] {
+        self.0
+    }
+
+    /// `value` in every lane (`self` only vouches for the path).
+    #[inline(always)]
+    fn splat(self, value: f64) -> Self {
+        Lanes([value; LANES])
+    }
+}
+
+impl Lanes<false> {
+    /// Lanes of the plain path from an array.
+    #[must_use]
+    pub const fn new(lanes: [f64; LANES]) -> Self {
+        Lanes(lanes)
+    }
+}
+
+impl<const F: bool> Index<usize> for Lanes<F> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn index(&self, lane: usize) -> &f64 {
+        &self.0[lane]
+    }
+}
+
+/// The operands of [`mul_add`]: each [`Lanes`] of path `F` or an `f64`
+/// (the same in every lane), at least one of them lanes, whose path the
+/// result takes.
+pub trait Operands<const F: bool>: sealed::Operands<F> {}
+
+mod sealed {
+    use super::Lanes;
+
+    /// One operand: lanes as they are, an `f64` in every lane.
+    pub trait Operand<const F: bool>: Copy {
+        /// The value on lanes, `path` lanes that prove the path.
+        fn on(self, path: Lanes<F>) -> Lanes<F>;
+    }
+
+    impl<const F: bool> Operand<F> for f64 {
+        #[inline(always)]
+        fn on(self, path: Lanes<F>) -> Lanes<F> {
+            path.splat(self)
+        }
+    }
+
+    impl<const F: bool> Operand<F> for Lanes<F> {
+        #[inline(always)]
+        fn on(self, _: Lanes<F>) -> Lanes<F> {
+            self
+        }
+    }
+
+    /// Three operands, one of them lanes: out of users' reach, so that an
+    /// `f64` becomes lanes only beside lanes that prove the path.
+    pub trait Operands<const F: bool>: Copy {
+        /// The three on lanes.
+        fn on_lanes(self) -> [Lanes<F>; 3];
+    }
+}
+
+/// The [`Operands`] impls of a triple whose lanes operand is `$lanes`.
+macro_rules! operands {
+    ($(($x:ty, $y:ty, $c:ty) => $lanes:tt;)*) => {$(
+        impl<const F: bool> Operands<F> for ($x, $y, $c) {}
+
+        impl<const F: bool> sealed::Operands<F> for ($x, $y, $c) {
+            #[inline(always)]
+            fn on_lanes(self) -> [Lanes<F>; 3] {
+                use sealed::Operand as _;
+                let path = self.$lanes;
+                [self.0.on(path), self.1.on(path), self.2.on(path)]
+            }
+        }
+    )*};
+}
+
+operands! {
+    (Lanes<F>, Lanes<F>, Lanes<F>) => 0;
+    (Lanes<F>, Lanes<F>, f64) => 0;
+    (Lanes<F>, f64, Lanes<F>) => 0;
+    (Lanes<F>, f64, f64) => 0;
+    (f64, Lanes<F>, Lanes<F>) => 1;
+    (f64, Lanes<F>, f64) => 1;
+    (f64, f64, Lanes<F>) => 2;
+}
+
+/// `x y + c` lane by lane, one rounding each on the fused path `F`
+/// ([`crate::fma::mul_add`]); at least one operand is [`Lanes`].
+#[inline(always)]
+#[must_use]
+pub fn mul_add<const F: bool, X, Y, C>(x: X, y: Y, c: C) -> Lanes<F>
+where
+    (X, Y, C): Operands<F>,
+{
+    let [x, y, c] = sealed::Operands::on_lanes((x, y, c));
+    #[cfg(target_arch = "x86_64")]
+    if F {
+        return avx::mul_add(x, y, c);
+    }
+    let (x, y, c) = (x.0, y.0, c.0);
+    Lanes(core::array::from_fn(|k| {
+        crate::fma::mul_add::<F>(x[k], y[k], c[k])
+    }))
+}
+
+/// `Lanes op Lanes`, `Lanes op f64` and `f64 op Lanes`, lane by lane.
+macro_rules! lane_operator {
+    ($trait:ident, $method:ident, $op:tt, $avx:ident) => {
+        impl<const F: bool> $trait for Lanes<F> {
+            type Output = Self;
+
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                #[cfg(target_arch = "x86_64")]
+                if F {
+                    return avx::$avx(self, other);
+                }
+                let (a, b) = (self.0, other.0);
+                Lanes([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
+            }
+        }
+
+        impl<const F: bool> $trait<f64> for Lanes<F> {
+            type Output = Self;
+
+            #[inline(always)]
+            fn $method(self, other: f64) -> Self {
+                self.$method(self.splat(other))
+            }
+        }
+
+        impl<const F: bool> $trait<Lanes<F>> for f64 {
+            type Output = Lanes<F>;
+
+            #[inline(always)]
+            fn $method(self, other: Lanes<F>) -> Lanes<F> {
+                other.splat(self).$method(other)
+            }
+        }
+    };
+}
+
+lane_operator!(Add, add, +, add);
+lane_operator!(Sub, sub, -, sub);
+lane_operator!(Mul, mul, *, mul);
+lane_operator!(Div, div, /, div);
+
+impl<const F: bool> Neg for Lanes<F> {
+    type Output = Self;
+
+    #[inline(always)]
+    fn neg(self) -> Self {
+        // 0 - x would turn -0 into +0; flipping the sign is what -x does.
+        let a = self.0;
+        Lanes([-a[0], -a[1], -a[2], -a[3]])
+    }
+}
+
+/// The fused path's operations on x86-64, one AVX instruction each. Each
+/// takes `Lanes<true>` in fact (the callers branch on `F`); a `Lanes<true>`
+/// exists only where AVX2 and FMA do (the module's doc).
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod avx {
+    use super::Lanes;
+    use core::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_div_pd, _mm256_fmadd_pd, _mm256_mul_pd, _mm256_sub_pd,
+    };
+
+    #[inline(always)]
+    fn vector<const F: bool>(lanes: Lanes<F>) -> __m256d {
+        // SAFETY: [f64; 4] and __m256d are both 32 bytes of four f64s.
+        unsafe { core::mem::transmute::<[f64; 4], __m256d>(lanes.0) }
+    }
+
+    #[inline(always)]
+    fn lanes<const F: bool>(vector: __m256d) -> Lanes<F> {
+        // SAFETY: as in `vector`.
+        Lanes(unsafe { core::mem::transmute::<__m256d, [f64; 4]>(vector) })
+    }
+
+    macro_rules! binary {
+        ($name:ident, $intrinsic:ident) => {
+            #[inline(always)]
+            pub fn $name<const F: bool>(a: Lanes<F>, b: Lanes<F>) -> Lanes<F> {
+                // SAFETY: called with F = true only, whose lanes exist only
+                // where the CPU has AVX2 and FMA (the module's doc).
+                lanes(unsafe { $intrinsic(vector(a), vector(b)) })
+            }
+        };
+    }
+
+    binary!(add, _mm256_add_pd);
+    binary!(sub, _mm256_sub_pd);
+    binary!(mul, _mm256_mul_pd);
+    binary!(div, _mm256_div_pd);
+
+    #[inline(always)]
+    pub fn mul_add<const F: bool>(x: Lanes<F>, y: Lanes<F>, c: Lanes<F>) -> Lanes<F> {
+        // SAFETY: as in `binary!`.
+        lanes(unsafe { _mm256_fmadd_pd(vector(x), vector(y), vector(c)) })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plain(lanes: [f64; 4]) -> Lanes<false> {
+        Lanes::new(lanes)
+    }
+
+    #[test]
+    fn each_operation_is_the_scalar_one_lane_by_lane() {
+        let a = plain([1.5, -2.0, 0.25, 8.0]);
+        let b = plain([3.0, 0.5, -4.0, 2.0]);
+        for k in 0..LANES {
+            assert_eq!((a + b)[k], a[k] + b[k]);
+            assert_eq!((a - b)[k], a[k] - b[k]);
+            assert_eq!((a * b)[k], a[k] * b[k]);
+            assert_eq!((a / b)[k], a[k] / b[k]);
+            assert_eq!((-a)[k], -a[k]);
+            assert_eq!((2.0 - a)[k], 2.0 - a[k]);
+            assert_eq!((a / 4.0)[k], a[k] / 4.0);
+            assert_eq!(mul_add(a, 3.0, b)[k], a[k] * 3.0 + b[k]);
+        }
+    }
+
+    #[test]
+    fn the_fused_path_rounds_once_and_agrees_with_the_scalar_one() {
+        let Some(path) = Path::<true>::fused() else {
+            return;
+        };
+        // (1 + e)(1 - e) - 1 = -e^2 exactly, which the unfused product loses.
+        let e = f64::EPSILON;
+        let one = Lanes::unit(3, path);
+        let fused = mul_add(one * (1.0 + e), 1.0 - e, -1.0);
+        assert_eq!(fused[3], -e * e);
+        let a = one * 1.5 + Lanes::unit(0, path) * -2.0;
+        let b = a * a - 0.5;
+        for k in 0..LANES {
+            assert_eq!((a / b)[k], a[k] / b[k]);
+            assert_eq!((a - b)[k], a[k] - b[k]);
+            assert_eq!(mul_add(a, b, 0.25)[k], a[k].mul_add(b[k], 0.25));
+        }
+    }
+
+    #[test]
+    fn a_unit_seed_is_one_in_its_lane_only() {
+        assert_eq!(
+            Lanes::unit(1, Path::plain()).to_array(),
+            [0.0, 1.0, 0.0, 0.0]
+        );
+    }
+}

@@ -27,6 +27,19 @@ mod chain_12 {
     include!(concat!(env!("OUT_DIR"), "/chain_12.rs"));
 }
 
+/// The Panda and the PUMA 560 with their derivatives in columns
+/// (`--features columns`, jit/build.rs).
+#[cfg(feature = "columns")]
+#[allow(clippy::all, clippy::pedantic, unused, missing_docs)]
+mod columns {
+    pub mod panda {
+        include!(concat!(env!("OUT_DIR"), "/panda_columns.rs"));
+    }
+    pub mod puma560 {
+        include!(concat!(env!("OUT_DIR"), "/puma560_columns.rs"));
+    }
+}
+
 const STATES: usize = 1024;
 const BATCHES: usize = 100;
 
@@ -106,18 +119,8 @@ where
     M: LinearInParameters<N, P, B> + CarriesPayload<N>,
 {
     let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
-    let chain = robot.chain().clone();
     let loaded: Typed<N, P, B> = robot.into_typed_parameters().unwrap();
-    let mut rng = Rng::new(0xbe_7c);
-    let states: Vec<State<N>> = (0..STATES)
-        .map(|_| {
-            let q = rng.joint_vector(&chain, 1.0);
-            let qd = rng.joint_vector(&chain, 0.7);
-            let qdd = rng.joint_vector(&chain, 1.5);
-            let tau = generated.inverse_dynamics(&q, &qd, &qdd);
-            State { q, qd, qdd, tau }
-        })
-        .collect();
+    let states = random_states(&generated, file);
     println!(
         "\n{}: {STATES} states through a function pointer, fastest of {BATCHES} batches\n",
         generated.name()
@@ -138,6 +141,69 @@ where
             best_l / best_g
         );
     }
+}
+
+/// The derivatives of the bundled module (on lanes) against the same robot's
+/// derivatives in columns, alternating batch by batch.
+#[cfg(feature = "columns")]
+fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
+    lanes: M,
+    columns: C,
+    file: &str,
+) where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N>,
+    C: LinearInParameters<N, P, B> + CarriesPayload<N>,
+{
+    let states = random_states(&lanes, file);
+    println!(
+        "\n{}: the derivatives on lanes and in columns, {STATES} states, fastest of {BATCHES} batches\n",
+        lanes.name()
+    );
+    println!("| function | lanes | columns | columns / lanes |");
+    println!("|---|---|---|---|");
+    let derivatives = |f: &Function| {
+        matches!(
+            f,
+            Function::InverseDynamicsDerivatives | Function::ForwardDynamicsDerivatives
+        )
+    };
+    let lane_calls = calls::<M, N, P, B>()
+        .into_iter()
+        .filter(|(f, _)| derivatives(f));
+    let column_calls = calls::<C, N, P, B>()
+        .into_iter()
+        .filter(|(f, _)| derivatives(f));
+    for ((function, l), (_, c)) in lane_calls.zip(column_calls) {
+        let (mut best_l, mut best_c) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..BATCHES {
+            best_l = best_l.min(batch(&lanes, &states, l));
+            best_c = best_c.min(batch(&columns, &states, c));
+        }
+        println!(
+            "| {} | {best_l:.1} ns | {best_c:.1} ns | {:.2} |",
+            function.name(),
+            best_c / best_l
+        );
+    }
+}
+
+/// The table of states of `file`'s robot, the same for every model of it.
+fn random_states<M: projdyn::RobotModel<N>, const N: usize>(
+    model: &M,
+    file: &str,
+) -> Vec<State<N>> {
+    let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
+    let chain = robot.chain();
+    let mut rng = Rng::new(0xbe_7c);
+    (0..STATES)
+        .map(|_| {
+            let q = rng.joint_vector(chain, 1.0);
+            let qd = rng.joint_vector(chain, 0.7);
+            let qdd = rng.joint_vector(chain, 1.5);
+            let tau = model.inverse_dynamics(&q, &qd, &qdd);
+            State { q, qd, qdd, tau }
+        })
+        .collect()
 }
 
 /// In a child: load `file` with `functions` (all if empty), print the wall
@@ -210,6 +276,13 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--child") {
         return child(&args[i + 1], args.get(i + 2).map_or("", String::as_str));
+    }
+    #[cfg(feature = "columns")]
+    {
+        let panda = (projdyn_robots::panda::Panda, columns::panda::Panda);
+        lanes_against_columns(panda.0, panda.1, "robots/panda.yaml");
+        let puma = (projdyn_robots::puma560::Puma560, columns::puma560::Puma560);
+        lanes_against_columns(puma.0, puma.1, "robots/puma560.yaml");
     }
     compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
     compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");

@@ -114,6 +114,21 @@ fn batch<M, const N: usize>(model: &M, states: &[State<N>], call: Call<M, N>) ->
     start.elapsed().as_nanos() as f64 / states.len() as f64
 }
 
+/// The fastest of [`BATCHES`] batches of each of two calls, alternating
+/// batch by batch so that both see the same machine.
+fn fastest_alternating<A, B, const N: usize>(
+    (a, call_a): (&A, Call<A, N>),
+    (b, call_b): (&B, Call<B, N>),
+    states: &[State<N>],
+) -> (f64, f64) {
+    let (mut best_a, mut best_b) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..BATCHES {
+        best_a = best_a.min(batch(a, states, call_a));
+        best_b = best_b.min(batch(b, states, call_b));
+    }
+    (best_a, best_b)
+}
+
 fn compare<M, const N: usize, const P: usize, const B: usize>(generated: M, file: &str)
 where
     M: LinearInParameters<N, P, B> + CarriesPayload<N>,
@@ -130,11 +145,7 @@ where
     let generated_calls = calls::<M, N, P, B>();
     let loaded_calls = calls::<Typed<N, P, B>, N, P, B>();
     for ((function, g), (_, l)) in generated_calls.into_iter().zip(loaded_calls) {
-        let (mut best_g, mut best_l) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..BATCHES {
-            best_g = best_g.min(batch(&generated, &states, g));
-            best_l = best_l.min(batch(&loaded, &states, l));
-        }
+        let (best_g, best_l) = fastest_alternating((&generated, g), (&loaded, l), &states);
         println!(
             "| {} | {best_g:.1} ns | {best_l:.1} ns | {:.2} |",
             function.name(),
@@ -174,11 +185,7 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
         .into_iter()
         .filter(|(f, _)| derivatives(f));
     for ((function, l), (_, c)) in lane_calls.zip(column_calls) {
-        let (mut best_l, mut best_c) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..BATCHES {
-            best_l = best_l.min(batch(&lanes, &states, l));
-            best_c = best_c.min(batch(&columns, &states, c));
-        }
+        let (best_l, best_c) = fastest_alternating((&lanes, l), (&columns, c), &states);
         println!(
             "| {} | {best_l:.1} ns | {best_c:.1} ns | {:.2} |",
             function.name(),

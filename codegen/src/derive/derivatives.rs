@@ -117,12 +117,7 @@ pub fn on_lanes_at_forward_dynamics(
     inputs: &Inputs,
     forward_dynamics: &[Id],
 ) -> OnLanes {
-    let at_forward_dynamics: HashMap<Id, Id> = inputs
-        .qdd
-        .iter()
-        .copied()
-        .zip(forward_dynamics.iter().copied())
-        .collect();
+    let at_forward_dynamics = qdd_at(inputs, forward_dynamics);
     OnLanes {
         seeds: tangents.seeds.clone(),
         zero: tangents.zero,
@@ -132,6 +127,16 @@ pub fn on_lanes_at_forward_dynamics(
             .map(|group| g.substitute(group, &at_forward_dynamics))
             .collect(),
     }
+}
+
+/// Each qdd symbol's replacement: its node of forward dynamics.
+fn qdd_at(inputs: &Inputs, forward_dynamics: &[Id]) -> HashMap<Id, Id> {
+    inputs
+        .qdd
+        .iter()
+        .copied()
+        .zip(forward_dynamics.iter().copied())
+        .collect()
 }
 
 /// (d tau / d q, d tau / d qd) of `tau`, one column (n entries) per joint.
@@ -156,12 +161,7 @@ pub fn at_forward_dynamics(
     inputs: &Inputs,
     forward_dynamics: &[Id],
 ) -> (Columns, Columns) {
-    let at_forward_dynamics: HashMap<Id, Id> = inputs
-        .qdd
-        .iter()
-        .copied()
-        .zip(forward_dynamics.iter().copied())
-        .collect();
+    let at_forward_dynamics = qdd_at(inputs, forward_dynamics);
     let mut column = |dtau: &Vec<Id>| g.substitute(dtau, &at_forward_dynamics);
     let dq = dtau.0.iter().map(&mut column).collect();
     let dqd = dtau.1.iter().map(&mut column).collect();

@@ -264,6 +264,13 @@ where
     // A compliant table or hold: the plant is the free robot pressing on
     // it, started where the ideal constraint's simulator projected the start.
     let table = compliant(&models.plant, s, &contact)?;
+    stable_contact(
+        &models.plant,
+        s,
+        &contact,
+        sim.q(),
+        config.dt / config.substeps.max(1) as f64,
+    )?;
     let config = SimConfig {
         contact: Some(table),
         ..config
@@ -294,6 +301,52 @@ fn compliant<R: RobotModel<N>, const N: usize>(
             "needs a plane or point constraint",
         )),
     }
+}
+
+/// RK4 is stable for an oscillation of rate w while w h stays within 2.8
+/// (2.83 on the imaginary axis, 2.79 on the real one); the bound leaves a
+/// margin.
+const RK4_RATE_STEP: f64 = 2.5;
+
+/// Refuses a contact too stiff or too damped for the integrator's step `h`:
+/// at the start, the lightest tool mass the contact can push, m = 1 /
+/// lambda_max(Jv M^-1 Jv^T), against the spring and damper makes a mode of
+/// rate max(sqrt(k / m), (c + sqrt(c^2 - 4 k m)) / 2m), which RK4 follows
+/// only while rate h <= [`RK4_RATE_STEP`]. Past it the run would blow up in
+/// its first steps; the error names the largest stiffness and damping that fit.
+fn stable_contact<R: RobotModel<N>, const N: usize>(
+    model: &R,
+    s: &Scenario,
+    c: &ContactSpec,
+    q: &SVector<f64, N>,
+    h: f64,
+) -> Result<(), Error> {
+    let jv = model.jacobian(q).fixed_rows::<3>(0).into_owned();
+    let Some(mass_inverse) = model.mass_matrix(q).try_inverse() else {
+        return Ok(());
+    };
+    let mobility = jv * mass_inverse * jv.transpose();
+    let largest = mobility.symmetric_eigenvalues().max();
+    if !(largest.is_finite() && largest > 0.0) {
+        return Ok(());
+    }
+    let m = 1.0 / largest;
+    let (k, damping) = (c.stiffness, c.damping);
+    let overdamped = (damping * damping - 4.0 * k * m).max(0.0).sqrt();
+    let rate = (k / m).sqrt().max((damping + overdamped) / (2.0 * m));
+    if rate * h <= RK4_RATE_STEP {
+        return Ok(());
+    }
+    let w = RK4_RATE_STEP / h;
+    Err(Error::invalid(
+        &s.file,
+        "plant.contact",
+        format!(
+            "stiffness {k:e} N/m and damping {damping:e} N s/m on the tool's {m:.3} kg make a mode of {rate:.3e} rad/s, too fast for the simulator's step of {h} s (RK4 needs rate x step <= {RK4_RATE_STEP}); use a stiffness up to {:.3e} N/m and a damping up to {:.3e} N s/m, or a smaller step",
+            m * w * w,
+            m * w
+        ),
+    ))
 }
 
 /// The loop itself, on a plant with constraint `PC` (the scenario's own, or

@@ -264,13 +264,7 @@ where
     // A compliant table or hold: the plant is the free robot pressing on
     // it, started where the ideal constraint's simulator projected the start.
     let table = compliant(&models.plant, s, &contact)?;
-    stable_contact(
-        &models.plant,
-        s,
-        &contact,
-        sim.q(),
-        config.dt / config.substeps.max(1) as f64,
-    )?;
+    stable_contact(&models.plant, s, &contact, sim.q(), config.substep())?;
     let config = SimConfig {
         contact: Some(table),
         ..config
@@ -322,10 +316,7 @@ fn stable_contact<R: RobotModel<N>, const N: usize>(
     h: f64,
 ) -> Result<(), Error> {
     let jv = model.jacobian(q).fixed_rows::<3>(0).into_owned();
-    let Some(mass_inverse) = model.mass_matrix(q).try_inverse() else {
-        return Ok(());
-    };
-    let mobility = jv * mass_inverse * jv.transpose();
+    let mobility = jv * model.mass_matrix_inverse(q) * jv.transpose();
     let largest = mobility.symmetric_eigenvalues().max();
     if !(largest.is_finite() && largest > 0.0) {
         return Ok(());

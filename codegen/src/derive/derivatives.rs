@@ -18,8 +18,9 @@
 //! of a group's tangent is d tau / d (its k-th seed). A group's tangent is
 //! nonzero from its first joint on, so the grouping by joint keeps what the
 //! per-coordinate passes skip, and the tangent program is written once per
-//! group instead of once per seed: the Panda's d tau is 1,910 operations on
-//! 4 lanes and 622 scalar ones, against 5,407 scalar ones in columns.
+//! group instead of once per seed. A seed whose column is 0 whatever the
+//! state is left out. The Panda's d tau is 1,751 operations on 4 lanes and
+//! 591 scalar ones, against 5,407 scalar ones in columns.
 //!
 //! Coulomb friction's sgn(qd) differentiates to 0: the derivatives hold away
 //! from qd = 0, where it jumps.
@@ -59,11 +60,6 @@ impl OnLanes {
     pub fn lane_of(&self, seed: Seed) -> Option<(usize, usize)> {
         let position = self.seeds.iter().position(|&s| s == seed)?;
         Some((position / LANES, position % LANES))
-    }
-
-    /// Every group's tangents.
-    pub fn nodes(&self) -> Vec<Id> {
-        self.groups.concat()
     }
 }
 

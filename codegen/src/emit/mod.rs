@@ -119,7 +119,7 @@ impl FunctionSpec {
 
     /// [`FunctionSpec::on_lanes`] where `tangents` take fewer operations
     /// than the columns (an operation on lanes costs at least a scalar one):
-    /// on the Panda and the PUMA 560, not on the 2- and 4-joint robots.
+    /// every bundled robot but the planar 2R.
     fn on_lanes_if_shorter(
         self,
         graph: &crate::graph::Graph,

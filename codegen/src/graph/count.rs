@@ -83,7 +83,13 @@ impl Graph {
 
     /// Counts the operations of the nodes the outputs depend on.
     pub fn count(&self, outputs: &[Id]) -> OpCounts {
-        self.count_split(outputs).0
+        let mut counts = OpCounts::default();
+        for (node, needed) in self.nodes().iter().zip(self.reachable(outputs)) {
+            if needed {
+                counts.add_node(node);
+            }
+        }
+        counts
     }
 
     /// The operations of the nodes the outputs depend on (all of them), and

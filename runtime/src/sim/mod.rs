@@ -108,6 +108,14 @@ pub struct SimConfig<const N: usize> {
     pub contact: Option<Contact>,
 }
 
+impl<const N: usize> SimConfig<N> {
+    /// The RK4 step h = dt / substeps (s).
+    #[must_use]
+    pub fn substep(&self) -> f64 {
+        self.dt / self.substeps as f64
+    }
+}
+
 impl<const N: usize> Default for SimConfig<N> {
     fn default() -> Self {
         SimConfig {
@@ -493,7 +501,7 @@ impl<R: RobotModel<N>, C: Constraint<N, Rows = Const<K>>, const N: usize, const 
     fn step_substeps(&mut self, command: &SVector<f64, N>) -> Result<StepReport<N, K>, Error> {
         ensure_finite("torque command", command.iter())?;
         let applied = self.applied_torque(command);
-        let h = self.config.dt / self.config.substeps as f64;
+        let h = self.config.substep();
         let (mut q, mut qd) = (self.q, self.qd);
         let (mut violation, mut dissipated) = (0.0, 0.0);
         let mut start = None;

@@ -133,9 +133,9 @@ fn compare<M, const N: usize, const P: usize, const B: usize>(generated: M, file
 where
     M: LinearInParameters<N, P, B> + CarriesPayload<N>,
 {
-    let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
+    let robot = load(file);
+    let states = random_states(&generated, &robot);
     let loaded: Typed<N, P, B> = robot.into_typed_parameters().unwrap();
-    let states = random_states(&generated, file);
     println!(
         "\n{}: {STATES} states through a function pointer, fastest of {BATCHES} batches\n",
         generated.name()
@@ -165,7 +165,7 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
     M: LinearInParameters<N, P, B> + CarriesPayload<N>,
     C: LinearInParameters<N, P, B> + CarriesPayload<N>,
 {
-    let states = random_states(&lanes, file);
+    let states = random_states(&lanes, &load(file));
     println!(
         "\n{}: the derivatives on lanes and in columns, {STATES} states, fastest of {BATCHES} batches\n",
         lanes.name()
@@ -194,12 +194,17 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
     }
 }
 
-/// The table of states of `file`'s robot, the same for every model of it.
+/// `file` loaded with every function.
+fn load(file: &str) -> Robot {
+    Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap()
+}
+
+/// The table of states of `robot`, the same for every model of it
+/// (`model` gives tau).
 fn random_states<M: projdyn::RobotModel<N>, const N: usize>(
     model: &M,
-    file: &str,
+    robot: &Robot,
 ) -> Vec<State<N>> {
-    let robot = Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap();
     let chain = robot.chain();
     let mut rng = Rng::new(0xbe_7c);
     (0..STATES)

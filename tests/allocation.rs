@@ -162,6 +162,32 @@ fn main() -> ExitCode {
             simulator_step::<_, _, 7, 2>(Panda, panda_constraint, panda_q),
         )],
     );
+    // A batch of 13 states (one whole chunk, one short one), in place.
+    let states = vec![[0.3; 7]; 13];
+    let mut out = vec![[0.0; 7]; 13];
+    add(
+        "panda",
+        vec![
+            (
+                "inverse_dynamics_batch",
+                allocations(|| {
+                    let r = projdyn_robots::panda::inverse_dynamics_batch(
+                        &states, &states, &states, &mut out,
+                    );
+                    assert!(r.is_ok());
+                }),
+            ),
+            (
+                "forward_dynamics_batch",
+                allocations(|| {
+                    let r = projdyn_robots::panda::forward_dynamics_batch(
+                        &states, &states, &states, &mut out,
+                    );
+                    assert!(r.is_ok());
+                }),
+            ),
+        ],
+    );
 
     let failures: Vec<_> = rows.iter().filter(|(_, n)| *n > 0).collect();
     for (what, n) in &rows {

@@ -8,6 +8,7 @@
 mod agreement;
 mod arms;
 mod bad_input;
+mod batch;
 mod closed_form;
 mod closed_loop;
 mod contact;

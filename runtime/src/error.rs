@@ -33,6 +33,18 @@ pub enum Error {
         /// What is wrong and what would be valid.
         what: &'static str,
     },
+    /// A batch's argument or result holds another count of states than its
+    /// first argument ([`crate::batch`]).
+    BatchLength {
+        /// The argument or result: `"qd"`, `"tau"`, ...
+        argument: &'static str,
+        /// The states it holds.
+        length: usize,
+        /// The states the first argument holds.
+        expected: usize,
+        /// The first argument's name.
+        first: &'static str,
+    },
     /// The law has no solution at this state, e.g. a passive joint that no
     /// active joint can compensate (control.md §4.4), or a task the constrained robot
     /// cannot move in (control.md §5.1).
@@ -66,6 +78,15 @@ impl fmt::Display for Error {
                 joints.saturating_sub(1)
             ),
             Error::Invalid { what } => f.write_str(what),
+            Error::BatchLength {
+                argument,
+                length,
+                expected,
+                first,
+            } => write!(
+                f,
+                "{argument} holds {length} states where {first} holds {expected}: a batch's arguments and result hold one entry per state"
+            ),
             Error::Unsolvable { what, residual } => {
                 write!(f, "{what} has no solution here (residual {residual:.3e})")
             }

@@ -13,6 +13,7 @@
 //! | [`dispatch`], [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
 //! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
+//! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`wide_mul_add`], [`wide_sin_cos`], [`wide_sign`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!
 //! Changing what an item means, or removing one, raises [`CONTRACT`];
@@ -22,7 +23,9 @@
 /// it equals the version it was generated for.
 pub const CONTRACT: u32 = 3;
 
+pub use crate::batch::{batch, Batched, Chunk};
 pub use crate::derivatives::forward_from_inverse;
+pub use crate::error::Error;
 pub use crate::fma::{dispatch, mul_add, run, Body, Path};
 pub use crate::friction::{sign, JointFriction};
 pub use crate::lanes::{mul_add as lane_mul_add, Lanes};
@@ -30,4 +33,7 @@ pub use crate::model::{Dynamics, Kinematics, RobotModel};
 pub use crate::parameters::LinearInParameters;
 pub use crate::payload::CarriesPayload;
 pub use crate::trig::sin_cos;
+pub use crate::wide::{
+    mul_add as wide_mul_add, sign as wide_sign, sin_cos as wide_sin_cos, Wide, WIDTH,
+};
 pub use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};

@@ -54,11 +54,95 @@ impl<const F: bool> Lanes<F> {
         self.0
     }
 
-    /// `value` in every lane (`self` only vouches for the path).
+    /// `lanes` as they are, on the path `path` proves.
     #[inline(always)]
-    fn splat(self, value: f64) -> Self {
+    #[must_use]
+    pub const fn from_array(lanes: [f64; LANES], path: Path<F>) -> Self {
+        let _ = path;
+        Lanes(lanes)
+    }
+
+    /// Lane l = `rows[l][j]`: one column of four rows, on the path `path`
+    /// proves; on the AVX path assembled in a register.
+    #[inline(always)]
+    #[must_use]
+    pub fn column<const N: usize>(rows: [&[f64; N]; LANES], j: usize, path: Path<F>) -> Self {
+        let [a, b, c, d] = rows.map(|row| row.get(j).copied().unwrap_or(f64::NAN));
+        #[cfg(target_arch = "x86_64")]
+        if F {
+            return avx::set(a, b, c, d);
+        }
+        Lanes::from_array([a, b, c, d], path)
+    }
+
+    /// `value` in every lane, on the path `path` proves: a constant entry
+    /// of a result computed on lanes.
+    #[inline(always)]
+    #[must_use]
+    pub const fn filled(value: f64, path: Path<F>) -> Self {
+        let _ = path;
         Lanes([value; LANES])
     }
+
+    /// `value` in every lane (`self` only vouches for the path).
+    #[inline(always)]
+    pub(crate) fn splat(self, value: f64) -> Self {
+        Lanes([value; LANES])
+    }
+}
+
+/// `(sin x, cos x)` of every lane of every value, each lane with the bits
+/// [`crate::trig::sin_cos`] gives it: the same reduction and kernels, on
+/// lanes; an angle past [`crate::trig::LIMIT`] or NaN is libm's.
+#[inline(always)]
+#[must_use]
+pub fn sin_cos<const F: bool, const K: usize>(x: [Lanes<F>; K]) -> ([Lanes<F>; K], [Lanes<F>; K]) {
+    let mut sin = x;
+    let mut cos = x;
+    for k in 0..K {
+        let (s, c) = crate::trig::reduced::<F, Lanes<F>>(x[k]);
+        let (mut s, mut c) = (s.0, c.0);
+        for (l, &angle) in x[k].0.iter().enumerate() {
+            if angle.is_nan() || angle.abs() > crate::trig::LIMIT {
+                (s[l], c[l]) = nalgebra::ComplexField::sin_cos(angle);
+            }
+        }
+        (sin[k], cos[k]) = (Lanes(s), Lanes(c));
+    }
+    (sin, cos)
+}
+
+impl<const F: bool> crate::trig::Real<F> for Lanes<F> {
+    #[inline(always)]
+    fn constant(self, c: f64) -> Self {
+        self.splat(c)
+    }
+
+    #[inline(always)]
+    fn fma(x: Self, y: Self, c: Self) -> Self {
+        mul_add(x, y, c)
+    }
+
+    #[inline(always)]
+    fn rotate(shifted: Self, s: Self, c: Self) -> (Self, Self) {
+        #[cfg(target_arch = "x86_64")]
+        if F {
+            return avx::rotate(shifted, s, c);
+        }
+        let mut out = (s, c);
+        for l in 0..LANES {
+            let (sl, cl) = <f64 as crate::trig::Real<F>>::rotate(shifted.0[l], s.0[l], c.0[l]);
+            (out.0 .0[l], out.1 .0[l]) = (sl, cl);
+        }
+        out
+    }
+}
+
+/// sgn of each lane, sgn(0) = 0 and NaN kept ([`crate::friction::sign`]).
+#[inline(always)]
+#[must_use]
+pub fn sign<const F: bool>(x: Lanes<F>) -> Lanes<F> {
+    Lanes(x.0.map(crate::friction::sign))
 }
 
 impl Lanes<false> {
@@ -220,7 +304,10 @@ impl<const F: bool> Neg for Lanes<F> {
 mod avx {
     use super::Lanes;
     use core::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_div_pd, _mm256_fmadd_pd, _mm256_mul_pd, _mm256_sub_pd,
+        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_blendv_pd,
+        _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmpeq_epi64, _mm256_div_pd,
+        _mm256_fmadd_pd, _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set_pd, _mm256_slli_epi64,
+        _mm256_sub_pd, _mm256_xor_pd,
     };
 
     #[inline(always)]
@@ -246,6 +333,13 @@ mod avx {
         };
     }
 
+    /// Lanes (a, b, c, d), built in a register.
+    #[inline(always)]
+    pub fn set<const F: bool>(a: f64, b: f64, c: f64, d: f64) -> Lanes<F> {
+        // SAFETY: as in `binary!`.
+        lanes(unsafe { _mm256_set_pd(d, c, b, a) })
+    }
+
     binary!(add, _mm256_add_pd);
     binary!(sub, _mm256_sub_pd);
     binary!(mul, _mm256_mul_pd);
@@ -255,6 +349,34 @@ mod avx {
     pub fn mul_add<const F: bool>(x: Lanes<F>, y: Lanes<F>, c: Lanes<F>) -> Lanes<F> {
         // SAFETY: as in `binary!`.
         lanes(unsafe { _mm256_fmadd_pd(vector(x), vector(y), vector(c)) })
+    }
+
+    /// `f64`'s `trig::Real::rotate` on each lane, on the bits in AVX2
+    /// registers: the quadrant k is in the low bits of `shifted`.
+    #[inline(always)]
+    pub fn rotate<const F: bool>(
+        shifted: Lanes<F>,
+        s: Lanes<F>,
+        c: Lanes<F>,
+    ) -> (Lanes<F>, Lanes<F>) {
+        // SAFETY: as in `binary!` (AVX2 for the 256-bit integer operations).
+        unsafe {
+            let quadrant = _mm256_castpd_si256(vector(shifted));
+            let one = _mm256_set1_epi64x(1);
+            let two = _mm256_set1_epi64x(2);
+            // All ones in the lanes of an odd quadrant.
+            let swap =
+                _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(quadrant, one), one));
+            let (s, c) = (vector(s), vector(c));
+            let (s, c) = (_mm256_blendv_pd(s, c, swap), _mm256_blendv_pd(c, s, swap));
+            let sin_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, two));
+            let cos_sign =
+                _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(quadrant, one), two));
+            (
+                lanes(_mm256_xor_pd(s, _mm256_castsi256_pd(sin_sign))),
+                lanes(_mm256_xor_pd(c, _mm256_castsi256_pd(cos_sign))),
+            )
+        }
     }
 }
 
@@ -298,6 +420,48 @@ mod tests {
             assert_eq!((a / b)[k], a[k] / b[k]);
             assert_eq!((a - b)[k], a[k] - b[k]);
             assert_eq!(mul_add(a, b, 0.25)[k], a[k].mul_add(b[k], 0.25));
+        }
+    }
+
+    /// Each lane's sine and cosine has the bits of the scalar one, over
+    /// joint ranges, quadrant boundaries, huge angles and NaN, on both paths.
+    #[test]
+    fn the_sines_of_lanes_are_the_scalar_sines_bit_for_bit() {
+        fn check<const F: bool>(path: Path<F>) {
+            let mut rng = crate::sim::SplitMix64(0x51c0);
+            let special = [
+                0.0,
+                -0.0,
+                core::f64::consts::FRAC_PI_4,
+                1e5,
+                -1e5 - 1.0,
+                3e9,
+                f64::NAN,
+                f64::INFINITY,
+            ];
+            for round in 0..2000 {
+                let angles: [f64; LANES] = core::array::from_fn(|l| match round {
+                    0..=1 => special[4 * round + l],
+                    _ => {
+                        rng.uniform(-7.0, 7.0)
+                            * if l == 3 {
+                                0.5f64.powi((round % 40) as i32)
+                            } else {
+                                1.0
+                            }
+                    }
+                });
+                let (s, c) = sin_cos([Lanes::from_array(angles, path)]);
+                let (s0, c0) = crate::trig::sin_cos::<F, LANES>(angles);
+                for l in 0..LANES {
+                    assert_eq!(s[0][l].to_bits(), s0[l].to_bits(), "sin {}", angles[l]);
+                    assert_eq!(c[0][l].to_bits(), c0[l].to_bits(), "cos {}", angles[l]);
+                }
+            }
+        }
+        check(Path::plain());
+        if let Some(path) = Path::<true>::fused() {
+            check(path);
         }
     }
 

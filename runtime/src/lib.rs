@@ -58,6 +58,7 @@
 
 #![no_std]
 
+pub mod batch;
 pub mod constraint;
 pub mod control;
 pub mod derivatives;
@@ -76,6 +77,7 @@ pub mod payload;
 pub mod projection;
 pub mod sim;
 pub mod trig;
+pub mod wide;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -22,6 +22,7 @@
 #![allow(clippy::excessive_precision)]
 
 use crate::fma::mul_add;
+use core::ops::{Add, Mul, Neg, Sub};
 use nalgebra::ComplexField;
 
 /// Largest |x| reduced here; beyond it k (pi/2) would lose bits, and libm's
@@ -101,61 +102,99 @@ fn reduced_lanes<const F: bool>(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES])
     let mut sin = [0.0; LANES];
     let mut cos = [0.0; LANES];
     for lane in 0..LANES {
-        (sin[lane], cos[lane]) = reduced::<F>(x[lane]);
+        (sin[lane], cos[lane]) = reduced::<F, f64>(x[lane]);
     }
     (sin, cos)
 }
 
+/// The arithmetic of the reduction and the kernels, on one `f64` or on
+/// four lanes ([`crate::lanes`]), so that a lane rounds exactly as the
+/// scalar does: the same operations in the same order, on path `F`.
+pub(crate) trait Real<const F: bool>:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// `c` as a value of this kind (`self` vouches for the path).
+    fn constant(self, c: f64) -> Self;
+    /// `x y + c`, fused on path `F`.
+    fn fma(x: Self, y: Self, c: Self) -> Self;
+    /// (sin x, cos x) from those of r = x - k pi/2, `shifted` holding k in
+    /// its low bits: odd quadrants swap sine and cosine; quadrants 2 and 3
+    /// negate the sine, 1 and 2 the cosine.
+    fn rotate(shifted: Self, sin: Self, cos: Self) -> (Self, Self);
+}
+
+impl<const F: bool> Real<F> for f64 {
+    #[inline(always)]
+    fn constant(self, c: f64) -> f64 {
+        c
+    }
+
+    #[inline(always)]
+    fn fma(x: f64, y: f64, c: f64) -> f64 {
+        mul_add::<F>(x, y, c)
+    }
+
+    #[inline(always)]
+    fn rotate(shifted: f64, s: f64, c: f64) -> (f64, f64) {
+        let quadrant = shifted.to_bits();
+        // Done on bits to stay branch-free.
+        let swap = (quadrant & 1).wrapping_neg();
+        let (s, c) = (s.to_bits(), c.to_bits());
+        let (s, c) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
+        let sin_sign = (quadrant & 2) << 62;
+        let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+        (f64::from_bits(s ^ sin_sign), f64::from_bits(c ^ cos_sign))
+    }
+}
+
 /// Sine and cosine by reduction to [-pi/4, pi/4], valid for |x| <= [`LIMIT`].
 #[inline(always)]
-fn reduced<const F: bool>(x: f64) -> (f64, f64) {
-    let shifted = mul_add::<F>(x, core::f64::consts::FRAC_2_PI, SHIFTER);
-    let quadrant = shifted.to_bits();
-    let k = shifted - SHIFTER;
-    let r = mul_add::<F>(-k, PIO2_1T, mul_add::<F>(-k, PIO2_1, x));
-    let (s, c) = (kernel_sin::<F>(r), kernel_cos::<F>(r));
-    // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine,
-    // quadrants 1, 2 the cosine. Done on bits to stay branch-free.
-    let swap = (quadrant & 1).wrapping_neg();
-    let (s, c) = (s.to_bits(), c.to_bits());
-    let (s, c) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
-    let sin_sign = (quadrant & 2) << 62;
-    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (f64::from_bits(s ^ sin_sign), f64::from_bits(c ^ cos_sign))
+pub(crate) fn reduced<const F: bool, T: Real<F>>(x: T) -> (T, T) {
+    let shifted = T::fma(
+        x,
+        x.constant(core::f64::consts::FRAC_2_PI),
+        x.constant(SHIFTER),
+    );
+    let k = shifted - x.constant(SHIFTER);
+    let r = T::fma(-k, x.constant(PIO2_1T), T::fma(-k, x.constant(PIO2_1), x));
+    let (s, c) = (kernel_sin::<F, T>(r), kernel_cos::<F, T>(r));
+    T::rotate(shifted, s, c)
 }
 
 /// sin r for |r| <= pi/4 (fdlibm's `__kernel_sin` coefficients).
 #[inline(always)]
-fn kernel_sin<const F: bool>(r: f64) -> f64 {
+fn kernel_sin<const F: bool, T: Real<F>>(r: T) -> T {
     // S1 + S2 z + .. + S6 z^5 by Estrin's scheme: three pairs side by side,
     // eight dependent steps from r instead of Horner's ten.
+    let k = |c: f64| r.constant(c);
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let p = mul_add::<F>(
+    let p = T::fma(
         z4,
-        mul_add::<F>(S6, z, S5),
-        mul_add::<F>(z2, mul_add::<F>(S4, z, S3), mul_add::<F>(S2, z, S1)),
+        T::fma(k(S6), z, k(S5)),
+        T::fma(z2, T::fma(k(S4), z, k(S3)), T::fma(k(S2), z, k(S1))),
     );
-    mul_add::<F>(r * z, p, r)
+    T::fma(r * z, p, r)
 }
 
 /// cos r for |r| <= pi/4 (fdlibm's `__kernel_cos` coefficients).
 #[inline(always)]
-fn kernel_cos<const F: bool>(r: f64) -> f64 {
+fn kernel_cos<const F: bool, T: Real<F>>(r: T) -> T {
     // 1 - z/2 + z^2 (C1 + .. + C6 z^5), the polynomial by Estrin's scheme, and
     // 1 - z/2 split so that its rounding error is added back.
+    let k = |c: f64| r.constant(c);
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let q = mul_add::<F>(
+    let q = T::fma(
         z4,
-        mul_add::<F>(C6, z, C5),
-        mul_add::<F>(z2, mul_add::<F>(C4, z, C3), mul_add::<F>(C2, z, C1)),
+        T::fma(k(C6), z, k(C5)),
+        T::fma(z2, T::fma(k(C4), z, k(C3)), T::fma(k(C2), z, k(C1))),
     );
-    let half = 0.5 * z;
-    let one_minus_half = 1.0 - half;
-    one_minus_half + mul_add::<F>(z2, q, (1.0 - one_minus_half) - half)
+    let half = k(0.5) * z;
+    let one_minus_half = k(1.0) - half;
+    one_minus_half + T::fma(z2, q, (k(1.0) - one_minus_half) - half)
 }
 
 #[cfg(test)]

@@ -36,6 +36,8 @@ pub enum Shape {
     Vector6,
     /// `SVector::from([..])`.
     Vector,
+    /// An array `[..]`: a body over states returns its entries so.
+    Array,
     /// `SMatrix::from([[..]; C])`, outputs given column by column.
     Columns {
         /// Entries per column.
@@ -79,6 +81,7 @@ impl Shape {
             Shape::Matrix4 => format!("Matrix4::new({})", entries.join(", ")),
             Shape::Vector6 => format!("Vector6::new({})", entries.join(", ")),
             Shape::Vector => format!("SVector::from([{}])", entries.join(", ")),
+            Shape::Array => format!("[{}]", entries.join(", ")),
             Shape::Columns { rows } => {
                 let columns: Vec<String> = entries
                     .chunks(*rows)
@@ -141,6 +144,9 @@ pub struct Body {
     /// Whether it holds values on lanes, whose seeds take the proof of the
     /// CPU path (`path`, a `projdyn::generated::Path<F>`).
     pub lanes: bool,
+    /// Whether it reads `path`: a seed, or a constant entry of a body on
+    /// states filled into every lane.
+    pub reads_path: bool,
 }
 
 /// The order of the statements: the nodes `first` reaches, then the rest,
@@ -163,6 +169,29 @@ pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body 
 
 /// [`body`] for a result of entries, some of them lanes of a node.
 pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape) -> Body {
+    body_with(graph, entries, first, shape, graph.on_lanes(), false)
+}
+
+/// The body of a function over eight states at a time (a `*_batch`
+/// function's chunk): every input is a `projdyn::generated::Wide<F>` whose
+/// lane l is state l, so every node that depends on one is on lanes (as
+/// `Wide`, with `wide_mul_add`), the sines and cosines come from
+/// `wide_sin_cos`, and the result is an array of them (a constant entry
+/// filled into every lane).
+pub fn body_on_states(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
+    let entries: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
+    let on_lanes = graph.depending_on(|source| !matches!(source, SymbolSource::Parameter));
+    body_with(graph, &entries, first, &Shape::Array, on_lanes, true)
+}
+
+fn body_with(
+    graph: &Graph,
+    entries: &[Entry],
+    first: &[Id],
+    shape: &Shape,
+    on_lanes: Vec<bool>,
+    states: bool,
+) -> Body {
     let outputs: Vec<Id> = entries.iter().map(|e| e.node).collect();
     let outputs = &outputs[..];
     let reachable = graph.reachable(outputs);
@@ -177,11 +206,13 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
     for output in outputs {
         uses[output.index()] += 1;
     }
-    let on_lanes = graph.on_lanes();
     let mut emitter = Emitter {
         graph,
-        uses_lanes: (0..on_lanes.len()).any(|i| reachable[i] && on_lanes[i]),
+        uses_lanes: states || (0..on_lanes.len()).any(|i| reachable[i] && on_lanes[i]),
         on_lanes,
+        states,
+        seeds: false,
+        lane_fused: Cell::new(false),
         fused: Cell::new(false),
         trig: false,
         bound: HashMap::new(),
@@ -220,11 +251,16 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
             }
         };
     }
+    let mut filled = false;
     let entries: Vec<String> = entries
         .iter()
         .map(|entry| match entry.lane {
             Some(lane) if emitter.on_lanes[entry.node.index()] => {
                 format!("{}[{lane}]", emitter.render(entry.node, ATOM))
+            }
+            None if states && !emitter.on_lanes[entry.node.index()] => {
+                filled = true;
+                format!("Wide::filled({}, path)", emitter.render(entry.node, 0))
             }
             _ => emitter.render(entry.node, 0),
         })
@@ -237,14 +273,29 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
     if fused {
         let _ = writeln!(header, "let mul_add = {}::<F>;", contract::path("mul_add"));
     }
-    if emitter.uses_lanes {
-        let _ = writeln!(header, "use {};", contract::path("{lane_mul_add, Lanes}"));
+    let lane_items: Vec<&str> = [
+        (emitter.lane_fused.get(), emitter.lanes_item("lane_mul_add")),
+        (filled || emitter.seeds, emitter.lanes_item("Lanes")),
+    ]
+    .into_iter()
+    .filter_map(|(used, item)| used.then_some(item))
+    .collect();
+    match lane_items.as_slice() {
+        [] => {}
+        [one] => {
+            let _ = writeln!(header, "use {};", contract::path(one));
+        }
+        many => {
+            let items = format!("{{{}}}", many.join(", "));
+            let _ = writeln!(header, "use {};", contract::path(&items));
+        }
     }
     Body {
         source: format!("{header}{statements}{result}"),
         used_arguments: emitter.used_arguments,
         generic: fused || emitter.trig || emitter.uses_lanes || shape.calls(),
         lanes: emitter.uses_lanes,
+        reads_path: filled || emitter.seeds,
     }
 }
 
@@ -351,6 +402,12 @@ struct Emitter<'g> {
     on_lanes: Vec<bool>,
     /// Whether the body holds any value on lanes.
     uses_lanes: bool,
+    /// Whether the inputs are on lanes, one state each ([`body_on_states`]).
+    states: bool,
+    /// Whether it binds a lane seed (which reads `path`).
+    seeds: bool,
+    /// Whether it calls `lane_mul_add`.
+    lane_fused: Cell<bool>,
     fused: Cell<bool>,
     trig: bool,
     bound: HashMap<Id, String>,
@@ -369,6 +426,18 @@ const UNARY: u8 = 3;
 const ATOM: u8 = 4;
 
 impl Emitter<'_> {
+    /// A lanes item of the runtime contract by its name on four lanes: on
+    /// states (eight per pass, `projdyn::wide`) its wide counterpart.
+    fn lanes_item(&self, item: &'static str) -> &'static str {
+        match (self.states, item) {
+            (false, _) => item,
+            (true, "Lanes") => "Wide",
+            (true, "lane_mul_add") => "wide_mul_add",
+            (true, "lane_sign") => "wide_sign",
+            (true, other) => other,
+        }
+    }
+
     fn fresh_name(&mut self, hint: Option<&str>) -> String {
         if let Some(hint) = hint {
             if self.taken.insert(hint.to_string()) {
@@ -399,6 +468,7 @@ impl Emitter<'_> {
                 Some(format!("let {name} = {vector}[{index}];\n"))
             }
             SymbolSource::Lane { lane } => {
+                self.seeds = true;
                 Some(format!("let {name} = Lanes::unit({lane}, path);\n"))
             }
             SymbolSource::Parameter => None,
@@ -449,11 +519,16 @@ impl Emitter<'_> {
         let sines = names(angles.iter().map(|e| e.sin).collect());
         let cosines = names(angles.iter().map(|e| e.cos).collect());
         self.trig = true;
+        let trig = if self.states {
+            "wide_sin_cos"
+        } else {
+            "sin_cos"
+        };
         let text = format!(
             "let ([{}], [{}]) = {}::<F, _>([{}]);\n",
             sines.join(", "),
             cosines.join(", "),
-            contract::path("sin_cos"),
+            contract::path(trig),
             arguments.join(", ")
         );
         let binds = sines
@@ -496,7 +571,8 @@ impl Emitter<'_> {
     /// On lanes (`sum` is on lanes) it is `lane_mul_add`.
     fn mul_add(&self, sum: Id, (x, y): (Id, Id), negate_x: bool, c: Id, negate_c: bool) -> String {
         let function = if self.on_lanes[sum.index()] {
-            "lane_mul_add"
+            self.lane_fused.set(true);
+            self.lanes_item("lane_mul_add")
         } else {
             self.fused.set(true);
             "mul_add"
@@ -545,10 +621,15 @@ impl Emitter<'_> {
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),
-            Node::Sign(a) => (
-                format!("{}({})", contract::path("sign"), self.render(a, 0)),
-                ATOM,
-            ),
+            Node::Sign(a) => {
+                let sign = if self.on_lanes[a.index()] {
+                    self.lanes_item("lane_sign")
+                } else {
+                    "sign"
+                };
+                let text = format!("{}({})", contract::path(sign), self.render(a, 0));
+                (text, ATOM)
+            }
         };
         if own < strength {
             format!("({text})")
@@ -696,5 +777,34 @@ mod tests {
         assert!(text.contains("lane_mul_add(x, seed1, a)"), "{text}");
         assert!(text.contains("[1], ") && text.contains("[3], "), "{text}");
         assert!(text.contains("mul_add(x, x, a)"), "{text}");
+    }
+
+    /// On states every input is wide: its sums fuse as `wide_mul_add`, its
+    /// sines come from `wide_sin_cos`, its sign from `wide_sign`, and a
+    /// constant entry of the result is filled into every lane.
+    #[test]
+    fn a_body_on_states_has_every_input_on_lanes() {
+        let mut g = Graph::new();
+        let (a, x, y) = three_inputs(&mut g);
+        let s = g.sin(x);
+        let sy = g.mul(s, y);
+        let sum = g.add(a, sy);
+        let sign = g.sign(y);
+        let two = g.constant(2.0);
+        let body = body_on_states(&g, &[sum, sign, two], &[]);
+        let text = &body.source;
+        assert!(body.lanes && body.reads_path, "{text}");
+        assert!(
+            text.contains("use projdyn::generated::{wide_mul_add, Wide};"),
+            "{text}"
+        );
+        assert!(
+            text.contains("projdyn::generated::wide_sin_cos::<F, _>([x])"),
+            "{text}"
+        );
+        assert!(text.contains("wide_mul_add("), "{text}");
+        assert!(text.contains("projdyn::generated::wide_sign(y)"), "{text}");
+        assert!(text.contains("Wide::filled(2.0, path)"), "{text}");
+        assert!(text.trim_end().ends_with(']'), "an array of lanes: {text}");
     }
 }

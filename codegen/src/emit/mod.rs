@@ -31,6 +31,7 @@
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it.
 
+mod batch;
 pub mod contract;
 pub mod function;
 pub mod names;
@@ -753,6 +754,9 @@ pub fn module_source(
         let (tokens, count) = function_tokens(spec, derivation, chain)?;
         items.push(tokens);
         counts.push((spec.name, count));
+        if let Some(tokens) = batch::batch_tokens(spec.function, derivation, chain)? {
+            items.push(tokens);
+        }
     }
     // A trait is implemented only where every one of its functions was
     // derived (a partial derivation emits its functions alone); the lanes
@@ -763,6 +767,7 @@ pub fn module_source(
     };
     if lanes_aside == Stages::ALL {
         items.push(model_impl(chain, &specs));
+        items.push(batch::batched_impl(chain));
     }
     if parameters.is_some() {
         items.push(parameters_impl(chain, &specs));

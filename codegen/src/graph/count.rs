@@ -67,18 +67,22 @@ impl Graph {
     /// ([`SymbolSource::Lane`](super::SymbolSource::Lane)): the values a
     /// generated body holds on lanes; indexed like [`Graph::nodes`].
     pub fn on_lanes(&self) -> Vec<bool> {
-        let mut lanes: Vec<bool> = Vec::with_capacity(self.nodes().len());
+        self.depending_on(|source| matches!(source, super::SymbolSource::Lane { .. }))
+    }
+
+    /// Marks every node that depends on a symbol `which` picks; indexed like
+    /// [`Graph::nodes`]. With every input picked, the values a body over
+    /// four states at a time holds on lanes (the `*_batch` functions).
+    pub fn depending_on(&self, which: impl Fn(&super::SymbolSource) -> bool) -> Vec<bool> {
+        let mut marked: Vec<bool> = Vec::with_capacity(self.nodes().len());
         for node in self.nodes() {
             let own = match node {
-                Node::Symbol(s) => matches!(
-                    self.symbols()[*s as usize].source,
-                    super::SymbolSource::Lane { .. }
-                ),
-                _ => node.children().any(|c| lanes[c.index()]),
+                Node::Symbol(s) => which(&self.symbols()[*s as usize].source),
+                _ => node.children().any(|c| marked[c.index()]),
             };
-            lanes.push(own);
+            marked.push(own);
         }
-        lanes
+        marked
     }
 
     /// Counts the operations of the nodes the outputs depend on.

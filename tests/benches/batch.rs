@@ -1,0 +1,122 @@
+//! The `*_batch` functions against the scalar ones, as a batch user calls
+//! them: 1,024 distinct random states; the scalar function called once per
+//! state through a function pointer, the batch function once for all of
+//! them through a function pointer; the two alternating, the fastest of 100
+//! passes each, in one run. Prints the table of BENCHMARKS.md:
+//!
+//! `cargo bench -p projdyn-tests --bench batch`
+
+// A failed set-up is a failed benchmark.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use nalgebra::SVector;
+use projdyn::batch::Batched;
+use projdyn::RobotModel;
+use projdyn_tests::{load, Rng};
+use std::hint::black_box;
+use std::time::Instant;
+
+const STATES: usize = 1024;
+const PASSES: usize = 100;
+
+/// The table: q, qd and qdd (or tau) of each state.
+type Table<const N: usize> = [Vec<[f64; N]>; 3];
+
+/// A batch function of a model: three slices of states in, one out.
+type Batch<M, const N: usize> =
+    fn(&M, &[[f64; N]], &[[f64; N]], &[[f64; N]], &mut [[f64; N]]) -> Result<(), projdyn::Error>;
+
+/// A scalar function of one state.
+type Scalar<M, const N: usize> =
+    fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> SVector<f64, N>;
+
+fn table<const N: usize>(file: &str, seed: u64) -> Table<N> {
+    let chain = load(file);
+    let mut rng = Rng::new(seed);
+    let mut draw = |scale: f64| -> Vec<[f64; N]> {
+        (0..STATES)
+            .map(|_| rng.joint_vector::<N>(&chain, scale).into())
+            .collect()
+    };
+    [draw(1.0), draw(0.7), draw(1.5)]
+}
+
+/// Nanoseconds per state of one pass of the scalar function over the table.
+fn scalar_pass<M, const N: usize>(
+    model: &M,
+    f: Scalar<M, N>,
+    states: &[Vec<SVector<f64, N>>; 3],
+) -> f64 {
+    let f = black_box(f);
+    let start = Instant::now();
+    let mut sum = 0.0;
+    for ((q, qd), x) in states[0].iter().zip(&states[1]).zip(&states[2]) {
+        sum += f(black_box(model), black_box(q), black_box(qd), black_box(x))[0];
+    }
+    black_box(sum);
+    start.elapsed().as_nanos() as f64 / STATES as f64
+}
+
+/// Nanoseconds per state of one call of the batch function on the table.
+fn batch_pass<M, const N: usize>(
+    model: &M,
+    f: Batch<M, N>,
+    table: &Table<N>,
+    out: &mut [[f64; N]],
+) -> f64 {
+    let f = black_box(f);
+    let start = Instant::now();
+    let [q, qd, x] = table;
+    f(
+        black_box(model),
+        black_box(q),
+        black_box(qd),
+        black_box(x),
+        out,
+    )
+    .unwrap();
+    black_box(&out);
+    start.elapsed().as_nanos() as f64 / STATES as f64
+}
+
+fn compare<M: RobotModel<N> + Batched<N>, const N: usize>(model: M, file: &str) {
+    let functions: [(&str, Scalar<M, N>, Batch<M, N>); 2] = [
+        (
+            "inverse_dynamics",
+            |m, q, qd, x| m.inverse_dynamics(q, qd, x),
+            |m, q, qd, x, out| m.inverse_dynamics_batch(q, qd, x, out),
+        ),
+        (
+            "forward_dynamics",
+            |m, q, qd, x| m.forward_dynamics(q, qd, x),
+            |m, q, qd, x, out| m.forward_dynamics_batch(q, qd, x, out),
+        ),
+    ];
+    let table = table::<N>(file, 0xba7c);
+    let vectors: [Vec<SVector<f64, N>>; 3] =
+        core::array::from_fn(|a| table[a].iter().map(|s| SVector::from(*s)).collect());
+    let mut out = vec![[0.0; N]; STATES];
+    for (name, scalar, batch) in functions {
+        let (mut best_scalar, mut best_batch) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..PASSES {
+            best_scalar = best_scalar.min(scalar_pass(&model, scalar, &vectors));
+            best_batch = best_batch.min(batch_pass(&model, batch, &table, &mut out));
+        }
+        println!(
+            "| {} | {name} | {best_scalar:.1} ns | {best_batch:.1} ns | {:.2}x |",
+            model.name(),
+            best_scalar / best_batch
+        );
+    }
+}
+
+fn main() {
+    println!(
+        "\n{STATES} states, fastest of {PASSES} passes, per state; CPU path fused: {}\n",
+        projdyn::fma::fused()
+    );
+    println!("| robot | function | scalar, per call | batch, per state | scalar / batch |");
+    println!("|---|---|---|---|---|");
+    compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
+    compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
+}

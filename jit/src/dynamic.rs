@@ -13,6 +13,7 @@
 use crate::error::Error;
 use crate::robot::{check_arguments, Robot};
 use nalgebra::SVector;
+use projdyn::batch::Batched;
 use projdyn::friction::JointFriction;
 use projdyn::parameters::LinearInParameters;
 use projdyn::payload::CarriesPayload;
@@ -59,6 +60,21 @@ pub trait DynRobot: Send + Sync {
         arguments: &[&[f64]],
         out: &mut [f64],
     ) -> Result<(), Error>;
+
+    /// Evaluates `function` at the states of `arguments` (each the states'
+    /// entries state after state) into `out` (their results state after
+    /// state) through the robot's batch form of it, eight states a pass on
+    /// SIMD lanes. `None` where it has none, or where the lengths do not
+    /// fit: the caller loops over [`DynRobot::evaluate`], which says why.
+    fn evaluate_batch(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Option<()> {
+        let _ = (function, arguments, out);
+        None
+    }
 }
 
 /// Copies `entries` (as `parts` lay them out) into `out` (as many
@@ -226,8 +242,44 @@ fn put(out: &mut [f64], parts: &[&[f64]]) -> Option<()> {
 
 impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>
 where
-    M: LinearInParameters<N, P, B> + CarriesPayload<N> + Send + Sync,
+    M: LinearInParameters<N, P, B> + CarriesPayload<N> + Batched<N> + Send + Sync,
 {
+    fn evaluate_batch(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Option<()> {
+        type Form<M, const N: usize> = fn(
+            &M,
+            &[[f64; N]],
+            &[[f64; N]],
+            &[[f64; N]],
+            &mut [[f64; N]],
+        ) -> Result<(), projdyn::Error>;
+        let form: Form<M, N> = match function {
+            Function::InverseDynamics => |m, a, b, c, out| m.inverse_dynamics_batch(a, b, c, out),
+            Function::ForwardDynamics => |m, a, b, c, out| m.forward_dynamics_batch(a, b, c, out),
+            _ => return None,
+        };
+        let fits = arguments.len() == 3 && arguments.iter().all(|a| a.len() == out.len());
+        if !fits || !out.chunks_exact(N).remainder().is_empty() {
+            return None;
+        }
+        let states = |flat: &[f64]| -> Vec<[f64; N]> {
+            flat.chunks_exact(N)
+                .map(|state| <[f64; N]>::try_from(state).unwrap_or([f64::NAN; N]))
+                .collect()
+        };
+        let [a, b, c] = [0, 1, 2].map(|k| states(arguments[k]));
+        let mut results = vec![[0.0; N]; a.len()];
+        form(&self.0, &a, &b, &c, &mut results).ok()?;
+        for (to, from) in out.chunks_exact_mut(N).zip(&results) {
+            to.copy_from_slice(from);
+        }
+        Some(())
+    }
+
     fn name(&self) -> &str {
         self.0.name()
     }

@@ -227,6 +227,18 @@ fn evaluate(
         _ => None,
     };
     if let Some((len, out)) = in_place {
+        // A bundled robot's batch form, eight states a pass, where it has one.
+        let all: Vec<&[f64]> = arguments
+            .iter()
+            .map(|a| a.get(..count * n).unwrap_or(a))
+            .collect();
+        if len == n {
+            if let Some(out) = out.get_mut(..count * n) {
+                if model.evaluate_batch(function, &all, out).is_some() {
+                    return Ok(());
+                }
+            }
+        }
         for s in 0..count {
             let target = out.get_mut(s * len..(s + 1) * len).unwrap_or_default();
             model.evaluate(function, &state(s)[..given], target)?;

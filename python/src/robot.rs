@@ -228,11 +228,11 @@ fn evaluate(
     };
     if let Some((len, out)) = in_place {
         // A bundled robot's batch form, eight states a pass, where it has one.
-        let all: Vec<&[f64]> = arguments
-            .iter()
-            .map(|a| a.get(..count * n).unwrap_or(a))
-            .collect();
         if len == n {
+            let all: Vec<&[f64]> = arguments
+                .iter()
+                .map(|a| a.get(..count * n).unwrap_or(a))
+                .collect();
             if let Some(out) = out.get_mut(..count * n) {
                 if model.evaluate_batch(function, &all, out).is_some() {
                     return Ok(());

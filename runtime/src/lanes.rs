@@ -101,15 +101,26 @@ pub fn sin_cos<const F: bool, const K: usize>(x: [Lanes<F>; K]) -> ([Lanes<F>; K
     let mut cos = x;
     for k in 0..K {
         let (s, c) = crate::trig::reduced::<F, Lanes<F>>(x[k]);
-        let (mut s, mut c) = (s.0, c.0);
-        for (l, &angle) in x[k].0.iter().enumerate() {
-            if angle.is_nan() || angle.abs() > crate::trig::LIMIT {
-                (s[l], c[l]) = nalgebra::ComplexField::sin_cos(angle);
-            }
-        }
-        (sin[k], cos[k]) = (Lanes(s), Lanes(c));
+        (sin[k], cos[k]) = libm_past_limit(x[k], s, c);
     }
     (sin, cos)
+}
+
+/// `sin` and `cos` with libm's values in the lanes whose angle is past the
+/// reduction's range ([`crate::trig::libm_past_limit`]); one test of the
+/// four lanes when none is, the common case.
+#[inline(always)]
+pub(crate) fn libm_past_limit<const F: bool>(
+    angles: Lanes<F>,
+    sin: Lanes<F>,
+    cos: Lanes<F>,
+) -> (Lanes<F>, Lanes<F>) {
+    if !angles.0.iter().any(|&a| crate::trig::past_limit(a)) {
+        return (sin, cos);
+    }
+    let (mut s, mut c) = (sin.0, cos.0);
+    crate::trig::libm_past_limit(&angles.0, &mut s, &mut c);
+    (Lanes(s), Lanes(c))
 }
 
 impl<const F: bool> crate::trig::Real<F> for Lanes<F> {

@@ -85,12 +85,26 @@ pub fn sin_cos<const F: bool, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N
         sin[start..start + width].copy_from_slice(&s[..width]);
         cos[start..start + width].copy_from_slice(&c[..width]);
     }
-    for i in 0..N {
-        if x[i].is_nan() || x[i].abs() > LIMIT {
-            (sin[i], cos[i]) = ComplexField::sin_cos(x[i]);
+    libm_past_limit(&x, &mut sin, &mut cos);
+    (sin, cos)
+}
+
+/// Whether `x` is outside the reduction's range: past [`LIMIT`], or NaN.
+#[inline(always)]
+pub(crate) fn past_limit(x: f64) -> bool {
+    x.is_nan() || x.abs() > LIMIT
+}
+
+/// libm's sine and cosine in place of the reduced ones wherever the angle
+/// is [`past_limit`]; the one fallback of every form of `sin_cos` (scalar,
+/// [`crate::lanes`], [`crate::wide`]).
+#[inline(always)]
+pub(crate) fn libm_past_limit(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    for ((&x, s), c) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        if past_limit(x) {
+            (*s, *c) = ComplexField::sin_cos(x);
         }
     }
-    (sin, cos)
 }
 
 /// Angles evaluated side by side.

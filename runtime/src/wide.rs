@@ -226,16 +226,8 @@ pub fn sin_cos<const F: bool, const K: usize>(x: [Wide<F>; K]) -> ([Wide<F>; K],
     let mut cos = x;
     for k in 0..K {
         let (s, c) = crate::trig::reduced::<F, Wide<F>>(x[k]);
-        (sin[k], cos[k]) = (s, c);
         for h in 0..2 {
-            let angles = x[k].0[h].to_array();
-            if angles
-                .iter()
-                .any(|a| a.is_nan() || a.abs() > crate::trig::LIMIT)
-            {
-                let ([s], [c]) = lanes::sin_cos([x[k].0[h]]);
-                (sin[k].0[h], cos[k].0[h]) = (s, c);
-            }
+            (sin[k].0[h], cos[k].0[h]) = lanes::libm_past_limit(x[k].0[h], s.0[h], c.0[h]);
         }
     }
     (sin, cos)

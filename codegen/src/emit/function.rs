@@ -169,7 +169,7 @@ pub fn body(graph: &Graph, outputs: &[Id], first: &[Id], shape: &Shape) -> Body 
 
 /// [`body`] for a result of entries, some of them lanes of a node.
 pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape) -> Body {
-    body_with(graph, entries, first, shape, graph.on_lanes(), false)
+    body_with(graph, entries, first, shape, false)
 }
 
 /// The body of a function over eight states at a time (a `*_batch`
@@ -180,18 +180,17 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
 /// filled into every lane).
 pub fn body_on_states(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
     let entries: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
-    let on_lanes = graph.depending_on(|source| !matches!(source, SymbolSource::Parameter));
-    body_with(graph, &entries, first, &Shape::Array, on_lanes, true)
+    body_with(graph, &entries, first, &Shape::Array, true)
 }
 
-fn body_with(
-    graph: &Graph,
-    entries: &[Entry],
-    first: &[Id],
-    shape: &Shape,
-    on_lanes: Vec<bool>,
-    states: bool,
-) -> Body {
+/// The body of `entries`; `states`: with every input on lanes.
+fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, states: bool) -> Body {
+    // On lanes: what a seed moves, or on states whatever an input does.
+    let on_lanes = if states {
+        graph.depending_on(|source| !matches!(source, SymbolSource::Parameter))
+    } else {
+        graph.on_lanes()
+    };
     let outputs: Vec<Id> = entries.iter().map(|e| e.node).collect();
     let outputs = &outputs[..];
     let reachable = graph.reachable(outputs);

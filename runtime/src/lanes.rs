@@ -24,8 +24,11 @@
 //! assert_eq!(tangent[0], 1.0);
 //! ```
 
+use crate::broadcast::{self, Vector as _};
 use crate::fma::Path;
 use core::ops::{Add, Div, Index, Mul, Neg, Sub};
+
+pub use crate::broadcast::Operands;
 
 /// How many seeds one pass of a tangent program carries.
 pub const LANES: usize = 4;
@@ -83,10 +86,11 @@ impl<const F: bool> Lanes<F> {
         let _ = path;
         Lanes([value; LANES])
     }
+}
 
-    /// `value` in every lane (`self` only vouches for the path).
+impl<const F: bool> broadcast::Vector for Lanes<F> {
     #[inline(always)]
-    pub(crate) fn splat(self, value: f64) -> Self {
+    fn splat(self, value: f64) -> Self {
         Lanes([value; LANES])
     }
 }
@@ -173,77 +177,15 @@ impl<const F: bool> Index<usize> for Lanes<F> {
     }
 }
 
-/// The operands of [`mul_add`]: each [`Lanes`] of path `F` or an `f64`
-/// (the same in every lane), at least one of them lanes, whose path the
-/// result takes.
-pub trait Operands<const F: bool>: sealed::Operands<F> {}
-
-mod sealed {
-    use super::Lanes;
-
-    /// One operand: lanes as they are, an `f64` in every lane.
-    pub trait Operand<const F: bool>: Copy {
-        /// The value on lanes, `path` lanes that prove the path.
-        fn on(self, path: Lanes<F>) -> Lanes<F>;
-    }
-
-    impl<const F: bool> Operand<F> for f64 {
-        #[inline(always)]
-        fn on(self, path: Lanes<F>) -> Lanes<F> {
-            path.splat(self)
-        }
-    }
-
-    impl<const F: bool> Operand<F> for Lanes<F> {
-        #[inline(always)]
-        fn on(self, _: Lanes<F>) -> Lanes<F> {
-            self
-        }
-    }
-
-    /// Three operands, one of them lanes: out of users' reach, so that an
-    /// `f64` becomes lanes only beside lanes that prove the path.
-    pub trait Operands<const F: bool>: Copy {
-        /// The three on lanes.
-        fn on_lanes(self) -> [Lanes<F>; 3];
-    }
-}
-
-/// The [`Operands`] impls of a triple whose lanes operand is `$lanes`.
-macro_rules! operands {
-    ($(($x:ty, $y:ty, $c:ty) => $lanes:tt;)*) => {$(
-        impl<const F: bool> Operands<F> for ($x, $y, $c) {}
-
-        impl<const F: bool> sealed::Operands<F> for ($x, $y, $c) {
-            #[inline(always)]
-            fn on_lanes(self) -> [Lanes<F>; 3] {
-                use sealed::Operand as _;
-                let path = self.$lanes;
-                [self.0.on(path), self.1.on(path), self.2.on(path)]
-            }
-        }
-    )*};
-}
-
-operands! {
-    (Lanes<F>, Lanes<F>, Lanes<F>) => 0;
-    (Lanes<F>, Lanes<F>, f64) => 0;
-    (Lanes<F>, f64, Lanes<F>) => 0;
-    (Lanes<F>, f64, f64) => 0;
-    (f64, Lanes<F>, Lanes<F>) => 1;
-    (f64, Lanes<F>, f64) => 1;
-    (f64, f64, Lanes<F>) => 2;
-}
-
 /// `x y + c` lane by lane, one rounding each on the fused path `F`
 /// ([`crate::fma::mul_add`]); at least one operand is [`Lanes`].
 #[inline(always)]
 #[must_use]
 pub fn mul_add<const F: bool, X, Y, C>(x: X, y: Y, c: C) -> Lanes<F>
 where
-    (X, Y, C): Operands<F>,
+    (X, Y, C): Operands<Lanes<F>>,
 {
-    let [x, y, c] = sealed::Operands::on_lanes((x, y, c));
+    let [x, y, c] = broadcast::on_lanes(x, y, c);
     #[cfg(target_arch = "x86_64")]
     if F {
         return avx::mul_add(x, y, c);
@@ -254,7 +196,7 @@ where
     }))
 }
 
-/// `Lanes op Lanes`, `Lanes op f64` and `f64 op Lanes`, lane by lane.
+/// `Lanes op Lanes`, lane by lane (`f64` operands: [`broadcast`]).
 macro_rules! lane_operator {
     ($trait:ident, $method:ident, $op:tt, $avx:ident) => {
         impl<const F: bool> $trait for Lanes<F> {
@@ -270,24 +212,6 @@ macro_rules! lane_operator {
                 Lanes([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
             }
         }
-
-        impl<const F: bool> $trait<f64> for Lanes<F> {
-            type Output = Self;
-
-            #[inline(always)]
-            fn $method(self, other: f64) -> Self {
-                self.$method(self.splat(other))
-            }
-        }
-
-        impl<const F: bool> $trait<Lanes<F>> for f64 {
-            type Output = Lanes<F>;
-
-            #[inline(always)]
-            fn $method(self, other: Lanes<F>) -> Lanes<F> {
-                other.splat(self).$method(other)
-            }
-        }
     };
 }
 
@@ -295,6 +219,7 @@ lane_operator!(Add, add, +, add);
 lane_operator!(Sub, sub, -, sub);
 lane_operator!(Mul, mul, *, mul);
 lane_operator!(Div, div, /, div);
+broadcast::f64_operators!(Lanes);
 
 impl<const F: bool> Neg for Lanes<F> {
     type Output = Self;

@@ -59,6 +59,7 @@
 #![no_std]
 
 pub mod batch;
+mod broadcast;
 pub mod constraint;
 pub mod control;
 pub mod derivatives;

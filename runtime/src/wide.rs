@@ -8,8 +8,11 @@
 //! runs while the other's waits. Each lane rounds exactly as
 //! [`Lanes`] (and so the scalar code) does.
 
+use crate::broadcast::{self, Vector as _};
 use crate::fma::Path;
 use crate::lanes::{self, Lanes, LANES};
+
+pub use crate::broadcast::Operands;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// States per chunk of a batch: the lanes of one [`Wide`].
@@ -63,12 +66,6 @@ impl<const F: bool> Wide<F> {
         [a, b, c, d, e, f, g, h]
     }
 
-    /// `value` in every lane (`self` only vouches for the path).
-    #[inline(always)]
-    fn splat(self, value: f64) -> Self {
-        Wide([self.0[0].splat(value); 2])
-    }
-
     /// `f` on each half.
     #[inline(always)]
     fn halves(self, f: impl Fn(Lanes<F>) -> Lanes<F>) -> Self {
@@ -76,64 +73,11 @@ impl<const F: bool> Wide<F> {
     }
 }
 
-/// The operands of [`mul_add`]: each [`Wide`] of path `F` or an `f64`,
-/// at least one of them wide, whose path the result takes.
-pub trait Operands<const F: bool>: sealed::Operands<F> {}
-
-mod sealed {
-    use super::Wide;
-
-    /// One operand: wide as it is, an `f64` in every lane.
-    pub trait Operand<const F: bool>: Copy {
-        /// The value as wide, `path` a wide value that proves the path.
-        fn on(self, path: Wide<F>) -> Wide<F>;
+impl<const F: bool> broadcast::Vector for Wide<F> {
+    #[inline(always)]
+    fn splat(self, value: f64) -> Self {
+        Wide([self.0[0].splat(value); 2])
     }
-
-    impl<const F: bool> Operand<F> for f64 {
-        #[inline(always)]
-        fn on(self, path: Wide<F>) -> Wide<F> {
-            path.splat(self)
-        }
-    }
-
-    impl<const F: bool> Operand<F> for Wide<F> {
-        #[inline(always)]
-        fn on(self, _: Wide<F>) -> Wide<F> {
-            self
-        }
-    }
-
-    /// Three operands, one of them wide (out of users' reach, as in `lanes`).
-    pub trait Operands<const F: bool>: Copy {
-        /// The three as wide values.
-        fn on_wide(self) -> [Wide<F>; 3];
-    }
-}
-
-/// The [`Operands`] impls of a triple whose wide operand is `$wide`.
-macro_rules! operands {
-    ($(($x:ty, $y:ty, $c:ty) => $wide:tt;)*) => {$(
-        impl<const F: bool> Operands<F> for ($x, $y, $c) {}
-
-        impl<const F: bool> sealed::Operands<F> for ($x, $y, $c) {
-            #[inline(always)]
-            fn on_wide(self) -> [Wide<F>; 3] {
-                use sealed::Operand as _;
-                let path = self.$wide;
-                [self.0.on(path), self.1.on(path), self.2.on(path)]
-            }
-        }
-    )*};
-}
-
-operands! {
-    (Wide<F>, Wide<F>, Wide<F>) => 0;
-    (Wide<F>, Wide<F>, f64) => 0;
-    (Wide<F>, f64, Wide<F>) => 0;
-    (Wide<F>, f64, f64) => 0;
-    (f64, Wide<F>, Wide<F>) => 1;
-    (f64, Wide<F>, f64) => 1;
-    (f64, f64, Wide<F>) => 2;
 }
 
 /// `x y + c` lane by lane, one rounding each on the fused path `F`
@@ -142,16 +86,16 @@ operands! {
 #[must_use]
 pub fn mul_add<const F: bool, X, Y, C>(x: X, y: Y, c: C) -> Wide<F>
 where
-    (X, Y, C): Operands<F>,
+    (X, Y, C): Operands<Wide<F>>,
 {
-    let [x, y, c] = sealed::Operands::on_wide((x, y, c));
+    let [x, y, c] = broadcast::on_lanes(x, y, c);
     Wide([
         lanes::mul_add(x.0[0], y.0[0], c.0[0]),
         lanes::mul_add(x.0[1], y.0[1], c.0[1]),
     ])
 }
 
-/// `Wide op Wide`, `Wide op f64` and `f64 op Wide`, half by half.
+/// `Wide op Wide`, half by half (`f64` operands: [`broadcast`]).
 macro_rules! wide_operator {
     ($trait:ident, $method:ident) => {
         impl<const F: bool> $trait for Wide<F> {
@@ -162,24 +106,6 @@ macro_rules! wide_operator {
                 Wide([self.0[0].$method(other.0[0]), self.0[1].$method(other.0[1])])
             }
         }
-
-        impl<const F: bool> $trait<f64> for Wide<F> {
-            type Output = Self;
-
-            #[inline(always)]
-            fn $method(self, other: f64) -> Self {
-                self.$method(self.splat(other))
-            }
-        }
-
-        impl<const F: bool> $trait<Wide<F>> for f64 {
-            type Output = Wide<F>;
-
-            #[inline(always)]
-            fn $method(self, other: Wide<F>) -> Wide<F> {
-                other.splat(self).$method(other)
-            }
-        }
     };
 }
 
@@ -187,6 +113,7 @@ wide_operator!(Add, add);
 wide_operator!(Sub, sub);
 wide_operator!(Mul, mul);
 wide_operator!(Div, div);
+broadcast::f64_operators!(Wide);
 
 impl<const F: bool> Neg for Wide<F> {
     type Output = Self;

@@ -1,7 +1,7 @@
-//! The `*_batch` functions (four states per pass, one per SIMD lane) against
+//! The `*_batch` functions (eight states per pass, one per SIMD lane) against
 //! the scalar functions they repeat, on every bundled robot: each state's
 //! result bit for bit, whatever the count of states (the last chunk of a
-//! count that is not a multiple of four repeats its last state), and a
+//! count that is not a multiple of eight repeats its last state), and a
 //! slice of the wrong length refused with nothing written.
 //!
 //! Bit for bit, not to a tolerance: the body on lanes is the scalar body's
@@ -14,14 +14,7 @@ use projdyn_tests::{load, Rng};
 /// `count` random states of `file`'s robot: q in its joint range, qd and
 /// qdd (or tau) of unit scale.
 fn states<const N: usize>(file: &str, count: usize, seed: u64) -> [Vec<[f64; N]>; 3] {
-    let chain = load(file);
-    let mut rng = Rng::new(seed);
-    let mut draw = |scale: f64| -> Vec<[f64; N]> {
-        (0..count)
-            .map(|_| rng.joint_vector::<N>(&chain, scale).into())
-            .collect()
-    };
-    [draw(1.0), draw(2.0), draw(5.0)]
+    Rng::new(seed).states(&load(file), count, [1.0, 2.0, 5.0])
 }
 
 fn same_bits<const N: usize>(robot: &str, function: &str, i: usize, got: &[f64; N], want: &[f64]) {

@@ -31,14 +31,7 @@ type Scalar<M, const N: usize> =
     fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> SVector<f64, N>;
 
 fn table<const N: usize>(file: &str, seed: u64) -> Table<N> {
-    let chain = load(file);
-    let mut rng = Rng::new(seed);
-    let mut draw = |scale: f64| -> Vec<[f64; N]> {
-        (0..STATES)
-            .map(|_| rng.joint_vector::<N>(&chain, scale).into())
-            .collect()
-    };
-    [draw(1.0), draw(0.7), draw(1.5)]
+    Rng::new(seed).states(&load(file), STATES, [1.0, 0.7, 1.5])
 }
 
 /// Nanoseconds per state of one pass of the scalar function over the table.

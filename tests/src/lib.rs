@@ -106,6 +106,22 @@ impl Rng {
             JointKind::Prismatic => scale * self.uniform(-0.3, 0.3),
         })
     }
+
+    /// `count` states of `chain` laid out as a batch takes them: one
+    /// [`joint_vector`](Rng::joint_vector) per state and argument, argument
+    /// `k` scaled by `scales[k]` (q, qd and qdd or tau).
+    pub fn states<const N: usize>(
+        &mut self,
+        chain: &Chain,
+        count: usize,
+        scales: [f64; 3],
+    ) -> [Vec<[f64; N]>; 3] {
+        scales.map(|scale| {
+            (0..count)
+                .map(|_| self.joint_vector::<N>(chain, scale).into())
+                .collect()
+        })
+    }
 }
 
 /// Byte-level mutations of a file's text, for the no-panic tests of the

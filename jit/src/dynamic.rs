@@ -262,21 +262,19 @@ where
             Function::ForwardDynamics => |m, a, b, c, out| m.forward_dynamics_batch(a, b, c, out),
             _ => return None,
         };
-        let fits = arguments.len() == 3 && arguments.iter().all(|a| a.len() == out.len());
-        if !fits || !out.chunks_exact(N).remainder().is_empty() {
+        // The flat slices seen as states in place: no copy in or out.
+        let [a, b, c] = match arguments {
+            [a, b, c] => [a, b, c].map(|flat| flat.as_chunks::<N>()),
+            _ => return None,
+        };
+        let (results, rest) = out.as_chunks_mut::<N>();
+        let whole = [a, b, c]
+            .iter()
+            .all(|(states, rest)| rest.is_empty() && states.len() == results.len());
+        if !whole || !rest.is_empty() {
             return None;
         }
-        let states = |flat: &[f64]| -> Vec<[f64; N]> {
-            flat.chunks_exact(N)
-                .map(|state| <[f64; N]>::try_from(state).unwrap_or([f64::NAN; N]))
-                .collect()
-        };
-        let [a, b, c] = [0, 1, 2].map(|k| states(arguments[k]));
-        let mut results = vec![[0.0; N]; a.len()];
-        form(&self.0, &a, &b, &c, &mut results).ok()?;
-        for (to, from) in out.chunks_exact_mut(N).zip(&results) {
-            to.copy_from_slice(from);
-        }
+        form(&self.0, a.0, b.0, c.0, results).ok()?;
         Some(())
     }
 

@@ -3,13 +3,20 @@
 
     cargo build --release -p projdyn-robots
     python3 tests/benches/code_size.py [robot ...]
+    python3 tests/benches/code_size.py --chains
+
+The first form reads the bundled robots; `--chains` the random chains of 2
+to 12 joints of the scaling benchmark (`cargo bench -p projdyn-tests
+--bench scaling -- --chains`, which it runs: each chain's module built in
+release in its own scratch crate), one column per joint count.
 
 A generated function is a small public function that picks the CPU path and
 calls the body compiled for AVX2 and FMA (`projdyn::fma::run_with_avx2_fma`
 or `with_avx2_fma`, one instance per function, into which the body is
 inlined). The fast path's size is that instance's, read with `nm -S` from the
 newest `libprojdyn_robots-*.rlib`; the call from the public function to it is
-found in `objdump -dr`'s relocations. A function with no CPU path (no
+found in `objdump -dr`'s relocations (through the runtime's generic
+functions in between: a batch form's goes through `projdyn::batch::batch`). A function with no CPU path (no
 multiply-add, no sine) is its own size. Prints a Markdown table, one row per
 function, sizes in bytes.
 """
@@ -39,8 +46,11 @@ def sizes(rlib):
     return table
 
 
+AVX2_INSTANCE = re.compile(r"_ZN7projdyn3fma\d+(?:run_)?with_avx2_fma17h[0-9a-f]+E$")
+
+
 def callees(rlib):
-    """The fast-path instances each generated public function calls."""
+    """The runtime's functions (`projdyn::..`) each function calls, from the relocations."""
     out = subprocess.run(["objdump", "-dr", rlib], capture_output=True, text=True, check=True).stdout
     calls = {}
     function = None
@@ -49,31 +59,73 @@ def callees(rlib):
         if start:
             function = start.group(1)
             continue
-        target = re.search(r"R_X86_64_\w+\s+(_ZN7projdyn3fma\d+(?:run_)?with_avx2_fma17h[0-9a-f]+E)", line)
+        target = re.search(r"R_X86_64_\w+\s+(?:\.text\.)?(_ZN7projdyn\w+17h[0-9a-f]+E)", line)
         if target and function:
             calls.setdefault(function, set()).add(target.group(1))
     return calls
 
 
-def main():
-    robots = sys.argv[1:] or ["panda"]
-    rlib = newest_rlib()
+def fast_path(symbol, size_of, calls, depth=3):
+    """The AVX2 and FMA instances `symbol` reaches through the runtime's
+    generic functions (a batch form calls `projdyn::batch::batch`, which
+    picks the path): their total size, 0 if none."""
+    total = 0
+    for callee in calls.get(symbol, ()):
+        if AVX2_INSTANCE.match(callee):
+            total += size_of.get(callee, 0)
+        elif depth > 0:
+            total += fast_path(callee, size_of, calls, depth - 1)
+    return total
+
+
+def fast_paths(rlib, crate, module):
+    """Each generated function of `crate::module` in `rlib`: its fast path's size."""
     size_of = sizes(rlib)
     calls = callees(rlib)
+    prefix = f"_ZN{len(crate)}{crate}{len(module)}{module}"
+    rows = {}
+    for symbol, size in size_of.items():
+        match = re.match(re.escape(prefix) + r"(\d+)(\w+?)17h[0-9a-f]+E$", symbol)
+        if not match or len(match.group(2)) != int(match.group(1)):
+            continue
+        fast = fast_path(symbol, size_of, calls)
+        rows[match.group(2)] = fast or size
+    return rows
+
+
+def chains():
+    """The table over the scaling benchmark's chains of 2 to 12 joints."""
+    subprocess.run(
+        ["cargo", "bench", "-p", "projdyn-tests", "--bench", "scaling", "--", "--chains"],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
+    columns = {}
+    for n in range(2, 13):
+        crate = f"compile_time_chain_{n}"
+        rlibs = glob.glob(f"target/compile-time/target/release/deps/lib{crate}-*.rlib")
+        if not rlibs:
+            sys.exit(f"no rlib of {crate}")
+        columns[n] = fast_paths(max(rlibs, key=os.path.getmtime), crate, "arm")
+    names = sorted(columns[12], key=lambda f: -columns[12][f])
+    print("| function | " + " | ".join(str(n) for n in columns) + " |")
+    print("|---|" + "---|" * len(columns))
+    for name in names:
+        cells = [f"{columns[n][name]:,}" if name in columns[n] else "" for n in columns]
+        print(f"| {name} | " + " | ".join(cells) + " |")
+
+
+def main():
+    if sys.argv[1:] == ["--chains"]:
+        return chains()
+    robots = sys.argv[1:] or ["panda"]
+    rlib = newest_rlib()
     print(f"`{os.path.basename(rlib)}`\n")
     print("| robot | function | fast path (bytes) |")
     print("|---|---|---|")
     for robot in robots:
-        prefix = f"_ZN14projdyn_robots{len(robot)}{robot}"
-        rows = []
-        for symbol, size in size_of.items():
-            match = re.match(re.escape(prefix) + r"(\d+)(\w+?)17h[0-9a-f]+E$", symbol)
-            if not match or len(match.group(2)) != int(match.group(1)):
-                continue
-            name = match.group(2)
-            fast = sum(size_of.get(c, 0) for c in calls.get(symbol, ()))
-            rows.append((name, fast or size))
-        for name, size in sorted(rows, key=lambda r: -r[1]):
+        rows = fast_paths(rlib, "projdyn_robots", robot)
+        for name, size in sorted(rows.items(), key=lambda r: -r[1]):
             print(f"| {robot} | {name} | {size:,} |")
 
 

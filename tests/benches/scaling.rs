@@ -6,6 +6,8 @@
 //! generated in a child process of this binary, so its peak memory (the
 //! kernel's VmHWM) is its own. The compile times build a scratch crate under
 //! `target/compile-time/` holding one generated module, in release.
+//! `-- --chains` builds the chains of 2 to 12 joints so, one crate each, for
+//! `tests/benches/code_size.py --chains` (their machine code's sizes).
 
 // A benchmark without the harness; a failed set-up should stop it.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
@@ -15,7 +17,6 @@ use projdyn_codegen::generate_chain;
 use projdyn_codegen::parse::dh::chain_from_dh;
 use projdyn_tests::chains::random_robot;
 use projdyn_tests::workspace;
-use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
@@ -135,9 +136,9 @@ fn scaling() {
     }
 }
 
-/// Release build time of a crate holding one generated module (seconds),
-/// measured on a rebuild of that crate alone, its dependencies already built.
-fn compile_time(label: &str, source: &str) -> f64 {
+/// The scratch crate `label` under `target/compile-time/` holding one
+/// generated module, `arm`, and the command that builds it in release.
+fn scratch_crate(label: &str, source: &str) -> (std::path::PathBuf, Command) {
     let root = workspace();
     let dir = root.join("target/compile-time").join(label);
     std::fs::create_dir_all(dir.join("src")).unwrap();
@@ -147,23 +148,42 @@ fn compile_time(label: &str, source: &str) -> f64 {
     );
     std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
     std::fs::write(dir.join("src/arm.rs"), source).unwrap();
-    let lib = "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n";
-    let build = |dir: &Path| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(cargo)
-            .args(["build", "--release", "--quiet", "--offline"])
-            .env("CARGO_TARGET_DIR", root.join("target/compile-time/target"))
-            .current_dir(dir)
-            .status()
-            .unwrap();
-        assert!(status.success(), "building {label} failed");
-    };
-    std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
-    build(&dir); // dependencies
-    std::fs::write(dir.join("src/lib.rs"), format!("{lib}// rebuild\n")).unwrap();
+    std::fs::write(dir.join("src/lib.rs"), SCRATCH_LIB).unwrap();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut build = Command::new(cargo);
+    build
+        .args(["build", "--release", "--quiet", "--offline"])
+        .env("CARGO_TARGET_DIR", root.join("target/compile-time/target"))
+        .current_dir(&dir);
+    (dir, build)
+}
+
+const SCRATCH_LIB: &str =
+    "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n";
+
+/// Release build time of a crate holding one generated module (seconds),
+/// measured on a rebuild of that crate alone, its dependencies already built.
+fn compile_time(label: &str, source: &str) -> f64 {
+    let (dir, mut build) = scratch_crate(label, source);
+    let mut run = || assert!(build.status().unwrap().success(), "building {label} failed");
+    run(); // dependencies
+    std::fs::write(dir.join("src/lib.rs"), format!("{SCRATCH_LIB}// rebuild\n")).unwrap();
     let start = Instant::now();
-    build(&dir);
+    run();
     start.elapsed().as_secs_f64()
+}
+
+/// The chains of 2 to 12 joints, each built in release in its scratch
+/// crate `chain_<n>` for `tests/benches/code_size.py --chains`, which
+/// reads each function's machine code from the rlibs.
+fn scratch_chains() {
+    for n in 2..=12 {
+        let source = generate_chain(chain(n)).unwrap().source;
+        let label = format!("chain_{n}");
+        let (_, mut build) = scratch_crate(&label, &source);
+        assert!(build.status().unwrap().success(), "building {label} failed");
+        println!("{label}");
+    }
 }
 
 fn compile_times() {
@@ -190,6 +210,9 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--one") {
         return one(args[i + 1].parse().unwrap());
+    }
+    if args.iter().any(|a| a == "--chains") {
+        return scratch_chains();
     }
     scaling();
     compile_times();

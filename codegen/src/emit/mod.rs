@@ -22,12 +22,14 @@
 //! version the crate uses).
 //!
 //! A function whose body has multiply-adds or sines is two items: the body,
-//! `name_body<const F: bool>`, always inlined, and the public `name`, one
-//! call of `dispatch` (`projdyn::fma`), which runs the body on the CPU path of
-//! this process (compiled for AVX2 and FMA where the CPU has them). A body
-//! of thousands of operations (the derivatives of the dynamics) is instead a
-//! `Body` type run by `run` (both `projdyn::fma`), whose static call
-//! LLVM inlines into the AVX2 and FMA copy however long it is. The
+//! a `Body` type (`NameBody`, generic over the CPU path `F`), and the public
+//! `name`, one call of `run` (both `projdyn::fma`), which runs the body on
+//! the CPU path of this process (compiled for AVX2 and FMA where the CPU has
+//! them). The body's static `#[inline(always)]` call is inlined into the
+//! AVX2 and FMA copy however long it is; a closure (which cannot be marked
+//! so) LLVM leaves out of line once it is long, compiled without FMA, where
+//! every fused step becomes a software routine: the derivatives of the
+//! Panda, and the regressors of random chains from 9 joints on, did. The
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it.
 
@@ -64,12 +66,6 @@ struct FunctionSpec {
     /// Nodes to compute before the rest (with what they need), so that a
     /// latency-bound chain starts early; the rest follow in graph order.
     first: Vec<Id>,
-    /// Whether the body is long enough (thousands of operations) to be
-    /// emitted as a `Body` type (`projdyn::fma`) rather than in a closure:
-    /// LLVM leaves a closure that long out of line, compiled without FMA,
-    /// where every fused step becomes a software routine (the Panda's
-    /// derivatives ran 3x slower fused than plain that way).
-    long: bool,
 }
 
 impl FunctionSpec {
@@ -84,7 +80,6 @@ impl FunctionSpec {
             outputs,
             shape,
             first: vec![],
-            long: false,
         }
     }
 
@@ -138,12 +133,6 @@ impl FunctionSpec {
         } else {
             self
         }
-    }
-
-    /// Emits the body as a `Body` type for its length.
-    fn long(mut self) -> Self {
-        self.long = true;
-        self
     }
 
     /// The trait whose method of the same name calls it.
@@ -238,7 +227,6 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                 Function::InverseDynamicsDerivatives => {
                     let tangents = lanes.and_then(|l| l.inverse.as_ref());
                     spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &[])
-                        .long()
                 }
                 // The factorisation is a chain of dependent divisions: started
                 // first, the derivatives' independent arithmetic overlaps it
@@ -247,7 +235,6 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
                     let inverse = Function::MassMatrixInverse.outputs(derivation)?;
                     let tangents = lanes.and_then(|l| l.forward.as_ref());
                     spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &inverse)
-                        .long()
                         .first(inverse)
                 }
                 _ => spec,
@@ -322,10 +309,15 @@ fn function_tokens(
     Ok((tokens, counts))
 }
 
-/// A long body as a `projdyn::fma::Body` type, run by `projdyn::fma::run`:
-/// the same CPU choice as `dispatch`, the body inlined into its AVX2 and FMA
-/// copy however long it is.
-fn long_function(docs: &TokenStream, signature: &Signature, block: &syn::Block) -> TokenStream {
+/// The public function, which runs the body on this process's CPU path
+/// through `projdyn::fma::run`, and the body as a `projdyn::fma::Body` type,
+/// generic over that path: inlined into its AVX2 and FMA copy however long
+/// it is (the module's doc).
+fn dispatched_function(
+    docs: &TokenStream,
+    signature: &Signature,
+    block: &syn::Block,
+) -> TokenStream {
     let (name, returns) = (signature.name(), &signature.spec.returns);
     let body_type = format_ident!("{}Body", names::type_name(signature.spec.name));
     let body_doc = format!(
@@ -425,42 +417,6 @@ fn plain_function(docs: &TokenStream, signature: &Signature, block: &syn::Block)
         #allow
         #[must_use]
         pub fn #name(#(#parameters),*) -> #returns #block
-    }
-}
-
-/// The public function, which runs the body on this process's CPU path
-/// through `projdyn::fma::dispatch`, and the body, generic over that path.
-fn dispatched_function(
-    docs: &TokenStream,
-    signature: &Signature,
-    block: &syn::Block,
-) -> TokenStream {
-    let (name, returns) = (signature.name(), &signature.spec.returns);
-    let body_name = format_ident!("{}_body", signature.spec.name);
-    let body_doc = format!(
-        " The body of [`{}`], its multiply-adds fused when `F`.",
-        signature.spec.name
-    );
-    let (parameters, inner) = (signature.parameters(false), signature.parameters(true));
-    let arguments = signature.arguments();
-    let allow = allow_literals();
-    if signature.spec.long {
-        return long_function(docs, signature, block);
-    }
-    quote! {
-        #docs
-        #[must_use]
-        pub fn #name(#(#parameters),*) -> #returns {
-            projdyn::generated::dispatch(
-                || #body_name::<false>(#(#arguments),*),
-                || #body_name::<true>(#(#arguments),*),
-            )
-        }
-
-        #[doc = #body_doc]
-        #allow
-        #[inline(always)]
-        fn #body_name<const F: bool>(#(#inner),*) -> #returns #block
     }
 }
 

@@ -55,9 +55,9 @@ pub fn mul_add<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
 /// Runs a generated function's body on this process's CPU path: `fused_body`
 /// (the body with `F = true`) compiled for AVX2 and FMA when [`fused`] says
 /// this CPU has them and the build does not target FMA already; else the
-/// body of [`FUSED`]'s path. The one place the generated code's CPU choice,
-/// and its one `unsafe` call, live: each generated function is
-/// `dispatch(|| body::<false>(q), || body::<true>(q))`.
+/// body of [`FUSED`]'s path: `dispatch(|| body::<false>(q), || body::<true>(q))`.
+/// Generated code takes [`run`] instead, whose body is inlined into the
+/// AVX2 and FMA copy however long it is (a long closure is not).
 ///
 /// ```
 /// use projdyn::fma::{dispatch, mul_add};
@@ -82,11 +82,12 @@ pub fn dispatch<T>(plain: impl FnOnce() -> T, fused_body: impl FnOnce() -> T) ->
 }
 
 /// A generated function's body as a type: `run::<F>` is the body with its
-/// multiply-adds fused when `F`. What [`run`] takes where a closure would be
-/// too long for LLVM to inline into the AVX2 and FMA copy: a closure holding
-/// a body of thousands of operations is left out of line, compiled without
-/// FMA, and every fused step becomes a software routine; `Body::run`, a
-/// static `#[inline(always)]` call, is inlined there whatever its length.
+/// multiply-adds fused when `F`. What [`run`] takes, for every generated
+/// body, in place of a closure LLVM may not inline into the AVX2 and FMA
+/// copy: a closure holding a body of thousands of operations is left out
+/// of line, compiled without FMA, and every fused step becomes a call of
+/// libm's `fma`; `Body::run`, a static `#[inline(always)]` call, is inlined
+/// there whatever its length.
 pub trait Body<A> {
     /// What the body returns.
     type Output;

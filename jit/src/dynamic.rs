@@ -258,20 +258,18 @@ where
             &mut [[f64; N]],
         ) -> Result<(), projdyn::Error>;
         let form: Form<M, N> = match function {
-            Function::InverseDynamics => |m, a, b, c, out| m.inverse_dynamics_batch(a, b, c, out),
-            Function::ForwardDynamics => |m, a, b, c, out| m.forward_dynamics_batch(a, b, c, out),
+            Function::InverseDynamics => M::inverse_dynamics_batch,
+            Function::ForwardDynamics => M::forward_dynamics_batch,
             _ => return None,
         };
-        // The flat slices seen as states in place: no copy in or out.
+        // The flat slices seen as states in place: no copy in or out. The
+        // batch form checks that they hold as many states as each other.
         let [a, b, c] = match arguments {
             [a, b, c] => [a, b, c].map(|flat| flat.as_chunks::<N>()),
             _ => return None,
         };
         let (results, rest) = out.as_chunks_mut::<N>();
-        let whole = [a, b, c]
-            .iter()
-            .all(|(states, rest)| rest.is_empty() && states.len() == results.len());
-        if !whole || !rest.is_empty() {
+        if !rest.is_empty() || [a, b, c].iter().any(|(_, rest)| !rest.is_empty()) {
             return None;
         }
         form(&self.0, a.0, b.0, c.0, results).ok()?;

@@ -20,8 +20,24 @@
 //! | forward_dynamics_derivatives | q, qd, tau | 3 of n x n | forward_derivatives |
 //! | regressor, base_regressor, payload_regressor | q, qd, qdd | n x P, n x B, n x 10 | parameters |
 
+use crate::derive::derivatives::{OnLanes, Seed};
 use crate::derive::{Derivation, Stages};
 use crate::graph::Id;
+
+/// One entry of a function's result: a node's value, or one lane of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Entry {
+    /// The node.
+    pub node: Id,
+    /// The lane, for a node on lanes (a node on none is the same in all).
+    pub lane: Option<usize>,
+}
+
+impl From<Id> for Entry {
+    fn from(node: Id) -> Self {
+        Entry { node, lane: None }
+    }
+}
 
 /// One generated function.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -277,8 +293,15 @@ impl Function {
             | Function::InverseDynamics => stages.dynamics = true,
             Function::MassMatrixInverse | Function::ForwardDynamics => stages.forward = true,
             Function::JacobianDerivative => stages.jacobian_derivative = true,
-            Function::InverseDynamicsDerivatives => stages.inverse_derivatives = true,
-            Function::ForwardDynamicsDerivatives => stages.forward_derivatives = true,
+            // On lanes too: what `entries` takes where it is shorter.
+            Function::InverseDynamicsDerivatives => {
+                stages.inverse_derivatives = true;
+                stages.lanes = true;
+            }
+            Function::ForwardDynamicsDerivatives => {
+                stages.forward_derivatives = true;
+                stages.lanes = true;
+            }
             Function::Regressor | Function::BaseRegressor | Function::PayloadRegressor => {
                 stages.parameters = true
             }
@@ -395,6 +418,69 @@ impl Function {
     }
 }
 
+impl Function {
+    /// The entries of its result, in output order: its [`Function::outputs`],
+    /// or for the two derivative functions, where the derivation built them
+    /// on lanes and they take fewer instructions so, lanes of the tangent
+    /// programs ([`crate::derive::derivatives::on_lanes`]). `lane_cost`:
+    /// the instructions a back end spends on one operation on four lanes
+    /// (the emitter 1, one AVX instruction; Cranelift's 128-bit vectors 2).
+    /// On lanes at cost 1: every bundled robot but the planar 2R; at cost
+    /// 2: the Panda.
+    pub fn entries(self, derivation: &Derivation, lane_cost: usize) -> Option<Vec<Entry>> {
+        let outputs = self.outputs(derivation)?;
+        let n = derivation.inputs.q.len();
+        let lanes = derivation.outputs.lanes.as_ref();
+        let (tangents, rest) = match self {
+            Function::InverseDynamicsDerivatives => {
+                (lanes.and_then(|l| l.inverse.as_ref()), vec![])
+            }
+            Function::ForwardDynamicsDerivatives => (
+                lanes.and_then(|l| l.forward.as_ref()),
+                Function::MassMatrixInverse.outputs(derivation)?,
+            ),
+            _ => (None, vec![]),
+        };
+        let columns: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
+        let Some(tangents) = tangents else {
+            return Some(columns);
+        };
+        let on_lanes = lane_entries(tangents, n, &rest);
+        let cost = |entries: &[Entry]| {
+            let nodes: Vec<Id> = entries.iter().map(|e| e.node).collect();
+            let (all, on_lanes) = derivation.graph.count_split(&nodes);
+            all.total() + lane_cost.saturating_sub(1) * on_lanes.total()
+        };
+        Some(if cost(&on_lanes) < cost(&columns) {
+            on_lanes
+        } else {
+            columns
+        })
+    }
+}
+
+/// The entries of a derivative function on lanes: the first `2 n n` (d / d q
+/// and d / d qd of `n` joints, column by column) lanes of `tangents`' groups
+/// (or 0, for a seed left out), then `rest`.
+fn lane_entries(tangents: &OnLanes, n: usize, rest: &[Id]) -> Vec<Entry> {
+    let mut entries = Vec::new();
+    for seed in [Seed::Q as fn(usize) -> Seed, Seed::Qd] {
+        for j in 0..n {
+            match tangents.lane_of(seed(j)) {
+                Some((group, lane)) => {
+                    entries.extend(tangents.groups[group].iter().map(|&node| Entry {
+                        node,
+                        lane: Some(lane),
+                    }))
+                }
+                None => entries.extend((0..n).map(|_| Entry::from(tangents.zero))),
+            }
+        }
+    }
+    entries.extend(rest.iter().copied().map(Entry::from));
+    entries
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -405,6 +491,32 @@ mod tests {
             assert_eq!(Function::from_name(f.name()), Some(f));
         }
         assert_eq!(Function::from_name("rnea"), None);
+    }
+
+    /// Lanes where they save instructions at the back end's cost of an
+    /// operation on them: the Panda's 14 seeds at cost 1 and 2, the PUMA
+    /// 560's at cost 1 only (at 2 its columns are shorter).
+    #[test]
+    fn the_derivatives_take_lanes_where_they_are_shorter_at_the_given_cost() {
+        for (robot, at_two) in [("panda", true), ("puma560", false)] {
+            let path = format!("{}/../robots/{robot}.yaml", env!("CARGO_MANIFEST_DIR"));
+            let chain = crate::parse::load_chain(std::path::Path::new(&path), robot, None)
+                .map(|loaded| loaded.chain)
+                .unwrap();
+            let derivation = crate::derive::derive(&chain);
+            for function in [
+                Function::InverseDynamicsDerivatives,
+                Function::ForwardDynamicsDerivatives,
+            ] {
+                let on_lanes = |cost| {
+                    let entries = function.entries(&derivation, cost).unwrap();
+                    assert_eq!(entries.len(), function.outputs(&derivation).unwrap().len());
+                    entries.iter().any(|e| e.lane.is_some())
+                };
+                assert!(on_lanes(1), "{robot} {}", function.name());
+                assert_eq!(on_lanes(2), at_two, "{robot} {}", function.name());
+            }
+        }
     }
 
     #[test]

@@ -109,7 +109,9 @@ pub fn compile(
         .as_ref()
         .map_or((0, 0), |p| (p.standard.len(), p.base.columns.len()));
     for &function in functions {
-        let Some(outputs) = function.outputs(derivation) else {
+        // Two passes of two lanes each: an operation on four lanes is two
+        // instructions (`lower`).
+        let Some(outputs) = function.entries(derivation, 2) else {
             continue;
         };
         let fail = |e: &dyn std::fmt::Display| Error::Compile {

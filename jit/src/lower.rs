@@ -18,8 +18,23 @@
 //!              path first while few values are live, else what frees one
 //!   x y + c    one fused multiply-add where the host has FMA and the product
 //!              feeds only that sum, the emitter's own rule
-//!   outputs    each result entry stored in the order `Function::outputs` gives
+//!   outputs    each result entry stored in the order `Function::entries` gives
+//!   lanes      a node that depends on a lane seed (the derivatives' tangent
+//!              programs, `derivatives::on_lanes`) has four lanes; the body
+//!              runs twice, for lanes (0, 1) and then (2, 3), each node on
+//!              lanes one f64x2 instruction, a scalar operand splat; an
+//!              entry takes its lane out
 //! ```
+//!
+//! The lanes are the generated code's `projdyn::lanes::Lanes`, at half the
+//! width (Cranelift's x86-64 vectors are 128-bit): the same operations, so
+//! the two agree to the last fused multiply-add. The scalars the lanes read
+//! are stored once, in both lanes of a pair, and loaded where read, so the
+//! second pass computes none of them again. On the Panda's d tau, one pass
+//! of two vectors a value made 2,251 spill moves; the two passes so, 1,189.
+//! An operation on lanes costs two instructions here, so a function takes
+//! them only where that is still fewer than the columns
+//! (`Function::entries` at cost 2): the Panda, not the PUMA 560.
 
 use crate::schedule::schedule;
 use crate::trig::{sin_cos_all, Constants, Slots};
@@ -28,6 +43,7 @@ use cranelift_codegen::ir::{
     Value,
 };
 use cranelift_frontend::FunctionBuilder;
+use projdyn_codegen::functions::Entry;
 use projdyn_codegen::graph::{Graph, Id, Node, SymbolSource};
 use std::collections::HashMap;
 
@@ -35,8 +51,8 @@ use std::collections::HashMap;
 pub struct Lowering<'a> {
     /// The shared graph.
     pub graph: &'a Graph,
-    /// The function's result nodes, in output order.
-    pub outputs: &'a [Id],
+    /// The function's result entries, in output order.
+    pub outputs: &'a [Entry],
     /// Its argument vectors, in order (`q`, `qd`, ...).
     pub arguments: &'a [&'static str],
     /// Entries of each part of the result, in output order.
@@ -73,24 +89,37 @@ pub struct Lowered {
     pub fused: usize,
     /// Distinct angles whose sine and cosine the function takes.
     pub angles: usize,
+    /// Nodes computed on lanes, two vector instructions each (counted once
+    /// in `instructions`).
+    pub on_lanes: usize,
 }
 
-/// The function's constant table, as the inline trig reads it: each
-/// coefficient twice, loaded as one f64x2.
+/// The function's constant table, as vector code reads it (the inline
+/// trig, the lanes): pairs of numbers, each loaded as one f64x2.
 struct Pool<'a> {
     table: &'a mut Vec<f64>,
-    /// Each pair's offset in the table, by the coefficient's bits.
-    index: &'a mut HashMap<u64, usize>,
+    /// Each pair's offset in the table, by its numbers' bits.
+    index: &'a mut HashMap<[u64; 2], usize>,
     base: Value,
 }
 
 impl Constants for Pool<'_> {
     fn splat(&mut self, builder: &mut FunctionBuilder, c: f64) -> Value {
+        self.pair(builder, [c, c])
+    }
+}
+
+impl Pool<'_> {
+    /// The vector (a, b), loaded from the table.
+    fn pair(&mut self, builder: &mut FunctionBuilder, [a, b]: [f64; 2]) -> Value {
         let table = &mut *self.table;
-        let at = *self.index.entry(c.to_bits()).or_insert_with(|| {
-            table.extend([c, c]);
-            table.len() - 2
-        });
+        let at = *self
+            .index
+            .entry([a.to_bits(), b.to_bits()])
+            .or_insert_with(|| {
+                table.extend([a, b]);
+                table.len() - 2
+            });
         // Not `aligned`: the table is 8-byte aligned, and AVX's memory
         // operands need no more.
         let flags = MemFlagsData::new().with_notrap().with_readonly();
@@ -109,11 +138,23 @@ struct State<'a, 'b> {
     /// Each literal's slot in the constant table.
     constant_slots: &'a mut Vec<f64>,
     constant_index: HashMap<u64, usize>,
-    /// Each coefficient pair's slot (the inline trig's), apart from the scalars'.
-    pair_index: HashMap<u64, usize>,
+    /// Each pair's slot (the inline trig's, the lanes'), apart from the scalars'.
+    pair_index: HashMap<[u64; 2], usize>,
     values: Vec<Option<Value>>,
-    /// Where each sine and cosine lies after the batched call: its slot and offset.
-    trig_slots: HashMap<Id, (cranelift_codegen::ir::StackSlot, i32)>,
+    /// Which nodes are on lanes ([`Graph::on_lanes`]).
+    on_lanes: Vec<bool>,
+    /// The pass: 0 for lanes (0, 1), 1 for lanes (2, 3).
+    half: usize,
+    /// A node on lanes: its value in this pass's two lanes.
+    lanes: Vec<Option<Value>>,
+    /// A scalar the lanes read: its offset from `memory_base`, where it is
+    /// stored in both lanes of a pair once computed and loaded at each use.
+    memory: Vec<Option<i32>>,
+    memory_base: Option<Value>,
+    /// Whether a node of `memory` is stored there yet.
+    in_memory: Vec<bool>,
+    /// Where each sine and cosine lies: its slot's address and its offset.
+    trig_slots: HashMap<Id, (Value, i32)>,
     uses: Vec<usize>,
     lowered: Lowered,
 }
@@ -132,7 +173,8 @@ pub fn lower(
     builder.seal_block(block);
     let params = builder.block_params(block).to_vec();
     let (arguments, parts, constants) = ([params[0], params[1], params[2]], params[3], params[4]);
-    let reachable = graph.reachable(lowering.outputs);
+    let nodes: Vec<Id> = lowering.outputs.iter().map(|e| e.node).collect();
+    let reachable = graph.reachable(&nodes);
     let mut uses = vec![0usize; graph.nodes().len()];
     for (index, node) in graph.nodes().iter().enumerate() {
         if reachable[index] {
@@ -141,7 +183,7 @@ pub fn lower(
             }
         }
     }
-    for output in lowering.outputs {
+    for output in &nodes {
         uses[output.index()] += 1;
     }
     let mut constant_slots = Vec::new();
@@ -154,11 +196,18 @@ pub fn lower(
         constant_index: HashMap::new(),
         pair_index: HashMap::new(),
         values: vec![None; graph.nodes().len()],
+        on_lanes: graph.on_lanes(),
+        half: 0,
+        lanes: vec![None; graph.nodes().len()],
+        memory: vec![None; graph.nodes().len()],
+        memory_base: None,
+        in_memory: vec![false; graph.nodes().len()],
         trig_slots: HashMap::new(),
         uses,
         lowered: Lowered::default(),
     };
     state.trig(&reachable, sin_cos);
+    state.place_in_memory(&reachable);
     // Each output's place: its part's pointer and its offset there.
     let flags = MemFlagsData::trusted().with_readonly();
     let mut places = Vec::with_capacity(lowering.outputs.len());
@@ -170,15 +219,21 @@ pub fn lower(
         places.extend((0..length).map(|k| (part, (8 * k) as i32)));
     }
     let mut destinations: HashMap<Id, Vec<usize>> = HashMap::new();
-    for (k, &id) in lowering.outputs.iter().enumerate().take(places.len()) {
-        destinations.entry(id).or_default().push(k);
+    for (k, entry) in lowering.outputs.iter().enumerate().take(places.len()) {
+        destinations.entry(entry.node).or_default().push(k);
     }
     let mut stored = vec![false; places.len()];
-    let store = |state: &mut State, (part, offset): (Value, i32), value: Value| {
+    let store = |state: &mut State, stored: &mut [bool], k: usize| {
+        if stored[k] || !state.in_this_pass(lowering.outputs[k]) {
+            return;
+        }
+        let (part, offset) = places[k];
+        let value = state.entry(lowering.outputs[k]);
         state
             .builder
             .ins()
             .store(MemFlagsData::trusted(), value, part, offset);
+        stored[k] = true;
     };
     // An output is stored as soon as it is computed: held to the end, the
     // many entries of M or of a regressor would all be spilled.
@@ -187,19 +242,40 @@ pub fn lower(
         .map(|i| Id(i as u32))
         .filter(|&id| !state.deferred(id) && !state.is_leaf(id))
         .collect();
-    let order = schedule(state.lowering.graph, &units, |id| state.is_leaf(id));
-    for id in order {
-        let value = state.value(id);
-        for &k in destinations.get(&id).map_or(&[][..], Vec::as_slice) {
-            store(&mut state, places[k], value);
-            stored[k] = true;
+    let order = schedule(
+        state.lowering.graph,
+        &units,
+        |id| state.is_leaf(id),
+        |id| {
+            if state.memory[id.index()].is_some() {
+                0
+            } else if state.on_lanes[id.index()] {
+                2
+            } else {
+                1
+            }
+        },
+    );
+    let passes = if (0..reachable.len()).any(|i| reachable[i] && state.on_lanes[i]) {
+        2
+    } else {
+        1
+    };
+    for half in 0..passes {
+        state.begin_pass(half);
+        for &id in &order {
+            // The second pass computes the lanes, and the scalars they read
+            // again, as they read them.
+            if half == 0 || state.on_lanes[id.index()] {
+                state.compute(id);
+                for &k in destinations.get(&id).map_or(&[][..], Vec::as_slice) {
+                    store(&mut state, &mut stored, k);
+                }
+            }
         }
-    }
-    // The outputs that are literals, arguments, sines or cosines.
-    for (k, &id) in lowering.outputs.iter().enumerate().take(places.len()) {
-        if !stored[k] {
-            let value = state.value(id);
-            store(&mut state, places[k], value);
+        // The outputs that are literals, arguments, sines or cosines.
+        for k in 0..places.len() {
+            store(&mut state, &mut stored, k);
         }
     }
     let lowered = state.lowered;
@@ -219,11 +295,53 @@ impl State<'_, '_> {
     /// The factors of `id` if it is a product that fuses into its user.
     fn product(&self, id: Id) -> Option<(Id, Id)> {
         match self.lowering.graph.node(id) {
-            Node::Mul(x, y) if self.deferred(id) && self.values[id.index()].is_none() => {
+            Node::Mul(x, y)
+                if self.deferred(id)
+                    && self.values[id.index()].is_none()
+                    && self.lanes[id.index()].is_none() =>
+            {
                 Some((x, y))
             }
             _ => None,
         }
+    }
+
+    /// Starts pass `half`: every value of the pass before is dropped, so
+    /// none stays live into this one (the scalars are computed again).
+    fn begin_pass(&mut self, half: usize) {
+        if half > 0 {
+            self.values.fill(None);
+            self.lanes.fill(None);
+        }
+        self.half = half;
+    }
+
+    /// Emits `id` (a unit of the schedule) on lanes or not, as it is.
+    fn compute(&mut self, id: Id) {
+        if self.on_lanes[id.index()] {
+            self.lane_value(id);
+        } else {
+            self.value(id);
+        }
+    }
+
+    /// Whether this pass stores `entry`: a lane of its two, or a scalar in the first.
+    fn in_this_pass(&self, entry: Entry) -> bool {
+        if self.on_lanes[entry.node.index()] {
+            entry.lane.unwrap_or(0) / 2 == self.half
+        } else {
+            self.half == 0
+        }
+    }
+
+    /// The value one result entry stores: its node's, or its lane of it.
+    fn entry(&mut self, entry: Entry) -> Value {
+        if !self.on_lanes[entry.node.index()] {
+            return self.value(entry.node);
+        }
+        let lanes = self.lane_value(entry.node);
+        let lane = entry.lane.unwrap_or(0) % 2;
+        self.builder.ins().extractlane(lanes, lane as u8)
     }
 
     /// Every angle's sine and cosine before the rest ([`crate::trig`]):
@@ -275,15 +393,19 @@ impl State<'_, '_> {
             &slots,
             slow,
         );
+        // Read through addresses, not as stack slots: a plain load folds
+        // into the instruction that reads it, a stack slot's does not.
+        let sines = self.builder.ins().stack_addr(types::I64, slots.sines, 0);
+        let cosines = self.builder.ins().stack_addr(types::I64, slots.cosines, 0);
         for (index, node) in graph.nodes().iter().enumerate() {
-            let (angle, slot) = match node {
-                Node::Sin(a) if reachable[index] => (*a, slots.sines),
-                Node::Cos(a) if reachable[index] => (*a, slots.cosines),
+            let (angle, base) = match node {
+                Node::Sin(a) if reachable[index] => (*a, sines),
+                Node::Cos(a) if reachable[index] => (*a, cosines),
                 _ => continue,
             };
             let k = angles.iter().position(|&a| a == angle).unwrap_or(0);
             self.trig_slots
-                .insert(Id(index as u32), (slot, (8 * k) as i32));
+                .insert(Id(index as u32), (base, (8 * k) as i32));
         }
     }
 
@@ -296,11 +418,9 @@ impl State<'_, '_> {
             Node::Const(bits) => return self.constant(bits),
             Node::Symbol(s) => return self.symbol(s as usize),
             Node::Sin(_) | Node::Cos(_) => {
-                if let Some(&(slot, offset)) = self.trig_slots.get(&id) {
-                    return self
-                        .builder
-                        .ins()
-                        .stack_load(types::I64, types::F64, slot, offset);
+                if let Some(&(base, offset)) = self.trig_slots.get(&id) {
+                    let flags = MemFlagsData::trusted();
+                    return self.builder.ins().load(types::F64, flags, base, offset);
                 }
             }
             _ => {}
@@ -308,9 +428,62 @@ impl State<'_, '_> {
         if let Some(value) = self.values[id.index()] {
             return value;
         }
+        if let (Some(offset), Some(base)) = (self.memory[id.index()], self.memory_base) {
+            let flags = MemFlagsData::trusted();
+            if !self.in_memory[id.index()] {
+                let value = self.emit(id);
+                let both = self.builder.ins().splat(types::F64X2, value);
+                self.builder.ins().store(flags, both, base, offset);
+                self.in_memory[id.index()] = true;
+                return value;
+            }
+            return self.builder.ins().load(types::F64, flags, base, offset);
+        }
         let value = self.emit(id);
         self.values[id.index()] = Some(value);
         value
+    }
+
+    /// Gives every computed scalar that a node on lanes reads (directly, or
+    /// through a product fused into it) a place in memory: held in
+    /// registers, the values the tangents read were spilled nearly all,
+    /// in 16-byte slots with separate reloads; stored once and loaded where
+    /// read, each load folds into its user.
+    fn place_in_memory(&mut self, reachable: &[bool]) {
+        let graph = self.lowering.graph;
+        let mut read = vec![false; graph.nodes().len()];
+        for (index, node) in graph.nodes().iter().enumerate() {
+            if !(reachable[index] && self.on_lanes[index]) {
+                continue;
+            }
+            for child in node.children() {
+                if self.on_lanes[child.index()] {
+                    continue;
+                }
+                if self.deferred(child) {
+                    graph
+                        .node(child)
+                        .children()
+                        .for_each(|c| read[c.index()] = true);
+                } else {
+                    read[child.index()] = true;
+                }
+            }
+        }
+        let mut count = 0;
+        for (index, &read) in read.iter().enumerate() {
+            let id = Id(index as u32);
+            if read && !self.is_leaf(id) && !self.deferred(id) && !self.on_lanes[index] {
+                self.memory[index] = Some(16 * count);
+                count += 1;
+            }
+        }
+        if count > 0 {
+            let bytes = 16 * count as u32;
+            let data = StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 4);
+            let slot = self.builder.create_sized_stack_slot(data);
+            self.memory_base = Some(self.builder.ins().stack_addr(types::I64, slot, 0));
+        }
     }
 
     /// The values of an instruction's operands, the computed ones first and
@@ -322,11 +495,26 @@ impl State<'_, '_> {
         // Computed values are kept (`value` emits each once); leaves are
         // loaded at each call, so here, last.
         for &id in &ids {
-            if !self.is_leaf(id) {
+            if !self.loaded(id) {
                 self.value(id);
             }
         }
         ids.map(|id| self.value(id))
+    }
+
+    /// The operands of a commutative operation, a loaded one second: x86
+    /// folds only an instruction's second operand from memory.
+    fn loaded_last(&self, a: Id, b: Id) -> [Id; 2] {
+        if self.loaded(a) && !self.loaded(b) {
+            [b, a]
+        } else {
+            [a, b]
+        }
+    }
+
+    /// Whether a use of `id` loads it: a leaf, or a value stored in memory.
+    fn loaded(&self, id: Id) -> bool {
+        self.is_leaf(id) || self.in_memory[id.index()]
     }
 
     /// Whether `id`'s value is loaded at each use (a literal, an argument, a sine or cosine).
@@ -362,7 +550,7 @@ impl State<'_, '_> {
                 (Some((x, y)), _) => self.fma(x, y, false, a, false),
                 (None, Some((x, y))) => self.fma(x, y, false, b, false),
                 (None, None) => {
-                    let [a, b] = self.values_of([a, b]);
+                    let [a, b] = self.values_of(self.loaded_last(a, b));
                     self.builder.ins().fadd(a, b)
                 }
             },
@@ -375,7 +563,7 @@ impl State<'_, '_> {
                 }
             },
             Node::Mul(a, b) => {
-                let [a, b] = self.values_of([a, b]);
+                let [a, b] = self.values_of(self.loaded_last(a, b));
                 self.builder.ins().fmul(a, b)
             }
             Node::Div(a, b) => {
@@ -417,6 +605,154 @@ impl State<'_, '_> {
             c = self.builder.ins().fneg(c);
         }
         self.builder.ins().fma(x, y, c)
+    }
+
+    /// The vector (a, b) from the constant table.
+    fn pair(&mut self, numbers: [f64; 2]) -> Value {
+        let mut pool = Pool {
+            table: &mut *self.constant_slots,
+            index: &mut self.pair_index,
+            base: self.constants,
+        };
+        pool.pair(self.builder, numbers)
+    }
+
+    /// This pass's two lanes of `id`, emitting it on first use; a node on
+    /// none is the same in every lane ([`State::splat`]).
+    fn lane_value(&mut self, id: Id) -> Value {
+        if !self.on_lanes[id.index()] {
+            return self.splat(id);
+        }
+        if let Node::Symbol(s) = self.lowering.graph.node(id) {
+            return self.seed(s as usize);
+        }
+        if let Some(value) = self.lanes[id.index()] {
+            return value;
+        }
+        self.lowered.instructions += 1;
+        self.lowered.on_lanes += 1;
+        let value = self.emit_lanes(id);
+        self.lanes[id.index()] = Some(value);
+        value
+    }
+
+    /// A lane seed's two lanes of this pass: 1 in its lane, 0 in the
+    /// others, from the constant table.
+    fn seed(&mut self, s: usize) -> Value {
+        let lane = match self.lowering.graph.symbols()[s].source {
+            SymbolSource::Lane { lane } => lane,
+            _ => usize::MAX,
+        };
+        let at = |k: usize| if lane == 2 * self.half + k { 1.0 } else { 0.0 };
+        self.pair([at(0), at(1)])
+    }
+
+    /// A scalar node in both lanes of a vector: a literal from the
+    /// constant table, anything else splat where it is read.
+    fn splat(&mut self, id: Id) -> Value {
+        if let Node::Const(bits) = self.lowering.graph.node(id) {
+            let c = f64::from_bits(bits);
+            return self.pair([c, c]);
+        }
+        if let (true, Some(offset), Some(base)) = (
+            self.in_memory[id.index()],
+            self.memory[id.index()],
+            self.memory_base,
+        ) {
+            let flags = MemFlagsData::trusted();
+            return self.builder.ins().load(types::F64X2, flags, base, offset);
+        }
+        let value = self.value(id);
+        self.builder.ins().splat(types::F64X2, value)
+    }
+
+    /// [`State::values_of`] on lanes: the computed operands first.
+    fn lane_values_of<const K: usize>(&mut self, ids: [Id; K]) -> [Value; K] {
+        for &id in &ids {
+            if !self.loaded(id) {
+                self.lane_value(id);
+            }
+        }
+        ids.map(|id| self.lane_value(id))
+    }
+
+    /// A node on lanes as one vector instruction.
+    fn emit_lanes(&mut self, id: Id) -> Value {
+        let graph = self.lowering.graph;
+        match graph.node(id) {
+            Node::Add(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => self.lane_fma(x, y, false, a, false),
+                (None, Some((x, y))) => self.lane_fma(x, y, false, b, false),
+                (None, None) => {
+                    let [a, b] = self.lane_values_of(self.loaded_last(a, b));
+                    self.builder.ins().fadd(a, b)
+                }
+            },
+            Node::Sub(a, b) => match (self.product(b), self.product(a)) {
+                (Some((x, y)), _) => self.lane_fma(x, y, true, a, false),
+                (None, Some((x, y))) => self.lane_fma(x, y, false, b, true),
+                (None, None) => {
+                    let [a, b] = self.lane_values_of([a, b]);
+                    self.builder.ins().fsub(a, b)
+                }
+            },
+            Node::Mul(a, b) => {
+                let [a, b] = self.lane_values_of(self.loaded_last(a, b));
+                self.builder.ins().fmul(a, b)
+            }
+            Node::Div(a, b) => {
+                let [a, b] = self.lane_values_of([a, b]);
+                self.builder.ins().fdiv(a, b)
+            }
+            Node::Neg(a) => {
+                let a = self.lane_value(a);
+                self.builder.ins().fneg(a)
+            }
+            Node::Sign(a) => {
+                let a = self.lane_value(a);
+                self.lane_sign(a)
+            }
+            // Literals, arguments, sines and cosines depend on no seed, and
+            // a seed is loaded (`lane_value`).
+            Node::Const(_) | Node::Symbol(_) | Node::Sin(_) | Node::Cos(_) => {
+                self.pair([f64::NAN, f64::NAN])
+            }
+        }
+    }
+
+    /// [`State::fma`] on lanes.
+    fn lane_fma(&mut self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> Value {
+        self.lowered.fused += 1;
+        let [mut x, y, mut c] = self.lane_values_of([x, y, c]);
+        if negate_x {
+            x = self.builder.ins().fneg(x);
+        }
+        if negate_c {
+            c = self.builder.ins().fneg(c);
+        }
+        self.builder.ins().fma(x, y, c)
+    }
+
+    /// [`State::sign`] of each of two lanes.
+    fn lane_sign(&mut self, x: Value) -> Value {
+        use cranelift_codegen::ir::condcodes::FloatCC;
+        let zero = self.pair([0.0, 0.0]);
+        let one = self.pair([1.0, 1.0]);
+        let minus_one = self.pair([-1.0, -1.0]);
+        let at_zero = self.builder.ins().fmul(x, zero);
+        // A compare gives integer lanes of all ones or zeros; as f64 lanes,
+        // the mask bitselect takes.
+        let mask = |state: &mut Self, cc: FloatCC| {
+            let bits = state.builder.ins().fcmp(cc, x, zero);
+            state
+                .builder
+                .ins()
+                .bitcast(types::F64X2, MemFlagsData::new(), bits)
+        };
+        let below = mask(self, FloatCC::LessThan);
+        let low = self.builder.ins().bitselect(below, minus_one, at_zero);
+        let above = mask(self, FloatCC::GreaterThan);
+        self.builder.ins().bitselect(above, one, low)
     }
 
     fn symbol(&mut self, s: usize) -> Value {

@@ -8,7 +8,8 @@
 //!           at each use) nor a product computed inside its one user
 //! height    its latency plus the tallest of its users': the path to the end
 //! ready     every unit it reads through is scheduled
-//! live      scheduled units some unscheduled unit still reads
+//! live      registers held by scheduled units some unscheduled unit still
+//!           reads (a unit on lanes holds two)
 //! pick      live < LIVE_LIMIT: the ready unit of greatest height (start the
 //!           long chains early, so they overlap);
 //!           else the one that frees the most live values (no spills)
@@ -39,7 +40,12 @@ fn latency(node: Node) -> u64 {
 /// `units` (in graph order: children first) reordered for emission; every
 /// unit still comes after the units it reads, through the nodes that are
 /// neither units nor leaves (`is_leaf`).
-pub fn schedule(graph: &Graph, units: &[Id], is_leaf: impl Fn(Id) -> bool) -> Vec<Id> {
+pub fn schedule(
+    graph: &Graph,
+    units: &[Id],
+    is_leaf: impl Fn(Id) -> bool,
+    registers: impl Fn(Id) -> usize,
+) -> Vec<Id> {
     let mut position = vec![usize::MAX; graph.nodes().len()];
     for (k, unit) in units.iter().enumerate() {
         position[unit.index()] = k;
@@ -92,11 +98,11 @@ pub fn schedule(graph: &Graph, units: &[Id], is_leaf: impl Fn(Id) -> bool) -> Ve
         for &r in &reads[k] {
             unread[r] -= 1;
             if unread[r] == 0 {
-                live = live.saturating_sub(1);
+                live = live.saturating_sub(registers(units[r]));
             }
         }
         if !readers[k].is_empty() {
-            live += 1;
+            live += registers(units[k]);
         }
         for &reader in &readers[k] {
             waiting[reader] -= 1;
@@ -143,7 +149,7 @@ mod tests {
             last.push(n);
         }
         units.sort_unstable_by_key(|u| u.index());
-        let order = schedule(&g, &units, |id| id == x || id == y);
+        let order = schedule(&g, &units, |id| id == x || id == y, |_| 1);
         assert_eq!(order.len(), units.len());
         let mut done = std::collections::HashSet::new();
         for id in &order {

@@ -113,8 +113,9 @@ pub struct Stages {
     /// The regressors and the standard and base parameters.
     pub parameters: bool,
     /// The derivative stages built also as tangent programs on lanes
-    /// ([`derivatives::on_lanes`]): what a generated module emits. Loaded
-    /// models compile the per-coordinate columns.
+    /// ([`derivatives::on_lanes`]): what a generated module emits and a
+    /// loaded model compiles, where shorter than the per-coordinate columns
+    /// (`functions::Function::entries`).
     pub lanes: bool,
 }
 

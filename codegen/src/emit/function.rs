@@ -18,6 +18,7 @@
 //! same value in every lane. An [`Entry`] of the result may pick one lane.
 
 use super::contract;
+use crate::functions::Entry;
 use crate::graph::{Graph, Id, Node, SymbolSource};
 use std::cell::{Cell, RefCell};
 use std::collections::{HashMap, HashSet};
@@ -113,21 +114,6 @@ impl Shape {
                 format!("{path} {{ {} }}", parts.join(", "))
             }
         }
-    }
-}
-
-/// One entry of a function's result: a node's value, or one lane of it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Entry {
-    /// The node.
-    pub node: Id,
-    /// The lane, for a node on lanes (a node on none is the same in all).
-    pub lane: Option<usize>,
-}
-
-impl From<Id> for Entry {
-    fn from(node: Id) -> Self {
-        Entry { node, lane: None }
     }
 }
 

@@ -39,12 +39,12 @@ pub mod function;
 pub mod names;
 
 use crate::chain::Chain;
-use crate::derive::derivatives::{OnLanes, Seed};
 use crate::derive::{Derivation, ParameterOutputs, Stages};
+use crate::functions::Entry;
 use crate::functions::{Function, Trait};
 use crate::graph::count::OpCounts;
 use crate::graph::Id;
-use function::{Entry, Shape};
+use function::Shape;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 use std::collections::HashSet;
@@ -89,50 +89,11 @@ impl FunctionSpec {
         self
     }
 
-    /// The result from entries, the first `2 n n` of them (d tau / d q and
-    /// d tau / d qd of `n` joints, column by column) lanes of `tangents`'
-    /// groups (or 0, for a seed left out), then `rest`.
-    fn on_lanes(mut self, tangents: &OnLanes, n: usize, rest: &[Id]) -> Self {
-        let mut entries = Vec::new();
-        for seed in [Seed::Q as fn(usize) -> Seed, Seed::Qd] {
-            for j in 0..n {
-                match tangents.lane_of(seed(j)) {
-                    Some((group, lane)) => {
-                        entries.extend(tangents.groups[group].iter().map(|&node| Entry {
-                            node,
-                            lane: Some(lane),
-                        }))
-                    }
-                    None => entries.extend((0..n).map(|_| Entry::from(tangents.zero))),
-                }
-            }
-        }
-        entries.extend(rest.iter().copied().map(Entry::from));
+    /// Its result from `entries` ([`Function::entries`]).
+    fn with_entries(mut self, entries: Vec<Entry>) -> Self {
         self.outputs = entries.iter().map(|e| e.node).collect();
         self.entries = entries;
         self
-    }
-
-    /// [`FunctionSpec::on_lanes`] where `tangents` take fewer operations
-    /// than the columns (an operation on lanes costs at least a scalar one):
-    /// every bundled robot but the planar 2R.
-    fn on_lanes_if_shorter(
-        self,
-        graph: &crate::graph::Graph,
-        tangents: Option<&OnLanes>,
-        n: usize,
-        rest: &[Id],
-    ) -> Self {
-        let Some(tangents) = tangents else {
-            return self;
-        };
-        let columns = graph.count(&self.outputs).total();
-        let on_lanes = self.clone().on_lanes(tangents, n, rest);
-        if graph.count(&on_lanes.outputs).total() < columns {
-            on_lanes
-        } else {
-            self
-        }
     }
 
     /// The trait whose method of the same name calls it.
@@ -221,21 +182,14 @@ fn function_specs(derivation: &Derivation) -> Vec<FunctionSpec> {
         .filter_map(|function| {
             let outputs = function.outputs(derivation)?;
             let (returns, shape) = rust_form(function, n);
-            let spec = FunctionSpec::new(function, outputs, returns, shape);
-            let lanes = derivation.outputs.lanes.as_ref();
+            let spec = FunctionSpec::new(function, outputs, returns, shape)
+                .with_entries(function.entries(derivation, 1)?);
             Some(match function {
-                Function::InverseDynamicsDerivatives => {
-                    let tangents = lanes.and_then(|l| l.inverse.as_ref());
-                    spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &[])
-                }
                 // The factorisation is a chain of dependent divisions: started
                 // first, the derivatives' independent arithmetic overlaps it
                 // (0.77 us against 1.19 us in graph order, on the Panda).
                 Function::ForwardDynamicsDerivatives => {
-                    let inverse = Function::MassMatrixInverse.outputs(derivation)?;
-                    let tangents = lanes.and_then(|l| l.forward.as_ref());
-                    spec.on_lanes_if_shorter(&derivation.graph, tangents, n, &inverse)
-                        .first(inverse)
+                    spec.first(Function::MassMatrixInverse.outputs(derivation)?)
                 }
                 _ => spec,
             })

@@ -6,7 +6,8 @@
 //!
 //! `cargo bench -p projdyn-jit --bench loaded --features chain-12` prints
 //! the tables of BENCHMARKS.md (without the feature, all but the 12-joint
-//! chain's speed table, whose generated module takes a minute to build).
+//! chain's speed table, whose generated module takes a minute to build),
+//! and the batch forms, loaded and generated, against their functions.
 
 // A failed set-up is a failed benchmark.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
@@ -194,6 +195,103 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
     }
 }
 
+/// A generated function of one state.
+type OneState<M, const N: usize> =
+    fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> SVector<f64, N>;
+
+/// A batch form's call: every state's arguments flat (state after state), the results out.
+type BatchCall<R> = fn(&R, Function, &[&[f64]], &mut [f64]);
+
+/// The batch forms, loaded and generated, against their functions one
+/// state a call through a function pointer: per state, the four
+/// alternating pass by pass, the fastest of [`BATCHES`] passes each.
+fn batches<M, const N: usize>(generated: M, file: &str)
+where
+    M: projdyn::batch::Batched<N> + projdyn::RobotModel<N>,
+{
+    let loaded = load(file);
+    let states = random_states(&generated, &loaded);
+    let flat = |f: fn(&State<N>) -> &SVector<f64, N>| -> Vec<[f64; N]> {
+        states.iter().map(|s| (*f(s)).into()).collect()
+    };
+    let (q, qd, qdd, tau) = (
+        flat(|s| &s.q),
+        flat(|s| &s.qd),
+        flat(|s| &s.qdd),
+        flat(|s| &s.tau),
+    );
+    println!(
+        "\n{}: batch forms, {STATES} states, per state, fastest of {BATCHES} passes\n",
+        generated.name()
+    );
+    println!("| function | loaded, one a call | loaded batch | x | generated, one a call | generated batch | x |");
+    println!("|---|---|---|---|---|---|---|");
+    let loaded_one: BatchCall<Robot> = |r, f, a, out| {
+        let n = N;
+        for s in 0..out.len() / n {
+            let state = [
+                &a[0][s * n..(s + 1) * n],
+                &a[1][s * n..(s + 1) * n],
+                &a[2][s * n..(s + 1) * n],
+            ];
+            r.evaluate(f, &state, &mut out[s * n..(s + 1) * n]).unwrap();
+        }
+    };
+    let loaded_batch: BatchCall<Robot> = |r, f, a, out| r.evaluate_batch(f, a, out).unwrap();
+    for (function, last) in [
+        (Function::InverseDynamics, &qdd),
+        (Function::ForwardDynamics, &tau),
+    ] {
+        let inverse = function == Function::InverseDynamics;
+        let arguments: [&[f64]; 3] = [q.as_flattened(), qd.as_flattened(), last.as_flattened()];
+        let mut out = vec![[0.0; N]; STATES];
+        let mut best = [f64::INFINITY; 4];
+        let per_state = |start: Instant| start.elapsed().as_nanos() as f64 / STATES as f64;
+        for _ in 0..BATCHES {
+            for (k, call) in [loaded_one, loaded_batch].into_iter().enumerate() {
+                let start = Instant::now();
+                black_box(call)(&loaded, function, &arguments, out.as_flattened_mut());
+                best[k] = best[k].min(per_state(start));
+            }
+            let one: OneState<M, N> = if inverse {
+                M::inverse_dynamics
+            } else {
+                M::forward_dynamics
+            };
+            let start = Instant::now();
+            let mut sum = 0.0;
+            for s in &states {
+                sum += black_box(one)(
+                    &generated,
+                    &s.q,
+                    &s.qd,
+                    if inverse { &s.qdd } else { &s.tau },
+                )[0];
+            }
+            black_box(sum);
+            best[2] = best[2].min(per_state(start));
+            let form = if inverse {
+                M::inverse_dynamics_batch
+            } else {
+                M::forward_dynamics_batch
+            };
+            let start = Instant::now();
+            black_box(form)(&generated, &q, &qd, last, &mut out).unwrap();
+            best[3] = best[3].min(per_state(start));
+        }
+        println!(
+            "| {} | {:.1} ns | {:.1} ns | {:.2} | {:.1} ns | {:.1} ns | {:.2} |",
+            function.name(),
+            best[0],
+            best[1],
+            best[0] / best[1],
+            best[2],
+            best[3],
+            best[2] / best[3]
+        );
+    }
+}
+
 /// `file` loaded with every function.
 fn load(file: &str) -> Robot {
     Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap()
@@ -298,6 +396,8 @@ fn main() {
     }
     compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
     compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
+    batches(projdyn_robots::panda::Panda, "robots/panda.yaml");
+    batches(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
     #[cfg(feature = "chain-12")]
     compare(chain_12::Chain12, "jit/benches/chain_12.yaml");
     load_times();

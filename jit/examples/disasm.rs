@@ -9,7 +9,11 @@ fn main() {
         .nth(1)
         .unwrap_or_else(|| "robots/panda.yaml".into());
     let robot = projdyn_jit::Robot::load(file.as_ref(), &file, &Default::default()).unwrap();
-    for (function, lowered, size) in &robot.compilation().functions {
+    let compilation = robot.compilation();
+    for (function, lowered, size) in &compilation.functions {
         println!("{}: {lowered:?}, {size} bytes", function.name());
+    }
+    for (function, lowered, size) in &compilation.batches {
+        println!("{}_batch: {lowered:?}, {size} bytes", function.name());
     }
 }

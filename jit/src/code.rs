@@ -5,8 +5,9 @@
 //!
 //! - every function compiled by [`crate::lower`] has the signature
 //!   `extern "C" fn(a0, a1, a2: *const f64, parts: *const *mut f64, constants: *const f64)`,
-//!   reads `dof` entries at each of its argument pointers, its constant
-//!   table, and writes each part's entries at that part's pointer;
+//!   reads `lanes * dof` entries at each of its argument pointers, its
+//!   constant table, and writes `lanes` times each part's entries at that
+//!   part's pointer (`lanes` 1, or 4 for a batch form);
 //!   [`Compiled::call`] checks the argument count, every argument's length
 //!   and every part's length against what it was lowered with, before the
 //!   call;
@@ -36,6 +37,7 @@ pub struct Compiled {
     arguments: usize,
     dof: usize,
     part_lengths: Vec<usize>,
+    lanes: usize,
 }
 
 /// One function declared in a module and defined by [`crate::lower::lower`].
@@ -53,6 +55,9 @@ pub struct Declared {
     pub dof: usize,
     /// Entries of each part of its result.
     pub part_lengths: Vec<usize>,
+    /// States a call: 1, or 4 for a batch form (its arguments and parts
+    /// lane by lane, `lower::Lowering::states`).
+    pub lanes: usize,
 }
 
 /// Finalizes `module`'s definitions and wraps each declared function.
@@ -78,6 +83,7 @@ pub fn finalize(
                 arguments: declared.arguments,
                 dof: declared.dof,
                 part_lengths: declared.part_lengths,
+                lanes: declared.lanes,
             };
             (declared.function, compiled)
         })
@@ -91,6 +97,11 @@ impl Compiled {
         &self.part_lengths
     }
 
+    /// States a call: 1, or 4 for a batch form.
+    pub fn lanes(&self) -> usize {
+        self.lanes
+    }
+
     /// Runs it on `arguments`, writing each part of its result into the
     /// slice of `parts` of the same position. `None` (and nothing called)
     /// if the argument count, an argument's length, the part count or a
@@ -98,13 +109,13 @@ impl Compiled {
     #[inline]
     pub fn call(&self, arguments: &[&[f64]], parts: &mut [&mut [f64]]) -> Option<()> {
         if arguments.len() != self.arguments
-            || arguments.iter().any(|a| a.len() != self.dof)
+            || arguments.iter().any(|a| a.len() != self.lanes * self.dof)
             || parts.len() != self.part_lengths.len()
             || parts.len() > MAX_PARTS
             || parts
                 .iter()
                 .zip(&self.part_lengths)
-                .any(|(p, &l)| p.len() != l)
+                .any(|(p, &l)| p.len() != self.lanes * l)
         {
             return None;
         }

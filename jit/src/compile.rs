@@ -3,7 +3,7 @@
 
 use crate::code::{sin_cos, Code, Compiled, Declared};
 use crate::error::Error;
-use crate::lower::{lower, signature, sin_cos_signature, Lowered, Lowering};
+use crate::lower::{lower, signature, sin_cos_signature, Lowered, Lowering, STATES};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
@@ -16,11 +16,17 @@ use std::time::{Duration, Instant};
 /// The name compiled code calls the batched sine and cosine by.
 const SIN_COS: &str = "projdyn_jit_sin_cos";
 
+/// The functions whose batch forms (four states a call, on lanes) a
+/// loaded robot compiles beside them: those a generated module has.
+pub const BATCHED: [Function; 2] = [Function::InverseDynamics, Function::ForwardDynamics];
+
 /// What compiling a robot took.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Compilation {
     /// Each function: its lowering's counts and its machine code's size in bytes.
     pub functions: Vec<(Function, Lowered, usize)>,
+    /// Each batch form, likewise.
+    pub batches: Vec<(Function, Lowered, usize)>,
     /// Cranelift's time, all functions.
     pub time: Duration,
     /// Whether multiply-adds were fused (the host has FMA).
@@ -72,10 +78,17 @@ fn module() -> Result<JITModule, Error> {
     Ok(JITModule::new(builder))
 }
 
-/// A robot's compiled functions: the code, each function's entry, the report.
-pub type CompiledRobot = (Code, Vec<(Function, Compiled)>, Compilation);
+/// A robot's compiled functions: the code, each function's entry, each
+/// batch form's, the report.
+pub type CompiledRobot = (
+    Code,
+    Vec<(Function, Compiled)>,
+    Vec<(Function, Compiled)>,
+    Compilation,
+);
 
-/// Compiles `functions` of `derivation` (those its stages built).
+/// Compiles `functions` of `derivation` (those its stages built), and the
+/// batch forms of those of them in [`BATCHED`].
 ///
 /// # Errors
 /// A constant of a function that is not finite (the chain's numbers
@@ -108,18 +121,32 @@ pub fn compile(
         .parameters
         .as_ref()
         .map_or((0, 0), |p| (p.standard.len(), p.base.columns.len()));
-    for &function in functions {
+    let batches = functions.iter().filter(|f| BATCHED.contains(f));
+    let forms = functions.iter().map(|&f| (f, false));
+    for (function, states) in forms.chain(batches.map(|&f| (f, true))) {
         // Two passes of two lanes each: an operation on four lanes is two
-        // instructions (`lower`).
-        let Some(outputs) = function.entries(derivation, 2) else {
+        // instructions (`lower`). A batch form has the lanes for its states.
+        let outputs = if states {
+            function
+                .outputs(derivation)
+                .map(|o| o.into_iter().map(Into::into).collect())
+        } else {
+            function.entries(derivation, 2)
+        };
+        let Some(outputs) = outputs else {
             continue;
         };
         let fail = |e: &dyn std::fmt::Display| Error::Compile {
             function: function.name(),
             message: e.to_string(),
         };
+        let name = if states {
+            format!("{}_batch", function.name())
+        } else {
+            function.name().to_string()
+        };
         let id = module
-            .declare_function(function.name(), Linkage::Local, &signature(call_conv))
+            .declare_function(&name, Linkage::Local, &signature(call_conv))
             .map_err(|e| fail(&e))?;
         context.func.signature = signature(call_conv);
         let part_lengths: Vec<usize> = function
@@ -133,6 +160,7 @@ pub fn compile(
             arguments: function.arguments(),
             part_lengths: &part_lengths,
             fuse,
+            states,
         };
         let frontend = module.isa().frontend_config();
         let (constants, lowered) = {
@@ -150,7 +178,7 @@ pub fn compile(
         }
         // PROJDYN_JIT_DISASM=<function> prints that function's machine code
         // (Cranelift's disassembly) to stderr: where the time goes.
-        let disasm = std::env::var("PROJDYN_JIT_DISASM").is_ok_and(|f| f == function.name());
+        let disasm = std::env::var("PROJDYN_JIT_DISASM").is_ok_and(|f| f == name);
         context.set_disasm(disasm);
         module
             .define_function(id, &mut context)
@@ -162,7 +190,12 @@ pub fn compile(
             .compiled_code()
             .map_or(0, |code| code.code_buffer().len());
         module.clear_context(&mut context);
-        report.functions.push((function, lowered, size));
+        let lanes = if states { STATES } else { 1 };
+        if states {
+            report.batches.push((function, lowered, size));
+        } else {
+            report.functions.push((function, lowered, size));
+        }
         declared.push(Declared {
             function,
             id,
@@ -170,12 +203,14 @@ pub fn compile(
             arguments: function.arguments().len(),
             dof: n,
             part_lengths,
+            lanes,
         });
     }
     let (code, compiled) = crate::code::finalize(module, declared).map_err(|e| Error::Compile {
         function: "(module)",
         message: e.to_string(),
     })?;
+    let (batches, functions) = compiled.into_iter().partition(|(_, c)| c.lanes() > 1);
     report.time = started.elapsed();
-    Ok((code, compiled, report))
+    Ok((code, functions, batches, report))
 }

@@ -63,9 +63,10 @@ pub trait DynRobot: Send + Sync {
 
     /// Evaluates `function` at the states of `arguments` (each the states'
     /// entries state after state) into `out` (their results state after
-    /// state) through the robot's batch form of it, eight states a pass on
-    /// SIMD lanes. `None` where it has none, or where the lengths do not
-    /// fit: the caller loops over [`DynRobot::evaluate`], which says why.
+    /// state) through the robot's batch form of it, on SIMD lanes (a
+    /// bundled robot's eight states a pass, a loaded one's four). `None`
+    /// where it has none, or where the lengths do not fit: the caller loops
+    /// over [`DynRobot::evaluate`], which says why.
     fn evaluate_batch(
         &self,
         function: Function,
@@ -99,6 +100,15 @@ pub fn row_major(parts: &[Part], entries: &[f64], out: &mut [f64]) {
 }
 
 impl DynRobot for Robot {
+    fn evaluate_batch(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Option<()> {
+        Robot::evaluate_batch(self, function, arguments, out).ok()
+    }
+
     fn name(&self) -> &str {
         Robot::name(self)
     }

@@ -32,6 +32,12 @@ pub enum Error {
         /// The function.
         function: &'static str,
     },
+    /// A batch call of a function without a batch form.
+    #[error("{function} has no batch form (inverse_dynamics and forward_dynamics have one)")]
+    NoBatch {
+        /// The function.
+        function: &'static str,
+    },
     /// A call with another number of argument vectors than the function takes.
     #[error("{function} takes {expected} argument vectors, got {got}")]
     Arguments {

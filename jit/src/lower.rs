@@ -19,6 +19,9 @@
 //!   x y + c    one fused multiply-add where the host has FMA and the product
 //!              feeds only that sum, the emitter's own rule
 //!   outputs    each result entry stored in the order `Function::entries` gives
+//!   states     the batch form (`Lowering::states`): every value that depends
+//!              on an argument on lanes, one state a lane, in two passes of
+//!              two states; arguments and results lane by lane
 //!   lanes      a node that depends on a lane seed (the derivatives' tangent
 //!              programs, `derivatives::on_lanes`) has four lanes; the body
 //!              runs twice, for lanes (0, 1) and then (2, 3), each node on
@@ -37,7 +40,7 @@
 //! (`Function::entries` at cost 2): the Panda, not the PUMA 560.
 
 use crate::schedule::schedule;
-use crate::trig::{sin_cos_all, Constants, Slots};
+use crate::trig::{pairs_of, sin_cos_all, Constants, Slots};
 use cranelift_codegen::ir::{
     types, AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlotData, StackSlotKind,
     Value,
@@ -59,7 +62,14 @@ pub struct Lowering<'a> {
     pub part_lengths: &'a [usize],
     /// Whether to fuse `x y + c` (the host has FMA).
     pub fuse: bool,
+    /// The batch form: four states at a time, state l in lane l of every
+    /// value that depends on one, each argument and part of the result laid
+    /// out lane by lane (entry i of state l at `4 i + l`).
+    pub states: bool,
 }
+
+/// States a batch form takes a call ([`Lowering::states`]).
+pub const STATES: usize = 4;
 
 /// The signature every lowered function has, in the host's calling convention.
 pub fn signature(call_conv: cranelift_codegen::isa::CallConv) -> Signature {
@@ -196,7 +206,11 @@ pub fn lower(
         constant_index: HashMap::new(),
         pair_index: HashMap::new(),
         values: vec![None; graph.nodes().len()],
-        on_lanes: graph.on_lanes(),
+        on_lanes: if lowering.states {
+            graph.depending_on(|source| matches!(source, SymbolSource::Input { .. }))
+        } else {
+            graph.on_lanes()
+        },
         half: 0,
         lanes: vec![None; graph.nodes().len()],
         memory: vec![None; graph.nodes().len()],
@@ -206,9 +220,14 @@ pub fn lower(
         uses,
         lowered: Lowered::default(),
     };
-    state.trig(&reachable, sin_cos);
+    // On states, each pass takes its own angles' sines and cosines.
+    if !lowering.states {
+        state.trig(&reachable, sin_cos);
+    }
     state.place_in_memory(&reachable);
-    // Each output's place: its part's pointer and its offset there.
+    // Each output's place: its part's pointer and its offset there (on
+    // states, of its first lane).
+    let stride = if lowering.states { 8 * STATES } else { 8 };
     let flags = MemFlagsData::trusted().with_readonly();
     let mut places = Vec::with_capacity(lowering.outputs.len());
     for (p, &length) in lowering.part_lengths.iter().enumerate() {
@@ -216,18 +235,20 @@ pub fn lower(
             .builder
             .ins()
             .load(types::I64, flags, parts, (8 * p) as i32);
-        places.extend((0..length).map(|k| (part, (8 * k) as i32)));
+        places.extend((0..length).map(|k| (part, (stride * k) as i32)));
     }
     let mut destinations: HashMap<Id, Vec<usize>> = HashMap::new();
     for (k, entry) in lowering.outputs.iter().enumerate().take(places.len()) {
         destinations.entry(entry.node).or_default().push(k);
     }
-    let mut stored = vec![false; places.len()];
     let store = |state: &mut State, stored: &mut [bool], k: usize| {
         if stored[k] || !state.in_this_pass(lowering.outputs[k]) {
             return;
         }
-        let (part, offset) = places[k];
+        let (part, mut offset) = places[k];
+        if state.lowering.states {
+            offset += (16 * state.half) as i32;
+        }
         let value = state.entry(lowering.outputs[k]);
         state
             .builder
@@ -246,15 +267,7 @@ pub fn lower(
         state.lowering.graph,
         &units,
         |id| state.is_leaf(id),
-        |id| {
-            if state.memory[id.index()].is_some() {
-                0
-            } else if state.on_lanes[id.index()] {
-                2
-            } else {
-                1
-            }
-        },
+        |id| usize::from(state.memory[id.index()].is_none()),
     );
     let passes = if (0..reachable.len()).any(|i| reachable[i] && state.on_lanes[i]) {
         2
@@ -263,9 +276,13 @@ pub fn lower(
     };
     for half in 0..passes {
         state.begin_pass(half);
+        if lowering.states {
+            state.trig(&reachable, sin_cos);
+        }
+        let mut stored = vec![false; places.len()];
         for &id in &order {
-            // The second pass computes the lanes, and the scalars they read
-            // again, as they read them.
+            // The second pass computes the lanes alone: the scalars they
+            // read are in memory (`place_in_memory`).
             if half == 0 || state.on_lanes[id.index()] {
                 state.compute(id);
                 for &k in destinations.get(&id).map_or(&[][..], Vec::as_slice) {
@@ -325,17 +342,24 @@ impl State<'_, '_> {
         }
     }
 
-    /// Whether this pass stores `entry`: a lane of its two, or a scalar in the first.
+    /// Whether this pass stores `entry`: on states every entry (its two
+    /// states), else a lane of its two, or a scalar in the first.
     fn in_this_pass(&self, entry: Entry) -> bool {
-        if self.on_lanes[entry.node.index()] {
+        if self.lowering.states {
+            true
+        } else if self.on_lanes[entry.node.index()] {
             entry.lane.unwrap_or(0) / 2 == self.half
         } else {
             self.half == 0
         }
     }
 
-    /// The value one result entry stores: its node's, or its lane of it.
+    /// The value one result entry stores: its node's, or its lane of it;
+    /// on states, its two states' values.
     fn entry(&mut self, entry: Entry) -> Value {
+        if self.lowering.states {
+            return self.lane_value(entry.node);
+        }
         if !self.on_lanes[entry.node.index()] {
             return self.value(entry.node);
         }
@@ -360,8 +384,15 @@ impl State<'_, '_> {
             return;
         }
         self.lowered.angles = angles.len();
-        // Whole pairs: the inline path stores two lanes at a time.
-        let bytes = (16 * angles.len().div_ceil(2)) as u32;
+        // Two angles to a vector; on states, one angle of two states.
+        let (pairs, stride) = if self.lowering.states {
+            let pairs: Vec<Value> = angles.iter().map(|&a| self.lane_value(a)).collect();
+            (pairs, 16)
+        } else {
+            let values: Vec<Value> = angles.iter().map(|&a| self.value(a)).collect();
+            (pairs_of(self.builder, &values), 8)
+        };
+        let bytes = (16 * pairs.len()) as u32;
         let slot = |b: &mut FunctionBuilder| {
             b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 4))
         };
@@ -370,8 +401,7 @@ impl State<'_, '_> {
             sines: slot(self.builder),
             cosines: slot(self.builder),
         };
-        let values: Vec<Value> = angles.iter().map(|&a| self.value(a)).collect();
-        let count = angles.len() as i64;
+        let count = 2 * pairs.len() as i64;
         let mut pool = Pool {
             table: &mut *self.constant_slots,
             index: &mut self.pair_index,
@@ -389,7 +419,7 @@ impl State<'_, '_> {
             self.builder,
             &mut pool,
             self.lowering.fuse,
-            &values,
+            &pairs,
             &slots,
             slow,
         );
@@ -405,7 +435,7 @@ impl State<'_, '_> {
             };
             let k = angles.iter().position(|&a| a == angle).unwrap_or(0);
             self.trig_slots
-                .insert(Id(index as u32), (base, (8 * k) as i32));
+                .insert(Id(index as u32), (base, (stride * k) as i32));
         }
     }
 
@@ -623,8 +653,15 @@ impl State<'_, '_> {
         if !self.on_lanes[id.index()] {
             return self.splat(id);
         }
-        if let Node::Symbol(s) = self.lowering.graph.node(id) {
-            return self.seed(s as usize);
+        match self.lowering.graph.node(id) {
+            Node::Symbol(s) => return self.lane_symbol(s as usize),
+            Node::Sin(_) | Node::Cos(_) => {
+                if let Some(&(base, offset)) = self.trig_slots.get(&id) {
+                    let flags = MemFlagsData::trusted();
+                    return self.builder.ins().load(types::F64X2, flags, base, offset);
+                }
+            }
+            _ => {}
         }
         if let Some(value) = self.lanes[id.index()] {
             return value;
@@ -636,12 +673,26 @@ impl State<'_, '_> {
         value
     }
 
-    /// A lane seed's two lanes of this pass: 1 in its lane, 0 in the
+    /// A symbol on lanes, this pass's two of them: an argument's entry of
+    /// two states (on states), or a lane seed, 1 in its lane and 0 in the
     /// others, from the constant table.
-    fn seed(&mut self, s: usize) -> Value {
+    fn lane_symbol(&mut self, s: usize) -> Value {
         let lane = match self.lowering.graph.symbols()[s].source {
             SymbolSource::Lane { lane } => lane,
-            _ => usize::MAX,
+            SymbolSource::Input { vector, index } => {
+                let Some(argument) = self.lowering.arguments.iter().position(|&a| a == vector)
+                else {
+                    return self.pair([f64::NAN, f64::NAN]);
+                };
+                let pointer = self.arguments[argument.min(2)];
+                let offset = 8 * (STATES * index + 2 * self.half);
+                let flags = MemFlagsData::trusted().with_readonly();
+                return self
+                    .builder
+                    .ins()
+                    .load(types::F64X2, flags, pointer, offset as i32);
+            }
+            SymbolSource::Parameter => usize::MAX,
         };
         let at = |k: usize| if lane == 2 * self.half + k { 1.0 } else { 0.0 };
         self.pair([at(0), at(1)])

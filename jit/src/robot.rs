@@ -62,10 +62,15 @@ pub struct Robot {
     /// code: fields drop in order, so every function pointer is gone
     /// before the memory it points into is freed.
     functions: Vec<Option<Compiled>>,
+    /// Each batch form's code, likewise (`compile::BATCHED`).
+    batches: Vec<Option<Compiled>>,
     report: Compilation,
     /// Held for its `Drop`, which frees the compiled code.
     _code: Code,
 }
+
+/// States a batch call lays out at a time (`Robot::evaluate_batch`).
+const BLOCK: usize = 64;
 
 /// Whether `name` (as a user wrote it, `path` where it resolves) names a
 /// robot file rather than a bundled robot: it has a folder or a robot
@@ -152,11 +157,15 @@ impl Robot {
             |p| p.base.clone(),
         );
         let base_parameter_names = base.names(&standard_parameter_names);
-        let (code, compiled, report) = compile(&chain, &derivation, &wanted)?;
-        let mut functions: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
-        for (function, code) in compiled {
-            functions[function.index()] = Some(code);
-        }
+        let (code, compiled, batched, report) = compile(&chain, &derivation, &wanted)?;
+        let by_index = |compiled: Vec<(Function, Compiled)>| {
+            let mut all: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
+            for (function, code) in compiled {
+                all[function.index()] = Some(code);
+            }
+            all
+        };
+        let (functions, batches) = (by_index(compiled), by_index(batched));
         Ok(Robot {
             joint_names: chain.bodies.iter().map(|b| b.name.clone()).collect(),
             friction: chain
@@ -174,6 +183,7 @@ impl Robot {
             base,
             warnings: Vec::new(),
             functions,
+            batches,
             report,
             _code: code,
         })
@@ -384,6 +394,100 @@ impl Robot {
             rest = others;
         }
         self.call_parts(function, compiled, arguments, &mut parts[..count])
+    }
+
+    /// Evaluates `function` at many states through its batch form, four
+    /// states a call on SIMD lanes (`inverse_dynamics` and
+    /// `forward_dynamics`, as a generated module's `*_batch` functions):
+    /// `arguments` one slice per argument, the states' entries state after
+    /// state (`count * dof` each), `out` their results state after state
+    /// (`count * output_len`). Each state's result is [`Robot::evaluate`]'s
+    /// to the last bit (the same operations, lane by lane); a last chunk of
+    /// fewer than four states is filled up with its last state. Allocates
+    /// one buffer a call, for the states laid out lane by lane.
+    ///
+    /// # Errors
+    /// A function without a batch form, or not compiled; a wrong argument
+    /// count; slices that are not `count` states of the lengths expected.
+    pub fn evaluate_batch(
+        &self,
+        function: Function,
+        arguments: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        let name = function.name();
+        let compiled = match self.batches.get(function.index()) {
+            Some(Some(compiled)) => compiled,
+            _ if self.has(function) || !crate::compile::BATCHED.contains(&function) => {
+                return Err(Error::NoBatch { function: name })
+            }
+            _ => return Err(Error::NotCompiled { function: name }),
+        };
+        let (n, len) = (self.dof(), self.output_len(function));
+        let names = function.arguments();
+        if arguments.len() != names.len() {
+            return Err(Error::Arguments {
+                function: name,
+                expected: names.len(),
+                got: arguments.len(),
+            });
+        }
+        let count = out.len() / len.max(1);
+        if out.len() != count * len {
+            return Err(Error::Length {
+                what: "out",
+                expected: count.max(1) * len,
+                got: out.len(),
+            });
+        }
+        for (argument, what) in arguments.iter().zip(names) {
+            if argument.len() != count * n {
+                return Err(Error::Length {
+                    what,
+                    expected: count * n,
+                    got: argument.len(),
+                });
+            }
+        }
+        let lanes = compiled.lanes();
+        // The states of a block laid out lane by lane, then run chunk by
+        // chunk: run as soon as laid out, each chunk's vector loads waited
+        // for the scalar stores just made (store forwarding fails on a load
+        // that spans two stores), and the batch was no faster than one state
+        // a call.
+        let chunk = lanes * n;
+        let mut laid_out = vec![0.0; BLOCK * n * arguments.len()];
+        let mut result = vec![0.0; lanes * len];
+        for block in (0..count).step_by(BLOCK) {
+            let states = BLOCK.min(count - block).div_ceil(lanes) * lanes;
+            for (a, argument) in arguments.iter().enumerate() {
+                let target = &mut laid_out[a * BLOCK * n..(a + 1) * BLOCK * n];
+                for k in 0..states {
+                    let s = (block + k).min(count - 1);
+                    let (first, l) = (k / lanes * chunk, k % lanes);
+                    for (i, &x) in argument[s * n..(s + 1) * n].iter().enumerate() {
+                        target[first + i * lanes + l] = x;
+                    }
+                }
+            }
+            for first in (0..states).step_by(lanes) {
+                let mut chunks: [&[f64]; 3] = [&[]; 3];
+                for (a, slot) in chunks.iter_mut().enumerate().take(arguments.len()) {
+                    let at = a * BLOCK * n + first / lanes * chunk;
+                    *slot = &laid_out[at..at + chunk];
+                }
+                compiled
+                    .call(&chunks[..arguments.len()], &mut [&mut result])
+                    .ok_or(Error::Internal)?;
+                for l in 0..lanes.min(count - block - first) {
+                    let s = block + first + l;
+                    for (k, y) in out[s * len..(s + 1) * len].iter_mut().enumerate() {
+                        *y = result[k * lanes + l];
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     /// [`Robot::evaluate`] with each part of the result in a slice of its

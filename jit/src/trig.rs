@@ -123,36 +123,41 @@ pub fn sin_cos_pair<C: Constants>(
 
 /// Where the sines and cosines go, and how the slow path is had.
 pub struct Slots {
-    /// The angles, for the slow path's call (8 bytes each).
+    /// The angles, for the slow path's call, a pair at a time.
     pub angles: StackSlot,
-    /// The sines, 8 bytes each, padded to whole pairs.
+    /// The sines, in the angles' order and layout.
     pub sines: StackSlot,
     /// The cosines, likewise.
     pub cosines: StackSlot,
 }
 
-/// Every angle's sine and cosine into `slots`: inline on pairs of lanes,
-/// or, if an angle is past LIMIT or NaN, through `slow` (which stores the
-/// angles and calls the runtime). Leaves the builder in the block after both.
-pub fn sin_cos_all<C: Constants>(
-    b: &mut FunctionBuilder,
-    k: &mut C,
-    fuse: bool,
-    angles: &[Value],
-    slots: &Slots,
-    slow: impl FnOnce(&mut FunctionBuilder),
-) {
-    let pairs: Vec<Value> = angles
+/// Scalar angles two to a vector, the last repeated if their count is odd.
+pub fn pairs_of(b: &mut FunctionBuilder, angles: &[Value]) -> Vec<Value> {
+    angles
         .chunks(2)
         .map(|pair| {
             let v = b.ins().scalar_to_vector(types::F64X2, pair[0]);
             b.ins().insertlane(v, pair[pair.len() - 1], 1)
         })
-        .collect();
+        .collect()
+}
+
+/// The sines and cosines of `pairs` of angles into `slots`, pair j at byte
+/// 16 j: inline, or, if an angle is past LIMIT or NaN, through `slow`
+/// (which calls the runtime on the `2 pairs.len()` angles this stored).
+/// Leaves the builder in the block after both.
+pub fn sin_cos_all<C: Constants>(
+    b: &mut FunctionBuilder,
+    k: &mut C,
+    fuse: bool,
+    pairs: &[Value],
+    slots: &Slots,
+    slow: impl FnOnce(&mut FunctionBuilder),
+) {
     // Any lane past LIMIT or NaN (`ugt` is true for NaN) takes the cold block.
     let limit = k.splat(b, LIMIT);
     let mut bad: Option<Value> = None;
-    for &pair in &pairs {
+    for &pair in pairs {
         let magnitude = b.ins().fabs(pair);
         let out = b
             .ins()
@@ -180,9 +185,9 @@ pub fn sin_cos_all<C: Constants>(
     }
     b.ins().jump(after, &[]);
     b.switch_to_block(cold);
-    for (j, &angle) in angles.iter().enumerate() {
+    for (j, &pair) in pairs.iter().enumerate() {
         b.ins()
-            .stack_store(types::I64, angle, slots.angles, (8 * j) as i32);
+            .stack_store(types::I64, pair, slots.angles, (16 * j) as i32);
     }
     slow(b);
     b.ins().jump(after, &[]);

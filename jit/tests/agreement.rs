@@ -287,3 +287,75 @@ fn sines_and_cosines_agree_inline_and_past_the_limit() {
         }
     }
 }
+
+/// The batch forms (four states a call, one a lane) against the function
+/// one state at a time, to the last bit, on every bundled robot: random
+/// states, a count that leaves a last chunk short, and angles past the
+/// inline sines' limit in some states (their chunk takes the runtime's).
+#[test]
+fn the_batch_forms_equal_the_function_state_by_state() {
+    let odd = [
+        projdyn::trig::LIMIT * 3.0,
+        -1.0e300,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    for file in [
+        "robots/panda.yaml",
+        "robots/puma560.yaml",
+        "robots/phantom_omni.yaml",
+        "robots/planar_2r.yaml",
+        "robots/planar_6r.yaml",
+        "robots/scara.yaml",
+        "robots/panda.urdf",
+    ] {
+        let options = LoadOptions {
+            tip: file.ends_with(".urdf").then(|| "panda_link8".to_string()),
+            ..LoadOptions::default()
+        };
+        let robot = Robot::load(&workspace().join(file), file, &options).unwrap();
+        let n = robot.dof();
+        let count = 1001;
+        let mut rng = Rng::new(0xba7c4);
+        let mut states: Vec<Vec<f64>> = (0..3)
+            .map(|_| (0..count * n).map(|_| rng.uniform(-3.0, 3.0)).collect())
+            .collect();
+        for s in (7..count).step_by(97) {
+            states[0][s * n + s % n] = odd[s % odd.len()];
+        }
+        for function in [Function::InverseDynamics, Function::ForwardDynamics] {
+            let arguments: Vec<&[f64]> = states.iter().map(Vec::as_slice).collect();
+            let mut batch = vec![0.0; count * n];
+            robot
+                .evaluate_batch(function, &arguments, &mut batch)
+                .unwrap();
+            let mut one = vec![0.0; n];
+            for s in 0..count {
+                let state: Vec<&[f64]> = arguments.iter().map(|a| &a[s * n..(s + 1) * n]).collect();
+                robot.evaluate(function, &state, &mut one).unwrap();
+                for (x, y) in batch[s * n..(s + 1) * n].iter().zip(&one) {
+                    assert!(
+                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                        "{file}: {}: state {s}: batch {x}, alone {y}",
+                        function.name()
+                    );
+                }
+            }
+        }
+        // What has no batch form, and lengths that are not whole states, are errors.
+        let q = vec![0.0; 4 * n];
+        let mut out = vec![0.0; 4 * n * n];
+        let error = robot.evaluate_batch(Function::MassMatrix, &[&q], &mut out);
+        assert!(
+            matches!(error, Err(projdyn_jit::Error::NoBatch { .. })),
+            "{error:?}"
+        );
+        let mut out = vec![0.0; 4 * n];
+        let short = vec![0.0; 4 * n - 1];
+        let error = robot.evaluate_batch(Function::InverseDynamics, &[&q, &q, &short], &mut out);
+        assert!(
+            matches!(error, Err(projdyn_jit::Error::Length { what: "qdd", .. })),
+            "{error:?}"
+        );
+    }
+}

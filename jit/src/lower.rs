@@ -461,7 +461,7 @@ impl State<'_, '_> {
         if let (Some(offset), Some(base)) = (self.memory[id.index()], self.memory_base) {
             let flags = MemFlagsData::trusted();
             if !self.in_memory[id.index()] {
-                let value = self.emit(id);
+                let value = self.emit(id, false);
                 let both = self.builder.ins().splat(types::F64X2, value);
                 self.builder.ins().store(flags, both, base, offset);
                 self.in_memory[id.index()] = true;
@@ -469,7 +469,7 @@ impl State<'_, '_> {
             }
             return self.builder.ins().load(types::F64, flags, base, offset);
         }
-        let value = self.emit(id);
+        let value = self.emit(id, false);
         self.values[id.index()] = Some(value);
         value
     }
@@ -567,46 +567,68 @@ impl State<'_, '_> {
             .load(types::F64, flags, self.constants, (8 * index) as i32)
     }
 
-    fn emit(&mut self, id: Id) -> Value {
+    /// One node as one instruction: scalar, or on lanes (`lanes`: this
+    /// pass's two of them, its operands read with [`State::lane_value`]).
+    fn emit(&mut self, id: Id, lanes: bool) -> Value {
         let graph = self.lowering.graph;
         let node = graph.node(id);
         if !matches!(node, Node::Symbol(_)) {
             self.lowered.instructions += 1;
         }
         match node {
-            Node::Const(bits) => self.constant(bits),
-            Node::Symbol(s) => self.symbol(s as usize),
             Node::Add(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => self.fma(x, y, false, a, false),
-                (None, Some((x, y))) => self.fma(x, y, false, b, false),
+                (Some((x, y)), _) => self.fma([x, y, a], [false, false], lanes),
+                (None, Some((x, y))) => self.fma([x, y, b], [false, false], lanes),
                 (None, None) => {
-                    let [a, b] = self.values_of(self.loaded_last(a, b));
+                    let [a, b] = self.operands(self.loaded_last(a, b), lanes);
                     self.builder.ins().fadd(a, b)
                 }
             },
             Node::Sub(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => self.fma(x, y, true, a, false),
-                (None, Some((x, y))) => self.fma(x, y, false, b, true),
+                (Some((x, y)), _) => self.fma([x, y, a], [true, false], lanes),
+                (None, Some((x, y))) => self.fma([x, y, b], [false, true], lanes),
                 (None, None) => {
-                    let [a, b] = self.values_of([a, b]);
+                    let [a, b] = self.operands([a, b], lanes);
                     self.builder.ins().fsub(a, b)
                 }
             },
             Node::Mul(a, b) => {
-                let [a, b] = self.values_of(self.loaded_last(a, b));
+                let [a, b] = self.operands(self.loaded_last(a, b), lanes);
                 self.builder.ins().fmul(a, b)
             }
             Node::Div(a, b) => {
-                let [a, b] = self.values_of([a, b]);
+                let [a, b] = self.operands([a, b], lanes);
                 self.builder.ins().fdiv(a, b)
             }
             Node::Neg(a) => {
-                let a = self.value(a);
+                let [a] = self.operands([a], lanes);
                 self.builder.ins().fneg(a)
             }
-            // `trig` gave every reached sine and cosine its value first.
-            Node::Sin(_) | Node::Cos(_) => self.builder.ins().f64const(f64::NAN),
+            Node::Sign(a) if lanes => {
+                let [a] = self.operands([a], lanes);
+                self.lane_sign(a)
+            }
             Node::Sign(a) => self.sign(a),
+            Node::Const(bits) if !lanes => self.constant(bits),
+            Node::Symbol(s) if !lanes => self.symbol(s as usize),
+            // `trig` gave every reached sine and cosine its value first,
+            // `lane_value` loads what is on lanes without a seed's help.
+            Node::Const(_) | Node::Symbol(_) | Node::Sin(_) | Node::Cos(_) => {
+                if lanes {
+                    self.pair([f64::NAN, f64::NAN])
+                } else {
+                    self.builder.ins().f64const(f64::NAN)
+                }
+            }
+        }
+    }
+
+    /// [`State::values_of`] or [`State::lane_values_of`], as `lanes` says.
+    fn operands<const K: usize>(&mut self, ids: [Id; K], lanes: bool) -> [Value; K] {
+        if lanes {
+            self.lane_values_of(ids)
+        } else {
+            self.values_of(ids)
         }
     }
 
@@ -625,9 +647,9 @@ impl State<'_, '_> {
     }
 
     /// `±x y ± c` as one fused multiply-add (negation is exact).
-    fn fma(&mut self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> Value {
+    fn fma(&mut self, xyc: [Id; 3], [negate_x, negate_c]: [bool; 2], lanes: bool) -> Value {
         self.lowered.fused += 1;
-        let [mut x, y, mut c] = self.values_of([x, y, c]);
+        let [mut x, y, mut c] = self.operands(xyc, lanes);
         if negate_x {
             x = self.builder.ins().fneg(x);
         }
@@ -666,9 +688,8 @@ impl State<'_, '_> {
         if let Some(value) = self.lanes[id.index()] {
             return value;
         }
-        self.lowered.instructions += 1;
         self.lowered.on_lanes += 1;
-        let value = self.emit_lanes(id);
+        let value = self.emit(id, true);
         self.lanes[id.index()] = Some(value);
         value
     }
@@ -725,63 +746,6 @@ impl State<'_, '_> {
             }
         }
         ids.map(|id| self.lane_value(id))
-    }
-
-    /// A node on lanes as one vector instruction.
-    fn emit_lanes(&mut self, id: Id) -> Value {
-        let graph = self.lowering.graph;
-        match graph.node(id) {
-            Node::Add(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => self.lane_fma(x, y, false, a, false),
-                (None, Some((x, y))) => self.lane_fma(x, y, false, b, false),
-                (None, None) => {
-                    let [a, b] = self.lane_values_of(self.loaded_last(a, b));
-                    self.builder.ins().fadd(a, b)
-                }
-            },
-            Node::Sub(a, b) => match (self.product(b), self.product(a)) {
-                (Some((x, y)), _) => self.lane_fma(x, y, true, a, false),
-                (None, Some((x, y))) => self.lane_fma(x, y, false, b, true),
-                (None, None) => {
-                    let [a, b] = self.lane_values_of([a, b]);
-                    self.builder.ins().fsub(a, b)
-                }
-            },
-            Node::Mul(a, b) => {
-                let [a, b] = self.lane_values_of(self.loaded_last(a, b));
-                self.builder.ins().fmul(a, b)
-            }
-            Node::Div(a, b) => {
-                let [a, b] = self.lane_values_of([a, b]);
-                self.builder.ins().fdiv(a, b)
-            }
-            Node::Neg(a) => {
-                let a = self.lane_value(a);
-                self.builder.ins().fneg(a)
-            }
-            Node::Sign(a) => {
-                let a = self.lane_value(a);
-                self.lane_sign(a)
-            }
-            // Literals, arguments, sines and cosines depend on no seed, and
-            // a seed is loaded (`lane_value`).
-            Node::Const(_) | Node::Symbol(_) | Node::Sin(_) | Node::Cos(_) => {
-                self.pair([f64::NAN, f64::NAN])
-            }
-        }
-    }
-
-    /// [`State::fma`] on lanes.
-    fn lane_fma(&mut self, x: Id, y: Id, negate_x: bool, c: Id, negate_c: bool) -> Value {
-        self.lowered.fused += 1;
-        let [mut x, y, mut c] = self.lane_values_of([x, y, c]);
-        if negate_x {
-            x = self.builder.ins().fneg(x);
-        }
-        if negate_c {
-            c = self.builder.ins().fneg(c);
-        }
-        self.builder.ins().fma(x, y, c)
     }
 
     /// [`State::sign`] of each of two lanes.

@@ -404,7 +404,8 @@ impl Robot {
     /// (`count * output_len`). Each state's result is [`Robot::evaluate`]'s
     /// to the last bit (the same operations, lane by lane); a last chunk of
     /// fewer than four states is filled up with its last state. Allocates
-    /// one buffer a call, for the states laid out lane by lane.
+    /// two buffers a call, for 64 states laid out lane by lane and for one
+    /// chunk's result.
     ///
     /// # Errors
     /// A function without a batch form, or not compiled; a wrong argument
@@ -424,14 +425,6 @@ impl Robot {
             _ => return Err(Error::NotCompiled { function: name }),
         };
         let (n, len) = (self.dof(), self.output_len(function));
-        let names = function.arguments();
-        if arguments.len() != names.len() {
-            return Err(Error::Arguments {
-                function: name,
-                expected: names.len(),
-                got: arguments.len(),
-            });
-        }
         let count = out.len() / len.max(1);
         if out.len() != count * len {
             return Err(Error::Length {
@@ -440,15 +433,7 @@ impl Robot {
                 got: out.len(),
             });
         }
-        for (argument, what) in arguments.iter().zip(names) {
-            if argument.len() != count * n {
-                return Err(Error::Length {
-                    what,
-                    expected: count * n,
-                    got: argument.len(),
-                });
-            }
-        }
+        check_arguments(function, count * n, arguments)?;
         let lanes = compiled.lanes();
         // The states of a block laid out lane by lane, then run chunk by
         // chunk: run as soon as laid out, each chunk's vector loads waited

@@ -3,7 +3,8 @@
 //! (same graph, same arithmetic: the differences come only from fused
 //! multiply-adds and the last bits of the sines). And the loaded path on
 //! random chains (both DH conventions, prismatic joints, general placements
-//! as URDF gives them) against the numeric reference.
+//! as URDF gives them) against the numeric reference; the batch forms
+//! against the functions state by state, bit for bit.
 
 // A failed set-up is a failed test.
 #![allow(clippy::unwrap_used, clippy::panic)]
@@ -150,6 +151,11 @@ fn every_bundled_robot_loads_to_the_functions_of_its_generated_module() {
 fn check_chain(chain: projdyn_codegen::chain::Chain, seed: u64) {
     let n = chain.dof();
     let robot = Robot::from_chain(chain.clone(), &LoadOptions::default()).unwrap();
+    batch_equals_one_by_one(
+        &robot,
+        13,
+        &format!("random chain seed {seed} ({n} joints)"),
+    );
     let mut rng = Rng::new(seed ^ 0x5a5a);
     for state in 0..20 {
         let q = DVector::from_fn(n, |_, _| rng.uniform(-3.0, 3.0));
@@ -294,12 +300,6 @@ fn sines_and_cosines_agree_inline_and_past_the_limit() {
 /// inline sines' limit in some states (their chunk takes the runtime's).
 #[test]
 fn the_batch_forms_equal_the_function_state_by_state() {
-    let odd = [
-        projdyn::trig::LIMIT * 3.0,
-        -1.0e300,
-        f64::INFINITY,
-        f64::NAN,
-    ];
     for file in [
         "robots/panda.yaml",
         "robots/puma560.yaml",
@@ -314,35 +314,9 @@ fn the_batch_forms_equal_the_function_state_by_state() {
             ..LoadOptions::default()
         };
         let robot = Robot::load(&workspace().join(file), file, &options).unwrap();
-        let n = robot.dof();
-        let count = 1001;
-        let mut rng = Rng::new(0xba7c4);
-        let mut states: Vec<Vec<f64>> = (0..3)
-            .map(|_| (0..count * n).map(|_| rng.uniform(-3.0, 3.0)).collect())
-            .collect();
-        for s in (7..count).step_by(97) {
-            states[0][s * n + s % n] = odd[s % odd.len()];
-        }
-        for function in [Function::InverseDynamics, Function::ForwardDynamics] {
-            let arguments: Vec<&[f64]> = states.iter().map(Vec::as_slice).collect();
-            let mut batch = vec![0.0; count * n];
-            robot
-                .evaluate_batch(function, &arguments, &mut batch)
-                .unwrap();
-            let mut one = vec![0.0; n];
-            for s in 0..count {
-                let state: Vec<&[f64]> = arguments.iter().map(|a| &a[s * n..(s + 1) * n]).collect();
-                robot.evaluate(function, &state, &mut one).unwrap();
-                for (x, y) in batch[s * n..(s + 1) * n].iter().zip(&one) {
-                    assert!(
-                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
-                        "{file}: {}: state {s}: batch {x}, alone {y}",
-                        function.name()
-                    );
-                }
-            }
-        }
+        batch_equals_one_by_one(&robot, 1001, file);
         // What has no batch form, and lengths that are not whole states, are errors.
+        let n = robot.dof();
         let q = vec![0.0; 4 * n];
         let mut out = vec![0.0; 4 * n * n];
         let error = robot.evaluate_batch(Function::MassMatrix, &[&q], &mut out);
@@ -357,5 +331,43 @@ fn the_batch_forms_equal_the_function_state_by_state() {
             matches!(error, Err(projdyn_jit::Error::Length { what: "qdd", .. })),
             "{error:?}"
         );
+    }
+}
+
+/// `robot`'s batches of `count` random states, some angles past the trig
+/// limit, equal its functions state by state, bit for bit.
+fn batch_equals_one_by_one(robot: &Robot, count: usize, label: &str) {
+    let odd = [
+        projdyn::trig::LIMIT * 3.0,
+        -1.0e300,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    let n = robot.dof();
+    let mut rng = Rng::new(0xba7c4 ^ count as u64);
+    let mut states: Vec<Vec<f64>> = (0..3)
+        .map(|_| (0..count * n).map(|_| rng.uniform(-3.0, 3.0)).collect())
+        .collect();
+    for s in (7..count).step_by(97) {
+        states[0][s * n + s % n] = odd[s % odd.len()];
+    }
+    for function in [Function::InverseDynamics, Function::ForwardDynamics] {
+        let arguments: Vec<&[f64]> = states.iter().map(Vec::as_slice).collect();
+        let mut batch = vec![0.0; count * n];
+        robot
+            .evaluate_batch(function, &arguments, &mut batch)
+            .unwrap();
+        let mut one = vec![0.0; n];
+        for s in 0..count {
+            let state: Vec<&[f64]> = arguments.iter().map(|a| &a[s * n..(s + 1) * n]).collect();
+            robot.evaluate(function, &state, &mut one).unwrap();
+            for (x, y) in batch[s * n..(s + 1) * n].iter().zip(&one) {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "{label}: {}: state {s}: batch {x}, alone {y}",
+                    function.name()
+                );
+            }
+        }
     }
 }

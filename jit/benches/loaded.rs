@@ -292,9 +292,13 @@ where
     }
 }
 
-/// `file` loaded with every function.
+/// `file` loaded with every function and the batch forms.
 fn load(file: &str) -> Robot {
-    Robot::load(&workspace().join(file), file, &LoadOptions::default()).unwrap()
+    let options = LoadOptions {
+        batches: true,
+        ..LoadOptions::default()
+    };
+    Robot::load(&workspace().join(file), file, &options).unwrap()
 }
 
 /// The table of states of `robot`, the same for every model of it

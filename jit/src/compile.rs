@@ -88,7 +88,7 @@ pub type CompiledRobot = (
 );
 
 /// Compiles `functions` of `derivation` (those its stages built), and the
-/// batch forms of those of them in [`BATCHED`].
+/// batch forms of `batches` among them (of [`BATCHED`]).
 ///
 /// # Errors
 /// A constant of a function that is not finite (the chain's numbers
@@ -97,6 +97,7 @@ pub fn compile(
     chain: &Chain,
     derivation: &Derivation,
     functions: &[Function],
+    batches: &[Function],
 ) -> Result<CompiledRobot, Error> {
     let started = Instant::now();
     let mut module = module()?;
@@ -121,7 +122,9 @@ pub fn compile(
         .parameters
         .as_ref()
         .map_or((0, 0), |p| (p.standard.len(), p.base.columns.len()));
-    let batches = functions.iter().filter(|f| BATCHED.contains(f));
+    let batches = functions
+        .iter()
+        .filter(|f| BATCHED.contains(f) && batches.contains(f));
     let forms = functions.iter().map(|&f| (f, false));
     for (function, states) in forms.chain(batches.map(|&f| (f, true))) {
         // Two passes of two lanes each: an operation on four lanes is two

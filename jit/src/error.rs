@@ -33,7 +33,7 @@ pub enum Error {
         function: &'static str,
     },
     /// A batch call of a function without a batch form.
-    #[error("{function} has no batch form (inverse_dynamics and forward_dynamics have one)")]
+    #[error("{function} has no batch form (inverse_dynamics and forward_dynamics have one, with LoadOptions::batches)")]
     NoBatch {
         /// The function.
         function: &'static str,

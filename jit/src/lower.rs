@@ -448,9 +448,8 @@ impl State<'_, '_> {
             Node::Const(bits) => return self.constant(bits),
             Node::Symbol(s) => return self.symbol(s as usize),
             Node::Sin(_) | Node::Cos(_) => {
-                if let Some(&(base, offset)) = self.trig_slots.get(&id) {
-                    let flags = MemFlagsData::trusted();
-                    return self.builder.ins().load(types::F64, flags, base, offset);
+                if let Some(value) = self.trig_value(id, types::F64) {
+                    return value;
                 }
             }
             _ => {}
@@ -514,6 +513,14 @@ impl State<'_, '_> {
             let slot = self.builder.create_sized_stack_slot(data);
             self.memory_base = Some(self.builder.ins().stack_addr(types::I64, slot, 0));
         }
+    }
+
+    /// A sine or cosine loaded from where `trig` put it: one (`F64`) or,
+    /// on states, two states' (`F64X2`).
+    fn trig_value(&mut self, id: Id, ty: cranelift_codegen::ir::Type) -> Option<Value> {
+        let &(base, offset) = self.trig_slots.get(&id)?;
+        let flags = MemFlagsData::trusted();
+        Some(self.builder.ins().load(ty, flags, base, offset))
     }
 
     /// The values of an instruction's operands, the computed ones first and
@@ -678,9 +685,8 @@ impl State<'_, '_> {
         match self.lowering.graph.node(id) {
             Node::Symbol(s) => return self.lane_symbol(s as usize),
             Node::Sin(_) | Node::Cos(_) => {
-                if let Some(&(base, offset)) = self.trig_slots.get(&id) {
-                    let flags = MemFlagsData::trusted();
-                    return self.builder.ins().load(types::F64X2, flags, base, offset);
+                if let Some(value) = self.trig_value(id, types::F64X2) {
+                    return value;
                 }
             }
             _ => {}

@@ -31,6 +31,10 @@ pub struct LoadOptions {
     pub strict: bool,
     /// The functions to compile; empty: every function.
     pub functions: Vec<Function>,
+    /// Also compile the batch forms of inverse and forward dynamics (four
+    /// states a call, [`Robot::evaluate_batch`]), for a caller with many
+    /// states at once (the Python package); off, a load compiles less.
+    pub batches: bool,
 }
 
 /// A robot loaded from its file at run time, with every function the
@@ -157,7 +161,12 @@ impl Robot {
             |p| p.base.clone(),
         );
         let base_parameter_names = base.names(&standard_parameter_names);
-        let (code, compiled, batched, report) = compile(&chain, &derivation, &wanted)?;
+        let batches: &[Function] = if options.batches {
+            &crate::compile::BATCHED
+        } else {
+            &[]
+        };
+        let (code, compiled, batched, report) = compile(&chain, &derivation, &wanted, batches)?;
         let by_index = |compiled: Vec<(Function, Compiled)>| {
             let mut all: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
             for (function, code) in compiled {
@@ -206,6 +215,7 @@ impl Robot {
             .collect();
         let options = LoadOptions {
             functions,
+            batches: self.batches.iter().any(Option::is_some),
             ..LoadOptions::default()
         };
         // An identified model's standard parameters need not be physical
@@ -408,7 +418,8 @@ impl Robot {
     /// chunk's result.
     ///
     /// # Errors
-    /// A function without a batch form, or not compiled; a wrong argument
+    /// A function not compiled, or without a batch form (loaded without
+    /// [`LoadOptions::batches`], or not one of the two); a wrong argument
     /// count; slices that are not `count` states of the lengths expected.
     pub fn evaluate_batch(
         &self,
@@ -419,10 +430,8 @@ impl Robot {
         let name = function.name();
         let compiled = match self.batches.get(function.index()) {
             Some(Some(compiled)) => compiled,
-            _ if self.has(function) || !crate::compile::BATCHED.contains(&function) => {
-                return Err(Error::NoBatch { function: name })
-            }
-            _ => return Err(Error::NotCompiled { function: name }),
+            _ if !self.has(function) => return Err(Error::NotCompiled { function: name }),
+            _ => return Err(Error::NoBatch { function: name }),
         };
         let (n, len) = (self.dof(), self.output_len(function));
         let count = out.len() / len.max(1);

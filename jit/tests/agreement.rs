@@ -150,7 +150,11 @@ fn every_bundled_robot_loads_to_the_functions_of_its_generated_module() {
 
 fn check_chain(chain: projdyn_codegen::chain::Chain, seed: u64) {
     let n = chain.dof();
-    let robot = Robot::from_chain(chain.clone(), &LoadOptions::default()).unwrap();
+    let options = LoadOptions {
+        batches: true,
+        ..LoadOptions::default()
+    };
+    let robot = Robot::from_chain(chain.clone(), &options).unwrap();
     batch_equals_one_by_one(
         &robot,
         13,
@@ -311,6 +315,7 @@ fn the_batch_forms_equal_the_function_state_by_state() {
     ] {
         let options = LoadOptions {
             tip: file.ends_with(".urdf").then(|| "panda_link8".to_string()),
+            batches: true,
             ..LoadOptions::default()
         };
         let robot = Robot::load(&workspace().join(file), file, &options).unwrap();

@@ -438,8 +438,10 @@ impl Robot {
                 "{display}: tip is for a .urdf file; {why}"
             )));
         }
+        // Batches of inverse and forward dynamics run four states a call.
         let options = LoadOptions {
             tip: tip.clone(),
+            batches: true,
             ..LoadOptions::default()
         };
         let loaded = py

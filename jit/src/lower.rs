@@ -8,7 +8,9 @@
 //!   a0..a2     the argument vectors (q, qd, then qdd or tau), read in place
 //!   parts      where each part of the result goes (`Function::parts`), written in place
 //!   constants  every literal of the function, loaded where it is used, so
-//!              the load folds into the instruction that reads it
+//!              the load can fold into the instruction that reads it
+//!              (Cranelift folds it only where that instruction's result
+//!              has one use: most literals of a CSE'd graph stay loads)
 //!   sines      every angle's sine and cosine before the rest, inline on
 //!              pairs of lanes (`trig`); angles past the runtime's LIMIT or
 //!              NaN call its batched sin_cos (`code::sin_cos`) instead
@@ -423,8 +425,8 @@ impl State<'_, '_> {
             &slots,
             slow,
         );
-        // Read through addresses, not as stack slots: a plain load folds
-        // into the instruction that reads it, a stack slot's does not.
+        // Read through addresses, not as stack slots: a plain load can fold
+        // into the instruction that reads it, a stack slot's never does.
         let sines = self.builder.ins().stack_addr(types::I64, slots.sines, 0);
         let cosines = self.builder.ins().stack_addr(types::I64, slots.cosines, 0);
         for (index, node) in graph.nodes().iter().enumerate() {
@@ -476,8 +478,8 @@ impl State<'_, '_> {
     /// Gives every computed scalar that a node on lanes reads (directly, or
     /// through a product fused into it) a place in memory: held in
     /// registers, the values the tangents read were spilled nearly all,
-    /// in 16-byte slots with separate reloads; stored once and loaded where
-    /// read, each load folds into its user.
+    /// in 16-byte slots with separate reloads; stored once, the second pass
+    /// reads them instead of computing them again, and nothing holds them.
     fn place_in_memory(&mut self, reachable: &[bool]) {
         let graph = self.lowering.graph;
         let mut read = vec![false; graph.nodes().len()];

@@ -101,8 +101,7 @@ pub struct Lowered {
     pub fused: usize,
     /// Distinct angles whose sine and cosine the function takes.
     pub angles: usize,
-    /// Nodes computed on lanes, two vector instructions each (counted once
-    /// in `instructions`).
+    /// Of `instructions`, those on lanes: each node on lanes once a pass.
     pub on_lanes: usize,
 }
 
@@ -271,11 +270,14 @@ pub fn lower(
         |id| state.is_leaf(id),
         |id| usize::from(state.memory[id.index()].is_none()),
     );
-    let passes = if (0..reachable.len()).any(|i| reachable[i] && state.on_lanes[i]) {
-        2
-    } else {
-        1
-    };
+    // A batch form always runs both pairs of states, even where no value
+    // depends on them (its results are then stored from the literals).
+    let passes =
+        if lowering.states || (0..reachable.len()).any(|i| reachable[i] && state.on_lanes[i]) {
+            2
+        } else {
+            1
+        };
     for half in 0..passes {
         state.begin_pass(half);
         if lowering.states {
@@ -326,7 +328,8 @@ impl State<'_, '_> {
     }
 
     /// Starts pass `half`: every value of the pass before is dropped, so
-    /// none stays live into this one (the scalars are computed again).
+    /// none stays live into this one; the scalars the lanes read are loaded
+    /// from memory (`place_in_memory`), not computed again.
     fn begin_pass(&mut self, half: usize) {
         if half > 0 {
             self.values.fill(None);

@@ -416,9 +416,7 @@ impl Function {
             Function::PayloadRegressor => out.parameters.as_ref()?.payload_regressor.concat(),
         })
     }
-}
 
-impl Function {
     /// The entries of its result, in output order: its [`Function::outputs`],
     /// or for the two derivative functions, where the derivation built them
     /// on lanes and they take fewer instructions so, lanes of the tangent

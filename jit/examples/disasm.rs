@@ -8,7 +8,11 @@ fn main() {
     let file = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "robots/panda.yaml".into());
-    let robot = projdyn_jit::Robot::load(file.as_ref(), &file, &Default::default()).unwrap();
+    let options = projdyn_jit::LoadOptions {
+        batches: true,
+        ..Default::default()
+    };
+    let robot = projdyn_jit::Robot::load(file.as_ref(), &file, &options).unwrap();
     let compilation = robot.compilation();
     for (function, lowered, size) in &compilation.functions {
         println!("{}: {lowered:?}, {size} bytes", function.name());

@@ -87,8 +87,8 @@ pub type CompiledRobot = (
     Compilation,
 );
 
-/// Compiles `functions` of `derivation` (those its stages built), and the
-/// batch forms of `batches` among them (of [`BATCHED`]).
+/// Compiles `functions` of `derivation` (those its stages built), and with
+/// `batches` the batch forms of those of them in [`BATCHED`].
 ///
 /// # Errors
 /// A constant of a function that is not finite (the chain's numbers
@@ -97,7 +97,7 @@ pub fn compile(
     chain: &Chain,
     derivation: &Derivation,
     functions: &[Function],
-    batches: &[Function],
+    batches: bool,
 ) -> Result<CompiledRobot, Error> {
     let started = Instant::now();
     let mut module = module()?;
@@ -122,11 +122,9 @@ pub fn compile(
         .parameters
         .as_ref()
         .map_or((0, 0), |p| (p.standard.len(), p.base.columns.len()));
-    let batches = functions
-        .iter()
-        .filter(|f| BATCHED.contains(f) && batches.contains(f));
+    let batched = functions.iter().filter(|f| batches && BATCHED.contains(f));
     let forms = functions.iter().map(|&f| (f, false));
-    for (function, states) in forms.chain(batches.map(|&f| (f, true))) {
+    for (function, states) in forms.chain(batched.map(|&f| (f, true))) {
         // Two passes of two lanes each: an operation on four lanes is two
         // instructions (`lower`). A batch form has the lanes for its states.
         let outputs = if states {

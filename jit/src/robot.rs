@@ -161,12 +161,8 @@ impl Robot {
             |p| p.base.clone(),
         );
         let base_parameter_names = base.names(&standard_parameter_names);
-        let batches: &[Function] = if options.batches {
-            &crate::compile::BATCHED
-        } else {
-            &[]
-        };
-        let (code, compiled, batched, report) = compile(&chain, &derivation, &wanted, batches)?;
+        let (code, compiled, batched, report) =
+            compile(&chain, &derivation, &wanted, options.batches)?;
         let by_index = |compiled: Vec<(Function, Compiled)>| {
             let mut all: Vec<Option<Compiled>> = Function::ALL.iter().map(|_| None).collect();
             for (function, code) in compiled {

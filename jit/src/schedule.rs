@@ -9,7 +9,7 @@
 //! height    its latency plus the tallest of its users': the path to the end
 //! ready     every unit it reads through is scheduled
 //! live      registers held by scheduled units some unscheduled unit still
-//!           reads (a unit on lanes holds two)
+//!           reads (`registers`: a value kept in memory holds none)
 //! pick      live < LIVE_LIMIT: the ready unit of greatest height (start the
 //!           long chains early, so they overlap);
 //!           else the one that frees the most live values (no spills)

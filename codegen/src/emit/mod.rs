@@ -40,8 +40,7 @@ pub mod names;
 
 use crate::chain::Chain;
 use crate::derive::{Derivation, ParameterOutputs, Stages};
-use crate::functions::Entry;
-use crate::functions::{Function, Trait};
+use crate::functions::{Entry, Function, Trait};
 use crate::graph::count::OpCounts;
 use crate::graph::Id;
 use function::Shape;

@@ -2,7 +2,7 @@
 //! `benches/chain_12.yaml` into `OUT_DIR`, so that the `loaded` benchmark
 //! compares a 12-joint chain's generated module with the same file loaded
 //! at run time. With the `columns` feature (benchmarks only), generates the
-//! Panda and the PUMA 560 with their derivatives in the per-coordinate
+//! Panda and the PUMA 560 with their derivatives and regressors in the per-coordinate
 //! columns generated modules had before the lanes (`derive::Stages::lanes`
 //! off), so the benchmark times both forms in one run. Without either,
 //! nothing: no build of the library or its tests pays for the emitter.
@@ -24,7 +24,7 @@ fn main() {
 }
 
 /// `robots/{panda,puma560}.yaml` as `{name}_columns.rs` in `OUT_DIR`, the
-/// derivatives in columns.
+/// derivatives and regressors in columns.
 #[cfg(feature = "columns")]
 fn columns() {
     use projdyn_codegen::derive::{derive_only, Stages};

@@ -302,8 +302,10 @@ impl Function {
                 stages.forward_derivatives = true;
                 stages.lanes = true;
             }
-            Function::Regressor | Function::BaseRegressor | Function::PayloadRegressor => {
-                stages.parameters = true
+            Function::Regressor => stages.parameters = true,
+            Function::BaseRegressor | Function::PayloadRegressor => {
+                stages.parameters = true;
+                stages.lanes = true;
             }
         }
         stages.with_prerequisites()
@@ -417,33 +419,65 @@ impl Function {
         })
     }
 
+    /// What one lane of its tangent programs is, where [`Function::entries`]
+    /// puts them on lanes.
+    pub fn lane_meaning(self) -> &'static str {
+        match self {
+            Function::BaseRegressor => "the column of one base parameter",
+            Function::PayloadRegressor => "the column of one payload parameter",
+            _ => "the derivative by one joint coordinate",
+        }
+    }
+
     /// The entries of its result, in output order: its [`Function::outputs`],
-    /// or for the two derivative functions, where the derivation built them
-    /// on lanes and they take fewer instructions so, lanes of the tangent
-    /// programs ([`crate::derive::derivatives::on_lanes`]). `lane_cost`:
-    /// the instructions a back end spends on one operation on four lanes
-    /// (the emitter 1, one AVX instruction; Cranelift's 128-bit vectors 2).
-    /// On lanes at cost 1: every bundled robot but the planar 2R; at cost
-    /// 2: the Panda.
+    /// or, for the two derivative functions, the base and the payload regressor,
+    /// where the derivation built their columns on lanes and they take
+    /// fewer instructions so, lanes of the tangent programs
+    /// ([`crate::derive::derivatives::grouped`]). `lane_cost`: the
+    /// instructions a back end spends on one operation on four lanes (the
+    /// emitter 1, one AVX instruction; Cranelift's 128-bit vectors 2). The
+    /// derivatives on lanes at cost 1: every bundled robot but the planar
+    /// 2R; at cost 2: the Panda.
     pub fn entries(self, derivation: &Derivation, lane_cost: usize) -> Option<Vec<Entry>> {
         let outputs = self.outputs(derivation)?;
         let n = derivation.inputs.q.len();
         let lanes = derivation.outputs.lanes.as_ref();
-        let (tangents, rest) = match self {
-            Function::InverseDynamicsDerivatives => {
-                (lanes.and_then(|l| l.inverse.as_ref()), vec![])
+        // Each column's seed, in output order (a column without one, M^-1
+        // of the forward derivatives, is its nodes).
+        let (tangents, seeds): (_, Vec<Seed>) = match self {
+            Function::InverseDynamicsDerivatives | Function::ForwardDynamicsDerivatives => {
+                let tangents = match self {
+                    Function::InverseDynamicsDerivatives => lanes.and_then(|l| l.inverse.as_ref()),
+                    _ => lanes.and_then(|l| l.forward.as_ref()),
+                };
+                let seeds = (0..n).map(Seed::Q).chain((0..n).map(Seed::Qd)).collect();
+                (tangents, seeds)
             }
-            Function::ForwardDynamicsDerivatives => (
-                lanes.and_then(|l| l.forward.as_ref()),
-                Function::MassMatrixInverse.outputs(derivation)?,
-            ),
+            Function::BaseRegressor => {
+                let base = &derivation.outputs.parameters.as_ref()?.base;
+                let tangents = lanes.and_then(|l| l.base_regressor.as_ref());
+                (
+                    tangents,
+                    base.columns.iter().copied().map(Seed::Parameter).collect(),
+                )
+            }
+            Function::PayloadRegressor => {
+                let count = derivation
+                    .outputs
+                    .parameters
+                    .as_ref()?
+                    .payload_regressor
+                    .len();
+                let tangents = lanes.and_then(|l| l.payload_regressor.as_ref());
+                (tangents, (0..count).map(Seed::Parameter).collect())
+            }
             _ => (None, vec![]),
         };
         let columns: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
         let Some(tangents) = tangents else {
             return Some(columns);
         };
-        let on_lanes = lane_entries(tangents, n, &rest);
+        let on_lanes = lane_entries(tangents, &outputs, n, &seeds);
         let cost = |entries: &[Entry]| {
             let nodes: Vec<Id> = entries.iter().map(|e| e.node).collect();
             let (all, on_lanes) = derivation.graph.count_split(&nodes);
@@ -457,25 +491,23 @@ impl Function {
     }
 }
 
-/// The entries of a derivative function on lanes: the first `2 n n` (d / d q
-/// and d / d qd of `n` joints, column by column) lanes of `tangents`' groups
-/// (or 0, for a seed left out), then `rest`.
-fn lane_entries(tangents: &OnLanes, n: usize, rest: &[Id]) -> Vec<Entry> {
-    let mut entries = Vec::new();
-    for seed in [Seed::Q as fn(usize) -> Seed, Seed::Qd] {
-        for j in 0..n {
-            match tangents.lane_of(seed(j)) {
-                Some((group, lane)) => {
-                    entries.extend(tangents.groups[group].iter().map(|&node| Entry {
-                        node,
-                        lane: Some(lane),
-                    }))
-                }
-                None => entries.extend((0..n).map(|_| Entry::from(tangents.zero))),
+/// The entries of a function whose `outputs` are columns of `rows` entries,
+/// column c differentiating by `seeds[c]`: a column whose seed is on lanes
+/// is that lane of its group's tangents, any other (a seed left out, whose
+/// column is 0, one on no lane, or a column past `seeds`) its own nodes.
+fn lane_entries(tangents: &OnLanes, outputs: &[Id], rows: usize, seeds: &[Seed]) -> Vec<Entry> {
+    let mut entries = Vec::with_capacity(outputs.len());
+    for (c, column) in outputs.chunks(rows.max(1)).enumerate() {
+        match seeds.get(c).and_then(|&seed| tangents.lane_of(seed)) {
+            Some((group, lane)) => {
+                entries.extend(tangents.groups[group].iter().map(|&node| Entry {
+                    node,
+                    lane: Some(lane),
+                }))
             }
+            None => entries.extend(column.iter().copied().map(Entry::from)),
         }
     }
-    entries.extend(rest.iter().copied().map(Entry::from));
     entries
 }
 
@@ -492,19 +524,24 @@ mod tests {
     }
 
     /// Lanes where they save instructions at the back end's cost of an
-    /// operation on them: the Panda's 14 seeds at cost 1 and 2, the PUMA
-    /// 560's at cost 1 only (at 2 its columns are shorter).
+    /// operation on them: at cost 1 the derivatives, the base and the
+    /// payload regressor of the Panda and the PUMA 560; at cost 2 the
+    /// Panda's derivatives and payload regressor only (the base
+    /// regressor's columns and the PUMA's are shorter there).
     #[test]
-    fn the_derivatives_take_lanes_where_they_are_shorter_at_the_given_cost() {
-        for (robot, at_two) in [("panda", true), ("puma560", false)] {
+    fn the_derivatives_and_two_regressors_take_lanes_where_they_are_shorter_at_the_given_cost() {
+        use Function::*;
+        for (robot, panda) in [("panda", true), ("puma560", false)] {
             let path = format!("{}/../robots/{robot}.yaml", env!("CARGO_MANIFEST_DIR"));
             let chain = crate::parse::load_chain(std::path::Path::new(&path), robot, None)
                 .map(|loaded| loaded.chain)
                 .unwrap();
             let derivation = crate::derive::derive(&chain);
-            for function in [
-                Function::InverseDynamicsDerivatives,
-                Function::ForwardDynamicsDerivatives,
+            for (function, at_two) in [
+                (InverseDynamicsDerivatives, panda),
+                (ForwardDynamicsDerivatives, panda),
+                (BaseRegressor, false),
+                (PayloadRegressor, panda),
             ] {
                 let on_lanes = |cost| {
                     let entries = function.entries(&derivation, cost).unwrap();

@@ -155,8 +155,8 @@ where
     }
 }
 
-/// The derivatives of the bundled module (on lanes) against the same robot's
-/// derivatives in columns, alternating batch by batch.
+/// The derivatives and full regressors of the bundled module (on lanes)
+/// against the same robot's in columns, alternating batch by batch.
 #[cfg(feature = "columns")]
 fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
     lanes: M,
@@ -168,23 +168,27 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
 {
     let states = random_states(&lanes, &load(file));
     println!(
-        "\n{}: the derivatives on lanes and in columns, {STATES} states, fastest of {BATCHES} batches\n",
+        "\n{}: the derivatives and regressors on lanes and in columns, {STATES} states, fastest of {BATCHES} batches\n",
         lanes.name()
     );
     println!("| function | lanes | columns | columns / lanes |");
     println!("|---|---|---|---|");
-    let derivatives = |f: &Function| {
+    let on_lanes = |f: &Function| {
         matches!(
             f,
-            Function::InverseDynamicsDerivatives | Function::ForwardDynamicsDerivatives
+            Function::InverseDynamicsDerivatives
+                | Function::ForwardDynamicsDerivatives
+                | Function::Regressor
+                | Function::BaseRegressor
+                | Function::PayloadRegressor
         )
     };
     let lane_calls = calls::<M, N, P, B>()
         .into_iter()
-        .filter(|(f, _)| derivatives(f));
+        .filter(|(f, _)| on_lanes(f));
     let column_calls = calls::<C, N, P, B>()
         .into_iter()
-        .filter(|(f, _)| derivatives(f));
+        .filter(|(f, _)| on_lanes(f));
     for ((function, l), (_, c)) in lane_calls.zip(column_calls) {
         let (best_l, best_c) = fastest_alternating((&lanes, l), (&columns, c), &states);
         println!(

@@ -39,6 +39,8 @@ pub enum Seed {
     Q(usize),
     /// qd_j (0-based).
     Qd(usize),
+    /// Parameter k (0-based) of a regressor: its column k.
+    Parameter(usize),
 }
 
 /// Derivatives as tangent programs on lanes: `groups[g]` seeds its lanes
@@ -72,34 +74,39 @@ pub fn on_lanes(
     columns: (&Columns, &Columns),
     inputs: &Inputs,
 ) -> OnLanes {
+    let zero = g.zero();
+    let moves = |column: &Vec<Id>| column.iter().any(|&id| id != zero);
+    let seeds: Vec<(Seed, Id)> = (0..inputs.q.len())
+        .flat_map(|j| [(Seed::Q(j), inputs.q[j]), (Seed::Qd(j), inputs.qd[j])])
+        .filter(|&(seed, _)| match seed {
+            Seed::Q(j) => moves(&columns.0[j]),
+            Seed::Qd(j) => moves(&columns.1[j]),
+            Seed::Parameter(_) => false,
+        })
+        .collect();
+    grouped(g, outputs, &seeds)
+}
+
+/// The tangents of `outputs` on lanes, `seeds` (each with the symbol it
+/// differentiates by) [`LANES`] to a group in the order given.
+pub fn grouped(g: &mut Graph, outputs: &[Id], seeds: &[(Seed, Id)]) -> OnLanes {
     let lanes: Vec<Id> = (0..LANES)
         .map(|lane| g.symbol(&format!("seed{}", lane + 1), SymbolSource::Lane { lane }))
         .collect();
     let zero = g.zero();
-    let moves = |column: &Vec<Id>| column.iter().any(|&id| id != zero);
-    let seeds: Vec<Seed> = (0..inputs.q.len())
-        .flat_map(|j| [Seed::Q(j), Seed::Qd(j)])
-        .filter(|&seed| match seed {
-            Seed::Q(j) => moves(&columns.0[j]),
-            Seed::Qd(j) => moves(&columns.1[j]),
-        })
-        .collect();
     let groups = seeds
         .chunks(LANES)
         .map(|group| {
             let tangents: Vec<(Id, Id)> = group
                 .iter()
                 .zip(&lanes)
-                .map(|(&seed, &lane)| match seed {
-                    Seed::Q(j) => (inputs.q[j], lane),
-                    Seed::Qd(j) => (inputs.qd[j], lane),
-                })
+                .map(|(&(_, symbol), &lane)| (symbol, lane))
                 .collect();
             diff::directional(g, outputs, &tangents)
         })
         .collect();
     OnLanes {
-        seeds,
+        seeds: seeds.iter().map(|&(seed, _)| seed).collect(),
         zero,
         groups,
     }

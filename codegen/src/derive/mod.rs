@@ -230,6 +230,10 @@ pub struct LaneOutputs {
     /// d tau / d (q, qd) at qdd = forward dynamics, if the forward
     /// derivatives stage was built.
     pub forward: Option<derivatives::OnLanes>,
+    /// The base regressor's inertial columns, if the parameters stage was built.
+    pub base_regressor: Option<derivatives::OnLanes>,
+    /// The payload regressor's columns, if the parameters stage was built.
+    pub payload_regressor: Option<derivatives::OnLanes>,
 }
 
 /// The parameters stage's outputs.
@@ -243,6 +247,10 @@ pub struct ParameterOutputs {
     pub standard: Vec<f64>,
     /// The base parameters, from the regressor.
     pub base: base::BaseParameters,
+    /// The torques the regressor's columns are taken from.
+    pub torques: regressor::SymbolicTorques,
+    /// The torques the payload regressor's are taken from.
+    pub payload_torques: regressor::SymbolicTorques,
 }
 
 /// The outputs of each stage built, as graph nodes.
@@ -398,8 +406,9 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
     };
     // The regressor last: its parameter symbols come after every input.
     let parameters = stages.parameters.then(|| {
-        let regressor = regressor::regressor(&mut g, chain, &links, &inputs);
-        let payload_regressor = regressor::payload_regressor(&mut g, chain, &links, &inputs);
+        let (regressor, torques) = regressor::regressor(&mut g, chain, &links, &inputs);
+        let (payload_regressor, payload_torques) =
+            regressor::payload_regressor(&mut g, chain, &links, &inputs);
         let standard = regressor::standard_parameters(chain);
         let base = base::base_parameters(&g, &regressor, &standard, chain);
         ParameterOutputs {
@@ -407,6 +416,8 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
             payload_regressor,
             standard,
             base,
+            torques,
+            payload_torques,
         }
     });
     // The lanes last, so that every other stage is numbered as without them.
@@ -429,7 +440,30 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
             )),
             _ => None,
         };
-        LaneOutputs { inverse, forward }
+        // Only the inertial parameters (a joint's first ten) on lanes: the
+        // armature's and friction's columns are one entry each (qdd_j, qd_j,
+        // sgn qd_j, 1).
+        let inertial = |k: &usize| k % regressor::PER_JOINT < 10;
+        // (The full regressor stays in columns: on lanes, the Panda's ran
+        // 0.75-0.78x as fast, BENCHMARKS.md.)
+        let regressors = parameters.as_ref().map(|p| {
+            let base = p.base.columns.iter().copied().filter(inertial);
+            let payload = 0..p.payload_regressor.len();
+            [
+                regressor::on_lanes(&mut g, &p.torques, &p.regressor, base),
+                regressor::on_lanes(&mut g, &p.payload_torques, &p.payload_regressor, payload),
+            ]
+        });
+        let [base_regressor, payload_regressor] = match regressors {
+            Some(r) => r.map(Some),
+            None => [None, None],
+        };
+        LaneOutputs {
+            inverse,
+            forward,
+            base_regressor,
+            payload_regressor,
+        }
     });
     Derivation {
         graph: g,

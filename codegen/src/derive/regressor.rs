@@ -18,6 +18,7 @@
 //! the link. The parameters are not grouped: that is what the base
 //! parameters (base.rs) do, for every robot, from Y itself.
 
+use super::derivatives::{self, OnLanes, Seed};
 use super::grouping::{moved_to_parent, symbolic_body, Combination};
 use super::joints::LinkTransform;
 use super::rnea::{self, OriginInertia};
@@ -135,13 +136,25 @@ pub fn standard_parameter_names(n: usize) -> Vec<String> {
         .collect()
 }
 
-/// The columns of Y (one per standard parameter, each `n` entries).
+/// The torques with the standard parameters as symbols, from which the
+/// regressor's columns are taken: by parameter ([`regressor`]), or on lanes
+/// ([`on_lanes`]).
+#[derive(Clone, Debug)]
+pub struct SymbolicTorques {
+    /// The parameter symbols, [`standard_parameter_names`] order.
+    pub theta: Vec<Id>,
+    /// tau, linear in `theta`.
+    pub tau: Vec<Id>,
+}
+
+/// The columns of Y (one per standard parameter, each `n` entries), and
+/// the torques they come from.
 pub fn regressor(
     g: &mut Graph,
     chain: &Chain,
     links: &[LinkTransform],
     inputs: &Inputs,
-) -> Vec<Vec<Id>> {
+) -> (Vec<Vec<Id>>, SymbolicTorques) {
     let n = chain.bodies.len();
     let theta: Vec<Id> = standard_parameter_names(n)
         .iter()
@@ -167,10 +180,31 @@ pub fn regressor(
             g.sum(&[rigid[i], armature, viscous, coulomb, p[13]])
         })
         .collect();
-    theta
+    let columns = theta
         .iter()
         .map(|&parameter| diff::derivatives(g, &tau, parameter))
-        .collect()
+        .collect();
+    (columns, SymbolicTorques { theta, tau })
+}
+
+/// The columns `parameters` (ascending) of a regressor as tangent programs
+/// on lanes ([`derivatives::grouped`]): each column d tau / d theta_k is
+/// one seed, four to a group, in parameter order, but a column that is 0
+/// whatever the state. The columns of a group share the backward recursion
+/// from their link to the base, run once for the four.
+pub fn on_lanes(
+    g: &mut Graph,
+    torques: &SymbolicTorques,
+    columns: &[Vec<Id>],
+    parameters: impl IntoIterator<Item = usize>,
+) -> OnLanes {
+    let zero = g.zero();
+    let seeds: Vec<(Seed, Id)> = parameters
+        .into_iter()
+        .filter(|&k| columns[k].iter().any(|&id| id != zero))
+        .map(|k| (Seed::Parameter(k), torques.theta[k]))
+        .collect();
+    derivatives::grouped(g, &torques.tau, &seeds)
 }
 
 /// The payload's 10 parameters, in the standard order of a body's first
@@ -181,7 +215,8 @@ pub const PAYLOAD_NAMES: [&str; 10] = [
 ];
 
 /// The columns of Y_p (10, each `n` entries): the joint torques of a rigid
-/// payload fixed to the tool frame, per unit of each of its parameters.
+/// payload fixed to the tool frame, per unit of each of its parameters;
+/// and the torques they come from.
 ///
 /// ```text
 /// in the last body's frame, with the tool at (R, p) (grouping's transfer):
@@ -194,15 +229,22 @@ pub fn payload_regressor(
     chain: &Chain,
     links: &[LinkTransform],
     inputs: &Inputs,
-) -> Vec<Vec<Id>> {
+) -> (Vec<Vec<Id>>, SymbolicTorques) {
     let n = chain.bodies.len();
-    if n == 0 {
-        return vec![vec![]; PAYLOAD_NAMES.len()];
-    }
     let pi: Vec<Id> = PAYLOAD_NAMES
         .iter()
         .map(|name| g.symbol(name, SymbolSource::Parameter))
         .collect();
+    if n == 0 {
+        let columns = vec![vec![]; PAYLOAD_NAMES.len()];
+        return (
+            columns,
+            SymbolicTorques {
+                theta: pi,
+                tau: vec![],
+            },
+        );
+    }
     // The payload as the last body sees it: the grouping's transfer through
     // the tool frame, on the payload's parameters as symbols.
     let payload = symbolic_body(0, PAYLOAD_NAMES.len());
@@ -230,7 +272,9 @@ pub fn payload_regressor(
         rotational,
     };
     let tau = rnea::rnea(g, chain, links, &inertias, &inputs.qd, &inputs.qdd, true);
-    pi.iter()
+    let columns = pi
+        .iter()
         .map(|&parameter| diff::derivatives(g, &tau, parameter))
-        .collect()
+        .collect();
+    (columns, SymbolicTorques { theta: pi, tau })
 }

@@ -243,7 +243,8 @@ fn function_tokens(
             format!("Operations: {counts}.")
         } else {
             format!(
-                "Operations: {counts}; of them {on_lanes} on 4 lanes, each lane the derivative by one joint coordinate."
+                "Operations: {counts}; of them {on_lanes} on 4 lanes, each lane {}.",
+                spec.function.lane_meaning()
             )
         },
         String::new(),

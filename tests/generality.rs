@@ -3,13 +3,17 @@
 //! general twists, off-axis centres of mass, non-diagonal inertias, tool
 //! frames) and random general chains (any placement, any unit axis, as URDF
 //! gives them), with armature and friction on some joints, are derived, their
-//! graphs evaluated, and every output compared with the numeric reference.
+//! graphs evaluated, and every output compared with the numeric reference;
+//! the functions on lanes are evaluated lane by lane against their columns.
 //! The DH front end itself is checked against the DH matrices of its
 //! convention, by the tool pose and by the energies of the links.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 use projdyn_codegen::chain::Chain;
-use projdyn_codegen::derive::derive;
+use projdyn_codegen::derive::derivatives::LANES;
+use projdyn_codegen::derive::{derive, Derivation};
+use projdyn_codegen::functions::Function;
+use projdyn_codegen::graph::SymbolSource;
 use projdyn_codegen::parse::{dh::chain_from_dh, Convention, DhRow, JointKind, Robot};
 use projdyn_codegen::reference;
 use projdyn_tests::chains::{random_chain, random_dh_chain, random_robot};
@@ -198,6 +202,59 @@ fn check(chain: &Chain, seed: u64) {
                 chain.origin.name()
             );
         }
+        if state < 3 {
+            lanes_are_the_columns(&derivation, [&q, &qd, &qdd, &tau], seed);
+        }
+    }
+}
+
+/// Every function the emitter may put on lanes, its entries as the
+/// emitter takes them (`Function::entries` at cost 1) evaluated lane by
+/// lane, against its outputs in columns: the seeds (the joint coordinates,
+/// the regressors' parameters) are in the right lanes and the right groups.
+/// The parameter symbols get NaN: no column may read them.
+fn lanes_are_the_columns(derivation: &Derivation, inputs: [&DVector<f64>; 4], seed: u64) {
+    let n = inputs[0].len();
+    let on_lane = |lane: usize| {
+        let symbols: Vec<f64> = derivation
+            .graph
+            .symbols()
+            .iter()
+            .map(|symbol| match symbol.source {
+                SymbolSource::Input { vector, index } => {
+                    let k = ["q", "qd", "qdd", "tau"].iter().position(|&v| v == vector);
+                    k.map_or(f64::NAN, |k| inputs[k][index])
+                }
+                SymbolSource::Lane { lane: l } => f64::from(u8::from(l == lane)),
+                SymbolSource::Parameter => f64::NAN,
+            })
+            .collect();
+        derivation.graph.evaluate(&symbols)
+    };
+    let lanes: Vec<Vec<f64>> = (0..LANES).map(on_lane).collect();
+    for function in [
+        Function::InverseDynamicsDerivatives,
+        Function::ForwardDynamicsDerivatives,
+        Function::BaseRegressor,
+        Function::PayloadRegressor,
+    ] {
+        let (Some(entries), Some(columns)) = (
+            function.entries(derivation, 1),
+            function.outputs(derivation),
+        ) else {
+            panic!("{}: not derived", function.name());
+        };
+        let got: Vec<f64> = entries
+            .iter()
+            .map(|e| lanes[e.lane.unwrap_or(0)][e.node.index()])
+            .collect();
+        let want: Vec<f64> = columns.iter().map(|id| lanes[0][id.index()]).collect();
+        let (error, entry) = relative_error(&got, &want);
+        assert!(
+            error < 1e-12,
+            "random chain seed {seed} ({n} joints): {} on lanes: entry {entry} off by {error:.2e}",
+            function.name()
+        );
     }
 }
 

@@ -235,6 +235,7 @@ fn lanes_are_the_columns(derivation: &Derivation, inputs: [&DVector<f64>; 4], se
     for function in [
         Function::InverseDynamicsDerivatives,
         Function::ForwardDynamicsDerivatives,
+        Function::Regressor,
         Function::BaseRegressor,
         Function::PayloadRegressor,
     ] {

@@ -302,8 +302,7 @@ impl Function {
                 stages.forward_derivatives = true;
                 stages.lanes = true;
             }
-            Function::Regressor => stages.parameters = true,
-            Function::BaseRegressor | Function::PayloadRegressor => {
+            Function::Regressor | Function::BaseRegressor | Function::PayloadRegressor => {
                 stages.parameters = true;
                 stages.lanes = true;
             }
@@ -423,6 +422,7 @@ impl Function {
     /// puts them on lanes.
     pub fn lane_meaning(self) -> &'static str {
         match self {
+            Function::Regressor => "the column of one standard parameter",
             Function::BaseRegressor => "the column of one base parameter",
             Function::PayloadRegressor => "the column of one payload parameter",
             _ => "the derivative by one joint coordinate",
@@ -430,7 +430,7 @@ impl Function {
     }
 
     /// The entries of its result, in output order: its [`Function::outputs`],
-    /// or, for the two derivative functions, the base and the payload regressor,
+    /// or, for the two derivative functions and the three regressors,
     /// where the derivation built their columns on lanes and they take
     /// fewer instructions so, lanes of the tangent programs
     /// ([`crate::derive::derivatives::grouped`]). `lane_cost`: the
@@ -452,6 +452,11 @@ impl Function {
                 };
                 let seeds = (0..n).map(Seed::Q).chain((0..n).map(Seed::Qd)).collect();
                 (tangents, seeds)
+            }
+            Function::Regressor => {
+                let count = derivation.outputs.parameters.as_ref()?.regressor.len();
+                let tangents = lanes.and_then(|l| l.regressor.as_ref());
+                (tangents, (0..count).map(Seed::Parameter).collect())
             }
             Function::BaseRegressor => {
                 let base = &derivation.outputs.parameters.as_ref()?.base;
@@ -524,12 +529,12 @@ mod tests {
     }
 
     /// Lanes where they save instructions at the back end's cost of an
-    /// operation on them: at cost 1 the derivatives, the base and the
-    /// payload regressor of the Panda and the PUMA 560; at cost 2 the
-    /// Panda's derivatives and payload regressor only (the base
-    /// regressor's columns and the PUMA's are shorter there).
+    /// operation on them: at cost 1 the derivatives and the regressors of
+    /// the Panda and the PUMA 560; at cost 2 the Panda's derivatives and
+    /// payload regressor only (the other regressors' columns and the
+    /// PUMA's are shorter there).
     #[test]
-    fn the_derivatives_and_two_regressors_take_lanes_where_they_are_shorter_at_the_given_cost() {
+    fn the_derivatives_and_regressors_take_lanes_where_they_are_shorter_at_the_given_cost() {
         use Function::*;
         for (robot, panda) in [("panda", true), ("puma560", false)] {
             let path = format!("{}/../robots/{robot}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -540,6 +545,7 @@ mod tests {
             for (function, at_two) in [
                 (InverseDynamicsDerivatives, panda),
                 (ForwardDynamicsDerivatives, panda),
+                (Regressor, false),
                 (BaseRegressor, false),
                 (PayloadRegressor, panda),
             ] {

@@ -47,9 +47,10 @@ pub enum Seed {
 /// with `seeds[g * LANES..]` and gives each output's tangent.
 #[derive(Clone, Debug)]
 pub struct OnLanes {
-    /// The seeds, in lane order: (q1, qd1, q2, qd2, ..) but those whose
-    /// derivative is 0 whatever the state (q1 about a vertical axis).
-    pub seeds: Vec<Seed>,
+    /// The seeds, in lane order, [`LANES`] to a group: (q1, qd1, q2, qd2,
+    /// ..) but those whose derivative is 0 whatever the state (q1 about a
+    /// vertical axis); `None` for a lane no seed takes (a group left short).
+    pub seeds: Vec<Option<Seed>>,
     /// The node 0: the derivative by a seed left out.
     pub zero: Id,
     /// Per group, one tangent node per output; lane k of group g's
@@ -60,7 +61,7 @@ pub struct OnLanes {
 impl OnLanes {
     /// The (group, lane) carrying seed `seed`.
     pub fn lane_of(&self, seed: Seed) -> Option<(usize, usize)> {
-        let position = self.seeds.iter().position(|&s| s == seed)?;
+        let position = self.seeds.iter().position(|&s| s == Some(seed))?;
         Some((position / LANES, position % LANES))
     }
 }
@@ -84,31 +85,35 @@ pub fn on_lanes(
             Seed::Parameter(_) => false,
         })
         .collect();
-    grouped(g, outputs, &seeds)
+    let groups: Vec<&[(Seed, Id)]> = seeds.chunks(LANES).collect();
+    grouped(g, outputs, &groups)
 }
 
-/// The tangents of `outputs` on lanes, `seeds` (each with the symbol it
-/// differentiates by) [`LANES`] to a group in the order given.
-pub fn grouped(g: &mut Graph, outputs: &[Id], seeds: &[(Seed, Id)]) -> OnLanes {
+/// The tangents of `outputs` on lanes, one group of at most [`LANES`]
+/// seeds (each with the symbol it differentiates by) per entry of `groups`,
+/// in the order given; the lanes a short group leaves are `None`.
+pub fn grouped(g: &mut Graph, outputs: &[Id], groups: &[&[(Seed, Id)]]) -> OnLanes {
     let lanes: Vec<Id> = (0..LANES)
         .map(|lane| g.symbol(&format!("seed{}", lane + 1), SymbolSource::Lane { lane }))
         .collect();
     let zero = g.zero();
-    let groups = seeds
-        .chunks(LANES)
-        .map(|group| {
-            let tangents: Vec<(Id, Id)> = group
-                .iter()
-                .zip(&lanes)
-                .map(|(&(_, symbol), &lane)| (symbol, lane))
-                .collect();
-            diff::directional(g, outputs, &tangents)
-        })
-        .collect();
+    let mut seeds = Vec::with_capacity(groups.len() * LANES);
+    let mut tangents = Vec::with_capacity(groups.len());
+    for group in groups {
+        let group = &group[..group.len().min(LANES)];
+        let seeded: Vec<(Id, Id)> = group
+            .iter()
+            .zip(&lanes)
+            .map(|(&(_, symbol), &lane)| (symbol, lane))
+            .collect();
+        tangents.push(diff::directional(g, outputs, &seeded));
+        seeds.extend(group.iter().map(|&(seed, _)| Some(seed)));
+        seeds.extend((group.len()..LANES).map(|_| None));
+    }
     OnLanes {
-        seeds: seeds.iter().map(|&(seed, _)| seed).collect(),
+        seeds,
         zero,
-        groups,
+        groups: tangents,
     }
 }
 

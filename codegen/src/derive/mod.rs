@@ -112,8 +112,9 @@ pub struct Stages {
     pub jacobian_derivative: bool,
     /// The regressors and the standard and base parameters.
     pub parameters: bool,
-    /// The derivative stages built also as tangent programs on lanes
-    /// ([`derivatives::on_lanes`]): what a generated module emits and a
+    /// The derivative stages and the regressors built also as tangent
+    /// programs on lanes ([`derivatives::on_lanes`],
+    /// [`regressor::on_lanes`]): what a generated module emits and a
     /// loaded model compiles, where shorter than the per-coordinate columns
     /// (`functions::Function::entries`).
     pub lanes: bool,
@@ -222,7 +223,8 @@ pub struct ForwardDerivatives {
     pub dtau_dqd: Vec<Vec<Id>>,
 }
 
-/// The lanes stage's outputs: the derivatives built as tangent programs.
+/// The lanes stage's outputs: the derivatives and the regressors' columns
+/// built as tangent programs.
 #[derive(Clone, Debug)]
 pub struct LaneOutputs {
     /// d tau / d (q, qd), if the inverse derivatives stage was built.
@@ -230,7 +232,9 @@ pub struct LaneOutputs {
     /// d tau / d (q, qd) at qdd = forward dynamics, if the forward
     /// derivatives stage was built.
     pub forward: Option<derivatives::OnLanes>,
-    /// The base regressor's inertial columns, if the parameters stage was built.
+    /// The regressor's inertial columns, if the parameters stage was built.
+    pub regressor: Option<derivatives::OnLanes>,
+    /// The base regressor's, grouped among themselves.
     pub base_regressor: Option<derivatives::OnLanes>,
     /// The payload regressor's columns, if the parameters stage was built.
     pub payload_regressor: Option<derivatives::OnLanes>,
@@ -444,23 +448,24 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
         // armature's and friction's columns are one entry each (qdd_j, qd_j,
         // sgn qd_j, 1).
         let inertial = |k: &usize| k % regressor::PER_JOINT < 10;
-        // (The full regressor stays in columns: on lanes, the Panda's ran
-        // 0.75-0.78x as fast, BENCHMARKS.md.)
         let regressors = parameters.as_ref().map(|p| {
+            let all = (0..p.regressor.len()).filter(inertial);
             let base = p.base.columns.iter().copied().filter(inertial);
             let payload = 0..p.payload_regressor.len();
             [
+                regressor::on_lanes(&mut g, &p.torques, &p.regressor, all),
                 regressor::on_lanes(&mut g, &p.torques, &p.regressor, base),
                 regressor::on_lanes(&mut g, &p.payload_torques, &p.payload_regressor, payload),
             ]
         });
-        let [base_regressor, payload_regressor] = match regressors {
+        let [regressor, base_regressor, payload_regressor] = match regressors {
             Some(r) => r.map(Some),
-            None => [None, None],
+            None => [None, None, None],
         };
         LaneOutputs {
             inverse,
             forward,
+            regressor,
             base_regressor,
             payload_regressor,
         }

@@ -189,9 +189,11 @@ pub fn regressor(
 
 /// The columns `parameters` (ascending) of a regressor as tangent programs
 /// on lanes ([`derivatives::grouped`]): each column d tau / d theta_k is
-/// one seed, four to a group, in parameter order, but a column that is 0
-/// whatever the state. The columns of a group share the backward recursion
-/// from their link to the base, run once for the four.
+/// one seed, but a column that is 0 whatever the state. The seeds go four
+/// to a group in parameter order, a joint's in groups of their own: the
+/// columns of a group share one pass of the backward recursion from their
+/// link to the base. (Groups that ran on across joints made the Panda's
+/// full regressor slower than its columns, BENCHMARKS.md.)
 pub fn on_lanes(
     g: &mut Graph,
     torques: &SymbolicTorques,
@@ -204,7 +206,15 @@ pub fn on_lanes(
         .filter(|&k| columns[k].iter().any(|&id| id != zero))
         .map(|k| (Seed::Parameter(k), torques.theta[k]))
         .collect();
-    derivatives::grouped(g, &torques.tau, &seeds)
+    let joint = |seed: &(Seed, Id)| match seed.0 {
+        Seed::Parameter(k) => k / PER_JOINT,
+        Seed::Q(j) | Seed::Qd(j) => j,
+    };
+    let groups: Vec<&[(Seed, Id)]> = seeds
+        .chunk_by(|a, b| joint(a) == joint(b))
+        .flat_map(|joint| joint.chunks(derivatives::LANES))
+        .collect();
+    derivatives::grouped(g, &torques.tau, &groups)
 }
 
 /// The payload's 10 parameters, in the standard order of a body's first

@@ -4,7 +4,7 @@
 //! at run time. With the `columns` feature (benchmarks only), generates the
 //! Panda and the PUMA 560 with their derivatives and regressors in the per-coordinate
 //! columns generated modules had before the lanes (`derive::Stages::lanes`
-//! off), so the benchmark times both forms in one run. Without either,
+//! and `regressor_lanes` off), so the benchmark times both forms in one run. Without either,
 //! nothing: no build of the library or its tests pays for the emitter.
 
 fn main() {
@@ -39,6 +39,7 @@ fn columns() {
             .and_then(|loaded| {
                 let stages = Stages {
                     lanes: false,
+                    regressor_lanes: false,
                     ..Stages::ALL
                 };
                 let derivation = derive_only(&loaded.chain, stages);

@@ -304,7 +304,7 @@ impl Function {
             }
             Function::Regressor | Function::BaseRegressor | Function::PayloadRegressor => {
                 stages.parameters = true;
-                stages.lanes = true;
+                stages.regressor_lanes = true;
             }
         }
         stages.with_prerequisites()

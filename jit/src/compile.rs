@@ -127,20 +127,12 @@ pub fn compile(
     for (function, states) in forms.chain(batched.map(|&f| (f, true))) {
         // Two passes of two lanes each: an operation on four lanes is two
         // instructions (`lower`). A batch form has the lanes for its states.
-        // The regressors keep their columns: loaded on lanes, the Panda's
-        // payload regressor ran 1.2x slower than in columns (BENCHMARKS.md).
-        let columns = || {
+        let outputs = if states {
             function
                 .outputs(derivation)
                 .map(|o| o.into_iter().map(Into::into).collect())
-        };
-        let outputs = match function {
-            Function::InverseDynamicsDerivatives | Function::ForwardDynamicsDerivatives
-                if !states =>
-            {
-                function.entries(derivation, 2)
-            }
-            _ => columns(),
+        } else {
+            function.entries(derivation, 2)
         };
         let Some(outputs) = outputs else {
             continue;

@@ -138,14 +138,20 @@ impl Robot {
             options.functions.clone()
         };
         // The parameter constants come from the parameters stage, which is
-        // built even when no regressor is asked for.
-        let stages = wanted.iter().fold(
-            Stages {
-                parameters: true,
-                ..Stages::NONE
-            },
-            |s, f| s.union(f.stages()),
-        );
+        // built even when no regressor is asked for. The regressors keep
+        // their columns: loaded on lanes, the Panda's payload regressor ran
+        // 1.2x slower than in columns (BENCHMARKS.md), and deriving their
+        // lanes took 13 of the Panda's 86 ms.
+        let stages = Stages {
+            regressor_lanes: false,
+            ..wanted.iter().fold(
+                Stages {
+                    parameters: true,
+                    ..Stages::NONE
+                },
+                |s, f| s.union(f.stages()),
+            )
+        };
         let derivation = derive_only(&chain, stages);
         let parameters = derivation.outputs.parameters.as_ref();
         let standard_parameters = parameters.map(|p| p.standard.clone()).unwrap_or_default();

@@ -51,8 +51,6 @@ pub struct OnLanes {
     /// ..) but those whose derivative is 0 whatever the state (q1 about a
     /// vertical axis); `None` for a lane no seed takes (a group left short).
     pub seeds: Vec<Option<Seed>>,
-    /// The node 0: the derivative by a seed left out.
-    pub zero: Id,
     /// Per group, one tangent node per output; lane k of group g's
     /// tangent of output i is d output_i / d `seeds[g * LANES + k]`.
     pub groups: Vec<Vec<Id>>,
@@ -96,7 +94,6 @@ pub fn grouped(g: &mut Graph, outputs: &[Id], groups: &[&[(Seed, Id)]]) -> OnLan
     let lanes: Vec<Id> = (0..LANES)
         .map(|lane| g.symbol(&format!("seed{}", lane + 1), SymbolSource::Lane { lane }))
         .collect();
-    let zero = g.zero();
     let mut seeds = Vec::with_capacity(groups.len() * LANES);
     let mut tangents = Vec::with_capacity(groups.len());
     for group in groups {
@@ -112,7 +109,6 @@ pub fn grouped(g: &mut Graph, outputs: &[Id], groups: &[&[(Seed, Id)]]) -> OnLan
     }
     OnLanes {
         seeds,
-        zero,
         groups: tangents,
     }
 }
@@ -128,7 +124,6 @@ pub fn on_lanes_at_forward_dynamics(
     let at_forward_dynamics = qdd_at(inputs, forward_dynamics);
     OnLanes {
         seeds: tangents.seeds.clone(),
-        zero: tangents.zero,
         groups: tangents
             .groups
             .iter()

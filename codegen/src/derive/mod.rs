@@ -112,12 +112,15 @@ pub struct Stages {
     pub jacobian_derivative: bool,
     /// The regressors and the standard and base parameters.
     pub parameters: bool,
-    /// The derivative stages and the regressors built also as tangent
-    /// programs on lanes ([`derivatives::on_lanes`],
-    /// [`regressor::on_lanes`]): what a generated module emits and a
+    /// The derivative stages built also as tangent programs on lanes
+    /// ([`derivatives::on_lanes`]): what a generated module emits and a
     /// loaded model compiles, where shorter than the per-coordinate columns
     /// (`functions::Function::entries`).
     pub lanes: bool,
+    /// The regressors' columns built also as tangent programs on lanes
+    /// ([`regressor::on_lanes`]; needs parameters): what a generated
+    /// module emits where shorter. A loaded model does without them.
+    pub regressor_lanes: bool,
 }
 
 impl Stages {
@@ -131,6 +134,7 @@ impl Stages {
         jacobian_derivative: false,
         parameters: false,
         lanes: false,
+        regressor_lanes: false,
     };
 
     /// Every stage: what a generated module holds.
@@ -143,6 +147,7 @@ impl Stages {
         jacobian_derivative: true,
         parameters: true,
         lanes: true,
+        regressor_lanes: true,
     };
 
     /// These stages and every stage they build on.
@@ -151,6 +156,7 @@ impl Stages {
         self.forward |= self.forward_derivatives;
         self.dynamics |= self.forward || self.inverse_derivatives;
         self.kinematics |= self.jacobian_derivative;
+        self.parameters |= self.regressor_lanes;
         self
     }
 
@@ -165,6 +171,7 @@ impl Stages {
             jacobian_derivative: self.jacobian_derivative || other.jacobian_derivative,
             parameters: self.parameters || other.parameters,
             lanes: self.lanes || other.lanes,
+            regressor_lanes: self.regressor_lanes || other.regressor_lanes,
         }
     }
 }
@@ -425,9 +432,9 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
         }
     });
     // The lanes last, so that every other stage is numbered as without them.
-    let lanes = stages.lanes.then(|| {
-        let inverse = match (&dynamics, &inverse_derivatives) {
-            (Some(d), Some(columns)) => Some(derivatives::on_lanes(
+    let lanes = (stages.lanes || stages.regressor_lanes).then(|| {
+        let inverse = match (stages.lanes, &dynamics, &inverse_derivatives) {
+            (true, Some(d), Some(columns)) => Some(derivatives::on_lanes(
                 &mut g,
                 &d.inverse_dynamics,
                 (&columns.dq, &columns.dqd),
@@ -448,7 +455,8 @@ pub fn derive_only(chain: &Chain, wanted: Stages) -> Derivation {
         // armature's and friction's columns are one entry each (qdd_j, qd_j,
         // sgn qd_j, 1).
         let inertial = |k: &usize| k % regressor::PER_JOINT < 10;
-        let regressors = parameters.as_ref().map(|p| {
+        let with_lanes = parameters.as_ref().filter(|_| stages.regressor_lanes);
+        let regressors = with_lanes.map(|p| {
             let all = (0..p.regressor.len()).filter(inertial);
             let base = p.base.columns.iter().copied().filter(inertial);
             let payload = 0..p.payload_regressor.len();

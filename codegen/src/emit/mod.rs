@@ -673,6 +673,7 @@ pub fn module_source(
     // change only how the derivatives are computed.
     let lanes_aside = Stages {
         lanes: Stages::ALL.lanes,
+        regressor_lanes: Stages::ALL.regressor_lanes,
         ..derivation.stages
     };
     if lanes_aside == Stages::ALL {

@@ -165,6 +165,8 @@ fn main() -> ExitCode {
     // A batch of 13 states (one whole chunk, one short one), in place.
     let states = vec![[0.3; 7]; 13];
     let mut out = vec![[0.0; 7]; 13];
+    let mut dynamics = vec![projdyn::model::Dynamics::zeros(); 13];
+    let (mut dq, mut dqd) = (vec![Default::default(); 13], vec![Default::default(); 13]);
     add(
         "panda",
         vec![
@@ -186,12 +188,28 @@ fn main() -> ExitCode {
                     assert!(r.is_ok());
                 }),
             ),
+            (
+                "dynamics_batch",
+                allocations(|| {
+                    let r = projdyn_robots::panda::dynamics_batch(&states, &states, &mut dynamics);
+                    assert!(r.is_ok());
+                }),
+            ),
+            (
+                "inverse_dynamics_derivatives_batch",
+                allocations(|| {
+                    let r = projdyn::batch::inverse_dynamics_derivatives_batch(
+                        &Panda, &states, &states, &states, &mut dq, &mut dqd,
+                    );
+                    assert!(r.is_ok());
+                }),
+            ),
         ],
     );
 
     let failures: Vec<_> = rows.iter().filter(|(_, n)| *n > 0).collect();
     for (what, n) in &rows {
-        println!("{what:40} {n} allocations in 100 calls");
+        println!("{what:48} {n} allocations in 100 calls");
     }
     if failures.is_empty() {
         println!("allocation: ok ({} paths allocate nothing)", rows.len());

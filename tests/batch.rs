@@ -1,4 +1,6 @@
-//! The `*_batch` functions (eight states per pass, one per SIMD lane) against
+//! The `*_batch` functions (eight states per pass, one per SIMD lane:
+//! inverse and forward dynamics, and `dynamics`; the derivatives' loops of
+//! `projdyn::batch`) against
 //! the scalar functions they repeat, on every bundled robot: each state's
 //! result bit for bit, whatever the count of states (the last chunk of a
 //! count that is not a multiple of eight repeats its last state), and a
@@ -8,7 +10,8 @@
 //! graph with the same operations in the same order, each lane rounding as
 //! the scalar path does (this binary never changes the CPU path).
 
-use projdyn::RobotModel;
+use nalgebra::SMatrix;
+use projdyn::{batch, RobotModel};
 use projdyn_tests::{load, Rng};
 
 /// `count` random states of `file`'s robot: q in its joint range, qd and
@@ -17,13 +20,71 @@ fn states<const N: usize>(file: &str, count: usize, seed: u64) -> [Vec<[f64; N]>
     Rng::new(seed).states(&load(file), count, [1.0, 2.0, 5.0])
 }
 
-fn same_bits<const N: usize>(robot: &str, function: &str, i: usize, got: &[f64; N], want: &[f64]) {
+fn same_bits(robot: &str, function: &str, i: usize, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{robot} {function}");
     for (k, (g, w)) in got.iter().zip(want).enumerate() {
         assert_eq!(
             g.to_bits(),
             w.to_bits(),
             "{robot} {function}: state {i}, entry {k}: batch {g:e}, scalar {w:e}"
         );
+    }
+}
+
+/// The derivatives' batches against the scalar derivatives, state by
+/// state, bit for bit.
+fn derivative_batches<M: RobotModel<N>, const N: usize>(
+    model: &M,
+    file: &str,
+    [q, qd, x]: [&[[f64; N]]; 3],
+) {
+    let zero = SMatrix::<f64, N, N>::zeros();
+    let count = q.len();
+    let [mut dq, mut dqd, mut dtau] = [0; 3].map(|_| vec![zero; count]);
+    batch::inverse_dynamics_derivatives_batch(model, q, qd, x, &mut dq, &mut dqd).unwrap();
+    for i in 0..count {
+        let (a, b) = model.inverse_dynamics_derivatives(&q[i].into(), &qd[i].into(), &x[i].into());
+        same_bits(
+            file,
+            "inverse_dynamics_derivatives dq",
+            i,
+            dq[i].as_slice(),
+            a.as_slice(),
+        );
+        same_bits(
+            file,
+            "inverse_dynamics_derivatives dqd",
+            i,
+            dqd[i].as_slice(),
+            b.as_slice(),
+        );
+    }
+    batch::forward_dynamics_derivatives_batch(model, q, qd, x, &mut dq, &mut dqd, &mut dtau)
+        .unwrap();
+    for i in 0..count {
+        let (a, b, c) =
+            model.forward_dynamics_derivatives(&q[i].into(), &qd[i].into(), &x[i].into());
+        for (part, got, want) in [
+            ("dq", &dq[i], a),
+            ("dqd", &dqd[i], b),
+            ("dtau", &dtau[i], c),
+        ] {
+            let function = format!("forward_dynamics_derivatives {part}");
+            same_bits(file, &function, i, got.as_slice(), want.as_slice());
+        }
+    }
+    // A result slice one state short: named, and nothing written.
+    if count > 0 {
+        let mut short = vec![zero; count - 1];
+        let mut full = vec![SMatrix::<f64, N, N>::repeat(2.5); count];
+        let error =
+            batch::inverse_dynamics_derivatives_batch(model, q, qd, x, &mut full, &mut short)
+                .unwrap_err();
+        assert!(
+            matches!(error, projdyn::Error::BatchLength { argument: "dqd", expected, .. } if expected == count),
+            "{file}: {error}"
+        );
+        assert!(full.iter().all(|m| m.iter().all(|v| *v == 2.5)), "{file}");
     }
 }
 
@@ -40,13 +101,25 @@ macro_rules! batch_tests {
                 generated::inverse_dynamics_batch(&q, &qd, &x, &mut tau).unwrap();
                 let mut qdd = vec![[f64::NAN; N]; count];
                 generated::forward_dynamics_batch(&q, &qd, &x, &mut qdd).unwrap();
+                let mut dynamics = vec![projdyn::model::Dynamics::zeros(); count];
+                generated::dynamics_batch(&q, &qd, &mut dynamics).unwrap();
                 for i in 0..count {
                     let (q, qd, x) = (q[i].into(), qd[i].into(), x[i].into());
                     let want = model.inverse_dynamics(&q, &qd, &x);
                     same_bits($file, "inverse_dynamics", i, &tau[i], want.as_slice());
                     let want = model.forward_dynamics(&q, &qd, &x);
                     same_bits($file, "forward_dynamics", i, &qdd[i], want.as_slice());
+                    let (got, want) = (&dynamics[i], model.dynamics(&q, &qd));
+                    for (part, got, want) in [
+                        ("M", got.mass_matrix.as_slice(), want.mass_matrix.as_slice()),
+                        ("b", got.coriolis.as_slice(), want.coriolis.as_slice()),
+                        ("g", got.gravity.as_slice(), want.gravity.as_slice()),
+                        ("friction", got.friction.as_slice(), want.friction.as_slice()),
+                    ] {
+                        same_bits($file, &format!("dynamics {part}"), i, got, want);
+                    }
                 }
+                derivative_batches(&model, $file, [&q, &qd, &x]);
             }
             // One state short in qd: named, and tau untouched.
             let [q, qd, x] = states::<N>($file, 6, 7);
@@ -62,6 +135,13 @@ macro_rules! batch_tests {
                 error,
                 projdyn::Error::BatchLength { argument: "qdd", length: 2, expected: 6, .. }
             ));
+            let mut dynamics = vec![projdyn::model::Dynamics::zeros(); 7];
+            let error = generated::dynamics_batch(&q, &qd, &mut dynamics).unwrap_err();
+            assert!(matches!(
+                error,
+                projdyn::Error::BatchLength { argument: "dynamics", length: 7, expected: 6, .. }
+            ));
+            assert!(dynamics.iter().all(|d| *d == projdyn::model::Dynamics::zeros()));
         }
     };
 }

@@ -250,6 +250,37 @@ fn put(out: &mut [f64], parts: &[&[f64]]) -> Option<()> {
     rest.is_empty().then_some(())
 }
 
+/// `dynamics` at each state of `q`, `qd` through `model`'s batch form,
+/// into `out` state after state in [`DynRobot::evaluate`]'s layout (M
+/// column by column, then b, g and friction); `None` where the lengths do
+/// not fit.
+fn dynamics_batch<M: Batched<N>, const N: usize>(
+    model: &M,
+    q: &[[f64; N]],
+    qd: &[[f64; N]],
+    out: &mut [f64],
+) -> Option<()> {
+    let each = N * N + 3 * N;
+    if out.len() != q.len() * each {
+        return None;
+    }
+    let mut results = vec![projdyn::model::Dynamics::zeros(); q.len()];
+    model.dynamics_batch(q, qd, &mut results).ok()?;
+    for (result, slot) in results.iter().zip(out.chunks_exact_mut(each)) {
+        let d = result;
+        put(
+            slot,
+            &[
+                d.mass_matrix.as_slice(),
+                d.coriolis.as_slice(),
+                d.gravity.as_slice(),
+                d.friction.as_slice(),
+            ],
+        )?;
+    }
+    Some(())
+}
+
 impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>
 where
     M: LinearInParameters<N, P, B> + CarriesPayload<N> + Batched<N> + Send + Sync,
@@ -267,22 +298,29 @@ where
             &[[f64; N]],
             &mut [[f64; N]],
         ) -> Result<(), projdyn::Error>;
+        // The flat slices seen as states in place: no copy in. The batch
+        // form checks that they hold as many states as each other.
+        let states = arguments
+            .iter()
+            .map(|flat| match flat.as_chunks::<N>() {
+                (states, []) => Some(states),
+                _ => None,
+            })
+            .collect::<Option<Vec<_>>>()?;
+        if function == Function::Dynamics {
+            let [q, qd] = states[..] else { return None };
+            return dynamics_batch(&self.0, q, qd, out);
+        }
         let form: Form<M, N> = match function {
             Function::InverseDynamics => M::inverse_dynamics_batch,
             Function::ForwardDynamics => M::forward_dynamics_batch,
             _ => return None,
         };
-        // The flat slices seen as states in place: no copy in or out. The
-        // batch form checks that they hold as many states as each other.
-        let [a, b, c] = match arguments {
-            [a, b, c] => [a, b, c].map(|flat| flat.as_chunks::<N>()),
-            _ => return None,
-        };
-        let (results, rest) = out.as_chunks_mut::<N>();
-        if !rest.is_empty() || [a, b, c].iter().any(|(_, rest)| !rest.is_empty()) {
+        let [a, b, c] = states[..] else { return None };
+        let (results, []) = out.as_chunks_mut::<N>() else {
             return None;
-        }
-        form(&self.0, a.0, b.0, c.0, results).ok()?;
+        };
+        form(&self.0, a, b, c, results).ok()?;
         Some(())
     }
 

@@ -226,13 +226,14 @@ fn evaluate(
         }
         _ => None,
     };
+    // Every state's arguments, for a batch form.
+    let all: Vec<&[f64]> = arguments
+        .iter()
+        .map(|a| a.get(..count * n).unwrap_or(a))
+        .collect();
     if let Some((len, out)) = in_place {
         // A bundled robot's batch form, eight states a pass, where it has one.
         if len == n {
-            let all: Vec<&[f64]> = arguments
-                .iter()
-                .map(|a| a.get(..count * n).unwrap_or(a))
-                .collect();
             if let Some(out) = out.get_mut(..count * n) {
                 if model.evaluate_batch(function, &all, out).is_some() {
                     return Ok(());
@@ -245,9 +246,9 @@ fn evaluate(
         }
         return Ok(());
     }
-    for s in 0..count {
-        model.evaluate(function, &state(s)[..given], &mut entries)?;
-        let mut rest = entries.as_slice();
+    // State s's entries, part by part, each row by row into `values`.
+    let mut scatter = |s: usize, entries: &[f64]| {
+        let mut rest = entries;
         for (part, out) in parts.iter().zip(values.iter_mut()) {
             let len = part.len();
             let (mine, others) = rest.split_at(len.min(rest.len()));
@@ -255,6 +256,19 @@ fn evaluate(
             row_major(std::slice::from_ref(part), mine, target);
             rest = others;
         }
+    };
+    // Several parts through a batch form (a bundled robot's dynamics):
+    // every state's entries at once, then scattered.
+    let mut batched = vec![0.0; count * entries.len()];
+    if !entries.is_empty() && model.evaluate_batch(function, &all, &mut batched).is_some() {
+        for (s, state_entries) in batched.chunks_exact(entries.len()).enumerate() {
+            scatter(s, state_entries);
+        }
+        return Ok(());
+    }
+    for s in 0..count {
+        model.evaluate(function, &state(s)[..given], &mut entries)?;
+        scatter(s, &entries);
     }
     Ok(())
 }

@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! layout     each argument a slice of states, [[f64; N]] (state i's q is q[i]);
-//!            the result a slice of the same length, [[f64; K]]
+//!            the result a slice of the same length, of the scalar
+//!            function's result type ([f64; N], or Dynamics<N> for dynamics)
 //! chunks     states 8i .. 8i + 7 are transposed into lanes: argument a's
 //!            joint j becomes one Wide<F> whose lane l is state 8i + l
 //! body       the generated `Chunk` (the scalar function's graph with every
@@ -17,15 +18,29 @@
 //!
 //! Each state's result has the bits of the scalar function's on the same
 //! path: the same operations in the same order, lane by lane.
+//!
+//! The derivatives' batches ([`inverse_dynamics_derivatives_batch`],
+//! [`forward_dynamics_derivatives_batch`]) are loops over the scalar
+//! function, for any [`RobotModel`]: a generated robot's derivatives
+//! already run their tangents on the lanes.
 
 use crate::error::Error;
 use crate::fma::{Body, Path};
+use crate::model::{Dynamics, RobotModel};
 use crate::wide::{Wide, WIDTH};
 use core::marker::PhantomData;
+use nalgebra::SMatrix;
 
 /// A generated function's body on lanes: `A` arguments of `N` entries in,
 /// `K` entries out, each lane one state.
 pub trait Chunk<const N: usize, const A: usize, const K: usize> {
+    /// One state's result, as the scalar function returns it.
+    type Output;
+
+    /// One state's result from its `K` entries, in the order of
+    /// [`Chunk::chunk`]'s.
+    fn output(entries: &[f64; K]) -> Self::Output;
+
     /// The body on the CPU path `F` that `path` proves, on the [`WIDTH`]
     /// states of `rows` (each argument's states; the body makes lanes of
     /// each with [`Wide::columns`]).
@@ -59,6 +74,17 @@ pub trait Batched<const N: usize> {
         tau: &[[f64; N]],
         qdd: &mut [[f64; N]],
     ) -> Result<(), Error>;
+
+    /// `dynamics[i]` = M, b, g and friction at `q[i]`, `qd[i]`.
+    ///
+    /// # Errors
+    /// [`Error::BatchLength`] if a slice holds another count of states than `q`.
+    fn dynamics_batch(
+        &self,
+        q: &[[f64; N]],
+        qd: &[[f64; N]],
+        dynamics: &mut [Dynamics<N>],
+    ) -> Result<(), Error>;
 }
 
 /// Runs `C` on every state: `output[i]` is the function of
@@ -72,25 +98,103 @@ pub trait Batched<const N: usize> {
 pub fn batch<C, const N: usize, const A: usize, const K: usize>(
     names: ([&'static str; A], &'static str),
     arguments: [&[[f64; N]]; A],
-    output: &mut [[f64; K]],
+    output: &mut [C::Output],
 ) -> Result<(), Error>
 where
     C: Chunk<N, A, K>,
 {
-    let states = arguments.first().map_or(output.len(), |a| a.len());
     let lengths = arguments.iter().map(|a| a.len()).chain([output.len()]);
     let names_in_order = names.0.iter().copied().chain([names.1]);
-    for (name, length) in names_in_order.zip(lengths) {
-        if length != states {
-            return Err(Error::BatchLength {
-                argument: name,
-                length,
-                expected: states,
-                first: names.0.first().copied().unwrap_or(names.1),
-            });
-        }
-    }
+    same_lengths(names_in_order.zip(lengths))?;
     crate::fma::run::<Batch<C, N, A, K>, _>((arguments, output));
+    Ok(())
+}
+
+/// Checks that every slice of `named` (name, states) holds as many states
+/// as the first.
+///
+/// # Errors
+/// [`Error::BatchLength`] naming the first that does not.
+fn same_lengths(named: impl IntoIterator<Item = (&'static str, usize)>) -> Result<(), Error> {
+    let mut named = named.into_iter();
+    let Some((first, states)) = named.next() else {
+        return Ok(());
+    };
+    match named.find(|(_, length)| *length != states) {
+        Some((argument, length)) => Err(Error::BatchLength {
+            argument,
+            length,
+            expected: states,
+            first,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// `(dq[i], dqd[i])` = `model`'s
+/// [`RobotModel::inverse_dynamics_derivatives`] at `q[i]`, `qd[i]`,
+/// `qdd[i]`: one state a call of the scalar function, whose tangents
+/// already fill the SIMD lanes (four seeds at a time in a generated
+/// robot). On lanes of states its body would be its columns four times
+/// over; a loop here costs no more than the calls.
+///
+/// # Errors
+/// [`Error::BatchLength`] if a slice holds another count of states than
+/// `q`; nothing is written then.
+pub fn inverse_dynamics_derivatives_batch<M: RobotModel<N>, const N: usize>(
+    model: &M,
+    q: &[[f64; N]],
+    qd: &[[f64; N]],
+    qdd: &[[f64; N]],
+    dq: &mut [SMatrix<f64, N, N>],
+    dqd: &mut [SMatrix<f64, N, N>],
+) -> Result<(), Error> {
+    same_lengths([
+        ("q", q.len()),
+        ("qd", qd.len()),
+        ("qdd", qdd.len()),
+        ("dq", dq.len()),
+        ("dqd", dqd.len()),
+    ])?;
+    let states = q.iter().zip(qd).zip(qdd);
+    for (((q, qd), qdd), (dq, dqd)) in states.zip(dq.iter_mut().zip(dqd)) {
+        (*dq, *dqd) =
+            model.inverse_dynamics_derivatives(&(*q).into(), &(*qd).into(), &(*qdd).into());
+    }
+    Ok(())
+}
+
+/// `(dq[i], dqd[i], dtau[i])` = `model`'s
+/// [`RobotModel::forward_dynamics_derivatives`] at `q[i]`, `qd[i]`,
+/// `tau[i]`, one state a call as in [`inverse_dynamics_derivatives_batch`].
+///
+/// # Errors
+/// [`Error::BatchLength`] if a slice holds another count of states than
+/// `q`; nothing is written then.
+#[allow(clippy::too_many_arguments)]
+pub fn forward_dynamics_derivatives_batch<M: RobotModel<N>, const N: usize>(
+    model: &M,
+    q: &[[f64; N]],
+    qd: &[[f64; N]],
+    tau: &[[f64; N]],
+    dq: &mut [SMatrix<f64, N, N>],
+    dqd: &mut [SMatrix<f64, N, N>],
+    dtau: &mut [SMatrix<f64, N, N>],
+) -> Result<(), Error> {
+    same_lengths([
+        ("q", q.len()),
+        ("qd", qd.len()),
+        ("tau", tau.len()),
+        ("dq", dq.len()),
+        ("dqd", dqd.len()),
+        ("dtau", dtau.len()),
+    ])?;
+    let states = q.iter().zip(qd).zip(tau);
+    let results = dq.iter_mut().zip(dqd).zip(dtau);
+    for (((q, qd), tau), ((dq, dqd), dtau)) in states.zip(results) {
+        (*dq, *dqd, *dtau) =
+            model.forward_dynamics_derivatives(&(*q).into(), &(*qd).into(), &(*tau).into());
+    }
     Ok(())
 }
 
@@ -99,7 +203,7 @@ where
 struct Batch<C, const N: usize, const A: usize, const K: usize>(PhantomData<C>);
 
 impl<'a, 'b, C, const N: usize, const A: usize, const K: usize>
-    Body<([&'a [[f64; N]]; A], &'b mut [[f64; K]])> for Batch<C, N, A, K>
+    Body<([&'a [[f64; N]]; A], &'b mut [C::Output])> for Batch<C, N, A, K>
 where
     C: Chunk<N, A, K>,
 {
@@ -107,7 +211,7 @@ where
 
     #[inline(always)]
     fn run<const F: bool>(
-        (arguments, output): ([&'a [[f64; N]]; A], &'b mut [[f64; K]]),
+        (arguments, output): ([&'a [[f64; N]]; A], &'b mut [C::Output]),
         path: Path<F>,
     ) {
         let states = output.len();
@@ -122,8 +226,9 @@ where
                     *row = chunk;
                 }
             }
-            if let Ok(results) = <&mut [[f64; K]; WIDTH]>::try_from(&mut output[range]) {
-                *results = on_chunk::<C, F, N, A, K>(rows, path);
+            let results = on_chunk::<C, F, N, A, K>(rows, path);
+            for (out, entries) in output[range].iter_mut().zip(&results) {
+                *out = C::output(entries);
             }
         }
         // The last, short chunk: the last state again past the end.
@@ -138,7 +243,9 @@ where
             }
             let rows: [&[[f64; N]; WIDTH]; A] = core::array::from_fn(|a| &padded[a]);
             let results = on_chunk::<C, F, N, A, K>(rows, path);
-            output[start..].copy_from_slice(&results[..rest]);
+            for (out, entries) in output[start..].iter_mut().zip(&results) {
+                *out = C::output(entries);
+            }
         }
     }
 }
@@ -172,6 +279,12 @@ mod tests {
     struct Sample;
 
     impl Chunk<2, 2, 2> for Sample {
+        type Output = [f64; 2];
+
+        fn output(entries: &[f64; 2]) -> [f64; 2] {
+            *entries
+        }
+
         #[inline(always)]
         fn chunk<const F: bool>([q, qd]: [&[[f64; 2]; WIDTH]; 2], path: Path<F>) -> [Wide<F>; 2] {
             let (q, qd) = (Wide::columns(q, path), Wide::columns(qd, path));

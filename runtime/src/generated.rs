@@ -10,7 +10,7 @@
 //! | [`RobotModel`], [`LinearInParameters`], [`CarriesPayload`] | the traits the robot's unit struct implements |
 //! | [`Dynamics`], [`Kinematics`] | the results of `dynamics` and `kinematics` |
 //! | [`JointFriction`], [`sign`] | the friction constants, and sgn with sgn(0) = 0 |
-//! | [`dispatch`], [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
+//! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
 //! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
 //! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`wide_mul_add`], [`wide_sin_cos`], [`wide_sign`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
@@ -21,12 +21,12 @@
 
 /// The contract's version. A generated module asserts at compile time that
 /// it equals the version it was generated for.
-pub const CONTRACT: u32 = 3;
+pub const CONTRACT: u32 = 4;
 
 pub use crate::batch::{batch, Batched, Chunk};
 pub use crate::derivatives::forward_from_inverse;
 pub use crate::error::Error;
-pub use crate::fma::{dispatch, mul_add, run, Body, Path};
+pub use crate::fma::{mul_add, run, Body, Path};
 pub use crate::friction::{sign, JointFriction};
 pub use crate::lanes::{mul_add as lane_mul_add, Lanes};
 pub use crate::model::{Dynamics, Kinematics, RobotModel};

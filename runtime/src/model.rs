@@ -16,6 +16,33 @@ pub struct Dynamics<const N: usize> {
 }
 
 impl<const N: usize> Dynamics<N> {
+    /// Zero M, b, g and friction: what a batch's result slice starts as
+    /// ([`crate::batch::Batched::dynamics_batch`]).
+    #[must_use]
+    pub fn zeros() -> Self {
+        Dynamics {
+            mass_matrix: SMatrix::zeros(),
+            coriolis: SVector::zeros(),
+            gravity: SVector::zeros(),
+            friction: SVector::zeros(),
+        }
+    }
+
+    /// M column by column (N N entries), then b, g and friction (N each):
+    /// the order of a generated `dynamics_batch`'s entries. `K` must be
+    /// N N + 3 N, which the compiler checks.
+    #[must_use]
+    pub fn from_entries<const K: usize>(entries: &[f64; K]) -> Self {
+        const { assert!(K == N * N + 3 * N, "K must be N N + 3 N") };
+        let vector = |part: usize| SVector::from_fn(|i, _| entries[N * N + part * N + i]);
+        Dynamics {
+            mass_matrix: SMatrix::from_fn(|i, j| entries[j * N + i]),
+            coriolis: vector(0),
+            gravity: vector(1),
+            friction: vector(2),
+        }
+    }
+
     /// h = b + g + friction (spec section 1, with the joints' friction): the
     /// torque that holds the robot at qdd = 0, so M qdd + h = tau. Every
     /// runtime computation that needs h takes it from here.

@@ -11,6 +11,7 @@
 
 use nalgebra::SVector;
 use projdyn::batch::Batched;
+use projdyn::model::Dynamics;
 use projdyn::RobotModel;
 use projdyn_tests::{load, Rng};
 use std::hint::black_box;
@@ -22,13 +23,19 @@ const PASSES: usize = 100;
 /// The table: q, qd and qdd (or tau) of each state.
 type Table<const N: usize> = [Vec<[f64; N]>; 3];
 
-/// A batch function of a model: three slices of states in, one out.
-type Batch<M, const N: usize> =
-    fn(&M, &[[f64; N]], &[[f64; N]], &[[f64; N]], &mut [[f64; N]]) -> Result<(), projdyn::Error>;
+/// The results of a batch call: one vector, or one `Dynamics`, per state.
+struct Results<const N: usize> {
+    vectors: Vec<[f64; N]>,
+    dynamics: Vec<Dynamics<N>>,
+}
 
-/// A scalar function of one state.
+/// A batch function of a model: the table's slices of states in, one of
+/// the results out.
+type Batch<M, const N: usize> = fn(&M, &Table<N>, &mut Results<N>) -> Result<(), projdyn::Error>;
+
+/// A scalar function of one state, one entry of its result kept.
 type Scalar<M, const N: usize> =
-    fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> SVector<f64, N>;
+    fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> f64;
 
 fn table<const N: usize>(file: &str, seed: u64) -> Table<N> {
     Rng::new(seed).states(&load(file), STATES, [1.0, 0.7, 1.5])
@@ -44,7 +51,7 @@ fn scalar_pass<M, const N: usize>(
     let start = Instant::now();
     let mut sum = 0.0;
     for ((q, qd), x) in states[0].iter().zip(&states[1]).zip(&states[2]) {
-        sum += f(black_box(model), black_box(q), black_box(qd), black_box(x))[0];
+        sum += f(black_box(model), black_box(q), black_box(qd), black_box(x));
     }
     black_box(sum);
     start.elapsed().as_nanos() as f64 / STATES as f64
@@ -55,40 +62,41 @@ fn batch_pass<M, const N: usize>(
     model: &M,
     f: Batch<M, N>,
     table: &Table<N>,
-    out: &mut [[f64; N]],
+    out: &mut Results<N>,
 ) -> f64 {
     let f = black_box(f);
     let start = Instant::now();
-    let [q, qd, x] = table;
-    f(
-        black_box(model),
-        black_box(q),
-        black_box(qd),
-        black_box(x),
-        out,
-    )
-    .unwrap();
-    black_box(&out);
+    f(black_box(model), black_box(table), out).unwrap();
+    black_box(&out.vectors);
+    black_box(&out.dynamics);
     start.elapsed().as_nanos() as f64 / STATES as f64
 }
 
 fn compare<M: RobotModel<N> + Batched<N>, const N: usize>(model: M, file: &str) {
-    let functions: [(&str, Scalar<M, N>, Batch<M, N>); 2] = [
+    let functions: [(&str, Scalar<M, N>, Batch<M, N>); 3] = [
         (
             "inverse_dynamics",
-            |m, q, qd, x| m.inverse_dynamics(q, qd, x),
-            |m, q, qd, x, out| m.inverse_dynamics_batch(q, qd, x, out),
+            |m, q, qd, x| m.inverse_dynamics(q, qd, x)[0],
+            |m, [q, qd, x], out| m.inverse_dynamics_batch(q, qd, x, &mut out.vectors),
         ),
         (
             "forward_dynamics",
-            |m, q, qd, x| m.forward_dynamics(q, qd, x),
-            |m, q, qd, x, out| m.forward_dynamics_batch(q, qd, x, out),
+            |m, q, qd, x| m.forward_dynamics(q, qd, x)[0],
+            |m, [q, qd, x], out| m.forward_dynamics_batch(q, qd, x, &mut out.vectors),
+        ),
+        (
+            "dynamics",
+            |m, q, qd, _| m.dynamics(q, qd).mass_matrix[0],
+            |m, [q, qd, _], out| m.dynamics_batch(q, qd, &mut out.dynamics),
         ),
     ];
     let table = table::<N>(file, 0xba7c);
     let vectors: [Vec<SVector<f64, N>>; 3] =
         core::array::from_fn(|a| table[a].iter().map(|s| SVector::from(*s)).collect());
-    let mut out = vec![[0.0; N]; STATES];
+    let mut out = Results {
+        vectors: vec![[0.0; N]; STATES],
+        dynamics: vec![Dynamics::zeros(); STATES],
+    };
     for (name, scalar, batch) in functions {
         let (mut best_scalar, mut best_batch) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..PASSES {

@@ -9,8 +9,10 @@
 //! ```
 //!
 //! Batched: the functions a sampling or learning loop calls per state,
-//! inverse and forward dynamics. The derivatives on lanes of states would
-//! be their columns four times over (the long functions' code, 4x).
+//! inverse and forward dynamics and `dynamics` (M, b, g and friction, each
+//! state's a `projdyn::Dynamics`). The derivatives on lanes of states would
+//! be their columns four times over (the long functions' code, 4x); their
+//! own tangents already fill the lanes.
 
 use super::{allow_literals, doc_lines, function, names};
 use crate::chain::Chain;
@@ -18,11 +20,29 @@ use crate::derive::Derivation;
 use crate::functions::Function;
 use quote::{format_ident, quote};
 
-/// The name of each batched function's result slice.
-fn result_name(function: Function) -> Option<&'static str> {
+/// A batched function's result slice: its name, one state's type, and how
+/// the chunk's entries of one state make one.
+struct ResultSlice {
+    name: &'static str,
+    state: proc_macro2::TokenStream,
+    from_entries: proc_macro2::TokenStream,
+}
+
+/// The result slice of each batched function.
+fn result_of(function: Function) -> Option<ResultSlice> {
+    let vector = |name| ResultSlice {
+        name,
+        state: quote!([f64; DOF]),
+        from_entries: quote!(*entries),
+    };
     match function {
-        Function::InverseDynamics => Some("tau"),
-        Function::ForwardDynamics => Some("qdd"),
+        Function::InverseDynamics => Some(vector("tau")),
+        Function::ForwardDynamics => Some(vector("qdd")),
+        Function::Dynamics => Some(ResultSlice {
+            name: "dynamics",
+            state: quote!(projdyn::generated::Dynamics<DOF>),
+            from_entries: quote!(projdyn::generated::Dynamics::from_entries(entries)),
+        }),
         _ => None,
     }
 }
@@ -33,10 +53,15 @@ pub fn batch_tokens(
     derivation: &Derivation,
     chain: &Chain,
 ) -> Result<Option<proc_macro2::TokenStream>, syn::Error> {
-    let (Some(result), Some(outputs)) = (result_name(function), function.outputs(derivation))
-    else {
+    let (Some(result), Some(outputs)) = (result_of(function), function.outputs(derivation)) else {
         return Ok(None);
     };
+    let ResultSlice {
+        name: result,
+        state,
+        from_entries,
+    } = result;
+    let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let graph = &derivation.graph;
     let body = function::body_on_states(graph, &outputs, &[]);
     let pattern: Vec<String> = function
@@ -107,9 +132,9 @@ pub fn batch_tokens(
         #docs
         pub fn #name(
             #(#argument_names: &[[f64; DOF]],)*
-            #result_ident: &mut [[f64; DOF]],
+            #result_ident: &mut [#state],
         ) -> Result<(), projdyn::generated::Error> {
-            projdyn::generated::batch::<#chunk, DOF, #count, DOF>(
+            projdyn::generated::batch::<#chunk, DOF, #count, #entries>(
                 ([#(#arguments),*], #result),
                 [#(#argument_names),*],
                 #result_ident,
@@ -119,13 +144,20 @@ pub fn batch_tokens(
         #[doc = #chunk_doc]
         struct #chunk;
 
-        impl projdyn::generated::Chunk<DOF, #count, DOF> for #chunk {
+        impl projdyn::generated::Chunk<DOF, #count, #entries> for #chunk {
+            type Output = #state;
+
+            #[inline(always)]
+            fn output(entries: &[f64; #entries]) -> #state {
+                #from_entries
+            }
+
             #allow
             #[inline(always)]
             fn chunk<const F: bool>(
                 rows: [&[[f64; DOF]; projdyn::generated::WIDTH]; #count],
                 path: projdyn::generated::Path<F>,
-            ) -> [projdyn::generated::Wide<F>; DOF] #block
+            ) -> [projdyn::generated::Wide<F>; #entries] #block
         }
     }))
 }
@@ -159,6 +191,15 @@ pub fn batched_impl(chain: &Chain) -> proc_macro2::TokenStream {
                 qdd: &mut [[f64; DOF]],
             ) -> Result<(), projdyn::generated::Error> {
                 forward_dynamics_batch(q, qd, tau, qdd)
+            }
+
+            fn dynamics_batch(
+                &self,
+                q: &[[f64; DOF]],
+                qd: &[[f64; DOF]],
+                dynamics: &mut [projdyn::generated::Dynamics<DOF>],
+            ) -> Result<(), projdyn::generated::Error> {
+                dynamics_batch(q, qd, dynamics)
             }
         }
     }

@@ -199,9 +199,22 @@ fn lanes_against_columns<M, C, const N: usize, const P: usize, const B: usize>(
     }
 }
 
-/// A generated function of one state.
-type OneState<M, const N: usize> =
-    fn(&M, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>) -> SVector<f64, N>;
+/// A generated function of one state, one entry of its result kept.
+type OneState<M, const N: usize> = fn(&M, &State<N>) -> f64;
+
+/// The results of a generated batch form: a vector or a `Dynamics` a state.
+struct Outputs<const N: usize> {
+    vectors: Vec<[f64; N]>,
+    dynamics: Vec<projdyn::model::Dynamics<N>>,
+}
+
+/// A generated batch form on the table's slices (q, qd, and qdd or tau).
+type Form<M, const N: usize> =
+    fn(&M, [&[[f64; N]]; 3], &mut Outputs<N>) -> Result<(), projdyn::Error>;
+
+/// A batched function: its last argument's states (qdd or tau), the
+/// generated function of one state and the generated batch form.
+type Batched<'a, M, const N: usize> = (Function, &'a Vec<[f64; N]>, OneState<M, N>, Form<M, N>);
 
 /// A batch form's call: every state's arguments flat (state after state), the results out.
 type BatchCall<R> = fn(&R, Function, &[&[f64]], &mut [f64]);
@@ -231,56 +244,64 @@ where
     println!("| function | loaded, one a call | loaded batch | x | generated, one a call | generated batch | x |");
     println!("|---|---|---|---|---|---|---|");
     let loaded_one: BatchCall<Robot> = |r, f, a, out| {
-        let n = N;
-        for s in 0..out.len() / n {
-            let state = [
-                &a[0][s * n..(s + 1) * n],
-                &a[1][s * n..(s + 1) * n],
-                &a[2][s * n..(s + 1) * n],
-            ];
-            r.evaluate(f, &state, &mut out[s * n..(s + 1) * n]).unwrap();
+        let (n, len) = (N, out.len() / STATES);
+        for s in 0..STATES {
+            let mut state: [&[f64]; 3] = [&[]; 3];
+            for (slot, a) in state.iter_mut().zip(a) {
+                *slot = &a[s * n..(s + 1) * n];
+            }
+            r.evaluate(f, &state[..a.len()], &mut out[s * len..(s + 1) * len])
+                .unwrap();
         }
     };
     let loaded_batch: BatchCall<Robot> = |r, f, a, out| r.evaluate_batch(f, a, out).unwrap();
-    for (function, last) in [
-        (Function::InverseDynamics, &qdd),
-        (Function::ForwardDynamics, &tau),
-    ] {
-        let inverse = function == Function::InverseDynamics;
-        let arguments: [&[f64]; 3] = [q.as_flattened(), qd.as_flattened(), last.as_flattened()];
-        let mut out = vec![[0.0; N]; STATES];
+    let functions: [Batched<'_, M, N>; 3] = [
+        (
+            Function::InverseDynamics,
+            &qdd,
+            |m, s| m.inverse_dynamics(&s.q, &s.qd, &s.qdd)[0],
+            |m, [q, qd, qdd], out| m.inverse_dynamics_batch(q, qd, qdd, &mut out.vectors),
+        ),
+        (
+            Function::ForwardDynamics,
+            &tau,
+            |m, s| m.forward_dynamics(&s.q, &s.qd, &s.tau)[0],
+            |m, [q, qd, tau], out| m.forward_dynamics_batch(q, qd, tau, &mut out.vectors),
+        ),
+        (
+            Function::Dynamics,
+            &qdd,
+            |m, s| m.dynamics(&s.q, &s.qd).mass_matrix[0],
+            |m, [q, qd, _], out| m.dynamics_batch(q, qd, &mut out.dynamics),
+        ),
+    ];
+    let mut outputs = Outputs {
+        vectors: vec![[0.0; N]; STATES],
+        dynamics: vec![projdyn::model::Dynamics::zeros(); STATES],
+    };
+    for (function, last, one, form) in functions {
+        let all: [&[f64]; 3] = [q.as_flattened(), qd.as_flattened(), last.as_flattened()];
+        let arguments = &all[..function.arguments().len()];
+        let mut out = vec![0.0; STATES * loaded.output_len(function)];
         let mut best = [f64::INFINITY; 4];
         let per_state = |start: Instant| start.elapsed().as_nanos() as f64 / STATES as f64;
         for _ in 0..BATCHES {
             for (k, call) in [loaded_one, loaded_batch].into_iter().enumerate() {
                 let start = Instant::now();
-                black_box(call)(&loaded, function, &arguments, out.as_flattened_mut());
+                black_box(call)(&loaded, function, arguments, &mut out);
                 best[k] = best[k].min(per_state(start));
             }
-            let one: OneState<M, N> = if inverse {
-                M::inverse_dynamics
-            } else {
-                M::forward_dynamics
-            };
             let start = Instant::now();
             let mut sum = 0.0;
             for s in &states {
-                sum += black_box(one)(
-                    &generated,
-                    &s.q,
-                    &s.qd,
-                    if inverse { &s.qdd } else { &s.tau },
-                )[0];
+                sum += black_box(one)(&generated, s);
             }
             black_box(sum);
             best[2] = best[2].min(per_state(start));
-            let form = if inverse {
-                M::inverse_dynamics_batch
-            } else {
-                M::forward_dynamics_batch
-            };
             let start = Instant::now();
-            black_box(form)(&generated, &q, &qd, last, &mut out).unwrap();
+            black_box(form)(&generated, [&q, &qd, last], &mut outputs).unwrap();
+            black_box(&outputs.vectors);
+            black_box(&outputs.dynamics);
             best[3] = best[3].min(per_state(start));
         }
         println!(

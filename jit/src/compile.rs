@@ -18,7 +18,11 @@ const SIN_COS: &str = "projdyn_jit_sin_cos";
 
 /// The functions whose batch forms (four states a call, on lanes) a
 /// loaded robot compiles beside them: those a generated module has.
-pub const BATCHED: [Function; 2] = [Function::InverseDynamics, Function::ForwardDynamics];
+pub const BATCHED: [Function; 3] = [
+    Function::InverseDynamics,
+    Function::ForwardDynamics,
+    Function::Dynamics,
+];
 
 /// What compiling a robot took.
 #[derive(Clone, Debug, Default, PartialEq)]

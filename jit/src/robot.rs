@@ -2,7 +2,7 @@
 //! the same expression graph as the generated modules, and compiled to
 //! machine code in memory, all at load.
 
-use crate::code::{Code, Compiled};
+use crate::code::{Code, Compiled, MAX_PARTS};
 use crate::compile::{compile, Compilation};
 use crate::error::Error;
 use nalgebra::DMatrix;
@@ -31,8 +31,8 @@ pub struct LoadOptions {
     pub strict: bool,
     /// The functions to compile; empty: every function.
     pub functions: Vec<Function>,
-    /// Also compile the batch forms of inverse and forward dynamics (four
-    /// states a call, [`Robot::evaluate_batch`]), for a caller with many
+    /// Also compile the batch forms of inverse and forward dynamics and of
+    /// `dynamics` (four states a call, [`Robot::evaluate_batch`]), for a caller with many
     /// states at once (the Python package); off, a load compiles less.
     pub batches: bool,
 }
@@ -409,8 +409,8 @@ impl Robot {
     }
 
     /// Evaluates `function` at many states through its batch form, four
-    /// states a call on SIMD lanes (`inverse_dynamics` and
-    /// `forward_dynamics`, as a generated module's `*_batch` functions):
+    /// states a call on SIMD lanes (`inverse_dynamics`, `forward_dynamics`
+    /// and `dynamics`, as a generated module's `*_batch` functions):
     /// `arguments` one slice per argument, the states' entries state after
     /// state (`count * dof` each), `out` their results state after state
     /// (`count * output_len`). Each state's result is [`Robot::evaluate`]'s
@@ -421,7 +421,7 @@ impl Robot {
     ///
     /// # Errors
     /// A function not compiled, or without a batch form (loaded without
-    /// [`LoadOptions::batches`], or not one of the two); a wrong argument
+    /// [`LoadOptions::batches`], or not one of the three); a wrong argument
     /// count; slices that are not `count` states of the lengths expected.
     pub fn evaluate_batch(
         &self,
@@ -472,13 +472,29 @@ impl Robot {
                     let at = a * BLOCK * n + first / lanes * chunk;
                     *slot = &laid_out[at..at + chunk];
                 }
+                // Each part of the result lane by lane in its own stretch
+                // of `result`, one after the other.
+                let mut parts: [&mut [f64]; MAX_PARTS] = Default::default();
+                let mut rest = result.as_mut_slice();
+                for (slot, &length) in parts.iter_mut().zip(compiled.part_lengths()) {
+                    let (mine, others) = std::mem::take(&mut rest).split_at_mut(lanes * length);
+                    (*slot, rest) = (mine, others);
+                }
+                let used = compiled.part_lengths().len().min(MAX_PARTS);
                 compiled
-                    .call(&chunks[..arguments.len()], &mut [&mut result])
+                    .call(&chunks[..arguments.len()], &mut parts[..used])
                     .ok_or(Error::Internal)?;
+                // State l's entries, part after part: entry k of a part that
+                // starts at `start` is at start + k * lanes + l.
                 for l in 0..lanes.min(count - block - first) {
                     let s = block + first + l;
-                    for (k, y) in out[s * len..(s + 1) * len].iter_mut().enumerate() {
-                        *y = result[k * lanes + l];
+                    let mut entry = 0;
+                    for &length in compiled.part_lengths() {
+                        let start = lanes * entry;
+                        for k in 0..length {
+                            out[s * len + entry + k] = result[start + k * lanes + l];
+                        }
+                        entry += length;
                     }
                 }
             }

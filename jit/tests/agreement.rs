@@ -356,17 +356,23 @@ fn batch_equals_one_by_one(robot: &Robot, count: usize, label: &str) {
     for s in (7..count).step_by(97) {
         states[0][s * n + s % n] = odd[s % odd.len()];
     }
-    for function in [Function::InverseDynamics, Function::ForwardDynamics] {
-        let arguments: Vec<&[f64]> = states.iter().map(Vec::as_slice).collect();
-        let mut batch = vec![0.0; count * n];
+    for function in [
+        Function::InverseDynamics,
+        Function::ForwardDynamics,
+        Function::Dynamics,
+    ] {
+        let given = function.arguments().len();
+        let arguments: Vec<&[f64]> = states[..given].iter().map(Vec::as_slice).collect();
+        let len = robot.output_len(function);
+        let mut batch = vec![0.0; count * len];
         robot
             .evaluate_batch(function, &arguments, &mut batch)
             .unwrap();
-        let mut one = vec![0.0; n];
+        let mut one = vec![0.0; len];
         for s in 0..count {
             let state: Vec<&[f64]> = arguments.iter().map(|a| &a[s * n..(s + 1) * n]).collect();
             robot.evaluate(function, &state, &mut one).unwrap();
-            for (x, y) in batch[s * n..(s + 1) * n].iter().zip(&one) {
+            for (x, y) in batch[s * len..(s + 1) * len].iter().zip(&one) {
                 assert!(
                     x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
                     "{label}: {}: state {s}: batch {x}, alone {y}",

@@ -4,6 +4,7 @@
 
 use crate::arrays::{self, ArrayIn, StateIn, States};
 use numpy::{PyArray1, PyArrayMethods};
+use projdyn_jit::compile::BATCHED;
 use projdyn_jit::dynamic::row_major;
 use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
 use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
@@ -257,14 +258,17 @@ fn evaluate(
             rest = others;
         }
     };
-    // Several parts through a batch form (a bundled robot's dynamics):
-    // every state's entries at once, then scattered.
-    let mut batched = vec![0.0; count * entries.len()];
-    if !entries.is_empty() && model.evaluate_batch(function, &all, &mut batched).is_some() {
-        for (s, state_entries) in batched.chunks_exact(entries.len()).enumerate() {
-            scatter(s, state_entries);
+    // Several parts through a batch form (dynamics): every state's entries
+    // at once, then scattered. Only a function that may have one gets the
+    // buffer (a group's regressors would be megabytes).
+    if BATCHED.contains(&function) && !entries.is_empty() {
+        let mut batched = vec![0.0; count * entries.len()];
+        if model.evaluate_batch(function, &all, &mut batched).is_some() {
+            for (s, state_entries) in batched.chunks_exact(entries.len()).enumerate() {
+                scatter(s, state_entries);
+            }
+            return Ok(());
         }
-        return Ok(());
     }
     for s in 0..count {
         model.evaluate(function, &state(s)[..given], &mut entries)?;

@@ -8,7 +8,7 @@
 //! |---|---|
 //! | [`Matrix4`], [`SMatrix`], [`SVector`], [`Vector3`], [`Vector6`] | argument and result types (nalgebra 0.33, whatever the user's crate uses) |
 //! | [`RobotModel`], [`LinearInParameters`], [`CarriesPayload`] | the traits the robot's unit struct implements |
-//! | [`Dynamics`], [`Kinematics`] | the results of `dynamics` and `kinematics` |
+//! | [`Dynamics`], [`Kinematics`] | the results of `dynamics` and `kinematics`; `dynamics_batch`'s states by [`Dynamics::from_entries`] |
 //! | [`JointFriction`], [`sign`] | the friction constants, and sgn with sgn(0) = 0 |
 //! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |

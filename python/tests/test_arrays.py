@@ -10,15 +10,20 @@ from test_functions import arguments, as_tuple
 
 
 # 5 states run with the GIL held; 40 in one thread without it; 3,000 split
-# across threads (python/src/robot.rs: DETACH_FROM, MIN_PER_THREAD).
+# across threads (python/src/robot.rs: DETACH_FROM, MIN_PER_THREAD). The
+# loaded robot's batches of inverse and forward dynamics and of `dynamics`
+# go through its compiled batch forms, the bundled robot's through the
+# generated ones.
 @pytest.mark.parametrize("k", [5, 40, 3000])
-def test_a_batch_is_the_stack_of_its_states(panda, k):
-    q, qd, qdd = random_states(panda, k, seed=10)
+@pytest.mark.parametrize("which", ["bundled", "loaded"])
+def test_a_batch_is_the_stack_of_its_states(panda, panda_loaded, which, k):
+    robot = panda if which == "bundled" else panda_loaded
+    q, qd, qdd = random_states(robot, k, seed=10)
     picks = sorted({0, k // 2, k - 1})
-    for function in panda.functions:
-        batch = as_tuple(getattr(panda, function)(*arguments(panda, function, q, qd, qdd)))
+    for function in robot.functions:
+        batch = as_tuple(getattr(robot, function)(*arguments(robot, function, q, qd, qdd)))
         for s in picks:
-            single = as_tuple(getattr(panda, function)(*arguments(panda, function, q[s], qd[s], qdd[s])))
+            single = as_tuple(getattr(robot, function)(*arguments(robot, function, q[s], qd[s], qdd[s])))
             for b, one in zip(batch, single):
                 assert b.shape == (k,) + one.shape
                 np.testing.assert_array_equal(b[s], one, err_msg=function)

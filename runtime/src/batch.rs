@@ -136,7 +136,7 @@ fn same_lengths(named: impl IntoIterator<Item = (&'static str, usize)>) -> Resul
 /// `qdd[i]`: one state a call of the scalar function, whose tangents
 /// already fill the SIMD lanes (four seeds at a time in a generated
 /// robot). On lanes of states its body would be its columns four times
-/// over; a loop here costs no more than the calls.
+/// over; this loop adds only the length check and the results' copies.
 ///
 /// # Errors
 /// [`Error::BatchLength`] if a slice holds another count of states than

@@ -191,18 +191,7 @@ where
             Function::Gravity => put(out, &[m.gravity(&a).as_slice()]),
             // Friction takes qd alone: its one argument is `a`.
             Function::Friction => put(out, &[m.friction(&a).as_slice()]),
-            Function::Dynamics => {
-                let d = m.dynamics(&a, &b);
-                put(
-                    out,
-                    &[
-                        d.mass_matrix.as_slice(),
-                        d.coriolis.as_slice(),
-                        d.gravity.as_slice(),
-                        d.friction.as_slice(),
-                    ],
-                )
-            }
+            Function::Dynamics => put_dynamics(out, &m.dynamics(&a, &b)),
             Function::Kinematics => {
                 let k = m.kinematics(&a, &b);
                 put(
@@ -251,9 +240,8 @@ fn put(out: &mut [f64], parts: &[&[f64]]) -> Option<()> {
 }
 
 /// `dynamics` at each state of `q`, `qd` through `model`'s batch form,
-/// into `out` state after state in [`DynRobot::evaluate`]'s layout (M
-/// column by column, then b, g and friction); `None` where the lengths do
-/// not fit.
+/// into `out` state after state as [`put_dynamics`] lays each out; `None`
+/// where the lengths do not fit.
 fn dynamics_batch<M: Batched<N>, const N: usize>(
     model: &M,
     q: &[[f64; N]],
@@ -267,18 +255,24 @@ fn dynamics_batch<M: Batched<N>, const N: usize>(
     let mut results = vec![projdyn::model::Dynamics::zeros(); q.len()];
     model.dynamics_batch(q, qd, &mut results).ok()?;
     for (result, slot) in results.iter().zip(out.chunks_exact_mut(each)) {
-        let d = result;
-        put(
-            slot,
-            &[
-                d.mass_matrix.as_slice(),
-                d.coriolis.as_slice(),
-                d.gravity.as_slice(),
-                d.friction.as_slice(),
-            ],
-        )?;
+        put_dynamics(slot, result)?;
     }
     Some(())
+}
+
+/// One state's `dynamics` into `out` in [`DynRobot::evaluate`]'s layout:
+/// M column by column, then b, g and friction; `None` if `out` has
+/// another length.
+fn put_dynamics<const N: usize>(out: &mut [f64], d: &projdyn::model::Dynamics<N>) -> Option<()> {
+    put(
+        out,
+        &[
+            d.mass_matrix.as_slice(),
+            d.coriolis.as_slice(),
+            d.gravity.as_slice(),
+            d.friction.as_slice(),
+        ],
+    )
 }
 
 impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>

@@ -13,7 +13,8 @@
 //! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
 //! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
-//! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`wide_mul_add`], [`wide_sin_cos`], [`wide_sign`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
+//! | [`Value`] | the one body of inverse and forward dynamics and `dynamics`, generic over one state (`f64`) or eight ([`Wide`]) |
+//! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!
 //! Changing what an item means, or removing one, raises [`CONTRACT`];
@@ -21,7 +22,7 @@
 
 /// The contract's version. A generated module asserts at compile time that
 /// it equals the version it was generated for.
-pub const CONTRACT: u32 = 4;
+pub const CONTRACT: u32 = 5;
 
 pub use crate::batch::{batch, Batched, Chunk};
 pub use crate::derivatives::forward_from_inverse;
@@ -33,7 +34,6 @@ pub use crate::model::{Dynamics, Kinematics, RobotModel};
 pub use crate::parameters::LinearInParameters;
 pub use crate::payload::CarriesPayload;
 pub use crate::trig::sin_cos;
-pub use crate::wide::{
-    mul_add as wide_mul_add, sign as wide_sign, sin_cos as wide_sin_cos, Wide, WIDTH,
-};
+pub use crate::value::Value;
+pub use crate::wide::{Wide, WIDTH};
 pub use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};

@@ -1,11 +1,16 @@
-//! The `*_batch` form of a function: its graph with every input on lanes,
-//! eight states at a time (`projdyn::batch` holds the loop, the layout and
-//! the length checks), beside the scalar function it repeats.
+//! The `*_batch` form of a function, eight states at a time
+//! (`projdyn::batch` holds the loop, the layout and the length checks),
+//! and the one body it shares with the scalar function: generic over its
+//! values (`projdyn::generated::Value`), `f64` for one state and `Wide`
+//! for eight, so the two round alike by construction.
 //!
 //! ```text
+//! fn inverse_dynamics_values<const F: bool, V: Value<F>>(
+//!     q, qd, qdd: [V; DOF], path) -> [V; DOF]          the body (function::values_body)
+//! InverseDynamicsBody::run                           the scalar's: V = f64, entries into SVector
 //! pub fn inverse_dynamics_batch(q, qd, qdd: &[[f64; DOF]], tau: &mut [[f64; DOF]])
 //!     -> Result<(), projdyn::generated::Error>     one call of projdyn::generated::batch
-//! struct InverseDynamicsChunk                      its Chunk: the body on eight states
+//! struct InverseDynamicsChunk                      its Chunk: V = Wide, eight states a lane each
 //! ```
 //!
 //! Batched: the functions a sampling or learning loop calls per state,
@@ -20,12 +25,14 @@ use crate::derive::Derivation;
 use crate::functions::Function;
 use quote::{format_ident, quote};
 
-/// A batched function's result slice: its name, one state's type, and how
-/// the chunk's entries of one state make one.
+/// A batched function's result slice: its name, one state's type, how
+/// the chunk's entries of one state make one, and how the scalar
+/// function's `entries` make its result.
 struct ResultSlice {
     name: &'static str,
     state: proc_macro2::TokenStream,
     from_entries: proc_macro2::TokenStream,
+    scalar: proc_macro2::TokenStream,
 }
 
 /// The result slice of each batched function.
@@ -34,6 +41,7 @@ fn result_of(function: Function) -> Option<ResultSlice> {
         name,
         state: quote!([f64; DOF]),
         from_entries: quote!(*entries),
+        scalar: quote!(SVector::from(entries)),
     };
     match function {
         Function::InverseDynamics => Some(vector("tau")),
@@ -42,9 +50,68 @@ fn result_of(function: Function) -> Option<ResultSlice> {
             name: "dynamics",
             state: quote!(projdyn::generated::Dynamics<DOF>),
             from_entries: quote!(projdyn::generated::Dynamics::from_entries(entries)),
+            scalar: quote!(projdyn::generated::Dynamics::from_entries(&entries)),
         }),
         _ => None,
     }
+}
+
+/// The name of `function`'s body generic over values.
+fn values_name(function: Function) -> proc_macro2::Ident {
+    format_ident!("{}_values", function.name())
+}
+
+/// The block of the scalar function's `Body::run`, if `function` is
+/// batched: its one body on `f64`, each argument an array.
+pub fn scalar_block(function: Function) -> Option<proc_macro2::TokenStream> {
+    let result = result_of(function)?;
+    let values = values_name(function);
+    let arguments = function.arguments().iter().map(|a| format_ident!("{a}"));
+    let scalar = result.scalar;
+    Some(quote! {{
+        let entries = #values::<F, f64>(#((*#arguments).into(),)* path);
+        #scalar
+    }})
+}
+
+/// `function`'s body generic over values: each argument `[V; DOF]`, the
+/// result its entries.
+fn values_function(
+    function: Function,
+    graph: &crate::graph::Graph,
+    outputs: &[crate::graph::Id],
+) -> Result<proc_macro2::TokenStream, syn::Error> {
+    let body = function::values_body(graph, outputs, &[]);
+    let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
+    let parameters = function.arguments().iter().map(|a| {
+        let name = if body.used_arguments.contains(a) {
+            format_ident!("{a}")
+        } else {
+            format_ident!("_{a}")
+        };
+        quote!(#name: [V; DOF])
+    });
+    let path = if body.reads_path {
+        format_ident!("path")
+    } else {
+        format_ident!("_path")
+    };
+    let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
+    let name = values_name(function);
+    let scalar = function.name();
+    let doc = format!(
+        " The body of [`{scalar}`] (one state, `V = f64`) and of [`{scalar}_batch`] (eight, `V = Wide<F>`), its multiply-adds fused when `F`: the result's entries."
+    );
+    let allow = allow_literals();
+    Ok(quote! {
+        #[doc = #doc]
+        #allow
+        #[inline(always)]
+        fn #name<const F: bool, V: projdyn::generated::Value<F>>(
+            #(#parameters,)*
+            #path: projdyn::generated::Path<F>,
+        ) -> [V; #entries] #block
+    })
 }
 
 /// The batch form of `function`, if it has one and the derivation built it.
@@ -60,39 +127,12 @@ pub fn batch_tokens(
         name: result,
         state,
         from_entries,
+        ..
     } = result;
     let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let graph = &derivation.graph;
-    let body = function::body_on_states(graph, &outputs, &[]);
-    let pattern: Vec<String> = function
-        .arguments()
-        .iter()
-        .map(|a| {
-            if body.used_arguments.contains(a) {
-                a.to_string()
-            } else {
-                format!("_{a}")
-            }
-        })
-        .collect();
-    // Each argument's states made lanes, one `Wide` per joint.
-    let columns: String = function
-        .arguments()
-        .iter()
-        .filter(|a| body.used_arguments.contains(*a))
-        .map(|a| format!("let {a} = projdyn::generated::Wide::columns({a}, path);\n"))
-        .collect();
-    // The body's `use` lines first, then the lanes of each argument.
-    let (uses, rest): (Vec<&str>, Vec<&str>) = body
-        .source
-        .lines()
-        .partition(|line| line.starts_with("use "));
-    let block: syn::Block = syn::parse_str(&format!(
-        "{{\n{}\nlet [{}] = rows;\n{columns}{}\n}}",
-        uses.join("\n"),
-        pattern.join(", "),
-        rest.join("\n")
-    ))?;
+    let values_fn = values_function(function, graph, &outputs)?;
+    let values = values_name(function);
     let scalar = function.name();
     let name = format_ident!("{scalar}_batch");
     let chunk = format_ident!("{}Chunk", names::type_name(scalar));
@@ -105,6 +145,11 @@ pub fn batch_tokens(
         .map(|a| format!("`{a}[i]`"))
         .collect::<Vec<_>>()
         .join(", ");
+    // Each argument's eight states made lanes, one `Wide` per joint.
+    let columns = arguments.iter().map(|a| {
+        let a = format_ident!("{a}");
+        quote!(projdyn::generated::Wide::columns(#a, path))
+    });
     let docs = doc_lines(&[
         format!(
             "[`{scalar}`] of many states: `{result}[i]` from {listed}, eight states at a time on SIMD lanes."
@@ -125,10 +170,11 @@ pub fn batch_tokens(
         "Generated by projdyn-codegen; do not edit.".to_string(),
     ]);
     let chunk_doc = format!(
-        " The body of [`{scalar}_batch`]: [`{scalar}`]'s, each input eight states on lanes."
+        " The chunk of [`{scalar}_batch`]: [`{scalar}`]'s body on eight states, each input's on lanes."
     );
-    let allow = allow_literals();
     Ok(Some(quote! {
+        #values_fn
+
         #docs
         pub fn #name(
             #(#argument_names: &[[f64; DOF]],)*
@@ -152,12 +198,14 @@ pub fn batch_tokens(
                 #from_entries
             }
 
-            #allow
             #[inline(always)]
             fn chunk<const F: bool>(
                 rows: [&[[f64; DOF]; projdyn::generated::WIDTH]; #count],
                 path: projdyn::generated::Path<F>,
-            ) -> [projdyn::generated::Wide<F>; #entries] #block
+            ) -> [projdyn::generated::Wide<F>; #entries] {
+                let [#(#argument_names),*] = rows;
+                #values(#(#columns,)* path)
+            }
         }
     }))
 }

@@ -158,21 +158,22 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
     body_with(graph, entries, first, shape, false)
 }
 
-/// The body of a function over eight states at a time (a `*_batch`
-/// function's chunk): every input is a `projdyn::generated::Wide<F>` whose
-/// lane l is state l, so every node that depends on one is on lanes (as
-/// `Wide`, with `wide_mul_add`), the sines and cosines come from
-/// `wide_sin_cos`, and the result is an array of them (a constant entry
-/// filled into every lane).
-pub fn body_on_states(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
+/// The body of a function generic over its value type `V`, a
+/// `projdyn::generated::Value<F>`: `f64` for one state, `Wide<F>` for
+/// eight (a `*_batch` function's chunk). Every input, and every node that
+/// depends on one, is a `V`; the operations are `V`'s (`V::mul_add`,
+/// `V::sin_cos`, `V::sign`), a constant meets a `V` as `filled(c, path)` (the
+/// value in every lane), and the result is an array of `V`.
+pub fn values_body(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
     let entries: Vec<Entry> = outputs.iter().copied().map(Entry::from).collect();
     body_with(graph, &entries, first, &Shape::Array, true)
 }
 
 /// The body of `entries`; `states`: with every input on lanes.
-fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, states: bool) -> Body {
-    // On lanes: what a seed moves, or on states whatever an input does.
-    let on_lanes = if states {
+fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, values: bool) -> Body {
+    // On lanes: what a seed moves, or in a body over values (of one state or
+    // eight) whatever an input does.
+    let on_lanes = if values {
         graph.depending_on(|source| !matches!(source, SymbolSource::Parameter))
     } else {
         graph.on_lanes()
@@ -193,12 +194,13 @@ fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, stat
     }
     let mut emitter = Emitter {
         graph,
-        uses_lanes: states || (0..on_lanes.len()).any(|i| reachable[i] && on_lanes[i]),
+        uses_lanes: !values && (0..on_lanes.len()).any(|i| reachable[i] && on_lanes[i]),
         on_lanes,
-        states,
+        values,
         seeds: false,
         lane_fused: Cell::new(false),
         fused: Cell::new(false),
+        filled: Cell::new(false),
         trig: false,
         bound: HashMap::new(),
         taken: HashSet::new(),
@@ -236,31 +238,36 @@ fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, stat
             }
         };
     }
-    let mut filled = false;
     let entries: Vec<String> = entries
         .iter()
         .map(|entry| match entry.lane {
             Some(lane) if emitter.on_lanes[entry.node.index()] => {
                 format!("{}[{lane}]", emitter.render(entry.node, ATOM))
             }
-            None if states && !emitter.on_lanes[entry.node.index()] => {
-                filled = true;
-                format!("Wide::filled({}, path)", emitter.render(entry.node, 0))
-            }
+            None if values && !emitter.on_lanes[entry.node.index()] => emitter.filled(entry.node),
             _ => emitter.render(entry.node, 0),
         })
         .collect();
     let result = shape.build(&entries);
     let result_reads = emitter.reads.take();
     let statements = in_blocks(&emitter.statements, &result_reads);
-    let fused = emitter.fused.get();
+    let (fused, filled) = (emitter.fused.get(), emitter.filled.get());
     let mut header = String::new();
-    if fused {
-        let _ = writeln!(header, "let mul_add = {}::<F>;", contract::path("mul_add"));
+    match (fused, values) {
+        (false, _) => {}
+        (true, false) => {
+            let _ = writeln!(header, "let mul_add = {}::<F>;", contract::path("mul_add"));
+        }
+        (true, true) => header.push_str("let mul_add = V::mul_add;\n"),
+    }
+    if filled {
+        // A fn item, not a closure: rustc inlines a closure's calls only
+        // later, and the Panda's chunks took LLVM minutes instead of seconds.
+        header.push_str("let filled = V::filled;\n");
     }
     let lane_items: Vec<&str> = [
-        (emitter.lane_fused.get(), emitter.lanes_item("lane_mul_add")),
-        (filled || emitter.seeds, emitter.lanes_item("Lanes")),
+        (emitter.lane_fused.get(), "lane_mul_add"),
+        (emitter.seeds, "Lanes"),
     ]
     .into_iter()
     .filter_map(|(used, item)| used.then_some(item))
@@ -278,7 +285,7 @@ fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, stat
     Body {
         source: format!("{header}{statements}{result}"),
         used_arguments: emitter.used_arguments,
-        generic: fused || emitter.trig || emitter.uses_lanes || shape.calls(),
+        generic: values || fused || emitter.trig || emitter.uses_lanes || shape.calls(),
         lanes: emitter.uses_lanes,
         reads_path: filled || emitter.seeds,
     }
@@ -387,13 +394,16 @@ struct Emitter<'g> {
     on_lanes: Vec<bool>,
     /// Whether the body holds any value on lanes.
     uses_lanes: bool,
-    /// Whether the inputs are on lanes, one state each ([`body_on_states`]).
-    states: bool,
+    /// Whether the body is generic over its value type `V` ([`values_body`]):
+    /// what depends on an input is a `V`, and `on_lanes` marks it.
+    values: bool,
     /// Whether it binds a lane seed (which reads `path`).
     seeds: bool,
     /// Whether it calls `lane_mul_add`.
     lane_fused: Cell<bool>,
     fused: Cell<bool>,
+    /// Whether a constant meets a `V` (as `filled(c, path)`).
+    filled: Cell<bool>,
     trig: bool,
     bound: HashMap<Id, String>,
     taken: HashSet<String>,
@@ -411,15 +421,19 @@ const UNARY: u8 = 3;
 const ATOM: u8 = 4;
 
 impl Emitter<'_> {
-    /// A lanes item of the runtime contract by its name on four lanes: on
-    /// states (eight per pass, `projdyn::wide`) its wide counterpart.
-    fn lanes_item(&self, item: &'static str) -> &'static str {
-        match (self.states, item) {
-            (false, _) => item,
-            (true, "Lanes") => "Wide",
-            (true, "lane_mul_add") => "wide_mul_add",
-            (true, "lane_sign") => "wide_sign",
-            (true, other) => other,
+    /// `id`, an `f64` of a body over values, as a `V`: `filled(.., path)`.
+    fn filled(&self, id: Id) -> String {
+        self.filled.set(true);
+        format!("filled({}, path)", self.render(id, 0))
+    }
+
+    /// `id` as an operand of `parent`, binding at least as tightly as
+    /// `strength`: in a body over values an `f64` beside a `V` is filled.
+    fn operand(&self, parent: Id, id: Id, strength: u8) -> String {
+        if self.values && self.on_lanes[parent.index()] && !self.on_lanes[id.index()] {
+            self.filled(id)
+        } else {
+            self.render(id, strength)
         }
     }
 
@@ -504,16 +518,15 @@ impl Emitter<'_> {
         let sines = names(angles.iter().map(|e| e.sin).collect());
         let cosines = names(angles.iter().map(|e| e.cos).collect());
         self.trig = true;
-        let trig = if self.states {
-            "wide_sin_cos"
+        let trig = if self.values {
+            "V::sin_cos".to_string()
         } else {
-            "sin_cos"
+            format!("{}::<F, _>", contract::path("sin_cos"))
         };
         let text = format!(
-            "let ([{}], [{}]) = {}::<F, _>([{}]);\n",
+            "let ([{}], [{}]) = {trig}([{}]);\n",
             sines.join(", "),
             cosines.join(", "),
-            contract::path(trig),
             arguments.join(", ")
         );
         let binds = sines
@@ -538,8 +551,9 @@ impl Emitter<'_> {
 
     /// `a op b` for a left-associative operator of binding strength `own`: the right
     /// operand must bind tighter, so `a - (b - c)` and `a * (b * c)` keep their parentheses.
-    fn binary(&self, a: Id, op: &str, b: Id, own: u8) -> String {
-        format!("{} {op} {}", self.render(a, own), self.render(b, own + 1))
+    fn binary(&self, id: Id, (a, op, b): (Id, &str, Id), own: u8) -> String {
+        let (a, b) = (self.operand(id, a, own), self.operand(id, b, own + 1));
+        format!("{a} {op} {b}")
     }
 
     /// The factors of `id` if it is a product used once here, which fuses into
@@ -553,28 +567,41 @@ impl Emitter<'_> {
 
     /// `mul_add(±x, y, ±c)`: `x y + c` with the signs given. Negating is
     /// exact, so without FMA this rounds as `c + x y`, `c - x y` or `x y - c`.
-    /// On lanes (`sum` is on lanes) it is `lane_mul_add`.
+    /// On lanes (`sum` is on lanes) it is `lane_mul_add`; in a body over
+    /// values, `V::mul_add` (bound to `mul_add`) where `sum` is a `V`.
     fn mul_add(&self, sum: Id, (x, y): (Id, Id), negate_x: bool, c: Id, negate_c: bool) -> String {
-        let function = if self.on_lanes[sum.index()] {
-            self.lane_fused.set(true);
-            self.lanes_item("lane_mul_add")
-        } else {
-            self.fused.set(true);
-            "mul_add"
+        let function = match (self.on_lanes[sum.index()], self.values) {
+            (true, false) => {
+                self.lane_fused.set(true);
+                "lane_mul_add".to_string()
+            }
+            (false, true) => format!("{}::<F>", contract::path("mul_add")),
+            (true, true) | (false, false) => {
+                self.fused.set(true);
+                "mul_add".to_string()
+            }
         };
         format!(
             "{function}({}, {}, {})",
-            self.signed(x, negate_x),
-            self.render(y, 0),
-            self.signed(c, negate_c)
+            self.signed(sum, x, negate_x),
+            self.operand(sum, y, 0),
+            self.signed(sum, c, negate_c)
         )
     }
 
-    fn signed(&self, id: Id, negate: bool) -> String {
-        match (negate, self.graph.constant_value(id)) {
-            (false, _) => self.render(id, 0),
+    /// `id` or `-id`, an operand of `parent`.
+    fn signed(&self, parent: Id, id: Id, negate: bool) -> String {
+        let wrap = self.values && self.on_lanes[parent.index()] && !self.on_lanes[id.index()];
+        let text = match (negate, self.graph.constant_value(id)) {
+            (false, _) => return self.operand(parent, id, 0),
             (true, Some(value)) => float_literal(-value),
             (true, _) => format!("-{}", self.render(id, UNARY)),
+        };
+        if wrap {
+            self.filled.set(true);
+            format!("filled({text}, path)")
+        } else {
+            text
         }
     }
 
@@ -594,25 +621,34 @@ impl Emitter<'_> {
             Node::Add(a, b) => match (self.product(b), self.product(a)) {
                 (Some(xy), _) => (self.mul_add(id, xy, false, a, false), ATOM),
                 (None, Some(xy)) => (self.mul_add(id, xy, false, b, false), ATOM),
-                (None, None) => (self.binary(a, "+", b, SUM), SUM),
+                (None, None) => (self.binary(id, (a, "+", b), SUM), SUM),
             },
             Node::Sub(a, b) => match (self.product(b), self.product(a)) {
                 (Some(xy), _) => (self.mul_add(id, xy, true, a, false), ATOM),
                 (None, Some(xy)) => (self.mul_add(id, xy, false, b, true), ATOM),
-                (None, None) => (self.binary(a, "-", b, SUM), SUM),
+                (None, None) => (self.binary(id, (a, "-", b), SUM), SUM),
             },
-            Node::Mul(a, b) => (self.binary(a, "*", b, PRODUCT), PRODUCT),
-            Node::Div(a, b) => (self.binary(a, "/", b, PRODUCT), PRODUCT),
+            Node::Mul(a, b) => (self.binary(id, (a, "*", b), PRODUCT), PRODUCT),
+            Node::Div(a, b) => (self.binary(id, (a, "/", b), PRODUCT), PRODUCT),
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
+            // An angle holding a sine itself (never a joint angle): on a
+            // `V`, V's own sines, so one state and eight agree.
+            Node::Sin(a) if self.values && self.on_lanes[a.index()] => {
+                (format!("V::sin_cos([{}]).0[0]", self.render(a, 0)), ATOM)
+            }
+            Node::Cos(a) if self.values && self.on_lanes[a.index()] => {
+                (format!("V::sin_cos([{}]).1[0]", self.render(a, 0)), ATOM)
+            }
             Node::Sin(a) => (format!("{}.sin()", self.render(a, ATOM)), ATOM),
             Node::Cos(a) => (format!("{}.cos()", self.render(a, ATOM)), ATOM),
             Node::Sign(a) => {
-                let sign = if self.on_lanes[a.index()] {
-                    self.lanes_item("lane_sign")
-                } else {
-                    "sign"
+                let text = match (self.on_lanes[a.index()], self.values) {
+                    (true, true) => format!("V::sign({})", self.render(a, 0)),
+                    (true, false) => {
+                        format!("{}({})", contract::path("lane_sign"), self.render(a, 0))
+                    }
+                    (false, _) => format!("{}({})", contract::path("sign"), self.render(a, 0)),
                 };
-                let text = format!("{}({})", contract::path(sign), self.render(a, 0));
                 (text, ATOM)
             }
         };
@@ -764,11 +800,12 @@ mod tests {
         assert!(text.contains("mul_add(x, x, a)"), "{text}");
     }
 
-    /// On states every input is wide: its sums fuse as `wide_mul_add`, its
-    /// sines come from `wide_sin_cos`, its sign from `wide_sign`, and a
-    /// constant entry of the result is filled into every lane.
+    /// Over values every input is a `V`: its sums fuse as `V::mul_add`, its
+    /// sines come from `V::sin_cos`, its sign from `V::sign`, and every
+    /// constant that meets a `V`, a constant entry of the result too, is
+    /// `filled(c, path)`, so no `f64` arithmetic is left for `V` to lack.
     #[test]
-    fn a_body_on_states_has_every_input_on_lanes() {
+    fn a_body_over_values_computes_everything_through_v() {
         let mut g = Graph::new();
         let (a, x, y) = three_inputs(&mut g);
         let s = g.sin(x);
@@ -776,20 +813,26 @@ mod tests {
         let sum = g.add(a, sy);
         let sign = g.sign(y);
         let two = g.constant(2.0);
-        let body = body_on_states(&g, &[sum, sign, two], &[]);
+        let three = g.constant(3.0);
+        let scaled = g.mul(three, x);
+        let half = g.constant(0.5);
+        let half_y = g.mul(half, y);
+        let offset = g.add(a, half_y);
+        let body = values_body(&g, &[sum, sign, two, scaled, offset], &[]);
         let text = &body.source;
-        assert!(body.lanes && body.reads_path, "{text}");
-        assert!(
-            text.contains("use projdyn::generated::{wide_mul_add, Wide};"),
-            "{text}"
-        );
-        assert!(
-            text.contains("projdyn::generated::wide_sin_cos::<F, _>([x])"),
-            "{text}"
-        );
-        assert!(text.contains("wide_mul_add("), "{text}");
-        assert!(text.contains("projdyn::generated::wide_sign(y)"), "{text}");
-        assert!(text.contains("Wide::filled(2.0, path)"), "{text}");
-        assert!(text.trim_end().ends_with(']'), "an array of lanes: {text}");
+        assert!(body.generic && body.reads_path && !body.lanes, "{text}");
+        for line in [
+            "let mul_add = V::mul_add;",
+            "let filled = V::filled;",
+            "V::sin_cos([x])",
+            "V::sign(y)",
+            "filled(2.0, path)",
+            "filled(3.0, path) * x",
+            "mul_add(filled(0.5, path), y, a)",
+        ] {
+            assert!(text.contains(line), "{line} in {text}");
+        }
+        assert!(!text.contains("Lanes") && !text.contains("wide"), "{text}");
+        assert!(text.trim_end().ends_with(']'), "an array of values: {text}");
     }
 }

@@ -227,9 +227,25 @@ fn function_tokens(
     chain: &Chain,
 ) -> Result<(TokenStream, OpCounts), syn::Error> {
     let (counts, on_lanes) = derivation.graph.count_split(&spec.outputs);
-    let body =
-        function::body_of_entries(&derivation.graph, &spec.entries, &spec.first, &spec.shape);
-    let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
+    let (block, body) = match batch::scalar_block(spec.function) {
+        // A batched function's body is the one it shares with its batch
+        // (batch.rs), run on `f64`: it reads every argument, and the path.
+        Some(call) => {
+            let body = function::Body {
+                source: String::new(),
+                used_arguments: spec.arguments.iter().copied().collect(),
+                generic: true,
+                lanes: false,
+                reads_path: true,
+            };
+            (syn::parse2::<syn::Block>(call)?, body)
+        }
+        None => {
+            let graph = &derivation.graph;
+            let body = function::body_of_entries(graph, &spec.entries, &spec.first, &spec.shape);
+            (syn::parse_str(&format!("{{\n{}\n}}", body.source))?, body)
+        }
+    };
     let docs = doc_lines(&[
         spec.function.summary().to_string(),
         String::new(),
@@ -253,7 +269,7 @@ fn function_tokens(
     let signature = Signature {
         spec,
         used: &body.used_arguments,
-        lanes: body.lanes,
+        reads_path: body.reads_path,
     };
     let tokens = if body.generic {
         dispatched_function(&docs, &signature, &block)
@@ -292,8 +308,9 @@ fn dispatched_function(
         }
     });
     let allow = allow_literals();
-    // The proof of the CPU path, which the lanes' seeds take.
-    let path = if signature.lanes {
+    // The proof of the CPU path, which the lanes' seeds and filled
+    // constants take.
+    let path = if signature.reads_path {
         format_ident!("path")
     } else {
         format_ident!("_path")
@@ -323,8 +340,8 @@ struct Signature<'a> {
     spec: &'a FunctionSpec,
     /// The arguments its body reads; the others are named `_q` in the body.
     used: &'a HashSet<&'static str>,
-    /// Whether its body holds values on lanes (and so reads `path`).
-    lanes: bool,
+    /// Whether its body reads `path` (a lane seed, a constant filled into a value).
+    reads_path: bool,
 }
 
 impl Signature<'_> {

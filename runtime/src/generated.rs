@@ -13,7 +13,7 @@
 //! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
 //! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
-//! | [`Value`] | the one body of inverse and forward dynamics and `dynamics`, generic over one state (`f64`) or eight ([`Wide`]) |
+//! | [`Value`] | the bodies of the batched functions, generic over one state (`f64`) or eight ([`Wide`]) |
 //! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!

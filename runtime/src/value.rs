@@ -1,10 +1,11 @@
 //! What a generated body computes with: one state's `f64`, or eight
 //! states' [`Wide`] lanes.
 //!
-//! Inverse and forward dynamics and `dynamics` are generated once, as a
-//! body generic over its value type (`inverse_dynamics_values::<F, V>`):
-//! the scalar function runs it with `V = f64`, its `*_batch` chunk with
-//! `V = Wide<F>`. One text for both means one rounding for both: each
+//! Inverse and forward dynamics are generated once, as a body generic
+//! over its value type (`inverse_dynamics_values::<F, V>`): the scalar
+//! function runs it with `V = f64`, its `*_batch` chunk with `V = Wide<F>`
+//! (`dynamics_batch`'s chunk too; the scalar `dynamics` builds its result
+//! in place, faster than from an array of entries). One text for both means one rounding for both: each
 //! state of a batch has the bits of the scalar function by construction,
 //! not by keeping two copies of the body alike. A body writes a literal
 //! as `filled(0.5, path)` (its value in every lane) and calls every operation

@@ -61,9 +61,22 @@ fn values_name(function: Function) -> proc_macro2::Ident {
     format_ident!("{}_values", function.name())
 }
 
-/// The block of the scalar function's `Body::run`, if `function` is
-/// batched: its one body on `f64`, each argument an array.
+/// Whether the scalar function runs the body over values too. `dynamics`
+/// does not: its entries (70 on the Panda) handed on as an array and then
+/// laid out as M, b, g and friction made the Panda's scalar `dynamics`
+/// 9 % slower than its own body, which builds the result in place (the
+/// array stays in memory); inverse and forward dynamics (DOF entries) ran
+/// as fast as before.
+fn shares_body(function: Function) -> bool {
+    !matches!(function, Function::Dynamics)
+}
+
+/// The block of the scalar function's `Body::run`, if it shares its
+/// batch's body: that body on `f64`, each argument an array.
 pub fn scalar_block(function: Function) -> Option<proc_macro2::TokenStream> {
+    if !shares_body(function) {
+        return None;
+    }
     let result = result_of(function)?;
     let values = values_name(function);
     let arguments = function.arguments().iter().map(|a| format_ident!("{a}"));
@@ -99,9 +112,11 @@ fn values_function(
     let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let name = values_name(function);
     let scalar = function.name();
-    let doc = format!(
-        " The body of [`{scalar}`] (one state, `V = f64`) and of [`{scalar}_batch`] (eight, `V = Wide<F>`), its multiply-adds fused when `F`: the result's entries."
-    );
+    let doc = if shares_body(function) {
+        format!(" The body of [`{scalar}`] (one state, `V = f64`) and of [`{scalar}_batch`] (eight, `V = Wide<F>`), its multiply-adds fused when `F`: the result's entries.")
+    } else {
+        format!(" The body of [`{scalar}_batch`] (eight states, `V = Wide<F>`; [`{scalar}`]'s own, the same graph, builds its result in place), its multiply-adds fused when `F`: the result's entries.")
+    };
     let allow = allow_literals();
     Ok(quote! {
         #[doc = #doc]

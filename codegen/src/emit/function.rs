@@ -16,6 +16,11 @@
 //! derive/derivatives.rs) is a `projdyn::generated::Lanes<F>` value: the
 //! same text, its operators and `lane_mul_add` taking an `f64` operand as the
 //! same value in every lane. An [`Entry`] of the result may pick one lane.
+//!
+//! A body over values ([`values_body`], the batched functions') is generic
+//! over `V: projdyn::generated::Value<F>` instead: whatever an input moves
+//! is a `V` (`f64` for one state, eight states' `Wide` for a batch), its
+//! operations are `V`'s, and a constant beside a `V` is `filled(c, path)`.
 
 use super::contract;
 use crate::functions::Entry;
@@ -169,7 +174,7 @@ pub fn values_body(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
     body_with(graph, &entries, first, &Shape::Array, true)
 }
 
-/// The body of `entries`; `states`: with every input on lanes.
+/// The body of `entries`; `values`: generic over its value type ([`values_body`]).
 fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, values: bool) -> Body {
     // On lanes: what a seed moves, or in a body over values (of one state or
     // eight) whatever an input does.
@@ -261,8 +266,8 @@ fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, valu
         (true, true) => header.push_str("let mul_add = V::mul_add;\n"),
     }
     if filled {
-        // A fn item, not a closure: rustc inlines a closure's calls only
-        // later, and the Panda's chunks took LLVM minutes instead of seconds.
+        // A fn item, not a closure: with `|value| V::filled(value, path)`
+        // LLVM took 88 s on the PUMA's module instead of 13 (BENCHMARKS.md).
         header.push_str("let filled = V::filled;\n");
     }
     let lane_items: Vec<&str> = [

@@ -31,7 +31,9 @@
 //! every fused step becomes a software routine: the derivatives of the
 //! Panda, and the regressors of random chains from 9 joints on, did. The
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
-//! can include it.
+//! can include it. The `Body` of inverse and forward dynamics calls their
+//! body over values (`name_values::<F, f64>`), which their `*_batch`
+//! chunk runs on eight states (batch.rs).
 
 mod batch;
 pub mod contract;

@@ -249,7 +249,9 @@ fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, valu
             Some(lane) if emitter.on_lanes[entry.node.index()] => {
                 format!("{}[{lane}]", emitter.render(entry.node, ATOM))
             }
-            None if values && !emitter.on_lanes[entry.node.index()] => emitter.filled(entry.node),
+            None if values && !emitter.on_lanes[entry.node.index()] => {
+                emitter.filled(emitter.render(entry.node, 0))
+            }
             _ => emitter.render(entry.node, 0),
         })
         .collect();
@@ -426,17 +428,23 @@ const UNARY: u8 = 3;
 const ATOM: u8 = 4;
 
 impl Emitter<'_> {
-    /// `id`, an `f64` of a body over values, as a `V`: `filled(.., path)`.
-    fn filled(&self, id: Id) -> String {
+    /// `text`, an `f64` of a body over values, as a `V`: `filled(.., path)`.
+    fn filled(&self, text: String) -> String {
         self.filled.set(true);
-        format!("filled({}, path)", self.render(id, 0))
+        format!("filled({text}, path)")
+    }
+
+    /// Whether `id`, an operand of `parent`, is an `f64` beside a `V` in a
+    /// body over values, and so is filled.
+    fn fills(&self, parent: Id, id: Id) -> bool {
+        self.values && self.on_lanes[parent.index()] && !self.on_lanes[id.index()]
     }
 
     /// `id` as an operand of `parent`, binding at least as tightly as
-    /// `strength`: in a body over values an `f64` beside a `V` is filled.
+    /// `strength` (filled where [`Emitter::fills`]).
     fn operand(&self, parent: Id, id: Id, strength: u8) -> String {
-        if self.values && self.on_lanes[parent.index()] && !self.on_lanes[id.index()] {
-            self.filled(id)
+        if self.fills(parent, id) {
+            self.filled(self.render(id, 0))
         } else {
             self.render(id, strength)
         }
@@ -596,15 +604,13 @@ impl Emitter<'_> {
 
     /// `id` or `-id`, an operand of `parent`.
     fn signed(&self, parent: Id, id: Id, negate: bool) -> String {
-        let wrap = self.values && self.on_lanes[parent.index()] && !self.on_lanes[id.index()];
         let text = match (negate, self.graph.constant_value(id)) {
             (false, _) => return self.operand(parent, id, 0),
             (true, Some(value)) => float_literal(-value),
             (true, _) => format!("-{}", self.render(id, UNARY)),
         };
-        if wrap {
-            self.filled.set(true);
-            format!("filled({text}, path)")
+        if self.fills(parent, id) {
+            self.filled(text)
         } else {
             text
         }

@@ -26,13 +26,13 @@ use crate::functions::Function;
 use quote::{format_ident, quote};
 
 /// A batched function's result slice: its name, one state's type, how
-/// the chunk's entries of one state make one, and how the scalar
-/// function's `entries` make its result.
+/// the chunk's entries of one state make one, and, if the scalar function
+/// runs the body over values too, how its `entries` make its result.
 struct ResultSlice {
     name: &'static str,
     state: proc_macro2::TokenStream,
     from_entries: proc_macro2::TokenStream,
-    scalar: proc_macro2::TokenStream,
+    scalar: Option<proc_macro2::TokenStream>,
 }
 
 /// The result slice of each batched function.
@@ -41,16 +41,21 @@ fn result_of(function: Function) -> Option<ResultSlice> {
         name,
         state: quote!([f64; DOF]),
         from_entries: quote!(*entries),
-        scalar: quote!(SVector::from(entries)),
+        scalar: Some(quote!(SVector::from(entries))),
     };
     match function {
         Function::InverseDynamics => Some(vector("tau")),
         Function::ForwardDynamics => Some(vector("qdd")),
+        // The scalar `dynamics` keeps a body of its own: its entries (70 on
+        // the Panda) handed on as an array and then laid out as M, b, g and
+        // friction made it 9 % slower than built in place (the array stays
+        // in memory); inverse and forward dynamics (DOF entries) ran as
+        // fast as before.
         Function::Dynamics => Some(ResultSlice {
             name: "dynamics",
             state: quote!(projdyn::generated::Dynamics<DOF>),
             from_entries: quote!(projdyn::generated::Dynamics::from_entries(entries)),
-            scalar: quote!(projdyn::generated::Dynamics::from_entries(&entries)),
+            scalar: None,
         }),
         _ => None,
     }
@@ -61,26 +66,12 @@ fn values_name(function: Function) -> proc_macro2::Ident {
     format_ident!("{}_values", function.name())
 }
 
-/// Whether the scalar function runs the body over values too. `dynamics`
-/// does not: its entries (70 on the Panda) handed on as an array and then
-/// laid out as M, b, g and friction made the Panda's scalar `dynamics`
-/// 9 % slower than its own body, which builds the result in place (the
-/// array stays in memory); inverse and forward dynamics (DOF entries) ran
-/// as fast as before.
-fn shares_body(function: Function) -> bool {
-    !matches!(function, Function::Dynamics)
-}
-
 /// The block of the scalar function's `Body::run`, if it shares its
 /// batch's body: that body on `f64`, each argument an array.
 pub fn scalar_block(function: Function) -> Option<proc_macro2::TokenStream> {
-    if !shares_body(function) {
-        return None;
-    }
-    let result = result_of(function)?;
+    let scalar = result_of(function)?.scalar?;
     let values = values_name(function);
     let arguments = function.arguments().iter().map(|a| format_ident!("{a}"));
-    let scalar = result.scalar;
     Some(quote! {{
         let entries = #values::<F, f64>(#((*#arguments).into(),)* path);
         #scalar
@@ -91,6 +82,7 @@ pub fn scalar_block(function: Function) -> Option<proc_macro2::TokenStream> {
 /// result its entries.
 fn values_function(
     function: Function,
+    shared: bool,
     graph: &crate::graph::Graph,
     outputs: &[crate::graph::Id],
 ) -> Result<proc_macro2::TokenStream, syn::Error> {
@@ -112,7 +104,7 @@ fn values_function(
     let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let name = values_name(function);
     let scalar = function.name();
-    let doc = if shares_body(function) {
+    let doc = if shared {
         format!(" The body of [`{scalar}`] (one state, `V = f64`) and of [`{scalar}_batch`] (eight, `V = Wide<F>`), its multiply-adds fused when `F`: the result's entries.")
     } else {
         format!(" The body of [`{scalar}_batch`] (eight states, `V = Wide<F>`; [`{scalar}`]'s own, the same graph, builds its result in place), its multiply-adds fused when `F`: the result's entries.")
@@ -142,11 +134,11 @@ pub fn batch_tokens(
         name: result,
         state,
         from_entries,
-        ..
+        scalar: shared,
     } = result;
     let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let graph = &derivation.graph;
-    let values_fn = values_function(function, graph, &outputs)?;
+    let values_fn = values_function(function, shared.is_some(), graph, &outputs)?;
     let values = values_name(function);
     let scalar = function.name();
     let name = format_ident!("{scalar}_batch");

@@ -119,12 +119,24 @@ pub(crate) fn libm_past_limit<const F: bool>(
     sin: Lanes<F>,
     cos: Lanes<F>,
 ) -> (Lanes<F>, Lanes<F>) {
-    if !angles.0.iter().any(|&a| crate::trig::past_limit(a)) {
+    if !any_past_limit(angles) {
         return (sin, cos);
     }
     let (mut s, mut c) = (sin.0, cos.0);
     crate::trig::libm_past_limit(&angles.0, &mut s, &mut c);
     (Lanes(s), Lanes(c))
+}
+
+/// Whether any lane is [`crate::trig::past_limit`]: on the AVX path one
+/// compare of the four lanes and one move of its mask, not four lanes taken
+/// out one by one (a third of the time of a batch's sines, measured).
+#[inline(always)]
+pub(crate) fn any_past_limit<const F: bool>(angles: Lanes<F>) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if F {
+        return avx::any_past_limit(angles);
+    }
+    angles.0.iter().any(|&a| crate::trig::past_limit(a))
 }
 
 impl<const F: bool> crate::trig::Real<F> for Lanes<F> {
@@ -240,7 +252,8 @@ impl<const F: bool> Neg for Lanes<F> {
 mod avx {
     use super::Lanes;
     use core::arch::x86_64::{
-        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_blendv_pd,
+        __m256d, _CMP_NLE_UQ, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_andnot_pd,
+        _mm256_blendv_pd, _mm256_cmp_pd, _mm256_movemask_pd, _mm256_set1_pd,
         _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmpeq_epi64, _mm256_div_pd,
         _mm256_fmadd_pd, _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set_pd, _mm256_slli_epi64,
         _mm256_sub_pd, _mm256_xor_pd,
@@ -285,6 +298,18 @@ mod avx {
     pub fn mul_add<const F: bool>(x: Lanes<F>, y: Lanes<F>, c: Lanes<F>) -> Lanes<F> {
         // SAFETY: as in `binary!`.
         lanes(unsafe { _mm256_fmadd_pd(vector(x), vector(y), vector(c)) })
+    }
+
+    /// Whether any lane's |x| is past `trig::LIMIT` or NaN: "not |x| <=
+    /// LIMIT", unordered (NaN) compares true.
+    #[inline(always)]
+    pub fn any_past_limit<const F: bool>(x: Lanes<F>) -> bool {
+        // SAFETY: as in `binary!`.
+        unsafe {
+            let magnitude = _mm256_andnot_pd(_mm256_set1_pd(-0.0), vector(x));
+            let limit = _mm256_set1_pd(crate::trig::LIMIT);
+            _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_NLE_UQ>(magnitude, limit)) != 0
+        }
     }
 
     /// `f64`'s `trig::Real::rotate` on each lane, on the bits in AVX2
@@ -392,6 +417,40 @@ mod tests {
                 for l in 0..LANES {
                     assert_eq!(s[0][l].to_bits(), s0[l].to_bits(), "sin {}", angles[l]);
                     assert_eq!(c[0][l].to_bits(), c0[l].to_bits(), "cos {}", angles[l]);
+                }
+            }
+        }
+        check(Path::plain());
+        if let Some(path) = Path::<true>::fused() {
+            check(path);
+        }
+    }
+
+    /// The one test of four lanes says what the scalar test of each does,
+    /// at the limit's edges and on every non-finite value, on both paths.
+    #[test]
+    fn any_lane_past_the_limit_is_the_scalar_test_of_each() {
+        fn check<const F: bool>(path: Path<F>) {
+            let limit = crate::trig::LIMIT;
+            let edges = [
+                limit,
+                -limit,
+                f64::from_bits(limit.to_bits() + 1),
+                -f64::from_bits(limit.to_bits() + 1),
+                f64::NAN,
+                -f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                -0.0,
+                1.0,
+            ];
+            for &edge in &edges {
+                for lane in 0..LANES {
+                    let mut angles = [0.5, -2.0, 3.0, 1e4];
+                    angles[lane] = edge;
+                    let expected = angles.iter().any(|&a| crate::trig::past_limit(a));
+                    let got = any_past_limit(Lanes::from_array(angles, path));
+                    assert_eq!(got, expected, "{edge:e} in lane {lane}");
                 }
             }
         }

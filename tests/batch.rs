@@ -1,9 +1,9 @@
-//! The `*_batch` functions (eight states per pass, one per SIMD lane:
+//! The `*_batch` functions (four states per pass, one per SIMD lane:
 //! inverse and forward dynamics, and `dynamics`; the derivatives' loops of
 //! `projdyn::batch`) against
 //! the scalar functions they repeat, on every bundled robot: each state's
 //! result bit for bit, whatever the count of states (the last chunk of a
-//! count that is not a multiple of eight repeats its last state), and a
+//! count that is not a multiple of four repeats its last state), and a
 //! slice of the wrong length refused with nothing written.
 //!
 //! Bit for bit, not to a tolerance: the body on lanes is the scalar body's

@@ -236,7 +236,7 @@ fn the_emitter_writes_for_the_runtime_s_contract() {
     );
     let source = generated_source("robots/planar_2r.yaml");
     assert!(
-        source.contains("const _: () = assert!(\n    projdyn::generated::CONTRACT == 5,"),
+        source.contains("const _: () = assert!(\n    projdyn::generated::CONTRACT == 6,"),
         "{}",
         &source[..600]
     );

@@ -63,8 +63,8 @@ pub trait DynRobot: Send + Sync {
 
     /// Evaluates `function` at the states of `arguments` (each the states'
     /// entries state after state) into `out` (their results state after
-    /// state) through the robot's batch form of it, on SIMD lanes (a
-    /// bundled robot's eight states a pass, a loaded one's four). `None`
+    /// state) through the robot's batch form of it, on SIMD lanes (four
+    /// states a pass, bundled or loaded). `None`
     /// where it has none, or where the lengths do not fit: the caller loops
     /// over [`DynRobot::evaluate`], which says why.
     fn evaluate_batch(

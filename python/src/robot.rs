@@ -233,7 +233,7 @@ fn evaluate(
         .map(|a| a.get(..count * n).unwrap_or(a))
         .collect();
     if let Some((len, out)) = in_place {
-        // A bundled robot's batch form, eight states a pass, where it has one.
+        // A bundled robot's batch form, four states a pass, where it has one.
         if len == n {
             if let Some(out) = out.get_mut(..count * n) {
                 if model.evaluate_batch(function, &all, out).is_some() {

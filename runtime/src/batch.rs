@@ -1,16 +1,17 @@
-//! Many states per call: a generated function's body run on eight states at
-//! once, one per SIMD lane (two AVX registers of four, `crate::wide`), for sampling-based MPC, reinforcement learning,
-//! identification's observation matrix and the Python batch API.
+//! Many states per call: a generated function's body run on four states at
+//! once, one per SIMD lane (an AVX register of four, [`crate::lanes`]), for
+//! sampling-based MPC, reinforcement learning, identification's observation
+//! matrix and the Python batch API.
 //!
 //! ```text
 //! layout     each argument a slice of states, [[f64; N]] (state i's q is q[i]);
 //!            the result a slice of the same length, of the scalar
 //!            function's result type ([f64; N], or Dynamics<N> for dynamics)
-//! chunks     states 8i .. 8i + 7 are transposed into lanes: argument a's
-//!            joint j becomes one Wide<F> whose lane l is state 8i + l
+//! chunks     states 4i .. 4i + 3 are transposed into lanes: argument a's
+//!            joint j becomes one Lanes<F> whose lane l is state 4i + l
 //! body       the generated `Chunk` (the scalar function's graph with every
 //!            input on lanes), inlined into the loop
-//! last chunk short of eight states repeats the last one; only the states
+//! last chunk short of four states repeats the last one; only the states
 //!            given are written
 //! path       chosen once per call (crate::fma::run): the whole loop is
 //!            compiled for AVX2 and FMA where the CPU has them
@@ -26,10 +27,21 @@
 
 use crate::error::Error;
 use crate::fma::{Body, Path};
+use crate::lanes::{Lanes, LANES};
 use crate::model::{Dynamics, RobotModel};
-use crate::wide::{Wide, WIDTH};
 use core::marker::PhantomData;
 use nalgebra::SMatrix;
+
+/// States per chunk: the lanes of one [`Lanes`].
+///
+/// Why one register and not two side by side (eight states, which the
+/// batches took until contract 6): a body's values outnumber the 16 AVX
+/// registers either way, and two registers a value doubled the spills and
+/// the code without hiding latency. Measured on the Panda, one register
+/// ran inverse dynamics 1.2-1.35x and `dynamics` 1.1x faster a state, and
+/// forward dynamics 1-3 % slower (its divisions are the one chain two
+/// registers overlapped); the PUMA 560 gained on all three.
+pub const WIDTH: usize = LANES;
 
 /// A generated function's body on lanes: `A` arguments of `N` entries in,
 /// `K` entries out, each lane one state.
@@ -43,8 +55,8 @@ pub trait Chunk<const N: usize, const A: usize, const K: usize> {
 
     /// The body on the CPU path `F` that `path` proves, on the [`WIDTH`]
     /// states of `rows` (each argument's states; the body makes lanes of
-    /// each with [`Wide::columns`]).
-    fn chunk<const F: bool>(rows: [&[[f64; N]; WIDTH]; A], path: Path<F>) -> [Wide<F>; K];
+    /// each with [`Lanes::columns`]).
+    fn chunk<const F: bool>(rows: [&[[f64; N]; WIDTH]; A], path: Path<F>) -> [Lanes<F>; K];
 }
 
 /// A robot's batch functions ([`batch`] over its generated bodies): what a
@@ -273,7 +285,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wide::mul_add;
+    use crate::lanes::mul_add;
 
     /// x y + sin(x) of two arguments of two entries each: out = [q0 qd0 + sin q0, q1 qd1].
     struct Sample;
@@ -286,9 +298,9 @@ mod tests {
         }
 
         #[inline(always)]
-        fn chunk<const F: bool>([q, qd]: [&[[f64; 2]; WIDTH]; 2], path: Path<F>) -> [Wide<F>; 2] {
-            let (q, qd) = (Wide::columns(q, path), Wide::columns(qd, path));
-            let (s, _) = crate::wide::sin_cos([q[0]]);
+        fn chunk<const F: bool>([q, qd]: [&[[f64; 2]; WIDTH]; 2], path: Path<F>) -> [Lanes<F>; 2] {
+            let (q, qd) = (Lanes::columns(q, path), Lanes::columns(qd, path));
+            let (s, _) = crate::lanes::sin_cos([q[0]]);
             [mul_add(q[0], qd[0], s[0]), q[1] * qd[1]]
         }
     }

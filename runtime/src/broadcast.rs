@@ -1,5 +1,6 @@
-//! An `f64` beside lanes: the mixed operands of [`crate::lanes`] and
-//! [`crate::wide`], shared by both.
+//! An `f64` beside lanes: the mixed operands of [`crate::lanes`], generic
+//! over the lane type (so that a wider one, AVX-512's eight lanes, would
+//! share them).
 //!
 //! Generated code writes `2.0 * x` or `mul_add(a, 0.5, c)` with `x`, `a`
 //! or `c` on lanes: the `f64` stands for the same value in every lane. It
@@ -7,8 +8,8 @@
 //! the path runs here ([`crate::fma::Path`]); so the conversion is out of
 //! users' reach (sealed), and at least one operand is always lanes.
 
-/// The operands of a lane type's `mul_add` ([`crate::lanes::mul_add`],
-/// [`crate::wide::mul_add`]): each of lane type `V` or an `f64` (the same
+/// The operands of a lane type's `mul_add` ([`crate::lanes::mul_add`]):
+/// each of lane type `V` or an `f64` (the same
 /// in every lane), at least one of them `V`, whose path the result takes.
 pub trait Operands<V>: sealed::Operands<V> {}
 

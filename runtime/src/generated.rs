@@ -12,9 +12,9 @@
 //! | [`JointFriction`], [`sign`] | the friction constants, and sgn with sgn(0) = 0 |
 //! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
-//! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time |
-//! | [`Value`] | the bodies of the batched functions, generic over one state (`f64`) or eight ([`Wide`]) |
-//! | [`Batched`], [`Chunk`], [`batch`], [`Wide`], [`WIDTH`], [`Error`] | the `*_batch` functions: eight states at a time, one per lane |
+//! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time; a batch chunk's four states ([`Lanes::columns`]) |
+//! | [`Value`] | the bodies of the batched functions, generic over one state (`f64`) or four ([`Lanes`]) |
+//! | [`Batched`], [`Chunk`], [`batch`], [`WIDTH`], [`Error`] | the `*_batch` functions: four states at a time, one per lane |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!
 //! Changing what an item means, or removing one, raises [`CONTRACT`];
@@ -22,9 +22,9 @@
 
 /// The contract's version. A generated module asserts at compile time that
 /// it equals the version it was generated for.
-pub const CONTRACT: u32 = 5;
+pub const CONTRACT: u32 = 6;
 
-pub use crate::batch::{batch, Batched, Chunk};
+pub use crate::batch::{batch, Batched, Chunk, WIDTH};
 pub use crate::derivatives::forward_from_inverse;
 pub use crate::error::Error;
 pub use crate::fma::{mul_add, run, Body, Path};
@@ -35,5 +35,4 @@ pub use crate::parameters::LinearInParameters;
 pub use crate::payload::CarriesPayload;
 pub use crate::trig::sin_cos;
 pub use crate::value::Value;
-pub use crate::wide::{Wide, WIDTH};
 pub use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};

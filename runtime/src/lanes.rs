@@ -1,5 +1,6 @@
 //! Four `f64` lanes: the tangents of the generated derivatives, four seeds
-//! at a time.
+//! at a time, and the values of a batch body, four states at a time
+//! ([`crate::batch`]).
 //!
 //! Forward-mode differentiation repeats one tangent program per seed (d / d
 //! q_j, d / d qd_j). The generated derivatives run it once per group of four
@@ -76,6 +77,21 @@ impl<const F: bool> Lanes<F> {
             return avx::set(a, b, c, d);
         }
         Lanes::from_array([a, b, c, d], path)
+    }
+
+    /// Each column of four rows (a batch's states), lane l of column j
+    /// being `rows[l][j]`, on the path `path` proves. Built in registers
+    /// ([`Lanes::column`]): values stored entry by entry and loaded whole
+    /// would stall the load on every column.
+    #[inline(always)]
+    #[must_use]
+    pub fn columns<const N: usize>(rows: &[[f64; N]; LANES], path: Path<F>) -> [Self; N] {
+        let [a, b, c, d] = rows;
+        let mut out = [Lanes::filled(0.0, path); N];
+        for (j, column) in out.iter_mut().enumerate() {
+            *column = Lanes::column([a, b, c, d], j, path);
+        }
+        out
     }
 
     /// `value` in every lane, on the path `path` proves: a constant entry
@@ -252,11 +268,11 @@ impl<const F: bool> Neg for Lanes<F> {
 mod avx {
     use super::Lanes;
     use core::arch::x86_64::{
-        __m256d, _CMP_NLE_UQ, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_andnot_pd,
-        _mm256_blendv_pd, _mm256_cmp_pd, _mm256_movemask_pd, _mm256_set1_pd,
-        _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmpeq_epi64, _mm256_div_pd,
-        _mm256_fmadd_pd, _mm256_mul_pd, _mm256_set1_epi64x, _mm256_set_pd, _mm256_slli_epi64,
-        _mm256_sub_pd, _mm256_xor_pd,
+        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_si256, _mm256_andnot_pd,
+        _mm256_blendv_pd, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd,
+        _mm256_cmpeq_epi64, _mm256_div_pd, _mm256_fmadd_pd, _mm256_movemask_pd, _mm256_mul_pd,
+        _mm256_set1_epi64x, _mm256_set1_pd, _mm256_set_pd, _mm256_slli_epi64, _mm256_sub_pd,
+        _mm256_xor_pd, _CMP_NLE_UQ,
     };
 
     #[inline(always)]

@@ -52,7 +52,7 @@
 //! | [`payload`] | | a tool-frame payload set at run time ([`payload::WithPayload`]) |
 //! | [`generated`] | | the runtime contract: every item generated code names, and its version |
 //! | [`trig`], [`fma`], [`friction`], [`derivatives`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign; the products of forward dynamics' derivatives |
-//! | [`value`], [`wide`], [`lanes`], [`batch`] | | for generated code: the value type a body is generic over (one `f64`, or eight states on [`wide::Wide`] lanes); the derivatives' four seeds on [`lanes::Lanes`]; the `*_batch` loops |
+//! | [`value`], [`lanes`], [`batch`] | | for generated code: the value type a body is generic over (one `f64`, or four states on [`lanes::Lanes`]); the derivatives' four seeds on [`lanes::Lanes`] too; the `*_batch` loops |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
@@ -80,7 +80,6 @@ pub mod projection;
 pub mod sim;
 pub mod trig;
 pub mod value;
-pub mod wide;
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

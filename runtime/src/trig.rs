@@ -96,8 +96,8 @@ pub(crate) fn past_limit(x: f64) -> bool {
 }
 
 /// libm's sine and cosine in place of the reduced ones wherever the angle
-/// is [`past_limit`]; the one fallback of every form of `sin_cos` (scalar,
-/// [`crate::lanes`], [`crate::wide`]).
+/// is [`past_limit`]; the one fallback of both forms of `sin_cos` (scalar,
+/// [`crate::lanes`]).
 #[inline(always)]
 pub(crate) fn libm_past_limit(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     for ((&x, s), c) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {

@@ -1,9 +1,9 @@
-//! What a generated body computes with: one state's `f64`, or eight
-//! states' [`Wide`] lanes.
+//! What a generated body computes with: one state's `f64`, or four
+//! states' [`Lanes`].
 //!
 //! Inverse and forward dynamics are generated once, as a body generic
 //! over its value type (`inverse_dynamics_values::<F, V>`): the scalar
-//! function runs it with `V = f64`, its `*_batch` chunk with `V = Wide<F>`
+//! function runs it with `V = f64`, its `*_batch` chunk with `V = Lanes<F>`
 //! (`dynamics_batch`'s chunk too; the scalar `dynamics` builds its result
 //! in place, faster than from an array of entries). One text for both means one rounding for both: each
 //! state of a batch has the bits of the scalar function by construction,
@@ -15,7 +15,7 @@
 //! ```
 //! use projdyn::fma::Path;
 //! use projdyn::value::Value;
-//! use projdyn::wide::Wide;
+//! use projdyn::lanes::Lanes;
 //!
 //! fn body<const F: bool, V: Value<F>>(q: V, path: Path<F>) -> V {
 //!     let filled = V::filled;
@@ -24,12 +24,12 @@
 //! }
 //! let path = Path::plain();
 //! let one = body(0.5, path);
-//! let eight = body(Wide::filled(0.5, path), path);
-//! assert_eq!(eight.to_array(), [one; 8]);
+//! let four = body(Lanes::filled(0.5, path), path);
+//! assert_eq!(four.to_array(), [one; 4]);
 //! ```
 
 use crate::fma::Path;
-use crate::wide::{self, Wide};
+use crate::lanes::{self, Lanes};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A value of a generated body on CPU path `F`: its arithmetic, a literal
@@ -79,25 +79,25 @@ impl<const F: bool> Value<F> for f64 {
     }
 }
 
-impl<const F: bool> Value<F> for Wide<F> {
+impl<const F: bool> Value<F> for Lanes<F> {
     #[inline(always)]
     fn filled(value: f64, path: Path<F>) -> Self {
-        Wide::filled(value, path)
+        Lanes::filled(value, path)
     }
 
     #[inline(always)]
     fn mul_add(x: Self, y: Self, c: Self) -> Self {
-        wide::mul_add(x, y, c)
+        lanes::mul_add(x, y, c)
     }
 
     #[inline(always)]
     fn sin_cos<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
-        wide::sin_cos(x)
+        lanes::sin_cos(x)
     }
 
     #[inline(always)]
     fn sign(x: Self) -> Self {
-        wide::sign(x)
+        lanes::sign(x)
     }
 }
 
@@ -105,7 +105,7 @@ impl<const F: bool> Value<F> for Wide<F> {
 mod tests {
     use super::*;
 
-    /// A body run on eight lanes gives each lane the bits it gives one
+    /// A body run on four lanes gives each lane the bits it gives one
     /// `f64`, on both paths, for every operation of the trait.
     #[test]
     fn a_body_on_lanes_rounds_as_on_one_value() {
@@ -120,12 +120,19 @@ mod tests {
             ]
         }
         fn check<const F: bool>(path: Path<F>) {
-            let x = [1.5, -2.0, 0.25, 8.0, 3.0, 1e5 + 1.0, 0.1, -0.0];
-            let y = [3.0, 0.5, -4.0, 0.0, -1.0, 0.7, 2.0, 5.0];
-            let wide = body(Wide::from_array(x, path), Wide::from_array(y, path), path);
-            for lane in 0..8 {
+            let pairs = [
+                ([1.5, -2.0, 0.25, 8.0], [3.0, 0.5, -4.0, 0.0]),
+                ([3.0, 1e5 + 1.0, 0.1, -0.0], [-1.0, 0.7, 2.0, 5.0]),
+            ];
+            for (x, y) in pairs {
+                check_lanes(x, y, path);
+            }
+        }
+        fn check_lanes<const F: bool>(x: [f64; 4], y: [f64; 4], path: Path<F>) {
+            let four = body(Lanes::from_array(x, path), Lanes::from_array(y, path), path);
+            for lane in 0..4 {
                 let one = body(x[lane], y[lane], path);
-                for (k, (w, o)) in wide.iter().zip(one).enumerate() {
+                for (k, (w, o)) in four.iter().zip(one).enumerate() {
                     let w = w.to_array()[lane];
                     assert_eq!(
                         w.to_bits(),

@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 /// The version of `projdyn::generated` this emitter writes for.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// The path of the runtime's contract module.
 const MODULE: &str = "projdyn::generated";

@@ -19,7 +19,7 @@
 //!
 //! A body over values ([`values_body`], the batched functions') is generic
 //! over `V: projdyn::generated::Value<F>` instead: whatever an input moves
-//! is a `V` (`f64` for one state, eight states' `Wide` for a batch), its
+//! is a `V` (`f64` for one state, four states' `Lanes` for a batch), its
 //! operations are `V`'s, and a constant beside a `V` is `filled(c, path)`.
 
 use super::contract;
@@ -164,8 +164,8 @@ pub fn body_of_entries(graph: &Graph, entries: &[Entry], first: &[Id], shape: &S
 }
 
 /// The body of a function generic over its value type `V`, a
-/// `projdyn::generated::Value<F>`: `f64` for one state, `Wide<F>` for
-/// eight (a `*_batch` function's chunk). Every input, and every node that
+/// `projdyn::generated::Value<F>`: `f64` for one state, `Lanes<F>` for
+/// four (a `*_batch` function's chunk). Every input, and every node that
 /// depends on one, is a `V`; the operations are `V`'s (`V::mul_add`,
 /// `V::sin_cos`, `V::sign`), a constant meets a `V` as `filled(c, path)` (the
 /// value in every lane), and the result is an array of `V`.
@@ -177,7 +177,7 @@ pub fn values_body(graph: &Graph, outputs: &[Id], first: &[Id]) -> Body {
 /// The body of `entries`; `values`: generic over its value type ([`values_body`]).
 fn body_with(graph: &Graph, entries: &[Entry], first: &[Id], shape: &Shape, values: bool) -> Body {
     // On lanes: what a seed moves, or in a body over values (of one state or
-    // eight) whatever an input does.
+    // four) whatever an input does.
     let on_lanes = if values {
         graph.depending_on(|source| !matches!(source, SymbolSource::Parameter))
     } else {
@@ -643,7 +643,7 @@ impl Emitter<'_> {
             Node::Div(a, b) => (self.binary(id, (a, "/", b), PRODUCT), PRODUCT),
             Node::Neg(a) => (format!("-{}", self.render(a, UNARY)), UNARY),
             // An angle holding a sine itself (never a joint angle): on a
-            // `V`, V's own sines, so one state and eight agree.
+            // `V`, V's own sines, so one state and four agree.
             Node::Sin(a) if self.values && self.on_lanes[a.index()] => {
                 (format!("V::sin_cos([{}]).0[0]", self.render(a, 0)), ATOM)
             }

@@ -33,7 +33,7 @@
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it. The `Body` of inverse and forward dynamics calls their
 //! body over values (`name_values::<F, f64>`), which their `*_batch`
-//! chunk runs on eight states (batch.rs).
+//! chunk runs on four states (batch.rs).
 
 mod batch;
 pub mod contract;

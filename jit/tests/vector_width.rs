@@ -6,7 +6,9 @@
 
 // A failed set-up is a failed test.
 #![allow(missing_docs, clippy::unwrap_used)]
-use cranelift_codegen::ir::{types, AbiParam, Function, InstBuilder, MemFlagsData, Signature, UserFuncName};
+use cranelift_codegen::ir::{
+    types, AbiParam, Function, InstBuilder, MemFlagsData, Signature, UserFuncName,
+};
 use cranelift_codegen::isa::CallConv;
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_codegen::Context;
@@ -17,7 +19,10 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 fn compiled(ty: types::Type) -> Result<usize, String> {
     let mut flags = settings::builder();
     flags.set("opt_level", "speed").unwrap();
-    let isa = cranelift_native::builder().unwrap().finish(settings::Flags::new(flags)).unwrap();
+    let isa = cranelift_native::builder()
+        .unwrap()
+        .finish(settings::Flags::new(flags))
+        .unwrap();
     let mut sig = Signature::new(CallConv::SystemV);
     sig.params.push(AbiParam::new(types::I64));
     let mut func = Function::with_name_signature(UserFuncName::user(0, 0), sig);
@@ -37,7 +42,9 @@ fn compiled(ty: types::Type) -> Result<usize, String> {
     b.finalize(isa.frontend_config());
     let mut ctx = Context::for_function(func);
     let mut code = cranelift_codegen::control::ControlPlane::default();
-    ctx.compile(&*isa, &mut code).map(|c| c.code_buffer().len()).map_err(|e| format!("{:?}", e.inner))
+    ctx.compile(&*isa, &mut code)
+        .map(|c| c.code_buffer().len())
+        .map_err(|e| format!("{:?}", e.inner))
 }
 
 #[test]

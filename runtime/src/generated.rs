@@ -13,7 +13,8 @@
 //! | [`run`], [`Body`], [`Path`], [`mul_add`] | the CPU path: the body run with fused multiply-adds where the CPU has them |
 //! | [`sin_cos`] | every sine and cosine of a body in one call |
 //! | [`Lanes`], [`lane_mul_add`] | the derivatives' tangents, four seeds at a time; a batch chunk's four states ([`Lanes::columns`]) |
-//! | [`Value`] | the bodies of the batched functions, generic over one state (`f64`) or four ([`Lanes`]) |
+//! | [`Value`] | the bodies of the batched functions, generic over one state (`f64`, or `f32` for the `*_f32` functions) or four ([`Lanes`]) |
+//! | [`SinglePrecision`] | the trait of the `*_f32` functions |
 //! | [`Batched`], [`Chunk`], [`batch`], [`WIDTH`], [`Error`] | the `*_batch` functions: four states at a time, one per lane |
 //! | [`forward_from_inverse`] | the products -M^-1 d tau of `forward_dynamics_derivatives` |
 //!
@@ -33,6 +34,7 @@ pub use crate::lanes::{mul_add as lane_mul_add, Lanes};
 pub use crate::model::{Dynamics, Kinematics, RobotModel};
 pub use crate::parameters::LinearInParameters;
 pub use crate::payload::CarriesPayload;
+pub use crate::single::SinglePrecision;
 pub use crate::trig::sin_cos;
 pub use crate::value::Value;
 pub use nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector6};

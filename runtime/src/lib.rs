@@ -53,6 +53,7 @@
 //! | [`generated`] | | the runtime contract: every item generated code names, and its version |
 //! | [`trig`], [`fma`], [`friction`], [`derivatives`] | | for generated code: sin and cos of all joint angles at once; `a * b + c`, fused on the CPU path that has FMA; Coulomb friction's sign; the products of forward dynamics' derivatives |
 //! | [`value`], [`lanes`], [`batch`] | | for generated code: the value type a body is generic over (one `f64`, or four states on [`lanes::Lanes`]); the derivatives' four seeds on [`lanes::Lanes`] too; the `*_batch` loops |
+//! | [`single`] | | for generated code: `f32` as that value type (the `*_f32` functions), its sines and multiply-add |
 //!
 //! Every computation here is on static nalgebra sizes: nothing allocates,
 //! nothing panics on finite input, and NaN input gives [`Error::NonFinite`].
@@ -78,6 +79,7 @@ pub mod parameters;
 pub mod payload;
 pub mod projection;
 pub mod sim;
+pub mod single;
 pub mod trig;
 pub mod value;
 

@@ -10,7 +10,8 @@
 //! not by keeping two copies of the body alike. A body writes a literal
 //! as `filled(0.5, path)` (its value in every lane) and calls every operation
 //! through `V`, so it names no `f64` arithmetic the lanes would not
-//! share, and another value type (f32, say) is another impl of [`Value`].
+//! share, and another value type is another impl of [`Value`]: `f32`
+//! ([`crate::single`]) is one.
 //!
 //! ```
 //! use projdyn::fma::Path;
@@ -98,6 +99,29 @@ impl<const F: bool> Value<F> for Lanes<F> {
     #[inline(always)]
     fn sign(x: Self) -> Self {
         lanes::sign(x)
+    }
+}
+
+impl<const F: bool> Value<F> for f32 {
+    /// `value` rounded to `f32` once.
+    #[inline(always)]
+    fn filled(value: f64, _: Path<F>) -> Self {
+        value as f32
+    }
+
+    #[inline(always)]
+    fn mul_add(x: Self, y: Self, c: Self) -> Self {
+        crate::single::mul_add::<F>(x, y, c)
+    }
+
+    #[inline(always)]
+    fn sin_cos<const K: usize>(x: [Self; K]) -> ([Self; K], [Self; K]) {
+        crate::single::sin_cos::<F, K>(x)
+    }
+
+    #[inline(always)]
+    fn sign(x: Self) -> Self {
+        crate::single::sign(x)
     }
 }
 

@@ -27,6 +27,7 @@ mod projection;
 mod scenario_models;
 mod scenarios;
 mod simulation;
+mod single;
 mod snapshots;
 mod thesis;
 mod urdf;

@@ -61,8 +61,14 @@ fn result_of(function: Function) -> Option<ResultSlice> {
     }
 }
 
+/// Whether `function`'s scalar form runs its body over values (and so may
+/// run it on other value types: single.rs).
+pub fn shares_body(function: Function) -> bool {
+    result_of(function).is_some_and(|result| result.scalar.is_some())
+}
+
 /// The name of `function`'s body generic over values.
-fn values_name(function: Function) -> proc_macro2::Ident {
+pub fn values_name(function: Function) -> proc_macro2::Ident {
     format_ident!("{}_values", function.name())
 }
 

@@ -33,12 +33,14 @@
 //! generated code holds no `unsafe`: a crate with `#![forbid(unsafe_code)]`
 //! can include it. The `Body` of inverse and forward dynamics calls their
 //! body over values (`name_values::<F, f64>`), which their `*_batch`
-//! chunk runs on four states (batch.rs).
+//! chunk runs on four states (batch.rs) and their `*_f32` form on `f32`
+//! (single.rs).
 
 mod batch;
 pub mod contract;
 pub mod function;
 pub mod names;
+mod single;
 
 use crate::chain::Chain;
 use crate::derive::{Derivation, ParameterOutputs, Stages};
@@ -683,8 +685,11 @@ pub fn module_source(
         let (tokens, count) = function_tokens(spec, derivation, chain)?;
         items.push(tokens);
         counts.push((spec.name, count));
+        // The body over values comes with the batch form; the f32 form
+        // runs the same body.
         if let Some(tokens) = batch::batch_tokens(spec.function, derivation, chain)? {
             items.push(tokens);
+            items.extend(single::single_tokens(spec.function, chain));
         }
     }
     // A trait is implemented only where every one of its functions was
@@ -698,6 +703,7 @@ pub fn module_source(
     if lanes_aside == Stages::ALL {
         items.push(model_impl(chain, &specs));
         items.push(batch::batched_impl(chain));
+        items.push(single::single_precision_impl(chain));
     }
     if parameters.is_some() {
         items.push(parameters_impl(chain, &specs));

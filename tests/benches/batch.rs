@@ -2,7 +2,9 @@
 //! them: 1,024 distinct random states; the scalar function called once per
 //! state through a function pointer, the batch function once for all of
 //! them through a function pointer; the two alternating, the fastest of 100
-//! passes each, in one run. Prints the table of BENCHMARKS.md:
+//! passes each, in one run. Prints the table of BENCHMARKS.md, then the
+//! single-precision functions (`*_f32`) against the `f64` ones, one state
+//! a call through a function pointer, alternating the same way:
 //!
 //! `cargo bench -p projdyn-tests --bench batch`
 
@@ -12,6 +14,7 @@
 use nalgebra::SVector;
 use projdyn::batch::Batched;
 use projdyn::model::Dynamics;
+use projdyn::single::SinglePrecision;
 use projdyn::RobotModel;
 use projdyn_tests::{load, Rng};
 use std::hint::black_box;
@@ -111,6 +114,59 @@ fn compare<M: RobotModel<N> + Batched<N>, const N: usize>(model: M, file: &str) 
     }
 }
 
+/// A function of one state in `f64` or `f32`, one entry of its result kept.
+type OneState<M, T, const N: usize> = fn(&M, &[T; N], &[T; N], &[T; N]) -> f64;
+
+/// A function's name, its `f64` form and its `f32` form.
+type Forms<M, const N: usize> = (&'static str, OneState<M, f64, N>, OneState<M, f32, N>);
+
+/// Nanoseconds per state of one pass of `f` over `states`.
+fn one_state_pass<M, T, const N: usize>(
+    model: &M,
+    f: OneState<M, T, N>,
+    states: &[Vec<[T; N]>; 3],
+) -> f64 {
+    let f = black_box(f);
+    let start = Instant::now();
+    let mut sum = 0.0;
+    for ((q, qd), x) in states[0].iter().zip(&states[1]).zip(&states[2]) {
+        sum += f(black_box(model), black_box(q), black_box(qd), black_box(x));
+    }
+    black_box(sum);
+    start.elapsed().as_nanos() as f64 / STATES as f64
+}
+
+/// The `*_f32` functions against the `f64` ones on the same states.
+fn single<M: RobotModel<N> + SinglePrecision<N>, const N: usize>(model: M, file: &str) {
+    let wide = table::<N>(file, 0x51f3);
+    let narrow: [Vec<[f32; N]>; 3] =
+        core::array::from_fn(|a| wide[a].iter().map(|s| s.map(|x| x as f32)).collect());
+    let functions: [Forms<M, N>; 2] = [
+        (
+            "inverse_dynamics",
+            |m, q, qd, x| m.inverse_dynamics(&(*q).into(), &(*qd).into(), &(*x).into())[0],
+            |m, q, qd, x| f64::from(m.inverse_dynamics_f32(q, qd, x)[0]),
+        ),
+        (
+            "forward_dynamics",
+            |m, q, qd, x| m.forward_dynamics(&(*q).into(), &(*qd).into(), &(*x).into())[0],
+            |m, q, qd, x| f64::from(m.forward_dynamics_f32(q, qd, x)[0]),
+        ),
+    ];
+    for (name, double, float) in functions {
+        let (mut best_double, mut best_float) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..PASSES {
+            best_double = best_double.min(one_state_pass(&model, double, &wide));
+            best_float = best_float.min(one_state_pass(&model, float, &narrow));
+        }
+        println!(
+            "| {} | {name} | {best_double:.1} ns | {best_float:.1} ns | {:.2}x |",
+            model.name(),
+            best_double / best_float
+        );
+    }
+}
+
 fn main() {
     println!(
         "\n{STATES} states, fastest of {PASSES} passes, per state; CPU path fused: {}\n",
@@ -120,4 +176,8 @@ fn main() {
     println!("|---|---|---|---|---|");
     compare(projdyn_robots::panda::Panda, "robots/panda.yaml");
     compare(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
+    println!("\n| robot | function | f64, per call | f32, per call | f64 / f32 |");
+    println!("|---|---|---|---|---|");
+    single(projdyn_robots::panda::Panda, "robots/panda.yaml");
+    single(projdyn_robots::puma560::Puma560, "robots/puma560.yaml");
 }

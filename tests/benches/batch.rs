@@ -44,12 +44,9 @@ fn table<const N: usize>(file: &str, seed: u64) -> Table<N> {
     Rng::new(seed).states(&load(file), STATES, [1.0, 0.7, 1.5])
 }
 
-/// Nanoseconds per state of one pass of the scalar function over the table.
-fn scalar_pass<M, const N: usize>(
-    model: &M,
-    f: Scalar<M, N>,
-    states: &[Vec<SVector<f64, N>>; 3],
-) -> f64 {
+/// Nanoseconds per state of one pass of a function of one state `S` (an
+/// `SVector`, or an array of `f64` or `f32`) over `states`.
+fn scalar_pass<M, S>(model: &M, f: fn(&M, &S, &S, &S) -> f64, states: &[Vec<S>; 3]) -> f64 {
     let f = black_box(f);
     let start = Instant::now();
     let mut sum = 0.0;
@@ -120,22 +117,6 @@ type OneState<M, T, const N: usize> = fn(&M, &[T; N], &[T; N], &[T; N]) -> f64;
 /// A function's name, its `f64` form and its `f32` form.
 type Forms<M, const N: usize> = (&'static str, OneState<M, f64, N>, OneState<M, f32, N>);
 
-/// Nanoseconds per state of one pass of `f` over `states`.
-fn one_state_pass<M, T, const N: usize>(
-    model: &M,
-    f: OneState<M, T, N>,
-    states: &[Vec<[T; N]>; 3],
-) -> f64 {
-    let f = black_box(f);
-    let start = Instant::now();
-    let mut sum = 0.0;
-    for ((q, qd), x) in states[0].iter().zip(&states[1]).zip(&states[2]) {
-        sum += f(black_box(model), black_box(q), black_box(qd), black_box(x));
-    }
-    black_box(sum);
-    start.elapsed().as_nanos() as f64 / STATES as f64
-}
-
 /// The `*_f32` functions against the `f64` ones on the same states.
 fn single<M: RobotModel<N> + SinglePrecision<N>, const N: usize>(model: M, file: &str) {
     let wide = table::<N>(file, 0x51f3);
@@ -156,8 +137,8 @@ fn single<M: RobotModel<N> + SinglePrecision<N>, const N: usize>(model: M, file:
     for (name, double, float) in functions {
         let (mut best_double, mut best_float) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..PASSES {
-            best_double = best_double.min(one_state_pass(&model, double, &wide));
-            best_float = best_float.min(one_state_pass(&model, float, &narrow));
+            best_double = best_double.min(scalar_pass(&model, double, &wide));
+            best_float = best_float.min(scalar_pass(&model, float, &narrow));
         }
         println!(
             "| {} | {name} | {best_double:.1} ns | {best_float:.1} ns | {:.2}x |",

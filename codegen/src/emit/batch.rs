@@ -95,18 +95,10 @@ fn values_function(
     let body = function::values_body(graph, outputs, &[]);
     let block: syn::Block = syn::parse_str(&format!("{{\n{}\n}}", body.source))?;
     let parameters = function.arguments().iter().map(|a| {
-        let name = if body.used_arguments.contains(a) {
-            format_ident!("{a}")
-        } else {
-            format_ident!("_{a}")
-        };
+        let name = names::binding(a, body.used_arguments.contains(a));
         quote!(#name: [V; DOF])
     });
-    let path = if body.reads_path {
-        format_ident!("path")
-    } else {
-        format_ident!("_path")
-    };
+    let path = names::binding("path", body.reads_path);
     let entries = proc_macro2::Literal::usize_unsuffixed(outputs.len());
     let name = values_name(function);
     let scalar = function.name();

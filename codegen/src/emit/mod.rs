@@ -304,21 +304,15 @@ fn dispatched_function(
         .iter()
         .map(|_| quote!(&'a SVector<f64, DOF>))
         .collect();
-    let pattern = signature.spec.arguments.iter().map(|a| {
-        if signature.used.contains(a) {
-            format_ident!("{a}")
-        } else {
-            format_ident!("_{a}")
-        }
-    });
+    let pattern = signature
+        .spec
+        .arguments
+        .iter()
+        .map(|a| names::binding(a, signature.used.contains(a)));
     let allow = allow_literals();
     // The proof of the CPU path, which the lanes' seeds and filled
     // constants take.
-    let path = if signature.reads_path {
-        format_ident!("path")
-    } else {
-        format_ident!("_path")
-    };
+    let path = names::binding("path", signature.reads_path);
     quote! {
         #docs
         #[must_use]
@@ -358,11 +352,8 @@ impl Signature<'_> {
             .arguments
             .iter()
             .map(|argument| {
-                let name = if underscore_unused && !self.used.contains(argument) {
-                    format_ident!("_{}", argument)
-                } else {
-                    format_ident!("{}", argument)
-                };
+                let name =
+                    names::binding(argument, !underscore_unused || self.used.contains(argument));
                 quote!(#name: &SVector<f64, DOF>)
             })
             .collect()

@@ -3,6 +3,18 @@
 //! UpperCamelCase form. Every other item of the module has a fixed name, so
 //! this is the one place where a user's name could collide with ours.
 
+use quote::format_ident;
+
+/// `name` as a binding of generated code: `_name` where the body does not
+/// read it, so that an unused argument (or CPU-path proof) does not warn.
+pub fn binding(name: &str, read: bool) -> proc_macro2::Ident {
+    if read {
+        format_ident!("{name}")
+    } else {
+        format_ident!("_{name}")
+    }
+}
+
 /// Names the module defines or imports that a struct name could shadow, and
 /// the Rust keywords that UpperCamelCase can produce.
 const TAKEN: [&str; 7] = [

@@ -86,10 +86,9 @@ impl<const F: bool> Lanes<F> {
     #[inline(always)]
     #[must_use]
     pub fn columns<const N: usize>(rows: &[[f64; N]; LANES], path: Path<F>) -> [Self; N] {
-        let [a, b, c, d] = rows;
         let mut out = [Lanes::filled(0.0, path); N];
         for (j, column) in out.iter_mut().enumerate() {
-            *column = Lanes::column([a, b, c, d], j, path);
+            *column = Lanes::column(rows.each_ref(), j, path);
         }
         out
     }

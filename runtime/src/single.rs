@@ -76,15 +76,19 @@ pub fn mul_add<const F: bool>(a: f32, b: f32, c: f32) -> f32 {
 #[inline(always)]
 #[must_use]
 pub fn sin_cos<const F: bool, const K: usize>(x: [f32; K]) -> ([f32; K], [f32; K]) {
+    // As `trig::sin_cos`: every entry reduced without a branch (so the
+    // angles run side by side on SIMD lanes), then f64's in place of those
+    // past the limit.
     let mut sin = [0.0; K];
     let mut cos = [0.0; K];
     for k in 0..K {
-        (sin[k], cos[k]) = if x[k].is_nan() || x[k].abs() > LIMIT {
+        (sin[k], cos[k]) = reduced::<F>(x[k]);
+    }
+    for k in 0..K {
+        if x[k].is_nan() || x[k].abs() > LIMIT {
             let (s, c) = crate::trig::sin_cos::<F, 1>([f64::from(x[k])]);
-            (s[0] as f32, c[0] as f32)
-        } else {
-            reduced::<F>(x[k])
-        };
+            (sin[k], cos[k]) = (s[0] as f32, c[0] as f32);
+        }
     }
     (sin, cos)
 }

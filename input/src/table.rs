@@ -245,12 +245,25 @@ impl Table {
 mod tests {
     use super::*;
 
-    fn written(name: &str, text: &str) -> std::path::PathBuf {
-        let dir = std::env::temp_dir().join(format!("projdyn-table-{}", std::process::id()));
+    /// A file of one test's own, removed with its folder when dropped:
+    /// the tests run in parallel and leave nothing behind.
+    struct Written(std::path::PathBuf);
+
+    impl Drop for Written {
+        fn drop(&mut self) {
+            if let Some(dir) = self.0.parent() {
+                let _ = std::fs::remove_dir_all(dir);
+            }
+        }
+    }
+
+    fn written(name: &str, text: &str) -> Written {
+        let folder = format!("projdyn-table-{}-{name}", std::process::id());
+        let dir = std::env::temp_dir().join(folder);
         let _ = std::fs::create_dir_all(&dir);
         let path = dir.join(name);
         let _ = std::fs::write(&path, text);
-        path
+        Written(path)
     }
 
     #[test]
@@ -259,7 +272,7 @@ mod tests {
             "ok.csv",
             "# made by hand\nt, q1, q2\n0, 1, 2\n\n0.5, 3, 4\n",
         );
-        let table = read_csv(&path, "ok.csv", 1 << 20).unwrap();
+        let table = read_csv(&path.0, "ok.csv", 1 << 20).unwrap();
         assert_eq!(table.column("q2"), Some(vec![2.0, 4.0]));
         let q = table.joint_columns("q", 2, true).unwrap().unwrap();
         assert_eq!(q, vec![vec![1.0, 3.0], vec![2.0, 4.0]]);
@@ -291,7 +304,7 @@ mod tests {
     #[test]
     fn a_bad_field_is_named_by_line_and_column() {
         let path = written("bad.csv", "t,q1\n0,1\n0.1,x\n");
-        let error = read_csv(&path, "bad.csv", 1 << 20).unwrap_err();
+        let error = read_csv(&path.0, "bad.csv", 1 << 20).unwrap_err();
         assert_eq!(error.to_string(), "bad.csv:3:5: `x` is not a number");
         let error = table_missing_column();
         assert!(
@@ -308,7 +321,7 @@ mod tests {
 
     fn table_missing_column() -> String {
         let path = written("one.csv", "t,q1\n0,1\n");
-        let table = read_csv(&path, "one.csv", 1 << 20).unwrap();
+        let table = read_csv(&path.0, "one.csv", 1 << 20).unwrap();
         table.joint_columns("q", 2, true).unwrap_err().to_string()
     }
 }

@@ -189,6 +189,7 @@ where
             let desired = reference(t);
             Ok((motion.compute(d, &desired.joint)?, desired))
         }),
+        Law::JointHybrid if NoRows::<K>::YES => return Err(needs_a_constraint(&s)),
         Law::JointHybrid => Box::new(move |d, t, estimate| {
             let desired = reference(t);
             let law = JointHybrid {
@@ -202,6 +203,7 @@ where
             };
             Ok((law.compute(d, &r)?, desired))
         }),
+        Law::ForcePriority if NoRows::<K>::YES => return Err(needs_a_constraint(&s)),
         Law::ForcePriority => Box::new(move |d, t, estimate| {
             let desired = reference(t);
             // The free directions carry the joint-space motion law toward the reference.
@@ -245,13 +247,44 @@ fn task_law<'a, R: RobotModel<N>, const N: usize, const K: usize>(
         records,
     };
     match axes {
-        1 => task.step::<K, 1>(),
-        2 => task.step::<K, 2>(),
-        3 => task.step::<K, 3>(),
-        4 => task.step::<K, 4>(),
-        5 => task.step::<K, 5>(),
-        _ => task.step::<K, 6>(),
+        1 => task.step_if_fits::<K, 1>(),
+        2 => task.step_if_fits::<K, 2>(),
+        3 => task.step_if_fits::<K, 3>(),
+        4 => task.step_if_fits::<K, 4>(),
+        5 => task.step_if_fits::<K, 5>(),
+        _ => task.step_if_fits::<K, 6>(),
     }
+}
+
+/// Whether a task of `M` axes fits on `N` joints, as a constant: the task
+/// inertia J Mp^-1 P J^T has rank at most N, so more axes than joints
+/// never have a solution. A branch on a constant is dropped before what
+/// is under it is compiled, so those laws are not in the binary (one copy
+/// of a task law per joint count, constraint rows and axes is the largest
+/// part of this crate's build).
+struct Fits<const M: usize, const N: usize>;
+
+impl<const M: usize, const N: usize> Fits<M, N> {
+    const YES: bool = M <= N;
+}
+
+/// Whether a constraint of `K` rows is none, as a constant: a force law
+/// needs one (the scenario's validation refuses it otherwise), so the
+/// unconstrained copies of the loop are compiled without the force laws.
+struct NoRows<const K: usize>;
+
+impl<const K: usize> NoRows<K> {
+    const YES: bool = K == 0;
+}
+
+/// A force law without a constraint, which the scenario's validation
+/// refuses before a law is built.
+fn needs_a_constraint(s: &Scenario) -> Error {
+    let message = format!(
+        "`{}` controls a contact force and needs a constraint",
+        s.law.name()
+    );
+    Error::invalid(&s.file, "force", message)
 }
 
 /// What a task law's step is built from: the scenario, its passive joints,
@@ -267,6 +300,18 @@ struct TaskLaw<const N: usize> {
 }
 
 impl<const N: usize> TaskLaw<N> {
+    /// [`TaskLaw::step`] for `M` axes, refused for more axes than joints.
+    fn step_if_fits<'a, const K: usize, const M: usize>(self) -> Result<Step<'a, N, K>, Error> {
+        if Fits::<M, N>::YES {
+            return self.step::<K, M>();
+        }
+        let message = format!(
+            "{} task axes on a robot of {N} joints: a task law takes at most one axis per joint (the task inertia of docs/control.md 5.1 has rank at most the joint count)",
+            self.s.task_axes.len()
+        );
+        Err(Error::invalid(&self.s.file, "controller.task", message))
+    }
+
     fn step<'a, const K: usize, const M: usize>(self) -> Result<Step<'a, N, K>, Error> {
         let TaskLaw {
             s,
@@ -336,6 +381,7 @@ impl<const N: usize> TaskLaw<N> {
             },
         };
         Ok(match s.law {
+            Law::TaskHybrid if NoRows::<K>::YES => return Err(needs_a_constraint(&s)),
             Law::TaskHybrid => Box::new(move |d, t, estimate| {
                 let r = reference(t);
                 let error = task.error(d, &r);

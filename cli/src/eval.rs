@@ -14,7 +14,7 @@
 
 use crate::robots::{bundled_robots, check_tip, ensure_bundled, is_robot_file};
 use crate::{print_out, USAGE};
-use projdyn_input::table::read_table;
+use projdyn_input::table::read_table_checked;
 use projdyn_input::{Error, Table};
 use projdyn_jit::dynamic::row_major;
 use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part, Robot};
@@ -88,14 +88,7 @@ fn argument_columns(
 
 /// Runs `projdyn eval`: exit code 0, or 2 with one line.
 pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
-    let table = match read_table(std::io::stdin().lock(), "<stdin>", MAX_STATES_BYTES) {
-        Ok(table) => table,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return Ok(ExitCode::from(2));
-        }
-    };
-    match values(args, &table) {
+    match values(args) {
         Ok(csv) => {
             print_out(&csv)?;
             Ok(ExitCode::SUCCESS)
@@ -107,8 +100,10 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
     }
 }
 
-/// The output CSV, or the one-line reason there is none.
-fn values(args: &Arguments, table: &Table) -> Result<String, String> {
+/// The output CSV, or the one-line reason there is none. The robot comes
+/// first, so the states' header is checked for the columns the function
+/// needs before their rows are read.
+fn values(args: &Arguments) -> Result<String, String> {
     check_tip(&args.robot, args.tip.as_deref()).map_err(|e| e.to_string())?;
     if is_robot_file(&args.robot) {
         let options = LoadOptions {
@@ -118,7 +113,7 @@ fn values(args: &Arguments, table: &Table) -> Result<String, String> {
         };
         let robot =
             Robot::load(args.robot.as_ref(), &args.robot, &options).map_err(|e| e.to_string())?;
-        return evaluated(&robot, args.function, table).map_err(|e| e.to_string());
+        return evaluated(&robot, args.function).map_err(|e| e.to_string());
     }
     ensure_bundled(&args.robot).map_err(|e| e.to_string())?;
     macro_rules! dispatch {
@@ -130,7 +125,7 @@ fn values(args: &Arguments, table: &Table) -> Result<String, String> {
                     { projdyn_robots::$module::STANDARD_PARAMETER_COUNT },
                     { projdyn_robots::$module::BASE_PARAMETER_COUNT },
                 >(projdyn_robots::$module::$type);
-                return evaluated(&robot, args.function, table).map_err(|e| e.to_string());
+                return evaluated(&robot, args.function).map_err(|e| e.to_string());
             }
         };
     }
@@ -156,9 +151,13 @@ fn csv(count: usize, rows: usize, mut row: impl FnMut(usize, &mut [f64])) -> Str
     out
 }
 
-/// `function` of `robot` at every state of `table`, as CSV.
-fn evaluated(robot: &dyn DynRobot, function: Function, table: &Table) -> Result<String, Error> {
-    let columns = argument_columns(table, function, robot.dof())?;
+/// `function` of `robot` at every state of standard input, as CSV.
+fn evaluated(robot: &dyn DynRobot, function: Function) -> Result<String, Error> {
+    let dof = robot.dof();
+    let needs = |header: &Table| argument_columns(header, function, dof).map(drop);
+    let input = std::io::stdin().lock();
+    let table = &read_table_checked(input, "<stdin>", MAX_STATES_BYTES, needs)?;
+    let columns = argument_columns(table, function, dof)?;
     let parts = robot.parts(function);
     let count = parts.iter().map(Part::len).sum();
     let mut entries = vec![0.0; count];

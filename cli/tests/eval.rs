@@ -131,8 +131,10 @@ fn a_urdf_not_bundled_is_evaluated_with_no_rebuild_and_row_major() {
 
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
-    let cases: [(&[&str], &str, &str); 6] = [
+    let cases: [(&[&str], &str, &str); 7] = [
         (&["panda", "--function", "gravity"], "q1,q2\n0,0\n", "error: <stdin>: has no column `q3`"),
+        // The header's fault is told first, before a bad field below it.
+        (&["planar_2r", "--function", "inverse_dynamics"], "q1,q2,qd1,qd2\n0,0,0,0\n0,x,0,0\n", "error: <stdin>: has no column `qdd1`"),
         (&["planar_2r", "--function", "gravity"], "q1,q2\n0.1,x\n", "error: <stdin>:2:5: `x` is not a number"),
         (&["planar_2r", "--function", "rnea"], "q1,q2\n0,0\n", "--function: `rnea` is not a function; the functions: forward_kinematics,"),
         (&["no_such_robot", "--function", "gravity"], "q1\n0\n", "error: no_such_robot: unknown robot; bundled robots:"),

@@ -39,6 +39,22 @@ pub fn read_csv(path: &Path, display: &str, max_bytes: u64) -> Result<Table, Err
 /// # Errors
 /// As [`read_csv`].
 pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Table, Error> {
+    read_table_checked(reader, display, max_bytes, |_| Ok(()))
+}
+
+/// [`read_table`], with `check` run on the header (a table of no rows)
+/// before any row is read: a file that lacks a column the caller needs
+/// is told so first, as the header is the first thing in it, not after a
+/// bad field further down.
+///
+/// # Errors
+/// As [`read_csv`], and `check`'s error.
+pub fn read_table_checked(
+    reader: impl Read,
+    display: &str,
+    max_bytes: u64,
+    check: impl FnOnce(&Table) -> Result<(), Error>,
+) -> Result<Table, Error> {
     let mut text = String::new();
     reader
         .take(max_bytes + 1)
@@ -74,7 +90,13 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
         .split(',')
         .map(|h| h.trim().to_string())
         .collect();
-    let mut values: Vec<f64> = Vec::new();
+    let mut table = Table {
+        file: display.to_string(),
+        header,
+        values: Vec::new(),
+    };
+    check(&table)?;
+    let (header, mut values) = (&table.header, Vec::new());
     for (index, line) in lines {
         let start = values.len();
         let mut column = 1;
@@ -112,11 +134,8 @@ pub fn read_table(reader: impl Read, display: &str, max_bytes: u64) -> Result<Ta
         return Err(Error::invalid(display, "", "has a header but no samples"));
     }
     values.shrink_to_fit();
-    Ok(Table {
-        file: display.to_string(),
-        header,
-        values,
-    })
+    table.values = values;
+    Ok(table)
 }
 
 impl Table {

@@ -333,6 +333,28 @@ mod tests {
     }
 
     #[test]
+    fn a_header_check_comes_before_the_rows_and_sees_no_values() {
+        let text = "q1,q2\n0,0\n0,x\n";
+        let needs_qd = |header: &Table| {
+            assert!(header.is_empty());
+            header.joint_columns("qd", 2, true).map(drop)
+        };
+        let error = read_table_checked(text.as_bytes(), "s.csv", 1 << 20, needs_qd).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "s.csv: has no column `qd1` (the header: q1, q2)"
+        );
+        // Passed, the rows are read as by read_table, their faults included.
+        let error = read_table_checked(text.as_bytes(), "s.csv", 1 << 20, |_| Ok(())).unwrap_err();
+        assert_eq!(error.to_string(), "s.csv:3:3: `x` is not a number");
+        let table = read_table_checked("q1\n1\n".as_bytes(), "s.csv", 1 << 20, |_| Ok(())).unwrap();
+        assert_eq!(
+            table,
+            read_table("q1\n1\n".as_bytes(), "s.csv", 1 << 20).unwrap()
+        );
+    }
+
+    #[test]
     fn a_byte_order_mark_is_not_part_of_the_header() {
         let table = read_table("\u{feff}t,q1\n0,1\n".as_bytes(), "bom.csv", 1 << 20).unwrap();
         assert_eq!(table.header, vec!["t", "q1"]);

@@ -213,12 +213,10 @@ fn create_temporary(directory: &Path, name: &str) -> std::io::Result<(PathBuf, s
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::Scratch;
 
-    fn scratch(tag: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("projdyn-output-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap_or_default();
-        dir
+    fn scratch(tag: &str) -> Scratch {
+        Scratch::new(&format!("output-{tag}"))
     }
 
     #[test]
@@ -234,7 +232,6 @@ mod tests {
             assert!(std::fs::symlink_metadata(&link).is_ok_and(|m| m.file_type().is_symlink()));
             assert_eq!(std::fs::read_to_string(&victim).unwrap_or_default(), "new");
         }
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     /// A link planted where a predictable temporary name would be is never
@@ -262,7 +259,6 @@ mod tests {
             std::fs::read_to_string(&target).unwrap_or_default(),
             "generated"
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -296,7 +292,6 @@ mod tests {
             .map(|d| d.count())
             .unwrap_or_default();
         assert_eq!(left, 1);
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -310,7 +305,6 @@ mod tests {
             assert!(write_atomically(full, "x").is_err());
             assert!(!std::fs::metadata(full).is_ok_and(|m| m.is_file()));
         }
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[cfg(unix)]
@@ -333,6 +327,5 @@ mod tests {
             })
             .unwrap_or_default();
         assert_eq!(left.len(), 1, "{left:?}");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -22,6 +22,8 @@ pub mod expr;
 pub mod location;
 pub mod number;
 pub mod scalar;
+#[cfg(test)]
+mod scratch;
 pub mod signal;
 pub mod source;
 pub mod table;

@@ -238,19 +238,15 @@ mod tests {
 
     #[test]
     fn a_file_over_the_limit_is_refused_and_a_byte_order_mark_dropped() {
-        let dir = std::env::temp_dir().join(format!("projdyn-source-{}", std::process::id()));
-        let _ = std::fs::create_dir_all(&dir);
-        let big = dir.join("big.yaml");
-        let _ = std::fs::write(&big, vec![b'#'; (MAX_YAML_BYTES + 1) as usize]);
+        let dir = crate::scratch::Scratch::new("source");
+        let big = dir.written("big.yaml", vec![b'#'; (MAX_YAML_BYTES + 1) as usize]);
         let error = read_text(&big, MAX_YAML_BYTES).unwrap_err();
         assert!(error.contains("larger than 1024 KiB"), "{error}");
-        let marked = dir.join("bom.yaml");
-        let _ = std::fs::write(&marked, "\u{feff}name: x\n");
+        let marked = dir.written("bom.yaml", "\u{feff}name: x\n");
         assert_eq!(
             read_text(&marked, MAX_YAML_BYTES).ok().as_deref(),
             Some("name: x\n")
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

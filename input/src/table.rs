@@ -263,35 +263,23 @@ impl Table {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::Scratch;
 
-    /// A file of one test's own, removed with its folder when dropped:
-    /// the tests run in parallel and leave nothing behind.
-    struct Written(std::path::PathBuf);
-
-    impl Drop for Written {
-        fn drop(&mut self) {
-            if let Some(dir) = self.0.parent() {
-                let _ = std::fs::remove_dir_all(dir);
-            }
-        }
-    }
-
-    fn written(name: &str, text: &str) -> Written {
-        let folder = format!("projdyn-table-{}-{name}", std::process::id());
-        let dir = std::env::temp_dir().join(folder);
-        let _ = std::fs::create_dir_all(&dir);
-        let path = dir.join(name);
-        let _ = std::fs::write(&path, text);
-        Written(path)
+    /// `text` as the file `name` in a folder of its own, removed with the
+    /// folder when the returned guard drops.
+    fn written(name: &str, text: &str) -> (Scratch, std::path::PathBuf) {
+        let dir = Scratch::new(&format!("table-{name}"));
+        let path = dir.written(name, text);
+        (dir, path)
     }
 
     #[test]
     fn a_table_reads_its_columns_by_name_and_skips_comments() {
-        let path = written(
+        let (_dir, path) = written(
             "ok.csv",
             "# made by hand\nt, q1, q2\n0, 1, 2\n\n0.5, 3, 4\n",
         );
-        let table = read_csv(&path.0, "ok.csv", 1 << 20).unwrap();
+        let table = read_csv(&path, "ok.csv", 1 << 20).unwrap();
         assert_eq!(table.column("q2"), Some(vec![2.0, 4.0]));
         let q = table.joint_columns("q", 2, true).unwrap().unwrap();
         assert_eq!(q, vec![vec![1.0, 3.0], vec![2.0, 4.0]]);
@@ -322,8 +310,8 @@ mod tests {
 
     #[test]
     fn a_bad_field_is_named_by_line_and_column() {
-        let path = written("bad.csv", "t,q1\n0,1\n0.1,x\n");
-        let error = read_csv(&path.0, "bad.csv", 1 << 20).unwrap_err();
+        let (_dir, path) = written("bad.csv", "t,q1\n0,1\n0.1,x\n");
+        let error = read_csv(&path, "bad.csv", 1 << 20).unwrap_err();
         assert_eq!(error.to_string(), "bad.csv:3:5: `x` is not a number");
         let error = table_missing_column();
         assert!(
@@ -361,8 +349,8 @@ mod tests {
     }
 
     fn table_missing_column() -> String {
-        let path = written("one.csv", "t,q1\n0,1\n");
-        let table = read_csv(&path.0, "one.csv", 1 << 20).unwrap();
+        let (_dir, path) = written("one.csv", "t,q1\n0,1\n");
+        let table = read_csv(&path, "one.csv", 1 << 20).unwrap();
         table.joint_columns("q", 2, true).unwrap_err().to_string()
     }
 }

@@ -229,4 +229,50 @@ impl<const N: usize, const K: usize> ConstrainedDynamics<N, K> {
     pub fn multiplier(&self, Gamma_c: &SVector<f64, N>) -> SVector<f64, K> {
         self.projection.multiplier(Gamma_c)
     }
+
+    /// The part of these dynamics that has no constraint rows, borrowed.
+    pub(crate) fn projected(&self) -> Projected<'_, N> {
+        Projected {
+            tool: &self.tool,
+            M: &self.M,
+            h: &self.h,
+            P: &self.P,
+            I_minus_P: &self.I_minus_P,
+            Dp_qd: &self.Dp_qd,
+            Mp_inv: &self.Mp_inv,
+            mu: &self.mu,
+            tolerance: self.tolerance,
+        }
+    }
+}
+
+/// What the task laws read of [`ConstrainedDynamics`]: every matrix n x n,
+/// every vector n, the constraint present only through P, I - P, mu and
+/// Dp qd. A law written over it is compiled once per joint count rather
+/// than once per joint count and constraint row count, which is most of
+/// the size of a program that runs every law on robots of 1 to 12 joints.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy)]
+pub(crate) struct Projected<'a, const N: usize> {
+    pub(crate) tool: &'a ToolKinematics<N>,
+    pub(crate) M: &'a SMatrix<f64, N, N>,
+    pub(crate) h: &'a SVector<f64, N>,
+    pub(crate) P: &'a SMatrix<f64, N, N>,
+    pub(crate) I_minus_P: &'a SMatrix<f64, N, N>,
+    pub(crate) Dp_qd: &'a SVector<f64, N>,
+    pub(crate) Mp_inv: &'a SMatrix<f64, N, N>,
+    pub(crate) mu: &'a SMatrix<f64, N, N>,
+    pub(crate) tolerance: Tolerance,
+}
+
+impl<const N: usize> Projected<'_, N> {
+    /// Joint positions of this state.
+    pub(crate) fn q(&self) -> &SVector<f64, N> {
+        &self.tool.q
+    }
+
+    /// Joint velocities of this state.
+    pub(crate) fn qd(&self) -> &SVector<f64, N> {
+        &self.tool.qd
+    }
 }

@@ -30,8 +30,9 @@
 //! near that the arm is.
 
 use super::Compensation;
+use crate::dynamics::Projected;
 use crate::linalg::{Svd, Tolerance};
-use crate::{ConstrainedDynamics, Error};
+use crate::Error;
 use nalgebra::{Cholesky, SMatrix, SVector};
 
 /// The torque of the acceleration-level solve above, passive entries zero.
@@ -41,8 +42,8 @@ use nalgebra::{Cholesky, SMatrix, SVector};
 /// acceleration (the residual is the part of `s` they cannot reach, m/s^2
 /// or rad/s^2), or the mass matrix is not positive definite.
 #[allow(non_snake_case)]
-pub(super) fn solve<const N: usize, const M: usize, const K: usize>(
-    d: &ConstrainedDynamics<N, K>,
+pub(super) fn solve<const N: usize, const M: usize>(
+    d: &Projected<'_, N>,
     compensation: Compensation,
     beta: &SVector<f64, N>,
     J: &SMatrix<f64, M, N>,
@@ -94,8 +95,8 @@ pub(super) fn solve<const N: usize, const M: usize, const K: usize>(
 /// every joint is actuated. Zero where the coupling leaves a task
 /// direction out of reach.
 #[allow(non_snake_case)]
-pub(super) fn coupling<const N: usize, const M: usize, const K: usize>(
-    d: &ConstrainedDynamics<N, K>,
+pub(super) fn coupling<const N: usize, const M: usize>(
+    d: &Projected<'_, N>,
     beta: &SVector<f64, N>,
     J: &SMatrix<f64, M, N>,
 ) -> f64 {
@@ -126,14 +127,14 @@ fn relative_to<const R: usize, const C: usize>(
 
 /// R: `L^T` with `M = L L^T` (kinetic energy) or `I`.
 #[allow(non_snake_case)]
-fn metric<const N: usize, const K: usize>(
-    d: &ConstrainedDynamics<N, K>,
+fn metric<const N: usize>(
+    d: &Projected<'_, N>,
     compensation: Compensation,
 ) -> Result<SMatrix<f64, N, N>, Error> {
     match compensation {
         Compensation::Acceleration | Compensation::MinimumNorm => Ok(SMatrix::identity()),
         Compensation::InertiaWeighted => {
-            Cholesky::new(d.M)
+            Cholesky::new(*d.M)
                 .map(|c| c.l().transpose())
                 .ok_or(Error::Unsolvable {
                     what: "mass matrix Cholesky factor (M not positive definite)",

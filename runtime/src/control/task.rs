@@ -31,8 +31,9 @@
 
 use super::force::constraint_torque;
 use super::{passive_task, Actuation, Compensation, Controller};
+use crate::dynamics::Projected;
 use crate::error::ensure_finite;
-use crate::kinematics::orientation_error;
+use crate::kinematics::{orientation_error, ToolKinematics};
 use crate::linalg::Svd;
 use crate::{ConstrainedDynamics, Error};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -156,7 +157,12 @@ impl<const M: usize> TaskSpace<M> {
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SVector<f64, M> {
-        let p = d.tool.position();
+        self.position_at(&d.tool)
+    }
+
+    /// [`Self::position`] of the tool kinematics `tool`.
+    fn position_at<const N: usize>(&self, tool: &ToolKinematics<N>) -> SVector<f64, M> {
+        let p = tool.position();
         SVector::from_fn(|i, _| {
             if self.angular[i] {
                 0.0
@@ -173,11 +179,20 @@ impl<const M: usize> TaskSpace<M> {
         d: &ConstrainedDynamics<N, K>,
         reference: &TaskReference<M>,
     ) -> SVector<f64, M> {
-        let linear = reference.x - self.position(d);
+        self.error_at(&d.tool, reference)
+    }
+
+    /// [`Self::error`] of the tool kinematics `tool`.
+    fn error_at<const N: usize>(
+        &self,
+        tool: &ToolKinematics<N>,
+        reference: &TaskReference<M>,
+    ) -> SVector<f64, M> {
+        let linear = reference.x - self.position_at(tool);
         if !self.has_orientation() {
             return linear;
         }
-        let rotation = orientation_error(&reference.orientation, &d.tool.rotation());
+        let rotation = orientation_error(&reference.orientation, &tool.rotation());
         SVector::from_fn(|i, _| {
             if self.angular[i] {
                 self.selection
@@ -194,7 +209,12 @@ impl<const M: usize> TaskSpace<M> {
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SMatrix<f64, M, N> {
-        self.selection * d.tool.jacobian
+        self.J_at(&d.tool)
+    }
+
+    /// [`Self::J`] of the tool kinematics `tool`.
+    fn J_at<const N: usize>(&self, tool: &ToolKinematics<N>) -> SMatrix<f64, M, N> {
+        self.selection * tool.jacobian
     }
 
     /// Jd qd = S (J-dot qd)_tool (m).
@@ -202,7 +222,12 @@ impl<const M: usize> TaskSpace<M> {
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> SVector<f64, M> {
-        self.selection * d.tool.jacobian_dot_qd
+        self.Jd_qd_at(&d.tool)
+    }
+
+    /// [`Self::Jd_qd`] of the tool kinematics `tool`.
+    fn Jd_qd_at<const N: usize>(&self, tool: &ToolKinematics<N>) -> SVector<f64, M> {
+        self.selection * tool.jacobian_dot_qd
     }
 }
 
@@ -326,6 +351,12 @@ impl<const N: usize> Posture<N> {
     /// Gamma_0 = M (Kq (q_post - q) - Dq qd) + h + Gamma_user.
     #[allow(non_snake_case)]
     pub fn Gamma_0<const K: usize>(&self, d: &ConstrainedDynamics<N, K>) -> SVector<f64, N> {
+        self.Gamma_0_at(&d.projected())
+    }
+
+    /// [`Self::Gamma_0`] of the projected dynamics `d`.
+    #[allow(non_snake_case)]
+    fn Gamma_0_at(&self, d: &Projected<'_, N>) -> SVector<f64, N> {
         let u = self.kp.component_mul(&(self.q - d.q())) - self.kd.component_mul(d.qd());
         d.M * u + d.h + self.torque
     }
@@ -386,19 +417,33 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         d: &ConstrainedDynamics<N, K>,
         reference: &TaskReference<M>,
     ) -> SVector<f64, M> {
-        let xd = self.task.J(d) * d.qd();
+        self.acceleration_command_at(&d.projected(), reference)
+    }
+
+    // What follows reads the dynamics as `Projected`, without the
+    // constraint's row count: one copy per joint count and task axes.
+
+    fn acceleration_command_at(
+        &self,
+        d: &Projected<'_, N>,
+        reference: &TaskReference<M>,
+    ) -> SVector<f64, M> {
+        let xd = self.task.J_at(d.tool) * d.qd();
         reference.xdd
             + self.gains.kd.component_mul(&(reference.xd - xd))
-            + self.gains.kp.component_mul(&self.task.error(d, reference))
+            + self
+                .gains
+                .kp
+                .component_mul(&self.task.error_at(d.tool, reference))
     }
 
     /// F and Lambda_c of (4.29) for the task acceleration `xdd_des`.
-    fn task_force<const K: usize>(
+    fn task_force(
         &self,
-        d: &ConstrainedDynamics<N, K>,
+        d: &Projected<'_, N>,
         xdd_des: &SVector<f64, M>,
     ) -> Result<TaskForce<N, M>, Error> {
-        let J = self.task.J(d);
+        let J = self.task.J_at(d.tool);
         let Mp_inv_P = d.Mp_inv * d.P;
         let svd = Svd::new(&(J * Mp_inv_P * J.transpose()), &d.tolerance);
         if svd.rank() < M {
@@ -408,7 +453,8 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
             });
         }
         let Lambda_c = svd.pseudo_inverse();
-        let F = Lambda_c * (xdd_des - self.task.Jd_qd(d) + J * d.Mp_inv * (d.P * d.h - d.Dp_qd));
+        let F = Lambda_c
+            * (xdd_des - self.task.Jd_qd_at(d.tool) + J * d.Mp_inv * (d.P * d.h - d.Dp_qd));
         Ok(TaskForce { J, Lambda_c, F })
     }
 
@@ -422,12 +468,13 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         &self,
         d: &ConstrainedDynamics<N, K>,
     ) -> Result<SMatrix<f64, N, N>, Error> {
-        let force = self.task_force(d, &SVector::zeros())?;
-        Ok(Self::null_space(d, &force.J, &force.Lambda_c))
+        let d = d.projected();
+        let force = self.task_force(&d, &SVector::zeros())?;
+        Ok(Self::null_space(&d, &force.J, &force.Lambda_c))
     }
 
-    fn null_space<const K: usize>(
-        d: &ConstrainedDynamics<N, K>,
+    fn null_space(
+        d: &Projected<'_, N>,
         J: &SMatrix<f64, M, N>,
         Lambda_c: &SMatrix<f64, M, M>,
     ) -> SMatrix<f64, N, N> {
@@ -437,8 +484,8 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
 
     /// Q = (I + mu) P N, the map from a posture torque Gamma_0 to the torque
     /// that moves neither the task nor the contact force (module docs).
-    fn posture_map<const K: usize>(
-        d: &ConstrainedDynamics<N, K>,
+    fn posture_map(
+        d: &Projected<'_, N>,
         J: &SMatrix<f64, M, N>,
         Lambda_c: &SMatrix<f64, M, M>,
     ) -> SMatrix<f64, N, N> {
@@ -448,16 +495,16 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
 
     /// The posture's torque Q (I - pinv(X) X) Gamma_0, X = (I - B) Q: zero
     /// on passive joints, zero without a posture.
-    fn posture_torque<const K: usize>(
+    fn posture_torque(
         &self,
-        d: &ConstrainedDynamics<N, K>,
+        d: &Projected<'_, N>,
         force: &TaskForce<N, M>,
     ) -> Result<SVector<f64, N>, Error> {
         let Some(posture) = &self.posture else {
             return Ok(SVector::zeros());
         };
         posture.ensure_finite()?;
-        let mut z = posture.Gamma_0(d);
+        let mut z = posture.Gamma_0_at(d);
         if !self.actuation.is_full() {
             let X = self.actuation.I_minus_B() * Self::posture_map(d, &force.J, &force.Lambda_c);
             let X_pinv = Svd::new(&X, &d.tolerance).pseudo_inverse();
@@ -491,12 +538,20 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         d: &ConstrainedDynamics<N, K>,
         xdd_des: &SVector<f64, M>,
     ) -> Result<SVector<f64, N>, Error> {
-        let J = self.task.J(d);
-        let s = xdd_des - self.task.Jd_qd(d) + J * d.Mp_inv * (d.P * d.h - d.Dp_qd);
+        self.compute_by_acceleration_at(&d.projected(), xdd_des)
+    }
+
+    fn compute_by_acceleration_at(
+        &self,
+        d: &Projected<'_, N>,
+        xdd_des: &SVector<f64, M>,
+    ) -> Result<SVector<f64, N>, Error> {
+        let J = self.task.J_at(d.tool);
+        let s = xdd_des - self.task.Jd_qd_at(d.tool) + J * d.Mp_inv * (d.P * d.h - d.Dp_qd);
         let Gamma_0 = match &self.posture {
             Some(posture) => {
                 posture.ensure_finite()?;
-                posture.Gamma_0(d)
+                posture.Gamma_0_at(d)
             }
             None => SVector::zeros(),
         };
@@ -512,13 +567,13 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
     /// when every joint is actuated). Zero where a task direction is out of
     /// the actuated joints' reach; compare it with the fully actuated arm's.
     pub fn coupling<const K: usize>(&self, d: &ConstrainedDynamics<N, K>) -> f64 {
-        passive_task::coupling(d, &self.actuation.beta(), &self.task.J(d))
+        passive_task::coupling(&d.projected(), &self.actuation.beta(), &self.task.J(d))
     }
 
     /// The null-space compensation of the passive joints (4.34-4.35).
-    fn compensate_null_space<const K: usize>(
+    fn compensate_null_space(
         &self,
-        d: &ConstrainedDynamics<N, K>,
+        d: &Projected<'_, N>,
         force: &TaskForce<N, M>,
     ) -> Result<SVector<f64, N>, Error> {
         let Gamma_task = force.J.transpose() * force.F;
@@ -531,9 +586,28 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         let Gamma = Gamma_task - Nn * X_pinv * I_minus_B * Gamma_task;
         self.actuation.finish(Gamma, Gamma_task.norm())
     }
+
+    /// [`Controller::compute`], whatever the constraint's row count.
+    #[allow(non_snake_case)]
+    fn compute_at(
+        &self,
+        dynamics: &Projected<'_, N>,
+        reference: &TaskReference<M>,
+    ) -> Result<SVector<f64, N>, Error> {
+        reference.ensure_finite()?;
+        let xdd_des = self.acceleration_command_at(dynamics, reference);
+        if !self.actuation.is_full() && self.actuation.compensation != Compensation::MinimumNorm {
+            return self.compute_by_acceleration_at(dynamics, &xdd_des);
+        }
+        let force = self.task_force(dynamics, &xdd_des)?;
+        let Gamma = self.compensate_null_space(dynamics, &force)?;
+        let Gamma_post = self.posture_torque(dynamics, &force)?;
+        let total = Gamma + Gamma_post;
+        ensure_finite("torque", total.iter())?;
+        Ok(total)
+    }
 }
 
-#[allow(non_snake_case)]
 impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMotion<N, M> {
     type Reference = TaskReference<M>;
 
@@ -542,17 +616,7 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskMo
         dynamics: &ConstrainedDynamics<N, K>,
         reference: &TaskReference<M>,
     ) -> Result<SVector<f64, N>, Error> {
-        reference.ensure_finite()?;
-        let xdd_des = self.acceleration_command(dynamics, reference);
-        if !self.actuation.is_full() && self.actuation.compensation != Compensation::MinimumNorm {
-            return self.compute_by_acceleration(dynamics, &xdd_des);
-        }
-        let force = self.task_force(dynamics, &xdd_des)?;
-        let Gamma = self.compensate_null_space(dynamics, &force)?;
-        let Gamma_post = self.posture_torque(dynamics, &force)?;
-        let total = Gamma + Gamma_post;
-        ensure_finite("torque", total.iter())?;
-        Ok(total)
+        self.compute_at(&dynamics.projected(), reference)
     }
 }
 
@@ -608,14 +672,15 @@ impl<const N: usize, const M: usize, const K: usize> Controller<N, K> for TaskHy
         let r = reference;
         r.motion.ensure_finite()?;
         ensure_finite("force reference", r.F_d.iter().chain(&r.Gamma_c_hat))?;
-        let xdd_des = self.motion.acceleration_command(d, &r.motion);
-        let force = self.motion.task_force(d, &xdd_des)?;
+        let projected = d.projected();
+        let xdd_des = self.motion.acceleration_command_at(&projected, &r.motion);
+        let force = self.motion.task_force(&projected, &xdd_des)?;
         let Gamma_par = d.P * force.J.transpose() * force.F;
         let zeta = r.F_d + (r.F_d - d.multiplier(&r.Gamma_c_hat)) * self.K_f;
         let u_F = d.I_minus_P * d.constraint.Jc.transpose() * zeta;
         let Gamma_hyb = Gamma_par + constraint_torque(d, &Gamma_par, &u_F);
         let Gamma = self.motion.actuation.compensate(d, &Gamma_hyb)?
-            + self.motion.posture_torque(d, &force)?;
+            + self.motion.posture_torque(&projected, &force)?;
         ensure_finite("torque", Gamma.iter())?;
         Ok(Gamma)
     }

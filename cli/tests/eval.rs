@@ -131,7 +131,7 @@ fn a_urdf_not_bundled_is_evaluated_with_no_rebuild_and_row_major() {
 
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
-    let cases: [(&[&str], &str, &str); 7] = [
+    let cases: [(&[&str], &str, &str); 9] = [
         (&["panda", "--function", "gravity"], "q1,q2\n0,0\n", "error: <stdin>: has no column `q3`"),
         // The header's fault is told first, before a bad field below it.
         (&["planar_2r", "--function", "inverse_dynamics"], "q1,q2,qd1,qd2\n0,0,0,0\n0,x,0,0\n", "error: <stdin>: has no column `qdd1`"),
@@ -140,6 +140,9 @@ fn bad_input_is_one_line_and_exit_2() {
         (&["no_such_robot", "--function", "gravity"], "q1\n0\n", "error: no_such_robot: unknown robot; bundled robots:"),
         (&["tests/bad_robots/indefinite_inertia.yaml", "--function", "gravity"], "q1,q2\n0,0\n", "error: tests/bad_robots/indefinite_inertia.yaml: joint 2 (elbow): link.inertia: is not positive semi-definite"),
         (&["planar_2r", "--tip", "x", "--function", "gravity"], "q1,q2\n0,0\n", "error: planar_2r: --tip is for a .urdf file; a bundled robot has its tool"),
+        // A column the function reads, named twice: which one is meant cannot be told.
+        (&["planar_2r", "--function", "gravity"], "q1,q2,q1\n0,0,1\n", "error: <stdin>: names the column `q1` twice, fields 1 and 3"),
+        (&["planar_2r", "--function", "gravity"], "", "error: <stdin>: is empty; its first line names the columns"),
     ];
     for (args, stdin, message) in cases {
         let output = eval(args, stdin);

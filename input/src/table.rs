@@ -83,7 +83,7 @@ pub fn read_table_checked(
         return Err(Error::invalid(
             display,
             "",
-            "is empty; the first line names the columns (t, q1.., tau1..)",
+            "is empty; its first line names the columns",
         ));
     };
     let header: Vec<String> = header_line
@@ -192,25 +192,40 @@ impl Table {
         &self.values[s * width..(s + 1) * width]
     }
 
-    /// The column named `name`, if the header has it.
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let k = self.header.iter().position(|h| h == name)?;
-        Some(
+    /// The column named `name`, if the header has it. Columns nobody asks
+    /// for may share a name; one that is asked for may not.
+    ///
+    /// # Errors
+    /// The header names `name` more than once: which of them holds the
+    /// values cannot be told (a column pasted twice, a header mistyped).
+    pub fn column(&self, name: &str) -> Result<Option<Vec<f64>>, Error> {
+        let mut fields = (1..).zip(&self.header).filter(|(_, h)| *h == name);
+        let Some((k, _)) = fields.next() else {
+            return Ok(None);
+        };
+        if let Some((again, _)) = fields.next() {
+            let message = format!(
+                "names the column `{name}` twice, fields {k} and {again}: give each column its own name"
+            );
+            return Err(Error::invalid(&self.file, "", message));
+        }
+        Ok(Some(
             self.values
                 .iter()
-                .skip(k)
+                .skip(k - 1)
                 .step_by(self.header.len())
                 .copied()
                 .collect(),
-        )
+        ))
     }
 
     /// The column named `name`.
     ///
     /// # Errors
-    /// The header does not name it; the message lists the header.
+    /// The header does not name it (the message lists the header), or
+    /// names it twice.
     pub fn required(&self, name: &str) -> Result<Vec<f64>, Error> {
-        self.column(name).ok_or_else(|| {
+        self.column(name)?.ok_or_else(|| {
             Error::invalid(
                 &self.file,
                 "",
@@ -242,13 +257,17 @@ impl Table {
     /// `required`; some but not all is an error naming the first missing one.
     ///
     /// # Errors
-    /// Some of the columns but not all, or none where they are required.
+    /// Some of the columns but not all, none where they are required, or
+    /// one of them named twice.
     pub fn columns(
         &self,
         names: &[String],
         required: bool,
     ) -> Result<Option<Vec<Vec<f64>>>, Error> {
-        let present = names.iter().filter(|n| self.column(n).is_some()).count();
+        let mut present = 0;
+        for name in names {
+            present += usize::from(self.column(name)?.is_some());
+        }
         if present == 0 && !required {
             return Ok(None);
         }
@@ -280,7 +299,7 @@ mod tests {
             "# made by hand\nt, q1, q2\n0, 1, 2\n\n0.5, 3, 4\n",
         );
         let table = read_csv(&path, "ok.csv", 1 << 20).unwrap();
-        assert_eq!(table.column("q2"), Some(vec![2.0, 4.0]));
+        assert_eq!(table.column("q2").unwrap(), Some(vec![2.0, 4.0]));
         let q = table.joint_columns("q", 2, true).unwrap().unwrap();
         assert_eq!(q, vec![vec![1.0, 3.0], vec![2.0, 4.0]]);
         assert_eq!(table.joint_columns("qd", 2, false).unwrap(), None);
@@ -294,7 +313,7 @@ mod tests {
             ("cr.csv", "t,q1\r0,1\r0.5,3\r"),
         ] {
             let table = read_table(text.as_bytes(), name, 1 << 20).unwrap();
-            assert_eq!(table.column("q1"), Some(vec![1.0, 3.0]), "{name}");
+            assert_eq!(table.column("q1").unwrap(), Some(vec![1.0, 3.0]), "{name}");
             assert_eq!((table.len(), table.row(1)), (2, &[0.5, 3.0][..]), "{name}");
         }
         // One column of the shortest fields: 8 bytes held per 2 in the file.
@@ -340,6 +359,27 @@ mod tests {
             table,
             read_table("q1\n1\n".as_bytes(), "s.csv", 1 << 20).unwrap()
         );
+    }
+
+    #[test]
+    fn a_column_asked_for_may_not_be_named_twice_and_others_may() {
+        let table =
+            read_table("q1,note,q1,note\n1,0,2,0\n".as_bytes(), "dup.csv", 1 << 20).unwrap();
+        let error = table.joint_columns("q", 1, true).unwrap_err().to_string();
+        assert_eq!(
+            error,
+            "dup.csv: names the column `q1` twice, fields 1 and 3: give each column its own name"
+        );
+        assert!(table.required("q1").is_err());
+        // `note` is named twice too, but nobody reads it.
+        assert_eq!(table.column("qd1").unwrap(), None);
+        let rows =
+            Table::from_rows("arrays", vec!["t".into(), "t".into()], vec![0.0, 1.0]).unwrap();
+        assert!(rows
+            .column("t")
+            .unwrap_err()
+            .to_string()
+            .contains("fields 1 and 2"));
     }
 
     #[test]

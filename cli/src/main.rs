@@ -16,7 +16,7 @@ mod robots;
 mod simulate;
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 pub(crate) const USAGE: &str = "usage: projdyn simulate <scenario.yaml | folder>... [-o <output folder>] [--duration <s>] [--no-plots]
@@ -143,19 +143,38 @@ pub(crate) fn print_out(text: &str) -> Result<(), ExitCode> {
     }
 }
 
-/// The output folder, made and found writable before any run starts.
-pub(crate) fn prepare_output(folder: &Path) -> Result<(), String> {
+/// The output folder, made and found writable before any run starts;
+/// the folders this made, outermost first (for [`remove_unused`]).
+pub(crate) fn prepare_output(folder: &Path) -> Result<Vec<PathBuf>, String> {
     if folder.exists() && !folder.is_dir() {
         return Err(format!(
             "{}: the output (-o) is a file; it must be a folder",
             folder.display()
         ));
     }
+    let mut missing: Vec<PathBuf> = folder
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    missing.reverse();
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     let probe = folder.join(format!(".projdyn-write-test.{}", std::process::id()));
     std::fs::write(&probe, b"")
         .and_then(|()| std::fs::remove_file(&probe))
-        .map_err(|e| format!("{}: cannot write into it: {e}", folder.display()))
+        .map_err(|e| format!("{}: cannot write into it: {e}", folder.display()))?;
+    Ok(missing)
+}
+
+/// Removes the folders [`prepare_output`] made that are still empty (no
+/// run wrote anything), innermost first: bad input leaves no folder behind.
+pub(crate) fn remove_unused(created: &[PathBuf]) {
+    for folder in created.iter().rev() {
+        // Fails, harmlessly, on a folder something was written into.
+        if std::fs::remove_dir(folder).is_err() {
+            break;
+        }
+    }
 }
 
 fn main() -> ExitCode {

@@ -1,7 +1,7 @@
 //! `projdyn simulate`: runs scenario files (or every `*.yaml` of a folder),
 //! writes a CSV and PNG figures per scenario and prints the results table.
 
-use crate::{prepare_output, print_out, USAGE};
+use crate::{prepare_output, print_out, remove_unused, USAGE};
 use projdyn_input::{write_atomically, AtomicFile};
 use projdyn_scenario::record::Sample;
 use projdyn_scenario::{plot, report, run, Error, ErrorKind, Recording, Summary};
@@ -211,10 +211,13 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
-    if let Err(message) = prepare_output(&args.output) {
-        eprintln!("error: {message}");
-        return Ok(ExitCode::from(2));
-    }
+    let created = match prepare_output(&args.output) {
+        Ok(created) => created,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return Ok(ExitCode::from(2));
+        }
+    };
     let (mut summaries, mut bad_input, mut failed) = (vec![], false, false);
     for file in &files {
         match simulate(file, args) {
@@ -248,11 +251,15 @@ pub(crate) fn command(args: &Arguments) -> Result<ExitCode, ExitCode> {
             failed = true;
         }
     }
-    print_out(&format!(
-        "\n{} scenarios; CSV and figures in {}\n",
-        summaries.len(),
-        args.output.display()
-    ))?;
+    if summaries.is_empty() {
+        remove_unused(&created);
+    } else {
+        print_out(&format!(
+            "\n{} scenarios; CSV and figures in {}\n",
+            summaries.len(),
+            args.output.display()
+        ))?;
+    }
     Ok(if bad_input {
         ExitCode::from(2)
     } else if failed {

@@ -99,10 +99,12 @@ fn a_missed_bound_exits_with_1() {
 #[test]
 fn bad_input_exits_with_2_and_one_line_naming_the_file_and_field() {
     let dir = scratch("bad");
+    // The output folder is made before the runs; with nothing run, it goes again.
+    let output = dir.join("new").join("out");
     let run = simulate(&[
         "tests/bad_scenarios/negative_gain.yaml",
         "-o",
-        &dir.to_string_lossy(),
+        &output.to_string_lossy(),
     ]);
     assert_eq!(run.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&run.stderr);
@@ -110,6 +112,13 @@ fn bad_input_exits_with_2_and_one_line_naming_the_file_and_field() {
         stderr.trim(),
         "error: tests/bad_scenarios/negative_gain.yaml: controller.kd: must be >= 0 (got -5)"
     );
+    assert!(
+        run.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&run.stdout)
+    );
+    assert!(!dir.join("new").exists());
+    assert!(dir.exists());
     for args in [&["--bogus"][..], &[][..], &["missing.yaml"][..]] {
         assert_eq!(simulate(args).status.code(), Some(2), "{args:?}");
     }

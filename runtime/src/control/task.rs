@@ -423,6 +423,7 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
     // What follows reads the dynamics as `Projected`, without the
     // constraint's row count: one copy per joint count and task axes.
 
+    /// [`Self::acceleration_command`] of the projected dynamics `d`.
     fn acceleration_command_at(
         &self,
         d: &Projected<'_, N>,
@@ -541,6 +542,7 @@ impl<const N: usize, const M: usize> TaskMotion<N, M> {
         self.compute_by_acceleration_at(&d.projected(), xdd_des)
     }
 
+    /// [`Self::compute_by_acceleration`] of the projected dynamics `d`.
     fn compute_by_acceleration_at(
         &self,
         d: &Projected<'_, N>,

@@ -118,6 +118,7 @@ fn every_scenario_from_its_robot_file_gives_the_bundled_table(folder: &str) {
         scenario.robot = format::RobotSource::File {
             display,
             chain: std::sync::Arc::new(chain),
+            warnings: vec![],
         };
         let recording = run::run(&scenario, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         summaries.push(Summary::of(&recording));

@@ -113,6 +113,7 @@ fn values(args: &Arguments) -> Result<String, String> {
         };
         let robot =
             Robot::load(args.robot.as_ref(), &args.robot, &options).map_err(|e| e.to_string())?;
+        crate::robots::warn_about(&robot);
         return evaluated(&robot, args.function).map_err(|e| e.to_string());
     }
     ensure_bundled(&args.robot).map_err(|e| e.to_string())?;

@@ -86,6 +86,14 @@ pub(crate) fn bundled_chain(robot: &str) -> Result<projdyn_codegen::chain::Chain
     Ok(loaded.chain)
 }
 
+/// Says on standard error what `robot`'s file raised that is allowed (an
+/// inertia that breaks the triangle inequality), as a build of it would.
+pub(crate) fn warn_about(robot: &projdyn_jit::Robot) {
+    for warning in robot.warnings() {
+        eprintln!("warning: {warning}");
+    }
+}
+
 /// A robot file loaded at run time (projdyn-jit), for a command.
 pub(crate) fn load(
     robot: &str,
@@ -101,6 +109,7 @@ pub(crate) fn load(
             projdyn_jit::Error::Robot(e) => Error::from(e),
             other => Error::invalid(robot, "", other.to_string()),
         })?;
+    warn_about(&loaded);
     if loaded.dof() > MAX_LOADED_DOF {
         return Err(Error::invalid(
             robot,

@@ -102,6 +102,15 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
 fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
     let display = file.display().to_string();
     let mut scenario = projdyn_scenario::load(file, &display)?;
+    // What a robot file raised that is allowed, as a build of it would say.
+    for warning in scenario
+        .robot
+        .warnings()
+        .iter()
+        .chain(scenario.model.warnings())
+    {
+        eprintln!("warning: {display}: {warning}");
+    }
     if let Some(cap) = args.duration {
         if cap < scenario.duration {
             scenario.settle *= cap / scenario.duration;

@@ -262,3 +262,40 @@ fn an_interrupted_run_leaves_nothing_half_written() {
     assert_eq!(temporaries(), Vec::<String>::new());
     assert!(!folder.join("series.csv").exists());
 }
+
+/// A scenario whose robot file raises a warning runs, and the warning is
+/// said, naming the scenario and the robot file's joint and field.
+#[test]
+fn a_robot_files_warning_is_said_before_its_scenario_runs() {
+    let dir = scratch("robot-warning");
+    let planar = std::fs::read_to_string(workspace().join("robots/planar_2r.yaml")).unwrap();
+    let lopsided = planar.replacen(
+        "inertia: [0.001, m2*l2*l2/12, m2*l2*l2/12, 0, 0, 0]",
+        "inertia: [0.1, 0.1, 0.3, 0, 0, 0]",
+        1,
+    );
+    assert_ne!(lopsided, planar);
+    std::fs::write(dir.join("lopsided.yaml"), lopsided).unwrap();
+    let scenario = dir.join("hold.yaml");
+    std::fs::write(
+        &scenario,
+        "robot: lopsided.yaml\ncontroller: {law: joint_motion, kp: 15, kd: 10}\ninitial: {q: [0.1, 0.1]}\nreference: {joints: [0.1, 0.1]}\nduration: 0.05\n",
+    )
+    .unwrap();
+    let output = dir.join("out");
+    let run = simulate(&[
+        &scenario.to_string_lossy(),
+        "--no-plots",
+        "-o",
+        &output.to_string_lossy(),
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(0), "{stderr}");
+    let warning = format!(
+        "warning: {}: {}: joint 2 (elbow): link.inertia: breaks the triangle inequality",
+        scenario.display(),
+        dir.join("lopsided.yaml").display()
+    );
+    assert!(stderr.starts_with(&warning), "{stderr}");
+    assert!(output.join("hold").join("series.csv").is_file());
+}

@@ -153,3 +153,37 @@ fn bad_input_is_one_line_and_exit_2() {
         assert!(output.stdout.is_empty(), "{args:?}");
     }
 }
+
+/// A robot file that raises a warning (allowed, as in a build) gets its
+/// values, with the warning said once on standard error.
+#[test]
+fn a_robot_files_warning_is_said_and_its_values_still_come() {
+    let dir = workspace()
+        .join("target")
+        .join("cli-scratch")
+        .join("eval-warning");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let planar = std::fs::read_to_string(workspace().join("robots/planar_2r.yaml")).unwrap();
+    let lopsided = planar.replacen(
+        "inertia: [0.001, m1*l1*l1/12, m1*l1*l1/12, 0, 0, 0]",
+        "inertia: [1, 1, 3, 0, 0, 0]",
+        1,
+    );
+    assert_ne!(lopsided, planar);
+    let file = dir.join("lopsided.yaml");
+    std::fs::write(&file, lopsided).unwrap();
+    let output = eval(
+        &[file.to_str().unwrap(), "--function", "gravity"],
+        "q1,q2\n0.1,0.2\n",
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("warning: "), "{stderr}");
+    assert!(
+        stderr.contains("joint 1 (shoulder): link.inertia: breaks the triangle inequality"),
+        "{stderr}"
+    );
+    assert_eq!(rows(&output, 2).len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

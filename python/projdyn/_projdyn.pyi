@@ -108,8 +108,9 @@ class Robot:
     and its tip), or a `.urdf` file with `tip`, the link where the chain
     ends. It raises FileNotFoundError for a missing file and ValueError for
     a file the generator refuses (the message names the file, line:col,
-    joint and field). `Robot.bundled(name)` gives a bundled robot's
-    generated code instead.
+    joint and field); what the generator allows but warns about (an
+    inertia that breaks the triangle inequality) is a UserWarning.
+    `Robot.bundled(name)` gives a bundled robot's generated code instead.
 
     Units: rad and N m for revolute joints, m and N for prismatic ones;
     positions in m, every vector and matrix in the base frame."""

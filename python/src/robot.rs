@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use projdyn_jit::compile::BATCHED;
 use projdyn_jit::dynamic::row_major;
 use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
-use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -36,8 +36,9 @@ const MAX_THREADS: usize = 8;
 /// and its tip), or a `.urdf` file with `tip`, the link where the chain
 /// ends. It raises FileNotFoundError for a missing file and ValueError for
 /// a file the generator refuses (the message names the file, line:col,
-/// joint and field). `Robot.bundled(name)` gives a bundled robot's
-/// generated code instead.
+/// joint and field); what the generator allows but warns about (an
+/// inertia that breaks the triangle inequality) is a UserWarning.
+/// `Robot.bundled(name)` gives a bundled robot's generated code instead.
 ///
 /// Units: rad and N m for revolute joints, m and N for prismatic ones;
 /// positions in m, every vector and matrix in the base frame.
@@ -465,6 +466,12 @@ impl Robot {
         let loaded = py
             .detach(|| projdyn_jit::Robot::load(&path, &display, &options))
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        // What the file raised that is allowed (an inertia that breaks the
+        // triangle inequality), as a UserWarning: a build of it says it too.
+        for warning in loaded.warnings() {
+            let message = std::ffi::CString::new(warning.to_string()).unwrap_or_default();
+            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+        }
         let compiled = Arc::new(loaded);
         Ok(Robot {
             model: compiled.clone(),

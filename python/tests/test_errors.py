@@ -68,3 +68,17 @@ def test_a_urdf_with_a_tip_loads(robots_dir):
     robot = projdyn.Robot(str(robots_dir / "panda.urdf"), tip="panda_link8")
     assert robot.dof == 7 and not robot.is_bundled
     assert robot.joint_names[0] == "panda_joint1"
+
+
+def test_a_robot_files_warning_is_a_user_warning(robots_dir, tmp_path):
+    planar = (robots_dir / "planar_2r.yaml").read_text()
+    lopsided = planar.replace(
+        "inertia: [0.001, m1*l1*l1/12, m1*l1*l1/12, 0, 0, 0]", "inertia: [1, 1, 3, 0, 0, 0]", 1
+    )
+    assert lopsided != planar
+    path = tmp_path / "lopsided.yaml"
+    path.write_text(lopsided)
+    with pytest.warns(UserWarning, match=r"joint 1 \(shoulder\): link.inertia: breaks the triangle inequality"):
+        robot = projdyn.Robot(path)
+    # Allowed, as in a build: the robot loads and evaluates.
+    assert robot.gravity(np.zeros(2)).shape == (2,)

@@ -168,6 +168,7 @@ fn resolve(
         source: RobotSource::File {
             display: name.to_string(),
             chain: std::sync::Arc::new(loaded.chain),
+            warnings: loaded.warnings.iter().map(ToString::to_string).collect(),
         },
     })
 }

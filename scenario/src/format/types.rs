@@ -334,10 +334,21 @@ pub enum RobotSource {
         /// the scenario was loaded: the run compiles this, so the file is
         /// read once and cannot change between the check and the run.
         chain: std::sync::Arc<projdyn_codegen::chain::Chain>,
+        /// What the file raised that is allowed (an inertia that breaks
+        /// the triangle inequality), one line each with its location.
+        warnings: Vec<String>,
     },
 }
 
 impl RobotSource {
+    /// The robot file's warnings; none for a bundled robot (its build said them).
+    pub fn warnings(&self) -> &[String] {
+        match self {
+            RobotSource::Bundled(_) => &[],
+            RobotSource::File { warnings, .. } => warnings,
+        }
+    }
+
     /// How the results table names it: the name, or the file as given.
     pub fn label(&self) -> &str {
         match self {
@@ -394,6 +405,15 @@ impl ModelSource {
             ModelSource::Robot(robot) => robot.label(),
             ModelSource::Identified { display, .. } => display,
             ModelSource::Scaled { label, .. } => label,
+        }
+    }
+
+    /// The model file's warnings: a robot file's own; an identified or
+    /// scaled model is the plant's file, whose warnings are the plant's.
+    pub fn warnings(&self) -> &[String] {
+        match self {
+            ModelSource::Robot(robot) => robot.warnings(),
+            _ => &[],
         }
     }
 }

@@ -192,6 +192,14 @@ impl Table {
         &self.values[s * width..(s + 1) * width]
     }
 
+    /// Whether the header names `name` (once; see [`Table::column`]).
+    ///
+    /// # Errors
+    /// As [`Table::column`].
+    pub fn has_column(&self, name: &str) -> Result<bool, Error> {
+        Ok(self.position(name)?.is_some())
+    }
+
     /// The column named `name`, if the header has it. Columns nobody asks
     /// for may share a name; one that is asked for may not.
     ///
@@ -199,24 +207,35 @@ impl Table {
     /// The header names `name` more than once: which of them holds the
     /// values cannot be told (a column pasted twice, a header mistyped).
     pub fn column(&self, name: &str) -> Result<Option<Vec<f64>>, Error> {
-        let mut fields = (1..).zip(&self.header).filter(|(_, h)| *h == name);
+        let Some(k) = self.position(name)? else {
+            return Ok(None);
+        };
+        Ok(Some(
+            self.values
+                .iter()
+                .skip(k)
+                .step_by(self.header.len())
+                .copied()
+                .collect(),
+        ))
+    }
+
+    /// Where (0-based) the header names `name`, if it does; more than once
+    /// is the error of [`Table::column`].
+    fn position(&self, name: &str) -> Result<Option<usize>, Error> {
+        let mut fields = self.header.iter().enumerate().filter(|(_, h)| *h == name);
         let Some((k, _)) = fields.next() else {
             return Ok(None);
         };
         if let Some((again, _)) = fields.next() {
             let message = format!(
-                "names the column `{name}` twice, fields {k} and {again}: give each column its own name"
+                "names the column `{name}` twice, fields {} and {}: give each column its own name",
+                k + 1,
+                again + 1
             );
             return Err(Error::invalid(&self.file, "", message));
         }
-        Ok(Some(
-            self.values
-                .iter()
-                .skip(k - 1)
-                .step_by(self.header.len())
-                .copied()
-                .collect(),
-        ))
+        Ok(Some(k))
     }
 
     /// The column named `name`.
@@ -266,7 +285,7 @@ impl Table {
     ) -> Result<Option<Vec<Vec<f64>>>, Error> {
         let mut present = 0;
         for name in names {
-            present += usize::from(self.column(name)?.is_some());
+            present += usize::from(self.has_column(name)?);
         }
         if present == 0 && !required {
             return Ok(None);

@@ -67,7 +67,7 @@ impl Trajectory {
     pub fn load(path: &Path, display: &str, dof: usize, periodic: bool) -> Result<Self, Error> {
         let table = read_csv(path, display, MAX_TRAJECTORY_BYTES)?;
         let extra = format!("q{}", dof + 1);
-        if table.column(&extra)?.is_some() {
+        if table.has_column(&extra)? {
             return Err(Error::invalid(
                 display,
                 "",

@@ -102,14 +102,19 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
 fn simulate(file: &Path, args: &Arguments) -> Result<Summary, Error> {
     let display = file.display().to_string();
     let mut scenario = projdyn_scenario::load(file, &display)?;
-    // What a robot file raised that is allowed, as a build of it would say.
+    // What a robot file raised that is allowed, as a build of it would say;
+    // once, when the controller's `model:` is the plant's own file.
+    let mut said: Vec<&String> = Vec::new();
     for warning in scenario
         .robot
         .warnings()
         .iter()
         .chain(scenario.model.warnings())
     {
-        eprintln!("warning: {display}: {warning}");
+        if !said.contains(&warning) {
+            eprintln!("warning: {display}: {warning}");
+            said.push(warning);
+        }
     }
     if let Some(cap) = args.duration {
         if cap < scenario.duration {

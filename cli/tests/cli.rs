@@ -264,7 +264,8 @@ fn an_interrupted_run_leaves_nothing_half_written() {
 }
 
 /// A scenario whose robot file raises a warning runs, and the warning is
-/// said, naming the scenario and the robot file's joint and field.
+/// said, naming the scenario and the robot file's joint and field; once
+/// when the controller's model is the same file.
 #[test]
 fn a_robot_files_warning_is_said_before_its_scenario_runs() {
     let dir = scratch("robot-warning");
@@ -298,4 +299,19 @@ fn a_robot_files_warning_is_said_before_its_scenario_runs() {
     );
     assert!(stderr.starts_with(&warning), "{stderr}");
     assert!(output.join("hold").join("series.csv").is_file());
+
+    // The controller's model from the same file: the same line, said once.
+    let own_model = dir.join("own_model.yaml");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(&own_model, format!("model: lopsided.yaml\n{text}")).unwrap();
+    let run = simulate(&[
+        &own_model.to_string_lossy(),
+        "--no-plots",
+        "-o",
+        &output.to_string_lossy(),
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(0), "{stderr}");
+    assert_eq!(stderr.matches("triangle inequality").count(), 1, "{stderr}");
+    assert!(output.join("own_model").join("series.csv").is_file());
 }

@@ -2,6 +2,7 @@
 """Machine-code size of each generated function's fast path, from the symbols.
 
     cargo build --release -p projdyn-robots
+    cargo build --release -p projdyn-robots --example inline_forms
     python3 tests/benches/code_size.py [robot ...]
     python3 tests/benches/code_size.py --chains
 
@@ -19,6 +20,11 @@ found in `objdump -dr`'s relocations (through the runtime's generic
 functions in between: a batch form's goes through `projdyn::batch::batch`). A function with no CPU path (no
 multiply-add, no sine) is its own size. Prints a Markdown table, one row per
 function, sizes in bytes.
+
+The batch and `f32` forms are `#[inline]`: the library compiles them only
+where they are called, so the rlib has none. They are read the same way from
+the `inline_forms` example, which takes the address of each; in a linked
+binary the calls are resolved, and `objdump -d` names each call's target.
 """
 
 import glob
@@ -26,6 +32,9 @@ import os
 import re
 import subprocess
 import sys
+
+
+INLINE_FORMS = "target/release/examples/inline_forms"
 
 
 def newest_rlib():
@@ -59,7 +68,10 @@ def callees(rlib):
         if start:
             function = start.group(1)
             continue
-        target = re.search(r"R_X86_64_\w+\s+(?:\.text\.)?(_ZN7projdyn\w+17h[0-9a-f]+E)", line)
+        # An object's call is a relocation; a linked binary's names its target.
+        target = re.search(r"R_X86_64_\w+\s+(?:\.text\.)?(_ZN7projdyn\w+17h[0-9a-f]+E)", line) or re.search(
+            r"\s(?:call|jmp)\s+[0-9a-f]+ <(_ZN7projdyn\w+17h[0-9a-f]+E)>", line
+        )
         if target and function:
             calls.setdefault(function, set()).add(target.group(1))
     return calls
@@ -120,11 +132,14 @@ def main():
         return chains()
     robots = sys.argv[1:] or ["panda"]
     rlib = newest_rlib()
-    print(f"`{os.path.basename(rlib)}`\n")
+    forms = INLINE_FORMS if os.path.exists(INLINE_FORMS) else None
+    print(f"`{os.path.basename(rlib)}`, the inline forms from `{forms or 'nowhere: build the inline_forms example'}`\n")
     print("| robot | function | fast path (bytes) |")
     print("|---|---|---|")
     for robot in robots:
         rows = fast_paths(rlib, "projdyn_robots", robot)
+        if forms:
+            rows.update(fast_paths(forms, "projdyn_robots", robot))
         for name, size in sorted(rows.items(), key=lambda r: -r[1]):
             print(f"| {robot} | {name} | {size:,} |")
 

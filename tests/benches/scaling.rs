@@ -138,7 +138,7 @@ fn scaling() {
 
 /// The scratch crate `label` under `target/compile-time/` holding one
 /// generated module, `arm`, and the command that builds it in release.
-fn scratch_crate(label: &str, source: &str) -> (std::path::PathBuf, Command) {
+fn scratch_crate(label: &str, source: &str, lib: &str) -> (std::path::PathBuf, Command) {
     let root = workspace();
     let dir = root.join("target/compile-time").join(label);
     std::fs::create_dir_all(dir.join("src")).unwrap();
@@ -148,7 +148,7 @@ fn scratch_crate(label: &str, source: &str) -> (std::path::PathBuf, Command) {
     );
     std::fs::write(dir.join("Cargo.toml"), manifest).unwrap();
     std::fs::write(dir.join("src/arm.rs"), source).unwrap();
-    std::fs::write(dir.join("src/lib.rs"), SCRATCH_LIB).unwrap();
+    std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut build = Command::new(cargo);
     build
@@ -161,10 +161,17 @@ fn scratch_crate(label: &str, source: &str) -> (std::path::PathBuf, Command) {
 const SCRATCH_LIB: &str =
     "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n";
 
+/// [`SCRATCH_LIB`] with the address of each `#[inline]` form (batch and
+/// `f32`) taken, so that the crate compiles them as a caller would and
+/// `code_size.py --chains` finds them in its rlib.
+const SCRATCH_LIB_WITH_FORMS: &str = "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n\npub fn inline_forms() {\n    use std::hint::black_box;\n    black_box(arm::inverse_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::forward_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::dynamics_batch as fn(_, _, _) -> _);\n    black_box(arm::inverse_dynamics_f32 as fn(_, _, _) -> _);\n    black_box(arm::forward_dynamics_f32 as fn(_, _, _) -> _);\n}\n";
+
 /// Release build time of a crate holding one generated module (seconds),
-/// measured on a rebuild of that crate alone, its dependencies already built.
+/// measured on a rebuild of that crate alone, its dependencies already built;
+/// as a crate that calls no batch or `f32` form (those are compiled where
+/// they are called).
 fn compile_time(label: &str, source: &str) -> f64 {
-    let (dir, mut build) = scratch_crate(label, source);
+    let (dir, mut build) = scratch_crate(label, source, SCRATCH_LIB);
     let mut run = || assert!(build.status().unwrap().success(), "building {label} failed");
     run(); // dependencies
     std::fs::write(dir.join("src/lib.rs"), format!("{SCRATCH_LIB}// rebuild\n")).unwrap();
@@ -180,7 +187,7 @@ fn scratch_chains() {
     for n in 2..=12 {
         let source = generate_chain(chain(n)).unwrap().source;
         let label = format!("chain_{n}");
-        let (_, mut build) = scratch_crate(&label, &source);
+        let (_, mut build) = scratch_crate(&label, &source, SCRATCH_LIB_WITH_FORMS);
         assert!(build.status().unwrap().success(), "building {label} failed");
         println!("{label}");
     }

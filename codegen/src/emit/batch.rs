@@ -18,6 +18,13 @@
 //! state's a `projdyn::Dynamics`). The derivatives on lanes of states would
 //! be their columns four times over (the long functions' code, 4x); their
 //! own tangents already fill the lanes.
+//!
+//! The batch forms and their trait methods are `#[inline]`: compiled in the
+//! crates that call them, not in the robot's own. A crate that never calls
+//! them (the CLI, a controller) does not compile them: with the f32 forms
+//! (single.rs, likewise), on the Panda, 118 KB of the module's 296 KB of
+//! machine code; the robots crate builds in about half the time without
+//! them (BENCHMARKS.md).
 
 use super::{allow_literals, doc_lines, function, names};
 use crate::chain::Chain;
@@ -181,6 +188,7 @@ pub fn batch_tokens(
         #values_fn
 
         #docs
+        #[inline]
         pub fn #name(
             #(#argument_names: &[[f64; DOF]],)*
             #result_ident: &mut [#state],
@@ -226,6 +234,7 @@ pub fn batched_impl(chain: &Chain) -> proc_macro2::TokenStream {
     quote! {
         #[doc = #doc]
         impl projdyn::generated::Batched<DOF> for #ty {
+            #[inline]
             fn inverse_dynamics_batch(
                 &self,
                 q: &[[f64; DOF]],
@@ -236,6 +245,7 @@ pub fn batched_impl(chain: &Chain) -> proc_macro2::TokenStream {
                 inverse_dynamics_batch(q, qd, qdd, tau)
             }
 
+            #[inline]
             fn forward_dynamics_batch(
                 &self,
                 q: &[[f64; DOF]],
@@ -246,6 +256,7 @@ pub fn batched_impl(chain: &Chain) -> proc_macro2::TokenStream {
                 forward_dynamics_batch(q, qd, tau, qdd)
             }
 
+            #[inline]
             fn dynamics_batch(
                 &self,
                 q: &[[f64; DOF]],

@@ -1,7 +1,8 @@
 //! The single-precision form of a function whose body is generic over its
 //! values (batch.rs): `inverse_dynamics_f32` and `forward_dynamics_f32`,
 //! that body run with `V = f32` (`projdyn::single`), for a control
-//! computer whose FPU has no `f64`.
+//! computer whose FPU has no `f64`. `#[inline]`, as the batch forms are:
+//! compiled only in the crates that call them.
 //!
 //! ```text
 //! pub fn inverse_dynamics_f32(q, qd, qdd: &[f32; DOF]) -> [f32; DOF]
@@ -26,6 +27,7 @@ pub fn single_precision_impl(chain: &Chain) -> proc_macro2::TokenStream {
     quote! {
         #[doc = #doc]
         impl projdyn::generated::SinglePrecision<DOF> for #ty {
+            #[inline]
             fn inverse_dynamics_f32(
                 &self,
                 q: &[f32; DOF],
@@ -35,6 +37,7 @@ pub fn single_precision_impl(chain: &Chain) -> proc_macro2::TokenStream {
                 inverse_dynamics_f32(q, qd, qdd)
             }
 
+            #[inline]
             fn forward_dynamics_f32(
                 &self,
                 q: &[f32; DOF],
@@ -75,6 +78,7 @@ pub fn single_tokens(function: Function, chain: &Chain) -> Option<proc_macro2::T
     Some(quote! {
         #docs
         #[must_use]
+        #[inline]
         pub fn #name(#(#arguments: &[f32; DOF]),*) -> [f32; DOF] {
             projdyn::generated::run::<#body, _>((#(#arguments,)*))
         }

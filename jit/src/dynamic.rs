@@ -1,7 +1,8 @@
 //! A robot whose joint count is a run-time value, whichever way it came
 //! in: [`DynRobot`], implemented by a loaded [`Robot`] and by a compiled-in
-//! (generated) model wrapped in [`CompiledIn`]. What a caller that names
-//! robots at run time holds: the CLI's `eval`, the Python package.
+//! (generated) model wrapped in [`CompiledIn`], and [`DynBatched`] with its
+//! batch forms. What a caller that names robots at run time holds: the
+//! CLI's `eval` a `DynRobot`, the Python package a `DynBatched`.
 //!
 //! ```text
 //! DynRobot::evaluate(function, [q, qd, qdd | tau], out)
@@ -60,7 +61,13 @@ pub trait DynRobot: Send + Sync {
         arguments: &[&[f64]],
         out: &mut [f64],
     ) -> Result<(), Error>;
+}
 
+/// A [`DynRobot`] with the batch forms. Apart from `DynRobot`, so that a
+/// caller that evaluates one state at a time (the CLI's `eval`) holds a
+/// compiled-in robot without compiling its batch forms, which are compiled
+/// where they are called (docs/generator.md).
+pub trait DynBatched: DynRobot {
     /// Evaluates `function` at the states of `arguments` (each the states'
     /// entries state after state) into `out` (their results state after
     /// state) through the robot's batch form of it, on SIMD lanes (four
@@ -72,10 +79,7 @@ pub trait DynRobot: Send + Sync {
         function: Function,
         arguments: &[&[f64]],
         out: &mut [f64],
-    ) -> Option<()> {
-        let _ = (function, arguments, out);
-        None
-    }
+    ) -> Option<()>;
 }
 
 /// Copies `entries` (as `parts` lay them out) into `out` (as many
@@ -99,7 +103,7 @@ pub fn row_major(parts: &[Part], entries: &[f64], out: &mut [f64]) {
     }
 }
 
-impl DynRobot for Robot {
+impl DynBatched for Robot {
     fn evaluate_batch(
         &self,
         function: Function,
@@ -108,7 +112,9 @@ impl DynRobot for Robot {
     ) -> Option<()> {
         Robot::evaluate_batch(self, function, arguments, out).ok()
     }
+}
 
+impl DynRobot for Robot {
     fn name(&self) -> &str {
         Robot::name(self)
     }
@@ -275,7 +281,7 @@ fn put_dynamics<const N: usize>(out: &mut [f64], d: &projdyn::model::Dynamics<N>
     )
 }
 
-impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>
+impl<M, const N: usize, const P: usize, const B: usize> DynBatched for CompiledIn<M, N, P, B>
 where
     M: LinearInParameters<N, P, B> + CarriesPayload<N> + Batched<N> + Send + Sync,
 {
@@ -317,7 +323,12 @@ where
         form(&self.0, a, b, c, results).ok()?;
         Some(())
     }
+}
 
+impl<M, const N: usize, const P: usize, const B: usize> DynRobot for CompiledIn<M, N, P, B>
+where
+    M: LinearInParameters<N, P, B> + CarriesPayload<N> + Send + Sync,
+{
     fn name(&self) -> &str {
         self.0.name()
     }

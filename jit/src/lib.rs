@@ -18,7 +18,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`robot`] | [`Robot`]: the loaded robot, its constants, its functions on slices or nalgebra's dynamic types |
-//! | [`dynamic`] | [`DynRobot`]: a loaded robot or a compiled-in one ([`CompiledIn`]) behind one interface, its joint count a run-time value |
+//! | [`dynamic`] | [`DynRobot`]: a loaded robot or a compiled-in one ([`CompiledIn`]) behind one interface, its joint count a run-time value; [`DynBatched`] with the batch forms |
 //! | [`typed`] | [`Typed`]: a loaded robot as `projdyn::RobotModel<N>` (and the parameter and payload traits) |
 //! | [`lower`] | one function of the graph as Cranelift IR |
 //! | [`schedule`] | the order of a function's instructions: list scheduling with a register-pressure switch |
@@ -40,7 +40,7 @@ pub mod trig;
 pub mod typed;
 
 pub use compile::Compilation;
-pub use dynamic::{CompiledIn, DynRobot};
+pub use dynamic::{CompiledIn, DynBatched, DynRobot};
 pub use error::Error;
 pub use projdyn_codegen::functions::{Function, Part};
 pub use robot::{names_a_robot_file, tip_refusal, LoadOptions, Robot, MAX_DOF};

@@ -6,7 +6,7 @@ use crate::arrays::{self, ArrayIn, StateIn, States};
 use numpy::{PyArray1, PyArrayMethods};
 use projdyn_jit::compile::BATCHED;
 use projdyn_jit::dynamic::row_major;
-use projdyn_jit::{CompiledIn, DynRobot, Function, LoadOptions, Part};
+use projdyn_jit::{CompiledIn, DynBatched, Function, LoadOptions, Part};
 use pyo3::exceptions::{PyFileNotFoundError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -44,7 +44,7 @@ const MAX_THREADS: usize = 8;
 /// positions in m, every vector and matrix in the base frame.
 #[pyclass(module = "projdyn", frozen)]
 pub(crate) struct Robot {
-    model: Arc<dyn DynRobot>,
+    model: Arc<dyn DynBatched>,
     /// Where it came from, as a scenario's `robot:` names it.
     source: Source,
 }
@@ -181,7 +181,7 @@ fn bundled_file(py: Python<'_>, name: &str) -> PyResult<(PathBuf, Arc<projdyn_ji
 }
 
 /// A bundled robot's generated code by its module's name.
-fn bundled_model(name: &str) -> Option<Arc<dyn DynRobot>> {
+fn bundled_model(name: &str) -> Option<Arc<dyn DynBatched>> {
     macro_rules! pick {
         ($module:ident, $type:ident, $file:literal) => {
             if name == stringify!($module) {
@@ -202,7 +202,7 @@ fn bundled_model(name: &str) -> Option<Arc<dyn DynRobot>> {
 /// entries state after state (one slice per argument), `values[p]` receives
 /// part `p` of each state row by row (`count` times the part's length).
 fn evaluate(
-    model: &dyn DynRobot,
+    model: &dyn DynBatched,
     function: Function,
     parts: &[Part],
     arguments: &[&[f64]],
@@ -300,7 +300,7 @@ fn split_states<'a>(
 /// computed without it, split across the machine's cores.
 fn evaluate_detached(
     py: Python<'_>,
-    model: &dyn DynRobot,
+    model: &dyn DynBatched,
     function: Function,
     parts: &[Part],
     states: &States<'_>,

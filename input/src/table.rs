@@ -1,6 +1,8 @@
 //! CSV tables of samples: a header naming the columns, then rows of finite
-//! numbers. Blank lines and lines starting with `#` are skipped; every
-//! problem names the file, the line and the column.
+//! numbers. Blank lines and lines starting with `#` are skipped; a field
+//! may be enclosed in double quotes (RFC 4180, `""` a quote within), as
+//! spreadsheets write them; every problem names the file, the line and the
+//! column.
 
 use crate::error::{Error, ErrorKind};
 use std::io::Read;
@@ -79,17 +81,28 @@ pub fn read_table_checked(
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((_, header_line)) = lines.next() else {
+    let Some(header_line) = lines.next() else {
         return Err(Error::invalid(
             display,
             "",
             "is empty; its first line names the columns",
         ));
     };
-    let header: Vec<String> = header_line
-        .split(',')
-        .map(|h| h.trim().to_string())
-        .collect();
+    let (header_index, header_line) = header_line;
+    let header: Vec<String> = fields(header_line)
+        .map(|field| field.map(|(name, _)| name.into_owned()))
+        .collect::<Result<_, _>>()
+        .map_err(|(column, message)| Error::at_line(display, header_index + 1, column, message))?;
+    if let [only] = &header[..] {
+        if let Some(separator) = [';', '\t'].into_iter().find(|c| only.contains(*c)) {
+            return Err(Error::at_line(
+                display,
+                header_index + 1,
+                1,
+                format!("names one column, `{only}`, its fields separated by {separator:?}: separate them with commas"),
+            ));
+        }
+    }
     let mut table = Table {
         file: display.to_string(),
         header,
@@ -99,26 +112,16 @@ pub fn read_table_checked(
     let (header, mut values) = (&table.header, Vec::new());
     for (index, line) in lines {
         let start = values.len();
-        let mut column = 1;
-        for field in line.split(',') {
-            let value: f64 = field.trim().parse().map_err(|_| {
-                Error::at_line(
-                    display,
-                    index + 1,
-                    column,
-                    format!("`{}` is not a number", field.trim()),
-                )
-            })?;
+        for field in fields(line) {
+            let at = |column, message| Error::at_line(display, index + 1, column, message);
+            let (text, column) = field.map_err(|(column, message)| at(column, message))?;
+            let value: f64 = text
+                .parse()
+                .map_err(|_| at(column, format!("`{text}` is not a number")))?;
             if !value.is_finite() {
-                return Err(Error::at_line(
-                    display,
-                    index + 1,
-                    column,
-                    format!("`{}` is not finite", field.trim()),
-                ));
+                return Err(at(column, format!("`{text}` is not finite")));
             }
             values.push(value);
-            column += field.chars().count() + 1;
         }
         let fields = values.len() - start;
         if fields != header.len() {
@@ -136,6 +139,66 @@ pub fn read_table_checked(
     values.shrink_to_fit();
     table.values = values;
     Ok(table)
+}
+
+/// The fields of one line, each trimmed, its enclosing double quotes
+/// removed and a doubled quote within made one, with its 1-based column
+/// (in characters); or the column and the reason a quote is unclosed.
+fn fields(
+    line: &str,
+) -> impl Iterator<Item = Result<(std::borrow::Cow<'_, str>, usize), (usize, String)>> {
+    let mut rest = Some((line, 1));
+    std::iter::from_fn(move || {
+        let (text, column) = rest.take()?;
+        let lead = text.len() - text.trim_start().len();
+        let body = &text[lead..];
+        let Some(quoted) = body.strip_prefix('"') else {
+            let (field, next) = text.split_once(',').unwrap_or((text, ""));
+            if text.len() > field.len() {
+                rest = Some((next, column + field.chars().count() + 1));
+            }
+            return Some(Ok((field.trim().into(), column)));
+        };
+        // The closing quote: the first not doubled.
+        let mut close = None;
+        let mut chars = quoted.char_indices().peekable();
+        while let Some((i, c)) = chars.next() {
+            if c == '"' {
+                if chars.peek().map(|&(_, c)| c) == Some('"') {
+                    chars.next();
+                } else {
+                    close = Some(i);
+                    break;
+                }
+            }
+        }
+        let at = column + text[..lead].chars().count();
+        let Some(close) = close else {
+            return Some(Err((
+                at,
+                "opens a quote that the line does not close".into(),
+            )));
+        };
+        let after = &quoted[close + 1..];
+        let trailing = after.len() - after.trim_start().len();
+        let consumed = lead + 1 + close + 1 + trailing;
+        match after.trim_start().strip_prefix(',') {
+            Some(next) => rest = Some((next, column + text[..consumed].chars().count() + 1)),
+            None if after.trim().is_empty() => {}
+            None => {
+                let column = column + text[..consumed].chars().count();
+                return Some(Err((column, "has text after a quoted field's closing quote; a field is quoted whole or not at all".into())));
+            }
+        }
+        Some(Ok((
+            quoted[..close]
+                .replace("\"\"", "\"")
+                .trim()
+                .to_string()
+                .into(),
+            at,
+        )))
+    })
 }
 
 impl Table {
@@ -399,6 +462,43 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("fields 1 and 2"));
+    }
+
+    #[test]
+    fn quoted_fields_read_as_their_text_and_a_bad_quote_is_placed() {
+        let text = "\"t\", \"q1\",\"a \"\"b\"\", c\"\n\"0\", 1 ,\"2\"\n";
+        let table = read_table(text.as_bytes(), "q.csv", 1 << 20).unwrap();
+        assert_eq!(table.header, vec!["t", "q1", "a \"b\", c"]);
+        assert_eq!(table.row(0), &[0.0, 1.0, 2.0]);
+        let error = |text: &str| {
+            read_table(text.as_bytes(), "q.csv", 1 << 20)
+                .unwrap_err()
+                .to_string()
+        };
+        assert_eq!(
+            error("t,q1\n0,\"1\n"),
+            "q.csv:2:3: opens a quote that the line does not close"
+        );
+        assert_eq!(
+            error("t,q1\n0,\"1\"x\n"),
+            "q.csv:2:6: has text after a quoted field's closing quote; a field is quoted whole or not at all"
+        );
+        assert_eq!(error("t,q1\n0, \"y\"\n"), "q.csv:2:4: `y` is not a number");
+        assert_eq!(error("t,q1\n0,1,\n"), "q.csv:2:5: `` is not a number");
+    }
+
+    #[test]
+    fn a_header_of_semicolons_or_tabs_is_told_to_use_commas() {
+        let error = read_table("t;q1\n0;1\n".as_bytes(), "s.csv", 1 << 20).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "s.csv:1:1: names one column, `t;q1`, its fields separated by ';': separate them with commas"
+        );
+        let error = read_table("# tabs\nt\tq1\n0\t1\n".as_bytes(), "s.csv", 1 << 20).unwrap_err();
+        assert!(
+            error.to_string().starts_with("s.csv:2:1: names one column"),
+            "{error}"
+        );
     }
 
     #[test]

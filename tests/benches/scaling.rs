@@ -163,8 +163,10 @@ const SCRATCH_LIB: &str =
 
 /// [`SCRATCH_LIB`] with the address of each `#[inline]` form (batch and
 /// `f32`) taken, so that the crate compiles them as a caller would and
-/// `code_size.py --chains` finds them in its rlib.
-const SCRATCH_LIB_WITH_FORMS: &str = "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n\npub fn inline_forms() {\n    use std::hint::black_box;\n    black_box(arm::inverse_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::forward_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::dynamics_batch as fn(_, _, _) -> _);\n    black_box(arm::inverse_dynamics_f32 as fn(_, _, _) -> _);\n    black_box(arm::forward_dynamics_f32 as fn(_, _, _) -> _);\n}\n";
+/// `code_size.py --chains` finds them in its rlib. The taking function is
+/// `#[inline(never)]`: short and without calls, rustc would otherwise make
+/// it inlinable across crates and compile it, and so the forms, nowhere.
+const SCRATCH_LIB_WITH_FORMS: &str = "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n\n#[inline(never)]\npub fn inline_forms() {\n    use std::hint::black_box;\n    black_box(arm::inverse_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::forward_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::dynamics_batch as fn(_, _, _) -> _);\n    black_box(arm::inverse_dynamics_f32 as fn(_, _, _) -> _);\n    black_box(arm::forward_dynamics_f32 as fn(_, _, _) -> _);\n}\n";
 
 /// Release build time of a crate holding one generated module (seconds),
 /// measured on a rebuild of that crate alone, its dependencies already built;

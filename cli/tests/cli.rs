@@ -4,23 +4,8 @@
 // Helpers outside `#[test]` functions unwrap too: a failed set-up is a failed test.
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
+use projdyn_tests::{scratch, workspace};
 use std::process::{Command, Output};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default()
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = workspace().join("target").join("cli-scratch").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn simulate(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_projdyn"))
@@ -33,7 +18,7 @@ fn simulate(args: &[&str]) -> Output {
 
 #[test]
 fn a_scenario_writes_its_series_figures_and_table() {
-    let out = scratch("one");
+    let out = scratch("one").unwrap();
     let out_arg = out.to_string_lossy().into_owned();
     let run = simulate(&[
         "scenarios/thesis/5_3b_task_hybrid_setpoint.yaml",
@@ -73,7 +58,7 @@ fn a_scenario_writes_its_series_figures_and_table() {
 
 #[test]
 fn a_missed_bound_exits_with_1() {
-    let dir = scratch("missed");
+    let dir = scratch("missed").unwrap();
     let text =
         std::fs::read_to_string(workspace().join("scenarios/thesis/5_1_1a_joint_space.yaml"))
             .unwrap();
@@ -98,7 +83,7 @@ fn a_missed_bound_exits_with_1() {
 
 #[test]
 fn bad_input_exits_with_2_and_one_line_naming_the_file_and_field() {
-    let dir = scratch("bad");
+    let dir = scratch("bad").unwrap();
     // The output folder is made before the runs; with nothing run, it goes again.
     let output = dir.join("new").join("out");
     let run = simulate(&[
@@ -146,7 +131,7 @@ fn help_and_version_exit_zero() {
 
 #[test]
 fn a_closed_pipe_ends_the_run_quietly() {
-    let dir = scratch("pipe");
+    let dir = scratch("pipe").unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_projdyn"))
         .current_dir(workspace())
         .args([
@@ -169,7 +154,7 @@ fn a_closed_pipe_ends_the_run_quietly() {
 
 #[test]
 fn an_output_that_is_a_file_or_unwritable_is_refused_before_any_run() {
-    let dir = scratch("output-file");
+    let dir = scratch("output-file").unwrap();
     let file = dir.join("afile");
     std::fs::write(&file, "x").unwrap();
     let run = simulate(&[
@@ -188,7 +173,7 @@ fn an_output_that_is_a_file_or_unwritable_is_refused_before_any_run() {
 
 #[test]
 fn a_run_shorter_than_one_step_is_an_error_and_keeps_the_previous_results() {
-    let dir = scratch("no-step");
+    let dir = scratch("no-step").unwrap();
     let results = dir.join("results.md");
     std::fs::write(&results, "previous results\n").unwrap();
     let run = simulate(&[
@@ -215,7 +200,7 @@ fn a_run_shorter_than_one_step_is_an_error_and_keeps_the_previous_results() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_leaves_nothing_half_written() {
-    let out = scratch("interrupted");
+    let out = scratch("interrupted").unwrap();
     let scenario = out.join("long.yaml");
     std::fs::write(
         &scenario,
@@ -268,7 +253,7 @@ fn an_interrupted_run_leaves_nothing_half_written() {
 /// when the controller's model is the same file.
 #[test]
 fn a_robot_files_warning_is_said_before_its_scenario_runs() {
-    let dir = scratch("robot-warning");
+    let dir = scratch("robot-warning").unwrap();
     let planar = std::fs::read_to_string(workspace().join("robots/planar_2r.yaml")).unwrap();
     let lopsided = planar.replacen(
         "inertia: [0.001, m2*l2*l2/12, m2*l2*l2/12, 0, 0, 0]",

@@ -7,13 +7,9 @@
 
 use projdyn::RobotModel;
 use projdyn_robots::panda::Panda;
+use projdyn_tests::{scratch, workspace};
 use std::io::Write;
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 fn eval(args: &[&str], stdin: &str) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_projdyn"))
@@ -158,12 +154,7 @@ fn bad_input_is_one_line_and_exit_2() {
 /// values, with the warning said once on standard error.
 #[test]
 fn a_robot_files_warning_is_said_and_its_values_still_come() {
-    let dir = workspace()
-        .join("target")
-        .join("cli-scratch")
-        .join("eval-warning");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("eval-warning").unwrap();
     let planar = std::fs::read_to_string(workspace().join("robots/planar_2r.yaml")).unwrap();
     let lopsided = planar.replacen(
         "inertia: [0.001, m1*l1*l1/12, m1*l1*l1/12, 0, 0, 0]",

@@ -10,19 +10,10 @@ use projdyn::parameters::LinearInParameters;
 use projdyn::RobotModel;
 use projdyn_robots::panda::Panda;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-use projdyn_tests::{multisine, Rng};
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../target/cli-scratch")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use projdyn_tests::{multisine, scratch, Rng};
 
 fn identify(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_projdyn"))
@@ -70,7 +61,7 @@ fn samples_csv_of(
 
 #[test]
 fn identify_fits_the_pandas_base_parameters_from_positions_and_torques() {
-    let dir = scratch("identify");
+    let dir = scratch("identify").unwrap();
     let csv = dir.join("samples.csv");
     std::fs::write(&csv, samples_csv()).unwrap();
     let out = dir.join("out");
@@ -178,7 +169,7 @@ fn identified_with(dir: &Path, csv: &str, extra: &[&str]) -> (serde_yaml::Value,
 
 #[test]
 fn a_residual_the_noise_does_not_explain_is_warned_of_on_its_joint() {
-    let dir = scratch("identify-noise");
+    let dir = scratch("identify-noise").unwrap();
     // Noise alone: the residual is what the 0.02 N m of torque noise leaves
     // after the 10 Hz low-pass at 200 Hz (g_tau = 0.30 of it, about 6e-3).
     let (yaml, stderr) = identified(&dir, &samples_csv());
@@ -223,7 +214,7 @@ fn a_payload_on_the_tool_is_identified_from_the_motion() {
     let about_com = Matrix3::from_diagonal(&Vector3::new(4e-3, 5e-3, 2e-3));
     let payload = Payload::from_com(1.5, com, about_com);
     let plant = WithPayload::new(Panda, payload).unwrap();
-    let dir = scratch("identify-payload");
+    let dir = scratch("identify-payload").unwrap();
     let file = dir.join("samples.csv");
     std::fs::write(&file, samples_csv_of(&plant, |_, _| [0.0; 7])).unwrap();
     let out = dir.join("out");
@@ -295,7 +286,7 @@ fn a_payload_on_the_tool_is_identified_from_the_motion() {
 /// lies no further from the fit than the truth.
 #[test]
 fn a_physical_fit_is_written_as_a_robot_file_both_front_ends_read() {
-    let dir = scratch("identify-physical");
+    let dir = scratch("identify-physical").unwrap();
     let (yaml, _, stdout) = identified_with(&dir, &samples_csv(), &["--physical"]);
     let (csv, out) = (dir.join("samples.csv"), dir.join("out"));
     assert!(
@@ -372,7 +363,7 @@ fn a_physical_fit_is_written_as_a_robot_file_both_front_ends_read() {
 
 #[test]
 fn bad_samples_exit_2_with_one_line() {
-    let dir = scratch("identify-bad");
+    let dir = scratch("identify-bad").unwrap();
     for (name, text, expected) in [
         (
             "nan.csv",
@@ -505,7 +496,7 @@ fn excite(args: &[&str]) -> Output {
 
 #[test]
 fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
-    let dir = scratch("excite");
+    let dir = scratch("excite").unwrap();
     let path = dir.join("phantom.csv");
     let run = excite(&[
         "phantom_omni",
@@ -610,7 +601,7 @@ fn excite_writes_one_period_within_the_limits_and_refuses_bad_input() {
 
 #[test]
 fn an_excitation_keeps_the_tool_above_a_table_and_says_what_it_costs() {
-    let dir = scratch("excite-above");
+    let dir = scratch("excite-above").unwrap();
     let path = dir.join("panda.csv");
     let run = excite(&[
         "panda",
@@ -670,7 +661,7 @@ fn an_excitation_keeps_the_tool_above_a_table_and_says_what_it_costs() {
 /// -0.22 m.
 #[test]
 fn an_excitation_keeps_the_links_asked_for_inside_the_box() {
-    let dir = scratch("excite-links");
+    let dir = scratch("excite-links").unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let chain =
         projdyn_codegen::parse::load_chain(&root.join("robots/panda.yaml"), "panda.yaml", None)

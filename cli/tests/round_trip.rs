@@ -67,11 +67,7 @@ fn steady_error(results: &Path, scenario: &str) -> f64 {
 }
 
 fn round_trip(robot: &str, truth: &[f64]) -> Outcome {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../target/cli-scratch/round-trip")
-        .join(robot);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = projdyn_tests::scratch(&format!("round-trip/{robot}")).unwrap();
     // The committed scenarios, beside trajectories excite writes afresh.
     let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/identification");
     let mut files: Vec<PathBuf> = vec![];

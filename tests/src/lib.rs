@@ -20,6 +20,18 @@ pub fn workspace() -> PathBuf {
         .unwrap_or_default()
 }
 
+/// A fresh, empty folder for one test's files, `target/cli-scratch/<name>`
+/// in the workspace: what an earlier run left there is removed first.
+///
+/// # Errors
+/// The folder cannot be made.
+pub fn scratch(name: &str) -> std::io::Result<PathBuf> {
+    let dir = workspace().join("target").join("cli-scratch").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir)?;
+    Ok(dir)
+}
+
 /// Reads a bundled robot's chain by its workspace-relative path (`robots/arm.yaml`).
 ///
 /// # Panics

@@ -81,14 +81,13 @@ pub fn read_table_checked(
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some(header_line) = lines.next() else {
+    let Some((header_index, header_line)) = lines.next() else {
         return Err(Error::invalid(
             display,
             "",
             "is empty; its first line names the columns",
         ));
     };
-    let (header_index, header_line) = header_line;
     let header: Vec<String> = fields(header_line)
         .map(|field| field.map(|(name, _)| name.into_owned()))
         .collect::<Result<_, _>>()
@@ -143,7 +142,8 @@ pub fn read_table_checked(
 
 /// The fields of one line, each trimmed, its enclosing double quotes
 /// removed and a doubled quote within made one, with its 1-based column
-/// (in characters); or the column and the reason a quote is unclosed.
+/// (in characters); or the column and what is wrong with a quoted field
+/// (its quote unclosed, or text after it).
 fn fields(
     line: &str,
 ) -> impl Iterator<Item = Result<(std::borrow::Cow<'_, str>, usize), (usize, String)>> {
@@ -151,54 +151,56 @@ fn fields(
     std::iter::from_fn(move || {
         let (text, column) = rest.take()?;
         let lead = text.len() - text.trim_start().len();
-        let body = &text[lead..];
-        let Some(quoted) = body.strip_prefix('"') else {
-            let (field, next) = text.split_once(',').unwrap_or((text, ""));
-            if text.len() > field.len() {
-                rest = Some((next, column + field.chars().count() + 1));
-            }
+        let Some(quoted) = text[lead..].strip_prefix('"') else {
+            let field = match text.split_once(',') {
+                Some((field, next)) => {
+                    rest = Some((next, column + field.chars().count() + 1));
+                    field
+                }
+                None => text,
+            };
             return Some(Ok((field.trim().into(), column)));
         };
-        // The closing quote: the first not doubled.
-        let mut close = None;
-        let mut chars = quoted.char_indices().peekable();
-        while let Some((i, c)) = chars.next() {
-            if c == '"' {
-                if chars.peek().map(|&(_, c)| c) == Some('"') {
-                    chars.next();
-                } else {
-                    close = Some(i);
-                    break;
-                }
-            }
-        }
         let at = column + text[..lead].chars().count();
-        let Some(close) = close else {
+        let Some(close) = closing_quote(quoted) else {
             return Some(Err((
                 at,
                 "opens a quote that the line does not close".into(),
             )));
         };
-        let after = &quoted[close + 1..];
-        let trailing = after.len() - after.trim_start().len();
-        let consumed = lead + 1 + close + 1 + trailing;
-        match after.trim_start().strip_prefix(',') {
-            Some(next) => rest = Some((next, column + text[..consumed].chars().count() + 1)),
-            None if after.trim().is_empty() => {}
+        // What follows the closing quote and its spaces: a comma, or nothing.
+        let after = quoted[close + 1..].trim_start();
+        let after_column = column + text[..text.len() - after.len()].chars().count();
+        match after.strip_prefix(',') {
+            Some(next) => rest = Some((next, after_column + 1)),
+            None if after.trim_end().is_empty() => {}
             None => {
-                let column = column + text[..consumed].chars().count();
-                return Some(Err((column, "has text after a quoted field's closing quote; a field is quoted whole or not at all".into())));
+                return Some(Err((after_column, "has text after a quoted field's closing quote; a field is quoted whole or not at all".into())));
             }
         }
-        Some(Ok((
-            quoted[..close]
-                .replace("\"\"", "\"")
-                .trim()
-                .to_string()
-                .into(),
-            at,
-        )))
+        let inner = quoted[..close].trim();
+        let inner = if inner.contains("\"\"") {
+            inner.replace("\"\"", "\"").into()
+        } else {
+            inner.into()
+        };
+        Some(Ok((inner, at)))
     })
+}
+
+/// Where in `quoted` (a field after its opening quote) its closing quote
+/// is: the first quote not doubled.
+fn closing_quote(quoted: &str) -> Option<usize> {
+    let mut chars = quoted.char_indices();
+    while let Some((i, c)) = chars.next() {
+        if c == '"' {
+            if !quoted[i + 1..].starts_with('"') {
+                return Some(i);
+            }
+            chars.next();
+        }
+    }
+    None
 }
 
 impl Table {

@@ -161,12 +161,12 @@ fn scratch_crate(label: &str, source: &str, lib: &str) -> (std::path::PathBuf, C
 const SCRATCH_LIB: &str =
     "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n";
 
-/// [`SCRATCH_LIB`] with the address of each `#[inline]` form (batch and
-/// `f32`) taken, so that the crate compiles them as a caller would and
+/// What follows [`SCRATCH_LIB`] for `--chains`: the address of each
+/// `#[inline]` form (batch and `f32`) taken, so that the crate compiles them as a caller would and
 /// `code_size.py --chains` finds them in its rlib. The taking function is
 /// `#[inline(never)]`: short and without calls, rustc would otherwise make
 /// it inlinable across crates and compile it, and so the forms, nowhere.
-const SCRATCH_LIB_WITH_FORMS: &str = "//! One generated module.\n#![allow(missing_docs)]\npub mod arm {\n    include!(\"arm.rs\");\n}\n\n#[inline(never)]\npub fn inline_forms() {\n    use std::hint::black_box;\n    black_box(arm::inverse_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::forward_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::dynamics_batch as fn(_, _, _) -> _);\n    black_box(arm::inverse_dynamics_f32 as fn(_, _, _) -> _);\n    black_box(arm::forward_dynamics_f32 as fn(_, _, _) -> _);\n}\n";
+const TAKES_INLINE_FORMS: &str = "\n#[inline(never)]\npub fn inline_forms() {\n    use std::hint::black_box;\n    black_box(arm::inverse_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::forward_dynamics_batch as fn(_, _, _, _) -> _);\n    black_box(arm::dynamics_batch as fn(_, _, _) -> _);\n    black_box(arm::inverse_dynamics_f32 as fn(_, _, _) -> _);\n    black_box(arm::forward_dynamics_f32 as fn(_, _, _) -> _);\n}\n";
 
 /// Release build time of a crate holding one generated module (seconds),
 /// measured on a rebuild of that crate alone, its dependencies already built;
@@ -189,7 +189,11 @@ fn scratch_chains() {
     for n in 2..=12 {
         let source = generate_chain(chain(n)).unwrap().source;
         let label = format!("chain_{n}");
-        let (_, mut build) = scratch_crate(&label, &source, SCRATCH_LIB_WITH_FORMS);
+        let (_, mut build) = scratch_crate(
+            &label,
+            &source,
+            &format!("{SCRATCH_LIB}{TAKES_INLINE_FORMS}"),
+        );
         assert!(build.status().unwrap().success(), "building {label} failed");
         println!("{label}");
     }
